@@ -1,0 +1,272 @@
+/// \file
+/// Arm<Links, Modes...>: the constant part of the closed-form model of a planar n-link
+/// flexible arm (paper Secs. II-VI), built once at setup. The evaluation algorithms over it
+/// live in dynamics.hpp and kinematics.hpp.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+#include <complex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "flexlink/arm/inertia_terms.hpp"
+#include "flexlink/arm/parameters.hpp"
+#include "flexlink/beam/mode_set.hpp"
+#include "flexlink/core/exception.hpp"
+
+namespace flexlink {
+
+namespace detail {
+template <int Links, int... Modes>
+constexpr int coordinateCount() {
+  static_assert(sizeof...(Modes) >= 1, "Arm needs a mode count (uniform) or one per link");
+  static_assert(sizeof...(Modes) == 1 || Links == Eigen::Dynamic ||
+                    static_cast<int>(sizeof...(Modes)) == Links,
+                "Arm<Links, Modes...>: give one uniform mode count or one count per link");
+  if (Links == Eigen::Dynamic) return Eigen::Dynamic;
+  constexpr int counts[] = {Modes...};
+  int total = Links;
+  for (int i = 0; i < Links; ++i) {
+    const int m = counts[sizeof...(Modes) == 1 ? 0 : i];
+    if (m == Eigen::Dynamic) return Eigen::Dynamic;
+    total += m;
+  }
+  return total;
+}
+constexpr int plusOne(int n) { return n == Eigen::Dynamic ? Eigen::Dynamic : n + 1; }
+}  // namespace detail
+
+/// Sizes and fixed-size Eigen types of an arm: n links, N = n + sum(m_i) coordinates
+/// q = (theta_1..theta_n, delta_11..delta_1m1, ..., delta_n1..delta_nmn) (eq. 25).
+template <int Links, int... Modes>
+struct ArmTraits {
+  static constexpr int links = Links;
+  static constexpr int coordinates = detail::coordinateCount<Links, Modes...>();
+  static constexpr int joints = detail::plusOne(Links);  // joint points r_1..r_{n+1}
+
+  using Vector = Eigen::Matrix<double, coordinates, 1>;                ///< q, qd, qdd, h
+  using Matrix = Eigen::Matrix<double, coordinates, coordinates>;      ///< B, C, K, D
+  using JointVector = Eigen::Matrix<double, links, 1>;                 ///< u
+  using InputMatrix = Eigen::Matrix<double, coordinates, links>;       ///< Q
+  using TipJacobian = Eigen::Matrix<double, 2, coordinates>;           ///< d r_{n+1} / dq
+  using JointPositions = Eigen::Matrix<double, 2, joints>;             ///< r_1..r_{n+1}
+  using AngleTable = Eigen::Matrix<double, joints, joints>;            ///< cos/sin(Theta_v - Theta_u)
+  using ThetaVector = Eigen::Matrix<double, joints, 1>;
+
+  /// The mode count of link i (0-based), or Eigen::Dynamic.
+  static constexpr int modesOf(int i) {
+    constexpr int counts[] = {Modes...};
+    return counts[sizeof...(Modes) == 1 ? 0 : i];
+  }
+};
+
+/// Model constants of a planar flexible arm. Construct once from ArmParameters (throws on bad
+/// input); then every evaluation function is noexcept and, for fixed sizes, allocation-free.
+///
+/// \tparam Links number of links n, or Eigen::Dynamic
+/// \tparam Modes one mode count for every link, or one per link (Eigen::Dynamic allowed)
+template <int Links, int... Modes>
+class Arm {
+ public:
+  using Traits = ArmTraits<Links, Modes...>;
+  using Vector = typename Traits::Vector;
+  using Matrix = typename Traits::Matrix;
+  using JointVector = typename Traits::JointVector;
+  using InputMatrix = typename Traits::InputMatrix;
+
+  explicit Arm(const ArmParameters& parameters) : parameters_(parameters) {
+    parameters.validate();
+    n_ = static_cast<int>(parameters.links.size());
+    if (Links != Eigen::Dynamic) detail::requireSize("links", n_, Links);
+    N_ = n_;
+    for (int i = 0; i < n_; ++i) {
+      const int m = parameters.links[static_cast<std::size_t>(i)].modes;
+      const int expected = Traits::modesOf(sizeof...(Modes) == 1 ? 0 : (Links == Eigen::Dynamic ? 0 : i));
+      if (expected != Eigen::Dynamic && m != expected) {
+        throw DimensionMismatch("links[" + std::to_string(i) + "].modes is " + std::to_string(m) +
+                                ", but the arm type fixes " + std::to_string(expected));
+      }
+      offsets_.push_back(N_);
+      modes_.push_back(m);
+      N_ += m;
+    }
+    buildBoundaryConditions();
+    buildModes();
+    buildConstants();
+  }
+
+  /// Number of links n and of coordinates N = n + sum m_i.
+  int links() const noexcept { return n_; }
+  int coordinates() const noexcept { return N_; }
+  /// m_i and the index of delta_i1 in q, for link i (0-based).
+  int modes(int link) const noexcept { return modes_[static_cast<std::size_t>(link)]; }
+  int offset(int link) const noexcept { return offsets_[static_cast<std::size_t>(link)]; }
+
+  const ArmParameters& parameters() const noexcept { return parameters_; }
+  const LinkParameters& link(int i) const noexcept {
+    return parameters_.links[static_cast<std::size_t>(i)];
+  }
+  /// Tip body (M_L, J_L, MD) that bounds link i's mode shapes (eq. 16, 28, 29).
+  const TipBody& boundary(int i) const noexcept { return boundary_[static_cast<std::size_t>(i)]; }
+  /// Mode set of link i; empty for a rigid link (0 modes).
+  const std::optional<DynamicModeSet>& modeSet(int i) const noexcept {
+    return modeSets_[static_cast<std::size_t>(i)];
+  }
+  /// phi_ij(l_i) and phi'_ij(l_i) placed at the coordinates of delta_ij (0 at joint angles).
+  const Vector& tipValues() const noexcept { return tipValue_; }
+  const Vector& tipSlopes() const noexcept { return tipSlope_; }
+  /// Link of coordinate k (for a deflection coordinate), -1 for a joint angle.
+  int linkOfCoordinate(int k) const noexcept { return linkOf_[static_cast<std::size_t>(k)]; }
+
+  /// K = diag(0, ..., omega_ij^2 m_i) (eq. 35), as its diagonal.
+  const Vector& stiffness() const noexcept { return stiffness_; }
+  /// D: joint viscous friction and link structural damping (eq. 25), diagonal.
+  const Matrix& damping() const noexcept { return damping_; }
+  /// Q = [I_n 0]^T (eq. 25).
+  const InputMatrix& inputMatrix() const noexcept { return input_; }
+  /// The constant coefficients of B (eq. 32 generalised), upper triangle.
+  const std::vector<InertiaTerm>& inertiaTerms() const noexcept { return terms_; }
+
+  /// Replaces the damping matrix (diagonal entries), e.g. for a simulation scenario.
+  void setDamping(const Damping& damping) {
+    ArmParameters p = parameters_;
+    p.damping = damping;
+    p.validate();
+    parameters_.damping = damping;
+    buildDamping();
+  }
+
+  /// Checks that q has N entries (throws DimensionMismatch naming `name`).
+  template <class Derived>
+  void checkCoordinates(const Eigen::MatrixBase<Derived>& q, const std::string& name = "q") const {
+    detail::requireSize(name, static_cast<long>(q.size()), N_);
+  }
+
+ private:
+  void buildBoundaryConditions() {
+    const auto& links = parameters_.links;
+    std::vector<double> ref = parameters_.boundary.referenceAngles;
+    if (ref.empty()) ref.assign(static_cast<std::size_t>(n_), 0.0);
+    const Payload& payload = parameters_.payload;
+    for (int i = 0; i < n_; ++i) {
+      // Rigid, undeformed distal chain in the tip frame of link i (x along link i).
+      TipBody tip;
+      double firstMoment = 0.0;
+      std::complex<double> joint(0.0, 0.0);
+      double heading = 0.0;
+      for (int k = i + 1; k < n_; ++k) {
+        const LinkParameters& L = links[static_cast<std::size_t>(k)];
+        heading += ref[static_cast<std::size_t>(k)];
+        const std::complex<double> dir = std::polar(1.0, heading);
+        const double m = L.mass();
+        tip.mass += L.hubMass + m;
+        tip.inertia += L.hubInertia + L.hubMass * std::norm(joint);
+        tip.inertia += m * L.length * L.length / 3.0 + m * std::norm(joint) +
+                       m * L.length * std::real(std::conj(joint) * dir);
+        firstMoment += L.hubMass * joint.real() + m * (joint.real() + 0.5 * L.length * dir.real());
+        joint += L.length * dir;
+      }
+      tip.mass += payload.mass;
+      tip.inertia += payload.inertia + payload.mass * std::norm(joint);
+      firstMoment += payload.mass * joint.real();
+      tip.firstMoment =
+          parameters_.boundary.firstMoment == BoundaryConditions::FirstMoment::ExactAtReference
+              ? firstMoment
+              : 0.0;
+      boundary_.push_back(tip);
+    }
+  }
+
+  void buildModes() {
+    for (int i = 0; i < n_; ++i) {
+      const LinkParameters& L = link(i);
+      if (modes_[static_cast<std::size_t>(i)] == 0) {
+        modeSets_.emplace_back(std::nullopt);
+        continue;
+      }
+      modeSets_.emplace_back(DynamicModeSet(BeamProperties{L.length, L.density, L.rigidity},
+                                            boundary_[static_cast<std::size_t>(i)],
+                                            modes_[static_cast<std::size_t>(i)]));
+    }
+  }
+
+  void buildConstants() {
+    tipValue_ = Vector::Zero(N_);
+    tipSlope_ = Vector::Zero(N_);
+    stiffness_ = Vector::Zero(N_);
+    linkOf_.assign(static_cast<std::size_t>(N_), -1);
+    std::vector<LinkInertiaData> data;
+    for (int i = 0; i < n_; ++i) {
+      const LinkParameters& L = link(i);
+      LinkInertiaData d;
+      d.length = L.length;
+      d.mass = L.mass();
+      d.firstMoment = 0.5 * L.mass() * L.length;
+      d.secondMoment = L.mass() * L.length * L.length / 3.0;
+      d.tipPointMass = (i + 1 < n_) ? link(i + 1).hubMass : parameters_.payload.mass;
+      d.hubInertia = L.hubInertia;
+      d.offset = offset(i);
+      const int m = modes(i);
+      d.tipValue = Eigen::VectorXd::Zero(m);
+      d.tipSlope = Eigen::VectorXd::Zero(m);
+      d.v = Eigen::VectorXd::Zero(m);
+      d.w = Eigen::VectorXd::Zero(m);
+      d.z = Eigen::MatrixXd::Zero(m, m);
+      if (const auto& set = modeSet(i)) {
+        d.tipValue = set->tipValue();
+        d.tipSlope = set->tipSlope();
+        d.v = set->v();
+        d.w = set->w();
+        d.z = set->z();
+        for (int j = 0; j < m; ++j) {
+          tipValue_(d.offset + j) = d.tipValue(j);
+          tipSlope_(d.offset + j) = d.tipSlope(j);
+          stiffness_(d.offset + j) = set->omega()(j) * set->omega()(j) * L.mass();
+          linkOf_[static_cast<std::size_t>(d.offset + j)] = i;
+        }
+      }
+      data.push_back(d);
+    }
+    terms_ = expandInertia(data, parameters_.payload.inertia, N_);
+    input_ = InputMatrix::Zero(N_, n_);
+    for (int i = 0; i < n_; ++i) input_(i, i) = 1.0;
+    buildDamping();
+  }
+
+  void buildDamping() {
+    const Damping& d = parameters_.damping;
+    damping_ = Matrix::Zero(N_, N_);
+    for (int i = 0; i < n_ && !d.joint.empty(); ++i) damping_(i, i) = d.joint[static_cast<std::size_t>(i)];
+    for (int k = n_; k < N_; ++k) {
+      const int i = linkOf_[static_cast<std::size_t>(k)];
+      switch (d.structural) {
+        case Damping::Structural::None:
+          break;
+        case Damping::Structural::SqrtStiffness:
+          damping_(k, k) = d.value * std::sqrt(stiffness_(k));
+          break;
+        case Damping::Structural::ModalRatio:
+          damping_(k, k) = 2.0 * d.value * std::sqrt(stiffness_(k) * link(i).mass());
+          break;
+      }
+    }
+  }
+
+  ArmParameters parameters_;
+  int n_ = 0;
+  int N_ = 0;
+  std::vector<int> offsets_, modes_, linkOf_;
+  std::vector<TipBody> boundary_;
+  std::vector<std::optional<DynamicModeSet>> modeSets_;
+  Vector tipValue_, tipSlope_, stiffness_;
+  Matrix damping_;
+  InputMatrix input_;
+  std::vector<InertiaTerm> terms_;
+};
+
+/// An arm whose sizes are known only at run time (e.g. read from a YAML file).
+using DynamicArm = Arm<Eigen::Dynamic, Eigen::Dynamic>;
+
+}  // namespace flexlink

@@ -1,0 +1,152 @@
+/// \file
+/// Direct and differential kinematics of the planar flexible arm (eqs. 1-7), with the
+/// linearised end rotation E_i = I + y'_ie S. Planar vectors are complex numbers here: A_i,
+/// E_i and S = i all commute, so W_k = e^{i Theta_k} prod_{l<k} (1 + i y'_l).
+#pragma once
+
+#include <Eigen/Core>
+#include <complex>
+
+#include "flexlink/arm/arm_model.hpp"
+
+namespace flexlink {
+
+namespace detail {
+
+/// Frames W_k and joint positions r_k, k = 1..n+1 (index k-1), from q.
+template <class ArmT, class DerivedQ>
+struct ChainKinematics {
+  using Complex = std::complex<double>;
+  Eigen::Matrix<Complex, ArmT::Traits::joints, 1> r;  // r_1..r_{n+1}
+  Eigen::Matrix<Complex, ArmT::Traits::joints, 1> W;  // W_1..W_n (last entry: W_n E_n)
+  Eigen::Matrix<Complex, ArmT::Traits::joints, 1> E;  // E_1..E_n
+
+  ChainKinematics(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+    const int n = arm.links();
+    r.resize(n + 1);
+    W.resize(n + 1);
+    E.resize(n + 1);
+    Complex frame(1.0, 0.0);
+    r(0) = 0.0;
+    for (int i = 0; i < n; ++i) {
+      frame *= std::polar(1.0, q(i));
+      W(i) = frame;
+      double y = 0.0, slope = 0.0;
+      for (int j = 0; j < arm.modes(i); ++j) {
+        const int k = arm.offset(i) + j;
+        y += arm.tipValues()(k) * q(k);
+        slope += arm.tipSlopes()(k) * q(k);
+      }
+      E(i) = Complex(1.0, slope);
+      r(i + 1) = r(i) + frame * Complex(arm.link(i).length, y);
+      frame *= E(i);
+    }
+    W(n) = frame;
+  }
+};
+
+inline Eigen::Vector2d toVector(std::complex<double> z) noexcept { return {z.real(), z.imag()}; }
+
+}  // namespace detail
+
+/// Joint positions r_1 (= 0) .. r_n and the tip r_{n+1} as columns (eq. 2).
+template <class ArmT, class DerivedQ>
+typename ArmT::Traits::JointPositions jointPositions(const ArmT& arm,
+                                                     const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  const detail::ChainKinematics<ArmT, DerivedQ> chain(arm, q);
+  typename ArmT::Traits::JointPositions out(2, arm.links() + 1);
+  for (int k = 0; k <= arm.links(); ++k) out.col(k) = detail::toVector(chain.r(k));
+  return out;
+}
+
+/// Tip position r_{n+1} (eq. 2).
+template <class ArmT, class DerivedQ>
+Eigen::Vector2d tipPosition(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  const detail::ChainKinematics<ArmT, DerivedQ> chain(arm, q);
+  return detail::toVector(chain.r(arm.links()));
+}
+
+/// Tip orientation alpha_n + y'_ne = sum theta_i + sum y'_ie (eqs. 4, 11), linearised.
+template <class ArmT, class DerivedQ>
+double tipOrientation(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  double alpha = q.head(arm.links()).sum();
+  alpha += arm.tipSlopes().dot(q);
+  return alpha;
+}
+
+/// Deflection y_i(x) of link i (0-based) at abscissa x (eq. 17).
+template <class ArmT, class DerivedQ>
+double linkDeflection(const ArmT& arm, int link, double x,
+                      const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  double y = 0.0;
+  if (const auto& set = arm.modeSet(link)) {
+    for (int j = 0; j < arm.modes(link); ++j) y += set->shape(j).value(x) * q(arm.offset(link) + j);
+  }
+  return y;
+}
+
+/// Tip deflections y_i(l_i) of every link.
+template <class ArmT, class DerivedQ>
+typename ArmT::JointVector tipDeflections(const ArmT& arm,
+                                          const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  typename ArmT::JointVector y(arm.links());
+  for (int i = 0; i < arm.links(); ++i) {
+    y(i) = arm.tipValues().segment(arm.offset(i), arm.modes(i)).dot(q.segment(arm.offset(i), arm.modes(i)));
+  }
+  return y;
+}
+
+/// Absolute position p_i(x) of the point at abscissa x on link i (0-based) (eq. 2).
+template <class ArmT, class DerivedQ>
+Eigen::Vector2d pointPosition(const ArmT& arm, int link, double x,
+                              const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  const detail::ChainKinematics<ArmT, DerivedQ> chain(arm, q);
+  const std::complex<double> p = chain.r(link) + chain.W(link) * std::complex<double>(x, linkDeflection(arm, link, x, q));
+  return detail::toVector(p);
+}
+
+/// Jacobian d p / d q (2 x N) of the point at abscissa x on link i (0-based):
+///   theta_k (k <= i): S (p - r_k);  delta_kj (k < i): W_k S phi_kj,e + phi'_kj,e E_k^-1 S (p - r_{k+1});
+///   delta_ij: W_i S phi_ij(x).  (Derivatives of eqs. 1-3 with E_k = I + y'_ke S.)
+template <class ArmT, class DerivedQ, class DerivedJ>
+void pointJacobian(const ArmT& arm, int link, double x, const Eigen::MatrixBase<DerivedQ>& q,
+                   Eigen::MatrixBase<DerivedJ>& J) noexcept {
+  using Complex = std::complex<double>;
+  const Complex I(0.0, 1.0);
+  const detail::ChainKinematics<ArmT, DerivedQ> chain(arm, q);
+  J.derived().setZero(2, arm.coordinates());
+  const Complex p = chain.r(link) + chain.W(link) * Complex(x, linkDeflection(arm, link, x, q));
+  for (int k = 0; k <= link; ++k) J.col(k) = detail::toVector(I * (p - chain.r(k)));
+  for (int k = 0; k < link; ++k) {
+    for (int j = 0; j < arm.modes(k); ++j) {
+      const int c = arm.offset(k) + j;
+      const Complex col = I * chain.W(k) * arm.tipValues()(c) +
+                          arm.tipSlopes()(c) * I / chain.E(k) * (p - chain.r(k + 1));
+      J.col(c) = detail::toVector(col);
+    }
+  }
+  if (const auto& set = arm.modeSet(link)) {
+    for (int j = 0; j < arm.modes(link); ++j) {
+      J.col(arm.offset(link) + j) = detail::toVector(I * chain.W(link) * set->shape(j).value(x));
+    }
+  }
+}
+
+/// Tip Jacobian d r_{n+1} / d q (2 x N), the point x = l_n of the last link.
+template <class ArmT, class DerivedQ>
+typename ArmT::Traits::TipJacobian tipJacobian(const ArmT& arm,
+                                               const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  typename ArmT::Traits::TipJacobian J(2, arm.coordinates());
+  const int last = arm.links() - 1;
+  pointJacobian(arm, last, arm.link(last).length, q, J);
+  return J;
+}
+
+/// Tip velocity J(q) qd.
+template <class ArmT, class DerivedQ, class DerivedV>
+Eigen::Vector2d tipVelocity(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                            const Eigen::MatrixBase<DerivedV>& qd) noexcept {
+  return tipJacobian(arm, q) * qd;
+}
+
+}  // namespace flexlink

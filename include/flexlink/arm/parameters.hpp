@@ -1,0 +1,120 @@
+/// \file
+/// Physical parameters of a planar flexible arm (paper Sec. II-III and VII), validated at
+/// setup. Units: SI throughout (m, kg, kg/m, N m^2, kg m^2, N m s/rad, N s/m).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "flexlink/core/exception.hpp"
+
+namespace flexlink {
+
+/// One link as a uniform Euler-Bernoulli beam, with the hub (actuator) at its base joint.
+struct LinkParameters {
+  double length = 0.0;      ///< l_i [m]
+  double density = 0.0;     ///< rho_i [kg/m]
+  double rigidity = 0.0;    ///< (EI)_i [N m^2]
+  double hubMass = 0.0;     ///< m_hi [kg], at joint i
+  double hubInertia = 0.0;  ///< J_hi [kg m^2], rotates with the frame of link i (eq. 9)
+  int modes = 0;            ///< m_i, assumed modes of this link (0: rigid link)
+
+  double mass() const noexcept { return density * length; }
+
+  void validate(const std::string& prefix) const {
+    detail::requirePositive(prefix + ".length", length);
+    detail::requirePositive(prefix + ".density", density);
+    detail::requirePositive(prefix + ".rigidity", rigidity);
+    detail::requireNonNegative(prefix + ".hub_mass", hubMass);
+    detail::requireNonNegative(prefix + ".hub_inertia", hubInertia);
+    if (modes < 0) {
+      throw InvalidParameter(prefix + ".modes must be non-negative, got " +
+                             std::to_string(modes));
+    }
+  }
+};
+
+/// Payload at the tip of the last link: a point mass with its own inertia (eq. 11).
+struct Payload {
+  double mass = 0.0;     ///< m_p [kg]
+  double inertia = 0.0;  ///< J_p [kg m^2]
+
+  void validate(const std::string& prefix = "payload") const {
+    detail::requireNonNegative(prefix + ".mass", mass);
+    detail::requireNonNegative(prefix + ".inertia", inertia);
+  }
+};
+
+/// How each link's tip body (M_L, J_L, MD of eq. 16) is taken from the distal chain.
+struct BoundaryConditions {
+  enum class FirstMoment {
+    Zero,               ///< the paper's choice: (MD)_i = 0, J_L at the reference pose (Sec. VI)
+    ExactAtReference,   ///< (MD)_i of the rigid distal chain at the reference pose
+  };
+  FirstMoment firstMoment = FirstMoment::Zero;
+  /// Reference joint angles theta_1..theta_n [rad] of the distal joints; empty means all 0.
+  std::vector<double> referenceAngles;
+};
+
+/// Joint viscous friction and link structural damping, D of eq. (25).
+struct Damping {
+  enum class Structural {
+    None,           ///< no structural damping
+    SqrtStiffness,  ///< D_k = factor * sqrt(K_k) (the paper's Sec. VII uses factor 0.1)
+    ModalRatio,     ///< D_k = 2 zeta omega_k m_i (damping ratio zeta of each mode)
+  };
+  std::vector<double> joint;  ///< viscous coefficient per joint [N m s/rad]; empty means 0
+  Structural structural = Structural::None;
+  double value = 0.0;  ///< the factor or zeta
+};
+
+/// Everything needed to build an arm model.
+struct ArmParameters {
+  std::vector<LinkParameters> links;
+  Payload payload;
+  BoundaryConditions boundary;
+  Damping damping;
+
+  void validate() const {
+    if (links.empty()) throw InvalidParameter("links: an arm needs at least one link, got 0");
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      links[i].validate("links[" + std::to_string(i) + "]");
+    }
+    payload.validate();
+    if (!boundary.referenceAngles.empty()) {
+      detail::requireSize("boundary.reference_angles",
+                          static_cast<long>(boundary.referenceAngles.size()),
+                          static_cast<long>(links.size()));
+      for (std::size_t i = 0; i < boundary.referenceAngles.size(); ++i) {
+        detail::requireFinite("boundary.reference_angles[" + std::to_string(i) + "]",
+                              boundary.referenceAngles[i]);
+      }
+    }
+    if (!damping.joint.empty()) {
+      detail::requireSize("damping.joint", static_cast<long>(damping.joint.size()),
+                          static_cast<long>(links.size()));
+      for (std::size_t i = 0; i < damping.joint.size(); ++i) {
+        detail::requireNonNegative("damping.joint[" + std::to_string(i) + "]", damping.joint[i]);
+      }
+    }
+    detail::requireNonNegative("damping.value", damping.value);
+  }
+};
+
+/// The paper's example arm of Sec. VII (nominal payload), with `modes` modes per link.
+/// J_o = rho l^3 / 3 exactly (the paper prints 0.0083).
+inline ArmParameters deLucaSiciliano1991Arm(int modes = 2) {
+  ArmParameters arm;
+  LinkParameters link;
+  link.length = 0.5;
+  link.density = 0.2;
+  link.rigidity = 1.0;
+  link.hubMass = 1.0;
+  link.hubInertia = 0.1;
+  link.modes = modes;
+  arm.links = {link, link};
+  arm.payload = {0.1, 0.0005};
+  return arm;
+}
+
+}  // namespace flexlink
