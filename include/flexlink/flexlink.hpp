@@ -1,0 +1,16 @@
+/// \file
+/// Umbrella header of the header-only core of flexlink (everything but the CVODE wrapper,
+/// which is in flexlink/simulate/cvode.hpp and links SUNDIALS).
+#pragma once
+
+#include "flexlink/arm/arm_model.hpp"
+#include "flexlink/arm/dynamics.hpp"
+#include "flexlink/arm/kinematics.hpp"
+#include "flexlink/arm/parameters.hpp"
+#include "flexlink/arm/two_link_explicit.hpp"
+#include "flexlink/beam/boundary.hpp"
+#include "flexlink/beam/frequency_equation.hpp"
+#include "flexlink/beam/mode_set.hpp"
+#include "flexlink/beam/mode_shape.hpp"
+#include "flexlink/core/exception.hpp"
+#include "flexlink/version.hpp"

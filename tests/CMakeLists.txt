@@ -1,0 +1,19 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+add_library(flexlink_catch_main OBJECT catch_main.cpp)
+target_link_libraries(flexlink_catch_main PUBLIC Catch2::Catch2)
+
+# One executable per capability; each test case becomes a ctest test.
+function(flexlink_add_test name)
+  cmake_parse_arguments(ARG "" "STANDARD" "LIBS" ${ARGN})
+  add_executable(${name} ${name}.cpp $<TARGET_OBJECTS:flexlink_catch_main>)
+  target_link_libraries(${name} PRIVATE flexlink::flexlink Catch2::Catch2 ${ARG_LIBS})
+  target_compile_options(${name} PRIVATE ${FLEXLINK_WARNING_FLAGS})
+  if(ARG_STANDARD)
+    set_target_properties(${name} PROPERTIES CXX_STANDARD ${ARG_STANDARD} CXX_STANDARD_REQUIRED ON)
+  endif()
+  catch_discover_tests(${name} TEST_PREFIX "${name}: ")
+endfunction()
+
+flexlink_add_test(test_mode_set)
