@@ -17,3 +17,5 @@ function(flexlink_add_test name)
 endfunction()
 
 flexlink_add_test(test_mode_set)
+flexlink_add_test(test_arm_dynamics)
+flexlink_add_test(test_kinematics)
