@@ -1,0 +1,258 @@
+/// \file
+/// SUNDIALS CVODE (6.x) integration of x = (q, qd) under eq. (25): BDF with a dense linear
+/// solver (stiff arms with many modes) or Adams, error-controlled, output on a uniform grid.
+/// Link the `flexlink::cvode` target to use this header.
+#pragma once
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flexlink/arm/dynamics.hpp"
+#include "flexlink/simulate/trajectory.hpp"
+
+namespace flexlink {
+
+/// Options of the CVODE driver.
+struct CvodeOptions {
+  enum class Method { BDF, Adams };
+  enum class Jacobian {
+    DifferenceQuotient,  ///< CVODE's internal dense difference-quotient Jacobian
+    Structured,          ///< exact [0 I] top rows, central differences of qdd below
+  };
+  Method method = Method::BDF;
+  Jacobian jacobian = Jacobian::DifferenceQuotient;
+  double relativeTolerance = 1e-8;
+  double absoluteTolerance = 1e-10;
+  double maxStep = 0.0;        ///< 0: no limit
+  double initialStep = 0.0;    ///< 0: CVODE's estimate
+  long maxSteps = 100000;      ///< per output interval
+  double duration = 2.0;       ///< [s]
+  double startTime = 0.0;      ///< [s]
+  double outputStep = 1e-3;    ///< sample spacing [s]
+};
+
+namespace detail {
+
+struct SundialsContextDeleter {
+  void operator()(SUNContext ctx) const noexcept { SUNContext_Free(&ctx); }
+};
+struct NVectorDeleter {
+  void operator()(N_Vector v) const noexcept { N_VDestroy(v); }
+};
+struct MatrixDeleter {
+  void operator()(SUNMatrix m) const noexcept { SUNMatDestroy(m); }
+};
+struct LinearSolverDeleter {
+  void operator()(SUNLinearSolver s) const noexcept { SUNLinSolFree(s); }
+};
+struct CvodeMemoryDeleter {
+  void operator()(void* mem) const noexcept { CVodeFree(&mem); }
+};
+
+using SundialsContext = std::unique_ptr<std::remove_pointer_t<SUNContext>, SundialsContextDeleter>;
+using NVector = std::unique_ptr<std::remove_pointer_t<N_Vector>, NVectorDeleter>;
+using DenseMatrix = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
+using LinearSolver = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverDeleter>;
+using CvodeMemory = std::unique_ptr<void, CvodeMemoryDeleter>;
+
+/// What the C callbacks need: the arm, the input, the piece's time window, diagnostics.
+template <class ArmT, class Input>
+struct CvodeProblem {
+  const ArmT& arm;
+  Input& input;
+  std::string lastError;
+  bool nonFinite = false;
+  double nonFiniteTime = 0.0;
+  long jacobianRhs = 0;  // rhs calls made by the structured Jacobian
+
+  using Vector = typename ArmT::Vector;
+
+  void rhs(double t, const double* x, double* dx) noexcept {
+    const int N = arm.coordinates();
+    const Eigen::Map<const Vector> q(x, N), qd(x + N, N);
+    Eigen::Map<Vector> dq(dx, N), dqd(dx + N, N);
+    dq = qd;
+    dqd = forwardDynamics(arm, q, qd, input(t, q, qd));
+  }
+
+  static int rhsCallback(realtype t, N_Vector y, N_Vector ydot, void* user) noexcept {
+    auto* self = static_cast<CvodeProblem*>(user);
+    const double* x = N_VGetArrayPointer(y);
+    const long length = N_VGetLength(y);
+    for (long i = 0; i < length; ++i) {
+      if (!std::isfinite(x[i])) {
+        self->nonFinite = true;
+        self->nonFiniteTime = t;
+        return -1;  // unrecoverable
+      }
+    }
+    self->rhs(t, x, N_VGetArrayPointer(ydot));
+    return 0;
+  }
+
+  static int jacobianCallback(realtype t, N_Vector y, N_Vector, SUNMatrix J, void* user, N_Vector,
+                              N_Vector, N_Vector) noexcept {
+    auto* self = static_cast<CvodeProblem*>(user);
+    const int N = self->arm.coordinates();
+    const double* x = N_VGetArrayPointer(y);
+    self->jacobianRhs += 4 * N;
+    Eigen::Map<Eigen::MatrixXd> jac(SUNDenseMatrix_Data(J), 2 * N, 2 * N);  // column-major
+    jac.setZero();
+    for (int i = 0; i < N; ++i) jac(i, N + i) = 1.0;
+    Eigen::Matrix<double, Eigen::Dynamic, 1> xp(2 * N), xm(2 * N), fp(2 * N), fm(2 * N);
+    for (int k = 0; k < 2 * N; ++k) {
+      xp = Eigen::Map<const Eigen::VectorXd>(x, 2 * N);
+      xm = xp;
+      const double h = 1e-6 * std::max(1.0, std::abs(x[k]));
+      xp(k) += h;
+      xm(k) -= h;
+      self->rhs(t, xp.data(), fp.data());
+      self->rhs(t, xm.data(), fm.data());
+      jac.block(N, k, N, 1) = (fp.tail(N) - fm.tail(N)) / (2 * h);
+    }
+    return 0;
+  }
+
+  static void errorCallback(int, const char* module, const char* function, char* message,
+                            void* user) noexcept {
+    auto* self = static_cast<CvodeProblem*>(user);
+    self->lastError = std::string(module) + "::" + function + ": " + message;
+  }
+};
+
+inline void checkSundials(int flag, const char* call) {
+  if (flag < 0) {
+    throw NumericalFailure(std::string("SUNDIALS: ") + call + " failed with " +
+                           CVodeGetReturnFlagName(flag));
+  }
+}
+
+}  // namespace detail
+
+/// Integrates from (q0, qd0) with CVODE and appends samples on the uniform output grid to
+/// `out`. Input discontinuities reported by `breaks` (e.g. TorqueProfile::discontinuities())
+/// end an integration piece, so the solver never steps across a jump in u. Throws
+/// IntegrationError (naming the CVODE flag and the time reached) on failure; samples before
+/// that time are kept in `out`.
+template <class ArmT, class Input, class DerivedQ, class DerivedV>
+void simulateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
+                   const Eigen::MatrixBase<DerivedV>& qd0, Input&& input, const CvodeOptions& options,
+                   Trajectory<ArmT>& out, std::vector<double> breaks = {}) {
+  using detail::checkSundials;
+  arm.checkCoordinates(q0, "q0");
+  arm.checkCoordinates(qd0, "qd0");
+  detail::requirePositive("cvode.rtol", options.relativeTolerance);
+  detail::requirePositive("cvode.atol", options.absoluteTolerance);
+  detail::requirePositive("duration", options.duration);
+  detail::requirePositive("output_step", options.outputStep);
+  detail::requireNonNegative("cvode.max_step", options.maxStep);
+  const auto wallStart = std::chrono::steady_clock::now();
+  using InputT = std::remove_reference_t<Input>;
+  detail::CvodeProblem<ArmT, InputT> problem{arm, input, {}, false, 0.0, 0};
+  const int N = arm.coordinates();
+  const double t0 = options.startTime, t1 = options.startTime + options.duration;
+
+  SUNContext rawContext = nullptr;
+  checkSundials(SUNContext_Create(nullptr, &rawContext), "SUNContext_Create");
+  detail::SundialsContext context(rawContext);
+  Eigen::VectorXd state(2 * N);  // the N_Vector wraps this storage: no copies
+  state << q0, qd0;
+  detail::NVector y(N_VMake_Serial(2 * N, state.data(), context.get()));
+  if (!y) throw NumericalFailure("SUNDIALS: N_VMake_Serial failed");
+  detail::CvodeMemory memory(CVodeCreate(options.method == CvodeOptions::Method::BDF ? CV_BDF : CV_ADAMS, context.get()));
+  if (!memory) throw NumericalFailure("SUNDIALS: CVodeCreate failed");
+  void* mem = memory.get();
+  checkSundials(CVodeSetErrHandlerFn(mem, &decltype(problem)::errorCallback, &problem), "CVodeSetErrHandlerFn");
+  checkSundials(CVodeInit(mem, &decltype(problem)::rhsCallback, t0, y.get()), "CVodeInit");
+  checkSundials(CVodeSetUserData(mem, &problem), "CVodeSetUserData");
+  checkSundials(CVodeSStolerances(mem, options.relativeTolerance, options.absoluteTolerance), "CVodeSStolerances");
+  checkSundials(CVodeSetMaxNumSteps(mem, options.maxSteps), "CVodeSetMaxNumSteps");
+  if (options.maxStep > 0.0) checkSundials(CVodeSetMaxStep(mem, options.maxStep), "CVodeSetMaxStep");
+  if (options.initialStep > 0.0) checkSundials(CVodeSetInitStep(mem, options.initialStep), "CVodeSetInitStep");
+  detail::DenseMatrix matrix(SUNDenseMatrix(2 * N, 2 * N, context.get()));
+  detail::LinearSolver solver(SUNLinSol_Dense(y.get(), matrix.get(), context.get()));
+  if (!matrix || !solver) throw NumericalFailure("SUNDIALS: dense matrix or linear solver creation failed");
+  checkSundials(CVodeSetLinearSolver(mem, solver.get(), matrix.get()), "CVodeSetLinearSolver");
+  if (options.jacobian == CvodeOptions::Jacobian::Structured) {
+    checkSundials(CVodeSetJacFn(mem, &decltype(problem)::jacobianCallback), "CVodeSetJacFn");
+  }
+
+  // Pieces end at input discontinuities inside (t0, t1).
+  std::vector<double> pieceEnds;
+  for (double b : breaks) {
+    if (b > t0 + 1e-12 && b < t1 - 1e-12) pieceEnds.push_back(b);
+  }
+  std::sort(pieceEnds.begin(), pieceEnds.end());
+  pieceEnds.push_back(t1);
+
+  const long samples = std::lround(options.duration / options.outputStep);
+  out.clear();
+  out.reserve(static_cast<std::size_t>(samples + 1));
+  const Eigen::Map<const typename ArmT::Vector> q(state.data(), N), qd(state.data() + N, N);
+  out.record(arm, t0, q, qd, input(t0, q, qd));
+  double t = t0;
+  std::size_t piece = 0;
+  checkSundials(CVodeSetStopTime(mem, pieceEnds[0]), "CVodeSetStopTime");
+  // CVodeReInit resets CVODE's counters: add them up piece by piece.
+  auto harvest = [&]() {
+    long value = 0;
+    CVodeGetNumSteps(mem, &value);
+    out.stats.steps += value;
+    CVodeGetNumRhsEvals(mem, &value);
+    out.stats.rhsEvaluations += value;
+    CVodeGetNumLinRhsEvals(mem, &value);
+    out.stats.rhsEvaluations += value;
+    CVodeGetNumJacEvals(mem, &value);
+    out.stats.jacobianEvaluations += value;
+    CVodeGetNumErrTestFails(mem, &value);
+    out.stats.errorTestFailures += value;
+    CVodeGetNumNonlinSolvIters(mem, &value);
+    out.stats.nonlinearIterations += value;
+    realtype last = 0.0;
+    CVodeGetLastStep(mem, &last);
+    out.stats.lastStep = last;
+  };
+  auto fail = [&](int flag) {
+    harvest();
+    out.stats.rhsEvaluations += problem.jacobianRhs;
+    out.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+    std::string what = std::string("CVODE: ") + CVodeGetReturnFlagName(flag);
+    if (problem.nonFinite) what += " (the state became non-finite)";
+    if (!problem.lastError.empty()) what += " - " + problem.lastError;
+    throw IntegrationError(what, problem.nonFinite ? problem.nonFiniteTime : t);
+  };
+  for (long k = 1; k <= samples; ++k) {
+    const double tout = (k == samples) ? t1 : t0 + k * options.outputStep;
+    while (t < tout - 1e-14 * std::max(1.0, std::abs(tout))) {
+      const double target = std::min(tout, pieceEnds[piece]);
+      const int flag = CVode(mem, target, y.get(), &t, CV_NORMAL);
+      if (flag < 0) fail(flag);
+      if (flag == CV_TSTOP_RETURN || t >= pieceEnds[piece] - 1e-14) {
+        t = pieceEnds[piece];
+        if (piece + 1 < pieceEnds.size()) {  // restart past the discontinuity
+          ++piece;
+          harvest();
+          checkSundials(CVodeReInit(mem, t, y.get()), "CVodeReInit");
+          checkSundials(CVodeSetStopTime(mem, pieceEnds[piece]), "CVodeSetStopTime");
+        }
+      }
+    }
+    if (!detail::allFinite(state)) fail(CV_RHSFUNC_FAIL);
+    out.record(arm, tout, q, qd, input(tout, q, qd));
+  }
+  harvest();
+  out.stats.rhsEvaluations += problem.jacobianRhs;
+  out.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+}
+
+}  // namespace flexlink

@@ -1,0 +1,95 @@
+/// \file
+/// Fixed-step fourth-order Runge-Kutta integration of x = (q, qd) under eq. (25), as in the
+/// paper's Sec. VII (1 ms step, 2 s). Header-only; no allocation per step for fixed sizes.
+#pragma once
+
+#include <chrono>
+#include <cmath>
+
+#include "flexlink/arm/dynamics.hpp"
+#include "flexlink/simulate/trajectory.hpp"
+
+namespace flexlink {
+
+/// Options of the fixed-step driver.
+struct Rk4Options {
+  double step = 1e-3;        ///< dt [s]
+  double duration = 2.0;     ///< t1 - t0 [s]
+  double startTime = 0.0;    ///< t0 [s]
+  double outputStep = 0.0;   ///< sample spacing [s]; 0: every step. Rounded to a multiple of dt
+  /// true: u is evaluated once per step at (t_n, q_n, qd_n) and held (a sampled controller,
+  /// exact for piecewise-constant inputs that switch on the grid); false: at every stage.
+  bool holdInput = true;
+};
+
+/// One RK4 step of eq. (25) for the arm; noexcept, allocation-free for fixed sizes.
+template <class ArmT, class Input>
+void rk4Step(const ArmT& arm, double t, double dt, typename ArmT::Vector& q,
+             typename ArmT::Vector& qd, Input& input, typename ArmT::JointVector& heldInput,
+             bool holdInput) noexcept {
+  using Vector = typename ArmT::Vector;
+  auto accel = [&](double time, const Vector& qs, const Vector& qds) {
+    if (!holdInput) heldInput = input(time, qs, qds);
+    return forwardDynamics(arm, qs, qds, heldInput);
+  };
+  if (holdInput) heldInput = input(t, q, qd);
+  const Vector k1q = qd;
+  const Vector k1v = accel(t, q, qd);
+  const Vector q2 = q + 0.5 * dt * k1q, v2 = qd + 0.5 * dt * k1v;
+  const Vector k2v = accel(t + 0.5 * dt, q2, v2);
+  const Vector q3 = q + 0.5 * dt * v2, v3 = qd + 0.5 * dt * k2v;
+  const Vector k3v = accel(t + 0.5 * dt, q3, v3);
+  const Vector q4 = q + dt * v3, v4 = qd + dt * k3v;
+  const Vector k4v = accel(t + dt, q4, v4);
+  q += (dt / 6.0) * (k1q + 2.0 * v2 + 2.0 * v3 + v4);
+  qd += (dt / 6.0) * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+}
+
+/// Integrates from (q0, qd0) over [t0, t0 + duration] with RK4 and appends samples to `out`
+/// (t, q, qd, u, tip, tip deflections, energy). Throws IntegrationError, keeping the samples
+/// so far, if the state becomes non-finite.
+template <class ArmT, class Input, class DerivedQ, class DerivedV>
+void simulateRk4(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
+                 const Eigen::MatrixBase<DerivedV>& qd0, Input&& input, const Rk4Options& options,
+                 Trajectory<ArmT>& out) {
+  arm.checkCoordinates(q0, "q0");
+  arm.checkCoordinates(qd0, "qd0");
+  detail::requirePositive("rk4.step", options.step);
+  detail::requirePositive("duration", options.duration);
+  detail::requireNonNegative("output_step", options.outputStep);
+  const auto start = std::chrono::steady_clock::now();
+  const long steps = std::lround(options.duration / options.step);
+  const long every = std::max(1L, std::lround(options.outputStep / options.step));
+  auto requireMultiple = [&](const char* name, double value, long count) {
+    if (std::abs(count * options.step - value) > 1e-9 * value) {
+      throw InvalidParameter(std::string(name) + " = " + detail::formatValue(value) +
+                             " is not a whole number of RK4 steps of " + detail::formatValue(options.step) + " s");
+    }
+  };
+  requireMultiple("duration", options.duration, steps);
+  if (options.outputStep > 0.0) requireMultiple("output_step", options.outputStep, every);
+  out.clear();
+  out.reserve(static_cast<std::size_t>(steps / every + 2));
+  typename ArmT::Vector q = q0, qd = qd0;
+  typename ArmT::JointVector u = input(options.startTime, q, qd);
+  out.record(arm, options.startTime, q, qd, u);
+  for (long k = 0; k < steps; ++k) {
+    const double t = options.startTime + k * options.step;
+    rk4Step(arm, t, options.step, q, qd, input, u, options.holdInput);
+    ++out.stats.steps;
+    out.stats.rhsEvaluations += 4;
+    const double tNext = options.startTime + (k + 1) * options.step;
+    if (!detail::allFinite(q) || !detail::allFinite(qd)) {
+      out.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      throw IntegrationError("RK4: the state became non-finite", tNext);
+    }
+    if ((k + 1) % every == 0 || k + 1 == steps) {
+      const typename ArmT::JointVector uNext = input(tNext, q, qd);  // applied from tNext on
+      out.record(arm, tNext, q, qd, uNext);
+    }
+  }
+  out.stats.lastStep = options.step;
+  out.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace flexlink
