@@ -22,3 +22,18 @@ flexlink_add_test(test_kinematics)
 if(FLEXLINK_WITH_CVODE)
   flexlink_add_test(test_simulation LIBS flexlink::cvode)
 endif()
+flexlink_add_test(test_no_allocation)
+target_sources(test_no_allocation PRIVATE counting_allocator.cpp)
+flexlink_add_test(test_instantiation)
+add_executable(test_instantiation_cxx20 test_instantiation.cpp $<TARGET_OBJECTS:flexlink_catch_main>)
+target_link_libraries(test_instantiation_cxx20 PRIVATE flexlink::flexlink Catch2::Catch2)
+target_compile_options(test_instantiation_cxx20 PRIVATE ${FLEXLINK_WARNING_FLAGS})
+set_target_properties(test_instantiation_cxx20 PROPERTIES CXX_STANDARD 20 CXX_STANDARD_REQUIRED ON)
+catch_discover_tests(test_instantiation_cxx20 TEST_PREFIX "test_instantiation_cxx20: ")
+
+if(FLEXLINK_INSTALL AND FLEXLINK_WITH_CVODE)
+  add_test(NAME find_package_consumer
+           COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                   -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer
+                   -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package_test.cmake)
+endif()

@@ -1,0 +1,87 @@
+// The real-time contract: evaluation functions allocate nothing for fixed sizes. Eigen's
+// runtime check (EIGEN_RUNTIME_NO_MALLOC) and a counting global operator new both watch.
+#define EIGEN_RUNTIME_NO_MALLOC
+#include <catch2/catch.hpp>
+
+#include "counting_allocator.hpp"
+#include "flexlink/simulate/inputs.hpp"
+#include "flexlink/simulate/rk4.hpp"
+#include "support.hpp"
+
+using namespace flexlink;
+
+namespace {
+
+template <class F>
+long allocationsDuring(F&& f) {
+  Eigen::internal::set_is_malloc_allowed(false);
+  const long before = test::allocationCount();
+  f();
+  const long after = test::allocationCount();
+  Eigen::internal::set_is_malloc_allowed(true);
+  return after - before;
+}
+
+template <class ArmT>
+void checkArm(const ArmT& arm) {
+  using V = typename ArmT::Vector;
+  using JV = typename ArmT::JointVector;
+  std::mt19937 rng(1);
+  const V q = test::randomCoordinates<V>(rng, arm.links(), arm.coordinates(), 0.05);
+  const V qd = test::randomCoordinates<V>(rng, arm.links(), arm.coordinates(), 1.0);
+  const JV u = JV::Constant(0.1);
+  double sink = 0.0;
+  CHECK(allocationsDuring([&] { sink += inertia(arm, q).sum(); }) == 0);
+  CHECK(allocationsDuring([&] { sink += bias(arm, q, qd).sum(); }) == 0);
+  CHECK(allocationsDuring([&] { sink += coriolisMatrix(arm, q, qd).sum(); }) == 0);
+  CHECK(allocationsDuring([&] { sink += inertiaRate(arm, q, qd).sum(); }) == 0);
+  CHECK(allocationsDuring([&] { sink += forwardDynamics(arm, q, qd, u).sum(); }) == 0);
+  CHECK(allocationsDuring([&] { sink += inverseDynamics(arm, q, qd, qd).sum(); }) == 0);
+  CHECK(allocationsDuring([&] { sink += totalEnergy(arm, q, qd); }) == 0);
+  CHECK(allocationsDuring([&] { sink += tipJacobian(arm, q).sum(); }) == 0);
+  CHECK(allocationsDuring([&] { sink += tipPosition(arm, q).sum() + tipOrientation(arm, q); }) == 0);
+  CHECK(allocationsDuring([&] { sink += tipVelocity(arm, q, qd).sum(); }) == 0);
+  CHECK(allocationsDuring([&] { sink += jointPositions(arm, q).sum(); }) == 0);
+  CHECK(allocationsDuring([&] { sink += tipDeflections(arm, q).sum(); }) == 0);
+  CHECK(allocationsDuring([&] { sink += pointPosition(arm, 0, 0.2, q).sum(); }) == 0);
+  CHECK(allocationsDuring([&] {
+          typename ArmT::Traits::TipJacobian J;
+          pointJacobian(arm, arm.links() - 1, 0.3, q, J);
+          sink += J.sum();
+        }) == 0);
+  // Map inputs bind without copies or allocation
+  const Eigen::Map<const V> qm(q.data()), qdm(qd.data());
+  CHECK(allocationsDuring([&] { sink += forwardDynamics(arm, qm, qdm, u).sum(); }) == 0);
+  // one RK4 step with a profile input and with a controller lambda
+  V qs = q, qds = qd;
+  JV held;
+  const auto profile = TorqueProfile<ArmT::Traits::links>::bangBang(JV::Constant(0.2), 0.5, 1.0);
+  auto controller = [](double, const V& x, const V&) { return JV(-x.template head<ArmT::Traits::links>()); };
+  CHECK(allocationsDuring([&] { rk4Step(arm, 0.0, 1e-3, qs, qds, profile, held, true); }) == 0);
+  CHECK(allocationsDuring([&] { rk4Step(arm, 0.0, 1e-3, qs, qds, controller, held, false); }) == 0);
+  CHECK(std::isfinite(sink));
+}
+
+}  // namespace
+
+TEST_CASE("the counting allocator sees an allocation", "[realtime]") {
+  // the instrument itself must be able to fail
+  CHECK(allocationsDuring([] {
+          Eigen::internal::set_is_malloc_allowed(true);
+          std::vector<double> v(100);
+          (void)v;
+        }) > 0);
+}
+
+TEST_CASE("evaluation functions allocate nothing for fixed sizes", "[realtime]") {
+  checkArm(Arm<2, 2>(deLucaSiciliano1991Arm()));
+  std::mt19937 rng(3);
+  checkArm(Arm<3, 2, 1, 3>(test::randomArm(rng, {2, 1, 3})));
+  checkArm(Arm<1, 4>(test::randomArm(rng, {4})));
+  const Arm<2, 2> arm(deLucaSiciliano1991Arm());
+  const TwoLinkExplicitModel paper(arm);
+  const Arm<2, 2>::Vector q = Arm<2, 2>::Vector::Constant(0.05);
+  double sink = 0.0;
+  CHECK(allocationsDuring([&] { sink += paper.forwardDynamics(q, q, Eigen::Vector2d(0.1, 0.1)).sum(); }) == 0);
+  CHECK(std::isfinite(sink));
+}
