@@ -37,3 +37,10 @@ if(FLEXLINK_INSTALL AND FLEXLINK_WITH_CVODE)
                    -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer
                    -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package_test.cmake)
 endif()
+if(FLEXLINK_BUILD_TOOLS)
+  find_package(nlohmann_json 3.10 REQUIRED)
+  flexlink_add_test(test_cli LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_cli PRIVATE FLEXLINK_CLI="$<TARGET_FILE:flexlink_cli>"
+                                              FLEXLINK_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+  add_dependencies(test_cli flexlink_cli)
+endif()

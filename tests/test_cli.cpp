@@ -1,0 +1,261 @@
+// End-to-end tests of the flexlink executable: modal table, simulations, eval, bad input.
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "support.hpp"
+
+namespace fs = std::filesystem;
+using flexlink::test::relativeError;
+
+namespace {
+
+struct Run {
+  int status;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const fs::path& scratch() {
+  static const fs::path dir = [] {
+    fs::path d = fs::temp_directory_path() / ("flexlink_cli_test_" + std::to_string(::getpid()));
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+Run run(const std::string& arguments) {
+  const fs::path out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
+  const std::string command = std::string("'") + FLEXLINK_CLI + "' " + arguments + " > '" + out.string() + "' 2> '" + err.string() + "'";
+  const int raw = std::system(command.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+}
+
+const std::string kPaper = std::string(FLEXLINK_EXAMPLES) + "/de_luca_siciliano_1991.yaml";
+
+std::vector<std::vector<double>> readCsv(const fs::path& p, std::string& header) {
+  std::ifstream in(p);
+  std::getline(in, header);
+  std::vector<std::vector<double>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream s(line);
+    std::string cell;
+    while (std::getline(s, cell, ',')) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// Writes a YAML file with `text`, runs `arguments` on it with -o to a pre-existing file,
+// and checks exit code 2, the message, and that the output file is untouched.
+void expectBadInput(const std::string& name, const std::string& text, const std::string& command,
+                    const std::vector<std::string>& mustContain, const std::string& extra = "") {
+  const fs::path yaml = scratch() / (name + ".yaml");
+  std::ofstream(yaml) << text;
+  const fs::path output = scratch() / (name + ".csv");
+  std::ofstream(output) << "previous contents\n";
+  const std::string outOption = command == "simulate" ? " -o '" + output.string() + "'" : "";
+  const Run r = run(command + " '" + yaml.string() + "'" + outOption + " " + extra);
+  INFO(name << ": " << r.err);
+  CHECK(r.status == 2);
+  for (const auto& s : mustContain) CHECK(r.err.find(s) != std::string::npos);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);  // one message
+  CHECK(slurp(output) == "previous contents\n");
+  for (const auto& entry : fs::directory_iterator(scratch())) {
+    CHECK(entry.path().string().find(".tmp") == std::string::npos);  // no temporary left
+  }
+}
+
+std::string paperArmWith(const std::string& replaceFrom, const std::string& replaceTo) {
+  std::string text = slurp(kPaper);
+  const auto at = text.find(replaceFrom);
+  REQUIRE(at != std::string::npos);
+  return text.replace(at, replaceFrom.size(), replaceTo);
+}
+
+}  // namespace
+
+TEST_CASE("flexlink modes --format json reproduces the paper's table", "[cli][paper]") {
+  const Run r = run("modes '" + kPaper + "' --format json");
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  auto mode = [&](int link, int m) { return j["links"][link]["modes"][m]; };
+  auto printed = [](double v, double t, double d) { return std::abs(v - t) <= 0.5 * d + 1e-12; };
+  const double f[] = {0.48, 1.80, 2.18, 15.91}, phi[] = {0.186, 0.215, 0.883, -0.069},
+               dphi[] = {0.657, -0.560, 2.641, -10.853}, v[] = {0.007, 0.013, 0.033, 0.054},
+               w[] = {0.002, 0.004, 0.012, 0.016};
+  for (int i = 0; i < 4; ++i) {
+    const auto m = mode(i / 2, i % 2);
+    CHECK(printed(m["frequency_hz"], f[i], 0.01));
+    CHECK(printed(m["phi_tip"], phi[i], 1e-3));
+    CHECK(printed(m["dphi_tip"], dphi[i], 1e-3));
+    CHECK(printed(m["v"], v[i], 1e-3));
+    CHECK(printed(m["w"], w[i], 1e-3));
+  }
+  CHECK(j["links"][0]["index"] == 1);
+  CHECK(j["links"][0]["boundary"]["mass"].get<double>() == Approx(1.2));
+  CHECK(j["links"][0]["boundary"]["first_moment"].get<double>() == 0.0);
+  CHECK(j["links"][1]["z"].size() == 2);
+  const Run table = run("modes '" + kPaper + "'");
+  CHECK(table.status == 0);
+  CHECK(table.out.find("15.91451") != std::string::npos);
+  const Run csv = run("modes '" + kPaper + "' --format csv");
+  CHECK(csv.out.rfind("link,mode,beta,omega,frequency_hz", 0) == 0);
+}
+
+TEST_CASE("flexlink simulate writes the CSV contract for every figure", "[cli][paper]") {
+  const std::string expected =
+      "t,theta1,theta2,delta1_1,delta1_2,delta2_1,delta2_2,dtheta1,dtheta2,ddelta1_1,ddelta1_2,ddelta2_1,"
+      "ddelta2_2,tip_x,tip_y,energy";
+  for (const char* fig : {"fig5", "fig6", "fig7", "fig8", "fig9", "fig10"}) {
+    const fs::path csv = scratch() / (std::string(fig) + ".csv");
+    const Run r = run("simulate '" + kPaper + "' --scenario " + fig + " -o '" + csv.string() + "'");
+    INFO(fig << ": " << r.err);
+    REQUIRE(r.status == 0);
+    CHECK(r.err.find("integrator rk4") != std::string::npos);
+    CHECK(r.err.find("RHS evaluations") != std::string::npos);
+    CHECK(r.err.find("energy drift") != std::string::npos);
+    std::string header;
+    const auto rows = readCsv(csv, header);
+    CHECK(header == expected);
+    REQUIRE(rows.size() == 2001);
+    CHECK(rows.back()[0] == Approx(2.0));
+    double drift = 0.0;
+    for (const auto& row : rows) drift = std::max(drift, std::abs(row[15] - rows[0][15]) / rows[0][15]);
+    if (std::string(fig) == "fig5") CHECK(drift < 1e-5);
+    if (std::string(fig) == "fig6") CHECK(drift < 1e-4);  // the 29 Hz mode at 1 ms (see test_simulation)
+    if (std::string(fig) == "fig7" || std::string(fig) == "fig8") {
+      for (std::size_t k = 1; k < rows.size(); ++k) CHECK(rows[k][15] <= rows[k - 1][15] * (1 + 1e-9));
+    }
+  }
+  // full double precision: round-trip of the initial state
+  std::string header;
+  const auto fig6 = readCsv(scratch() / "fig6.csv", header);
+  CHECK(fig6[0][2] == 1.5707963267948966);
+  // CVODE through the command line
+  const Run cv = run("simulate '" + kPaper + "' --scenario fig5 --integrator cvode --rtol 1e-10 --atol 1e-12 --duration 0.5 -o '" +
+                     (scratch() / "cv.csv").string() + "'");
+  CHECK(cv.status == 0);
+  CHECK(cv.err.find("integrator cvode") != std::string::npos);
+  CHECK(readCsv(scratch() / "cv.csv", header).size() == 501);
+  // default scenario to stdout
+  const Run def = run("simulate '" + kPaper + "' --duration 0.01");
+  CHECK(def.status == 0);
+  CHECK(def.err.find("scenario fig9") != std::string::npos);
+  CHECK(def.out.rfind(expected, 0) == 0);
+}
+
+TEST_CASE("flexlink simulate --plot and modes --plot draw PNG and SVG files", "[cli][plots]") {
+  for (const char* ext : {".png", ".svg"}) {
+    const fs::path plot = scratch() / (std::string("fig9") + ext);
+    const Run r = run("simulate '" + kPaper + "' --scenario fig9 --duration 0.2 -o '" + (scratch() / "p.csv").string() +
+                      "' --plot '" + plot.string() + "'");
+    INFO(r.err);
+    CHECK(r.status == 0);
+    CHECK(fs::file_size(plot) > 1000);
+    const fs::path modes = scratch() / (std::string("modes") + ext);
+    CHECK(run("modes '" + kPaper + "' --plot '" + modes.string() + "'").status == 0);
+    CHECK(fs::file_size(modes) > 1000);
+  }
+  CHECK(slurp(scratch() / "fig9.svg").find("<svg") != std::string::npos);
+}
+
+TEST_CASE("flexlink eval matches the library's B and h", "[cli]") {
+  const std::string q = "0.3,1.1,0.02,-0.01,0.05,0.001", qd = "0.5,-0.4,0.2,0.1,-0.3,0.05";
+  const Run r = run("eval '" + kPaper + "' --q " + q + " --qd " + qd + " --scenario fig7");
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  flexlink::ArmParameters p = flexlink::deLucaSiciliano1991Arm();
+  p.damping = flexlink::Damping{{}, flexlink::Damping::Structural::SqrtStiffness, 0.1};
+  const flexlink::Arm<2, 2> arm(p);
+  Eigen::Matrix<double, 6, 1> qv, qdv;
+  qv << 0.3, 1.1, 0.02, -0.01, 0.05, 0.001;
+  qdv << 0.5, -0.4, 0.2, 0.1, -0.3, 0.05;
+  const auto B = flexlink::inertia(arm, qv);
+  const auto h = flexlink::bias(arm, qv, qdv);
+  Eigen::Matrix<double, 6, 6> Bj, Dj;
+  Eigen::Matrix<double, 6, 1> hj, Kj;
+  for (int r2 = 0; r2 < 6; ++r2) {
+    hj(r2) = j["h"][r2];
+    Kj(r2) = j["K"][r2];
+    for (int c = 0; c < 6; ++c) {
+      Bj(r2, c) = j["B"][r2][c];
+      Dj(r2, c) = j["D"][r2][c];
+    }
+  }
+  CHECK(relativeError(Bj, B) < 1e-15);
+  CHECK(relativeError(hj, h) < 1e-15);
+  CHECK(relativeError(Kj, arm.stiffness()) < 1e-15);
+  CHECK(relativeError(Dj, arm.damping()) < 1e-15);
+  CHECK(j["energy"].get<double>() == Approx(flexlink::totalEnergy(arm, qv, qdv)).epsilon(1e-14));
+  CHECK(j["tip"][0].get<double>() == Approx(flexlink::tipPosition(arm, qv)(0)).epsilon(1e-14));
+  for (const char* key : {"q", "qd", "B", "h", "K", "D", "tip", "energy"}) CHECK(j.contains(key));
+  CHECK(run("eval '" + kPaper + "' --q " + q + " --qd " + qd + " --format table").out.find("B =") != std::string::npos);
+}
+
+TEST_CASE("bad input: exit code 2, one message with line and key, no output touched", "[cli][errors]") {
+  expectBadInput("typo", paperArmWith("density: 0.2, rigidity", "densty: 0.2, rigidity"), "simulate",
+                 {"typo.yaml:5:", "links[0].densty", "unknown key"});
+  expectBadInput("missing", paperArmWith("density: 0.2, rigidity: 1.0, modes: 2, hub_mass: 1.0, hub_inertia: 0.1}\n  - {length: 0.5, density: 0.2, rigidity: 1.0,",
+                                         "density: 0.2, rigidity: 1.0, modes: 2, hub_mass: 1.0, hub_inertia: 0.1}\n  - {length: 0.5, density: 0.2,"),
+                 "simulate", {"missing.yaml:6:", "links[1].rigidity", "missing required key"});
+  expectBadInput("type", paperArmWith("length: 0.5", "length: half"), "simulate", {"type.yaml:5:", "links[0].length", "expected a number"});
+  expectBadInput("nonpositive", paperArmWith("length: 0.5", "length: -0.5"), "simulate",
+                 {"nonpositive.yaml:5:", "links[0].length", "positive", "-0.5"});
+  expectBadInput("negative", paperArmWith("hub_mass: 1.0", "hub_mass: -1"), "simulate",
+                 {"negative.yaml:5:", "links[0].hub_mass", "non-negative"});
+  expectBadInput("nonfinite", paperArmWith("rigidity: 1.0", "rigidity: .nan"), "simulate",
+                 {"nonfinite.yaml:5:", "links[0].rigidity", "finite"});
+  expectBadInput("inf", paperArmWith("payload: {mass: 0.1", "payload: {mass: .inf"), "modes", {"inf.yaml:7:", "payload.mass", "finite"});
+  expectBadInput("length", paperArmWith("q: [0, 0, 0, 0, 0.1, 0.002]", "q: [0, 0, 0, 0, 0.1]"), "simulate",
+                 {"length.yaml:14:", "scenarios.fig5.initial.q", "expected 6 numbers, got 5"});
+  expectBadInput("integrator", paperArmWith("integrator: {type: rk4, step: 0.001}\n    duration: 2.0\n    output_step: 0.001\n  fig6",
+                                            "integrator: {type: euler, step: 0.001}\n    duration: 2.0\n    output_step: 0.001\n  fig6"),
+                 "simulate", {"integrator.yaml:15:", "scenarios.fig5.integrator.type", "rk4", "euler"});
+  expectBadInput("malformed", paperArmWith("links:", "links: [\n"), "simulate", {"malformed.yaml:", "malformed YAML"});
+  expectBadInput("scenario", slurp(kPaper), "simulate", {"unknown scenario 'nope'", "fig5"}, "--scenario nope");
+  expectBadInput("cliintegrator", slurp(kPaper), "simulate", {"--integrator", "euler"}, "--integrator euler");
+  expectBadInput("torque", paperArmWith("amplitude: [0.2, 0.2], switch_time: 0.5", "amplitude: [0.2], switch_time: 0.5"), "simulate",
+                 {"torque.yaml:", "scenarios.fig9.torque.amplitude", "expected 2 numbers"});
+}
+
+TEST_CASE("help, version and usage errors", "[cli]") {
+  const Run help = run("--help");
+  CHECK(help.status == 0);
+  CHECK(help.out.find("flexlink modes") != std::string::npos);
+  CHECK(run("--version").out.find("flexlink 0.1.0") != std::string::npos);
+  for (const char* cmd : {"modes", "simulate", "eval"}) {
+    const Run r = run(std::string(cmd) + " --help");
+    CHECK(r.status == 0);
+    CHECK(r.out.find(std::string("flexlink ") + cmd) != std::string::npos);
+  }
+  CHECK(run("").status == 2);
+  CHECK(run("frobnicate x.yaml").status == 2);
+  CHECK(run("modes").status == 2);
+  CHECK(run("modes '" + kPaper + "' --bogus 1").status == 2);
+  CHECK(run("modes /nonexistent.yaml").status == 2);
+  CHECK(run("eval '" + kPaper + "' --q 1,2 --qd 1,2").status == 2);
+  // a failure during a run: exit 1, the samples up to then kept
+  const fs::path yaml = scratch() / "unstable.yaml";
+  std::ofstream(yaml) << "links:\n  - {length: 0.5, density: 0.2, rigidity: 1.0, modes: 10, hub_inertia: 0.1}\n"
+                         "payload: {mass: 0.1}\nscenarios:\n  blowup:\n    initial: {q: [0, 0.01, 0, 0, 0, 0, 0, 0, 0, 0, 0]}\n"
+                         "    integrator: {type: rk4, step: 0.001}\n";
+  const fs::path csv = scratch() / "unstable.csv";
+  const Run r = run("simulate '" + yaml.string() + "' -o '" + csv.string() + "'");
+  INFO(r.err);
+  CHECK(r.status == 1);
+  CHECK(r.err.find("non-finite") != std::string::npos);
+  CHECK(fs::exists(csv));
+}
