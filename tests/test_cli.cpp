@@ -126,7 +126,7 @@ TEST_CASE("flexlink simulate writes the CSV contract for every figure", "[cli][p
     REQUIRE(r.status == 0);
     CHECK(r.err.find("integrator rk4") != std::string::npos);
     CHECK(r.err.find("RHS evaluations") != std::string::npos);
-    CHECK(r.err.find("energy drift") != std::string::npos);
+    CHECK(r.err.find(fig == std::string("fig5") || fig == std::string("fig6") ? "relative energy drift" : "energy change") != std::string::npos);
     std::string header;
     const auto rows = readCsv(csv, header);
     CHECK(header == expected);

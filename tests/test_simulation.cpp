@@ -200,8 +200,8 @@ TEST_CASE("a stiff arm: CVODE BDF needs far fewer evaluations than RK4", "[simul
   tight.jacobian = CvodeOptions::Jacobian::Structured;
   simulateCvode(arm, SV::Zero(), SV::Zero(), input, tight, reference, input.discontinuities());
   CvodeOptions loose;
-  loose.relativeTolerance = 1e-5;
-  loose.absoluteTolerance = 1e-8;
+  loose.relativeTolerance = 1e-6;
+  loose.absoluteTolerance = 1e-9;
   simulateCvode(arm, SV::Zero(), SV::Zero(), input, loose, bdf, input.discontinuities());
   auto error = [&](const Trajectory<Arm<2, 10>>& tr) {
     double worst = 0.0;
@@ -212,7 +212,7 @@ TEST_CASE("a stiff arm: CVODE BDF needs far fewer evaluations than RK4", "[simul
   o.step = 2.5e-5;  // |lambda_max| dt = 2.0 < 2.78: stable
   o.outputStep = 1e-3;
   simulateRk4(arm, SV::Zero(), SV::Zero(), input, o, rk4);
-  WARN("stiff 2x10: BDF rtol 1e-5: " << bdf.stats.rhsEvaluations << " RHS evaluations (" << bdf.stats.steps
+  WARN("stiff 2x10: BDF rtol 1e-6: " << bdf.stats.rhsEvaluations << " RHS evaluations (" << bdf.stats.steps
        << " steps, " << bdf.stats.jacobianEvaluations << " Jacobians), max error " << error(bdf)
        << "; RK4 at 25 us: " << rk4.stats.rhsEvaluations << " RHS evaluations, max error " << error(rk4));
   CHECK(error(bdf) < 1e-5);

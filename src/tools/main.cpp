@@ -333,11 +333,14 @@ int simulate(const Arguments& a) {
   } else {
     writeCsv(std::cout);
   }
+  const bool conservative = arm.damping().cwiseAbs().maxCoeff() == 0.0 && (!s.torque || torque.kind() == TorqueProfile<Eigen::Dynamic>::Kind::Constant) &&
+                            (!s.torque || torque(0.0).cwiseAbs().maxCoeff() == 0.0);
   std::fprintf(stderr, "flexlink: scenario %s, integrator %s, %ld steps, %ld RHS evaluations, wall %.3f ms, "
-               "relative energy drift %.3e, %zu samples%s%s\n",
+               "%s %.3e, %zu samples%s%s\n",
                s.name.c_str(), s.integrator == Scenario::Integrator::Rk4 ? "rk4" : "cvode", tr.stats.steps,
-               tr.stats.rhsEvaluations, tr.wallSeconds * 1e3, tr.relativeEnergyDrift(), tr.size(),
-               output.empty() ? "" : " written to ", output.c_str());
+               tr.stats.rhsEvaluations, tr.wallSeconds * 1e3,
+               conservative ? "relative energy drift" : "relative energy change (damped or forced)", tr.relativeEnergyDrift(),
+               tr.size(), output.empty() ? "" : " written to ", output.c_str());
   if (status != 0) {
     std::fprintf(stderr, "flexlink: the run failed: %s (samples up to then were written)\n", failure.c_str());
   }

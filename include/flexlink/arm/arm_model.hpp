@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "flexlink/arm/inertia_table.hpp"
 #include "flexlink/arm/inertia_terms.hpp"
 #include "flexlink/arm/parameters.hpp"
 #include "flexlink/beam/mode_set.hpp"
@@ -36,6 +37,11 @@ constexpr int coordinateCount() {
   return total;
 }
 constexpr int plusOne(int n) { return n == Eigen::Dynamic ? Eigen::Dynamic : n + 1; }
+constexpr int trigSize(int links) { return links == Eigen::Dynamic ? Eigen::Dynamic : 1 + links * (links - 1); }
+constexpr int basisSize(int links, int coordinates) {
+  return (links == Eigen::Dynamic || coordinates == Eigen::Dynamic) ? Eigen::Dynamic
+                                                                   : trigSize(links) * (1 + coordinates - links);
+}
 }  // namespace detail
 
 /// Sizes and fixed-size Eigen types of an arm: n links, N = n + sum(m_i) coordinates
@@ -54,6 +60,9 @@ struct ArmTraits {
   using JointPositions = Eigen::Matrix<double, 2, joints>;             ///< r_1..r_{n+1}
   using AngleTable = Eigen::Matrix<double, joints, joints>;            ///< cos/sin(Theta_v - Theta_u)
   using ThetaVector = Eigen::Matrix<double, joints, 1>;
+  /// (1, cos phi_p, sin phi_p, ...) over the link pairs, and the basis of inertia_table.hpp.
+  using TrigVector = Eigen::Matrix<double, detail::trigSize(Links), 1>;
+  using BasisVector = Eigen::Matrix<double, detail::basisSize(Links, coordinates), 1>;
 
   /// The mode count of link i (0-based), or Eigen::Dynamic.
   static constexpr int modesOf(int i) {
@@ -128,6 +137,8 @@ class Arm {
   const InputMatrix& inputMatrix() const noexcept { return input_; }
   /// The constant coefficients of B (eq. 32 generalised), upper triangle.
   const std::vector<InertiaTerm>& inertiaTerms() const noexcept { return terms_; }
+  /// The same coefficients compiled for evaluation (inertia_table.hpp).
+  const InertiaTable& inertiaTable() const noexcept { return table_; }
 
   /// Replaces the damping matrix (diagonal entries), e.g. for a simulation scenario.
   void setDamping(const Damping& damping) {
@@ -230,6 +241,7 @@ class Arm {
       data.push_back(d);
     }
     terms_ = expandInertia(data, parameters_.payload.inertia, N_);
+    table_ = InertiaTable::compile(terms_, n_, N_);
     input_ = InputMatrix::Zero(N_, n_);
     for (int i = 0; i < n_; ++i) input_(i, i) = 1.0;
     buildDamping();
@@ -264,6 +276,7 @@ class Arm {
   Matrix damping_;
   InputMatrix input_;
   std::vector<InertiaTerm> terms_;
+  InertiaTable table_;
 };
 
 /// An arm whose sizes are known only at run time (e.g. read from a YAML file).

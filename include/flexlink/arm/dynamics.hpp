@@ -17,27 +17,66 @@ namespace flexlink {
 
 namespace detail {
 
-/// cos and sin of Theta_v - Theta_u = theta_{u+1} + ... + theta_v for 1 <= u <= v <= n
-/// (indices of the joint frames); the only trigonometry of a call.
+/// The per-call basis of inertia_table.hpp: trig_i(q), its derivative d trig_i / d phi, the
+/// deflection factors d_j, and beta_{i,j} = trig_i d_j. The only trigonometry of a call.
 template <class ArmT>
-struct RelativeAngles {
-  typename ArmT::Traits::AngleTable c, s;
+struct InertiaBasis {
+  using Traits = typename ArmT::Traits;
+  typename Traits::TrigVector trig, trigSlope;  // trigSlope_i = d trig_i / d phi_p(i)
+  typename Traits::BasisVector beta;
+  int trigSize, slots;
 
-  template <class Derived>
-  RelativeAngles(const ArmT& arm, const Eigen::MatrixBase<Derived>& q) noexcept {
+  template <class DerivedQ>
+  InertiaBasis(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+    const InertiaTable& table = arm.inertiaTable();
     const int n = arm.links();
-    c.setZero(n + 1, n + 1);
-    s.setZero(n + 1, n + 1);
-    for (int v = 1; v <= n; ++v) {
+    trigSize = table.trigSize;
+    slots = 1 + arm.coordinates() - n;
+    trig.resize(trigSize);
+    trigSlope.resize(trigSize);
+    beta.resize(table.basisSize);
+    trig(0) = 1.0;
+    trigSlope(0) = 0.0;
+    // e^{i phi_(u,v)} = e^{i phi_(u,v-1)} e^{i theta_v}, phi_(v-1,v) = theta_v
+    for (int v = 2; v <= n; ++v) {
       const double cv = std::cos(q(v - 1)), sv = std::sin(q(v - 1));
-      c(v, v) = 1.0;
-      for (int u = 1; u < v; ++u) {  // e^{i phi_{u,v}} = e^{i phi_{u,v-1}} e^{i theta_v}
-        c(u, v) = c(u, v - 1) * cv - s(u, v - 1) * sv;
-        s(u, v) = s(u, v - 1) * cv + c(u, v - 1) * sv;
+      const int first = InertiaTable::pairIndex(v - 1, v);
+      trig(1 + 2 * first) = cv;
+      trig(2 + 2 * first) = sv;
+      for (int u = 1; u < v - 1; ++u) {
+        const int previous = InertiaTable::pairIndex(u, v - 1), p = InertiaTable::pairIndex(u, v);
+        const double c = trig(1 + 2 * previous), s = trig(2 + 2 * previous);
+        trig(1 + 2 * p) = c * cv - s * sv;
+        trig(2 + 2 * p) = s * cv + c * sv;
       }
     }
+    for (int p = 0; p < table.pairs; ++p) {
+      trigSlope(1 + 2 * p) = -trig(2 + 2 * p);
+      trigSlope(2 + 2 * p) = trig(1 + 2 * p);
+    }
+    beta.head(trigSize) = trig;
+    for (int j = 1; j < slots; ++j) beta.segment(j * trigSize, trigSize) = trig * q(n + j - 1);
   }
 };
+
+template <class ArmT, class DerivedB>
+void assembleInertia(const ArmT& arm, const InertiaBasis<ArmT>& basis, Eigen::MatrixBase<DerivedB>& B) noexcept {
+  const InertiaTable& table = arm.inertiaTable();
+  const int N = arm.coordinates();
+  B.derived().setZero(N, N);
+  const int* index = table.basisIndex.data();
+  const double* coefficient = table.coefficient.data();
+  for (int e = 0; e < table.entries(); ++e) {
+    double value = 0.0;
+    for (int t = table.entryStart[static_cast<std::size_t>(e)]; t < table.entryStart[static_cast<std::size_t>(e) + 1]; ++t) {
+      value += coefficient[t] * basis.beta(index[t]);
+    }
+    B(table.entryRow[static_cast<std::size_t>(e)], table.entryCol[static_cast<std::size_t>(e)]) = value;
+  }
+  for (int col = 0; col < N; ++col) {
+    for (int row = col + 1; row < N; ++row) B(row, col) = B(col, row);
+  }
+}
 
 }  // namespace detail
 
@@ -46,17 +85,8 @@ template <class ArmT, class DerivedQ, class DerivedB>
 void inertia(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
              Eigen::MatrixBase<DerivedB>& B) noexcept {
   eigen_assert(q.size() == arm.coordinates());
-  const detail::RelativeAngles<ArmT> angles(arm, q);
-  B.derived().setZero(arm.coordinates(), arm.coordinates());
-  for (const InertiaTerm& t : arm.inertiaTerms()) {
-    double f = t.cosCoeff * angles.c(t.u, t.v) + t.sinCoeff * angles.s(t.u, t.v);
-    if (t.u == 0) f = t.cosCoeff;
-    if (t.delta >= 0) f *= q(t.delta);
-    B(t.row, t.col) += f;
-  }
-  for (int col = 0; col < arm.coordinates(); ++col) {
-    for (int row = col + 1; row < arm.coordinates(); ++row) B(row, col) = B(col, row);
-  }
+  const detail::InertiaBasis<ArmT> basis(arm, q);
+  detail::assembleInertia(arm, basis, B);
 }
 
 /// Inertia matrix B(q) (eq. 32), returned by value.
@@ -67,72 +97,113 @@ typename ArmT::Matrix inertia(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>
   return B;
 }
 
-/// Velocity terms of the model from one pass over the coefficient table:
-/// `bias` = h(q, qd) (eq. 26), and optionally Bdot(q, qd) and X = d(B qd)/dq at fixed qd.
+namespace detail {
+
+/// Velocity terms from one pass over the table with a precomputed basis:
+/// `bias` = h(q, qd) = Bdot qd - 1/2 d(qd^T B qd)/dq (eq. 26), and optionally Bdot and
+/// X = d(B qd)/dq at fixed qd.
 template <class ArmT, class DerivedQ, class DerivedV>
-void velocityTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis, const Eigen::MatrixBase<DerivedQ>& q,
                    const Eigen::MatrixBase<DerivedV>& qd, typename ArmT::Vector* bias,
                    typename ArmT::Matrix* inertiaRate, typename ArmT::Matrix* momentumJacobian) noexcept {
+  using Traits = typename ArmT::Traits;
   using Vector = typename ArmT::Vector;
-  eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
-  const int N = arm.coordinates();
-  const int n = arm.links();
-  const detail::RelativeAngles<ArmT> angles(arm, q);
-  // Prefix sums of joint rates: d/dt (Theta_v - Theta_u) = S_v - S_u.
-  typename ArmT::Traits::ThetaVector rate(n + 1);
+  const InertiaTable& table = arm.inertiaTable();
+  const int N = arm.coordinates(), n = arm.links(), T = basis.trigSize, slots = basis.slots;
+  // d/dt of the basis: trig_i' phi_p' d_j + trig_i d_j'
+  typename Traits::ThetaVector rate(n + 1);
   rate(0) = 0.0;
   for (int k = 1; k <= n; ++k) rate(k) = rate(k - 1) + qd(k - 1);
-  Vector bdotQd = Vector::Zero(N);   // Bdot qd
-  Vector grad = Vector::Zero(N);     // d(qd^T B qd)/dq
-  typename ArmT::Traits::ThetaVector thetaGrad = ArmT::Traits::ThetaVector::Zero(n + 1);  // range adds
+  typename Traits::TrigVector trigRate(T);
+  trigRate(0) = 0.0;
+  for (int p = 0; p < table.pairs; ++p) {
+    const double phiRate = rate(table.pairV[static_cast<std::size_t>(p)]) - rate(table.pairU[static_cast<std::size_t>(p)]);
+    trigRate(1 + 2 * p) = basis.trigSlope(1 + 2 * p) * phiRate;
+    trigRate(2 + 2 * p) = basis.trigSlope(2 + 2 * p) * phiRate;
+  }
+  typename Traits::BasisVector betaRate(table.basisSize), weight(table.basisSize);
+  betaRate.head(T) = trigRate;
+  for (int j = 1; j < slots; ++j) {
+    betaRate.segment(j * T, T) = trigRate * q(n + j - 1) + basis.trig * qd(n + j - 1);
+  }
+  weight.setZero();
+  Vector bdotQd = Vector::Zero(N);
   if (inertiaRate) inertiaRate->setZero(N, N);
   if (momentumJacobian) momentumJacobian->setZero(N, N);
-  for (const InertiaTerm& t : arm.inertiaTerms()) {
-    const bool angular = t.u != 0;
-    const double c = angular ? angles.c(t.u, t.v) : 1.0;
-    const double s = angular ? angles.s(t.u, t.v) : 0.0;
-    const double f = angular ? t.cosCoeff * c + t.sinCoeff * s : t.cosCoeff;
-    const double df = angular ? t.sinCoeff * c - t.cosCoeff * s : 0.0;  // d f / d phi
-    const double g = t.delta >= 0 ? q(t.delta) : 1.0;
-    const double gdot = t.delta >= 0 ? qd(t.delta) : 0.0;
-    const double phiRate = angular ? rate(t.v) - rate(t.u) : 0.0;
-    const double bdot = df * phiRate * g + f * gdot;
-    const int a = t.row, b = t.col;
-    const double weight = (a == b ? 1.0 : 2.0) * qd(a) * qd(b);
+  const int* index = table.basisIndex.data();
+  const double* coefficient = table.coefficient.data();
+  for (int e = 0; e < table.entries(); ++e) {
+    const int a = table.entryRow[static_cast<std::size_t>(e)], b = table.entryCol[static_cast<std::size_t>(e)];
+    const int begin = table.entryStart[static_cast<std::size_t>(e)], end = table.entryStart[static_cast<std::size_t>(e) + 1];
+    const double w = (a == b ? 1.0 : 2.0) * qd(a) * qd(b);  // weight of B_ab in qd^T B qd
+    double bdot = 0.0;
+    for (int t = begin; t < end; ++t) {
+      bdot += coefficient[t] * betaRate(index[t]);
+      weight(index[t]) += coefficient[t] * w;
+    }
     bdotQd(a) += bdot * qd(b);
     if (a != b) bdotQd(b) += bdot * qd(a);
-    if (angular) {  // d/dtheta_k for k = u+1..v (coordinates u..v-1)
-      const double value = weight * df * g;
-      thetaGrad(t.u) += value;
-      thetaGrad(t.v) -= value;
-    }
-    if (t.delta >= 0) grad(t.delta) += weight * f;
     if (inertiaRate) {
       (*inertiaRate)(a, b) += bdot;
       if (a != b) (*inertiaRate)(b, a) += bdot;
     }
     if (momentumJacobian) {  // X(r, k) = d (B qd)_r / d q_k
-      auto add = [&](int r, double qdOther, double derivative, int k) {
-        (*momentumJacobian)(r, k) += qdOther * derivative;
-      };
-      if (angular) {
-        for (int k = t.u; k < t.v; ++k) {
-          add(a, qd(b), df * g, k);
-          if (a != b) add(b, qd(a), df * g, k);
+      for (int t = begin; t < end; ++t) {
+        const int i = index[t] % T, j = index[t] / T;
+        if (i > 0) {
+          const int p = (i - 1) / 2;
+          const double d = coefficient[t] * basis.trigSlope(i) * (j > 0 ? q(n + j - 1) : 1.0);
+          for (int k = table.pairU[static_cast<std::size_t>(p)]; k < table.pairV[static_cast<std::size_t>(p)]; ++k) {
+            (*momentumJacobian)(a, k) += qd(b) * d;
+            if (a != b) (*momentumJacobian)(b, k) += qd(a) * d;
+          }
+        }
+        if (j > 0) {
+          const double d = coefficient[t] * basis.trig(i);
+          (*momentumJacobian)(a, n + j - 1) += qd(b) * d;
+          if (a != b) (*momentumJacobian)(b, n + j - 1) += qd(a) * d;
         }
       }
-      if (t.delta >= 0) {
-        add(a, qd(b), f, t.delta);
-        if (a != b) add(b, qd(a), f, t.delta);
+    }
+  }
+  if (!bias) return;
+  // d(qd^T B qd)/dq = sum over the basis of weight * d beta / dq
+  Vector grad = Vector::Zero(N);
+  typename Traits::ThetaVector thetaGrad = Traits::ThetaVector::Zero(n + 1);  // range adds
+  for (int j = 0; j < slots; ++j) {
+    const double dj = j > 0 ? q(n + j - 1) : 1.0;
+    double deltaGrad = 0.0;
+    for (int i = 0; i < T; ++i) {
+      const double g = weight(j * T + i);
+      deltaGrad += g * basis.trig(i);
+      if (i > 0) {
+        const int p = (i - 1) / 2;
+        const double value = g * basis.trigSlope(i) * dj;  // d/dtheta_k for k = u+1..v
+        thetaGrad(table.pairU[static_cast<std::size_t>(p)]) += value;
+        thetaGrad(table.pairV[static_cast<std::size_t>(p)]) -= value;
       }
     }
+    if (j > 0) grad(n + j - 1) += deltaGrad;
   }
   double running = 0.0;
   for (int k = 0; k < n; ++k) {
     running += thetaGrad(k);
     grad(k) += running;
   }
-  if (bias) *bias = bdotQd - 0.5 * grad;
+  *bias = bdotQd - 0.5 * grad;
+}
+
+}  // namespace detail
+
+/// Velocity terms of the model: `bias` = h(q, qd) (eq. 26), and optionally Bdot(q, qd) and
+/// X = d(B qd)/dq at fixed qd.
+template <class ArmT, class DerivedQ, class DerivedV>
+void velocityTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                   const Eigen::MatrixBase<DerivedV>& qd, typename ArmT::Vector* bias,
+                   typename ArmT::Matrix* inertiaRate, typename ArmT::Matrix* momentumJacobian) noexcept {
+  eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
+  const detail::InertiaBasis<ArmT> basis(arm, q);
+  detail::velocityTerms(arm, basis, q, qd, bias, inertiaRate, momentumJacobian);
 }
 
 /// h(q, qd): Coriolis and centrifugal terms by the Christoffel formula (26).
@@ -179,9 +250,13 @@ typename ArmT::Vector forwardDynamics(const ArmT& arm, const Eigen::MatrixBase<D
                                       const Eigen::MatrixBase<DerivedV>& qd,
                                       const Eigen::MatrixBase<DerivedU>& u) noexcept {
   eigen_assert(u.size() == arm.links());
+  eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
+  const detail::InertiaBasis<ArmT> basis(arm, q);  // trigonometry shared by B and h
   typename ArmT::Matrix B(arm.coordinates(), arm.coordinates());
-  inertia(arm, q, B);
-  typename ArmT::Vector rhs = -bias(arm, q, qd) - elasticAndDampingForces(arm, q, qd);
+  detail::assembleInertia(arm, basis, B);
+  typename ArmT::Vector h(arm.coordinates());
+  detail::velocityTerms(arm, basis, q, qd, &h, nullptr, nullptr);
+  typename ArmT::Vector rhs = -h - elasticAndDampingForces(arm, q, qd);
   rhs.head(arm.links()) += u;
   Eigen::LLT<typename ArmT::Matrix> llt(B);
   llt.solveInPlace(rhs);
@@ -194,9 +269,13 @@ template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
 typename ArmT::Vector inverseDynamics(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                                       const Eigen::MatrixBase<DerivedV>& qd,
                                       const Eigen::MatrixBase<DerivedA>& qdd) noexcept {
+  eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates() && qdd.size() == arm.coordinates());
+  const detail::InertiaBasis<ArmT> basis(arm, q);
   typename ArmT::Matrix B(arm.coordinates(), arm.coordinates());
-  inertia(arm, q, B);
-  typename ArmT::Vector tau = B * qdd + bias(arm, q, qd) + elasticAndDampingForces(arm, q, qd);
+  detail::assembleInertia(arm, basis, B);
+  typename ArmT::Vector h(arm.coordinates());
+  detail::velocityTerms(arm, basis, q, qd, &h, nullptr, nullptr);
+  typename ArmT::Vector tau = B * qdd + h + elasticAndDampingForces(arm, q, qd);
   return tau;
 }
 

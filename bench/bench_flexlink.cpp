@@ -1,0 +1,217 @@
+// Microbenchmarks of the real-time evaluation loop and of the simulators (issue: benchmarks).
+// Inputs are drawn before timing and cycled; results are kept alive with DoNotOptimize.
+#include <benchmark/benchmark.h>
+
+#include "bench_common.hpp"
+#include "flexlink/flexlink.hpp"
+#include "flexlink/simulate/cvode.hpp"
+#include "flexlink/simulate/paper_runs.hpp"
+#include "flexlink/simulate/rk4.hpp"
+
+using namespace flexlink;
+using flexlink::bench::randomStates;
+using flexlink::bench::timeLoop;
+
+namespace {
+
+using PaperArm = Arm<2, 2>;
+using V6 = PaperArm::Vector;
+
+const PaperArm& paperArm() {
+  static const PaperArm arm(deLucaSiciliano1991Arm());
+  return arm;
+}
+const TwoLinkExplicitModel& paperExplicit() {
+  static const TwoLinkExplicitModel model(paperArm());
+  return model;
+}
+const std::vector<V6>& qPool() {
+  static const auto pool = randomStates<V6>(2, 6, 0.05, 1.0, 1);
+  return pool;
+}
+const std::vector<V6>& qdPool() {
+  static const auto pool = randomStates<V6>(2, 6, 0.5, 1.0, 2);
+  return pool;
+}
+
+void BM_Inertia_2x2(benchmark::State& s) {
+  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(inertia(paperArm(), qPool()[i])); });
+}
+void BM_Inertia_2x2_Explicit(benchmark::State& s) {
+  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(paperExplicit().inertia(qPool()[i])); });
+}
+void BM_Bias_2x2(benchmark::State& s) {
+  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(bias(paperArm(), qPool()[i], qdPool()[i])); });
+}
+void BM_Bias_2x2_Explicit(benchmark::State& s) {
+  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(paperExplicit().bias(qPool()[i], qdPool()[i])); });
+}
+// h from B by central finite-difference Christoffel symbols (a general-purpose numeric route).
+void BM_Bias_2x2_FiniteDifferenceChristoffel(benchmark::State& s) {
+  timeLoop(s, 256, [&](std::size_t i) {
+    const V6& q = qPool()[i];
+    const V6& qd = qdPool()[i];
+    V6 h = V6::Zero();
+    for (int k = 0; k < 6; ++k) {
+      V6 qp = q, qm = q;
+      qp(k) += 1e-6;
+      qm(k) -= 1e-6;
+      const PaperArm::Matrix dB = (inertia(paperArm(), qp) - inertia(paperArm(), qm)) * (0.5e6);
+      h.noalias() += (dB * qd) * qd(k);
+      h(k) -= 0.5 * qd.dot(dB * qd);
+    }
+    benchmark::DoNotOptimize(h);
+  });
+}
+void BM_Coriolis_2x2(benchmark::State& s) {
+  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(coriolisMatrix(paperArm(), qPool()[i], qdPool()[i])); });
+}
+void BM_ForwardDynamics_2x2(benchmark::State& s) {
+  const Eigen::Vector2d u(0.1, -0.05);
+  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(forwardDynamics(paperArm(), qPool()[i], qdPool()[i], u)); });
+}
+void BM_ForwardDynamics_2x2_Explicit(benchmark::State& s) {
+  const Eigen::Vector2d u(0.1, -0.05);
+  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(paperExplicit().forwardDynamics(qPool()[i], qdPool()[i], u)); });
+}
+void BM_InverseDynamics_2x2(benchmark::State& s) {
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(inverseDynamics(paperArm(), qPool()[i], qdPool()[i], qdPool()[255 - i]));
+  });
+}
+void BM_TipJacobian_2x2(benchmark::State& s) {
+  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(tipJacobian(paperArm(), qPool()[i])); });
+}
+
+// Scaling of forward dynamics with N = n (1 + m), fixed sizes and Eigen::Dynamic.
+ArmParameters scalingArm(int links, int modes) {
+  ArmParameters p;
+  for (int i = 0; i < links; ++i) {
+    LinkParameters l;
+    l.length = 0.5;
+    l.density = 0.2;
+    l.rigidity = 1.0;
+    l.hubMass = 1.0;
+    l.hubInertia = 0.1;
+    l.modes = modes;
+    p.links.push_back(l);
+  }
+  p.payload = {0.1, 0.0005};
+  return p;
+}
+
+template <int L, int M>
+void BM_ForwardDynamicsFixed(benchmark::State& s) {
+  using A = Arm<L, M>;
+  static const A arm(scalingArm(L, M));
+  const auto q = randomStates<typename A::Vector>(L, A::Traits::coordinates, 0.02, 1.0, 3);
+  const auto qd = randomStates<typename A::Vector>(L, A::Traits::coordinates, 0.2, 1.0, 4);
+  const typename A::JointVector u = A::JointVector::Constant(0.05);
+  s.counters["N"] = A::Traits::coordinates;
+  timeLoop(s, q.size(), [&](std::size_t i) { benchmark::DoNotOptimize(forwardDynamics(arm, q[i], qd[i], u)); });
+}
+
+void BM_ForwardDynamicsDynamic(benchmark::State& s) {
+  const int L = static_cast<int>(s.range(0)), M = static_cast<int>(s.range(1));
+  const DynamicArm arm(scalingArm(L, M));
+  const auto q = randomStates<Eigen::VectorXd>(L, arm.coordinates(), 0.02, 1.0, 3);
+  const auto qd = randomStates<Eigen::VectorXd>(L, arm.coordinates(), 0.2, 1.0, 4);
+  const Eigen::VectorXd u = Eigen::VectorXd::Constant(L, 0.05);
+  s.counters["N"] = arm.coordinates();
+  timeLoop(s, q.size(), [&](std::size_t i) { benchmark::DoNotOptimize(forwardDynamics(arm, q[i], qd[i], u)); });
+}
+
+// Simulations: one full 2 s run per iteration.
+void BM_RK4_PaperRun(benchmark::State& s) {
+  const PaperRun run = paperRuns()[4];  // fig9: bang-bang, undamped
+  const auto input = run.input();
+  Trajectory<PaperArm> out;
+  Rk4Options o;
+  o.outputStep = 1e-2;
+  for (auto _ : s) {
+    simulateRk4(paperArm(), run.q0, V6::Zero(), input, o, out);
+    benchmark::DoNotOptimize(out.q.back());
+  }
+  s.counters["rhs_evaluations"] = static_cast<double>(out.stats.rhsEvaluations);
+  s.counters["realtime_factor"] = benchmark::Counter(2.0 * static_cast<double>(s.iterations()), benchmark::Counter::kIsRate);
+}
+void BM_CVODE_PaperRun(benchmark::State& s) {
+  const PaperRun run = paperRuns()[4];
+  const auto input = run.input();
+  Trajectory<PaperArm> out;
+  CvodeOptions o;
+  o.relativeTolerance = 1e-8;
+  o.absoluteTolerance = 1e-10;
+  o.outputStep = 1e-2;
+  for (auto _ : s) {
+    simulateCvode(paperArm(), run.q0, V6::Zero(), input, o, out, input.discontinuities());
+    benchmark::DoNotOptimize(out.q.back());
+  }
+  s.counters["rhs_evaluations"] = static_cast<double>(out.stats.rhsEvaluations);
+  s.counters["realtime_factor"] = benchmark::Counter(2.0 * static_cast<double>(s.iterations()), benchmark::Counter::kIsRate);
+}
+
+using StiffArm = Arm<2, 10>;
+const StiffArm& stiffArm() {
+  static const StiffArm arm = [] {
+    ArmParameters p = deLucaSiciliano1991Arm(10);
+    p.damping = Damping{{}, Damping::Structural::ModalRatio, 0.02};
+    return StiffArm(p);
+  }();
+  return arm;
+}
+void BM_RK4_Stiff2x10(benchmark::State& s) {
+  const auto input = TorqueProfile<2>::bangBang(Eigen::Vector2d(0.02, 0.02), 0.5, 1.0);
+  Trajectory<StiffArm> out;
+  Rk4Options o;
+  o.step = 2.5e-5;  // the step it needs to be stable (spectral radius ~8e4 1/s)
+  o.outputStep = 1e-2;
+  for (auto _ : s) {
+    simulateRk4(stiffArm(), StiffArm::Vector::Zero(), StiffArm::Vector::Zero(), input, o, out);
+    benchmark::DoNotOptimize(out.q.back());
+  }
+  s.counters["rhs_evaluations"] = static_cast<double>(out.stats.rhsEvaluations);
+}
+void BM_CVODE_Stiff2x10(benchmark::State& s) {
+  const auto input = TorqueProfile<2>::bangBang(Eigen::Vector2d(0.02, 0.02), 0.5, 1.0);
+  Trajectory<StiffArm> out;
+  CvodeOptions o;
+  o.relativeTolerance = 1e-6;
+  o.absoluteTolerance = 1e-9;
+  o.outputStep = 1e-2;
+  for (auto _ : s) {
+    simulateCvode(stiffArm(), StiffArm::Vector::Zero(), StiffArm::Vector::Zero(), input, o, out, input.discontinuities());
+    benchmark::DoNotOptimize(out.q.back());
+  }
+  s.counters["rhs_evaluations"] = static_cast<double>(out.stats.rhsEvaluations);
+}
+
+}  // namespace
+
+BENCHMARK(BM_Inertia_2x2);
+BENCHMARK(BM_Inertia_2x2_Explicit);
+BENCHMARK(BM_Bias_2x2);
+BENCHMARK(BM_Bias_2x2_Explicit);
+BENCHMARK(BM_Bias_2x2_FiniteDifferenceChristoffel);
+BENCHMARK(BM_Coriolis_2x2);
+BENCHMARK(BM_ForwardDynamics_2x2);
+BENCHMARK(BM_ForwardDynamics_2x2_Explicit);
+BENCHMARK(BM_InverseDynamics_2x2);
+BENCHMARK(BM_TipJacobian_2x2);
+
+#define FLEXLINK_SCALING(L, M) BENCHMARK_TEMPLATE(BM_ForwardDynamicsFixed, L, M)->Name("BM_ForwardDynamics_" #L "x" #M);
+#define FLEXLINK_SCALING_ROW(L) FLEXLINK_SCALING(L, 1) FLEXLINK_SCALING(L, 2) FLEXLINK_SCALING(L, 3) FLEXLINK_SCALING(L, 4) FLEXLINK_SCALING(L, 5)
+FLEXLINK_SCALING_ROW(1)
+FLEXLINK_SCALING_ROW(2)
+FLEXLINK_SCALING_ROW(3)
+FLEXLINK_SCALING_ROW(4)
+FLEXLINK_SCALING_ROW(5)
+FLEXLINK_SCALING_ROW(6)
+BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_2x2_Dynamic")->Args({2, 2});
+BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_4x3_Dynamic")->Args({4, 3});
+BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_6x5_Dynamic")->Args({6, 5});
+
+BENCHMARK(BM_RK4_PaperRun)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CVODE_PaperRun)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RK4_Stiff2x10)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CVODE_Stiff2x10)->Unit(benchmark::kMillisecond);

@@ -1,0 +1,79 @@
+#!/usr/bin/env python3
+"""Reads Google Benchmark JSON (bench/results/latest.json) and prints the table, the ratios
+against the baselines, and the scaling exponent of forward dynamics; optionally writes the
+scaling data for gnuplot. Usage: report.py RESULTS.json [SCALING.dat]"""
+import json
+import math
+import re
+import sys
+
+
+def load(path):
+    with open(path) as f:
+        data = json.load(f)
+    rows = {}
+    for b in data["benchmarks"]:
+        name = b.get("run_name", b["name"])
+        if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
+            continue
+        unit = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}[b.get("time_unit", "ns")]
+        rows[name] = {"ns": b["real_time"] * unit, "allocs": b.get("allocs_per_call"), **b}
+    return data.get("context", {}), rows
+
+
+def main():
+    context, rows = load(sys.argv[1])
+    print(f"host: {context.get('host_name', '?')}, {context.get('num_cpus', '?')} CPUs @ "
+          f"{context.get('mhz_per_cpu', '?')} MHz, library build: {context.get('library_build_type', '?')}")
+    print()
+    print("| case | median time | allocs/call | extra |")
+    print("|---|---:|---:|---|")
+    for name, r in rows.items():
+        t = r["ns"]
+        shown = f"{t:.1f} ns" if t < 1e4 else (f"{t / 1e3:.1f} us" if t < 1e7 else f"{t / 1e6:.2f} ms")
+        allocs = "" if r["allocs"] is None else f"{r['allocs']:.2f}"
+        extra = []
+        for key in ("N", "rhs_evaluations", "realtime_factor"):
+            if key in r:
+                extra.append(f"{key}={r[key]:.4g}")
+        print(f"| {name} | {shown} | {allocs} | {' '.join(extra)} |")
+    print()
+
+    def ratio(a, b):
+        return rows[a]["ns"] / rows[b]["ns"] if a in rows and b in rows else float("nan")
+
+    print("| ratio | measured | target |")
+    print("|---|---:|---|")
+    print(f"| B: general / explicit | {ratio('BM_Inertia_2x2', 'BM_Inertia_2x2_Explicit'):.2f} | <= 1.3 |")
+    print(f"| h: general / explicit | {ratio('BM_Bias_2x2', 'BM_Bias_2x2_Explicit'):.2f} | <= 1.3 |")
+    print(f"| forward dynamics: general / explicit | {ratio('BM_ForwardDynamics_2x2', 'BM_ForwardDynamics_2x2_Explicit'):.2f} | <= 1.3 |")
+    print(f"| h: finite-difference Christoffel / analytic | {ratio('BM_Bias_2x2_FiniteDifferenceChristoffel', 'BM_Bias_2x2'):.1f} | >= 20 |")
+    print(f"| forward dynamics 2x2 / Pinocchio ABA (6 joints) | {ratio('BM_ForwardDynamics_2x2', 'BM_Pinocchio_ABA_Planar6'):.2f} | <= 0.5 |")
+    if "BM_RK4_PaperRun" in rows:
+        rk = rows["BM_RK4_PaperRun"]["ns"]
+        print(f"| paper run (2 s, RK4 1 ms): faster than real time | {2e9 / rk:.0f}x ({rk / 1e6:.3f} ms) | >= 2000x (< 1 ms) |")
+    if "BM_CVODE_Stiff2x10" in rows and "BM_RK4_Stiff2x10" in rows:
+        print(f"| stiff 2x10: RK4 (25 us) / CVODE BDF (rtol 1e-6) wall time | {ratio('BM_RK4_Stiff2x10', 'BM_CVODE_Stiff2x10'):.1f} | |")
+    allocs = [r["allocs"] for n, r in rows.items() if r["allocs"] is not None and "Dynamic" not in n and "Pinocchio" not in n]
+    print(f"| max allocs/call over fixed-size real-time cases | {max(allocs) if allocs else float('nan'):.2f} | 0 |")
+
+    points = []
+    for name, r in rows.items():
+        m = re.fullmatch(r"BM_ForwardDynamics_(\d)x(\d)", name)
+        if m:
+            points.append((int(r["N"]), r["ns"], name))
+    if len(points) > 2:
+        xs = [math.log(p[0]) for p in points]
+        ys = [math.log(p[1]) for p in points]
+        mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+        slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+        print(f"| forward dynamics cost ~ N^k over 1x1..6x5 (log-log fit) | k = {slope:.2f} | |")
+        if len(sys.argv) > 2:
+            with open(sys.argv[2], "w") as f:
+                f.write("# N time_ns name\n")
+                for n, t, name in sorted(points):
+                    f.write(f"{n} {t:.3f} {name}\n")
+
+
+if __name__ == "__main__":
+    main()
