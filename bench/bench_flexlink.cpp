@@ -63,6 +63,46 @@ void BM_Bias_2x2_FiniteDifferenceChristoffel(benchmark::State& s) {
     benchmark::DoNotOptimize(h);
   });
 }
+// The floor of any forward dynamics that factorises B: a fixed-size 6x6 LLT and solve.
+void BM_CholeskySolve_6x6(benchmark::State& s) {
+  std::vector<PaperArm::Matrix> pool;
+  for (std::size_t i = 0; i < 256; ++i) pool.push_back(inertia(paperArm(), qPool()[i]));
+  timeLoop(s, 256, [&](std::size_t i) {
+    Eigen::LLT<PaperArm::Matrix> llt(pool[i]);
+    benchmark::DoNotOptimize(llt.solve(qdPool()[i]));
+  });
+}
+// Analytic h against the finite-difference Christoffel route on a larger arm (N = 12).
+using Arm33 = Arm<3, 3>;
+const Arm33& arm33() {
+  static const Arm33 arm = [] {
+    ArmParameters p = deLucaSiciliano1991Arm(3);
+    p.links.push_back(p.links[0]);
+    return Arm33(p);
+  }();
+  return arm;
+}
+void BM_Bias_3x3(benchmark::State& s) {
+  const auto q = randomStates<Arm33::Vector>(3, 12, 0.05, 1.0, 5), qd = randomStates<Arm33::Vector>(3, 12, 0.5, 1.0, 6);
+  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(bias(arm33(), q[i], qd[i])); });
+}
+void BM_Bias_3x3_FiniteDifferenceChristoffel(benchmark::State& s) {
+  const auto qs = randomStates<Arm33::Vector>(3, 12, 0.05, 1.0, 5), qds = randomStates<Arm33::Vector>(3, 12, 0.5, 1.0, 6);
+  timeLoop(s, 256, [&](std::size_t i) {
+    const Arm33::Vector& q = qs[i];
+    const Arm33::Vector& qd = qds[i];
+    Arm33::Vector h = Arm33::Vector::Zero();
+    for (int k = 0; k < 12; ++k) {
+      Arm33::Vector qp = q, qm = q;
+      qp(k) += 1e-6;
+      qm(k) -= 1e-6;
+      const Arm33::Matrix dB = (inertia(arm33(), qp) - inertia(arm33(), qm)) * (0.5e6);
+      h.noalias() += (dB * qd) * qd(k);
+      h(k) -= 0.5 * qd.dot(dB * qd);
+    }
+    benchmark::DoNotOptimize(h);
+  });
+}
 void BM_Coriolis_2x2(benchmark::State& s) {
   timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(coriolisMatrix(paperArm(), qPool()[i], qdPool()[i])); });
 }
@@ -193,6 +233,9 @@ BENCHMARK(BM_Inertia_2x2_Explicit);
 BENCHMARK(BM_Bias_2x2);
 BENCHMARK(BM_Bias_2x2_Explicit);
 BENCHMARK(BM_Bias_2x2_FiniteDifferenceChristoffel);
+BENCHMARK(BM_Bias_3x3);
+BENCHMARK(BM_Bias_3x3_FiniteDifferenceChristoffel);
+BENCHMARK(BM_CholeskySolve_6x6);
 BENCHMARK(BM_Coriolis_2x2);
 BENCHMARK(BM_ForwardDynamics_2x2);
 BENCHMARK(BM_ForwardDynamics_2x2_Explicit);

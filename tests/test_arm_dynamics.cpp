@@ -321,8 +321,8 @@ TEST_CASE("fixed-size and dynamic arms give the same numbers; per-link mode coun
     const V q = randomCoordinates<V>(rng, 2, 7, 0.1), qd = randomCoordinates<V>(rng, 2, 7, 1.0);
     const Eigen::VectorXd qx = q, qdx = qd;
     const Eigen::Vector2d u(0.3, -0.2);
-    CHECK((inertia(fixed, q) - inertia(dynamic, qx)).cwiseAbs().maxCoeff() == 0.0);
-    CHECK((bias(fixed, q, qd) - bias(dynamic, qx, qdx)).cwiseAbs().maxCoeff() == 0.0);
+    CHECK(relativeError(inertia(fixed, q), inertia(dynamic, qx)) < 1e-14);  // dense vs sparse table
+    CHECK(relativeError(bias(fixed, q, qd), bias(dynamic, qx, qdx)) < 1e-13);
     CHECK(relativeError(forwardDynamics(fixed, q, qd, u), forwardDynamics(dynamic, qx, qdx, Eigen::VectorXd(u))) < 1e-14);
     CHECK((tipJacobian(fixed, q) - tipJacobian(dynamic, qx)).cwiseAbs().maxCoeff() == 0.0);
   }

@@ -63,6 +63,15 @@ struct ArmTraits {
   /// (1, cos phi_p, sin phi_p, ...) over the link pairs, and the basis of inertia_table.hpp.
   using TrigVector = Eigen::Matrix<double, detail::trigSize(Links), 1>;
   using BasisVector = Eigen::Matrix<double, detail::basisSize(Links, coordinates), 1>;
+  /// Entries of the upper triangle of B, row by row.
+  static constexpr int upperEntries = coordinates == Eigen::Dynamic ? Eigen::Dynamic : coordinates * (coordinates + 1) / 2;
+  /// Small fixed-size arms evaluate B as one dense product (coefficients x basis), which
+  /// Eigen vectorises; others use the sparse (CSR) table.
+  static constexpr bool denseTable = upperEntries != Eigen::Dynamic && detail::basisSize(Links, coordinates) != Eigen::Dynamic &&
+                                     upperEntries * detail::basisSize(Links, coordinates) <= 4096;
+  using UpperVector = Eigen::Matrix<double, upperEntries, 1>;
+  using DenseTable = Eigen::Matrix<double, denseTable ? upperEntries : 0, denseTable ? detail::basisSize(Links, coordinates) : 0,
+                                   Eigen::ColMajor>;
 
   /// The mode count of link i (0-based), or Eigen::Dynamic.
   static constexpr int modesOf(int i) {
@@ -139,6 +148,8 @@ class Arm {
   const std::vector<InertiaTerm>& inertiaTerms() const noexcept { return terms_; }
   /// The same coefficients compiled for evaluation (inertia_table.hpp).
   const InertiaTable& inertiaTable() const noexcept { return table_; }
+  /// Dense form (upper-triangle entry x basis) for small fixed-size arms (Traits::denseTable).
+  const typename Traits::DenseTable& denseInertiaTable() const noexcept { return dense_; }
 
   /// Replaces the damping matrix (diagonal entries), e.g. for a simulation scenario.
   void setDamping(const Damping& damping) {
@@ -242,6 +253,16 @@ class Arm {
     }
     terms_ = expandInertia(data, parameters_.payload.inertia, N_);
     table_ = InertiaTable::compile(terms_, n_, N_);
+    if constexpr (Traits::denseTable) {
+      dense_.setZero();
+      for (int e = 0; e < table_.entries(); ++e) {
+        const int r = table_.entryRow[static_cast<std::size_t>(e)], c = table_.entryCol[static_cast<std::size_t>(e)];
+        const int upper = r * N_ - r * (r - 1) / 2 + (c - r);  // row-major upper-triangle index
+        for (int t = table_.entryStart[static_cast<std::size_t>(e)]; t < table_.entryStart[static_cast<std::size_t>(e) + 1]; ++t) {
+          dense_(upper, table_.basisIndex[static_cast<std::size_t>(t)]) += table_.coefficient[static_cast<std::size_t>(t)];
+        }
+      }
+    }
     input_ = InputMatrix::Zero(N_, n_);
     for (int i = 0; i < n_; ++i) input_(i, i) = 1.0;
     buildDamping();
@@ -277,6 +298,7 @@ class Arm {
   InputMatrix input_;
   std::vector<InertiaTerm> terms_;
   InertiaTable table_;
+  typename Traits::DenseTable dense_;
 };
 
 /// An arm whose sizes are known only at run time (e.g. read from a YAML file).

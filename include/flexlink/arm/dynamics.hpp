@@ -61,20 +61,31 @@ struct InertiaBasis {
 
 template <class ArmT, class DerivedB>
 void assembleInertia(const ArmT& arm, const InertiaBasis<ArmT>& basis, Eigen::MatrixBase<DerivedB>& B) noexcept {
+  using Traits = typename ArmT::Traits;
   const InertiaTable& table = arm.inertiaTable();
   const int N = arm.coordinates();
-  B.derived().setZero(N, N);
-  const int* index = table.basisIndex.data();
-  const double* coefficient = table.coefficient.data();
-  for (int e = 0; e < table.entries(); ++e) {
-    double value = 0.0;
-    for (int t = table.entryStart[static_cast<std::size_t>(e)]; t < table.entryStart[static_cast<std::size_t>(e) + 1]; ++t) {
-      value += coefficient[t] * basis.beta(index[t]);
+  if constexpr (Traits::denseTable) {
+    const typename Traits::UpperVector upper = arm.denseInertiaTable().lazyProduct(basis.beta);
+    int k = 0;
+    for (int row = 0; row < N; ++row) {
+      for (int col = row; col < N; ++col, ++k) B(row, col) = B(col, row) = upper(k);
     }
-    B(table.entryRow[static_cast<std::size_t>(e)], table.entryCol[static_cast<std::size_t>(e)]) = value;
-  }
-  for (int col = 0; col < N; ++col) {
-    for (int row = col + 1; row < N; ++row) B(row, col) = B(col, row);
+  } else {
+    B.derived().setZero(N, N);
+    const int* index = table.basisIndex.data();
+    const double* coefficient = table.coefficient.data();
+    const int* start = table.entryStart.data();
+    const int* rows = table.entryRow.data();
+    const int* cols = table.entryCol.data();
+    const int entries = table.entries();
+    for (int e = 0; e < entries; ++e) {
+      double value = 0.0;
+      for (int t = start[e]; t < start[e + 1]; ++t) value += coefficient[t] * basis.beta(index[t]);
+      B(rows[e], cols[e]) = value;
+    }
+    for (int col = 0; col < N; ++col) {
+      for (int row = col + 1; row < N; ++row) B(row, col) = B(col, row);
+    }
   }
 }
 
@@ -128,11 +139,28 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis, const Eigen
   }
   weight.setZero();
   Vector bdotQd = Vector::Zero(N);
+  if constexpr (Traits::denseTable) {
+    if (!inertiaRate && !momentumJacobian) {
+      // Bdot (upper triangle) = C betaRate; weights of qd^T B qd; gradient weights C^T w
+      const typename Traits::UpperVector bdot = arm.denseInertiaTable().lazyProduct(betaRate);
+      typename Traits::UpperVector w(bdot.size());
+      int k = 0;
+      for (int a = 0; a < N; ++a) {
+        for (int b = a; b < N; ++b, ++k) {
+          w(k) = (a == b ? 1.0 : 2.0) * qd(a) * qd(b);
+          bdotQd(a) += bdot(k) * qd(b);
+          if (a != b) bdotQd(b) += bdot(k) * qd(a);
+        }
+      }
+      weight.noalias() = arm.denseInertiaTable().transpose().lazyProduct(w);
+    }
+  }
+  const bool sparsePass = !Traits::denseTable || inertiaRate || momentumJacobian;
   if (inertiaRate) inertiaRate->setZero(N, N);
   if (momentumJacobian) momentumJacobian->setZero(N, N);
   const int* index = table.basisIndex.data();
   const double* coefficient = table.coefficient.data();
-  for (int e = 0; e < table.entries(); ++e) {
+  for (int e = 0; sparsePass && e < table.entries(); ++e) {
     const int a = table.entryRow[static_cast<std::size_t>(e)], b = table.entryCol[static_cast<std::size_t>(e)];
     const int begin = table.entryStart[static_cast<std::size_t>(e)], end = table.entryStart[static_cast<std::size_t>(e) + 1];
     const double w = (a == b ? 1.0 : 2.0) * qd(a) * qd(b);  // weight of B_ab in qd^T B qd
