@@ -57,6 +57,7 @@ endif()
 if(FLEXLINK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  add_subdirectory(examples)
 endif()
 
 if(FLEXLINK_BUILD_BENCHMARKS)

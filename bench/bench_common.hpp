@@ -3,11 +3,10 @@
 
 #include <benchmark/benchmark.h>
 
-#include <atomic>
 #include <random>
 #include <vector>
 
-extern std::atomic<long> gFlexlinkAllocations;
+#include "../tests/counting_allocator.hpp"
 
 namespace flexlink::bench {
 
@@ -15,12 +14,12 @@ namespace flexlink::bench {
 template <class Body>
 void timeLoop(benchmark::State& state, std::size_t poolSize, Body&& body) {
   std::size_t i = 0;
-  const long before = gFlexlinkAllocations.load();
+  const long before = flexlink::test::allocationCount();
   for (auto _ : state) {
     body(i);
     i = (i + 1 == poolSize) ? 0 : i + 1;
   }
-  const long after = gFlexlinkAllocations.load();
+  const long after = flexlink::test::allocationCount();
   state.counters["allocs_per_call"] =
       benchmark::Counter(static_cast<double>(after - before) / static_cast<double>(state.iterations()));
 }

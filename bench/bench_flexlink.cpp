@@ -15,6 +15,14 @@ using flexlink::bench::timeLoop;
 namespace {
 
 using PaperArm = Arm<2, 2>;
+
+// The paper's link, hub and payload, repeated on `links` links with `modes` modes each.
+ArmParameters scalingArm(int links, int modes) {
+  ArmParameters p = deLucaSiciliano1991Arm(modes);
+  p.links.resize(static_cast<std::size_t>(links), p.links.front());
+  return p;
+}
+
 using V6 = PaperArm::Vector;
 
 const PaperArm& paperArm() {
@@ -46,22 +54,23 @@ void BM_Bias_2x2(benchmark::State& s) {
 void BM_Bias_2x2_Explicit(benchmark::State& s) {
   timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(paperExplicit().bias(qPool()[i], qdPool()[i])); });
 }
-// h from B by central finite-difference Christoffel symbols (a general-purpose numeric route).
+// h from B by central finite-difference Christoffel symbols (a general-purpose numeric route):
+// h = sum_k dB/dq_k qd qd_k - 1/2 [qd^T dB/dq_i qd]_i, 2N evaluations of B.
+template <class ArmT>
+typename ArmT::Vector finiteDifferenceBias(const ArmT& arm, const typename ArmT::Vector& q, const typename ArmT::Vector& qd) {
+  typename ArmT::Vector h = ArmT::Vector::Zero(arm.coordinates());
+  for (int k = 0; k < arm.coordinates(); ++k) {
+    typename ArmT::Vector qp = q, qm = q;
+    qp(k) += 1e-6;
+    qm(k) -= 1e-6;
+    const typename ArmT::Matrix dB = (inertia(arm, qp) - inertia(arm, qm)) * (0.5e6);
+    h.noalias() += (dB * qd) * qd(k);
+    h(k) -= 0.5 * qd.dot(dB * qd);
+  }
+  return h;
+}
 void BM_Bias_2x2_FiniteDifferenceChristoffel(benchmark::State& s) {
-  timeLoop(s, 256, [&](std::size_t i) {
-    const V6& q = qPool()[i];
-    const V6& qd = qdPool()[i];
-    V6 h = V6::Zero();
-    for (int k = 0; k < 6; ++k) {
-      V6 qp = q, qm = q;
-      qp(k) += 1e-6;
-      qm(k) -= 1e-6;
-      const PaperArm::Matrix dB = (inertia(paperArm(), qp) - inertia(paperArm(), qm)) * (0.5e6);
-      h.noalias() += (dB * qd) * qd(k);
-      h(k) -= 0.5 * qd.dot(dB * qd);
-    }
-    benchmark::DoNotOptimize(h);
-  });
+  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(finiteDifferenceBias(paperArm(), qPool()[i], qdPool()[i])); });
 }
 // The floor of any forward dynamics that factorises B: a fixed-size 6x6 LLT and solve.
 void BM_CholeskySolve_6x6(benchmark::State& s) {
@@ -75,33 +84,22 @@ void BM_CholeskySolve_6x6(benchmark::State& s) {
 // Analytic h against the finite-difference Christoffel route on a larger arm (N = 12).
 using Arm33 = Arm<3, 3>;
 const Arm33& arm33() {
-  static const Arm33 arm = [] {
-    ArmParameters p = deLucaSiciliano1991Arm(3);
-    p.links.push_back(p.links[0]);
-    return Arm33(p);
-  }();
+  static const Arm33 arm(scalingArm(3, 3));
   return arm;
 }
+const std::vector<Arm33::Vector>& q33() {
+  static const auto pool = randomStates<Arm33::Vector>(3, 12, 0.05, 1.0, 5);
+  return pool;
+}
+const std::vector<Arm33::Vector>& qd33() {
+  static const auto pool = randomStates<Arm33::Vector>(3, 12, 0.5, 1.0, 6);
+  return pool;
+}
 void BM_Bias_3x3(benchmark::State& s) {
-  const auto q = randomStates<Arm33::Vector>(3, 12, 0.05, 1.0, 5), qd = randomStates<Arm33::Vector>(3, 12, 0.5, 1.0, 6);
-  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(bias(arm33(), q[i], qd[i])); });
+  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(bias(arm33(), q33()[i], qd33()[i])); });
 }
 void BM_Bias_3x3_FiniteDifferenceChristoffel(benchmark::State& s) {
-  const auto qs = randomStates<Arm33::Vector>(3, 12, 0.05, 1.0, 5), qds = randomStates<Arm33::Vector>(3, 12, 0.5, 1.0, 6);
-  timeLoop(s, 256, [&](std::size_t i) {
-    const Arm33::Vector& q = qs[i];
-    const Arm33::Vector& qd = qds[i];
-    Arm33::Vector h = Arm33::Vector::Zero();
-    for (int k = 0; k < 12; ++k) {
-      Arm33::Vector qp = q, qm = q;
-      qp(k) += 1e-6;
-      qm(k) -= 1e-6;
-      const Arm33::Matrix dB = (inertia(arm33(), qp) - inertia(arm33(), qm)) * (0.5e6);
-      h.noalias() += (dB * qd) * qd(k);
-      h(k) -= 0.5 * qd.dot(dB * qd);
-    }
-    benchmark::DoNotOptimize(h);
-  });
+  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(finiteDifferenceBias(arm33(), q33()[i], qd33()[i])); });
 }
 void BM_Coriolis_2x2(benchmark::State& s) {
   timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(coriolisMatrix(paperArm(), qPool()[i], qdPool()[i])); });
@@ -124,22 +122,6 @@ void BM_TipJacobian_2x2(benchmark::State& s) {
 }
 
 // Scaling of forward dynamics with N = n (1 + m), fixed sizes and Eigen::Dynamic.
-ArmParameters scalingArm(int links, int modes) {
-  ArmParameters p;
-  for (int i = 0; i < links; ++i) {
-    LinkParameters l;
-    l.length = 0.5;
-    l.density = 0.2;
-    l.rigidity = 1.0;
-    l.hubMass = 1.0;
-    l.hubInertia = 0.1;
-    l.modes = modes;
-    p.links.push_back(l);
-  }
-  p.payload = {0.1, 0.0005};
-  return p;
-}
-
 template <int L, int M>
 void BM_ForwardDynamicsFixed(benchmark::State& s) {
   using A = Arm<L, M>;
@@ -245,7 +227,7 @@ BENCHMARK(BM_TipJacobian_2x2);
 #define FLEXLINK_SCALING(L, M) BENCHMARK_TEMPLATE(BM_ForwardDynamicsFixed, L, M)->Name("BM_ForwardDynamics_" #L "x" #M);
 #define FLEXLINK_SCALING_ROW(L) FLEXLINK_SCALING(L, 1) FLEXLINK_SCALING(L, 2) FLEXLINK_SCALING(L, 3) FLEXLINK_SCALING(L, 4) FLEXLINK_SCALING(L, 5)
 FLEXLINK_SCALING_ROW(1)
-FLEXLINK_SCALING_ROW(2)
+FLEXLINK_SCALING(2, 1) FLEXLINK_SCALING(2, 3) FLEXLINK_SCALING(2, 4) FLEXLINK_SCALING(2, 5)  // 2x2: above
 FLEXLINK_SCALING_ROW(3)
 FLEXLINK_SCALING_ROW(4)
 FLEXLINK_SCALING_ROW(5)

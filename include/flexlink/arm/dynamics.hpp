@@ -32,8 +32,8 @@ struct InertiaBasis {
     const int n = arm.links();
     trigSize = table.trigSize;
     slots = 1 + arm.coordinates() - n;
-    trig.resize(trigSize);
-    trigSlope.resize(trigSize);
+    trig.setZero(trigSize);
+    trigSlope.setZero(trigSize);
     beta.resize(table.basisSize);
     trig(0) = 1.0;
     trigSlope(0) = 0.0;
@@ -54,8 +54,14 @@ struct InertiaBasis {
       trigSlope(1 + 2 * p) = -trig(2 + 2 * p);
       trigSlope(2 + 2 * p) = trig(1 + 2 * p);
     }
-    beta.head(trigSize) = trig;
-    for (int j = 1; j < slots; ++j) beta.segment(j * trigSize, trigSize) = trig * q(n + j - 1);
+    constexpr int T = Traits::TrigVector::SizeAtCompileTime;
+    if constexpr (T != Eigen::Dynamic) {  // compile-time segments: unrolled, no peeling
+      beta.template head<T>() = trig;
+      for (int j = 1; j < slots; ++j) beta.template segment<T>(j * T) = trig * q(n + j - 1);
+    } else {
+      beta.head(trigSize) = trig;
+      for (int j = 1; j < slots; ++j) beta.segment(j * trigSize, trigSize) = trig * q(n + j - 1);
+    }
   }
 };
 
@@ -125,17 +131,24 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis, const Eigen
   typename Traits::ThetaVector rate(n + 1);
   rate(0) = 0.0;
   for (int k = 1; k <= n; ++k) rate(k) = rate(k - 1) + qd(k - 1);
-  typename Traits::TrigVector trigRate(T);
-  trigRate(0) = 0.0;
+  typename Traits::TrigVector trigRate = Traits::TrigVector::Zero(T);
   for (int p = 0; p < table.pairs; ++p) {
     const double phiRate = rate(table.pairV[static_cast<std::size_t>(p)]) - rate(table.pairU[static_cast<std::size_t>(p)]);
     trigRate(1 + 2 * p) = basis.trigSlope(1 + 2 * p) * phiRate;
     trigRate(2 + 2 * p) = basis.trigSlope(2 + 2 * p) * phiRate;
   }
   typename Traits::BasisVector betaRate(table.basisSize), weight(table.basisSize);
-  betaRate.head(T) = trigRate;
-  for (int j = 1; j < slots; ++j) {
-    betaRate.segment(j * T, T) = trigRate * q(n + j - 1) + basis.trig * qd(n + j - 1);
+  constexpr int TC = Traits::TrigVector::SizeAtCompileTime;
+  if constexpr (TC != Eigen::Dynamic) {
+    betaRate.template head<TC>() = trigRate;
+    for (int j = 1; j < slots; ++j) {
+      betaRate.template segment<TC>(j * TC) = trigRate * q(n + j - 1) + basis.trig * qd(n + j - 1);
+    }
+  } else {
+    betaRate.head(T) = trigRate;
+    for (int j = 1; j < slots; ++j) {
+      betaRate.segment(j * T, T) = trigRate * q(n + j - 1) + basis.trig * qd(n + j - 1);
+    }
   }
   weight.setZero();
   Vector bdotQd = Vector::Zero(N);
@@ -198,20 +211,23 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis, const Eigen
   // d(qd^T B qd)/dq = sum over the basis of weight * d beta / dq
   Vector grad = Vector::Zero(N);
   typename Traits::ThetaVector thetaGrad = Traits::ThetaVector::Zero(n + 1);  // range adds
+  // sum_j weight_{i,j} d_j (for the angle derivatives), and sum_i weight_{i,j} trig_i
+  typename Traits::TrigVector weightedSlope = Traits::TrigVector::Zero(T);
   for (int j = 0; j < slots; ++j) {
     const double dj = j > 0 ? q(n + j - 1) : 1.0;
     double deltaGrad = 0.0;
     for (int i = 0; i < T; ++i) {
       const double g = weight(j * T + i);
       deltaGrad += g * basis.trig(i);
-      if (i > 0) {
-        const int p = (i - 1) / 2;
-        const double value = g * basis.trigSlope(i) * dj;  // d/dtheta_k for k = u+1..v
-        thetaGrad(table.pairU[static_cast<std::size_t>(p)]) += value;
-        thetaGrad(table.pairV[static_cast<std::size_t>(p)]) -= value;
-      }
+      weightedSlope(i) += g * dj;
     }
     if (j > 0) grad(n + j - 1) += deltaGrad;
+  }
+  for (int p = 0; p < table.pairs; ++p) {  // d/dtheta_k for k = u+1..v of pair p
+    const double value = weightedSlope(1 + 2 * p) * basis.trigSlope(1 + 2 * p) +
+                         weightedSlope(2 + 2 * p) * basis.trigSlope(2 + 2 * p);
+    thetaGrad(table.pairU[static_cast<std::size_t>(p)]) += value;
+    thetaGrad(table.pairV[static_cast<std::size_t>(p)]) -= value;
   }
   double running = 0.0;
   for (int k = 0; k < n; ++k) {
@@ -313,7 +329,8 @@ double kineticEnergy(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                      const Eigen::MatrixBase<DerivedV>& qd) noexcept {
   typename ArmT::Matrix B(arm.coordinates(), arm.coordinates());
   inertia(arm, q, B);
-  return 0.5 * qd.dot(B * qd);
+  const typename ArmT::Vector momentum = B * qd;  // named: GCC 12 misreads the temporary
+  return 0.5 * qd.dot(momentum);
 }
 
 /// Elastic energy 1/2 q^T K q (eq. 13 with eq. 35).

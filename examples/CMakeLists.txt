@@ -1,0 +1,6 @@
+add_executable(example_pd_controller pd_controller.cpp)
+target_link_libraries(example_pd_controller PRIVATE flexlink::flexlink)
+target_compile_options(example_pd_controller PRIVATE ${FLEXLINK_WARNING_FLAGS})
+if(FLEXLINK_BUILD_TESTS)
+  add_test(NAME example_pd_controller COMMAND example_pd_controller)
+endif()
