@@ -106,6 +106,7 @@ void BM_Coriolis_2x2(benchmark::State& s) {
 }
 void BM_ForwardDynamics_2x2(benchmark::State& s) {
   const Eigen::Vector2d u(0.1, -0.05);
+  s.counters["N"] = 6;
   timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(forwardDynamics(paperArm(), qPool()[i], qdPool()[i], u)); });
 }
 void BM_ForwardDynamics_2x2_Explicit(benchmark::State& s) {

@@ -63,7 +63,8 @@ def main():
     for name, r in rows.items():
         m = re.fullmatch(r"BM_ForwardDynamics_(\d)x(\d)", name)
         if m:
-            points.append((int(r["N"]), r["ns"], name))
+            links, modes = int(m.group(1)), int(m.group(2))
+            points.append((links * (1 + modes), r["ns"], name))
     if len(points) > 2:
         xs = [math.log(p[0]) for p in points]
         ys = [math.log(p[1]) for p in points]
