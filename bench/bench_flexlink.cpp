@@ -145,18 +145,23 @@ void BM_ForwardDynamicsDynamic(benchmark::State& s) {
 }
 
 // Simulations: one full 2 s run per iteration.
+template <class ArmT, class Simulate>
+void timeRuns(benchmark::State& s, Trajectory<ArmT>& out, Simulate&& simulateOnce) {
+  for (auto _ : s) {
+    simulateOnce();
+    benchmark::DoNotOptimize(out.q.back());
+  }
+  s.counters["rhs_evaluations"] = static_cast<double>(out.stats.rhsEvaluations);
+  s.counters["realtime_factor"] = benchmark::Counter(out.time.back() * static_cast<double>(s.iterations()), benchmark::Counter::kIsRate);
+}
+
 void BM_RK4_PaperRun(benchmark::State& s) {
   const PaperRun run = paperRuns()[4];  // fig9: bang-bang, undamped
   const auto input = run.input();
   Trajectory<PaperArm> out;
   Rk4Options o;
   o.outputStep = 1e-2;
-  for (auto _ : s) {
-    simulateRk4(paperArm(), run.q0, V6::Zero(), input, o, out);
-    benchmark::DoNotOptimize(out.q.back());
-  }
-  s.counters["rhs_evaluations"] = static_cast<double>(out.stats.rhsEvaluations);
-  s.counters["realtime_factor"] = benchmark::Counter(2.0 * static_cast<double>(s.iterations()), benchmark::Counter::kIsRate);
+  timeRuns(s, out, [&] { simulateRk4(paperArm(), run.q0, V6::Zero(), input, o, out); });
 }
 void BM_CVODE_PaperRun(benchmark::State& s) {
   const PaperRun run = paperRuns()[4];
@@ -166,12 +171,7 @@ void BM_CVODE_PaperRun(benchmark::State& s) {
   o.relativeTolerance = 1e-8;
   o.absoluteTolerance = 1e-10;
   o.outputStep = 1e-2;
-  for (auto _ : s) {
-    simulateCvode(paperArm(), run.q0, V6::Zero(), input, o, out, input.discontinuities());
-    benchmark::DoNotOptimize(out.q.back());
-  }
-  s.counters["rhs_evaluations"] = static_cast<double>(out.stats.rhsEvaluations);
-  s.counters["realtime_factor"] = benchmark::Counter(2.0 * static_cast<double>(s.iterations()), benchmark::Counter::kIsRate);
+  timeRuns(s, out, [&] { simulateCvode(paperArm(), run.q0, V6::Zero(), input, o, out, input.discontinuities()); });
 }
 
 using StiffArm = Arm<2, 10>;
@@ -183,30 +183,26 @@ const StiffArm& stiffArm() {
   }();
   return arm;
 }
+const TorqueProfile<2>& stiffInput() {
+  static const auto input = TorqueProfile<2>::bangBang(Eigen::Vector2d(0.02, 0.02), 0.5, 1.0);
+  return input;
+}
 void BM_RK4_Stiff2x10(benchmark::State& s) {
-  const auto input = TorqueProfile<2>::bangBang(Eigen::Vector2d(0.02, 0.02), 0.5, 1.0);
   Trajectory<StiffArm> out;
   Rk4Options o;
   o.step = 2.5e-5;  // the step it needs to be stable (spectral radius ~8e4 1/s)
   o.outputStep = 1e-2;
-  for (auto _ : s) {
-    simulateRk4(stiffArm(), StiffArm::Vector::Zero(), StiffArm::Vector::Zero(), input, o, out);
-    benchmark::DoNotOptimize(out.q.back());
-  }
-  s.counters["rhs_evaluations"] = static_cast<double>(out.stats.rhsEvaluations);
+  timeRuns(s, out, [&] { simulateRk4(stiffArm(), StiffArm::Vector::Zero(), StiffArm::Vector::Zero(), stiffInput(), o, out); });
 }
 void BM_CVODE_Stiff2x10(benchmark::State& s) {
-  const auto input = TorqueProfile<2>::bangBang(Eigen::Vector2d(0.02, 0.02), 0.5, 1.0);
   Trajectory<StiffArm> out;
   CvodeOptions o;
   o.relativeTolerance = 1e-6;
   o.absoluteTolerance = 1e-9;
   o.outputStep = 1e-2;
-  for (auto _ : s) {
-    simulateCvode(stiffArm(), StiffArm::Vector::Zero(), StiffArm::Vector::Zero(), input, o, out, input.discontinuities());
-    benchmark::DoNotOptimize(out.q.back());
-  }
-  s.counters["rhs_evaluations"] = static_cast<double>(out.stats.rhsEvaluations);
+  timeRuns(s, out, [&] {
+    simulateCvode(stiffArm(), StiffArm::Vector::Zero(), StiffArm::Vector::Zero(), stiffInput(), o, out, stiffInput().discontinuities());
+  });
 }
 
 }  // namespace
