@@ -20,12 +20,13 @@ void timeLoop(benchmark::State& state, std::size_t poolSize, Body&& body) {
     i = (i + 1 == poolSize) ? 0 : i + 1;
   }
   const long after = flexlink::test::allocationCount();
-  state.counters["allocs_per_call"] =
-      benchmark::Counter(static_cast<double>(after - before) / static_cast<double>(state.iterations()));
+  state.counters["allocs_per_call"] = benchmark::Counter(static_cast<double>(after - before) /
+                                                         static_cast<double>(state.iterations()));
 }
 
 template <class Vector>
-std::vector<Vector> randomStates(int links, int size, double deflection, double rate, unsigned seed, std::size_t count = 256) {
+std::vector<Vector> randomStates(int links, int size, double deflection, double rate, unsigned seed,
+                                 std::size_t count = 256) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   std::vector<Vector> out;

@@ -43,21 +43,28 @@ const std::vector<V6>& qdPool() {
 }
 
 void BM_Inertia_2x2(benchmark::State& s) {
-  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(inertia(paperArm(), qPool()[i])); });
+  timeLoop(s, 256,
+           [&](std::size_t i) { benchmark::DoNotOptimize(inertia(paperArm(), qPool()[i])); });
 }
 void BM_Inertia_2x2_Explicit(benchmark::State& s) {
-  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(paperExplicit().inertia(qPool()[i])); });
+  timeLoop(s, 256,
+           [&](std::size_t i) { benchmark::DoNotOptimize(paperExplicit().inertia(qPool()[i])); });
 }
 void BM_Bias_2x2(benchmark::State& s) {
-  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(bias(paperArm(), qPool()[i], qdPool()[i])); });
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(bias(paperArm(), qPool()[i], qdPool()[i]));
+  });
 }
 void BM_Bias_2x2_Explicit(benchmark::State& s) {
-  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(paperExplicit().bias(qPool()[i], qdPool()[i])); });
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(paperExplicit().bias(qPool()[i], qdPool()[i]));
+  });
 }
 // h from B by central finite-difference Christoffel symbols (a general-purpose numeric route):
 // h = sum_k dB/dq_k qd qd_k - 1/2 [qd^T dB/dq_i qd]_i, 2N evaluations of B.
 template <class ArmT>
-typename ArmT::Vector finiteDifferenceBias(const ArmT& arm, const typename ArmT::Vector& q, const typename ArmT::Vector& qd) {
+typename ArmT::Vector finiteDifferenceBias(const ArmT& arm, const typename ArmT::Vector& q,
+                                           const typename ArmT::Vector& qd) {
   typename ArmT::Vector h = ArmT::Vector::Zero(arm.coordinates());
   for (int k = 0; k < arm.coordinates(); ++k) {
     typename ArmT::Vector qp = q, qm = q;
@@ -70,7 +77,9 @@ typename ArmT::Vector finiteDifferenceBias(const ArmT& arm, const typename ArmT:
   return h;
 }
 void BM_Bias_2x2_FiniteDifferenceChristoffel(benchmark::State& s) {
-  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(finiteDifferenceBias(paperArm(), qPool()[i], qdPool()[i])); });
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(finiteDifferenceBias(paperArm(), qPool()[i], qdPool()[i]));
+  });
 }
 // The floor of any forward dynamics that factorises B: a fixed-size 6x6 LLT and solve.
 void BM_CholeskySolve_6x6(benchmark::State& s) {
@@ -96,30 +105,41 @@ const std::vector<Arm33::Vector>& qd33() {
   return pool;
 }
 void BM_Bias_3x3(benchmark::State& s) {
-  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(bias(arm33(), q33()[i], qd33()[i])); });
+  timeLoop(s, 256,
+           [&](std::size_t i) { benchmark::DoNotOptimize(bias(arm33(), q33()[i], qd33()[i])); });
 }
 void BM_Bias_3x3_FiniteDifferenceChristoffel(benchmark::State& s) {
-  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(finiteDifferenceBias(arm33(), q33()[i], qd33()[i])); });
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(finiteDifferenceBias(arm33(), q33()[i], qd33()[i]));
+  });
 }
 void BM_Coriolis_2x2(benchmark::State& s) {
-  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(coriolisMatrix(paperArm(), qPool()[i], qdPool()[i])); });
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(coriolisMatrix(paperArm(), qPool()[i], qdPool()[i]));
+  });
 }
 void BM_ForwardDynamics_2x2(benchmark::State& s) {
   const Eigen::Vector2d u(0.1, -0.05);
   s.counters["N"] = 6;
-  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(forwardDynamics(paperArm(), qPool()[i], qdPool()[i], u)); });
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(forwardDynamics(paperArm(), qPool()[i], qdPool()[i], u));
+  });
 }
 void BM_ForwardDynamics_2x2_Explicit(benchmark::State& s) {
   const Eigen::Vector2d u(0.1, -0.05);
-  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(paperExplicit().forwardDynamics(qPool()[i], qdPool()[i], u)); });
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(paperExplicit().forwardDynamics(qPool()[i], qdPool()[i], u));
+  });
 }
 void BM_InverseDynamics_2x2(benchmark::State& s) {
   timeLoop(s, 256, [&](std::size_t i) {
-    benchmark::DoNotOptimize(inverseDynamics(paperArm(), qPool()[i], qdPool()[i], qdPool()[255 - i]));
+    benchmark::DoNotOptimize(
+        inverseDynamics(paperArm(), qPool()[i], qdPool()[i], qdPool()[255 - i]));
   });
 }
 void BM_TipJacobian_2x2(benchmark::State& s) {
-  timeLoop(s, 256, [&](std::size_t i) { benchmark::DoNotOptimize(tipJacobian(paperArm(), qPool()[i])); });
+  timeLoop(s, 256,
+           [&](std::size_t i) { benchmark::DoNotOptimize(tipJacobian(paperArm(), qPool()[i])); });
 }
 
 // Scaling of forward dynamics with N = n (1 + m), fixed sizes and Eigen::Dynamic.
@@ -131,7 +151,8 @@ void BM_ForwardDynamicsFixed(benchmark::State& s) {
   const auto qd = randomStates<typename A::Vector>(L, A::Traits::coordinates, 0.2, 1.0, 4);
   const typename A::JointVector u = A::JointVector::Constant(0.05);
   s.counters["N"] = A::Traits::coordinates;
-  timeLoop(s, q.size(), [&](std::size_t i) { benchmark::DoNotOptimize(forwardDynamics(arm, q[i], qd[i], u)); });
+  timeLoop(s, q.size(),
+           [&](std::size_t i) { benchmark::DoNotOptimize(forwardDynamics(arm, q[i], qd[i], u)); });
 }
 
 void BM_ForwardDynamicsDynamic(benchmark::State& s) {
@@ -141,7 +162,8 @@ void BM_ForwardDynamicsDynamic(benchmark::State& s) {
   const auto qd = randomStates<Eigen::VectorXd>(L, arm.coordinates(), 0.2, 1.0, 4);
   const Eigen::VectorXd u = Eigen::VectorXd::Constant(L, 0.05);
   s.counters["N"] = arm.coordinates();
-  timeLoop(s, q.size(), [&](std::size_t i) { benchmark::DoNotOptimize(forwardDynamics(arm, q[i], qd[i], u)); });
+  timeLoop(s, q.size(),
+           [&](std::size_t i) { benchmark::DoNotOptimize(forwardDynamics(arm, q[i], qd[i], u)); });
 }
 
 // Simulations: one full 2 s run per iteration.
@@ -152,7 +174,8 @@ void timeRuns(benchmark::State& s, Trajectory<ArmT>& out, Simulate&& simulateOnc
     benchmark::DoNotOptimize(out.q.back());
   }
   s.counters["rhs_evaluations"] = static_cast<double>(out.stats.rhsEvaluations);
-  s.counters["realtime_factor"] = benchmark::Counter(out.time.back() * static_cast<double>(s.iterations()), benchmark::Counter::kIsRate);
+  s.counters["realtime_factor"] = benchmark::Counter(
+      out.time.back() * static_cast<double>(s.iterations()), benchmark::Counter::kIsRate);
 }
 
 void BM_RK4_PaperRun(benchmark::State& s) {
@@ -171,7 +194,9 @@ void BM_CVODE_PaperRun(benchmark::State& s) {
   o.relativeTolerance = 1e-8;
   o.absoluteTolerance = 1e-10;
   o.outputStep = 1e-2;
-  timeRuns(s, out, [&] { simulateCvode(paperArm(), run.q0, V6::Zero(), input, o, out, input.discontinuities()); });
+  timeRuns(s, out, [&] {
+    simulateCvode(paperArm(), run.q0, V6::Zero(), input, o, out, input.discontinuities());
+  });
 }
 
 using StiffArm = Arm<2, 10>;
@@ -192,7 +217,10 @@ void BM_RK4_Stiff2x10(benchmark::State& s) {
   Rk4Options o;
   o.step = 2.5e-5;  // the step it needs to be stable (spectral radius ~8e4 1/s)
   o.outputStep = 1e-2;
-  timeRuns(s, out, [&] { simulateRk4(stiffArm(), StiffArm::Vector::Zero(), StiffArm::Vector::Zero(), stiffInput(), o, out); });
+  timeRuns(s, out, [&] {
+    simulateRk4(stiffArm(), StiffArm::Vector::Zero(), StiffArm::Vector::Zero(), stiffInput(), o,
+                out);
+  });
 }
 void BM_CVODE_Stiff2x10(benchmark::State& s) {
   Trajectory<StiffArm> out;
@@ -201,7 +229,8 @@ void BM_CVODE_Stiff2x10(benchmark::State& s) {
   o.absoluteTolerance = 1e-9;
   o.outputStep = 1e-2;
   timeRuns(s, out, [&] {
-    simulateCvode(stiffArm(), StiffArm::Vector::Zero(), StiffArm::Vector::Zero(), stiffInput(), o, out, stiffInput().discontinuities());
+    simulateCvode(stiffArm(), StiffArm::Vector::Zero(), StiffArm::Vector::Zero(), stiffInput(), o,
+                  out, stiffInput().discontinuities());
   });
 }
 
@@ -221,15 +250,18 @@ BENCHMARK(BM_ForwardDynamics_2x2_Explicit);
 BENCHMARK(BM_InverseDynamics_2x2);
 BENCHMARK(BM_TipJacobian_2x2);
 
-#define FLEXLINK_SCALING(L, M) BENCHMARK_TEMPLATE(BM_ForwardDynamicsFixed, L, M)->Name("BM_ForwardDynamics_" #L "x" #M);
-#define FLEXLINK_SCALING_ROW(L) FLEXLINK_SCALING(L, 1) FLEXLINK_SCALING(L, 2) FLEXLINK_SCALING(L, 3) FLEXLINK_SCALING(L, 4) FLEXLINK_SCALING(L, 5)
+#define FLEXLINK_SCALING(L, M) \
+  BENCHMARK_TEMPLATE(BM_ForwardDynamicsFixed, L, M)->Name("BM_ForwardDynamics_" #L "x" #M);
+#define FLEXLINK_SCALING_ROW(L) \
+  FLEXLINK_SCALING(L, 1)        \
+  FLEXLINK_SCALING(L, 2) FLEXLINK_SCALING(L, 3) FLEXLINK_SCALING(L, 4) FLEXLINK_SCALING(L, 5)
 FLEXLINK_SCALING_ROW(1)
-FLEXLINK_SCALING(2, 1) FLEXLINK_SCALING(2, 3) FLEXLINK_SCALING(2, 4) FLEXLINK_SCALING(2, 5)  // 2x2: above
-FLEXLINK_SCALING_ROW(3)
-FLEXLINK_SCALING_ROW(4)
-FLEXLINK_SCALING_ROW(5)
-FLEXLINK_SCALING_ROW(6)
-BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_2x2_Dynamic")->Args({2, 2});
+FLEXLINK_SCALING(2, 1)
+FLEXLINK_SCALING(2, 3) FLEXLINK_SCALING(2, 4) FLEXLINK_SCALING(2, 5)  // 2x2: above
+    FLEXLINK_SCALING_ROW(3) FLEXLINK_SCALING_ROW(4) FLEXLINK_SCALING_ROW(5) FLEXLINK_SCALING_ROW(6)
+        BENCHMARK(BM_ForwardDynamicsDynamic)
+            ->Name("BM_ForwardDynamics_2x2_Dynamic")
+            ->Args({2, 2});
 BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_4x3_Dynamic")->Args({4, 3});
 BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_6x5_Dynamic")->Args({6, 5});
 

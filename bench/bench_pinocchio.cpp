@@ -18,10 +18,13 @@ struct Planar6 {
   Planar6() {
     pinocchio::JointIndex parent = 0;
     for (int i = 0; i < 6; ++i) {
-      const pinocchio::SE3 placement(Eigen::Matrix3d::Identity(), Eigen::Vector3d(i == 0 ? 0.0 : 0.5, 0.0, 0.0));
-      parent = model.addJoint(parent, pinocchio::JointModelRZ(), placement, "joint" + std::to_string(i + 1));
+      const pinocchio::SE3 placement(Eigen::Matrix3d::Identity(),
+                                     Eigen::Vector3d(i == 0 ? 0.0 : 0.5, 0.0, 0.0));
+      parent = model.addJoint(parent, pinocchio::JointModelRZ(), placement,
+                              "joint" + std::to_string(i + 1));
       const double m = 0.1, l = 0.5;
-      const Eigen::Matrix3d rod = Eigen::Vector3d(1e-6, m * l * l / 12, m * l * l / 12).asDiagonal();
+      const Eigen::Matrix3d rod =
+          Eigen::Vector3d(1e-6, m * l * l / 12, m * l * l / 12).asDiagonal();
       model.appendBodyToJoint(parent, pinocchio::Inertia(m, Eigen::Vector3d(0.25, 0.0, 0.0), rod));
     }
     model.gravity.setZero();  // horizontal plane, as the flexible arm

@@ -54,7 +54,8 @@ TEST_CASE("general template equals the paper's explicit two-link model", "[arm][
 
 TEST_CASE("h equals the Christoffel formula on B by finite differences", "[arm]") {
   std::mt19937 rng(11);
-  const std::vector<std::vector<int>> shapes = {{1}, {3}, {2, 2}, {1, 3}, {2, 0, 2}, {2, 2, 2}, {1, 2, 1, 2}, {0, 0, 0, 0}};
+  const std::vector<std::vector<int>> shapes = {{1},       {3},       {2, 2},       {1, 3},
+                                                {2, 0, 2}, {2, 2, 2}, {1, 2, 1, 2}, {0, 0, 0, 0}};
   double worst = 0.0;
   for (const auto& modes : shapes) {
     const DynamicArm arm(randomArm(rng, modes));
@@ -64,7 +65,8 @@ TEST_CASE("h equals the Christoffel formula on B by finite differences", "[arm]"
       const Eigen::VectorXd qd = randomCoordinates<Eigen::VectorXd>(rng, n, N, 1.0);
       const Eigen::VectorXd h = bias(arm, q, qd);
       const Eigen::VectorXd reference = finiteDifferenceBias(arm, q, qd);
-      const double error = (h - reference).cwiseAbs().maxCoeff() / std::max(1.0, reference.cwiseAbs().maxCoeff());
+      const double error =
+          (h - reference).cwiseAbs().maxCoeff() / std::max(1.0, reference.cwiseAbs().maxCoeff());
       worst = std::max(worst, error);
       REQUIRE(error < 1e-7);
     }
@@ -96,7 +98,9 @@ TEST_CASE("B is twice the kinetic energy of a brute-force quadrature, to first o
         T += 0.5 * L.hubMass * (J * qd).squaredNorm();
         double alpha = qd.head(i + 1).sum();  // eq. (4)
         for (int k = 0; k < i; ++k) {
-          alpha += arm.tipSlopes().segment(arm.offset(k), arm.modes(k)).dot(qd.segment(arm.offset(k), arm.modes(k)));
+          alpha += arm.tipSlopes()
+                       .segment(arm.offset(k), arm.modes(k))
+                       .dot(qd.segment(arm.offset(k), arm.modes(k)));
         }
         T += 0.5 * L.hubInertia * alpha * alpha;
       }
@@ -121,7 +125,8 @@ TEST_CASE("B is twice the kinetic energy of a brute-force quadrature, to first o
       // first order: d/deps at eps = 0 of the exact energy equals that of 1/2 qd^T B qd
       const double eps = 1e-4;
       const double d1Exact = (bruteForce(at(eps), qd) - bruteForce(at(-eps), qd)) / (2 * eps);
-      const double d1Model = (kineticEnergy(arm, at(eps), qd) - kineticEnergy(arm, at(-eps), qd)) / (2 * eps);
+      const double d1Model =
+          (kineticEnergy(arm, at(eps), qd) - kineticEnergy(arm, at(-eps), qd)) / (2 * eps);
       const double e1 = std::abs(d1Exact - d1Model) / T0;
       worst0 = std::max(worst0, e0);
       worst1 = std::max(worst1, e1);
@@ -158,7 +163,8 @@ TEST_CASE("B is symmetric positive definite; Bdot - 2C is skew-symmetric; C qd =
       const Eigen::VectorXd h = bias(arm, q, qd), Cqd = C * qd;
       CHECK(relativeError(Cqd, h) < 1e-12);
       const double dt = 1e-6;
-      const Eigen::MatrixXd BdotFd = (inertia(arm, q + dt * qd) - inertia(arm, q - dt * qd)) / (2 * dt);
+      const Eigen::MatrixXd BdotFd =
+          (inertia(arm, q + dt * qd) - inertia(arm, q - dt * qd)) / (2 * dt);
       CHECK(relativeError(Bdot, BdotFd) < 1e-7);
     }
   }
@@ -175,11 +181,13 @@ TEST_CASE("zero modes give the textbook rigid two-link arm", "[arm][limits]") {
   std::mt19937 rng(1);
   for (int s = 0; s < 100; ++s) {
     using V = Arm<2, 0>::Vector;
-    const V q = randomCoordinates<V>(rng, 2, 2, 0.0), qd = randomCoordinates<V>(rng, 2, 2, 0.0) * 0.7;
+    const V q = randomCoordinates<V>(rng, 2, 2, 0.0),
+            qd = randomCoordinates<V>(rng, 2, 2, 0.0) * 0.7;
     const double c2 = std::cos(q(1)), s2 = std::sin(q(1));
     Eigen::Matrix2d B;
     B << a1 + 2 * a2 * c2, a3 + a2 * c2, a3 + a2 * c2, a3;
-    const Eigen::Vector2d h(-a2 * s2 * (2 * qd(0) * qd(1) + qd(1) * qd(1)), a2 * s2 * qd(0) * qd(0));
+    const Eigen::Vector2d h(-a2 * s2 * (2 * qd(0) * qd(1) + qd(1) * qd(1)),
+                            a2 * s2 * qd(0) * qd(0));
     Eigen::Matrix2d C;
     C << -a2 * s2 * qd(1), -a2 * s2 * (qd(0) + qd(1)), a2 * s2 * qd(0), 0.0;
     CHECK(relativeError(inertia(arm, q), B) < 1e-14);
@@ -205,7 +213,9 @@ TEST_CASE("one link: the classical one-link flexible arm", "[arm][limits]") {
   const auto B0 = inertia(arm, q0);
   CHECK(B0(0, 0) == Approx(0.1 + 0.1 * 0.25 / 3 + 0.1 * 0.25 + 0.0005).epsilon(1e-14));
   for (int j = 0; j < 3; ++j) {
-    CHECK(B0(0, 1 + j) == Approx(set.w()(j) + 0.1 * 0.5 * set.tipValue()(j) + 0.0005 * set.tipSlope()(j)).epsilon(1e-13));
+    CHECK(B0(0, 1 + j) ==
+          Approx(set.w()(j) + 0.1 * 0.5 * set.tipValue()(j) + 0.0005 * set.tipSlope()(j))
+              .epsilon(1e-13));
     for (int k = 0; k < 3; ++k) CHECK(std::abs(B0(1 + j, 1 + k) - (j == k ? 0.1 : 0.0)) < 1e-13);
   }
   for (int s = 0; s < 20; ++s) {  // B is constant and h vanishes to first order
@@ -257,7 +267,8 @@ TEST_CASE("exact boundary conditions give natural orthogonality at the reference
   for (int i = 0; i < 3; ++i) {
     const int o = arm.offset(i), m = arm.modes(i);
     const Eigen::MatrixXd block = B.block(o, o, m, m);
-    CHECK((block - arm.link(i).mass() * Eigen::MatrixXd::Identity(m, m)).cwiseAbs().maxCoeff() < 1e-13);
+    CHECK((block - arm.link(i).mass() * Eigen::MatrixXd::Identity(m, m)).cwiseAbs().maxCoeff() <
+          1e-13);
   }
   CHECK(arm.boundary(0).firstMoment != 0.0);
   CHECK(arm.boundary(2).firstMoment == 0.0);
@@ -283,7 +294,8 @@ TEST_CASE("K, D and Q are those of eq. (25) and (35)", "[arm]") {
   }
   CHECK(arm.damping()(0, 0) == 0.01);
   CHECK(arm.damping()(1, 1) == 0.02);
-  CHECK(arm.inputMatrix() == (Eigen::Matrix<double, 6, 2>() << 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0).finished());
+  CHECK(arm.inputMatrix() ==
+        (Eigen::Matrix<double, 6, 2>() << 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0).finished());
   arm.setDamping(Damping{{}, Damping::Structural::ModalRatio, 0.05});
   const int k = arm.offset(1) + 1;
   CHECK(arm.damping()(k, k) == Approx(2 * 0.05 * arm.modeSet(1)->omega()(1) * 0.1).epsilon(1e-14));
@@ -323,7 +335,8 @@ TEST_CASE("fixed-size and dynamic arms give the same numbers; per-link mode coun
     const Eigen::Vector2d u(0.3, -0.2);
     CHECK(relativeError(inertia(fixed, q), inertia(dynamic, qx)) < 1e-14);  // dense vs sparse table
     CHECK(relativeError(bias(fixed, q, qd), bias(dynamic, qx, qdx)) < 1e-13);
-    CHECK(relativeError(forwardDynamics(fixed, q, qd, u), forwardDynamics(dynamic, qx, qdx, Eigen::VectorXd(u))) < 1e-14);
+    CHECK(relativeError(forwardDynamics(fixed, q, qd, u),
+                        forwardDynamics(dynamic, qx, qdx, Eigen::VectorXd(u))) < 1e-14);
     CHECK((tipJacobian(fixed, q) - tipJacobian(dynamic, qx)).cwiseAbs().maxCoeff() == 0.0);
   }
   // Map and Ref inputs bind without copies and give the same result

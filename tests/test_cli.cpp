@@ -36,7 +36,8 @@ const fs::path& scratch() {
 
 Run run(const std::string& arguments) {
   const fs::path out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
-  const std::string command = std::string("'") + FLEXLINK_CLI + "' " + arguments + " > '" + out.string() + "' 2> '" + err.string() + "'";
+  const std::string command = std::string("'") + FLEXLINK_CLI + "' " + arguments + " > '" +
+                              out.string() + "' 2> '" + err.string() + "'";
   const int raw = std::system(command.c_str());
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
 }
@@ -117,7 +118,8 @@ TEST_CASE("flexlink modes --format json reproduces the paper's table", "[cli][pa
 
 TEST_CASE("flexlink simulate writes the CSV contract for every figure", "[cli][paper]") {
   const std::string expected =
-      "t,theta1,theta2,delta1_1,delta1_2,delta2_1,delta2_2,dtheta1,dtheta2,ddelta1_1,ddelta1_2,ddelta2_1,"
+      "t,theta1,theta2,delta1_1,delta1_2,delta2_1,delta2_2,dtheta1,dtheta2,ddelta1_1,ddelta1_2,"
+      "ddelta2_1,"
       "ddelta2_2,tip_x,tip_y,energy";
   for (const char* fig : {"fig5", "fig6", "fig7", "fig8", "fig9", "fig10"}) {
     const fs::path csv = scratch() / (std::string(fig) + ".csv");
@@ -126,18 +128,23 @@ TEST_CASE("flexlink simulate writes the CSV contract for every figure", "[cli][p
     REQUIRE(r.status == 0);
     CHECK(r.err.find("integrator rk4") != std::string::npos);
     CHECK(r.err.find("RHS evaluations") != std::string::npos);
-    CHECK(r.err.find(fig == std::string("fig5") || fig == std::string("fig6") ? "relative energy drift" : "energy change") != std::string::npos);
+    CHECK(r.err.find(fig == std::string("fig5") || fig == std::string("fig6")
+                         ? "relative energy drift"
+                         : "energy change") != std::string::npos);
     std::string header;
     const auto rows = readCsv(csv, header);
     CHECK(header == expected);
     REQUIRE(rows.size() == 2001);
     CHECK(rows.back()[0] == Approx(2.0));
     double drift = 0.0;
-    for (const auto& row : rows) drift = std::max(drift, std::abs(row[15] - rows[0][15]) / rows[0][15]);
+    for (const auto& row : rows)
+      drift = std::max(drift, std::abs(row[15] - rows[0][15]) / rows[0][15]);
     if (std::string(fig) == "fig5") CHECK(drift < 1e-5);
-    if (std::string(fig) == "fig6") CHECK(drift < 1e-4);  // the 29 Hz mode at 1 ms (see test_simulation)
+    if (std::string(fig) == "fig6")
+      CHECK(drift < 1e-4);  // the 29 Hz mode at 1 ms (see test_simulation)
     if (std::string(fig) == "fig7" || std::string(fig) == "fig8") {
-      for (std::size_t k = 1; k < rows.size(); ++k) CHECK(rows[k][15] <= rows[k - 1][15] * (1 + 1e-9));
+      for (std::size_t k = 1; k < rows.size(); ++k)
+        CHECK(rows[k][15] <= rows[k - 1][15] * (1 + 1e-9));
     }
   }
   // full double precision: round-trip of the initial state
@@ -145,8 +152,10 @@ TEST_CASE("flexlink simulate writes the CSV contract for every figure", "[cli][p
   const auto fig6 = readCsv(scratch() / "fig6.csv", header);
   CHECK(fig6[0][2] == 1.5707963267948966);
   // CVODE through the command line
-  const Run cv = run("simulate '" + kPaper + "' --scenario fig5 --integrator cvode --rtol 1e-10 --atol 1e-12 --duration 0.5 -o '" +
-                     (scratch() / "cv.csv").string() + "'");
+  const Run cv =
+      run("simulate '" + kPaper +
+          "' --scenario fig5 --integrator cvode --rtol 1e-10 --atol 1e-12 --duration 0.5 -o '" +
+          (scratch() / "cv.csv").string() + "'");
   CHECK(cv.status == 0);
   CHECK(cv.err.find("integrator cvode") != std::string::npos);
   CHECK(readCsv(scratch() / "cv.csv", header).size() == 501);
@@ -160,8 +169,8 @@ TEST_CASE("flexlink simulate writes the CSV contract for every figure", "[cli][p
 TEST_CASE("flexlink simulate --plot and modes --plot draw PNG and SVG files", "[cli][plots]") {
   for (const char* ext : {".png", ".svg"}) {
     const fs::path plot = scratch() / (std::string("fig9") + ext);
-    const Run r = run("simulate '" + kPaper + "' --scenario fig9 --duration 0.2 -o '" + (scratch() / "p.csv").string() +
-                      "' --plot '" + plot.string() + "'");
+    const Run r = run("simulate '" + kPaper + "' --scenario fig9 --duration 0.2 -o '" +
+                      (scratch() / "p.csv").string() + "' --plot '" + plot.string() + "'");
     INFO(r.err);
     CHECK(r.status == 0);
     CHECK(fs::file_size(plot) > 1000);
@@ -202,33 +211,50 @@ TEST_CASE("flexlink eval matches the library's B and h", "[cli]") {
   CHECK(j["energy"].get<double>() == Approx(flexlink::totalEnergy(arm, qv, qdv)).epsilon(1e-14));
   CHECK(j["tip"][0].get<double>() == Approx(flexlink::tipPosition(arm, qv)(0)).epsilon(1e-14));
   for (const char* key : {"q", "qd", "B", "h", "K", "D", "tip", "energy"}) CHECK(j.contains(key));
-  CHECK(run("eval '" + kPaper + "' --q " + q + " --qd " + qd + " --format table").out.find("B =") != std::string::npos);
+  CHECK(run("eval '" + kPaper + "' --q " + q + " --qd " + qd + " --format table").out.find("B =") !=
+        std::string::npos);
 }
 
-TEST_CASE("bad input: exit code 2, one message with line and key, no output touched", "[cli][errors]") {
-  expectBadInput("typo", paperArmWith("density: 0.2, rigidity", "densty: 0.2, rigidity"), "simulate",
-                 {"typo.yaml:5:", "links[0].densty", "unknown key"});
-  expectBadInput("missing", paperArmWith("density: 0.2, rigidity: 1.0, modes: 2, hub_mass: 1.0, hub_inertia: 0.1}\n  - {length: 0.5, density: 0.2, rigidity: 1.0,",
-                                         "density: 0.2, rigidity: 1.0, modes: 2, hub_mass: 1.0, hub_inertia: 0.1}\n  - {length: 0.5, density: 0.2,"),
+TEST_CASE("bad input: exit code 2, one message with line and key, no output touched",
+          "[cli][errors]") {
+  expectBadInput("typo", paperArmWith("density: 0.2, rigidity", "densty: 0.2, rigidity"),
+                 "simulate", {"typo.yaml:5:", "links[0].densty", "unknown key"});
+  expectBadInput("missing",
+                 paperArmWith("density: 0.2, rigidity: 1.0, modes: 2, hub_mass: 1.0, hub_inertia: "
+                              "0.1}\n  - {length: 0.5, density: 0.2, rigidity: 1.0,",
+                              "density: 0.2, rigidity: 1.0, modes: 2, hub_mass: 1.0, hub_inertia: "
+                              "0.1}\n  - {length: 0.5, density: 0.2,"),
                  "simulate", {"missing.yaml:6:", "links[1].rigidity", "missing required key"});
-  expectBadInput("type", paperArmWith("length: 0.5", "length: half"), "simulate", {"type.yaml:5:", "links[0].length", "expected a number"});
+  expectBadInput("type", paperArmWith("length: 0.5", "length: half"), "simulate",
+                 {"type.yaml:5:", "links[0].length", "expected a number"});
   expectBadInput("nonpositive", paperArmWith("length: 0.5", "length: -0.5"), "simulate",
                  {"nonpositive.yaml:5:", "links[0].length", "positive", "-0.5"});
   expectBadInput("negative", paperArmWith("hub_mass: 1.0", "hub_mass: -1"), "simulate",
                  {"negative.yaml:5:", "links[0].hub_mass", "non-negative"});
   expectBadInput("nonfinite", paperArmWith("rigidity: 1.0", "rigidity: .nan"), "simulate",
                  {"nonfinite.yaml:5:", "links[0].rigidity", "finite"});
-  expectBadInput("inf", paperArmWith("payload: {mass: 0.1", "payload: {mass: .inf"), "modes", {"inf.yaml:7:", "payload.mass", "finite"});
-  expectBadInput("length", paperArmWith("q: [0, 0, 0, 0, 0.1, 0.002]", "q: [0, 0, 0, 0, 0.1]"), "simulate",
+  expectBadInput("inf", paperArmWith("payload: {mass: 0.1", "payload: {mass: .inf"), "modes",
+                 {"inf.yaml:7:", "payload.mass", "finite"});
+  expectBadInput("length", paperArmWith("q: [0, 0, 0, 0, 0.1, 0.002]", "q: [0, 0, 0, 0, 0.1]"),
+                 "simulate",
                  {"length.yaml:14:", "scenarios.fig5.initial.q", "expected 6 numbers, got 5"});
-  expectBadInput("integrator", paperArmWith("integrator: {type: rk4, step: 0.001}\n    duration: 2.0\n    output_step: 0.001\n  fig6",
-                                            "integrator: {type: euler, step: 0.001}\n    duration: 2.0\n    output_step: 0.001\n  fig6"),
-                 "simulate", {"integrator.yaml:15:", "scenarios.fig5.integrator.type", "rk4", "euler"});
-  expectBadInput("malformed", paperArmWith("links:", "links: [\n"), "simulate", {"malformed.yaml:", "malformed YAML"});
-  expectBadInput("scenario", slurp(kPaper), "simulate", {"unknown scenario 'nope'", "fig5"}, "--scenario nope");
-  expectBadInput("cliintegrator", slurp(kPaper), "simulate", {"--integrator", "euler"}, "--integrator euler");
-  expectBadInput("torque", paperArmWith("amplitude: [0.2, 0.2], switch_time: 0.5", "amplitude: [0.2], switch_time: 0.5"), "simulate",
-                 {"torque.yaml:", "scenarios.fig9.torque.amplitude", "expected 2 numbers"});
+  expectBadInput(
+      "integrator",
+      paperArmWith(
+          "integrator: {type: rk4, step: 0.001}\n    duration: 2.0\n    output_step: 0.001\n  fig6",
+          "integrator: {type: euler, step: 0.001}\n    duration: 2.0\n    output_step: 0.001\n  "
+          "fig6"),
+      "simulate", {"integrator.yaml:15:", "scenarios.fig5.integrator.type", "rk4", "euler"});
+  expectBadInput("malformed", paperArmWith("links:", "links: [\n"), "simulate",
+                 {"malformed.yaml:", "malformed YAML"});
+  expectBadInput("scenario", slurp(kPaper), "simulate", {"unknown scenario 'nope'", "fig5"},
+                 "--scenario nope");
+  expectBadInput("cliintegrator", slurp(kPaper), "simulate", {"--integrator", "euler"},
+                 "--integrator euler");
+  expectBadInput(
+      "torque",
+      paperArmWith("amplitude: [0.2, 0.2], switch_time: 0.5", "amplitude: [0.2], switch_time: 0.5"),
+      "simulate", {"torque.yaml:", "scenarios.fig9.torque.amplitude", "expected 2 numbers"});
 }
 
 TEST_CASE("help, version and usage errors", "[cli]") {
@@ -249,9 +275,11 @@ TEST_CASE("help, version and usage errors", "[cli]") {
   CHECK(run("eval '" + kPaper + "' --q 1,2 --qd 1,2").status == 2);
   // a failure during a run: exit 1, the samples up to then kept
   const fs::path yaml = scratch() / "unstable.yaml";
-  std::ofstream(yaml) << "links:\n  - {length: 0.5, density: 0.2, rigidity: 1.0, modes: 10, hub_inertia: 0.1}\n"
-                         "payload: {mass: 0.1}\nscenarios:\n  blowup:\n    initial: {q: [0, 0.01, 0, 0, 0, 0, 0, 0, 0, 0, 0]}\n"
-                         "    integrator: {type: rk4, step: 0.001}\n";
+  std::ofstream(yaml)
+      << "links:\n  - {length: 0.5, density: 0.2, rigidity: 1.0, modes: 10, hub_inertia: 0.1}\n"
+         "payload: {mass: 0.1}\nscenarios:\n  blowup:\n    initial: {q: [0, 0.01, 0, 0, 0, 0, 0, "
+         "0, 0, 0, 0]}\n"
+         "    integrator: {type: rk4, step: 0.001}\n";
   const fs::path csv = scratch() / "unstable.csv";
   const Run r = run("simulate '" + yaml.string() + "' -o '" + csv.string() + "'");
   INFO(r.err);

@@ -1,12 +1,12 @@
 // Explicit instantiation of every class template and of the algorithms for a few sizes, so
 // that every member compiles (this file is built as C++17 and as C++20).
+#include <catch2/catch.hpp>
+
 #include "flexlink/flexlink.hpp"
 #include "flexlink/simulate/inputs.hpp"
 #include "flexlink/simulate/paper_runs.hpp"
 #include "flexlink/simulate/rk4.hpp"
 #include "flexlink/simulate/trajectory.hpp"
-
-#include <catch2/catch.hpp>
 
 namespace flexlink {
 template class ModeSet<1>;
@@ -23,12 +23,19 @@ template struct Trajectory<DynamicArm>;
 
 using A22 = Arm<2, 2>;
 template A22::Matrix inertia(const A22&, const Eigen::MatrixBase<A22::Vector>&) noexcept;
-template A22::Vector bias(const A22&, const Eigen::MatrixBase<A22::Vector>&, const Eigen::MatrixBase<A22::Vector>&) noexcept;
-template A22::Matrix coriolisMatrix(const A22&, const Eigen::MatrixBase<A22::Vector>&, const Eigen::MatrixBase<A22::Vector>&) noexcept;
-template A22::Vector forwardDynamics(const A22&, const Eigen::MatrixBase<A22::Vector>&, const Eigen::MatrixBase<A22::Vector>&, const Eigen::MatrixBase<Eigen::Vector2d>&) noexcept;
-template A22::Traits::TipJacobian tipJacobian(const A22&, const Eigen::MatrixBase<A22::Vector>&) noexcept;
-template DynamicArm::Matrix inertia(const DynamicArm&, const Eigen::MatrixBase<Eigen::VectorXd>&) noexcept;
-template DynamicArm::Vector bias(const DynamicArm&, const Eigen::MatrixBase<Eigen::VectorXd>&, const Eigen::MatrixBase<Eigen::VectorXd>&) noexcept;
+template A22::Vector bias(const A22&, const Eigen::MatrixBase<A22::Vector>&,
+                          const Eigen::MatrixBase<A22::Vector>&) noexcept;
+template A22::Matrix coriolisMatrix(const A22&, const Eigen::MatrixBase<A22::Vector>&,
+                                    const Eigen::MatrixBase<A22::Vector>&) noexcept;
+template A22::Vector forwardDynamics(const A22&, const Eigen::MatrixBase<A22::Vector>&,
+                                     const Eigen::MatrixBase<A22::Vector>&,
+                                     const Eigen::MatrixBase<Eigen::Vector2d>&) noexcept;
+template A22::Traits::TipJacobian tipJacobian(const A22&,
+                                              const Eigen::MatrixBase<A22::Vector>&) noexcept;
+template DynamicArm::Matrix inertia(const DynamicArm&,
+                                    const Eigen::MatrixBase<Eigen::VectorXd>&) noexcept;
+template DynamicArm::Vector bias(const DynamicArm&, const Eigen::MatrixBase<Eigen::VectorXd>&,
+                                 const Eigen::MatrixBase<Eigen::VectorXd>&) noexcept;
 }  // namespace flexlink
 
 TEST_CASE("templates instantiate under this language standard", "[build]") {

@@ -36,7 +36,8 @@ TEST_CASE("tip and point Jacobians equal finite differences of the positions", "
           Eigen::VectorXd qp = q, qm = q;
           qp(k) += h;
           qm(k) -= h;
-          const Eigen::Vector2d fd = (pointPosition(arm, i, x, qp) - pointPosition(arm, i, x, qm)) / (2 * h);
+          const Eigen::Vector2d fd =
+              (pointPosition(arm, i, x, qp) - pointPosition(arm, i, x, qm)) / (2 * h);
           REQUIRE((Jp.col(k) - fd).cwiseAbs().maxCoeff() < 1e-7);
         }
       }
@@ -64,6 +65,7 @@ TEST_CASE("positions follow eqs. (1)-(3) on the paper's arm", "[kinematics][pape
   const auto& set1 = *arm.modeSet(0);
   const auto joints = jointPositions(arm, q);
   CHECK(joints(1, 1) == Approx(0.1 * set1.tipValue()(0)).epsilon(1e-14));
-  CHECK(joints(1, 2) == Approx(0.1 * set1.tipValue()(0) + 0.5 * 0.1 * set1.tipSlope()(0)).epsilon(1e-14));
+  CHECK(joints(1, 2) ==
+        Approx(0.1 * set1.tipValue()(0) + 0.5 * 0.1 * set1.tipSlope()(0)).epsilon(1e-14));
   CHECK(joints(0, 2) == Approx(1.0).epsilon(1e-15));  // E_1 = I + y' S is linear: no shortening
 }

@@ -154,7 +154,8 @@ TEST_CASE("the node of phi_22 moves toward the tip as the payload grows", "[mode
     double change = 0.0;
     for (int k = 1; k <= 50; ++k) {
       const double x = 0.5 * k / 50;
-      change = std::max(change, std::abs(a.shape(mode).value(x) / ta - b.shape(mode).value(x) / tb));
+      change =
+          std::max(change, std::abs(a.shape(mode).value(x) / ta - b.shape(mode).value(x) / tb));
     }
     return change;
   };
@@ -165,13 +166,11 @@ TEST_CASE("the node of phi_22 moves toward the tip as the payload grows", "[mode
   CHECK(link2Change > 10 * link1Change);
 }
 
-TEST_CASE("20 modes are orthogonal in the boundary-weighted product and K is diagonal",
-          "[modes]") {
+TEST_CASE("20 modes are orthogonal in the boundary-weighted product and K is diagonal", "[modes]") {
   const BeamProperties beam{0.8, 0.3, 2.5};
   const double m = beam.mass(), l = beam.length;
-  const TipBody tips[] = {{0.0, 0.0, 0.0},
-                          {1e3 * m, 1e3 * m * l * l, 0.0},
-                          {5.0 * m, 2.0 * m * l * l, 1.5 * m * l}};
+  const TipBody tips[] = {
+      {0.0, 0.0, 0.0}, {1e3 * m, 1e3 * m * l * l, 0.0}, {5.0 * m, 2.0 * m * l * l, 1.5 * m * l}};
   double worst = 0.0;
   for (const TipBody& tip : tips) {
     const DynamicModeSet set(beam, tip, 20);
@@ -221,8 +220,8 @@ TEST_CASE("no root is skipped or repeated: grid sign changes and finite elements
 }
 
 TEST_CASE("for MD = 0 the determinant has the roots of the paper's eq. (22)", "[modes]") {
-  const DimensionlessTip tips[] = {{1.2 / 0.1, 0.1338 / 0.0125, 0.0}, {0.0, 0.0, 0.0}, {2.0, 0.0, 0.0},
-                                   {0.0, 3.0, 0.0}};
+  const DimensionlessTip tips[] = {
+      {1.2 / 0.1, 0.1338 / 0.0125, 0.0}, {0.0, 0.0, 0.0}, {2.0, 0.0, 0.0}, {0.0, 3.0, 0.0}};
   for (const auto& tip : tips) {
     const std::vector<double> roots = frequencyRoots(6, tip);
     for (double s : roots) {
@@ -254,8 +253,8 @@ TEST_CASE("high modes satisfy the boundary conditions without cancellation", "[m
     const double scale = std::pow(set.beta()(j), 3);  // size of phi''' for a unit shape
     CHECK(std::abs(base[0]) < 1e-12);
     CHECK(std::abs(base[1]) < 1e-12 * set.beta()(j));
-    CHECK(std::abs(beam.rigidity * end[2] - w2 * (tip.inertia * end[1] + tip.firstMoment * end[0])) <
-          1e-9 * scale);
+    CHECK(std::abs(beam.rigidity * end[2] -
+                   w2 * (tip.inertia * end[1] + tip.firstMoment * end[0])) < 1e-9 * scale);
     CHECK(std::abs(beam.rigidity * end[3] + w2 * (tip.mass * end[0] + tip.firstMoment * end[1])) <
           1e-9 * scale);
   }

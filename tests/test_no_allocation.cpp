@@ -39,7 +39,8 @@ void checkArm(const ArmT& arm) {
   CHECK(allocationsDuring([&] { sink += inverseDynamics(arm, q, qd, qd).sum(); }) == 0);
   CHECK(allocationsDuring([&] { sink += totalEnergy(arm, q, qd); }) == 0);
   CHECK(allocationsDuring([&] { sink += tipJacobian(arm, q).sum(); }) == 0);
-  CHECK(allocationsDuring([&] { sink += tipPosition(arm, q).sum() + tipOrientation(arm, q); }) == 0);
+  CHECK(allocationsDuring([&] { sink += tipPosition(arm, q).sum() + tipOrientation(arm, q); }) ==
+        0);
   CHECK(allocationsDuring([&] { sink += tipVelocity(arm, q, qd).sum(); }) == 0);
   CHECK(allocationsDuring([&] { sink += jointPositions(arm, q).sum(); }) == 0);
   CHECK(allocationsDuring([&] { sink += tipDeflections(arm, q).sum(); }) == 0);
@@ -56,7 +57,9 @@ void checkArm(const ArmT& arm) {
   V qs = q, qds = qd;
   JV held;
   const auto profile = TorqueProfile<ArmT::Traits::links>::bangBang(JV::Constant(0.2), 0.5, 1.0);
-  auto controller = [](double, const V& x, const V&) { return JV(-x.template head<ArmT::Traits::links>()); };
+  auto controller = [](double, const V& x, const V&) {
+    return JV(-x.template head<ArmT::Traits::links>());
+  };
   CHECK(allocationsDuring([&] { rk4Step(arm, 0.0, 1e-3, qs, qds, profile, held, true); }) == 0);
   CHECK(allocationsDuring([&] { rk4Step(arm, 0.0, 1e-3, qs, qds, controller, held, false); }) == 0);
   CHECK(std::isfinite(sink));
@@ -82,6 +85,7 @@ TEST_CASE("evaluation functions allocate nothing for fixed sizes", "[realtime]")
   const TwoLinkExplicitModel paper(arm);
   const Arm<2, 2>::Vector q = Arm<2, 2>::Vector::Constant(0.05);
   double sink = 0.0;
-  CHECK(allocationsDuring([&] { sink += paper.forwardDynamics(q, q, Eigen::Vector2d(0.1, 0.1)).sum(); }) == 0);
+  CHECK(allocationsDuring(
+            [&] { sink += paper.forwardDynamics(q, q, Eigen::Vector2d(0.1, 0.1)).sum(); }) == 0);
   CHECK(std::isfinite(sink));
 }

@@ -32,7 +32,8 @@ const std::map<std::string, RunResult>& paperResults() {
       const PaperArm arm = armFor(run);
       const auto input = run.input();
       RunResult r;
-      for (auto [dt, target] : {std::pair{1e-3, &r.rk4}, {5e-4, &r.rk4Half}, {2.5e-4, &r.rk4Quarter}}) {
+      for (auto [dt, target] :
+           {std::pair{1e-3, &r.rk4}, {5e-4, &r.rk4Half}, {2.5e-4, &r.rk4Quarter}}) {
         Rk4Options o;
         o.step = dt;
         o.outputStep = 1e-3;
@@ -52,12 +53,14 @@ const std::map<std::string, RunResult>& paperResults() {
 
 double maxDifference(const Trajectory<PaperArm>& a, const Trajectory<PaperArm>& b) {
   double worst = 0.0;
-  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k) worst = std::max(worst, (a.q[k] - b.q[k]).cwiseAbs().maxCoeff());
+  for (std::size_t k = 0; k < std::min(a.size(), b.size()); ++k)
+    worst = std::max(worst, (a.q[k] - b.q[k]).cwiseAbs().maxCoeff());
   return worst;
 }
 
 // Largest |delta| of link i's coordinates over samples with t in [from, to].
-double deflectionAmplitude(const Trajectory<PaperArm>& tr, int link, double from = 0.0, double to = 1e9) {
+double deflectionAmplitude(const Trajectory<PaperArm>& tr, int link, double from = 0.0,
+                           double to = 1e9) {
   double worst = 0.0;
   for (std::size_t k = 0; k < tr.size(); ++k) {
     if (tr.time[k] < from || tr.time[k] > to) continue;
@@ -75,7 +78,8 @@ TEST_CASE("Fig. 5: strong vibration coupling from link 2 to link 1", "[simulatio
   CHECK(link1 > 0.3 * link2);  // link 1 starts undeformed and reaches ~ link 2's amplitude
 }
 
-TEST_CASE("Fig. 6: link-2 deflections about two orders of magnitude below link 1's", "[simulation][paper]") {
+TEST_CASE("Fig. 6: link-2 deflections about two orders of magnitude below link 1's",
+          "[simulation][paper]") {
   const auto& r = paperResults().at("fig6");
   const double ratio = deflectionAmplitude(r.rk4, 1) / deflectionAmplitude(r.rk4, 0);
   INFO("max |delta_2j| / max |delta_1j| = " << ratio);
@@ -83,42 +87,53 @@ TEST_CASE("Fig. 6: link-2 deflections about two orders of magnitude below link 1
   CHECK(ratio < 5e-2);
 }
 
-TEST_CASE("Figs. 7-8: damping makes vibrations decay and leaves a net bias", "[simulation][paper]") {
+TEST_CASE("Figs. 7-8: damping makes vibrations decay and leaves a net bias",
+          "[simulation][paper]") {
   for (const char* name : {"fig7", "fig8"}) {
     const auto& damped = paperResults().at(name);
     const auto& free = paperResults().at(std::string(name) == "fig7" ? "fig5" : "fig6");
-    const double early = std::max(deflectionAmplitude(damped.rk4, 0, 0.0, 0.5), deflectionAmplitude(damped.rk4, 1, 0.0, 0.5));
-    const double late = std::max(deflectionAmplitude(damped.rk4, 0, 1.5, 2.0), deflectionAmplitude(damped.rk4, 1, 1.5, 2.0));
-    const double lateFree = std::max(deflectionAmplitude(free.rk4, 0, 1.5, 2.0), deflectionAmplitude(free.rk4, 1, 1.5, 2.0));
+    const double early = std::max(deflectionAmplitude(damped.rk4, 0, 0.0, 0.5),
+                                  deflectionAmplitude(damped.rk4, 1, 0.0, 0.5));
+    const double late = std::max(deflectionAmplitude(damped.rk4, 0, 1.5, 2.0),
+                                 deflectionAmplitude(damped.rk4, 1, 1.5, 2.0));
+    const double lateFree = std::max(deflectionAmplitude(free.rk4, 0, 1.5, 2.0),
+                                     deflectionAmplitude(free.rk4, 1, 1.5, 2.0));
     const V& initial = damped.rk4.q.front();
     const V& final = damped.rk4.q.back();
-    INFO(name << ": early " << early << ", late " << late << " (undamped late " << lateFree << "), final q "
-              << final.transpose());
+    INFO(name << ": early " << early << ", late " << late << " (undamped late " << lateFree
+              << "), final q " << final.transpose());
     CHECK(late < 0.05 * early);
     CHECK(late < 0.05 * lateFree);
     CHECK((final.head<2>() - initial.head<2>()).cwiseAbs().maxCoeff() > 5e-3);  // net bias
-    CHECK(damped.rk4.qd.back().cwiseAbs().maxCoeff() < 0.05 * (final.head<2>() - initial.head<2>()).cwiseAbs().maxCoeff() + 1e-3);
+    CHECK(damped.rk4.qd.back().cwiseAbs().maxCoeff() <
+          0.05 * (final.head<2>() - initial.head<2>()).cwiseAbs().maxCoeff() + 1e-3);
   }
 }
 
-TEST_CASE("Figs. 9-10: bang-bang input excites coupled vibrations that damping smooths", "[simulation][paper]") {
+TEST_CASE("Figs. 9-10: bang-bang input excites coupled vibrations that damping smooths",
+          "[simulation][paper]") {
   const auto& free = paperResults().at("fig9");
   const auto& damped = paperResults().at("fig10");
   const double link1 = deflectionAmplitude(free.rk4, 0), link2 = deflectionAmplitude(free.rk4, 1);
   INFO("fig9 max |delta_1j| = " << link1 << ", |delta_2j| = " << link2);
   CHECK(link1 > 0.1);   // large compared with the 0.1 initial deformations of Figs. 5-6
   CHECK(link2 > 0.01);  // both links vibrate
-  const double residualFree = std::max(deflectionAmplitude(free.rk4, 0, 1.5, 2.0), deflectionAmplitude(free.rk4, 1, 1.5, 2.0));
-  const double residualDamped = std::max(deflectionAmplitude(damped.rk4, 0, 1.5, 2.0), deflectionAmplitude(damped.rk4, 1, 1.5, 2.0));
-  INFO("residual vibration after the input: " << residualFree << " undamped, " << residualDamped << " damped");
+  const double residualFree = std::max(deflectionAmplitude(free.rk4, 0, 1.5, 2.0),
+                                       deflectionAmplitude(free.rk4, 1, 1.5, 2.0));
+  const double residualDamped = std::max(deflectionAmplitude(damped.rk4, 0, 1.5, 2.0),
+                                         deflectionAmplitude(damped.rk4, 1, 1.5, 2.0));
+  INFO("residual vibration after the input: " << residualFree << " undamped, " << residualDamped
+                                              << " damped");
   CHECK(residualDamped < 0.1 * residualFree);
 }
 
 TEST_CASE("undamped free motion conserves energy", "[simulation][energy]") {
   const auto& fig5 = paperResults().at("fig5");
   const auto& fig6 = paperResults().at("fig6");
-  WARN("RK4 1 ms energy drift: fig5 " << fig5.rk4.relativeEnergyDrift() << ", fig6 " << fig6.rk4.relativeEnergyDrift()
-       << "; 0.5 ms: " << fig5.rk4Half.relativeEnergyDrift() << ", " << fig6.rk4Half.relativeEnergyDrift());
+  WARN("RK4 1 ms energy drift: fig5 " << fig5.rk4.relativeEnergyDrift() << ", fig6 "
+                                      << fig6.rk4.relativeEnergyDrift()
+                                      << "; 0.5 ms: " << fig5.rk4Half.relativeEnergyDrift() << ", "
+                                      << fig6.rk4Half.relativeEnergyDrift());
   CHECK(fig5.rk4.relativeEnergyDrift() < 1e-5);
   // fig6 excites the 29 Hz coupled mode: RK4 at 1 ms loses 5.8e-5 of the energy, as
   // |R(i w dt)|^2 = 1 - (w dt)^6 / 72 predicts; halving dt gains the expected ~2^5-2^6.
@@ -141,13 +156,16 @@ TEST_CASE("undamped free motion conserves energy", "[simulation][energy]") {
   // after the bang-bang input stops (t >= 1 s) energy is constant again
   const auto& fig9 = paperResults().at("fig9").cvode;
   const double atStop = fig9.energy[1000];
-  for (std::size_t k = 1000; k < fig9.size(); ++k) CHECK(std::abs(fig9.energy[k] - atStop) < 1e-8 * atStop);
+  for (std::size_t k = 1000; k < fig9.size(); ++k)
+    CHECK(std::abs(fig9.energy[k] - atStop) < 1e-8 * atStop);
 }
 
-TEST_CASE("with damping and input the power balance dE/dt = -qd^T D qd + u^T qd holds", "[simulation][energy]") {
+TEST_CASE("with damping and input the power balance dE/dt = -qd^T D qd + u^T qd holds",
+          "[simulation][energy]") {
   for (const char* name : {"fig7", "fig9", "fig10"}) {
     const PaperRun run = [&] {
-      for (const auto& r : paperRuns()) if (r.name == name) return r;
+      for (const auto& r : paperRuns())
+        if (r.name == name) return r;
       return paperRuns().front();
     }();
     const PaperArm arm = armFor(run);
@@ -174,7 +192,8 @@ TEST_CASE("RK4 converges to CVODE at fourth order on the paper's runs", "[simula
   for (const auto& [name, r] : paperResults()) {
     const double e1 = maxDifference(r.rk4, r.cvode), e2 = maxDifference(r.rk4Half, r.cvode),
                  e4 = maxDifference(r.rk4Quarter, r.cvode);
-    WARN(name << ": max |q_rk4 - q_cvode| at 1 ms " << e1 << ", 0.5 ms " << e2 << ", 0.25 ms " << e4);
+    WARN(name << ": max |q_rk4 - q_cvode| at 1 ms " << e1 << ", 0.5 ms " << e2 << ", 0.25 ms "
+              << e4);
     CHECK(e1 < 2e-4);
     CHECK(e4 < 1e-6);
     if (e2 > 1e-9) CHECK(e1 / e2 > 10.0);  // 2^4 = 16 for a fourth-order method
@@ -205,16 +224,19 @@ TEST_CASE("a stiff arm: CVODE BDF needs far fewer evaluations than RK4", "[simul
   simulateCvode(arm, SV::Zero(), SV::Zero(), input, loose, bdf, input.discontinuities());
   auto error = [&](const Trajectory<Arm<2, 10>>& tr) {
     double worst = 0.0;
-    for (std::size_t k = 0; k < tr.size(); ++k) worst = std::max(worst, (tr.q[k] - reference.q[k]).cwiseAbs().maxCoeff());
+    for (std::size_t k = 0; k < tr.size(); ++k)
+      worst = std::max(worst, (tr.q[k] - reference.q[k]).cwiseAbs().maxCoeff());
     return worst;
   };
   Rk4Options o;
   o.step = 2.5e-5;  // |lambda_max| dt = 2.0 < 2.78: stable
   o.outputStep = 1e-3;
   simulateRk4(arm, SV::Zero(), SV::Zero(), input, o, rk4);
-  WARN("stiff 2x10: BDF rtol 1e-6: " << bdf.stats.rhsEvaluations << " RHS evaluations (" << bdf.stats.steps
-       << " steps, " << bdf.stats.jacobianEvaluations << " Jacobians), max error " << error(bdf)
-       << "; RK4 at 25 us: " << rk4.stats.rhsEvaluations << " RHS evaluations, max error " << error(rk4));
+  WARN("stiff 2x10: BDF rtol 1e-6: " << bdf.stats.rhsEvaluations << " RHS evaluations ("
+                                     << bdf.stats.steps << " steps, "
+                                     << bdf.stats.jacobianEvaluations << " Jacobians), max error "
+                                     << error(bdf) << "; RK4 at 25 us: " << rk4.stats.rhsEvaluations
+                                     << " RHS evaluations, max error " << error(rk4));
   CHECK(error(bdf) < 1e-5);
   CHECK(error(rk4) < 1e-5);
   CHECK(bdf.stats.rhsEvaluations * 5 < rk4.stats.rhsEvaluations);
@@ -224,7 +246,8 @@ TEST_CASE("a stiff arm: CVODE BDF needs far fewer evaluations than RK4", "[simul
   CHECK(unstable.size() >= 1);  // the samples before the blow-up are kept
 }
 
-TEST_CASE("CVODE failures surface as IntegrationError with the time reached", "[simulation][errors]") {
+TEST_CASE("CVODE failures surface as IntegrationError with the time reached",
+          "[simulation][errors]") {
   const PaperRun run = paperRuns()[0];
   const PaperArm arm = armFor(run);
   Trajectory<PaperArm> tr;
@@ -248,16 +271,21 @@ TEST_CASE("CVODE failures surface as IntegrationError with the time reached", "[
     return Eigen::Vector2d(t > 0.3 ? NAN : 0.0, 0.0);
   };
   Trajectory<PaperArm> rk;
-  CHECK_THROWS_WITH(simulateRk4(arm, run.q0, V::Zero(), broken, Rk4Options{}, rk), Catch::Contains("non-finite") && Catch::Contains("0.30"));
+  CHECK_THROWS_WITH(simulateRk4(arm, run.q0, V::Zero(), broken, Rk4Options{}, rk),
+                    Catch::Contains("non-finite") && Catch::Contains("0.30"));
   CHECK(rk.time.back() == Approx(0.301).margin(1e-9));  // the last finite sample
   Trajectory<PaperArm> cv;
-  CHECK_THROWS_AS(simulateCvode(arm, run.q0, V::Zero(), broken, CvodeOptions{}, cv), IntegrationError);
+  CHECK_THROWS_AS(simulateCvode(arm, run.q0, V::Zero(), broken, CvodeOptions{}, cv),
+                  IntegrationError);
   CHECK(cv.time.back() <= 0.301);
   CHECK(cv.time.back() >= 0.29);
-  CHECK_THROWS_AS(simulateRk4(arm, Eigen::VectorXd::Zero(5), V::Zero(), ZeroTorque<2>{}, Rk4Options{}, rk), DimensionMismatch);
+  CHECK_THROWS_AS(
+      simulateRk4(arm, Eigen::VectorXd::Zero(5), V::Zero(), ZeroTorque<2>{}, Rk4Options{}, rk),
+      DimensionMismatch);
 }
 
-TEST_CASE("a joint PD controller with tip-deflection feedback runs in the loop", "[simulation][control]") {
+TEST_CASE("a joint PD controller with tip-deflection feedback runs in the loop",
+          "[simulation][control]") {
   ArmParameters p = deLucaSiciliano1991Arm();
   p.damping = Damping{{}, Damping::Structural::SqrtStiffness, 0.1};
   const PaperArm arm(p);
@@ -267,7 +295,8 @@ TEST_CASE("a joint PD controller with tip-deflection feedback runs in the loop",
     return [&arm, &target, kf](double, const V& q, const V& qd) {
       const Eigen::Vector2d deflectionRate(arm.tipValues().segment<2>(2).dot(qd.segment<2>(2)),
                                            arm.tipValues().segment<2>(4).dot(qd.segment<2>(4)));
-      return Eigen::Vector2d(2.0 * (target - q.head<2>()) - 0.4 * qd.head<2>() - kf * deflectionRate);
+      return Eigen::Vector2d(2.0 * (target - q.head<2>()) - 0.4 * qd.head<2>() -
+                             kf * deflectionRate);
     };
   };
   Trajectory<PaperArm> tr, plain;
@@ -295,7 +324,8 @@ TEST_CASE("torque profiles", "[simulation][inputs]") {
   CHECK(bang(0.4999)(1) == -0.1);
   CHECK(bang(0.5)(0) == -0.2);
   CHECK(bang(1.0)(0) == 0.0);
-  const auto table = P::table({0.0, 1.0, 2.0}, {Eigen::Vector2d(1, 2), Eigen::Vector2d(3, 4), Eigen::Vector2d(0, 0)});
+  const auto table = P::table(
+      {0.0, 1.0, 2.0}, {Eigen::Vector2d(1, 2), Eigen::Vector2d(3, 4), Eigen::Vector2d(0, 0)});
   CHECK(table(-0.1)(0) == 0.0);
   CHECK(table(0.5)(1) == 2.0);
   CHECK(table(1.0)(0) == 3.0);
@@ -303,7 +333,8 @@ TEST_CASE("torque profiles", "[simulation][inputs]") {
   const auto sine = P::sinusoid(Eigen::Vector2d(1, 0), 2.0, 0.0, Eigen::Vector2d(0.5, 0.5));
   CHECK(sine(0.125)(0) == Approx(1.5));
   CHECK(sine(0.125)(1) == Approx(0.5));
-  CHECK_THROWS_WITH(P::table({0.0, 0.0}, {Eigen::Vector2d(1, 2), Eigen::Vector2d(3, 4)}), Catch::Contains("increase"));
+  CHECK_THROWS_WITH(P::table({0.0, 0.0}, {Eigen::Vector2d(1, 2), Eigen::Vector2d(3, 4)}),
+                    Catch::Contains("increase"));
   CHECK_THROWS_WITH(P::bangBang(Eigen::Vector2d(0.2, 0.2), 0.5, 0.4), Catch::Contains("stop_time"));
   CHECK_THROWS_WITH(P::constant(Eigen::Vector2d(NAN, 0)), Catch::Contains("torque.value[0]"));
 }

@@ -13,10 +13,12 @@ class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
 
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& path, const std::string& message) const {
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& path,
+                         const std::string& message) const {
     std::ostringstream out;
     out << file_;
-    if (at.IsDefined() && at.Mark().line >= 0) out << ":" << at.Mark().line + 1 << ":" << at.Mark().column + 1;
+    if (at.IsDefined() && at.Mark().line >= 0)
+      out << ":" << at.Mark().line + 1 << ":" << at.Mark().column + 1;
     out << ": " << path << ": " << message;
     throw InputError(out.str());
   }
@@ -26,7 +28,8 @@ class Reader {
   }
 
   /// Rejects keys outside `allowed` (typos), naming the key's line.
-  void checkKeys(const YAML::Node& node, const std::string& path, const std::set<std::string>& allowed) const {
+  void checkKeys(const YAML::Node& node, const std::string& path,
+                 const std::set<std::string>& allowed) const {
     requireMap(node, path);
     for (const auto& kv : node) {
       const std::string key = kv.first.as<std::string>();
@@ -38,7 +41,8 @@ class Reader {
     }
   }
 
-  YAML::Node require(const YAML::Node& node, const std::string& path, const std::string& key) const {
+  YAML::Node require(const YAML::Node& node, const std::string& path,
+                     const std::string& key) const {
     const YAML::Node child = node[key];
     if (!child) fail(node, join(path, key), "missing required key '" + key + "'");
     return child;
@@ -52,7 +56,8 @@ class Reader {
     } catch (const YAML::Exception&) {
       fail(node, path, "expected a number, got '" + node.as<std::string>() + "'");
     }
-    if (!std::isfinite(value)) fail(node, path, "expected a finite number, got " + node.as<std::string>());
+    if (!std::isfinite(value))
+      fail(node, path, "expected a finite number, got " + node.as<std::string>());
     return value;
   }
   double positive(const YAML::Node& node, const std::string& path) const {
@@ -65,22 +70,26 @@ class Reader {
     if (v < 0.0) fail(node, path, "expected a non-negative number, got " + node.as<std::string>());
     return v;
   }
-  double optionalNumber(const YAML::Node& map, const std::string& path, const std::string& key, double fallback,
-                        bool nonNeg = true, bool pos = false) const {
+  double optionalNumber(const YAML::Node& map, const std::string& path, const std::string& key,
+                        double fallback, bool nonNeg = true, bool pos = false) const {
     const YAML::Node n = map[key];
     if (!n) return fallback;
-    return pos ? positive(n, join(path, key)) : nonNeg ? nonNegative(n, join(path, key)) : number(n, join(path, key));
+    return pos      ? positive(n, join(path, key))
+           : nonNeg ? nonNegative(n, join(path, key))
+                    : number(n, join(path, key));
   }
   int count(const YAML::Node& node, const std::string& path) const {
     const double v = number(node, path);
-    if (v < 0.0 || v != std::floor(v) || v > 1000) fail(node, path, "expected a whole number >= 0, got " + node.as<std::string>());
+    if (v < 0.0 || v != std::floor(v) || v > 1000)
+      fail(node, path, "expected a whole number >= 0, got " + node.as<std::string>());
     return static_cast<int>(v);
   }
   std::string text(const YAML::Node& node, const std::string& path) const {
     if (!node.IsScalar()) fail(node, path, "expected a string");
     return node.as<std::string>();
   }
-  std::string choice(const YAML::Node& node, const std::string& path, const std::set<std::string>& options) const {
+  std::string choice(const YAML::Node& node, const std::string& path,
+                     const std::set<std::string>& options) const {
     const std::string v = text(node, path);
     if (!options.count(v)) {
       std::string list;
@@ -90,16 +99,20 @@ class Reader {
     return v;
   }
   Eigen::VectorXd vector(const YAML::Node& node, const std::string& path, int size) const {
-    if (!node.IsSequence()) fail(node, path, "expected a list of " + std::to_string(size) + " numbers");
+    if (!node.IsSequence())
+      fail(node, path, "expected a list of " + std::to_string(size) + " numbers");
     if (static_cast<int>(node.size()) != size) {
-      fail(node, path, "expected " + std::to_string(size) + " numbers, got " + std::to_string(node.size()));
+      fail(node, path,
+           "expected " + std::to_string(size) + " numbers, got " + std::to_string(node.size()));
     }
     Eigen::VectorXd v(size);
     for (int i = 0; i < size; ++i) v(i) = number(node[i], path + "[" + std::to_string(i) + "]");
     return v;
   }
 
-  static std::string join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
 
  private:
   std::string file_;
@@ -111,21 +124,26 @@ Damping readDamping(const Reader& r, const YAML::Node& node, const std::string& 
   if (node["joint"]) {
     const Eigen::VectorXd j = r.vector(node["joint"], path + ".joint", links);
     for (int i = 0; i < links; ++i) {
-      if (j(i) < 0) r.fail(node["joint"][i], path + ".joint[" + std::to_string(i) + "]", "expected a non-negative number");
+      if (j(i) < 0)
+        r.fail(node["joint"][i], path + ".joint[" + std::to_string(i) + "]",
+               "expected a non-negative number");
       d.joint.push_back(j(i));
     }
   }
   if (node["structural"]) {
-    const std::string s = r.choice(node["structural"], path + ".structural", {"none", "sqrt_stiffness", "modal_ratio"});
-    d.structural = s == "none" ? Damping::Structural::None
+    const std::string s = r.choice(node["structural"], path + ".structural",
+                                   {"none", "sqrt_stiffness", "modal_ratio"});
+    d.structural = s == "none"             ? Damping::Structural::None
                    : s == "sqrt_stiffness" ? Damping::Structural::SqrtStiffness
                                            : Damping::Structural::ModalRatio;
   }
-  d.value = r.optionalNumber(node, path, "value", d.structural == Damping::Structural::SqrtStiffness ? 0.1 : 0.0);
+  d.value = r.optionalNumber(node, path, "value",
+                             d.structural == Damping::Structural::SqrtStiffness ? 0.1 : 0.0);
   return d;
 }
 
-TorqueProfile<Eigen::Dynamic> readTorque(const Reader& r, const YAML::Node& node, const std::string& path, int links) {
+TorqueProfile<Eigen::Dynamic> readTorque(const Reader& r, const YAML::Node& node,
+                                         const std::string& path, int links) {
   r.requireMap(node, path);
   const std::string type = r.choice(r.require(node, path, "type"), path + ".type",
                                     {"zero", "constant", "table", "bang_bang", "sinusoid"});
@@ -140,10 +158,13 @@ TorqueProfile<Eigen::Dynamic> readTorque(const Reader& r, const YAML::Node& node
   }
   if (type == "table") {
     r.checkKeys(node, path, {"type", "times", "values"});
-    const YAML::Node times = r.require(node, path, "times"), values = r.require(node, path, "values");
-    if (!times.IsSequence() || times.size() == 0) r.fail(times, path + ".times", "expected a non-empty list of times [s]");
+    const YAML::Node times = r.require(node, path, "times"),
+                     values = r.require(node, path, "values");
+    if (!times.IsSequence() || times.size() == 0)
+      r.fail(times, path + ".times", "expected a non-empty list of times [s]");
     if (!values.IsSequence() || values.size() != times.size()) {
-      r.fail(values, path + ".values", "expected one torque vector per time (" + std::to_string(times.size()) + ")");
+      r.fail(values, path + ".values",
+             "expected one torque vector per time (" + std::to_string(times.size()) + ")");
     }
     std::vector<double> t;
     std::vector<Eigen::VectorXd> v;
@@ -157,7 +178,8 @@ TorqueProfile<Eigen::Dynamic> readTorque(const Reader& r, const YAML::Node& node
   }
   if (type == "bang_bang") {
     r.checkKeys(node, path, {"type", "amplitude", "switch_time", "stop_time"});
-    const Eigen::VectorXd a = r.vector(r.require(node, path, "amplitude"), path + ".amplitude", links);
+    const Eigen::VectorXd a =
+        r.vector(r.require(node, path, "amplitude"), path + ".amplitude", links);
     const double ts = r.nonNegative(r.require(node, path, "switch_time"), path + ".switch_time");
     const YAML::Node stop = r.require(node, path, "stop_time");
     const double te = r.nonNegative(stop, path + ".stop_time");
@@ -165,29 +187,37 @@ TorqueProfile<Eigen::Dynamic> readTorque(const Reader& r, const YAML::Node& node
     return P::bangBang(a, ts, te);
   }
   r.checkKeys(node, path, {"type", "amplitude", "frequency", "phase", "offset"});
-  const Eigen::VectorXd a = r.vector(r.require(node, path, "amplitude"), path + ".amplitude", links);
+  const Eigen::VectorXd a =
+      r.vector(r.require(node, path, "amplitude"), path + ".amplitude", links);
   const double f = r.nonNegative(r.require(node, path, "frequency"), path + ".frequency");
   const double phase = r.optionalNumber(node, path, "phase", 0.0, false);
-  const Eigen::VectorXd offset = node["offset"] ? r.vector(node["offset"], path + ".offset", links) : Eigen::VectorXd::Zero(links);
+  const Eigen::VectorXd offset = node["offset"] ? r.vector(node["offset"], path + ".offset", links)
+                                                : Eigen::VectorXd::Zero(links);
   return P::sinusoid(a, f, phase, offset);
 }
 
 void readIntegrator(const Reader& r, const YAML::Node& node, const std::string& path, Scenario& s) {
-  r.checkKeys(node, path, {"type", "step", "method", "rtol", "atol", "max_step", "max_steps", "jacobian"});
-  const std::string type = r.choice(r.require(node, path, "type"), path + ".type", {"rk4", "cvode"});
+  r.checkKeys(node, path,
+              {"type", "step", "method", "rtol", "atol", "max_step", "max_steps", "jacobian"});
+  const std::string type =
+      r.choice(r.require(node, path, "type"), path + ".type", {"rk4", "cvode"});
   s.integrator = type == "rk4" ? Scenario::Integrator::Rk4 : Scenario::Integrator::Cvode;
   s.step = r.optionalNumber(node, path, "step", s.step, true, true);
   if (node["method"]) {
-    s.cvode.method = r.choice(node["method"], path + ".method", {"bdf", "adams"}) == "bdf" ? CvodeOptions::Method::BDF
-                                                                                          : CvodeOptions::Method::Adams;
+    s.cvode.method = r.choice(node["method"], path + ".method", {"bdf", "adams"}) == "bdf"
+                         ? CvodeOptions::Method::BDF
+                         : CvodeOptions::Method::Adams;
   }
   if (node["jacobian"]) {
-    s.cvode.jacobian = r.choice(node["jacobian"], path + ".jacobian", {"difference_quotient", "structured"}) == "structured"
+    s.cvode.jacobian = r.choice(node["jacobian"], path + ".jacobian",
+                                {"difference_quotient", "structured"}) == "structured"
                            ? CvodeOptions::Jacobian::Structured
                            : CvodeOptions::Jacobian::DifferenceQuotient;
   }
-  s.cvode.relativeTolerance = r.optionalNumber(node, path, "rtol", s.cvode.relativeTolerance, true, true);
-  s.cvode.absoluteTolerance = r.optionalNumber(node, path, "atol", s.cvode.absoluteTolerance, true, true);
+  s.cvode.relativeTolerance =
+      r.optionalNumber(node, path, "rtol", s.cvode.relativeTolerance, true, true);
+  s.cvode.absoluteTolerance =
+      r.optionalNumber(node, path, "atol", s.cvode.absoluteTolerance, true, true);
   s.cvode.maxStep = r.optionalNumber(node, path, "max_step", 0.0);
   if (node["max_steps"]) s.cvode.maxSteps = r.count(node["max_steps"], path + ".max_steps");
 }
@@ -201,7 +231,8 @@ const Scenario& ArmFile::scenario(const std::string& wanted) const {
   }
   std::string list;
   for (const auto& s : scenarios) list += (list.empty() ? "" : ", ") + s.name;
-  throw InputError(path + ": unknown scenario '" + name + "' (the file defines: " + (list.empty() ? "none" : list) + ")");
+  throw InputError(path + ": unknown scenario '" + name +
+                   "' (the file defines: " + (list.empty() ? "none" : list) + ")");
 }
 
 ArmFile readArmFile(const std::string& path) {
@@ -212,15 +243,18 @@ ArmFile readArmFile(const std::string& path) {
   } catch (const YAML::BadFile&) {
     throw InputError(path + ": cannot open the file");
   } catch (const YAML::ParserException& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                     ": malformed YAML: " + e.msg);
+    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
+                     std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
   }
   ArmFile file;
   file.path = path;
-  r.checkKeys(root, "", {"name", "description", "links", "payload", "boundary_conditions", "scenarios", "default_scenario"});
+  r.checkKeys(root, "",
+              {"name", "description", "links", "payload", "boundary_conditions", "scenarios",
+               "default_scenario"});
   if (root["name"]) file.name = r.text(root["name"], "name");
   const YAML::Node links = r.require(root, "", "links");
-  if (!links.IsSequence() || links.size() == 0) r.fail(links, "links", "expected a non-empty list of links");
+  if (!links.IsSequence() || links.size() == 0)
+    r.fail(links, "links", "expected a non-empty list of links");
   for (std::size_t i = 0; i < links.size(); ++i) {
     const std::string p = "links[" + std::to_string(i) + "]";
     const YAML::Node l = links[i];
@@ -243,12 +277,15 @@ ArmFile readArmFile(const std::string& path) {
   if (const YAML::Node bc = root["boundary_conditions"]) {
     r.checkKeys(bc, "boundary_conditions", {"first_moment", "reference_angles"});
     if (bc["first_moment"]) {
-      file.arm.boundary.firstMoment = r.choice(bc["first_moment"], "boundary_conditions.first_moment", {"zero", "exact"}) == "zero"
-                                          ? BoundaryConditions::FirstMoment::Zero
-                                          : BoundaryConditions::FirstMoment::ExactAtReference;
+      file.arm.boundary.firstMoment =
+          r.choice(bc["first_moment"], "boundary_conditions.first_moment", {"zero", "exact"}) ==
+                  "zero"
+              ? BoundaryConditions::FirstMoment::Zero
+              : BoundaryConditions::FirstMoment::ExactAtReference;
     }
     if (bc["reference_angles"]) {
-      const Eigen::VectorXd ref = r.vector(bc["reference_angles"], "boundary_conditions.reference_angles", n);
+      const Eigen::VectorXd ref =
+          r.vector(bc["reference_angles"], "boundary_conditions.reference_angles", n);
       file.arm.boundary.referenceAngles.assign(ref.data(), ref.data() + n);
     }
   }
@@ -260,7 +297,9 @@ ArmFile readArmFile(const std::string& path) {
       s.name = kv.first.as<std::string>();
       const std::string p = "scenarios." + s.name;
       const YAML::Node node = kv.second;
-      r.checkKeys(node, p, {"description", "initial", "damping", "torque", "integrator", "duration", "output_step"});
+      r.checkKeys(
+          node, p,
+          {"description", "initial", "damping", "torque", "integrator", "duration", "output_step"});
       if (node["description"]) s.description = r.text(node["description"], p + ".description");
       s.q0 = Eigen::VectorXd::Zero(N);
       s.qd0 = Eigen::VectorXd::Zero(N);
@@ -289,7 +328,9 @@ ArmFile readArmFile(const std::string& path) {
     file.defaultScenario = r.text(root["default_scenario"], "default_scenario");
     bool found = false;
     for (const auto& s : file.scenarios) found = found || s.name == file.defaultScenario;
-    if (!found) r.fail(root["default_scenario"], "default_scenario", "no scenario named '" + file.defaultScenario + "'");
+    if (!found)
+      r.fail(root["default_scenario"], "default_scenario",
+             "no scenario named '" + file.defaultScenario + "'");
   } else if (!file.scenarios.empty()) {
     file.defaultScenario = file.scenarios.front().name;
   }

@@ -47,9 +47,11 @@ void plotPanels(const std::string& csv, const std::vector<Panel>& panels, const 
   std::string terminal;
   const int rows = static_cast<int>((panels.size() + columns - 1) / columns);
   if (ext == ".png") {
-    terminal = "pngcairo size " + std::to_string(560 * columns) + "," + std::to_string(380 * rows + 40) + " font 'sans,10'";
+    terminal = "pngcairo size " + std::to_string(560 * columns) + "," +
+               std::to_string(380 * rows + 40) + " font 'sans,10'";
   } else if (ext == ".svg") {
-    terminal = "svg size " + std::to_string(560 * columns) + "," + std::to_string(380 * rows + 40) + " dynamic font 'sans,10'";
+    terminal = "svg size " + std::to_string(560 * columns) + "," + std::to_string(380 * rows + 40) +
+               " dynamic font 'sans,10'";
   } else {
     throw InputError(output + ": plot files must end in .png or .svg");
   }
@@ -64,12 +66,13 @@ void plotPanels(const std::string& csv, const std::vector<Panel>& panels, const 
     gp << "set key top right box opaque\nset grid\n";
     gp << "set multiplot layout " << rows << "," << columns << " title '" << title << "'\n";
     for (const Panel& p : panels) {
-      gp << "set title '" << p.title << "'\nset xlabel '" << p.xlabel << "'\nset ylabel '" << p.ylabel << "'\n";
+      gp << "set title '" << p.title << "'\nset xlabel '" << p.xlabel << "'\nset ylabel '"
+         << p.ylabel << "'\n";
       gp << (p.equalAxes ? "set size ratio -1\n" : "set size noratio\n");
       gp << "plot ";
       for (std::size_t k = 0; k < p.yColumns.size(); ++k) {
-        gp << (k ? ", " : "") << "'" << csv << "' every ::1 using " << p.xColumn << ":" << p.yColumns[k]
-           << " with lines lw 1.5 title '" << p.labels[k] << "'";
+        gp << (k ? ", " : "") << "'" << csv << "' every ::1 using " << p.xColumn << ":"
+           << p.yColumns[k] << " with lines lw 1.5 title '" << p.labels[k] << "'";
       }
       gp << "\n";
     }
@@ -87,7 +90,8 @@ void plotPanels(const std::string& csv, const std::vector<Panel>& panels, const 
   std::filesystem::remove(script, ignored);
   if (status != 0 || !std::filesystem::exists(temporary)) {
     std::filesystem::remove(temporary, ignored);
-    throw Error("gnuplot failed to draw " + output + " (is gnuplot installed? Debian: gnuplot-nox): " + messages);
+    throw Error("gnuplot failed to draw " + output +
+                " (is gnuplot installed? Debian: gnuplot-nox): " + messages);
   }
   std::filesystem::rename(temporary, output);
 }

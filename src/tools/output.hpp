@@ -16,7 +16,7 @@ void writeAtomically(const std::string& path, const std::function<void(std::ostr
 struct Panel {
   std::string title, xlabel, ylabel;
   int xColumn = 1;
-  std::vector<int> yColumns;      // 1-based CSV columns
+  std::vector<int> yColumns;  // 1-based CSV columns
   std::vector<std::string> labels;
   bool equalAxes = false;
 };

@@ -37,10 +37,13 @@ constexpr int coordinateCount() {
   return total;
 }
 constexpr int plusOne(int n) { return n == Eigen::Dynamic ? Eigen::Dynamic : n + 1; }
-constexpr int trigSize(int links) { return links == Eigen::Dynamic ? Eigen::Dynamic : 1 + links * (links - 1); }
+constexpr int trigSize(int links) {
+  return links == Eigen::Dynamic ? Eigen::Dynamic : 1 + links * (links - 1);
+}
 constexpr int basisSize(int links, int coordinates) {
-  return (links == Eigen::Dynamic || coordinates == Eigen::Dynamic) ? Eigen::Dynamic
-                                                                   : trigSize(links) * (1 + coordinates - links);
+  return (links == Eigen::Dynamic || coordinates == Eigen::Dynamic)
+             ? Eigen::Dynamic
+             : trigSize(links) * (1 + coordinates - links);
 }
 }  // namespace detail
 
@@ -52,26 +55,29 @@ struct ArmTraits {
   static constexpr int coordinates = detail::coordinateCount<Links, Modes...>();
   static constexpr int joints = detail::plusOne(Links);  // joint points r_1..r_{n+1}
 
-  using Vector = Eigen::Matrix<double, coordinates, 1>;                ///< q, qd, qdd, h
-  using Matrix = Eigen::Matrix<double, coordinates, coordinates>;      ///< B, C, K, D
-  using JointVector = Eigen::Matrix<double, links, 1>;                 ///< u
-  using InputMatrix = Eigen::Matrix<double, coordinates, links>;       ///< Q
-  using TipJacobian = Eigen::Matrix<double, 2, coordinates>;           ///< d r_{n+1} / dq
-  using JointPositions = Eigen::Matrix<double, 2, joints>;             ///< r_1..r_{n+1}
-  using AngleTable = Eigen::Matrix<double, joints, joints>;            ///< cos/sin(Theta_v - Theta_u)
+  using Vector = Eigen::Matrix<double, coordinates, 1>;            ///< q, qd, qdd, h
+  using Matrix = Eigen::Matrix<double, coordinates, coordinates>;  ///< B, C, K, D
+  using JointVector = Eigen::Matrix<double, links, 1>;             ///< u
+  using InputMatrix = Eigen::Matrix<double, coordinates, links>;   ///< Q
+  using TipJacobian = Eigen::Matrix<double, 2, coordinates>;       ///< d r_{n+1} / dq
+  using JointPositions = Eigen::Matrix<double, 2, joints>;         ///< r_1..r_{n+1}
+  using AngleTable = Eigen::Matrix<double, joints, joints>;        ///< cos/sin(Theta_v - Theta_u)
   using ThetaVector = Eigen::Matrix<double, joints, 1>;
   /// (1, cos phi_p, sin phi_p, ...) over the link pairs, and the basis of inertia_table.hpp.
   using TrigVector = Eigen::Matrix<double, detail::trigSize(Links), 1>;
   using BasisVector = Eigen::Matrix<double, detail::basisSize(Links, coordinates), 1>;
   /// Entries of the upper triangle of B, row by row.
-  static constexpr int upperEntries = coordinates == Eigen::Dynamic ? Eigen::Dynamic : coordinates * (coordinates + 1) / 2;
+  static constexpr int upperEntries =
+      coordinates == Eigen::Dynamic ? Eigen::Dynamic : coordinates * (coordinates + 1) / 2;
   /// Small fixed-size arms evaluate B as one dense product (coefficients x basis), which
   /// Eigen vectorises; others use the sparse (CSR) table.
-  static constexpr bool denseTable = upperEntries != Eigen::Dynamic && detail::basisSize(Links, coordinates) != Eigen::Dynamic &&
+  static constexpr bool denseTable = upperEntries != Eigen::Dynamic &&
+                                     detail::basisSize(Links, coordinates) != Eigen::Dynamic &&
                                      upperEntries * detail::basisSize(Links, coordinates) <= 4096;
   using UpperVector = Eigen::Matrix<double, upperEntries, 1>;
-  using DenseTable = Eigen::Matrix<double, denseTable ? upperEntries : 0, denseTable ? detail::basisSize(Links, coordinates) : 0,
-                                   Eigen::ColMajor>;
+  using DenseTable =
+      Eigen::Matrix<double, denseTable ? upperEntries : 0,
+                    denseTable ? detail::basisSize(Links, coordinates) : 0, Eigen::ColMajor>;
 
   /// The mode count of link i (0-based), or Eigen::Dynamic.
   static constexpr int modesOf(int i) {
@@ -101,7 +107,8 @@ class Arm {
     N_ = n_;
     for (int i = 0; i < n_; ++i) {
       const int m = parameters.links[static_cast<std::size_t>(i)].modes;
-      const int expected = Traits::modesOf(sizeof...(Modes) == 1 ? 0 : (Links == Eigen::Dynamic ? 0 : i));
+      const int expected =
+          Traits::modesOf(sizeof...(Modes) == 1 ? 0 : (Links == Eigen::Dynamic ? 0 : i));
       if (expected != Eigen::Dynamic && m != expected) {
         throw DimensionMismatch("links[" + std::to_string(i) + "].modes is " + std::to_string(m) +
                                 ", but the arm type fixes " + std::to_string(expected));
@@ -256,10 +263,13 @@ class Arm {
     if constexpr (Traits::denseTable) {
       dense_.setZero();
       for (int e = 0; e < table_.entries(); ++e) {
-        const int r = table_.entryRow[static_cast<std::size_t>(e)], c = table_.entryCol[static_cast<std::size_t>(e)];
+        const int r = table_.entryRow[static_cast<std::size_t>(e)],
+                  c = table_.entryCol[static_cast<std::size_t>(e)];
         const int upper = r * N_ - r * (r - 1) / 2 + (c - r);  // row-major upper-triangle index
-        for (int t = table_.entryStart[static_cast<std::size_t>(e)]; t < table_.entryStart[static_cast<std::size_t>(e) + 1]; ++t) {
-          dense_(upper, table_.basisIndex[static_cast<std::size_t>(t)]) += table_.coefficient[static_cast<std::size_t>(t)];
+        for (int t = table_.entryStart[static_cast<std::size_t>(e)];
+             t < table_.entryStart[static_cast<std::size_t>(e) + 1]; ++t) {
+          dense_(upper, table_.basisIndex[static_cast<std::size_t>(t)]) +=
+              table_.coefficient[static_cast<std::size_t>(t)];
         }
       }
     }
@@ -271,7 +281,8 @@ class Arm {
   void buildDamping() {
     const Damping& d = parameters_.damping;
     damping_ = Matrix::Zero(N_, N_);
-    for (int i = 0; i < n_ && !d.joint.empty(); ++i) damping_(i, i) = d.joint[static_cast<std::size_t>(i)];
+    for (int i = 0; i < n_ && !d.joint.empty(); ++i)
+      damping_(i, i) = d.joint[static_cast<std::size_t>(i)];
     for (int k = n_; k < N_; ++k) {
       const int i = linkOf_[static_cast<std::size_t>(k)];
       switch (d.structural) {

@@ -66,7 +66,8 @@ struct InertiaBasis {
 };
 
 template <class ArmT, class DerivedB>
-void assembleInertia(const ArmT& arm, const InertiaBasis<ArmT>& basis, Eigen::MatrixBase<DerivedB>& B) noexcept {
+void assembleInertia(const ArmT& arm, const InertiaBasis<ArmT>& basis,
+                     Eigen::MatrixBase<DerivedB>& B) noexcept {
   using Traits = typename ArmT::Traits;
   const InertiaTable& table = arm.inertiaTable();
   const int N = arm.coordinates();
@@ -120,9 +121,10 @@ namespace detail {
 /// `bias` = h(q, qd) = Bdot qd - 1/2 d(qd^T B qd)/dq (eq. 26), and optionally Bdot and
 /// X = d(B qd)/dq at fixed qd.
 template <class ArmT, class DerivedQ, class DerivedV>
-void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis, const Eigen::MatrixBase<DerivedQ>& q,
-                   const Eigen::MatrixBase<DerivedV>& qd, typename ArmT::Vector* bias,
-                   typename ArmT::Matrix* inertiaRate, typename ArmT::Matrix* momentumJacobian) noexcept {
+void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
+                   const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
+                   typename ArmT::Vector* bias, typename ArmT::Matrix* inertiaRate,
+                   typename ArmT::Matrix* momentumJacobian) noexcept {
   using Traits = typename ArmT::Traits;
   using Vector = typename ArmT::Vector;
   const InertiaTable& table = arm.inertiaTable();
@@ -133,7 +135,8 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis, const Eigen
   for (int k = 1; k <= n; ++k) rate(k) = rate(k - 1) + qd(k - 1);
   typename Traits::TrigVector trigRate = Traits::TrigVector::Zero(T);
   for (int p = 0; p < table.pairs; ++p) {
-    const double phiRate = rate(table.pairV[static_cast<std::size_t>(p)]) - rate(table.pairU[static_cast<std::size_t>(p)]);
+    const double phiRate = rate(table.pairV[static_cast<std::size_t>(p)]) -
+                           rate(table.pairU[static_cast<std::size_t>(p)]);
     trigRate(1 + 2 * p) = basis.trigSlope(1 + 2 * p) * phiRate;
     trigRate(2 + 2 * p) = basis.trigSlope(2 + 2 * p) * phiRate;
   }
@@ -174,8 +177,10 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis, const Eigen
   const int* index = table.basisIndex.data();
   const double* coefficient = table.coefficient.data();
   for (int e = 0; sparsePass && e < table.entries(); ++e) {
-    const int a = table.entryRow[static_cast<std::size_t>(e)], b = table.entryCol[static_cast<std::size_t>(e)];
-    const int begin = table.entryStart[static_cast<std::size_t>(e)], end = table.entryStart[static_cast<std::size_t>(e) + 1];
+    const int a = table.entryRow[static_cast<std::size_t>(e)],
+              b = table.entryCol[static_cast<std::size_t>(e)];
+    const int begin = table.entryStart[static_cast<std::size_t>(e)],
+              end = table.entryStart[static_cast<std::size_t>(e) + 1];
     const double w = (a == b ? 1.0 : 2.0) * qd(a) * qd(b);  // weight of B_ab in qd^T B qd
     double bdot = 0.0;
     for (int t = begin; t < end; ++t) {
@@ -194,7 +199,8 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis, const Eigen
         if (i > 0) {
           const int p = (i - 1) / 2;
           const double d = coefficient[t] * basis.trigSlope(i) * (j > 0 ? q(n + j - 1) : 1.0);
-          for (int k = table.pairU[static_cast<std::size_t>(p)]; k < table.pairV[static_cast<std::size_t>(p)]; ++k) {
+          for (int k = table.pairU[static_cast<std::size_t>(p)];
+               k < table.pairV[static_cast<std::size_t>(p)]; ++k) {
             (*momentumJacobian)(a, k) += qd(b) * d;
             if (a != b) (*momentumJacobian)(b, k) += qd(a) * d;
           }
@@ -244,7 +250,8 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis, const Eigen
 template <class ArmT, class DerivedQ, class DerivedV>
 void velocityTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                    const Eigen::MatrixBase<DerivedV>& qd, typename ArmT::Vector* bias,
-                   typename ArmT::Matrix* inertiaRate, typename ArmT::Matrix* momentumJacobian) noexcept {
+                   typename ArmT::Matrix* inertiaRate,
+                   typename ArmT::Matrix* momentumJacobian) noexcept {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
   const detail::InertiaBasis<ArmT> basis(arm, q);
   detail::velocityTerms(arm, basis, q, qd, bias, inertiaRate, momentumJacobian);
@@ -313,7 +320,8 @@ template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
 typename ArmT::Vector inverseDynamics(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                                       const Eigen::MatrixBase<DerivedV>& qd,
                                       const Eigen::MatrixBase<DerivedA>& qdd) noexcept {
-  eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates() && qdd.size() == arm.coordinates());
+  eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates() &&
+               qdd.size() == arm.coordinates());
   const detail::InertiaBasis<ArmT> basis(arm, q);
   typename ArmT::Matrix B(arm.coordinates(), arm.coordinates());
   detail::assembleInertia(arm, basis, B);

@@ -18,13 +18,13 @@ namespace flexlink {
 struct InertiaTable {
   int links = 0;
   int coordinates = 0;
-  int pairs = 0;        ///< P = n (n - 1) / 2
-  int trigSize = 1;     ///< 1 + 2 P
-  int basisSize = 1;    ///< (1 + 2 P) (1 + N - n)
-  std::vector<int> pairU, pairV;          ///< links u < v of pair p (1-based frame indices)
-  std::vector<int> entryRow, entryCol;    ///< upper-triangle entries with any term
-  std::vector<int> entryStart;            ///< CSR: terms of entry e are [start[e], start[e+1])
-  std::vector<int> basisIndex;            ///< j * trigSize + i
+  int pairs = 0;                        ///< P = n (n - 1) / 2
+  int trigSize = 1;                     ///< 1 + 2 P
+  int basisSize = 1;                    ///< (1 + 2 P) (1 + N - n)
+  std::vector<int> pairU, pairV;        ///< links u < v of pair p (1-based frame indices)
+  std::vector<int> entryRow, entryCol;  ///< upper-triangle entries with any term
+  std::vector<int> entryStart;          ///< CSR: terms of entry e are [start[e], start[e+1])
+  std::vector<int> basisIndex;          ///< j * trigSize + i
   std::vector<double> coefficient;
 
   static int pairIndex(int u, int v) noexcept { return (v - 1) * (v - 2) / 2 + (u - 1); }

@@ -38,16 +38,16 @@ struct InertiaTerm {
 /// Per-link data the expansion needs (all at setup; indices are 0-based).
 struct LinkInertiaData {
   double length = 0.0;
-  double mass = 0.0;           ///< m_i
-  double firstMoment = 0.0;    ///< m_i d_i
-  double secondMoment = 0.0;   ///< J_oi
-  double tipPointMass = 0.0;   ///< hub i+1 mass, or payload mass for the last link
-  double hubInertia = 0.0;     ///< J_hi, rotating with link i's frame
-  Eigen::VectorXd tipValue;    ///< phi_ij(l_i)
-  Eigen::VectorXd tipSlope;    ///< phi'_ij(l_i)
-  Eigen::VectorXd v, w;        ///< eq. (24d-e)
-  Eigen::MatrixXd z;           ///< eq. (24f)
-  int offset = 0;              ///< index of delta_i1 in q
+  double mass = 0.0;          ///< m_i
+  double firstMoment = 0.0;   ///< m_i d_i
+  double secondMoment = 0.0;  ///< J_oi
+  double tipPointMass = 0.0;  ///< hub i+1 mass, or payload mass for the last link
+  double hubInertia = 0.0;    ///< J_hi, rotating with link i's frame
+  Eigen::VectorXd tipValue;   ///< phi_ij(l_i)
+  Eigen::VectorXd tipSlope;   ///< phi'_ij(l_i)
+  Eigen::VectorXd v, w;       ///< eq. (24d-e)
+  Eigen::MatrixXd z;          ///< eq. (24f)
+  int offset = 0;             ///< index of delta_i1 in q
 };
 
 namespace detail {
@@ -192,8 +192,8 @@ inline std::vector<InertiaTerm> expandInertia(const std::vector<LinkInertiaData>
       slope.add({0, L.offset + j, C(L.tipSlope(j))});
       offset.add({0, L.offset + j, I * L.tipValue(j)});
     }
-    tipSlope[static_cast<std::size_t>(k)] = slope;   // y'_ke
-    tipOffset[static_cast<std::size_t>(k)] = offset; // l_k + i y_ke
+    tipSlope[static_cast<std::size_t>(k)] = slope;    // y'_ke
+    tipOffset[static_cast<std::size_t>(k)] = offset;  // l_k + i y_ke
   }
   for (int k = 1; k <= n; ++k) {
     SymbolicComplex rotation = SymbolicComplex::constant(1.0);
@@ -232,8 +232,8 @@ inline std::vector<InertiaTerm> expandInertia(const std::vector<LinkInertiaData>
     };
     std::vector<Column> columns;
     for (int k = 1; k <= i; ++k) {  // theta_k: i (p - r_k)
-      Column col{k - 1, (r[static_cast<std::size_t>(i)] - r[static_cast<std::size_t>(k)]) * I,
-                 Wi * I, {}};
+      Column col{
+          k - 1, (r[static_cast<std::size_t>(i)] - r[static_cast<std::size_t>(k)]) * I, Wi * I, {}};
       for (int j = 0; j < mi; ++j) col.C.push_back(Wi * ownDelta[static_cast<std::size_t>(j)] * I);
       columns.push_back(col);
     }
@@ -248,7 +248,8 @@ inline std::vector<InertiaTerm> expandInertia(const std::vector<LinkInertiaData>
                        G * (r[static_cast<std::size_t>(i)] - r[static_cast<std::size_t>(k + 1)]),
                    G * Wi,
                    {}};
-        for (int l = 0; l < mi; ++l) col.C.push_back(G * Wi * ownDelta[static_cast<std::size_t>(l)]);
+        for (int l = 0; l < mi; ++l)
+          col.C.push_back(G * Wi * ownDelta[static_cast<std::size_t>(l)]);
         columns.push_back(col);
       }
     }
@@ -294,7 +295,8 @@ inline std::vector<InertiaTerm> expandInertia(const std::vector<LinkInertiaData>
       }
     }
   };
-  for (int i = 1; i <= n; ++i) addRotation(links[static_cast<std::size_t>(i - 1)].hubInertia, i, i - 1);
+  for (int i = 1; i <= n; ++i)
+    addRotation(links[static_cast<std::size_t>(i - 1)].hubInertia, i, i - 1);
   addRotation(payloadInertia, n, n);
   return acc.terms();
 }

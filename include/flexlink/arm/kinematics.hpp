@@ -51,8 +51,8 @@ inline Eigen::Vector2d toVector(std::complex<double> z) noexcept { return {z.rea
 
 /// Joint positions r_1 (= 0) .. r_n and the tip r_{n+1} as columns (eq. 2).
 template <class ArmT, class DerivedQ>
-typename ArmT::Traits::JointPositions jointPositions(const ArmT& arm,
-                                                     const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+typename ArmT::Traits::JointPositions jointPositions(
+    const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
   const detail::ChainKinematics<ArmT, DerivedQ> chain(arm, q);
   typename ArmT::Traits::JointPositions out(2, arm.links() + 1);
   for (int k = 0; k <= arm.links(); ++k) out.col(k) = detail::toVector(chain.r(k));
@@ -91,7 +91,9 @@ typename ArmT::JointVector tipDeflections(const ArmT& arm,
                                           const Eigen::MatrixBase<DerivedQ>& q) noexcept {
   typename ArmT::JointVector y(arm.links());
   for (int i = 0; i < arm.links(); ++i) {
-    y(i) = arm.tipValues().segment(arm.offset(i), arm.modes(i)).dot(q.segment(arm.offset(i), arm.modes(i)));
+    y(i) = arm.tipValues()
+               .segment(arm.offset(i), arm.modes(i))
+               .dot(q.segment(arm.offset(i), arm.modes(i)));
   }
   return y;
 }
@@ -101,13 +103,14 @@ template <class ArmT, class DerivedQ>
 Eigen::Vector2d pointPosition(const ArmT& arm, int link, double x,
                               const Eigen::MatrixBase<DerivedQ>& q) noexcept {
   const detail::ChainKinematics<ArmT, DerivedQ> chain(arm, q);
-  const std::complex<double> p = chain.r(link) + chain.W(link) * std::complex<double>(x, linkDeflection(arm, link, x, q));
+  const std::complex<double> p =
+      chain.r(link) + chain.W(link) * std::complex<double>(x, linkDeflection(arm, link, x, q));
   return detail::toVector(p);
 }
 
 /// Jacobian d p / d q (2 x N) of the point at abscissa x on link i (0-based):
-///   theta_k (k <= i): S (p - r_k);  delta_kj (k < i): W_k S phi_kj,e + phi'_kj,e E_k^-1 S (p - r_{k+1});
-///   delta_ij: W_i S phi_ij(x).  (Derivatives of eqs. 1-3 with E_k = I + y'_ke S.)
+///   theta_k (k <= i): S (p - r_k);  delta_kj (k < i): W_k S phi_kj,e + phi'_kj,e E_k^-1 S (p -
+///   r_{k+1}); delta_ij: W_i S phi_ij(x).  (Derivatives of eqs. 1-3 with E_k = I + y'_ke S.)
 template <class ArmT, class DerivedQ, class DerivedJ>
 void pointJacobian(const ArmT& arm, int link, double x, const Eigen::MatrixBase<DerivedQ>& q,
                    Eigen::MatrixBase<DerivedJ>& J) noexcept {

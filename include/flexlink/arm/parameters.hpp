@@ -28,8 +28,7 @@ struct LinkParameters {
     detail::requireNonNegative(prefix + ".hub_mass", hubMass);
     detail::requireNonNegative(prefix + ".hub_inertia", hubInertia);
     if (modes < 0) {
-      throw InvalidParameter(prefix + ".modes must be non-negative, got " +
-                             std::to_string(modes));
+      throw InvalidParameter(prefix + ".modes must be non-negative, got " + std::to_string(modes));
     }
   }
 };
@@ -48,8 +47,8 @@ struct Payload {
 /// How each link's tip body (M_L, J_L, MD of eq. 16) is taken from the distal chain.
 struct BoundaryConditions {
   enum class FirstMoment {
-    Zero,               ///< the paper's choice: (MD)_i = 0, J_L at the reference pose (Sec. VI)
-    ExactAtReference,   ///< (MD)_i of the rigid distal chain at the reference pose
+    Zero,              ///< the paper's choice: (MD)_i = 0, J_L at the reference pose (Sec. VI)
+    ExactAtReference,  ///< (MD)_i of the rigid distal chain at the reference pose
   };
   FirstMoment firstMoment = FirstMoment::Zero;
   /// Reference joint angles theta_1..theta_n [rad] of the distal joints; empty means all 0.

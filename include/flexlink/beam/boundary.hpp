@@ -39,10 +39,10 @@ struct TipBody {
     detail::requireNonNegative(prefix + ".inertia", inertia);
     detail::requireFinite(prefix + ".first_moment", firstMoment);
     if (firstMoment * firstMoment > mass * inertia * (1.0 + 1e-12)) {
-      throw InvalidParameter(prefix + ".first_moment = " + detail::formatValue(firstMoment) +
-                             " exceeds sqrt(mass * inertia) = " +
-                             detail::formatValue(std::sqrt(mass * inertia)) +
-                             ": the tip body's mass matrix is not positive semidefinite");
+      throw InvalidParameter(
+          prefix + ".first_moment = " + detail::formatValue(firstMoment) +
+          " exceeds sqrt(mass * inertia) = " + detail::formatValue(std::sqrt(mass * inertia)) +
+          ": the tip body's mass matrix is not positive semidefinite");
     }
   }
 };

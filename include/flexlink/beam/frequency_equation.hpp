@@ -92,8 +92,8 @@ inline std::vector<double> frequencyRoots(int count, const DimensionlessTip& tip
     fa = fb;
     if (a > sLimit) {
       throw NumericalFailure("frequency equation: found only " + std::to_string(roots.size()) +
-                             " of " + std::to_string(count) + " roots below beta l = " +
-                             detail::formatValue(sLimit));
+                             " of " + std::to_string(count) +
+                             " roots below beta l = " + detail::formatValue(sLimit));
     }
   }
   return roots;

@@ -64,11 +64,11 @@ class ModeSet {
     beam.validate("link");
     tip.validate("tip");
     if (count < 1 || (M != Eigen::Dynamic && count != M)) {
-      throw InvalidParameter("mode count must be >= 1" +
-                             std::string(M != Eigen::Dynamic ? " and equal to the template size " +
-                                                                   std::to_string(M)
-                                                             : std::string()) +
-                             ", got " + std::to_string(count));
+      throw InvalidParameter(
+          "mode count must be >= 1" +
+          std::string(M != Eigen::Dynamic ? " and equal to the template size " + std::to_string(M)
+                                          : std::string()) +
+          ", got " + std::to_string(count));
     }
     const DimensionlessTip dimless = DimensionlessTip::from(beam, tip);
     const std::vector<double> roots = frequencyRoots(count, dimless, options);
@@ -155,9 +155,7 @@ class ModeSet {
   /// Link mass m = rho l, first moment m d = m l / 2, inertia J_o = m l^2 / 3 (eq. 24a-c).
   double linkMass() const noexcept { return beam_.mass(); }
   double linkFirstMoment() const noexcept { return 0.5 * beam_.mass() * beam_.length; }
-  double linkInertia() const noexcept {
-    return beam_.mass() * beam_.length * beam_.length / 3.0;
-  }
+  double linkInertia() const noexcept { return beam_.mass() * beam_.length * beam_.length / 3.0; }
 
   /// The boundary-weighted Gram matrix z + tip terms; equals m I by construction (eq. 30).
   Matrix orthogonality() const {

@@ -53,8 +53,7 @@ inline void requirePositive(const std::string& name, double value) {
 /// Throws InvalidParameter unless `value` is finite and >= 0.
 inline void requireNonNegative(const std::string& name, double value) {
   if (!std::isfinite(value) || value < 0.0) {
-    throw InvalidParameter(name + " must be finite and non-negative, got " +
-                           formatValue(value));
+    throw InvalidParameter(name + " must be finite and non-negative, got " + formatValue(value));
   }
 }
 

@@ -33,12 +33,12 @@ struct CvodeOptions {
   Jacobian jacobian = Jacobian::DifferenceQuotient;
   double relativeTolerance = 1e-8;
   double absoluteTolerance = 1e-10;
-  double maxStep = 0.0;        ///< 0: no limit
-  double initialStep = 0.0;    ///< 0: CVODE's estimate
-  long maxSteps = 100000;      ///< per output interval
-  double duration = 2.0;       ///< [s]
-  double startTime = 0.0;      ///< [s]
-  double outputStep = 1e-3;    ///< sample spacing [s]
+  double maxStep = 0.0;      ///< 0: no limit
+  double initialStep = 0.0;  ///< 0: CVODE's estimate
+  long maxSteps = 100000;    ///< per output interval
+  double duration = 2.0;     ///< [s]
+  double startTime = 0.0;    ///< [s]
+  double outputStep = 1e-3;  ///< sample spacing [s]
 };
 
 namespace detail {
@@ -146,8 +146,9 @@ inline void checkSundials(int flag, const char* call) {
 /// that time are kept in `out`.
 template <class ArmT, class Input, class DerivedQ, class DerivedV>
 void simulateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
-                   const Eigen::MatrixBase<DerivedV>& qd0, Input&& input, const CvodeOptions& options,
-                   Trajectory<ArmT>& out, std::vector<double> breaks = {}) {
+                   const Eigen::MatrixBase<DerivedV>& qd0, Input&& input,
+                   const CvodeOptions& options, Trajectory<ArmT>& out,
+                   std::vector<double> breaks = {}) {
   using detail::checkSundials;
   arm.checkCoordinates(q0, "q0");
   arm.checkCoordinates(qd0, "qd0");
@@ -169,19 +170,25 @@ void simulateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
   state << q0, qd0;
   detail::NVector y(N_VMake_Serial(2 * N, state.data(), context.get()));
   if (!y) throw NumericalFailure("SUNDIALS: N_VMake_Serial failed");
-  detail::CvodeMemory memory(CVodeCreate(options.method == CvodeOptions::Method::BDF ? CV_BDF : CV_ADAMS, context.get()));
+  detail::CvodeMemory memory(
+      CVodeCreate(options.method == CvodeOptions::Method::BDF ? CV_BDF : CV_ADAMS, context.get()));
   if (!memory) throw NumericalFailure("SUNDIALS: CVodeCreate failed");
   void* mem = memory.get();
-  checkSundials(CVodeSetErrHandlerFn(mem, &decltype(problem)::errorCallback, &problem), "CVodeSetErrHandlerFn");
+  checkSundials(CVodeSetErrHandlerFn(mem, &decltype(problem)::errorCallback, &problem),
+                "CVodeSetErrHandlerFn");
   checkSundials(CVodeInit(mem, &decltype(problem)::rhsCallback, t0, y.get()), "CVodeInit");
   checkSundials(CVodeSetUserData(mem, &problem), "CVodeSetUserData");
-  checkSundials(CVodeSStolerances(mem, options.relativeTolerance, options.absoluteTolerance), "CVodeSStolerances");
+  checkSundials(CVodeSStolerances(mem, options.relativeTolerance, options.absoluteTolerance),
+                "CVodeSStolerances");
   checkSundials(CVodeSetMaxNumSteps(mem, options.maxSteps), "CVodeSetMaxNumSteps");
-  if (options.maxStep > 0.0) checkSundials(CVodeSetMaxStep(mem, options.maxStep), "CVodeSetMaxStep");
-  if (options.initialStep > 0.0) checkSundials(CVodeSetInitStep(mem, options.initialStep), "CVodeSetInitStep");
+  if (options.maxStep > 0.0)
+    checkSundials(CVodeSetMaxStep(mem, options.maxStep), "CVodeSetMaxStep");
+  if (options.initialStep > 0.0)
+    checkSundials(CVodeSetInitStep(mem, options.initialStep), "CVodeSetInitStep");
   detail::DenseMatrix matrix(SUNDenseMatrix(2 * N, 2 * N, context.get()));
   detail::LinearSolver solver(SUNLinSol_Dense(y.get(), matrix.get(), context.get()));
-  if (!matrix || !solver) throw NumericalFailure("SUNDIALS: dense matrix or linear solver creation failed");
+  if (!matrix || !solver)
+    throw NumericalFailure("SUNDIALS: dense matrix or linear solver creation failed");
   checkSundials(CVodeSetLinearSolver(mem, solver.get(), matrix.get()), "CVodeSetLinearSolver");
   if (options.jacobian == CvodeOptions::Jacobian::Structured) {
     checkSundials(CVodeSetJacFn(mem, &decltype(problem)::jacobianCallback), "CVodeSetJacFn");
@@ -225,7 +232,8 @@ void simulateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
   auto fail = [&](int flag) {
     harvest();
     out.stats.rhsEvaluations += problem.jacobianRhs;
-    out.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+    out.wallSeconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
     std::string what = std::string("CVODE: ") + CVodeGetReturnFlagName(flag);
     if (problem.nonFinite) what += " (the state became non-finite)";
     if (!problem.lastError.empty()) what += " - " + problem.lastError;
@@ -252,7 +260,8 @@ void simulateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
   }
   harvest();
   out.stats.rhsEvaluations += problem.jacobianRhs;
-  out.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+  out.wallSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
 }
 
 }  // namespace flexlink

@@ -29,7 +29,8 @@ class TorqueProfile {
   }
   /// Piecewise constant: u = values[k] on [times[k], times[k+1]), values.back() after; zero
   /// before times[0]. Times strictly increasing.
-  static TorqueProfile table(const std::vector<double>& times, const std::vector<JointVector>& values) {
+  static TorqueProfile table(const std::vector<double>& times,
+                             const std::vector<JointVector>& values) {
     if (times.empty() || times.size() != values.size()) {
       throw InvalidParameter("torque.table: need as many times as values, got " +
                              std::to_string(times.size()) + " times and " +
@@ -39,11 +40,13 @@ class TorqueProfile {
       detail::requireFinite("torque.table.times[" + std::to_string(k) + "]", times[k]);
       if (k > 0 && !(times[k] > times[k - 1])) {
         throw InvalidParameter("torque.table.times must increase strictly, got " +
-                               detail::formatValue(times[k]) + " after " + detail::formatValue(times[k - 1]));
+                               detail::formatValue(times[k]) + " after " +
+                               detail::formatValue(times[k - 1]));
       }
     }
     TorqueProfile p(Kind::Table, values.front());
-    for (std::size_t k = 0; k < values.size(); ++k) p.checkFinite(values[k], "torque.table.values[" + std::to_string(k) + "]");
+    for (std::size_t k = 0; k < values.size(); ++k)
+      p.checkFinite(values[k], "torque.table.values[" + std::to_string(k) + "]");
     p.times_ = times;
     p.values_ = values;
     return p;
@@ -53,7 +56,8 @@ class TorqueProfile {
   static TorqueProfile bangBang(const JointVector& amplitude, double switchTime, double stopTime) {
     detail::requireNonNegative("torque.switch_time", switchTime);
     if (!(stopTime >= switchTime) || !std::isfinite(stopTime)) {
-      throw InvalidParameter("torque.stop_time must be finite and >= switch_time, got " + detail::formatValue(stopTime));
+      throw InvalidParameter("torque.stop_time must be finite and >= switch_time, got " +
+                             detail::formatValue(stopTime));
     }
     TorqueProfile p(Kind::BangBang, amplitude);
     p.checkFinite(amplitude, "torque.amplitude");
@@ -109,9 +113,11 @@ class TorqueProfile {
   }
 
  private:
-  TorqueProfile(Kind kind, const JointVector& value) : kind_(kind), value_(value), offset_(JointVector::Zero(value.size())) {}
+  TorqueProfile(Kind kind, const JointVector& value)
+      : kind_(kind), value_(value), offset_(JointVector::Zero(value.size())) {}
   void checkFinite(const JointVector& v, const std::string& name) const {
-    for (int i = 0; i < v.size(); ++i) detail::requireFinite(name + "[" + std::to_string(i) + "]", v(i));
+    for (int i = 0; i < v.size(); ++i)
+      detail::requireFinite(name + "[" + std::to_string(i) + "]", v(i));
   }
 
   Kind kind_;

@@ -13,10 +13,10 @@ namespace flexlink {
 
 /// Options of the fixed-step driver.
 struct Rk4Options {
-  double step = 1e-3;        ///< dt [s]
-  double duration = 2.0;     ///< t1 - t0 [s]
-  double startTime = 0.0;    ///< t0 [s]
-  double outputStep = 0.0;   ///< sample spacing [s]; 0: every step. Rounded to a multiple of dt
+  double step = 1e-3;       ///< dt [s]
+  double duration = 2.0;    ///< t1 - t0 [s]
+  double startTime = 0.0;   ///< t0 [s]
+  double outputStep = 0.0;  ///< sample spacing [s]; 0: every step. Rounded to a multiple of dt
   /// true: u is evaluated once per step at (t_n, q_n, qd_n) and held (a sampled controller,
   /// exact for piecewise-constant inputs that switch on the grid); false: at every stage.
   bool holdInput = true;
@@ -63,7 +63,8 @@ void simulateRk4(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
   auto requireMultiple = [&](const char* name, double value, long count) {
     if (std::abs(count * options.step - value) > 1e-9 * value) {
       throw InvalidParameter(std::string(name) + " = " + detail::formatValue(value) +
-                             " is not a whole number of RK4 steps of " + detail::formatValue(options.step) + " s");
+                             " is not a whole number of RK4 steps of " +
+                             detail::formatValue(options.step) + " s");
     }
   };
   requireMultiple("duration", options.duration, steps);
@@ -80,7 +81,8 @@ void simulateRk4(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
     out.stats.rhsEvaluations += 4;
     const double tNext = options.startTime + (k + 1) * options.step;
     if (!detail::allFinite(q) || !detail::allFinite(qd)) {
-      out.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      out.wallSeconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       throw IntegrationError("RK4: the state became non-finite", tNext);
     }
     if ((k + 1) % every == 0 || k + 1 == steps) {

@@ -16,7 +16,7 @@ namespace flexlink {
 /// Counters of an integration run (CVODE's, or RK4's own).
 struct IntegratorStats {
   long steps = 0;
-  long rhsEvaluations = 0;       ///< including those spent on finite-difference Jacobians
+  long rhsEvaluations = 0;  ///< including those spent on finite-difference Jacobians
   long jacobianEvaluations = 0;
   long errorTestFailures = 0;
   long nonlinearIterations = 0;
@@ -60,13 +60,19 @@ struct Trajectory {
     energy.reserve(n);
   }
   void clear() {
-    time.clear(); q.clear(); qd.clear(); u.clear(); tip.clear(); tipDeflection.clear(); energy.clear();
+    time.clear();
+    q.clear();
+    qd.clear();
+    u.clear();
+    tip.clear();
+    tipDeflection.clear();
+    energy.clear();
     stats = {};
   }
   /// Appends the sample at (t, q, qd) with input u (no allocation if reserved).
   template <class Q, class V, class U>
-  void record(const ArmT& arm, double t, const Eigen::MatrixBase<Q>& qs, const Eigen::MatrixBase<V>& qds,
-              const Eigen::MatrixBase<U>& us) {
+  void record(const ArmT& arm, double t, const Eigen::MatrixBase<Q>& qs,
+              const Eigen::MatrixBase<V>& qds, const Eigen::MatrixBase<U>& us) {
     time.push_back(t);
     q.push_back(qs);
     qd.push_back(qds);
