@@ -15,6 +15,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "flexlink/arm/dynamics.hpp"
@@ -212,19 +213,19 @@ void simulateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
   checkSundials(CVodeSetStopTime(mem, pieceEnds[0]), "CVodeSetStopTime");
   // CVodeReInit resets CVODE's counters: add them up piece by piece.
   auto harvest = [&]() {
-    long value = 0;
-    CVodeGetNumSteps(mem, &value);
-    out.stats.steps += value;
-    CVodeGetNumRhsEvals(mem, &value);
-    out.stats.rhsEvaluations += value;
-    CVodeGetNumLinRhsEvals(mem, &value);
-    out.stats.rhsEvaluations += value;
-    CVodeGetNumJacEvals(mem, &value);
-    out.stats.jacobianEvaluations += value;
-    CVodeGetNumErrTestFails(mem, &value);
-    out.stats.errorTestFailures += value;
-    CVodeGetNumNonlinSolvIters(mem, &value);
-    out.stats.nonlinearIterations += value;
+    using Counter = int (*)(void*, long*);
+    const std::pair<Counter, long*> counters[] = {
+        {CVodeGetNumSteps, &out.stats.steps},
+        {CVodeGetNumRhsEvals, &out.stats.rhsEvaluations},
+        {CVodeGetNumLinRhsEvals, &out.stats.rhsEvaluations},  // finite-difference Jacobians
+        {CVodeGetNumJacEvals, &out.stats.jacobianEvaluations},
+        {CVodeGetNumErrTestFails, &out.stats.errorTestFailures},
+        {CVodeGetNumNonlinSolvIters, &out.stats.nonlinearIterations}};
+    for (const auto& [get, total] : counters) {
+      long value = 0;
+      get(mem, &value);
+      *total += value;
+    }
     realtype last = 0.0;
     CVodeGetLastStep(mem, &last);
     out.stats.lastStep = last;
