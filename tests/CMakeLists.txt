@@ -49,3 +49,4 @@ endif()
 add_test(NAME scripts_demo
          COMMAND bash -c "FLEXLINK_DEMO_BUILD='${CMAKE_CURRENT_BINARY_DIR}/demo-build' FLEXLINK_DEMO_OUT='${CMAKE_CURRENT_BINARY_DIR}/demo-output' '${PROJECT_SOURCE_DIR}/scripts/demo' > '${CMAKE_CURRENT_BINARY_DIR}/demo.log' 2>&1 && grep -q 'Outputs are in ${CMAKE_CURRENT_BINARY_DIR}/demo-output' '${CMAKE_CURRENT_BINARY_DIR}/demo.log' && for f in fig5 fig6 fig7 fig8 fig9 fig10; do test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/'$f.csv && test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/'$f.png || exit 1; done && test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/modes.png'")
 set_tests_properties(scripts_demo PROPERTIES TIMEOUT 1200 LABELS demo)
+flexlink_add_test(test_linearization)

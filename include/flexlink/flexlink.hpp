@@ -6,6 +6,7 @@
 #include "flexlink/arm/arm_model.hpp"
 #include "flexlink/arm/dynamics.hpp"
 #include "flexlink/arm/kinematics.hpp"
+#include "flexlink/arm/linearization.hpp"
 #include "flexlink/arm/parameters.hpp"
 #include "flexlink/arm/two_link_explicit.hpp"
 #include "flexlink/beam/boundary.hpp"
