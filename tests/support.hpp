@@ -26,6 +26,15 @@ inline ArmParameters randomArm(std::mt19937& rng, const std::vector<int>& modes)
   return arm;
 }
 
+/// The paper's arm in a vertical plane (y up), stiffened so that its own weight bends it by
+/// about 1% of a link length (EI = 50 N m^2 instead of 1).
+inline ArmParameters verticalPaperArm(int modes = 2) {
+  ArmParameters arm = deLucaSiciliano1991Arm(modes);
+  for (auto& link : arm.links) link.rigidity = 50.0;
+  arm.gravity = {0.0, -9.81};
+  return arm;
+}
+
 /// Random state: angles in [-pi, pi], deflections of realistic size (|delta| <= scale).
 template <class Vector>
 Vector randomCoordinates(std::mt19937& rng, int links, int size, double deflectionScale) {

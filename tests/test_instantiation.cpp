@@ -20,6 +20,9 @@ template class TorqueProfile<2>;
 template class TorqueProfile<Eigen::Dynamic>;
 template struct Trajectory<Arm<2, 2>>;
 template struct Trajectory<DynamicArm>;
+template struct StaticEquilibrium<Arm<2, 2>>;
+template struct StaticEquilibrium<DynamicArm>;
+template struct Linearization<Arm<2, 2>>;
 
 using A22 = Arm<2, 2>;
 template A22::Matrix inertia(const A22&, const Eigen::MatrixBase<A22::Vector>&) noexcept;
@@ -32,6 +35,16 @@ template A22::Vector forwardDynamics(const A22&, const Eigen::MatrixBase<A22::Ve
                                      const Eigen::MatrixBase<Eigen::Vector2d>&) noexcept;
 template A22::Traits::TipJacobian tipJacobian(const A22&,
                                               const Eigen::MatrixBase<A22::Vector>&) noexcept;
+template A22::Vector generalizedGravity(const A22&, const Eigen::MatrixBase<A22::Vector>&) noexcept;
+template A22::Matrix gravityStiffness(const A22&, const Eigen::MatrixBase<A22::Vector>&) noexcept;
+template StaticEquilibrium<A22> holdingEquilibrium(const A22&,
+                                                   const Eigen::MatrixBase<Eigen::Vector2d>&,
+                                                   const NewtonOptions&);
+template StaticEquilibrium<DynamicArm> holdingEquilibrium(const DynamicArm&,
+                                                          const Eigen::MatrixBase<Eigen::VectorXd>&,
+                                                          const NewtonOptions&);
+template DynamicArm::Vector generalizedGravity(const DynamicArm&,
+                                               const Eigen::MatrixBase<Eigen::VectorXd>&) noexcept;
 template DynamicArm::Matrix inertia(const DynamicArm&,
                                     const Eigen::MatrixBase<Eigen::VectorXd>&) noexcept;
 template DynamicArm::Vector bias(const DynamicArm&, const Eigen::MatrixBase<Eigen::VectorXd>&,

@@ -38,6 +38,10 @@ void checkArm(const ArmT& arm) {
   CHECK(allocationsDuring([&] { sink += forwardDynamics(arm, q, qd, u).sum(); }) == 0);
   CHECK(allocationsDuring([&] { sink += inverseDynamics(arm, q, qd, qd).sum(); }) == 0);
   CHECK(allocationsDuring([&] { sink += totalEnergy(arm, q, qd); }) == 0);
+  CHECK(allocationsDuring([&] { sink += generalizedGravity(arm, q).sum(); }) == 0);
+  CHECK(allocationsDuring([&] { sink += gravityStiffness(arm, q).sum(); }) == 0);
+  CHECK(allocationsDuring(
+            [&] { sink += gravitationalEnergy(arm, q) + firstMoment(arm, q).sum(); }) == 0);
   CHECK(allocationsDuring([&] { sink += tipJacobian(arm, q).sum(); }) == 0);
   CHECK(allocationsDuring([&] { sink += tipPosition(arm, q).sum() + tipOrientation(arm, q); }) ==
         0);
@@ -78,6 +82,7 @@ TEST_CASE("the counting allocator sees an allocation", "[realtime]") {
 
 TEST_CASE("evaluation functions allocate nothing for fixed sizes", "[realtime]") {
   checkArm(Arm<2, 2>(deLucaSiciliano1991Arm()));
+  checkArm(Arm<2, 2>(test::verticalPaperArm()));  // with gravity
   std::mt19937 rng(3);
   checkArm(Arm<3, 2, 1, 3>(test::randomArm(rng, {2, 1, 3})));
   checkArm(Arm<1, 4>(test::randomArm(rng, {4})));

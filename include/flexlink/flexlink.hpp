@@ -5,9 +5,11 @@
 
 #include "flexlink/arm/arm_model.hpp"
 #include "flexlink/arm/dynamics.hpp"
+#include "flexlink/arm/gravity.hpp"
 #include "flexlink/arm/kinematics.hpp"
 #include "flexlink/arm/linearization.hpp"
 #include "flexlink/arm/parameters.hpp"
+#include "flexlink/arm/statics.hpp"
 #include "flexlink/arm/two_link_explicit.hpp"
 #include "flexlink/beam/boundary.hpp"
 #include "flexlink/beam/frequency_equation.hpp"

@@ -79,6 +79,11 @@ struct ArmTraits {
       Eigen::Matrix<double, denseTable ? upperEntries : 0,
                     denseTable ? detail::basisSize(Links, coordinates) : 0, Eigen::ColMajor>;
 
+  /// First moment P(q) of the arm over (e^{i Theta_k}) x (1, delta) (inertia_terms.hpp).
+  static constexpr int deflections =
+      coordinates == Eigen::Dynamic ? Eigen::Dynamic : coordinates - links;
+  using FirstMomentTable = Eigen::Matrix<std::complex<double>, links, detail::plusOne(deflections)>;
+
   /// The mode count of link i (0-based), or Eigen::Dynamic.
   static constexpr int modesOf(int i) {
     constexpr int counts[] = {Modes...};
@@ -157,6 +162,17 @@ class Arm {
   const InertiaTable& inertiaTable() const noexcept { return table_; }
   /// Dense form (upper-triangle entry x basis) for small fixed-size arms (Traits::denseTable).
   const typename Traits::DenseTable& denseInertiaTable() const noexcept { return dense_; }
+
+  /// Gravity acceleration g_x + i g_y in the base frame (0 for the horizontal arm).
+  std::complex<double> gravity() const noexcept {
+    return {parameters_.gravity[0], parameters_.gravity[1]};
+  }
+  bool hasGravity() const noexcept { return parameters_.hasGravity(); }
+  /// Coefficients of the arm's first moment P(q), the source of the gravitational potential
+  /// U = -Re[conj(g) P(q)] (gravity.hpp); rows Theta_1..Theta_n, columns (1, delta).
+  const typename Traits::FirstMomentTable& firstMomentTable() const noexcept {
+    return firstMoment_;
+  }
 
   /// Replaces the damping matrix (diagonal entries), e.g. for a simulation scenario.
   void setDamping(const Damping& damping) {
@@ -259,6 +275,7 @@ class Arm {
       data.push_back(d);
     }
     terms_ = expandInertia(data, parameters_.payload.inertia, N_);
+    firstMoment_ = expandFirstMoment(data, N_);
     table_ = InertiaTable::compile(terms_, n_, N_);
     if constexpr (Traits::denseTable) {
       dense_.setZero();
@@ -310,6 +327,7 @@ class Arm {
   std::vector<InertiaTerm> terms_;
   InertiaTable table_;
   typename Traits::DenseTable dense_;
+  typename Traits::FirstMomentTable firstMoment_;
 };
 
 /// An arm whose sizes are known only at run time (e.g. read from a YAML file).

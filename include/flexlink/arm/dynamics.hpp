@@ -1,5 +1,6 @@
 /// \file
-/// Equations of motion B(q) qdd + h(q, qd) + K q + D qd = Q u (eq. 25) over an Arm.
+/// Equations of motion B(q) qdd + h(q, qd) + K q + D qd + g(q) = Q u (eq. 25, plus gravity.hpp's
+/// g(q) for a vertical-plane arm) over an Arm.
 ///
 /// B is evaluated from the coefficient table of inertia_terms.hpp; h from the Christoffel
 /// symbols of that B (eq. 26) written as h = Bdot qd - 1/2 d(qd^T B qd)/dq, term by term, so
@@ -12,6 +13,7 @@
 #include <cmath>
 
 #include "flexlink/arm/arm_model.hpp"
+#include "flexlink/arm/gravity.hpp"
 
 namespace flexlink {
 
@@ -295,7 +297,7 @@ typename ArmT::Vector elasticAndDampingForces(const ArmT& arm, const Eigen::Matr
   return f;
 }
 
-/// Forward dynamics qdd = B^-1 (Q u - h - K q - D qd) with a Cholesky factorisation of B.
+/// Forward dynamics qdd = B^-1 (Q u - h - K q - D qd - g) with a Cholesky factorisation of B.
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
 typename ArmT::Vector forwardDynamics(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                                       const Eigen::MatrixBase<DerivedV>& qd,
@@ -309,12 +311,17 @@ typename ArmT::Vector forwardDynamics(const ArmT& arm, const Eigen::MatrixBase<D
   detail::velocityTerms(arm, basis, q, qd, &h, nullptr, nullptr);
   typename ArmT::Vector rhs = -h - elasticAndDampingForces(arm, q, qd);
   rhs.head(arm.links()) += u;
+  if (arm.hasGravity()) {
+    typename ArmT::Vector g(arm.coordinates());
+    generalizedGravity(arm, q, g);
+    rhs -= g;
+  }
   Eigen::LLT<typename ArmT::Matrix> llt(B);
   llt.solveInPlace(rhs);
   return rhs;
 }
 
-/// Inverse dynamics: the generalised forces tau = B qdd + h + K q + D qd (N entries). The arm
+/// Inverse dynamics: the generalised forces tau = B qdd + h + K q + D qd + g (N entries). The arm
 /// follows (q, qd, qdd) under joint torques u = tau_{1..n} only if tau_{n+1..N} = 0.
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
 typename ArmT::Vector inverseDynamics(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
@@ -328,6 +335,11 @@ typename ArmT::Vector inverseDynamics(const ArmT& arm, const Eigen::MatrixBase<D
   typename ArmT::Vector h(arm.coordinates());
   detail::velocityTerms(arm, basis, q, qd, &h, nullptr, nullptr);
   typename ArmT::Vector tau = B * qdd + h + elasticAndDampingForces(arm, q, qd);
+  if (arm.hasGravity()) {
+    typename ArmT::Vector g(arm.coordinates());
+    generalizedGravity(arm, q, g);
+    tau += g;
+  }
   return tau;
 }
 
@@ -347,11 +359,11 @@ double elasticEnergy(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noex
   return 0.5 * q.dot(arm.stiffness().cwiseProduct(q));
 }
 
-/// Total energy E = 1/2 qd^T B qd + 1/2 q^T K q, conserved by the free undamped model.
+/// Total energy E = 1/2 qd^T B qd + 1/2 q^T K q + U_g(q), conserved by the free undamped model.
 template <class ArmT, class DerivedQ, class DerivedV>
 double totalEnergy(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                    const Eigen::MatrixBase<DerivedV>& qd) noexcept {
-  return kineticEnergy(arm, q, qd) + elasticEnergy(arm, q);
+  return kineticEnergy(arm, q, qd) + elasticEnergy(arm, q) + gravitationalEnergy(arm, q);
 }
 
 }  // namespace flexlink

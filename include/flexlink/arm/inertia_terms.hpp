@@ -174,6 +174,46 @@ class InertiaAccumulator {
 
 }  // namespace detail
 
+namespace detail {
+
+/// Frames W_k, joint positions r_k (k = 1..n+1) and tip slopes y'_ke of the chain (eqs. 1-7)
+/// as symbolic first-order quantities.
+struct SymbolicChain {
+  std::vector<SymbolicComplex> W, r, tipSlope, tipOffset;
+
+  explicit SymbolicChain(const std::vector<LinkInertiaData>& links) {
+    using C = std::complex<double>;
+    const C I(0.0, 1.0);
+    const int n = static_cast<int>(links.size());
+    W.resize(static_cast<std::size_t>(n + 1));
+    r.resize(static_cast<std::size_t>(n + 2));
+    tipSlope.resize(static_cast<std::size_t>(n));
+    tipOffset.resize(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) {
+      const auto& L = links[static_cast<std::size_t>(k)];
+      SymbolicComplex slope, offset = SymbolicComplex::constant(L.length);
+      for (int j = 0; j < L.tipValue.size(); ++j) {
+        slope.add({0, L.offset + j, C(L.tipSlope(j))});
+        offset.add({0, L.offset + j, I * L.tipValue(j)});
+      }
+      tipSlope[static_cast<std::size_t>(k)] = slope;    // y'_ke
+      tipOffset[static_cast<std::size_t>(k)] = offset;  // l_k + i y_ke
+    }
+    for (int k = 1; k <= n; ++k) {
+      SymbolicComplex rotation = SymbolicComplex::constant(1.0);
+      for (int l = 0; l < k - 1; ++l) rotation += tipSlope[static_cast<std::size_t>(l)] * I;
+      W[static_cast<std::size_t>(k)] = SymbolicComplex::constant(1.0, k) * rotation;
+    }
+    for (int k = 1; k <= n; ++k) {
+      r[static_cast<std::size_t>(k + 1)] =
+          r[static_cast<std::size_t>(k)] +
+          W[static_cast<std::size_t>(k)] * tipOffset[static_cast<std::size_t>(k - 1)];
+    }
+  }
+};
+
+}  // namespace detail
+
 /// Expands B(q) for links `links` (0-based, hub inertias and tip point masses included) and
 /// a payload of rotational inertia `payloadInertia`. `coordinates` is N = n + sum m_i.
 inline std::vector<InertiaTerm> expandInertia(const std::vector<LinkInertiaData>& links,
@@ -182,30 +222,10 @@ inline std::vector<InertiaTerm> expandInertia(const std::vector<LinkInertiaData>
   using C = std::complex<double>;
   const C I(0.0, 1.0);
   const int n = static_cast<int>(links.size());
-  // Frames W_k (1-based angle index k) and joint positions r_k, k = 1..n+1.
-  std::vector<SymbolicComplex> W(n + 1), r(n + 2);
-  std::vector<SymbolicComplex> tipSlope(n), tipOffset(n);
-  for (int k = 0; k < n; ++k) {
-    const auto& L = links[static_cast<std::size_t>(k)];
-    SymbolicComplex slope, offset = SymbolicComplex::constant(L.length);
-    for (int j = 0; j < L.tipValue.size(); ++j) {
-      slope.add({0, L.offset + j, C(L.tipSlope(j))});
-      offset.add({0, L.offset + j, I * L.tipValue(j)});
-    }
-    tipSlope[static_cast<std::size_t>(k)] = slope;    // y'_ke
-    tipOffset[static_cast<std::size_t>(k)] = offset;  // l_k + i y_ke
-  }
-  for (int k = 1; k <= n; ++k) {
-    SymbolicComplex rotation = SymbolicComplex::constant(1.0);
-    for (int l = 0; l < k - 1; ++l) rotation += tipSlope[static_cast<std::size_t>(l)] * I;
-    W[static_cast<std::size_t>(k)] = SymbolicComplex::constant(1.0, k) * rotation;
-  }
-  r[1] = SymbolicComplex();
-  for (int k = 1; k <= n; ++k) {
-    r[static_cast<std::size_t>(k + 1)] =
-        r[static_cast<std::size_t>(k)] +
-        W[static_cast<std::size_t>(k)] * tipOffset[static_cast<std::size_t>(k - 1)];
-  }
+  const detail::SymbolicChain chain(links);
+  const auto& W = chain.W;
+  const auto& r = chain.r;
+  const auto& tipSlope = chain.tipSlope;
 
   detail::InertiaAccumulator acc;
   // Translational kinetic energy of each link's body (link i: 1-based) with its tip point mass.
@@ -299,6 +319,35 @@ inline std::vector<InertiaTerm> expandInertia(const std::vector<LinkInertiaData>
     addRotation(links[static_cast<std::size_t>(i - 1)].hubInertia, i, i - 1);
   addRotation(payloadInertia, n, n);
   return acc.terms();
+}
+
+/// First moment of the whole arm, P(q) = integral of p dm over links, hubs and payload, to
+/// first order in the deflections: P = sum_k e^{i Theta_k} (c_k0 + sum_d c_kd delta_d).
+/// Returned as an n x (1 + N - n) complex matrix, row k-1 = Theta_k, column 0 = constant and
+/// column 1 + d - n = delta_d. The gravitational potential is U = -Re[conj(g) P] (g complex).
+/// The hub of link 1 sits at the fixed origin and contributes nothing.
+inline Eigen::MatrixXcd expandFirstMoment(const std::vector<LinkInertiaData>& links,
+                                          int coordinates) {
+  using detail::SymbolicComplex;
+  const std::complex<double> I(0.0, 1.0);
+  const int n = static_cast<int>(links.size());
+  const detail::SymbolicChain chain(links);
+  SymbolicComplex P;
+  for (int i = 1; i <= n; ++i) {  // link body with its tip point mass: M0 r_i + W_i (M1 + i V d)
+    const auto& L = links[static_cast<std::size_t>(i - 1)];
+    const double tipMass = L.tipPointMass;
+    SymbolicComplex local = SymbolicComplex::constant(L.firstMoment + tipMass * L.length);
+    for (int j = 0; j < L.tipValue.size(); ++j) {
+      local.add({0, L.offset + j, I * (L.v(j) + tipMass * L.tipValue(j))});
+    }
+    P += chain.r[static_cast<std::size_t>(i)] * std::complex<double>(L.mass + tipMass);
+    P += chain.W[static_cast<std::size_t>(i)] * local;
+  }
+  Eigen::MatrixXcd table = Eigen::MatrixXcd::Zero(n, 1 + coordinates - n);
+  for (const auto& t : P.terms()) {
+    table(t.angle - 1, t.delta < 0 ? 0 : 1 + t.delta - n) += t.c;
+  }
+  return table;
 }
 
 }  // namespace flexlink

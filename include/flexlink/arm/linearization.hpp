@@ -6,15 +6,19 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <string>
 
 #include "flexlink/arm/dynamics.hpp"
+#include "flexlink/arm/gravity.hpp"
 
 namespace flexlink {
 
-/// State-space matrices of x = (q, qd) about an equilibrium (q0, qd = 0, u0) of the horizontal
-/// arm: any joint angles with zero deflections and zero input. There h and its q-derivative
-/// vanish (h is quadratic in qd) and Q u0 - K q0 = 0, so exactly
-///   A = [[0, I], [-B(q0)^-1 K, -B(q0)^-1 D]],   B_u = [[0], [B(q0)^-1 Q]].
+/// State-space matrices of x = (q, qd) about an equilibrium (q0, qd = 0, u0), i.e.
+/// K q0 + g(q0) = Q u0 (for the horizontal arm: any joint angles, zero deflections, u0 = 0).
+/// There h and its derivatives vanish (h is quadratic in qd), so exactly
+///   A = [[0, I], [-B(q0)^-1 (K + dg/dq), -B(q0)^-1 D]],   B_u = [[0], [B(q0)^-1 Q]].
 template <class ArmT>
 struct Linearization {
   using StateMatrix = Eigen::Matrix<
@@ -30,35 +34,54 @@ struct Linearization {
   InputMatrix Bu;
 };
 
-/// Linearises about (q0, 0, 0); throws InvalidParameter if q0 has deflections (not an
-/// equilibrium of the horizontal arm).
-template <class ArmT, class DerivedQ>
-Linearization<ArmT> linearize(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0) {
+/// Linearises about (q0, 0, u0); throws InvalidParameter if (q0, u0) is not an equilibrium
+/// (holdingEquilibrium / staticEquilibrium in statics.hpp find one under gravity).
+template <class ArmT, class DerivedQ, class DerivedU>
+Linearization<ArmT> linearize(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
+                              const Eigen::MatrixBase<DerivedU>& u0) {
   arm.checkCoordinates(q0, "q0");
+  detail::requireSize("u0", static_cast<long>(u0.size()), arm.links());
   const int n = arm.links(), N = arm.coordinates();
-  for (int k = n; k < N; ++k) {
-    if (q0(k) != 0.0) {
-      throw InvalidParameter("q0[" + std::to_string(k) + "] = " + detail::formatValue(q0(k)) +
-                             ": an equilibrium of the horizontal arm has zero deflections");
-    }
+  const typename ArmT::Vector q(q0);
+  const typename ArmT::Vector g = generalizedGravity(arm, q);
+  typename ArmT::Vector residual = arm.stiffness().cwiseProduct(q) + g;
+  residual.head(n) -= u0;
+  const double scale = std::max({arm.stiffness().cwiseProduct(q).cwiseAbs().maxCoeff(),
+                                 g.cwiseAbs().maxCoeff(), u0.cwiseAbs().maxCoeff(), 1e-300});
+  Eigen::Index worst = 0;
+  if (residual.cwiseAbs().maxCoeff(&worst) > 1e-8 * scale) {
+    const int k = static_cast<int>(worst);
+    throw InvalidParameter("q0[" + std::to_string(k) + "] = " + detail::formatValue(q(k)) +
+                           " is not an equilibrium with u0: (K q0 + g(q0) - Q u0)[" +
+                           std::to_string(k) + "] = " + detail::formatValue(residual(k)) +
+                           " (the horizontal arm rests with zero deflections)");
   }
-  const typename ArmT::Matrix B = inertia(arm, q0);
+  const typename ArmT::Matrix B = inertia(arm, q);
   const Eigen::LLT<typename ArmT::Matrix> llt(B);
+  typename ArmT::Matrix stiffness = gravityStiffness(arm, q);
+  stiffness.diagonal() += arm.stiffness();
   Linearization<ArmT> lin;
   lin.A.setZero(2 * N, 2 * N);
   lin.A.topRightCorner(N, N).setIdentity();
-  lin.A.bottomLeftCorner(N, N) = -llt.solve(typename ArmT::Matrix(arm.stiffness().asDiagonal()));
+  lin.A.bottomLeftCorner(N, N) = -llt.solve(stiffness);
   lin.A.bottomRightCorner(N, N) = -llt.solve(arm.damping());
   lin.Bu.setZero(2 * N, n);
   lin.Bu.bottomRows(N) = llt.solve(arm.inputMatrix());
   return lin;
 }
 
-/// Natural modes of the undamped arm linearised at q0: generalised eigenpairs K v = w^2 B(q0) v.
-/// `jointsClamped`: only the deflection coordinates move (theta fixed); otherwise the joints are
-/// free and the first n frequencies are the zero rigid-body ones.
+/// Linearises the horizontal arm about (q0, 0, u0 = 0).
+template <class ArmT, class DerivedQ>
+Linearization<ArmT> linearize(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0) {
+  return linearize(arm, q0, ArmT::JointVector::Zero(arm.links()));
+}
+
+/// Natural modes of the undamped arm linearised at an equilibrium q0: generalised eigenpairs
+/// (K + dg/dq(q0)) v = w^2 B(q0) v. `jointsClamped`: only the deflection coordinates move
+/// (theta fixed); otherwise the joints are free (torques held at u0) and, without gravity, the
+/// first n frequencies are the zero rigid-body ones.
 struct ArmModes {
-  Eigen::VectorXd frequencyHz;  ///< ascending
+  Eigen::VectorXd frequencyHz;  ///< ascending; negative: an unstable mode, -sqrt(-w^2) / 2 pi
   Eigen::MatrixXd shapes;       ///< columns: B-normalised mode vectors
 };
 
@@ -67,14 +90,22 @@ ArmModes armModes(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0, bool j
   arm.checkCoordinates(q0, "q0");
   const int n = arm.links(), N = arm.coordinates();
   const Eigen::MatrixXd B = inertia(arm, q0);
-  const Eigen::MatrixXd K = arm.stiffness().asDiagonal();
+  typename ArmT::Matrix stiffness = gravityStiffness(arm, q0);
+  stiffness.diagonal() += arm.stiffness();
+  const Eigen::MatrixXd K = stiffness;
   const int first = jointsClamped ? n : 0, size = jointsClamped ? N - n : N;
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(
       K.block(first, first, size, size), B.block(first, first, size, size));
   if (solver.info() != Eigen::Success)
     throw NumericalFailure("armModes: the generalised eigenproblem failed");
   ArmModes modes;
-  modes.frequencyHz = solver.eigenvalues().cwiseMax(0.0).cwiseSqrt() / (2.0 * M_PI);
+  const Eigen::VectorXd lambda = solver.eigenvalues();
+  const double noise = 1e-10 * std::max(1e-300, lambda.cwiseAbs().maxCoeff());
+  modes.frequencyHz.resize(size);
+  for (int k = 0; k < size; ++k) {
+    const double l = std::abs(lambda(k)) <= noise ? 0.0 : lambda(k);
+    modes.frequencyHz(k) = std::copysign(std::sqrt(std::abs(l)), l) / (2.0 * M_PI);
+  }
   modes.shapes = solver.eigenvectors();
   return modes;
 }

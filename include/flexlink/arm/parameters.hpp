@@ -3,6 +3,7 @@
 /// setup. Units: SI throughout (m, kg, kg/m, N m^2, kg m^2, N m s/rad, N s/m).
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,11 @@ struct ArmParameters {
   Payload payload;
   BoundaryConditions boundary;
   Damping damping;
+  /// Acceleration of gravity in the base frame [m/s^2], acting in the plane of motion; the
+  /// default {0, 0} is the paper's horizontal plane. {0, -9.81}: vertical plane, y up.
+  std::array<double, 2> gravity{0.0, 0.0};
+
+  bool hasGravity() const noexcept { return gravity[0] != 0.0 || gravity[1] != 0.0; }
 
   void validate() const {
     if (links.empty()) throw InvalidParameter("links: an arm needs at least one link, got 0");
@@ -97,6 +103,8 @@ struct ArmParameters {
       }
     }
     detail::requireNonNegative("damping.value", damping.value);
+    detail::requireFinite("gravity[0]", gravity[0]);
+    detail::requireFinite("gravity[1]", gravity[1]);
   }
 };
 

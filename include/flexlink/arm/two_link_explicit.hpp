@@ -25,6 +25,12 @@ class TwoLinkExplicitModel {
   template <int... Modes>
   explicit TwoLinkExplicitModel(const Arm<2, Modes...>& arm) {
     static_assert(ArmTraits<2, Modes...>::coordinates == 6, "two links, two modes each");
+    if (arm.hasGravity()) {
+      throw InvalidParameter(
+          "gravity: the paper's explicit model is for the horizontal plane; got (" +
+          detail::formatValue(arm.gravity().real()) + ", " +
+          detail::formatValue(arm.gravity().imag()) + ") m/s^2");
+    }
     const LinkParameters& L1 = arm.link(0);
     const LinkParameters& L2 = arm.link(1);
     const Payload& P = arm.parameters().payload;

@@ -1,0 +1,121 @@
+/// \file
+/// Gravity acting in the plane of motion (a vertical-plane arm), to the same first order in
+/// the deflections as B: the potential U(q) = -Re[conj(g) P(q)] of the arm's first moment
+///   P(q) = sum_k e^{i Theta_k} (c_k0 + sum_d c_kd delta_d)   (inertia_terms.hpp),
+/// its gradient g(q) = dU/dq, which joins eq. (25) as B qdd + h + K q + D qd + g(q) = Q u, and
+/// its Hessian dg/dq (the gravitational stiffness of a linearisation). Theta_k = theta_1 + ... +
+/// theta_k. All functions are noexcept and allocation-free for fixed sizes; with zero gravity
+/// they return zeros.
+#pragma once
+
+#include <Eigen/Core>
+#include <complex>
+
+#include "flexlink/arm/arm_model.hpp"
+
+namespace flexlink {
+
+namespace detail {
+
+/// e^{i Theta_k} and the first moment of each term row, z_k = e^{i Theta_k} (c_k . (1, delta)).
+template <class ArmT>
+struct FirstMomentTerms {
+  using Complex = std::complex<double>;
+  using LinkComplex = Eigen::Matrix<Complex, ArmT::Traits::links, 1>;
+  LinkComplex frame, moment, suffix;  // suffix_j = sum_{k >= j} moment_k
+
+  template <class DerivedQ>
+  FirstMomentTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+    const int n = arm.links(), M = arm.coordinates() - n;
+    const auto& table = arm.firstMomentTable();
+    frame.resize(n);
+    moment.resize(n);
+    suffix.resize(n);
+    Complex e(1.0, 0.0);
+    for (int k = 0; k < n; ++k) {
+      e *= std::polar(1.0, static_cast<double>(q(k)));
+      frame(k) = e;
+      Complex c = table(k, 0);
+      for (int d = 0; d < M; ++d) c += table(k, 1 + d) * static_cast<double>(q(n + d));
+      moment(k) = e * c;
+    }
+    Complex running(0.0, 0.0);
+    for (int k = n - 1; k >= 0; --k) suffix(k) = running += moment(k);
+  }
+};
+
+}  // namespace detail
+
+/// First moment integral of p dm over the whole arm (links, hubs, payload) [kg m], eq. (2)
+/// to first order; divide by the total mass for the centre of mass.
+template <class ArmT, class DerivedQ>
+Eigen::Vector2d firstMoment(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  eigen_assert(q.size() == arm.coordinates());
+  const detail::FirstMomentTerms<ArmT> terms(arm, q);
+  const std::complex<double> P = terms.suffix(0);
+  return {P.real(), P.imag()};
+}
+
+/// Gravitational potential U(q) = -g . P(q) [J] (zero for the horizontal arm).
+template <class ArmT, class DerivedQ>
+double gravitationalEnergy(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  eigen_assert(q.size() == arm.coordinates());
+  if (!arm.hasGravity()) return 0.0;
+  const detail::FirstMomentTerms<ArmT> terms(arm, q);
+  return -std::real(std::conj(arm.gravity()) * terms.suffix(0));
+}
+
+/// Generalised gravity forces g(q) = dU/dq (N entries), the term added to eq. (25).
+template <class ArmT, class DerivedQ, class DerivedG>
+void generalizedGravity(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                        Eigen::MatrixBase<DerivedG>& g) noexcept {
+  eigen_assert(q.size() == arm.coordinates());
+  const int n = arm.links(), N = arm.coordinates();
+  g.derived().setZero(N);
+  if (!arm.hasGravity()) return;
+  const std::complex<double> I(0.0, 1.0), conjG = std::conj(arm.gravity());
+  const detail::FirstMomentTerms<ArmT> terms(arm, q);
+  const auto& table = arm.firstMomentTable();
+  for (int j = 0; j < n; ++j) g(j) = -std::real(conjG * I * terms.suffix(j));  // dP/dtheta_j
+  for (int d = 0; d < N - n; ++d) {
+    std::complex<double> dP(0.0, 0.0);
+    for (int k = 0; k < n; ++k) dP += terms.frame(k) * table(k, 1 + d);
+    g(n + d) = -std::real(conjG * dP);
+  }
+}
+
+/// g(q), returned by value.
+template <class ArmT, class DerivedQ>
+typename ArmT::Vector generalizedGravity(const ArmT& arm,
+                                         const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  typename ArmT::Vector g(arm.coordinates());
+  generalizedGravity(arm, q, g);
+  return g;
+}
+
+/// Gravitational stiffness dg/dq = d^2 U / dq^2 (N x N, symmetric; zero between deflections,
+/// since U is linear in them).
+template <class ArmT, class DerivedQ>
+typename ArmT::Matrix gravityStiffness(const ArmT& arm,
+                                       const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  eigen_assert(q.size() == arm.coordinates());
+  const int n = arm.links(), N = arm.coordinates();
+  typename ArmT::Matrix H = ArmT::Matrix::Zero(N, N);
+  if (!arm.hasGravity()) return H;
+  const std::complex<double> I(0.0, 1.0), conjG = std::conj(arm.gravity());
+  const detail::FirstMomentTerms<ArmT> terms(arm, q);
+  const auto& table = arm.firstMomentTable();
+  for (int j = 0; j < n; ++j) {
+    for (int l = j; l < n; ++l) H(j, l) = H(l, j) = std::real(conjG * terms.suffix(l));
+  }
+  for (int d = 0; d < N - n; ++d) {
+    std::complex<double> running(0.0, 0.0);  // sum_{k >= j} e^{i Theta_k} c_k,d
+    for (int j = n - 1; j >= 0; --j) {
+      running += terms.frame(j) * table(j, 1 + d);
+      H(j, n + d) = H(n + d, j) = -std::real(conjG * I * running);
+    }
+  }
+  return H;
+}
+
+}  // namespace flexlink
