@@ -54,6 +54,12 @@ void checkArm(const ArmT& arm) {
           pointJacobian(arm, arm.links() - 1, 0.3, q, J);
           sink += J.sum();
         }) == 0);
+  RegressorMatrix<ArmT> Y(arm.coordinates(),
+                          static_cast<Eigen::Index>(regressorLayout(arm).size()));
+  CHECK(allocationsDuring([&] {
+          regressor(arm, q, qd, qd, Y);
+          sink += Y.sum();
+        }) == 0);
   // Map inputs bind without copies or allocation
   const Eigen::Map<const V> qm(q.data()), qdm(qd.data());
   CHECK(allocationsDuring([&] { sink += forwardDynamics(arm, qm, qdm, u).sum(); }) == 0);

@@ -9,6 +9,7 @@
 #include "flexlink/arm/kinematics.hpp"
 #include "flexlink/arm/linearization.hpp"
 #include "flexlink/arm/parameters.hpp"
+#include "flexlink/arm/regressor.hpp"
 #include "flexlink/arm/statics.hpp"
 #include "flexlink/arm/two_link_explicit.hpp"
 #include "flexlink/beam/boundary.hpp"

@@ -119,19 +119,14 @@ typename ArmT::Matrix inertia(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>
 
 namespace detail {
 
-/// Velocity terms from one pass over the table with a precomputed basis:
-/// `bias` = h(q, qd) = Bdot qd - 1/2 d(qd^T B qd)/dq (eq. 26), and optionally Bdot and
-/// X = d(B qd)/dq at fixed qd.
+/// d/dt of the basis along qd: trig_i' phi_p' d_j + trig_i d_j'.
 template <class ArmT, class DerivedQ, class DerivedV>
-void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
-                   const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
-                   typename ArmT::Vector* bias, typename ArmT::Matrix* inertiaRate,
-                   typename ArmT::Matrix* momentumJacobian) noexcept {
+void basisRate(const ArmT& arm, const InertiaBasis<ArmT>& basis,
+               const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
+               typename ArmT::Traits::BasisVector& betaRate) noexcept {
   using Traits = typename ArmT::Traits;
-  using Vector = typename ArmT::Vector;
   const InertiaTable& table = arm.inertiaTable();
-  const int N = arm.coordinates(), n = arm.links(), T = basis.trigSize, slots = basis.slots;
-  // d/dt of the basis: trig_i' phi_p' d_j + trig_i d_j'
+  const int n = arm.links(), T = basis.trigSize, slots = basis.slots;
   typename Traits::ThetaVector rate(n + 1);
   rate(0) = 0.0;
   for (int k = 1; k <= n; ++k) rate(k) = rate(k - 1) + qd(k - 1);
@@ -142,7 +137,6 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
     trigRate(1 + 2 * p) = basis.trigSlope(1 + 2 * p) * phiRate;
     trigRate(2 + 2 * p) = basis.trigSlope(2 + 2 * p) * phiRate;
   }
-  typename Traits::BasisVector betaRate(table.basisSize), weight(table.basisSize);
   constexpr int TC = Traits::TrigVector::SizeAtCompileTime;
   if constexpr (TC != Eigen::Dynamic) {
     betaRate.template head<TC>() = trigRate;
@@ -155,6 +149,22 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
       betaRate.segment(j * T, T) = trigRate * q(n + j - 1) + basis.trig * qd(n + j - 1);
     }
   }
+}
+
+/// Velocity terms from one pass over the table with a precomputed basis:
+/// `bias` = h(q, qd) = Bdot qd - 1/2 d(qd^T B qd)/dq (eq. 26), and optionally Bdot and
+/// X = d(B qd)/dq at fixed qd.
+template <class ArmT, class DerivedQ, class DerivedV>
+void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
+                   const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
+                   typename ArmT::Vector* bias, typename ArmT::Matrix* inertiaRate,
+                   typename ArmT::Matrix* momentumJacobian) noexcept {
+  using Traits = typename ArmT::Traits;
+  using Vector = typename ArmT::Vector;
+  const InertiaTable& table = arm.inertiaTable();
+  const int N = arm.coordinates(), n = arm.links(), T = basis.trigSize, slots = basis.slots;
+  typename Traits::BasisVector betaRate(table.basisSize), weight(table.basisSize);
+  basisRate(arm, basis, q, qd, betaRate);
   weight.setZero();
   Vector bdotQd = Vector::Zero(N);
   if constexpr (Traits::denseTable) {
