@@ -215,6 +215,69 @@ TEST_CASE("flexlink eval matches the library's B and h", "[cli]") {
         std::string::npos);
 }
 
+TEST_CASE("flexlink modes --arm-sweep and --arm-at report the library's arm-level modes",
+          "[cli][linearization]") {
+  const Run r = run("modes '" + kPaper + "' --arm-sweep 2:-90:90:7 --format json");
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["configurations"].size() == 7);
+  const flexlink::Arm<2, 2> arm(flexlink::deLucaSiciliano1991Arm());
+  for (const auto& row : j["configurations"]) {
+    Eigen::Matrix<double, 6, 1> q = Eigen::Matrix<double, 6, 1>::Zero();
+    q(1) = row["theta_deg"][1].get<double>() * M_PI / 180.0;
+    const auto clamped = flexlink::armModes(arm, q, true), free = flexlink::armModes(arm, q, false);
+    for (int k = 0; k < 4; ++k)
+      CHECK(row["clamped_hz"][k].get<double>() == Approx(clamped.frequencyHz(k)).epsilon(1e-12));
+    for (int k = 2; k < 6; ++k)
+      CHECK(row["free_hz"][k].get<double>() == Approx(free.frequencyHz(k)).epsilon(1e-12));
+  }
+  // Sec. VI: the first clamped frequency rises from theta2 = 0 to +-90 degrees, symmetrically
+  const auto& c = j["configurations"];
+  CHECK(c[0]["clamped_hz"][0].get<double>() > c[3]["clamped_hz"][0].get<double>() + 0.03);
+  CHECK(c[0]["clamped_hz"][0].get<double>() == Approx(c[6]["clamped_hz"][0].get<double>()));
+  const Run table = run("modes '" + kPaper + "' --arm-at 0,90");
+  CHECK(table.status == 0);
+  CHECK(table.out.find("joints clamped") != std::string::npos);
+  CHECK(table.out.find("0.4780") != std::string::npos);
+  const Run csv = run("modes '" + kPaper + "' --arm-at 0,90 --format csv");
+  CHECK(csv.out.rfind("theta1_deg,theta2_deg,clamped1_hz", 0) == 0);
+  for (const char* bad : {"--arm-sweep 3:0:90:2", "--arm-sweep 2:0:90", "--arm-at 1,2,3",
+                          "--arm-sweep 2:0:90:1.5", "--arm-at 0,0 --arm-sweep 1:0:1:2"}) {
+    const Run e = run("modes '" + kPaper + "' " + bad);
+    CHECK(e.status == 2);
+    CHECK(!e.err.empty());
+  }
+}
+
+TEST_CASE("a vertical arm file: gravity in eval, energy-conserving release", "[cli][gravity]") {
+  const std::string file = std::string(FLEXLINK_EXAMPLES) + "/vertical_two_link.yaml";
+  const std::string q = "0.3,-0.4,0.002,-0.001,0.003,0.0001", qd = "0.5,-0.4,0.2,0.1,-0.3,0.05";
+  const Run r = run("eval '" + file + "' --q " + q + " --qd " + qd);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  const flexlink::Arm<2, 2> arm(flexlink::test::verticalPaperArm());
+  Eigen::Matrix<double, 6, 1> qv, qdv;
+  qv << 0.3, -0.4, 0.002, -0.001, 0.003, 0.0001;
+  qdv << 0.5, -0.4, 0.2, 0.1, -0.3, 0.05;
+  CHECK(j["energy"].get<double>() == Approx(flexlink::totalEnergy(arm, qv, qdv)).epsilon(1e-14));
+  CHECK(std::abs(flexlink::gravitationalEnergy(arm, qv)) > 0.1);  // the comparison sees gravity
+  const fs::path out = scratch() / "release.csv";
+  const Run sim = run("simulate '" + file + "' -o '" + out.string() + "'");
+  REQUIRE(sim.status == 0);
+  std::string header;
+  const auto rows = readCsv(out, header);
+  double lowest = 0.0, drift = 0.0;
+  for (const auto& row : rows) {
+    lowest = std::min(lowest, row[1]);
+    drift = std::max(drift, std::abs(row.back() - rows.front().back()));
+  }
+  CHECK(lowest < -1.0);  // it fell
+  CHECK(drift < 1e-7);   // [J], with U_g in the energy column
+  std::string text = slurp(file);
+  text.replace(text.find("[0.0, -9.81]"), 12, "[-9.81]");
+  expectBadInput("gravity", text, "simulate", {"gravity.yaml:", "gravity", "expected 2 numbers"});
+}
+
 TEST_CASE("bad input: exit code 2, one message with line and key, no output touched",
           "[cli][errors]") {
   expectBadInput("typo", paperArmWith("density: 0.2, rigidity", "densty: 0.2, rigidity"),

@@ -249,8 +249,8 @@ ArmFile readArmFile(const std::string& path) {
   ArmFile file;
   file.path = path;
   r.checkKeys(root, "",
-              {"name", "description", "links", "payload", "boundary_conditions", "scenarios",
-               "default_scenario"});
+              {"name", "description", "links", "payload", "boundary_conditions", "gravity",
+               "scenarios", "default_scenario"});
   if (root["name"]) file.name = r.text(root["name"], "name");
   const YAML::Node links = r.require(root, "", "links");
   if (!links.IsSequence() || links.size() == 0)
@@ -288,6 +288,10 @@ ArmFile readArmFile(const std::string& path) {
           r.vector(bc["reference_angles"], "boundary_conditions.reference_angles", n);
       file.arm.boundary.referenceAngles.assign(ref.data(), ref.data() + n);
     }
+  }
+  if (root["gravity"]) {
+    const Eigen::VectorXd g = r.vector(root["gravity"], "gravity", 2);
+    file.arm.gravity = {g(0), g(1)};
   }
   const int N = file.coordinates();
   if (const YAML::Node scenarios = root["scenarios"]) {

@@ -1,5 +1,6 @@
 // flexlink: command-line simulator of planar flexible arms described in YAML.
 //   flexlink modes ARM.yaml [--format table|json|csv] [--plot FILE] [--samples N]
+//                 [--arm-at DEG,.. | --arm-sweep J:FROM:TO:COUNT]
 //   flexlink simulate ARM.yaml [--scenario NAME] [-o OUT.csv] [--plot FILE]
 //            [--integrator rk4|cvode] [--dt S] [--duration S] [--rtol R --atol A]
 //   flexlink eval ARM.yaml --q V --qd V [--format json|table] [--scenario NAME]
@@ -31,6 +32,7 @@ constexpr const char* kUsage =
 
 Usage:
   flexlink modes ARM.yaml [--format table|json|csv] [--plot FILE] [--samples N]
+                 [--arm-at DEG,.. | --arm-sweep J:FROM:TO:COUNT]
   flexlink simulate ARM.yaml [--scenario NAME] [-o OUT.csv] [--plot FILE]
                     [--integrator rk4|cvode] [--dt S] [--duration S] [--rtol R --atol A]
   flexlink eval ARM.yaml --q V --qd V [--format json|table] [--scenario NAME]
@@ -41,12 +43,18 @@ Exit codes: 0 success, 2 bad usage or bad input file, 1 failure during a run.
 
 constexpr const char* kModesHelp =
     R"(flexlink modes ARM.yaml [--format table|json|csv] [--plot FILE] [--samples N]
+               [--arm-at DEG,.. | --arm-sweep J:FROM:TO:COUNT]
 
 Clamped-mass modes of every link (paper Sec. IV): beta, omega, frequency, phi(l), phi'(l),
 v, w, stiffness, and the boundary values M_L, J_L, MD each link's modes were computed with.
   --format F    table (default), json or csv, on stdout
   --plot FILE   draw the mode shapes phi_ij(x) against x/l_i (.png or .svg)
   --samples N   points per link in the plot (default 201)
+Arm-level modes instead (the whole linearised arm at a configuration, Sec. VI): natural
+frequencies of (K + dg/dq, B(q0)) with the joints clamped and with the joints free, at the
+static equilibrium holding the joint angles (zero deflections without gravity).
+  --arm-at DEG,..              joint angles theta_1..theta_n in degrees
+  --arm-sweep J:FROM:TO:COUNT  sweep theta_J from FROM to TO degrees in COUNT steps (others 0)
 )";
 
 constexpr const char* kSimulateHelp = R"(flexlink simulate ARM.yaml [options]
@@ -79,7 +87,7 @@ struct Arguments {
 Arguments parse(int argc, char** argv) {
   Arguments a;
   const std::map<std::string, std::set<std::string>> allowed = {
-      {"modes", {"--format", "--plot", "--samples"}},
+      {"modes", {"--format", "--plot", "--samples", "--arm-at", "--arm-sweep"}},
       {"simulate",
        {"--scenario", "--output", "--plot", "--integrator", "--dt", "--duration", "--rtol",
         "--atol"}},
@@ -130,13 +138,14 @@ std::string option(const Arguments& a, const std::string& name, const std::strin
   return it == a.options.end() ? fallback : it->second;
 }
 
-Eigen::VectorXd vectorOption(const Arguments& a, const std::string& name, int size) {
+Eigen::VectorXd vectorOption(const Arguments& a, const std::string& name, int size,
+                             char separator = ',') {
   const auto it = a.options.find(name);
-  if (it == a.options.end()) throw InputError("flexlink eval: missing " + name);
+  if (it == a.options.end()) throw InputError("flexlink " + a.command + ": missing " + name);
   std::vector<double> values;
   std::stringstream in(it->second);
   std::string item;
-  while (std::getline(in, item, ',')) {
+  while (std::getline(in, item, separator)) {
     try {
       std::size_t used = 0;
       values.push_back(std::stod(item, &used));
@@ -146,8 +155,9 @@ Eigen::VectorXd vectorOption(const Arguments& a, const std::string& name, int si
     }
   }
   if (static_cast<int>(values.size()) != size) {
-    throw InputError("option " + name + ": expected " + std::to_string(size) +
-                     " comma-separated numbers, got " + std::to_string(values.size()));
+    throw InputError("option " + name + ": expected " + std::to_string(size) + " " +
+                     (separator == ',' ? "comma" : "colon") + "-separated numbers, got " +
+                     std::to_string(values.size()));
   }
   return Eigen::Map<Eigen::VectorXd>(values.data(), size);
 }
@@ -182,6 +192,81 @@ Json vectorJson(const Eigen::VectorXd& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
 }
 
+/// Arm-level modes at the configurations of --arm-at or --arm-sweep (degrees).
+int armModesReport(const Arguments& a, const ArmFile& file, const DynamicArm& arm,
+                   const std::string& format) {
+  const int n = arm.links();
+  std::vector<Eigen::VectorXd> configurations;
+  if (a.options.count("--arm-at") && a.options.count("--arm-sweep"))
+    throw InputError("flexlink modes: give --arm-at or --arm-sweep, not both");
+  if (a.options.count("--arm-at")) {
+    configurations.push_back(vectorOption(a, "--arm-at", n));
+  } else {
+    const Eigen::VectorXd sweep = vectorOption(a, "--arm-sweep", 4, ':');
+    const int joint = static_cast<int>(sweep(0)), count = static_cast<int>(sweep(3));
+    if (sweep(0) != joint || joint < 1 || joint > n)
+      throw InputError("--arm-sweep: joint must be a whole number in 1.." + std::to_string(n));
+    if (sweep(3) != count || count < 1 || count > 10000)
+      throw InputError("--arm-sweep: COUNT must be a whole number in 1..10000");
+    for (int k = 0; k < count; ++k) {
+      Eigen::VectorXd theta = Eigen::VectorXd::Zero(n);
+      theta(joint - 1) = count == 1 ? sweep(1) : sweep(1) + (sweep(2) - sweep(1)) * k / (count - 1);
+      configurations.push_back(theta);
+    }
+  }
+  Json rows = Json::array();
+  std::vector<std::string> lines;
+  for (const Eigen::VectorXd& degrees : configurations) {
+    const Eigen::VectorXd theta = degrees * (M_PI / 180.0);
+    const auto eq = holdingEquilibrium(arm, theta);
+    const ArmModes clamped = armModes(arm, eq.q, true), free = armModes(arm, eq.q, false);
+    rows.push_back({{"theta_deg", vectorJson(degrees)},
+                    {"holding_torque", vectorJson(eq.u)},
+                    {"clamped_hz", vectorJson(clamped.frequencyHz)},
+                    {"free_hz", vectorJson(free.frequencyHz)}});
+  }
+  if (format == "json") {
+    std::cout << Json{{"arm", file.name}, {"configurations", rows}}.dump(2) << "\n";
+    return 0;
+  }
+  const int clampedCount = arm.coordinates() - n, freeCount = arm.coordinates();
+  if (format == "csv") {
+    std::cout << std::setprecision(12);
+    for (int i = 0; i < n; ++i) std::cout << (i ? "," : "") << "theta" << i + 1 << "_deg";
+    for (int k = 0; k < clampedCount; ++k) std::cout << ",clamped" << k + 1 << "_hz";
+    for (int k = 0; k < freeCount; ++k) std::cout << ",free" << k + 1 << "_hz";
+    std::cout << "\n";
+    for (const Json& row : rows) {
+      bool first = true;
+      for (const auto& key : {"theta_deg", "clamped_hz", "free_hz"}) {
+        for (double v : row[key]) {
+          std::cout << (first ? "" : ",") << v;
+          first = false;
+        }
+      }
+      std::cout << "\n";
+    }
+    return 0;
+  }
+  std::printf("%s: arm-level natural frequencies [Hz]%s\n",
+              file.name.empty() ? file.path.c_str() : file.name.c_str(),
+              arm.hasGravity() ? " at the gravity-loaded equilibrium" : "");
+  std::printf("  (negative: unstable, -sqrt(-w^2)/2pi; joints free: torques held)\n\n");
+  std::string header;
+  for (int i = 0; i < n; ++i) header += "  theta" + std::to_string(i + 1) + "[deg]";
+  std::printf("%s  | joints clamped%*s| joints free\n", header.c_str(),
+              std::max(0, 10 * clampedCount - 14), "");
+  for (const Json& row : rows) {
+    for (double v : row["theta_deg"]) std::printf("  %11.2f", v);
+    std::printf("  |");
+    for (double v : row["clamped_hz"]) std::printf(" %9.4f", v);
+    std::printf(" |");
+    for (double v : row["free_hz"]) std::printf(" %9.4f", v);
+    std::printf("\n");
+  }
+  return 0;
+}
+
 int modes(const Arguments& a) {
   const ArmFile file = readArmFile(a.file);
   const DynamicArm arm = buildArm(file, {});
@@ -191,6 +276,11 @@ int modes(const Arguments& a) {
   const double samplesValue = numberOption(a, "--samples", 201);
   if (samplesValue != std::floor(samplesValue) || samplesValue < 2)
     throw InputError("--samples: expected a whole number >= 2");
+  if (a.options.count("--arm-at") || a.options.count("--arm-sweep")) {
+    if (a.options.count("--plot"))
+      throw InputError("flexlink modes: --plot draws link mode shapes, not arm-level modes");
+    return armModesReport(a, file, arm, format);
+  }
   if (format == "json") {
     Json links = Json::array();
     for (int i = 0; i < arm.links(); ++i) {
