@@ -108,7 +108,7 @@ TEST_CASE("a one-link cantilever bends as the classical beam under its weight", 
   const auto eq = holdingEquilibrium(arm, Eigen::Matrix<double, 1, 1>::Zero());
   const double tip = tipDeflections(arm, eq.q)(0);
   INFO("tip " << tip << " classical " << classical << " iterations " << eq.iterations);
-  CHECK(tip == Approx(classical).epsilon(2e-4));
+  CHECK(tip == Approx(classical).epsilon(1e-8));  // measured 1.8e-9 (1 mode: 2e-4)
   // the holding torque is the weight times the moment arm (unchanged to first order)
   CHECK(
       eq.u(0) ==
