@@ -40,6 +40,7 @@ constexpr int plusOne(int n) { return n == Eigen::Dynamic ? Eigen::Dynamic : n +
 constexpr int trigSize(int links) {
   return links == Eigen::Dynamic ? Eigen::Dynamic : 1 + links * (links - 1);
 }
+constexpr int padToPacket(int size) { return (size + 7) / 8 * 8; }
 constexpr int basisSize(int links, int coordinates) {
   return (links == Eigen::Dynamic || coordinates == Eigen::Dynamic)
              ? Eigen::Dynamic
@@ -75,9 +76,17 @@ struct ArmTraits {
                                      detail::basisSize(Links, coordinates) != Eigen::Dynamic &&
                                      upperEntries * detail::basisSize(Links, coordinates) <= 4096;
   using UpperVector = Eigen::Matrix<double, upperEntries, 1>;
+  /// Row counts padded to whole SIMD packets (8 doubles), so the column combinations of
+  /// dynamics.hpp run on full packets with no remainder.
+  static constexpr int paddedUpper = denseTable ? detail::padToPacket(upperEntries) : 0;
+  static constexpr int paddedBasis =
+      denseTable ? detail::padToPacket(detail::basisSize(Links, coordinates)) : 0;
+  using PaddedUpperVector = Eigen::Matrix<double, paddedUpper, 1>;
+  using PaddedBasisVector = Eigen::Matrix<double, paddedBasis, 1>;
+  /// (upper entry, basis) and its transpose (basis, upper entry), zero-padded.
   using DenseTable =
-      Eigen::Matrix<double, denseTable ? upperEntries : 0,
-                    denseTable ? detail::basisSize(Links, coordinates) : 0, Eigen::ColMajor>;
+      Eigen::Matrix<double, paddedUpper, denseTable ? detail::basisSize(Links, coordinates) : 0>;
+  using DenseTableTransposed = Eigen::Matrix<double, paddedBasis, denseTable ? upperEntries : 0>;
 
   /// First moment P(q) of the arm over (e^{i Theta_k}) x (1, delta) (inertia_terms.hpp).
   static constexpr int deflections =
@@ -160,8 +169,12 @@ class Arm {
   const std::vector<InertiaTerm>& inertiaTerms() const noexcept { return terms_; }
   /// The same coefficients compiled for evaluation (inertia_table.hpp).
   const InertiaTable& inertiaTable() const noexcept { return table_; }
-  /// Dense form (upper-triangle entry x basis) for small fixed-size arms (Traits::denseTable).
+  /// Dense form (upper-triangle entry x basis) for small fixed-size arms (Traits::denseTable),
+  /// and its transpose.
   const typename Traits::DenseTable& denseInertiaTable() const noexcept { return dense_; }
+  const typename Traits::DenseTableTransposed& denseInertiaTableTransposed() const noexcept {
+    return denseTransposed_;
+  }
 
   /// Gravity acceleration g_x + i g_y in the base frame (0 for the horizontal arm).
   std::complex<double> gravity() const noexcept {
@@ -289,6 +302,9 @@ class Arm {
               table_.coefficient[static_cast<std::size_t>(t)];
         }
       }
+      denseTransposed_.setZero();
+      denseTransposed_.topRows(dense_.cols()) =
+          dense_.topRows(Traits::upperEntries).transpose();
     }
     input_ = InputMatrix::Zero(N_, n_);
     for (int i = 0; i < n_; ++i) input_(i, i) = 1.0;
@@ -327,6 +343,7 @@ class Arm {
   std::vector<InertiaTerm> terms_;
   InertiaTable table_;
   typename Traits::DenseTable dense_;
+  typename Traits::DenseTableTransposed denseTransposed_;
   typename Traits::FirstMomentTable firstMoment_;
 };
 

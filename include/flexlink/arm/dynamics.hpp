@@ -31,9 +31,12 @@ struct InertiaBasis {
   template <class DerivedQ>
   InertiaBasis(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
     const InertiaTable& table = arm.inertiaTable();
-    const int n = arm.links();
-    trigSize = table.trigSize;
-    slots = 1 + arm.coordinates() - n;
+    // compile-time sizes when the arm has them: the loops below unroll
+    const int n = Traits::links != Eigen::Dynamic ? Traits::links : arm.links();
+    const int N = Traits::coordinates != Eigen::Dynamic ? Traits::coordinates : arm.coordinates();
+    const int pairs = n * (n - 1) / 2;
+    trigSize = 1 + 2 * pairs;
+    slots = 1 + N - n;
     trig.setZero(trigSize);
     trigSlope.setZero(trigSize);
     beta.resize(table.basisSize);
@@ -52,7 +55,7 @@ struct InertiaBasis {
         trig(2 + 2 * p) = s * cv + c * sv;
       }
     }
-    for (int p = 0; p < table.pairs; ++p) {
+    for (int p = 0; p < pairs; ++p) {
       trigSlope(1 + 2 * p) = -trig(2 + 2 * p);
       trigSlope(2 + 2 * p) = trig(1 + 2 * p);
     }
@@ -67,6 +70,23 @@ struct InertiaBasis {
   }
 };
 
+/// A x for a fixed-size column-major A as a sum of scaled columns, in two interleaved
+/// accumulators: full-packet FMAs with half the dependency chain of a row-by-row product.
+template <class Table, class DerivedX>
+Eigen::Matrix<double, Table::RowsAtCompileTime, 1> combineColumns(
+    const Table& A, const Eigen::MatrixBase<DerivedX>& x) noexcept {
+  using Column = Eigen::Matrix<double, Table::RowsAtCompileTime, 1>;
+  constexpr int columns = Table::ColsAtCompileTime;
+  Column even = A.col(0) * x(0);
+  Column odd = columns > 1 ? Column(A.col(1) * x(1)) : Column::Zero();
+  for (int j = 2; j + 1 < columns; j += 2) {
+    even.noalias() += A.col(j) * x(j);
+    odd.noalias() += A.col(j + 1) * x(j + 1);
+  }
+  if (columns > 2 && columns % 2 == 1) even.noalias() += A.col(columns - 1) * x(columns - 1);
+  return even + odd;
+}
+
 template <class ArmT, class DerivedB>
 void assembleInertia(const ArmT& arm, const InertiaBasis<ArmT>& basis,
                      Eigen::MatrixBase<DerivedB>& B) noexcept {
@@ -74,10 +94,12 @@ void assembleInertia(const ArmT& arm, const InertiaBasis<ArmT>& basis,
   const InertiaTable& table = arm.inertiaTable();
   const int N = arm.coordinates();
   if constexpr (Traits::denseTable) {
-    const typename Traits::UpperVector upper = arm.denseInertiaTable().lazyProduct(basis.beta);
+    const typename Traits::PaddedUpperVector upper =
+        combineColumns(arm.denseInertiaTable(), basis.beta);
+    constexpr int NC = Traits::coordinates;
     int k = 0;
-    for (int row = 0; row < N; ++row) {
-      for (int col = row; col < N; ++col, ++k) B(row, col) = B(col, row) = upper(k);
+    for (int row = 0; row < NC; ++row) {
+      for (int col = row; col < NC; ++col, ++k) B(row, col) = B(col, row) = upper(k);
     }
   } else {
     B.derived().setZero(N, N);
@@ -170,17 +192,21 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
   if constexpr (Traits::denseTable) {
     if (!inertiaRate && !momentumJacobian) {
       // Bdot (upper triangle) = C betaRate; weights of qd^T B qd; gradient weights C^T w
-      const typename Traits::UpperVector bdot = arm.denseInertiaTable().lazyProduct(betaRate);
-      typename Traits::UpperVector w(bdot.size());
+      const typename Traits::PaddedUpperVector bdot =
+          combineColumns(arm.denseInertiaTable(), betaRate);
+      typename Traits::UpperVector w;
+      constexpr int NC = Traits::coordinates;
       int k = 0;
-      for (int a = 0; a < N; ++a) {
-        for (int b = a; b < N; ++b, ++k) {
+      for (int a = 0; a < NC; ++a) {
+        for (int b = a; b < NC; ++b, ++k) {
           w(k) = (a == b ? 1.0 : 2.0) * qd(a) * qd(b);
           bdotQd(a) += bdot(k) * qd(b);
           if (a != b) bdotQd(b) += bdot(k) * qd(a);
         }
       }
-      weight.noalias() = arm.denseInertiaTable().transpose().lazyProduct(w);
+      const typename Traits::PaddedBasisVector padded =
+          combineColumns(arm.denseInertiaTableTransposed(), w);
+      weight = padded.template head<Traits::BasisVector::SizeAtCompileTime>();
     }
   }
   const bool sparsePass = !Traits::denseTable || inertiaRate || momentumJacobian;
