@@ -82,12 +82,23 @@ void BM_Bias_2x2_FiniteDifferenceChristoffel(benchmark::State& s) {
   });
 }
 // The floor of any forward dynamics that factorises B: a fixed-size 6x6 LLT and solve.
-void BM_CholeskySolve_6x6(benchmark::State& s) {
+void BM_EigenLLTSolve_6x6(benchmark::State& s) {
   std::vector<PaperArm::Matrix> pool;
   for (std::size_t i = 0; i < 256; ++i) pool.push_back(inertia(paperArm(), qPool()[i]));
   timeLoop(s, 256, [&](std::size_t i) {
     Eigen::LLT<PaperArm::Matrix> llt(pool[i]);
     benchmark::DoNotOptimize(llt.solve(qdPool()[i]));
+  });
+}
+// The fixed-size solver forward dynamics uses (core/cholesky.hpp).
+void BM_CholeskySolve_6x6(benchmark::State& s) {
+  std::vector<PaperArm::Matrix> pool;
+  for (std::size_t i = 0; i < 256; ++i) pool.push_back(inertia(paperArm(), qPool()[i]));
+  timeLoop(s, 256, [&](std::size_t i) {
+    PaperArm::Matrix A = pool[i];
+    V6 x = qdPool()[i];
+    choleskySolveInPlace(A, x);
+    benchmark::DoNotOptimize(x);
   });
 }
 // Analytic h against the finite-difference Christoffel route on a larger arm (N = 12).
@@ -243,6 +254,7 @@ BENCHMARK(BM_Bias_2x2_Explicit);
 BENCHMARK(BM_Bias_2x2_FiniteDifferenceChristoffel);
 BENCHMARK(BM_Bias_3x3);
 BENCHMARK(BM_Bias_3x3_FiniteDifferenceChristoffel);
+BENCHMARK(BM_EigenLLTSolve_6x6);
 BENCHMARK(BM_CholeskySolve_6x6);
 BENCHMARK(BM_Coriolis_2x2);
 BENCHMARK(BM_ForwardDynamics_2x2);
@@ -257,7 +269,8 @@ BENCHMARK(BM_TipJacobian_2x2);
   FLEXLINK_SCALING(L, 2) FLEXLINK_SCALING(L, 3) FLEXLINK_SCALING(L, 4) FLEXLINK_SCALING(L, 5)
 FLEXLINK_SCALING_ROW(1)
 FLEXLINK_SCALING(2, 1)
-FLEXLINK_SCALING(2, 3) FLEXLINK_SCALING(2, 4) FLEXLINK_SCALING(2, 5)  // 2x2: above
+FLEXLINK_SCALING(2, 3)
+FLEXLINK_SCALING(2, 4) FLEXLINK_SCALING(2, 5)  // 2x2: above
     FLEXLINK_SCALING_ROW(3) FLEXLINK_SCALING_ROW(4) FLEXLINK_SCALING_ROW(5) FLEXLINK_SCALING_ROW(6)
         BENCHMARK(BM_ForwardDynamicsDynamic)
             ->Name("BM_ForwardDynamics_2x2_Dynamic")

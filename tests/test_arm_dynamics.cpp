@@ -370,3 +370,46 @@ TEST_CASE("bad arm parameters are rejected with a message naming them", "[arm][e
   const DynamicArm arm(deLucaSiciliano1991Arm());
   CHECK_THROWS_AS(arm.checkCoordinates(Eigen::VectorXd::Zero(5)), DimensionMismatch);
 }
+
+namespace {
+template <int N>
+void checkCholesky(std::mt19937& rng) {
+  using M = Eigen::Matrix<double, N, N>;
+  using V = Eigen::Matrix<double, N, 1>;
+  for (int trial = 0; trial < 50; ++trial) {
+    const M R = M::Random();
+    // condition number up to ~1e6, like B of the flexible arm
+    M A = R * R.transpose() + 1e-6 * M::Identity();
+    const V b = V::Random();
+    M scratch = A;
+    V x = b;
+    REQUIRE(choleskySolveInPlace(scratch, x));
+    const V reference = Eigen::LLT<M>(A).solve(b);
+    CHECK(test::relativeError(x, reference) < 1e-7);
+    CHECK((A * x - b).norm() < 1e-8 * (A.norm() * x.norm() + b.norm()));
+  }
+  M indefinite = M::Identity();
+  indefinite(N - 1, N - 1) = -1.0;
+  V x = V::Ones();
+  CHECK_FALSE(choleskySolveInPlace(indefinite, x));
+  CHECK(x.hasNaN());
+  (void)rng;
+}
+}  // namespace
+
+TEST_CASE("the fixed-size Cholesky solver equals Eigen's LLT and flags indefinite matrices",
+          "[dynamics][solver]") {
+  std::mt19937 rng(5);
+  checkCholesky<1>(rng);
+  checkCholesky<2>(rng);
+  checkCholesky<6>(rng);
+  checkCholesky<9>(rng);
+  checkCholesky<12>(rng);
+  checkCholesky<13>(rng);  // Eigen::LLT path
+  Eigen::MatrixXd A = Eigen::MatrixXd::Random(7, 7);
+  A = A * A.transpose() + Eigen::MatrixXd::Identity(7, 7);
+  Eigen::VectorXd b = Eigen::VectorXd::Random(7), x = b;
+  Eigen::MatrixXd scratch = A;
+  REQUIRE(choleskySolveInPlace(scratch, x));
+  CHECK((A * x - b).norm() < 1e-12);
+}

@@ -16,5 +16,6 @@
 #include "flexlink/beam/frequency_equation.hpp"
 #include "flexlink/beam/mode_set.hpp"
 #include "flexlink/beam/mode_shape.hpp"
+#include "flexlink/core/cholesky.hpp"
 #include "flexlink/core/exception.hpp"
 #include "flexlink/version.hpp"

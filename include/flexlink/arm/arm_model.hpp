@@ -79,14 +79,12 @@ struct ArmTraits {
   /// Row counts padded to whole SIMD packets (8 doubles), so the column combinations of
   /// dynamics.hpp run on full packets with no remainder.
   static constexpr int paddedUpper = denseTable ? detail::padToPacket(upperEntries) : 0;
-  static constexpr int paddedBasis =
-      denseTable ? detail::padToPacket(detail::basisSize(Links, coordinates)) : 0;
   using PaddedUpperVector = Eigen::Matrix<double, paddedUpper, 1>;
-  using PaddedBasisVector = Eigen::Matrix<double, paddedBasis, 1>;
-  /// (upper entry, basis) and its transpose (basis, upper entry), zero-padded.
+  /// (upper entry, basis), zero-padded rows, and the indices of its nonzero columns.
   using DenseTable =
       Eigen::Matrix<double, paddedUpper, denseTable ? detail::basisSize(Links, coordinates) : 0>;
-  using DenseTableTransposed = Eigen::Matrix<double, paddedBasis, denseTable ? upperEntries : 0>;
+  using DenseColumns =
+      Eigen::Matrix<int, denseTable ? detail::basisSize(Links, coordinates) : 0, 1>;
 
   /// First moment P(q) of the arm over (e^{i Theta_k}) x (1, delta) (inertia_terms.hpp).
   static constexpr int deflections =
@@ -170,11 +168,10 @@ class Arm {
   /// The same coefficients compiled for evaluation (inertia_table.hpp).
   const InertiaTable& inertiaTable() const noexcept { return table_; }
   /// Dense form (upper-triangle entry x basis) for small fixed-size arms (Traits::denseTable),
-  /// and its transpose.
+  /// and its nonzero columns (basis functions that occur in B), the first denseActiveCount().
   const typename Traits::DenseTable& denseInertiaTable() const noexcept { return dense_; }
-  const typename Traits::DenseTableTransposed& denseInertiaTableTransposed() const noexcept {
-    return denseTransposed_;
-  }
+  const typename Traits::DenseColumns& denseActiveColumns() const noexcept { return active_; }
+  int denseActiveCount() const noexcept { return activeCount_; }
 
   /// Gravity acceleration g_x + i g_y in the base frame (0 for the horizontal arm).
   std::complex<double> gravity() const noexcept {
@@ -302,9 +299,11 @@ class Arm {
               table_.coefficient[static_cast<std::size_t>(t)];
         }
       }
-      denseTransposed_.setZero();
-      denseTransposed_.topRows(dense_.cols()) =
-          dense_.topRows(Traits::upperEntries).transpose();
+      active_.setZero();
+      activeCount_ = 0;
+      for (int c = 0; c < dense_.cols(); ++c) {
+        if (!dense_.col(c).isZero(0.0)) active_(activeCount_++) = c;
+      }
     }
     input_ = InputMatrix::Zero(N_, n_);
     for (int i = 0; i < n_; ++i) input_(i, i) = 1.0;
@@ -343,7 +342,8 @@ class Arm {
   std::vector<InertiaTerm> terms_;
   InertiaTable table_;
   typename Traits::DenseTable dense_;
-  typename Traits::DenseTableTransposed denseTransposed_;
+  typename Traits::DenseColumns active_;
+  int activeCount_ = 0;
   typename Traits::FirstMomentTable firstMoment_;
 };
 

@@ -14,10 +14,24 @@
 
 #include "flexlink/arm/arm_model.hpp"
 #include "flexlink/arm/gravity.hpp"
+#include "flexlink/core/cholesky.hpp"
 
 namespace flexlink {
 
 namespace detail {
+
+/// Sizes of an arm as compile-time constants when its type fixes them (loops over them unroll).
+template <class ArmT>
+struct CallSizes {
+  using Traits = typename ArmT::Traits;
+  int n, N, pairs, T, slots;
+  explicit CallSizes(const ArmT& arm) noexcept
+      : n(Traits::links != Eigen::Dynamic ? Traits::links : arm.links()),
+        N(Traits::coordinates != Eigen::Dynamic ? Traits::coordinates : arm.coordinates()),
+        pairs(n * (n - 1) / 2),
+        T(1 + 2 * pairs),
+        slots(1 + N - n) {}
+};
 
 /// The per-call basis of inertia_table.hpp: trig_i(q), its derivative d trig_i / d phi, the
 /// deflection factors d_j, and beta_{i,j} = trig_i d_j. The only trigonometry of a call.
@@ -31,12 +45,10 @@ struct InertiaBasis {
   template <class DerivedQ>
   InertiaBasis(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
     const InertiaTable& table = arm.inertiaTable();
-    // compile-time sizes when the arm has them: the loops below unroll
-    const int n = Traits::links != Eigen::Dynamic ? Traits::links : arm.links();
-    const int N = Traits::coordinates != Eigen::Dynamic ? Traits::coordinates : arm.coordinates();
-    const int pairs = n * (n - 1) / 2;
-    trigSize = 1 + 2 * pairs;
-    slots = 1 + N - n;
+    const CallSizes<ArmT> size(arm);
+    const int n = size.n, pairs = size.pairs;
+    trigSize = size.T;
+    slots = size.slots;
     trig.setZero(trigSize);
     trigSlope.setZero(trigSize);
     beta.resize(table.basisSize);
@@ -70,21 +82,31 @@ struct InertiaBasis {
   }
 };
 
-/// A x for a fixed-size column-major A as a sum of scaled columns, in two interleaved
-/// accumulators: full-packet FMAs with half the dependency chain of a row-by-row product.
-template <class Table, class DerivedX>
+/// A x for a fixed-size column-major A as a sum of the scaled columns listed in `active` (the
+/// others are zero), in two interleaved accumulators: full-packet FMAs with half the
+/// dependency chain of a row-by-row product.
+template <class Table, class DerivedX, class Active>
 Eigen::Matrix<double, Table::RowsAtCompileTime, 1> combineColumns(
-    const Table& A, const Eigen::MatrixBase<DerivedX>& x) noexcept {
+    const Table& A, const Eigen::MatrixBase<DerivedX>& x, const Active& active,
+    int count) noexcept {
   using Column = Eigen::Matrix<double, Table::RowsAtCompileTime, 1>;
-  constexpr int columns = Table::ColsAtCompileTime;
-  Column even = A.col(0) * x(0);
-  Column odd = columns > 1 ? Column(A.col(1) * x(1)) : Column::Zero();
-  for (int j = 2; j + 1 < columns; j += 2) {
-    even.noalias() += A.col(j) * x(j);
-    odd.noalias() += A.col(j + 1) * x(j + 1);
+  Column even = Column::Zero(), odd = Column::Zero();
+  int k = 0;
+  for (; k + 1 < count; k += 2) {
+    even.noalias() += A.col(active(k)) * x(active(k));
+    odd.noalias() += A.col(active(k + 1)) * x(active(k + 1));
   }
-  if (columns > 2 && columns % 2 == 1) even.noalias() += A.col(columns - 1) * x(columns - 1);
+  if (k < count) even.noalias() += A.col(active(k)) * x(active(k));
   return even + odd;
+}
+
+/// A^T x over the active columns of A only (the other entries of the result are 0).
+template <class Table, class DerivedX, class Active, class DerivedOut>
+void transposedActiveProduct(const Table& A, const Eigen::MatrixBase<DerivedX>& x,
+                             const Active& active, int count,
+                             Eigen::MatrixBase<DerivedOut>& out) noexcept {
+  out.setZero();
+  for (int k = 0; k < count; ++k) out(active(k)) = A.col(active(k)).dot(x);
 }
 
 template <class ArmT, class DerivedB>
@@ -94,8 +116,8 @@ void assembleInertia(const ArmT& arm, const InertiaBasis<ArmT>& basis,
   const InertiaTable& table = arm.inertiaTable();
   const int N = arm.coordinates();
   if constexpr (Traits::denseTable) {
-    const typename Traits::PaddedUpperVector upper =
-        combineColumns(arm.denseInertiaTable(), basis.beta);
+    const typename Traits::PaddedUpperVector upper = combineColumns(
+        arm.denseInertiaTable(), basis.beta, arm.denseActiveColumns(), arm.denseActiveCount());
     constexpr int NC = Traits::coordinates;
     int k = 0;
     for (int row = 0; row < NC; ++row) {
@@ -148,12 +170,13 @@ void basisRate(const ArmT& arm, const InertiaBasis<ArmT>& basis,
                typename ArmT::Traits::BasisVector& betaRate) noexcept {
   using Traits = typename ArmT::Traits;
   const InertiaTable& table = arm.inertiaTable();
-  const int n = arm.links(), T = basis.trigSize, slots = basis.slots;
+  const CallSizes<ArmT> size(arm);
+  const int n = size.n, T = size.T, slots = size.slots;
   typename Traits::ThetaVector rate(n + 1);
   rate(0) = 0.0;
   for (int k = 1; k <= n; ++k) rate(k) = rate(k - 1) + qd(k - 1);
   typename Traits::TrigVector trigRate = Traits::TrigVector::Zero(T);
-  for (int p = 0; p < table.pairs; ++p) {
+  for (int p = 0; p < size.pairs; ++p) {
     const double phiRate = rate(table.pairV[static_cast<std::size_t>(p)]) -
                            rate(table.pairU[static_cast<std::size_t>(p)]);
     trigRate(1 + 2 * p) = basis.trigSlope(1 + 2 * p) * phiRate;
@@ -184,7 +207,8 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
   using Traits = typename ArmT::Traits;
   using Vector = typename ArmT::Vector;
   const InertiaTable& table = arm.inertiaTable();
-  const int N = arm.coordinates(), n = arm.links(), T = basis.trigSize, slots = basis.slots;
+  const CallSizes<ArmT> size(arm);
+  const int N = size.N, n = size.n, T = size.T, slots = size.slots;
   typename Traits::BasisVector betaRate(table.basisSize), weight(table.basisSize);
   basisRate(arm, basis, q, qd, betaRate);
   weight.setZero();
@@ -192,9 +216,9 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
   if constexpr (Traits::denseTable) {
     if (!inertiaRate && !momentumJacobian) {
       // Bdot (upper triangle) = C betaRate; weights of qd^T B qd; gradient weights C^T w
-      const typename Traits::PaddedUpperVector bdot =
-          combineColumns(arm.denseInertiaTable(), betaRate);
-      typename Traits::UpperVector w;
+      const typename Traits::PaddedUpperVector bdot = combineColumns(
+          arm.denseInertiaTable(), betaRate, arm.denseActiveColumns(), arm.denseActiveCount());
+      typename Traits::PaddedUpperVector w = Traits::PaddedUpperVector::Zero();
       constexpr int NC = Traits::coordinates;
       int k = 0;
       for (int a = 0; a < NC; ++a) {
@@ -204,9 +228,8 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
           if (a != b) bdotQd(b) += bdot(k) * qd(a);
         }
       }
-      const typename Traits::PaddedBasisVector padded =
-          combineColumns(arm.denseInertiaTableTransposed(), w);
-      weight = padded.template head<Traits::BasisVector::SizeAtCompileTime>();
+      transposedActiveProduct(arm.denseInertiaTable(), w, arm.denseActiveColumns(),
+                              arm.denseActiveCount(), weight);
     }
   }
   const bool sparsePass = !Traits::denseTable || inertiaRate || momentumJacobian;
@@ -267,7 +290,7 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
     }
     if (j > 0) grad(n + j - 1) += deltaGrad;
   }
-  for (int p = 0; p < table.pairs; ++p) {  // d/dtheta_k for k = u+1..v of pair p
+  for (int p = 0; p < size.pairs; ++p) {  // d/dtheta_k for k = u+1..v of pair p
     const double value = weightedSlope(1 + 2 * p) * basis.trigSlope(1 + 2 * p) +
                          weightedSlope(2 + 2 * p) * basis.trigSlope(2 + 2 * p);
     thetaGrad(table.pairU[static_cast<std::size_t>(p)]) += value;
@@ -333,7 +356,9 @@ typename ArmT::Vector elasticAndDampingForces(const ArmT& arm, const Eigen::Matr
   return f;
 }
 
-/// Forward dynamics qdd = B^-1 (Q u - h - K q - D qd - g) with a Cholesky factorisation of B.
+/// Forward dynamics qdd = B^-1 (Q u - h - K q - D qd - g) with a Cholesky factorisation of B
+/// (core/cholesky.hpp); all NaN if B(q) is not positive definite (e.g. deflections far outside
+/// the first-order model's range), which the integrators report as a non-finite state.
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
 typename ArmT::Vector forwardDynamics(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                                       const Eigen::MatrixBase<DerivedV>& qd,
@@ -352,8 +377,7 @@ typename ArmT::Vector forwardDynamics(const ArmT& arm, const Eigen::MatrixBase<D
     generalizedGravity(arm, q, g);
     rhs -= g;
   }
-  Eigen::LLT<typename ArmT::Matrix> llt(B);
-  llt.solveInPlace(rhs);
+  choleskySolveInPlace(B, rhs);  // NaN if B is not positive definite
   return rhs;
 }
 

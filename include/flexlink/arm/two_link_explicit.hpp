@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "flexlink/arm/arm_model.hpp"
+#include "flexlink/core/cholesky.hpp"
 
 namespace flexlink {
 
@@ -304,8 +305,8 @@ class TwoLinkExplicitModel {
                          const Eigen::MatrixBase<DerivedU>& u) const noexcept {
     Vector rhs = -bias(q, qd) - stiffness_.cwiseProduct(q) - damping_ * qd;
     rhs.head<2>() += u;
-    Eigen::LLT<Matrix> llt(inertia(q));
-    llt.solveInPlace(rhs);
+    Matrix B = inertia(q);
+    choleskySolveInPlace(B, rhs);  // the same solver as the general template
     return rhs;
   }
 
