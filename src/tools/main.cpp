@@ -172,11 +172,8 @@ DynamicArm buildArm(const ArmFile& file, const Damping& damping) {
   }
 }
 
-std::string coordinateName(const DynamicArm& arm, int k, bool rate) {
-  if (k < arm.links()) return std::string(rate ? "dtheta" : "theta") + std::to_string(k + 1);
-  const int link = arm.linkOfCoordinate(k);
-  return std::string(rate ? "ddelta" : "delta") + std::to_string(link + 1) + "_" +
-         std::to_string(k - arm.offset(link) + 1);
+std::string columnName(const DynamicArm& arm, int k, bool rate) {
+  return (rate ? "d" : "") + coordinateName(arm, k);
 }
 
 Json matrixJson(const Eigen::MatrixXd& m) {
@@ -438,8 +435,8 @@ int simulate(const Arguments& a) {
   }
   auto writeCsv = [&](std::ostream& o) {
     o << "t";
-    for (int k = 0; k < N; ++k) o << "," << coordinateName(arm, k, false);
-    for (int k = 0; k < N; ++k) o << "," << coordinateName(arm, k, true);
+    for (int k = 0; k < N; ++k) o << "," << columnName(arm, k, false);
+    for (int k = 0; k < N; ++k) o << "," << columnName(arm, k, true);
     o << ",tip_x,tip_y,energy\n";
     o << std::setprecision(17);
     for (std::size_t k = 0; k < tr.size(); ++k) {

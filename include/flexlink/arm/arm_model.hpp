@@ -347,6 +347,15 @@ class Arm {
   typename Traits::FirstMomentTable firstMoment_;
 };
 
+/// Name of coordinate k of q: "theta1".."thetan", then "delta1_1".."deltan_mn" (the CLI's
+/// CSV columns and the regressor's parameter names).
+template <class ArmT>
+std::string coordinateName(const ArmT& arm, int k) {
+  if (k < arm.links()) return "theta" + std::to_string(k + 1);
+  const int i = arm.linkOfCoordinate(k);
+  return "delta" + std::to_string(i + 1) + "_" + std::to_string(k - arm.offset(i) + 1);
+}
+
 /// An arm whose sizes are known only at run time (e.g. read from a YAML file).
 using DynamicArm = Arm<Eigen::Dynamic, Eigen::Dynamic>;
 

@@ -12,6 +12,7 @@
 
 #include "flexlink/arm/dynamics.hpp"
 #include "flexlink/arm/gravity.hpp"
+#include "flexlink/arm/statics.hpp"
 
 namespace flexlink {
 
@@ -43,11 +44,9 @@ Linearization<ArmT> linearize(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>
   detail::requireSize("u0", static_cast<long>(u0.size()), arm.links());
   const int n = arm.links(), N = arm.coordinates();
   const typename ArmT::Vector q(q0);
-  const typename ArmT::Vector g = generalizedGravity(arm, q);
-  typename ArmT::Vector residual = arm.stiffness().cwiseProduct(q) + g;
-  residual.head(n) -= u0;
-  const double scale = std::max({arm.stiffness().cwiseProduct(q).cwiseAbs().maxCoeff(),
-                                 g.cwiseAbs().maxCoeff(), u0.cwiseAbs().maxCoeff(), 1e-300});
+  double scale = 0.0;
+  const typename ArmT::Vector residual =
+      detail::staticResidual(arm, q, typename ArmT::JointVector(u0), &scale);
   Eigen::Index worst = 0;
   if (residual.cwiseAbs().maxCoeff(&worst) > 1e-8 * scale) {
     const int k = static_cast<int>(worst);
@@ -58,8 +57,7 @@ Linearization<ArmT> linearize(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>
   }
   const typename ArmT::Matrix B = inertia(arm, q);
   const Eigen::LLT<typename ArmT::Matrix> llt(B);
-  typename ArmT::Matrix stiffness = gravityStiffness(arm, q);
-  stiffness.diagonal() += arm.stiffness();
+  const typename ArmT::Matrix stiffness = staticStiffness(arm, q);
   Linearization<ArmT> lin;
   lin.A.setZero(2 * N, 2 * N);
   lin.A.topRightCorner(N, N).setIdentity();
@@ -90,9 +88,7 @@ ArmModes armModes(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0, bool j
   arm.checkCoordinates(q0, "q0");
   const int n = arm.links(), N = arm.coordinates();
   const Eigen::MatrixXd B = inertia(arm, q0);
-  typename ArmT::Matrix stiffness = gravityStiffness(arm, q0);
-  stiffness.diagonal() += arm.stiffness();
-  const Eigen::MatrixXd K = stiffness;
+  const Eigen::MatrixXd K = staticStiffness(arm, q0);
   const int first = jointsClamped ? n : 0, size = jointsClamped ? N - n : N;
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(
       K.block(first, first, size, size), B.block(first, first, size, size));

@@ -40,11 +40,11 @@ using RegressorMatrix = Eigen::Matrix<double, ArmT::Traits::coordinates, Eigen::
 
 namespace detail {
 
+/// Whether first-moment coefficient c_kd is a parameter (with gravity, where it is nonzero);
+/// the one rule regressorLayout and regressor share.
 template <class ArmT>
-std::string coordinateName(const ArmT& arm, int k) {
-  if (k < arm.links()) return "theta" + std::to_string(k + 1);
-  const int i = arm.linkOfCoordinate(k);
-  return "delta" + std::to_string(i + 1) + "_" + std::to_string(k - arm.offset(i) + 1);
+bool firstMomentParameter(const ArmT& arm, int k, int d) noexcept {
+  return arm.hasGravity() && arm.firstMomentTable()(k, d) != 0.0;
 }
 
 template <class ArmT>
@@ -80,8 +80,8 @@ std::vector<RegressorParameter> regressorLayout(const ArmT& arm) {
       p.row = table.entryRow[static_cast<std::size_t>(e)];
       p.col = table.entryCol[static_cast<std::size_t>(e)];
       p.basis = table.basisIndex[static_cast<std::size_t>(t)];
-      p.description = "B(" + detail::coordinateName(arm, p.row) + "," +
-                      detail::coordinateName(arm, p.col) + ") x " + detail::basisName(arm, p.basis);
+      p.description = "B(" + coordinateName(arm, p.row) + "," + coordinateName(arm, p.col) +
+                      ") x " + detail::basisName(arm, p.basis);
       layout.push_back(p);
     }
   }
@@ -90,30 +90,29 @@ std::vector<RegressorParameter> regressorLayout(const ArmT& arm) {
     RegressorParameter p;
     p.kind = Kind::Stiffness;
     p.row = p.col = k;
-    p.description = "K(" + detail::coordinateName(arm, k) + ")";
+    p.description = "K(" + coordinateName(arm, k) + ")";
     layout.push_back(p);
   }
   for (int k = 0; k < N; ++k) {
     RegressorParameter p;
     p.kind = Kind::Damping;
     p.row = p.col = k;
-    p.description = "D(" + detail::coordinateName(arm, k) + ")";
+    p.description = "D(" + coordinateName(arm, k) + ")";
     layout.push_back(p);
   }
   if (arm.hasGravity()) {
-    const auto& moment = arm.firstMomentTable();
     for (int k = 0; k < n; ++k) {
-      for (int d = 0; d < moment.cols(); ++d) {
-        if (moment(k, d) == 0.0) continue;
+      for (int d = 0; d < arm.firstMomentTable().cols(); ++d) {
+        if (!detail::firstMomentParameter(arm, k, d)) continue;
         for (bool imaginary : {false, true}) {
           RegressorParameter p;
           p.kind = Kind::FirstMoment;
           p.col = k;
           p.basis = d;
           p.imaginary = imaginary;
-          p.description =
-              std::string(imaginary ? "Im" : "Re") + " c(Theta" + std::to_string(k + 1) + ", " +
-              (d == 0 ? std::string("1") : detail::coordinateName(arm, n + d - 1)) + ")";
+          p.description = std::string(imaginary ? "Im" : "Re") + " c(Theta" +
+                          std::to_string(k + 1) + ", " +
+                          (d == 0 ? std::string("1") : coordinateName(arm, n + d - 1)) + ")";
           layout.push_back(p);
         }
       }
@@ -201,7 +200,7 @@ void regressor(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
   for (int k = 0; k < n; ++k) {
     frame *= std::polar(1.0, static_cast<double>(q(k)));
     for (int d = 0; d < moment.cols(); ++d) {
-      if (moment(k, d) == 0.0) continue;
+      if (!detail::firstMomentParameter(arm, k, d)) continue;
       const double factor = d == 0 ? 1.0 : q(n + d - 1);
       for (const std::complex<double> unit : {std::complex<double>(1.0), I}) {
         const double angular = -std::real(conjG * I * frame * unit) * factor;

@@ -28,6 +28,14 @@ struct StaticEquilibrium {
   double residual = 0.0;  ///< max |K q + g(q) - Q u| at the solution [N or N m]
 };
 
+/// Stiffness of the static forces K q + g(q) at q: K + dg/dq (N x N, symmetric).
+template <class ArmT, class DerivedQ>
+typename ArmT::Matrix staticStiffness(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) {
+  typename ArmT::Matrix J = gravityStiffness(arm, q);
+  J.diagonal() += arm.stiffness();
+  return J;
+}
+
 namespace detail {
 
 template <class ArmT>
@@ -66,8 +74,7 @@ StaticEquilibrium<ArmT> newtonEquilibrium(const ArmT& arm, typename ArmT::Vector
   double norm = maxAbsFrom(R, first);
   for (; out.iterations < options.maxIterations && norm > options.tolerance * scale;
        ++out.iterations) {
-    typename ArmT::Matrix J = gravityStiffness(arm, q);
-    J.diagonal() += arm.stiffness();
+    const typename ArmT::Matrix J = staticStiffness(arm, q);
     const Eigen::MatrixXd block = J.bottomRightCorner(size, size);
     const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(block);
     if (qr.rank() < size) {
