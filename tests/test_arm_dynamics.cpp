@@ -373,7 +373,7 @@ TEST_CASE("bad arm parameters are rejected with a message naming them", "[arm][e
 
 namespace {
 template <int N>
-void checkCholesky(std::mt19937& rng) {
+void checkCholesky() {
   using M = Eigen::Matrix<double, N, N>;
   using V = Eigen::Matrix<double, N, 1>;
   for (int trial = 0; trial < 50; ++trial) {
@@ -393,19 +393,17 @@ void checkCholesky(std::mt19937& rng) {
   V x = V::Ones();
   CHECK_FALSE(choleskySolveInPlace(indefinite, x));
   CHECK(x.hasNaN());
-  (void)rng;
 }
 }  // namespace
 
 TEST_CASE("the fixed-size Cholesky solver equals Eigen's LLT and flags indefinite matrices",
           "[dynamics][solver]") {
-  std::mt19937 rng(5);
-  checkCholesky<1>(rng);
-  checkCholesky<2>(rng);
-  checkCholesky<6>(rng);
-  checkCholesky<9>(rng);
-  checkCholesky<12>(rng);
-  checkCholesky<13>(rng);  // Eigen::LLT path
+  checkCholesky<1>();
+  checkCholesky<2>();
+  checkCholesky<6>();
+  checkCholesky<9>();
+  checkCholesky<12>();
+  checkCholesky<13>();  // Eigen::LLT path
   Eigen::MatrixXd A = Eigen::MatrixXd::Random(7, 7);
   A = A * A.transpose() + Eigen::MatrixXd::Identity(7, 7);
   Eigen::VectorXd b = Eigen::VectorXd::Random(7), x = b;
