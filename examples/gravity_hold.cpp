@@ -1,8 +1,8 @@
-// A gravity-compensated hold of the paper's arm in a vertical plane (EI = 50 N m^2 so that
-// its weight bends the links by ~1%): joint PD plus the holding torques of the static
-// equilibrium at the target, u = u_eq(theta*) + Kp (theta* - theta) - Kd dtheta, with the
-// equilibrium from Newton's method (flexlink/arm/statics.hpp). Without the feedforward the
-// PD alone leaves a steady joint error of u_eq / Kp.
+// A gravity-compensated hold of the paper's arm in a vertical plane (EI = 50 N m^2: held
+// horizontal, link 1's tip sags 1.2 cm under the arm's weight): joint PD plus the holding
+// torques of the static equilibrium at the target, u = u_eq(theta*) + Kp (theta* - theta) -
+// Kd dtheta, with the equilibrium from Newton's method (flexlink/arm/statics.hpp). Without the
+// feedforward the PD alone leaves a steady joint error.
 //
 // Exits non-zero unless the compensated arm settles on the static equilibrium (joint error
 // and deflection error below 1e-4) while the uncompensated one misses it by > 1e-2 rad.

@@ -1,6 +1,6 @@
-# The paper's two-link geometry in a vertical plane (y up), stiffened to EI = 50 N m^2 so that
-# its own weight bends each link by about 1% of its length (with EI = 1 the first-order model
-# would be far outside its range). Coordinates q = (theta1, theta2, delta1_1, delta1_2,
+# The paper's two-link geometry in a vertical plane (y up), stiffened to EI = 50 N m^2: held
+# horizontal, link 1's tip sags 1.2 cm (2.4% of its length) under the arm's weight; with
+# EI = 1 it would sag 0.60 m, far outside the first-order model's range. Coordinates q = (theta1, theta2, delta1_1, delta1_2,
 # delta2_1, delta2_2); theta1 = 0 is horizontal.
 name: vertical two-link flexible arm (paper geometry, EI = 50)
 links:

@@ -26,8 +26,8 @@ inline ArmParameters randomArm(std::mt19937& rng, const std::vector<int>& modes)
   return arm;
 }
 
-/// The paper's arm in a vertical plane (y up), stiffened so that its own weight bends it by
-/// about 1% of a link length (EI = 50 N m^2 instead of 1).
+/// The paper's arm in a vertical plane (y up), stiffened (EI = 50 N m^2 instead of 1) so that,
+/// held horizontal, link 1's tip sags 1.2 cm under the arm's weight (0.60 m with EI = 1).
 inline ArmParameters verticalPaperArm(int modes = 2) {
   ArmParameters arm = deLucaSiciliano1991Arm(modes);
   for (auto& link : arm.links) link.rigidity = 50.0;
