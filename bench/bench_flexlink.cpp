@@ -29,6 +29,15 @@ const PaperArm& paperArm() {
   static const PaperArm arm(deLucaSiciliano1991Arm());
   return arm;
 }
+// The same arm evaluated by the coefficient table instead of its generated kernel.
+const PaperArm& paperArmTable() {
+  static const PaperArm arm = [] {
+    PaperArm a(deLucaSiciliano1991Arm());
+    a.useGeneratedKernel(false);
+    return a;
+  }();
+  return arm;
+}
 const TwoLinkExplicitModel& paperExplicit() {
   static const TwoLinkExplicitModel model(paperArm());
   return model;
@@ -46,6 +55,10 @@ void BM_Inertia_2x2(benchmark::State& s) {
   timeLoop(s, 256,
            [&](std::size_t i) { benchmark::DoNotOptimize(inertia(paperArm(), qPool()[i])); });
 }
+void BM_Inertia_2x2_Table(benchmark::State& s) {
+  timeLoop(s, 256,
+           [&](std::size_t i) { benchmark::DoNotOptimize(inertia(paperArmTable(), qPool()[i])); });
+}
 void BM_Inertia_2x2_Explicit(benchmark::State& s) {
   timeLoop(s, 256,
            [&](std::size_t i) { benchmark::DoNotOptimize(paperExplicit().inertia(qPool()[i])); });
@@ -53,6 +66,11 @@ void BM_Inertia_2x2_Explicit(benchmark::State& s) {
 void BM_Bias_2x2(benchmark::State& s) {
   timeLoop(s, 256, [&](std::size_t i) {
     benchmark::DoNotOptimize(bias(paperArm(), qPool()[i], qdPool()[i]));
+  });
+}
+void BM_Bias_2x2_Table(benchmark::State& s) {
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(bias(paperArmTable(), qPool()[i], qdPool()[i]));
   });
 }
 void BM_Bias_2x2_Explicit(benchmark::State& s) {
@@ -134,6 +152,12 @@ void BM_ForwardDynamics_2x2(benchmark::State& s) {
   s.counters["N"] = 6;
   timeLoop(s, 256, [&](std::size_t i) {
     benchmark::DoNotOptimize(forwardDynamics(paperArm(), qPool()[i], qdPool()[i], u));
+  });
+}
+void BM_ForwardDynamics_2x2_Table(benchmark::State& s) {
+  const Eigen::Vector2d u(0.1, -0.05);
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(forwardDynamics(paperArmTable(), qPool()[i], qdPool()[i], u));
   });
 }
 void BM_ForwardDynamics_2x2_Explicit(benchmark::State& s) {
@@ -248,8 +272,10 @@ void BM_CVODE_Stiff2x10(benchmark::State& s) {
 }  // namespace
 
 BENCHMARK(BM_Inertia_2x2);
+BENCHMARK(BM_Inertia_2x2_Table);
 BENCHMARK(BM_Inertia_2x2_Explicit);
 BENCHMARK(BM_Bias_2x2);
+BENCHMARK(BM_Bias_2x2_Table);
 BENCHMARK(BM_Bias_2x2_Explicit);
 BENCHMARK(BM_Bias_2x2_FiniteDifferenceChristoffel);
 BENCHMARK(BM_Bias_3x3);
@@ -258,6 +284,7 @@ BENCHMARK(BM_EigenLLTSolve_6x6);
 BENCHMARK(BM_CholeskySolve_6x6);
 BENCHMARK(BM_Coriolis_2x2);
 BENCHMARK(BM_ForwardDynamics_2x2);
+BENCHMARK(BM_ForwardDynamics_2x2_Table);
 BENCHMARK(BM_ForwardDynamics_2x2_Explicit);
 BENCHMARK(BM_InverseDynamics_2x2);
 BENCHMARK(BM_TipJacobian_2x2);
@@ -270,7 +297,8 @@ BENCHMARK(BM_TipJacobian_2x2);
 FLEXLINK_SCALING_ROW(1)
 FLEXLINK_SCALING(2, 1)
 FLEXLINK_SCALING(2, 3)
-FLEXLINK_SCALING(2, 4) FLEXLINK_SCALING(2, 5)  // 2x2: above
+FLEXLINK_SCALING(2, 4)
+FLEXLINK_SCALING(2, 5)  // 2x2: above
     FLEXLINK_SCALING_ROW(3) FLEXLINK_SCALING_ROW(4) FLEXLINK_SCALING_ROW(5) FLEXLINK_SCALING_ROW(6)
         BENCHMARK(BM_ForwardDynamicsDynamic)
             ->Name("BM_ForwardDynamics_2x2_Dynamic")

@@ -54,3 +54,9 @@ add_test(NAME scripts_demo
          COMMAND bash -c "FLEXLINK_DEMO_BUILD='${CMAKE_CURRENT_BINARY_DIR}/demo-build' FLEXLINK_DEMO_OUT='${CMAKE_CURRENT_BINARY_DIR}/demo-output' '${PROJECT_SOURCE_DIR}/scripts/demo' > '${CMAKE_CURRENT_BINARY_DIR}/demo.log' 2>&1 && grep -q 'Outputs are in ${CMAKE_CURRENT_BINARY_DIR}/demo-output' '${CMAKE_CURRENT_BINARY_DIR}/demo.log' && for f in fig5 fig6 fig7 fig8 fig9 fig10; do test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/'$f.csv && test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/'$f.png || exit 1; done && test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/modes.png'")
 set_tests_properties(scripts_demo PROPERTIES TIMEOUT 1200 LABELS demo)
 flexlink_add_test(test_linearization)
+flexlink_add_test(test_generated_kernels)
+if(FLEXLINK_BUILD_TOOLS)
+  # The committed kernels are what the generator writes from the current expansion.
+  add_test(NAME generated_kernels_up_to_date
+           COMMAND bash -c "'$<TARGET_FILE:flexlink_generate_kernels>' '${CMAKE_CURRENT_BINARY_DIR}/kernels.hpp' && cmp '${CMAKE_CURRENT_BINARY_DIR}/kernels.hpp' '${PROJECT_SOURCE_DIR}/include/flexlink/arm/generated/kernels.hpp'")
+endif()

@@ -8,3 +8,8 @@ target_compile_options(flexlink_cli PRIVATE ${FLEXLINK_WARNING_FLAGS})
 if(FLEXLINK_INSTALL)
   install(TARGETS flexlink_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+
+# Generator of include/flexlink/arm/generated/kernels.hpp (a developer tool; not installed).
+add_executable(flexlink_generate_kernels generate_kernels.cpp)
+target_link_libraries(flexlink_generate_kernels PRIVATE flexlink::flexlink)
+target_compile_options(flexlink_generate_kernels PRIVATE ${FLEXLINK_WARNING_FLAGS})

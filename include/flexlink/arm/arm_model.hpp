@@ -5,12 +5,15 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cmath>
 #include <complex>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "flexlink/arm/generated_kernel.hpp"
 #include "flexlink/arm/inertia_table.hpp"
 #include "flexlink/arm/inertia_terms.hpp"
 #include "flexlink/arm/parameters.hpp"
@@ -91,6 +94,9 @@ struct ArmTraits {
       coordinates == Eigen::Dynamic ? Eigen::Dynamic : coordinates - links;
   using FirstMomentTable = Eigen::Matrix<std::complex<double>, links, detail::plusOne(deflections)>;
 
+  /// (n, m_1..m_n) as a type, the key of the generated kernel (NoArmSizes if any is dynamic).
+  using Sizes = typename detail::ArmSizesOf<coordinates != Eigen::Dynamic, Links, Modes...>::type;
+
   /// The mode count of link i (0-based), or Eigen::Dynamic.
   static constexpr int modesOf(int i) {
     constexpr int counts[] = {Modes...};
@@ -111,6 +117,8 @@ class Arm {
   using Matrix = typename Traits::Matrix;
   using JointVector = typename Traits::JointVector;
   using InputMatrix = typename Traits::InputMatrix;
+  /// Straight-line kernel of B and h for this arm's sizes (generated_kernel.hpp), if any.
+  using Kernel = GeneratedKernel<typename Traits::Sizes>;
 
   explicit Arm(const ArmParameters& parameters) : parameters_(parameters) {
     parameters.validate();
@@ -172,6 +180,22 @@ class Arm {
   const typename Traits::DenseTable& denseInertiaTable() const noexcept { return dense_; }
   const typename Traits::DenseColumns& denseActiveColumns() const noexcept { return active_; }
   int denseActiveCount() const noexcept { return activeCount_; }
+
+  /// True if B and h are evaluated by the generated kernel (the default when one exists for the
+  /// arm's sizes), false if by the coefficient table.
+  bool usesGeneratedKernel() const noexcept { return kernelEnabled_; }
+  /// Chooses the kernel or the table (e.g. to compare them); throws InvalidParameter if no
+  /// kernel exists for these sizes or it does not hold every coefficient of this arm.
+  void useGeneratedKernel(bool enable) {
+    if (enable && !kernelCovers_) {
+      throw InvalidParameter(
+          Kernel::available ? "generated kernel: this arm has a coefficient outside its pattern"
+                            : "generated kernel: none for an arm of these sizes");
+    }
+    kernelEnabled_ = enable;
+  }
+  /// The kernel's coefficients, in the order of Kernel::upper / Kernel::basis.
+  const std::array<double, Kernel::terms>& kernelCoefficients() const noexcept { return kernel_; }
 
   /// Gravity acceleration g_x + i g_y in the base frame (0 for the horizontal arm).
   std::complex<double> gravity() const noexcept {
@@ -305,9 +329,40 @@ class Arm {
         if (!dense_.col(c).isZero(0.0)) active_(activeCount_++) = c;
       }
     }
+    buildKernelCoefficients();
     input_ = InputMatrix::Zero(N_, n_);
     for (int i = 0; i < n_; ++i) input_(i, i) = 1.0;
     buildDamping();
+  }
+
+  /// Places the table's coefficients in the kernel's slots; the kernel is used only if every
+  /// nonzero coefficient has a slot (it always should: the pattern is the generic arm's).
+  void buildKernelCoefficients() {
+    if constexpr (Kernel::available) {          // discarded for sizes without a kernel
+      std::map<std::pair<int, int>, int> slot;  // (upper entry, basis index) -> coefficient
+      for (int t = 0; t < Kernel::terms; ++t) {
+        slot[{Kernel::upper[static_cast<std::size_t>(t)],
+              Kernel::basis[static_cast<std::size_t>(t)]}] = t;
+      }
+      kernel_.fill(0.0);
+      kernelCovers_ = true;
+      for (int e = 0; e < table_.entries(); ++e) {
+        const int r = table_.entryRow[static_cast<std::size_t>(e)],
+                  c = table_.entryCol[static_cast<std::size_t>(e)];
+        const int upper = r * N_ - r * (r - 1) / 2 + (c - r);
+        for (int t = table_.entryStart[static_cast<std::size_t>(e)];
+             t < table_.entryStart[static_cast<std::size_t>(e) + 1]; ++t) {
+          const auto it = slot.find({upper, table_.basisIndex[static_cast<std::size_t>(t)]});
+          if (it == slot.end()) {
+            kernelCovers_ = false;
+          } else {
+            kernel_[static_cast<std::size_t>(it->second)] +=
+                table_.coefficient[static_cast<std::size_t>(t)];
+          }
+        }
+      }
+      kernelEnabled_ = kernelCovers_;
+    }
   }
 
   void buildDamping() {
@@ -344,6 +399,9 @@ class Arm {
   typename Traits::DenseTable dense_;
   typename Traits::DenseColumns active_;
   int activeCount_ = 0;
+  std::array<double, Kernel::terms> kernel_{};
+  bool kernelCovers_ = false;
+  bool kernelEnabled_ = false;
   typename Traits::FirstMomentTable firstMoment_;
 };
 

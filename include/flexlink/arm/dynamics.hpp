@@ -34,7 +34,8 @@ struct CallSizes {
 };
 
 /// The per-call basis of inertia_table.hpp: trig_i(q), its derivative d trig_i / d phi, the
-/// deflection factors d_j, and beta_{i,j} = trig_i d_j. The only trigonometry of a call.
+/// deflection factors d_j, and beta_{i,j} = trig_i d_j. The only trigonometry of a call (arms
+/// with a generated kernel use its own angles() instead).
 template <class ArmT>
 struct InertiaBasis {
   using Traits = typename ArmT::Traits;
@@ -149,6 +150,14 @@ template <class ArmT, class DerivedQ, class DerivedB>
 void inertia(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
              Eigen::MatrixBase<DerivedB>& B) noexcept {
   eigen_assert(q.size() == arm.coordinates());
+  if constexpr (ArmT::Kernel::available) {
+    if (arm.usesGeneratedKernel()) {
+      double trig[ArmT::Kernel::trigSize];
+      ArmT::Kernel::angles(q, trig);
+      ArmT::Kernel::inertia(arm.kernelCoefficients().data(), trig, q, B);
+      return;
+    }
+  }
   const detail::InertiaBasis<ArmT> basis(arm, q);
   detail::assembleInertia(arm, basis, B);
 }
@@ -213,8 +222,10 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
   basisRate(arm, basis, q, qd, betaRate);
   weight.setZero();
   Vector bdotQd = Vector::Zero(N);
+  bool weighted = false;  // bdotQd and weight done by the dense product
   if constexpr (Traits::denseTable) {
-    if (!inertiaRate && !momentumJacobian) {
+    if (!weighted && !inertiaRate && !momentumJacobian) {
+      weighted = true;
       // Bdot (upper triangle) = C betaRate; weights of qd^T B qd; gradient weights C^T w
       const typename Traits::PaddedUpperVector bdot = combineColumns(
           arm.denseInertiaTable(), betaRate, arm.denseActiveColumns(), arm.denseActiveCount());
@@ -232,7 +243,7 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
                               arm.denseActiveCount(), weight);
     }
   }
-  const bool sparsePass = !Traits::denseTable || inertiaRate || momentumJacobian;
+  const bool sparsePass = !weighted;
   if (inertiaRate) inertiaRate->setZero(N, N);
   if (momentumJacobian) momentumJacobian->setZero(N, N);
   const int* index = table.basisIndex.data();
@@ -314,6 +325,14 @@ void velocityTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                    typename ArmT::Matrix* inertiaRate,
                    typename ArmT::Matrix* momentumJacobian) noexcept {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
+  if constexpr (ArmT::Kernel::available) {
+    if (arm.usesGeneratedKernel() && bias && !inertiaRate && !momentumJacobian) {
+      double trig[ArmT::Kernel::trigSize];
+      ArmT::Kernel::angles(q, trig);
+      ArmT::Kernel::bias(arm.kernelCoefficients().data(), trig, q, qd, *bias);
+      return;
+    }
+  }
   const detail::InertiaBasis<ArmT> basis(arm, q);
   detail::velocityTerms(arm, basis, q, qd, bias, inertiaRate, momentumJacobian);
 }
@@ -348,6 +367,27 @@ typename ArmT::Matrix coriolisMatrix(const ArmT& arm, const Eigen::MatrixBase<De
   return C;
 }
 
+namespace detail {
+/// B(q) and h(q, qd) with the trigonometry of one call shared (kernel or table).
+template <class ArmT, class DerivedQ, class DerivedV>
+void inertiaAndBias(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                    const Eigen::MatrixBase<DerivedV>& qd, typename ArmT::Matrix& B,
+                    typename ArmT::Vector& h) noexcept {
+  if constexpr (ArmT::Kernel::available) {
+    if (arm.usesGeneratedKernel()) {
+      double trig[ArmT::Kernel::trigSize];
+      ArmT::Kernel::angles(q, trig);
+      ArmT::Kernel::inertia(arm.kernelCoefficients().data(), trig, q, B);
+      ArmT::Kernel::bias(arm.kernelCoefficients().data(), trig, q, qd, h);
+      return;
+    }
+  }
+  const InertiaBasis<ArmT> basis(arm, q);
+  assembleInertia(arm, basis, B);
+  velocityTerms(arm, basis, q, qd, &h, nullptr, nullptr);
+}
+}  // namespace detail
+
 /// K q + D qd: the elastic and dissipative generalised forces.
 template <class ArmT, class DerivedQ, class DerivedV>
 typename ArmT::Vector elasticAndDampingForces(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
@@ -365,11 +405,9 @@ typename ArmT::Vector forwardDynamics(const ArmT& arm, const Eigen::MatrixBase<D
                                       const Eigen::MatrixBase<DerivedU>& u) noexcept {
   eigen_assert(u.size() == arm.links());
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
-  const detail::InertiaBasis<ArmT> basis(arm, q);  // trigonometry shared by B and h
   typename ArmT::Matrix B(arm.coordinates(), arm.coordinates());
-  detail::assembleInertia(arm, basis, B);
   typename ArmT::Vector h(arm.coordinates());
-  detail::velocityTerms(arm, basis, q, qd, &h, nullptr, nullptr);
+  detail::inertiaAndBias(arm, q, qd, B, h);
   typename ArmT::Vector rhs = -h - elasticAndDampingForces(arm, q, qd);
   rhs.head(arm.links()) += u;
   if (arm.hasGravity()) {
@@ -389,11 +427,9 @@ typename ArmT::Vector inverseDynamics(const ArmT& arm, const Eigen::MatrixBase<D
                                       const Eigen::MatrixBase<DerivedA>& qdd) noexcept {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates() &&
                qdd.size() == arm.coordinates());
-  const detail::InertiaBasis<ArmT> basis(arm, q);
   typename ArmT::Matrix B(arm.coordinates(), arm.coordinates());
-  detail::assembleInertia(arm, basis, B);
   typename ArmT::Vector h(arm.coordinates());
-  detail::velocityTerms(arm, basis, q, qd, &h, nullptr, nullptr);
+  detail::inertiaAndBias(arm, q, qd, B, h);
   typename ArmT::Vector tau = B * qdd + h + elasticAndDampingForces(arm, q, qd);
   if (arm.hasGravity()) {
     typename ArmT::Vector g(arm.coordinates());

@@ -1,0 +1,113 @@
+// The generated straight-line kernels (arm/generated_kernel.hpp) against the coefficient table
+// they were generated from, on arms whose constants vary in every way the setup allows.
+#include <Eigen/Eigenvalues>
+#include <catch2/catch.hpp>
+#include <random>
+
+#include "support.hpp"
+
+using namespace flexlink;
+using flexlink::test::randomArm;
+using flexlink::test::randomCoordinates;
+using flexlink::test::relativeError;
+
+namespace {
+
+/// Random arms of a size: generic, exact first-moment boundary at a bent reference pose, no
+/// payload and no hub inertias, no modes' payload inertia; each must use its kernel.
+template <class ArmT>
+std::vector<ArmParameters> armVariants(std::mt19937& rng) {
+  constexpr int n = ArmT::Traits::links;
+  const std::vector<int> modes(n, ArmT::Traits::modesOf(0));
+  std::vector<ArmParameters> variants;
+  variants.push_back(randomArm(rng, modes));
+  ArmParameters exact = randomArm(rng, modes);
+  exact.boundary.firstMoment = BoundaryConditions::FirstMoment::ExactAtReference;
+  exact.boundary.referenceAngles.assign(n, 0.4);
+  variants.push_back(exact);
+  ArmParameters bare = randomArm(rng, modes);
+  bare.payload = {};
+  for (auto& link : bare.links) link.hubInertia = 0.0;
+  variants.push_back(bare);
+  ArmParameters heavy = randomArm(rng, modes);
+  heavy.payload = {2.0, 0.05};
+  variants.push_back(heavy);
+  return variants;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("generated kernels equal the coefficient table", "[kernel]", (Arm<1, 1>),
+                   (Arm<1, 2>), (Arm<1, 3>), (Arm<1, 4>), (Arm<1, 5>), (Arm<2, 1>), (Arm<2, 2>),
+                   (Arm<2, 3>), (Arm<2, 4>), (Arm<2, 5>), (Arm<3, 1>), (Arm<3, 2>), (Arm<3, 3>)) {
+  using ArmT = TestType;
+  using V = typename ArmT::Vector;
+  constexpr int n = ArmT::Traits::links, N = ArmT::Traits::coordinates;
+  STATIC_REQUIRE(ArmT::Kernel::available);
+  STATIC_REQUIRE(ArmT::Kernel::coordinates == N);
+  std::mt19937 rng(17 + N);
+  double worstB = 0.0, worstH = 0.0, worstF = 0.0;
+  for (const ArmParameters& p : armVariants<ArmT>(rng)) {
+    const ArmT kernel(p);
+    ArmT table(p);
+    REQUIRE(kernel.usesGeneratedKernel());  // every coefficient of this arm has a slot
+    table.useGeneratedKernel(false);
+    REQUIRE_FALSE(table.usesGeneratedKernel());
+    for (int s = 0; s < 40; ++s) {
+      const V q = randomCoordinates<V>(rng, n, N, 0.1), qd = randomCoordinates<V>(rng, n, N, 2.0);
+      const typename ArmT::JointVector u = ArmT::JointVector::Random();
+      worstB = std::max(worstB, relativeError(inertia(kernel, q), inertia(table, q)));
+      worstH = std::max(worstH, relativeError(bias(kernel, q, qd), bias(table, q, qd)));
+      // qdd through B^-1: the difference is bounded by cond(B) times the rounding of B and h
+      const Eigen::SelfAdjointEigenSolver<typename ArmT::Matrix> eigen(inertia(table, q));
+      const double condition = eigen.eigenvalues().maxCoeff() / eigen.eigenvalues().minCoeff();
+      worstF = std::max(worstF, relativeError(forwardDynamics(kernel, q, qd, u),
+                                              forwardDynamics(table, q, qd, u)) /
+                                    condition);
+      CHECK(relativeError(inverseDynamics(kernel, q, qd, qd), inverseDynamics(table, q, qd, qd)) <
+            1e-12);
+      // C qd = h with C from the table path, h from the kernel
+      const V Cqd = coriolisMatrix(kernel, q, qd) * qd;
+      CHECK(relativeError(Cqd, bias(kernel, q, qd)) < 1e-12);
+    }
+  }
+  INFO("max relative kernel - table: B " << worstB << ", h " << worstH << ", qdd / cond(B) "
+                                         << worstF);
+  CHECK(worstB < 1e-14);
+  CHECK(worstH < 1e-13);
+  CHECK(worstF < 1e-14);
+}
+
+TEST_CASE("kernels exist only for the generated sizes; the table is the fallback", "[kernel]") {
+  std::mt19937 rng(3);
+  STATIC_REQUIRE_FALSE(Arm<2, 2, 1>::Kernel::available);  // per-link counts not generated
+  STATIC_REQUIRE_FALSE(Arm<4, 1>::Kernel::available);
+  STATIC_REQUIRE_FALSE(DynamicArm::Kernel::available);
+  STATIC_REQUIRE(std::is_same_v<Arm<2, 2>::Traits::Sizes, ArmSizes<2, 2, 2>>);
+  STATIC_REQUIRE(std::is_same_v<Arm<2, 2, 2>::Kernel, Arm<2, 2>::Kernel>);
+  Arm<2, 2, 1> mixed(randomArm(rng, {2, 1}));
+  CHECK_FALSE(mixed.usesGeneratedKernel());
+  CHECK_THROWS_AS(mixed.useGeneratedKernel(true), InvalidParameter);
+  DynamicArm dynamic(deLucaSiciliano1991Arm());
+  CHECK_THROWS_WITH(dynamic.useGeneratedKernel(true), Catch::Contains("none for an arm"));
+  // The paper's arm: per-link spelling Arm<2, 2, 2> uses the same kernel as Arm<2, 2>.
+  const Arm<2, 2, 2> perLink(deLucaSiciliano1991Arm());
+  const Arm<2, 2> uniform(deLucaSiciliano1991Arm());
+  CHECK(perLink.usesGeneratedKernel());
+  const Arm<2, 2>::Vector q = Arm<2, 2>::Vector::Constant(0.1);
+  CHECK(relativeError(inertia(perLink, q), inertia(uniform, q)) == 0.0);
+}
+
+TEST_CASE("kernel coefficients are the table's, slot by slot", "[kernel]") {
+  const Arm<2, 2> arm(deLucaSiciliano1991Arm());
+  using Kernel = Arm<2, 2>::Kernel;
+  const auto& k = arm.kernelCoefficients();
+  const auto& dense = arm.denseInertiaTable();
+  double covered = 0.0;
+  for (int t = 0; t < Kernel::terms; ++t) {
+    const auto slot = static_cast<std::size_t>(t);
+    CHECK(k[slot] == dense(Kernel::upper[slot], Kernel::basis[slot]));
+    covered += std::abs(k[slot]);
+  }
+  CHECK(covered == Approx(dense.cwiseAbs().sum()).epsilon(1e-15));  // nothing outside the pattern
+}
