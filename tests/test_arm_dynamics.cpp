@@ -335,8 +335,10 @@ TEST_CASE("fixed-size and dynamic arms give the same numbers; per-link mode coun
     const Eigen::Vector2d u(0.3, -0.2);
     CHECK(relativeError(inertia(fixed, q), inertia(dynamic, qx)) < 1e-14);  // dense vs sparse table
     CHECK(relativeError(bias(fixed, q, qd), bias(dynamic, qx, qdx)) < 1e-13);
+    // through B^-1: rounding differences of B and h (summation order, alignment-dependent
+    // vectorisation of the dynamic path) grow by cond(B), up to ~1e5 for these arms
     CHECK(relativeError(forwardDynamics(fixed, q, qd, u),
-                        forwardDynamics(dynamic, qx, qdx, Eigen::VectorXd(u))) < 1e-14);
+                        forwardDynamics(dynamic, qx, qdx, Eigen::VectorXd(u))) < 1e-12);
     CHECK((tipJacobian(fixed, q) - tipJacobian(dynamic, qx)).cwiseAbs().maxCoeff() == 0.0);
   }
   // Map and Ref inputs bind without copies and give the same result

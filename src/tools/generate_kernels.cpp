@@ -98,6 +98,9 @@ std::string indexList(const std::vector<int>& values) {
 class Body {
  public:
   void local(const std::string& name, const std::string& value) {
+    for (const auto& existing : locals_) {
+      if (existing.first == name) return;  // declared once
+    }
     locals_.push_back({name, value});
   }
   void statement(const std::string& text) { statements_.push_back(text); }
@@ -186,7 +189,6 @@ void writeKernel(std::ostream& out, const std::vector<int>& sizes) {
       body.local("w" + I(p), joinSum(links, 20));
     }
   };
-  auto entryName = [&](const char* prefix, int r, int c) { return prefix + I(r) + "_" + I(c); };
 
   out << "\n// " << label << ": N = " << N << ", " << t.entries() << " entries, " << terms
       << " coefficients, basis of " << t.basisSize << ".\n";
@@ -237,7 +239,10 @@ void writeKernel(std::ostream& out, const std::vector<int>& sizes) {
         if (it != entryOf.end()) {
           for (int s = at(t.entryStart, it->second); s < at(t.entryStart, it->second + 1); ++s) {
             const int idx = at(t.basisIndex, s);
-            parts.push_back(times("k[" + I(s) + "]", times(trigName(idx % T), deltaName(idx / T))));
+            const std::string factor = times(trigName(idx % T), deltaName(idx / T));
+            const bool product = idx % T != 0 && idx / T != 0;  // shared by the entries
+            if (product) body.local("b" + I(idx), factor);
+            parts.push_back(times("k[" + I(s) + "]", product ? "b" + I(idx) : factor));
           }
         }
         const std::string lhs =
@@ -262,35 +267,51 @@ void writeKernel(std::ostream& out, const std::vector<int>& sizes) {
     for (int idx = 1; idx < t.basisSize; ++idx) {
       if (usedBasis[static_cast<std::size_t>(idx)]) body.local("r" + I(idx), rateOf(idx));
     }
-    std::map<std::pair<int, int>, bool> varies;  // entries whose Bdot is not identically 0
+    // One pass over the entries with a changing Bdot, in accumulate form (few live values):
+    // hd<a> += Bdot_ac qd_c, W<idx> += k p_ac with p = half the weight of B_ac in qd^T B qd.
     std::vector<std::vector<std::string>> weightParts(static_cast<std::size_t>(t.basisSize));
+    std::vector<int> varying;
     for (int e = 0; e < t.entries(); ++e) {
+      bool changes = false;
+      for (int s = at(t.entryStart, e); s < at(t.entryStart, e + 1); ++s) {
+        const int idx = at(t.basisIndex, s);
+        if (idx == 0) continue;
+        changes = true;
+        weightParts[static_cast<std::size_t>(idx)].push_back("k[" + I(s) + "]");
+      }
+      if (changes) varying.push_back(e);
+    }
+    for (int a = 0; a < N; ++a) body.statement("double hd" + I(a) + " = 0.0;");
+    for (int idx = 1; idx < t.basisSize; ++idx) {
+      if (!weightParts[static_cast<std::size_t>(idx)].empty()) {
+        body.statement("double W" + I(idx) + " = 0.0;");
+      }
+    }
+    for (const int e : varying) {
       const int a = at(t.entryRow, e), c = at(t.entryCol, e);
       std::vector<std::string> parts;
       for (int s = at(t.entryStart, e); s < at(t.entryStart, e + 1); ++s) {
         const int idx = at(t.basisIndex, s);
-        if (idx == 0) continue;
-        parts.push_back("k[" + I(s) + "] * r" + I(idx));
-        weightParts[static_cast<std::size_t>(idx)].push_back("k[" + I(s) + "] * " +
-                                                             entryName("p", a, c));
+        if (idx != 0) parts.push_back("k[" + I(s) + "] * r" + I(idx));
       }
-      if (parts.empty()) continue;
-      varies[{a, c}] = true;
-      body.local(entryName("d", a, c), joinSum(parts, 24));
-      body.local(entryName("p", a, c),
-                 a == c ? "v" + I(a) + " * v" + I(a) : "2.0 * v" + I(a) + " * v" + I(c));
-    }
-    for (int idx = 1; idx < t.basisSize; ++idx) {  // W<idx> = d(qd^T B qd) / d beta_idx
-      if (!weightParts[static_cast<std::size_t>(idx)].empty()) {
-        body.local("W" + I(idx), joinSum(weightParts[static_cast<std::size_t>(idx)], 20));
+      std::string block = "{  // B_" + I(a) + "_" + I(c) +
+                          "\n      const double d = " + joinSum(parts, 22) + ";\n      hd" + I(a) +
+                          " += d * v" + I(c) + ";\n";
+      if (a != c) block += "      hd" + I(c) + " += d * v" + I(a) + ";\n";
+      block += "      const double p = " +
+               (a == c ? "0.5 * v" + I(a) + " * v" + I(a) : "v" + I(a) + " * v" + I(c)) + ";\n";
+      for (int s = at(t.entryStart, e); s < at(t.entryStart, e + 1); ++s) {
+        const int idx = at(t.basisIndex, s);
+        if (idx != 0) block += "      W" + I(idx) + " += k[" + I(s) + "] * p;\n";
       }
+      body.statement(block + "    }");
     }
     const auto weight = [&](int i, int j) {
       const int idx = j * T + i;
       return idx > 0 && !weightParts[static_cast<std::size_t>(idx)].empty() ? "W" + I(idx)
                                                                             : std::string();
     };
-    for (int p = 0; p < P; ++p) {  // G<p> = d(qd^T B qd) / d phi_p
+    for (int p = 0; p < P; ++p) {  // G<p> = 1/2 d(qd^T B qd) / d phi_p
       std::vector<std::string> cosParts, sinParts;
       for (int j = 0; j < t.basisSize / T; ++j) {
         if (!weight(1 + 2 * p, j).empty())
@@ -298,16 +319,11 @@ void writeKernel(std::ostream& out, const std::vector<int>& sizes) {
         if (!weight(2 + 2 * p, j).empty())
           sinParts.push_back(times(weight(2 + 2 * p, j), deltaName(j)));
       }
-      body.local("G" + I(p), "c" + I(p) + " * (" + joinSum(sinParts, 24) + ") - s" + I(p) + " * (" +
-                                 joinSum(cosParts, 24) + ")");
+      body.statement("const double G" + I(p) + " = c" + I(p) + " * (" + joinSum(sinParts, 24) +
+                     ") - s" + I(p) + " * (" + joinSum(cosParts, 24) + ");");
     }
     for (int a = 0; a < N; ++a) {
-      std::vector<std::string> rate, grad;
-      for (int c = 0; c < N; ++c) {
-        if (varies.count({std::min(a, c), std::max(a, c)})) {
-          rate.push_back(entryName("d", std::min(a, c), std::max(a, c)) + " * v" + I(c));
-        }
-      }
+      std::vector<std::string> grad;
       if (a < n) {
         for (int p = 0; p < P; ++p) {
           if (at(t.pairU, p) <= a && a < at(t.pairV, p)) grad.push_back("G" + I(p));
@@ -318,8 +334,8 @@ void writeKernel(std::ostream& out, const std::vector<int>& sizes) {
             grad.push_back(times(weight(i, a - n + 1), trigName(i)));
         }
       }
-      std::string value = joinSum(rate, 12);
-      if (!grad.empty()) value += " - 0.5 * (" + joinSum(grad, 24) + ")";
+      std::string value = "hd" + I(a);
+      if (!grad.empty()) value += " - (" + joinSum(grad, 24) + ")";
       body.statement("h(" + I(a) + ") = " + value + ";");
     }
     out << "  template <class DerivedQ, class DerivedV, class DerivedH>\n"

@@ -47,8 +47,10 @@ struct GeneratedKernel<ArmSizes<1, 1>> {
     static_cast<void>(t);
     static_cast<void>(q);
     static_cast<void>(qd);
-    h(0) = 0.0;
-    h(1) = 0.0;
+    double hd0 = 0.0;
+    double hd1 = 0.0;
+    h(0) = hd0;
+    h(1) = hd1;
   }
 };
 
@@ -90,9 +92,12 @@ struct GeneratedKernel<ArmSizes<1, 2>> {
     static_cast<void>(t);
     static_cast<void>(q);
     static_cast<void>(qd);
-    h(0) = 0.0;
-    h(1) = 0.0;
-    h(2) = 0.0;
+    double hd0 = 0.0;
+    double hd1 = 0.0;
+    double hd2 = 0.0;
+    h(0) = hd0;
+    h(1) = hd1;
+    h(2) = hd2;
   }
 };
 
@@ -138,10 +143,14 @@ struct GeneratedKernel<ArmSizes<1, 3>> {
     static_cast<void>(t);
     static_cast<void>(q);
     static_cast<void>(qd);
-    h(0) = 0.0;
-    h(1) = 0.0;
-    h(2) = 0.0;
-    h(3) = 0.0;
+    double hd0 = 0.0;
+    double hd1 = 0.0;
+    double hd2 = 0.0;
+    double hd3 = 0.0;
+    h(0) = hd0;
+    h(1) = hd1;
+    h(2) = hd2;
+    h(3) = hd3;
   }
 };
 
@@ -192,11 +201,16 @@ struct GeneratedKernel<ArmSizes<1, 4>> {
     static_cast<void>(t);
     static_cast<void>(q);
     static_cast<void>(qd);
-    h(0) = 0.0;
-    h(1) = 0.0;
-    h(2) = 0.0;
-    h(3) = 0.0;
-    h(4) = 0.0;
+    double hd0 = 0.0;
+    double hd1 = 0.0;
+    double hd2 = 0.0;
+    double hd3 = 0.0;
+    double hd4 = 0.0;
+    h(0) = hd0;
+    h(1) = hd1;
+    h(2) = hd2;
+    h(3) = hd3;
+    h(4) = hd4;
   }
 };
 
@@ -255,12 +269,18 @@ struct GeneratedKernel<ArmSizes<1, 5>> {
     static_cast<void>(t);
     static_cast<void>(q);
     static_cast<void>(qd);
-    h(0) = 0.0;
-    h(1) = 0.0;
-    h(2) = 0.0;
-    h(3) = 0.0;
-    h(4) = 0.0;
-    h(5) = 0.0;
+    double hd0 = 0.0;
+    double hd1 = 0.0;
+    double hd2 = 0.0;
+    double hd3 = 0.0;
+    double hd4 = 0.0;
+    double hd5 = 0.0;
+    h(0) = hd0;
+    h(1) = hd1;
+    h(2) = hd2;
+    h(3) = hd3;
+    h(4) = hd4;
+    h(5) = hd5;
   }
 };
 
@@ -292,15 +312,17 @@ struct GeneratedKernel<ArmSizes<2, 1, 1>> {
     const double s0 = t[2];
     const double q2 = q(2);
     const double q3 = q(3);
-    B(0, 0) = k[0] + k[1] * c0 + k[2] * s0 * q2 + k[3] * s0 * q3;
-    B(0, 1) = B(1, 0) = k[4] + k[5] * c0 + k[6] * s0 * q2 + k[7] * s0 * q3;
-    B(0, 2) = B(2, 0) = k[8] + k[9] * c0 + k[10] * s0 * q3;
-    B(0, 3) = B(3, 0) = k[11] + k[12] * c0 + k[13] * s0 * q2;
+    const double b5 = s0 * q2;
+    const double b8 = s0 * q3;
+    B(0, 0) = k[0] + k[1] * c0 + k[2] * b5 + k[3] * b8;
+    B(0, 1) = B(1, 0) = k[4] + k[5] * c0 + k[6] * b5 + k[7] * b8;
+    B(0, 2) = B(2, 0) = k[8] + k[9] * c0 + k[10] * b8;
+    B(0, 3) = B(3, 0) = k[11] + k[12] * c0 + k[13] * b5;
     B(1, 1) = k[14];
-    B(1, 2) = B(2, 1) = k[15] + k[16] * c0 + k[17] * s0 * q2 + k[18] * s0 * q3;
+    B(1, 2) = B(2, 1) = k[15] + k[16] * c0 + k[17] * b5 + k[18] * b8;
     B(1, 3) = B(3, 1) = k[19];
-    B(2, 2) = k[20] + k[21] * c0 + k[22] * s0 * q3;
-    B(2, 3) = B(3, 2) = k[23] + k[24] * c0 + k[25] * s0 * q2;
+    B(2, 2) = k[20] + k[21] * c0 + k[22] * b8;
+    B(2, 3) = B(3, 2) = k[23] + k[24] * c0 + k[25] * b5;
     B(3, 3) = k[26];
   }
 
@@ -319,29 +341,75 @@ struct GeneratedKernel<ArmSizes<2, 1, 1>> {
     const double r1 = -s0 * w0;
     const double r5 = (c0 * w0 * q2 + s0 * v2);
     const double r8 = (c0 * w0 * q3 + s0 * v3);
-    const double d0_0 = k[1] * r1 + k[2] * r5 + k[3] * r8;
-    const double p0_0 = v0 * v0;
-    const double d0_1 = k[5] * r1 + k[6] * r5 + k[7] * r8;
-    const double p0_1 = 2.0 * v0 * v1;
-    const double d0_2 = k[9] * r1 + k[10] * r8;
-    const double p0_2 = 2.0 * v0 * v2;
-    const double d0_3 = k[12] * r1 + k[13] * r5;
-    const double p0_3 = 2.0 * v0 * v3;
-    const double d1_2 = k[16] * r1 + k[17] * r5 + k[18] * r8;
-    const double p1_2 = 2.0 * v1 * v2;
-    const double d2_2 = k[21] * r1 + k[22] * r8;
-    const double p2_2 = v2 * v2;
-    const double d2_3 = k[24] * r1 + k[25] * r5;
-    const double p2_3 = 2.0 * v2 * v3;
-    const double W1 = k[1] * p0_0 + k[5] * p0_1 + k[9] * p0_2 + k[12] * p0_3 + k[16] * p1_2
-        + k[21] * p2_2 + k[24] * p2_3;
-    const double W5 = k[2] * p0_0 + k[6] * p0_1 + k[13] * p0_3 + k[17] * p1_2 + k[25] * p2_3;
-    const double W8 = k[3] * p0_0 + k[7] * p0_1 + k[10] * p0_2 + k[18] * p1_2 + k[22] * p2_2;
+    double hd0 = 0.0;
+    double hd1 = 0.0;
+    double hd2 = 0.0;
+    double hd3 = 0.0;
+    double W1 = 0.0;
+    double W5 = 0.0;
+    double W8 = 0.0;
+    {  // B_0_0
+      const double d = k[1] * r1 + k[2] * r5 + k[3] * r8;
+      hd0 += d * v0;
+      const double p = 0.5 * v0 * v0;
+      W1 += k[1] * p;
+      W5 += k[2] * p;
+      W8 += k[3] * p;
+    }
+    {  // B_0_1
+      const double d = k[5] * r1 + k[6] * r5 + k[7] * r8;
+      hd0 += d * v1;
+      hd1 += d * v0;
+      const double p = v0 * v1;
+      W1 += k[5] * p;
+      W5 += k[6] * p;
+      W8 += k[7] * p;
+    }
+    {  // B_0_2
+      const double d = k[9] * r1 + k[10] * r8;
+      hd0 += d * v2;
+      hd2 += d * v0;
+      const double p = v0 * v2;
+      W1 += k[9] * p;
+      W8 += k[10] * p;
+    }
+    {  // B_0_3
+      const double d = k[12] * r1 + k[13] * r5;
+      hd0 += d * v3;
+      hd3 += d * v0;
+      const double p = v0 * v3;
+      W1 += k[12] * p;
+      W5 += k[13] * p;
+    }
+    {  // B_1_2
+      const double d = k[16] * r1 + k[17] * r5 + k[18] * r8;
+      hd1 += d * v2;
+      hd2 += d * v1;
+      const double p = v1 * v2;
+      W1 += k[16] * p;
+      W5 += k[17] * p;
+      W8 += k[18] * p;
+    }
+    {  // B_2_2
+      const double d = k[21] * r1 + k[22] * r8;
+      hd2 += d * v2;
+      const double p = 0.5 * v2 * v2;
+      W1 += k[21] * p;
+      W8 += k[22] * p;
+    }
+    {  // B_2_3
+      const double d = k[24] * r1 + k[25] * r5;
+      hd2 += d * v3;
+      hd3 += d * v2;
+      const double p = v2 * v3;
+      W1 += k[24] * p;
+      W5 += k[25] * p;
+    }
     const double G0 = c0 * (W5 * q2 + W8 * q3) - s0 * (W1);
-    h(0) = d0_0 * v0 + d0_1 * v1 + d0_2 * v2 + d0_3 * v3;
-    h(1) = d0_1 * v0 + d1_2 * v2 - 0.5 * (G0);
-    h(2) = d0_2 * v0 + d1_2 * v1 + d2_2 * v2 + d2_3 * v3 - 0.5 * (W5 * s0);
-    h(3) = d0_3 * v0 + d2_3 * v2 - 0.5 * (W8 * s0);
+    h(0) = hd0;
+    h(1) = hd1 - (G0);
+    h(2) = hd2 - (W5 * s0);
+    h(3) = hd3 - (W8 * s0);
   }
 };
 
@@ -379,27 +447,28 @@ struct GeneratedKernel<ArmSizes<2, 2, 2>> {
     const double q3 = q(3);
     const double q4 = q(4);
     const double q5 = q(5);
-    B(0, 0) = k[0] + k[1] * c0 + k[2] * s0 * q2 + k[3] * s0 * q3 + k[4] * s0 * q4 + k[5] * s0 * q5;
-    B(0, 1) = B(1, 0) = k[6] + k[7] * c0 + k[8] * s0 * q2 + k[9] * s0 * q3 + k[10] * s0 * q4
-        + k[11] * s0 * q5;
-    B(0, 2) = B(2, 0) = k[12] + k[13] * c0 + k[14] * s0 * q3 + k[15] * s0 * q4 + k[16] * s0 * q5;
-    B(0, 3) = B(3, 0) = k[17] + k[18] * c0 + k[19] * s0 * q2 + k[20] * s0 * q4 + k[21] * s0 * q5;
-    B(0, 4) = B(4, 0) = k[22] + k[23] * c0 + k[24] * s0 * q2 + k[25] * s0 * q3;
-    B(0, 5) = B(5, 0) = k[26] + k[27] * c0 + k[28] * s0 * q2 + k[29] * s0 * q3;
+    const double b5 = s0 * q2;
+    const double b8 = s0 * q3;
+    const double b11 = s0 * q4;
+    const double b14 = s0 * q5;
+    B(0, 0) = k[0] + k[1] * c0 + k[2] * b5 + k[3] * b8 + k[4] * b11 + k[5] * b14;
+    B(0, 1) = B(1, 0) = k[6] + k[7] * c0 + k[8] * b5 + k[9] * b8 + k[10] * b11 + k[11] * b14;
+    B(0, 2) = B(2, 0) = k[12] + k[13] * c0 + k[14] * b8 + k[15] * b11 + k[16] * b14;
+    B(0, 3) = B(3, 0) = k[17] + k[18] * c0 + k[19] * b5 + k[20] * b11 + k[21] * b14;
+    B(0, 4) = B(4, 0) = k[22] + k[23] * c0 + k[24] * b5 + k[25] * b8;
+    B(0, 5) = B(5, 0) = k[26] + k[27] * c0 + k[28] * b5 + k[29] * b8;
     B(1, 1) = k[30];
-    B(1, 2) = B(2, 1) = k[31] + k[32] * c0 + k[33] * s0 * q2 + k[34] * s0 * q3 + k[35] * s0 * q4
-        + k[36] * s0 * q5;
-    B(1, 3) = B(3, 1) = k[37] + k[38] * c0 + k[39] * s0 * q2 + k[40] * s0 * q3 + k[41] * s0 * q4
-        + k[42] * s0 * q5;
+    B(1, 2) = B(2, 1) = k[31] + k[32] * c0 + k[33] * b5 + k[34] * b8 + k[35] * b11 + k[36] * b14;
+    B(1, 3) = B(3, 1) = k[37] + k[38] * c0 + k[39] * b5 + k[40] * b8 + k[41] * b11 + k[42] * b14;
     B(1, 4) = B(4, 1) = k[43];
     B(1, 5) = B(5, 1) = k[44];
-    B(2, 2) = k[45] + k[46] * c0 + k[47] * s0 * q4 + k[48] * s0 * q5;
-    B(2, 3) = B(3, 2) = k[49] + k[50] * c0 + k[51] * s0 * q4 + k[52] * s0 * q5;
-    B(2, 4) = B(4, 2) = k[53] + k[54] * c0 + k[55] * s0 * q2 + k[56] * s0 * q3;
-    B(2, 5) = B(5, 2) = k[57] + k[58] * c0 + k[59] * s0 * q2 + k[60] * s0 * q3;
-    B(3, 3) = k[61] + k[62] * c0 + k[63] * s0 * q4 + k[64] * s0 * q5;
-    B(3, 4) = B(4, 3) = k[65] + k[66] * c0 + k[67] * s0 * q2 + k[68] * s0 * q3;
-    B(3, 5) = B(5, 3) = k[69] + k[70] * c0 + k[71] * s0 * q2 + k[72] * s0 * q3;
+    B(2, 2) = k[45] + k[46] * c0 + k[47] * b11 + k[48] * b14;
+    B(2, 3) = B(3, 2) = k[49] + k[50] * c0 + k[51] * b11 + k[52] * b14;
+    B(2, 4) = B(4, 2) = k[53] + k[54] * c0 + k[55] * b5 + k[56] * b8;
+    B(2, 5) = B(5, 2) = k[57] + k[58] * c0 + k[59] * b5 + k[60] * b8;
+    B(3, 3) = k[61] + k[62] * c0 + k[63] * b11 + k[64] * b14;
+    B(3, 4) = B(4, 3) = k[65] + k[66] * c0 + k[67] * b5 + k[68] * b8;
+    B(3, 5) = B(5, 3) = k[69] + k[70] * c0 + k[71] * b5 + k[72] * b8;
     B(4, 4) = k[73];
     B(4, 5) = B(5, 4) = k[74];
     B(5, 5) = k[75];
@@ -426,54 +495,166 @@ struct GeneratedKernel<ArmSizes<2, 2, 2>> {
     const double r8 = (c0 * w0 * q3 + s0 * v3);
     const double r11 = (c0 * w0 * q4 + s0 * v4);
     const double r14 = (c0 * w0 * q5 + s0 * v5);
-    const double d0_0 = k[1] * r1 + k[2] * r5 + k[3] * r8 + k[4] * r11 + k[5] * r14;
-    const double p0_0 = v0 * v0;
-    const double d0_1 = k[7] * r1 + k[8] * r5 + k[9] * r8 + k[10] * r11 + k[11] * r14;
-    const double p0_1 = 2.0 * v0 * v1;
-    const double d0_2 = k[13] * r1 + k[14] * r8 + k[15] * r11 + k[16] * r14;
-    const double p0_2 = 2.0 * v0 * v2;
-    const double d0_3 = k[18] * r1 + k[19] * r5 + k[20] * r11 + k[21] * r14;
-    const double p0_3 = 2.0 * v0 * v3;
-    const double d0_4 = k[23] * r1 + k[24] * r5 + k[25] * r8;
-    const double p0_4 = 2.0 * v0 * v4;
-    const double d0_5 = k[27] * r1 + k[28] * r5 + k[29] * r8;
-    const double p0_5 = 2.0 * v0 * v5;
-    const double d1_2 = k[32] * r1 + k[33] * r5 + k[34] * r8 + k[35] * r11 + k[36] * r14;
-    const double p1_2 = 2.0 * v1 * v2;
-    const double d1_3 = k[38] * r1 + k[39] * r5 + k[40] * r8 + k[41] * r11 + k[42] * r14;
-    const double p1_3 = 2.0 * v1 * v3;
-    const double d2_2 = k[46] * r1 + k[47] * r11 + k[48] * r14;
-    const double p2_2 = v2 * v2;
-    const double d2_3 = k[50] * r1 + k[51] * r11 + k[52] * r14;
-    const double p2_3 = 2.0 * v2 * v3;
-    const double d2_4 = k[54] * r1 + k[55] * r5 + k[56] * r8;
-    const double p2_4 = 2.0 * v2 * v4;
-    const double d2_5 = k[58] * r1 + k[59] * r5 + k[60] * r8;
-    const double p2_5 = 2.0 * v2 * v5;
-    const double d3_3 = k[62] * r1 + k[63] * r11 + k[64] * r14;
-    const double p3_3 = v3 * v3;
-    const double d3_4 = k[66] * r1 + k[67] * r5 + k[68] * r8;
-    const double p3_4 = 2.0 * v3 * v4;
-    const double d3_5 = k[70] * r1 + k[71] * r5 + k[72] * r8;
-    const double p3_5 = 2.0 * v3 * v5;
-    const double W1 = k[1] * p0_0 + k[7] * p0_1 + k[13] * p0_2 + k[18] * p0_3 + k[23] * p0_4
-        + k[27] * p0_5 + k[32] * p1_2 + k[38] * p1_3 + k[46] * p2_2 + k[50] * p2_3 + k[54] * p2_4
-        + k[58] * p2_5 + k[62] * p3_3 + k[66] * p3_4 + k[70] * p3_5;
-    const double W5 = k[2] * p0_0 + k[8] * p0_1 + k[19] * p0_3 + k[24] * p0_4 + k[28] * p0_5
-        + k[33] * p1_2 + k[39] * p1_3 + k[55] * p2_4 + k[59] * p2_5 + k[67] * p3_4 + k[71] * p3_5;
-    const double W8 = k[3] * p0_0 + k[9] * p0_1 + k[14] * p0_2 + k[25] * p0_4 + k[29] * p0_5
-        + k[34] * p1_2 + k[40] * p1_3 + k[56] * p2_4 + k[60] * p2_5 + k[68] * p3_4 + k[72] * p3_5;
-    const double W11 = k[4] * p0_0 + k[10] * p0_1 + k[15] * p0_2 + k[20] * p0_3 + k[35] * p1_2
-        + k[41] * p1_3 + k[47] * p2_2 + k[51] * p2_3 + k[63] * p3_3;
-    const double W14 = k[5] * p0_0 + k[11] * p0_1 + k[16] * p0_2 + k[21] * p0_3 + k[36] * p1_2
-        + k[42] * p1_3 + k[48] * p2_2 + k[52] * p2_3 + k[64] * p3_3;
+    double hd0 = 0.0;
+    double hd1 = 0.0;
+    double hd2 = 0.0;
+    double hd3 = 0.0;
+    double hd4 = 0.0;
+    double hd5 = 0.0;
+    double W1 = 0.0;
+    double W5 = 0.0;
+    double W8 = 0.0;
+    double W11 = 0.0;
+    double W14 = 0.0;
+    {  // B_0_0
+      const double d = k[1] * r1 + k[2] * r5 + k[3] * r8 + k[4] * r11 + k[5] * r14;
+      hd0 += d * v0;
+      const double p = 0.5 * v0 * v0;
+      W1 += k[1] * p;
+      W5 += k[2] * p;
+      W8 += k[3] * p;
+      W11 += k[4] * p;
+      W14 += k[5] * p;
+    }
+    {  // B_0_1
+      const double d = k[7] * r1 + k[8] * r5 + k[9] * r8 + k[10] * r11 + k[11] * r14;
+      hd0 += d * v1;
+      hd1 += d * v0;
+      const double p = v0 * v1;
+      W1 += k[7] * p;
+      W5 += k[8] * p;
+      W8 += k[9] * p;
+      W11 += k[10] * p;
+      W14 += k[11] * p;
+    }
+    {  // B_0_2
+      const double d = k[13] * r1 + k[14] * r8 + k[15] * r11 + k[16] * r14;
+      hd0 += d * v2;
+      hd2 += d * v0;
+      const double p = v0 * v2;
+      W1 += k[13] * p;
+      W8 += k[14] * p;
+      W11 += k[15] * p;
+      W14 += k[16] * p;
+    }
+    {  // B_0_3
+      const double d = k[18] * r1 + k[19] * r5 + k[20] * r11 + k[21] * r14;
+      hd0 += d * v3;
+      hd3 += d * v0;
+      const double p = v0 * v3;
+      W1 += k[18] * p;
+      W5 += k[19] * p;
+      W11 += k[20] * p;
+      W14 += k[21] * p;
+    }
+    {  // B_0_4
+      const double d = k[23] * r1 + k[24] * r5 + k[25] * r8;
+      hd0 += d * v4;
+      hd4 += d * v0;
+      const double p = v0 * v4;
+      W1 += k[23] * p;
+      W5 += k[24] * p;
+      W8 += k[25] * p;
+    }
+    {  // B_0_5
+      const double d = k[27] * r1 + k[28] * r5 + k[29] * r8;
+      hd0 += d * v5;
+      hd5 += d * v0;
+      const double p = v0 * v5;
+      W1 += k[27] * p;
+      W5 += k[28] * p;
+      W8 += k[29] * p;
+    }
+    {  // B_1_2
+      const double d = k[32] * r1 + k[33] * r5 + k[34] * r8 + k[35] * r11 + k[36] * r14;
+      hd1 += d * v2;
+      hd2 += d * v1;
+      const double p = v1 * v2;
+      W1 += k[32] * p;
+      W5 += k[33] * p;
+      W8 += k[34] * p;
+      W11 += k[35] * p;
+      W14 += k[36] * p;
+    }
+    {  // B_1_3
+      const double d = k[38] * r1 + k[39] * r5 + k[40] * r8 + k[41] * r11 + k[42] * r14;
+      hd1 += d * v3;
+      hd3 += d * v1;
+      const double p = v1 * v3;
+      W1 += k[38] * p;
+      W5 += k[39] * p;
+      W8 += k[40] * p;
+      W11 += k[41] * p;
+      W14 += k[42] * p;
+    }
+    {  // B_2_2
+      const double d = k[46] * r1 + k[47] * r11 + k[48] * r14;
+      hd2 += d * v2;
+      const double p = 0.5 * v2 * v2;
+      W1 += k[46] * p;
+      W11 += k[47] * p;
+      W14 += k[48] * p;
+    }
+    {  // B_2_3
+      const double d = k[50] * r1 + k[51] * r11 + k[52] * r14;
+      hd2 += d * v3;
+      hd3 += d * v2;
+      const double p = v2 * v3;
+      W1 += k[50] * p;
+      W11 += k[51] * p;
+      W14 += k[52] * p;
+    }
+    {  // B_2_4
+      const double d = k[54] * r1 + k[55] * r5 + k[56] * r8;
+      hd2 += d * v4;
+      hd4 += d * v2;
+      const double p = v2 * v4;
+      W1 += k[54] * p;
+      W5 += k[55] * p;
+      W8 += k[56] * p;
+    }
+    {  // B_2_5
+      const double d = k[58] * r1 + k[59] * r5 + k[60] * r8;
+      hd2 += d * v5;
+      hd5 += d * v2;
+      const double p = v2 * v5;
+      W1 += k[58] * p;
+      W5 += k[59] * p;
+      W8 += k[60] * p;
+    }
+    {  // B_3_3
+      const double d = k[62] * r1 + k[63] * r11 + k[64] * r14;
+      hd3 += d * v3;
+      const double p = 0.5 * v3 * v3;
+      W1 += k[62] * p;
+      W11 += k[63] * p;
+      W14 += k[64] * p;
+    }
+    {  // B_3_4
+      const double d = k[66] * r1 + k[67] * r5 + k[68] * r8;
+      hd3 += d * v4;
+      hd4 += d * v3;
+      const double p = v3 * v4;
+      W1 += k[66] * p;
+      W5 += k[67] * p;
+      W8 += k[68] * p;
+    }
+    {  // B_3_5
+      const double d = k[70] * r1 + k[71] * r5 + k[72] * r8;
+      hd3 += d * v5;
+      hd5 += d * v3;
+      const double p = v3 * v5;
+      W1 += k[70] * p;
+      W5 += k[71] * p;
+      W8 += k[72] * p;
+    }
     const double G0 = c0 * (W5 * q2 + W8 * q3 + W11 * q4 + W14 * q5) - s0 * (W1);
-    h(0) = d0_0 * v0 + d0_1 * v1 + d0_2 * v2 + d0_3 * v3 + d0_4 * v4 + d0_5 * v5;
-    h(1) = d0_1 * v0 + d1_2 * v2 + d1_3 * v3 - 0.5 * (G0);
-    h(2) = d0_2 * v0 + d1_2 * v1 + d2_2 * v2 + d2_3 * v3 + d2_4 * v4 + d2_5 * v5 - 0.5 * (W5 * s0);
-    h(3) = d0_3 * v0 + d1_3 * v1 + d2_3 * v2 + d3_3 * v3 + d3_4 * v4 + d3_5 * v5 - 0.5 * (W8 * s0);
-    h(4) = d0_4 * v0 + d2_4 * v2 + d3_4 * v3 - 0.5 * (W11 * s0);
-    h(5) = d0_5 * v0 + d2_5 * v2 + d3_5 * v3 - 0.5 * (W14 * s0);
+    h(0) = hd0;
+    h(1) = hd1 - (G0);
+    h(2) = hd2 - (W5 * s0);
+    h(3) = hd3 - (W8 * s0);
+    h(4) = hd4 - (W11 * s0);
+    h(5) = hd5 - (W14 * s0);
   }
 };
 
@@ -523,53 +704,50 @@ struct GeneratedKernel<ArmSizes<2, 3, 3>> {
     const double q5 = q(5);
     const double q6 = q(6);
     const double q7 = q(7);
-    B(0, 0) = k[0] + k[1] * c0 + k[2] * s0 * q2 + k[3] * s0 * q3 + k[4] * s0 * q4 + k[5] * s0 * q5
-        + k[6] * s0 * q6 + k[7] * s0 * q7;
-    B(0, 1) = B(1, 0) = k[8] + k[9] * c0 + k[10] * s0 * q2 + k[11] * s0 * q3 + k[12] * s0 * q4
-        + k[13] * s0 * q5 + k[14] * s0 * q6 + k[15] * s0 * q7;
-    B(0, 2) = B(2, 0) = k[16] + k[17] * c0 + k[18] * s0 * q3 + k[19] * s0 * q4 + k[20] * s0 * q5
-        + k[21] * s0 * q6 + k[22] * s0 * q7;
-    B(0, 3) = B(3, 0) = k[23] + k[24] * c0 + k[25] * s0 * q2 + k[26] * s0 * q4 + k[27] * s0 * q5
-        + k[28] * s0 * q6 + k[29] * s0 * q7;
-    B(0, 4) = B(4, 0) = k[30] + k[31] * c0 + k[32] * s0 * q2 + k[33] * s0 * q3 + k[34] * s0 * q5
-        + k[35] * s0 * q6 + k[36] * s0 * q7;
-    B(0, 5) = B(5, 0) = k[37] + k[38] * c0 + k[39] * s0 * q2 + k[40] * s0 * q3 + k[41] * s0 * q4;
-    B(0, 6) = B(6, 0) = k[42] + k[43] * c0 + k[44] * s0 * q2 + k[45] * s0 * q3 + k[46] * s0 * q4;
-    B(0, 7) = B(7, 0) = k[47] + k[48] * c0 + k[49] * s0 * q2 + k[50] * s0 * q3 + k[51] * s0 * q4;
+    const double b5 = s0 * q2;
+    const double b8 = s0 * q3;
+    const double b11 = s0 * q4;
+    const double b14 = s0 * q5;
+    const double b17 = s0 * q6;
+    const double b20 = s0 * q7;
+    B(0, 0) = k[0] + k[1] * c0 + k[2] * b5 + k[3] * b8 + k[4] * b11 + k[5] * b14 + k[6] * b17
+        + k[7] * b20;
+    B(0, 1) = B(1, 0) = k[8] + k[9] * c0 + k[10] * b5 + k[11] * b8 + k[12] * b11 + k[13] * b14
+        + k[14] * b17 + k[15] * b20;
+    B(0, 2) = B(2, 0) = k[16] + k[17] * c0 + k[18] * b8 + k[19] * b11 + k[20] * b14 + k[21] * b17
+        + k[22] * b20;
+    B(0, 3) = B(3, 0) = k[23] + k[24] * c0 + k[25] * b5 + k[26] * b11 + k[27] * b14 + k[28] * b17
+        + k[29] * b20;
+    B(0, 4) = B(4, 0) = k[30] + k[31] * c0 + k[32] * b5 + k[33] * b8 + k[34] * b14 + k[35] * b17
+        + k[36] * b20;
+    B(0, 5) = B(5, 0) = k[37] + k[38] * c0 + k[39] * b5 + k[40] * b8 + k[41] * b11;
+    B(0, 6) = B(6, 0) = k[42] + k[43] * c0 + k[44] * b5 + k[45] * b8 + k[46] * b11;
+    B(0, 7) = B(7, 0) = k[47] + k[48] * c0 + k[49] * b5 + k[50] * b8 + k[51] * b11;
     B(1, 1) = k[52];
-    B(1, 2) = B(2, 1) = k[53] + k[54] * c0 + k[55] * s0 * q2 + k[56] * s0 * q3 + k[57] * s0 * q4
-        + k[58] * s0 * q5 + k[59] * s0 * q6 + k[60] * s0 * q7;
-    B(1, 3) = B(3, 1) = k[61] + k[62] * c0 + k[63] * s0 * q2 + k[64] * s0 * q3 + k[65] * s0 * q4
-        + k[66] * s0 * q5 + k[67] * s0 * q6 + k[68] * s0 * q7;
-    B(1, 4) = B(4, 1) = k[69] + k[70] * c0 + k[71] * s0 * q2 + k[72] * s0 * q3 + k[73] * s0 * q4
-        + k[74] * s0 * q5 + k[75] * s0 * q6 + k[76] * s0 * q7;
+    B(1, 2) = B(2, 1) = k[53] + k[54] * c0 + k[55] * b5 + k[56] * b8 + k[57] * b11 + k[58] * b14
+        + k[59] * b17 + k[60] * b20;
+    B(1, 3) = B(3, 1) = k[61] + k[62] * c0 + k[63] * b5 + k[64] * b8 + k[65] * b11 + k[66] * b14
+        + k[67] * b17 + k[68] * b20;
+    B(1, 4) = B(4, 1) = k[69] + k[70] * c0 + k[71] * b5 + k[72] * b8 + k[73] * b11 + k[74] * b14
+        + k[75] * b17 + k[76] * b20;
     B(1, 5) = B(5, 1) = k[77];
     B(1, 6) = B(6, 1) = k[78];
     B(1, 7) = B(7, 1) = k[79];
-    B(2, 2) = k[80] + k[81] * c0 + k[82] * s0 * q5 + k[83] * s0 * q6 + k[84] * s0 * q7;
-    B(2, 3) = B(3, 2) = k[85] + k[86] * c0 + k[87] * s0 * q5 + k[88] * s0 * q6 + k[89] * s0 * q7;
-    B(2, 4) = B(4, 2) = k[90] + k[91] * c0 + k[92] * s0 * q5 + k[93] * s0 * q6 + k[94] * s0 * q7;
-    B(2, 5) = B(5, 2) = k[95] + k[96] * c0 + k[97] * s0 * q2 + k[98] * s0 * q3 + k[99] * s0 * q4;
-    B(2, 6) = B(6, 2) = k[100] + k[101] * c0 + k[102] * s0 * q2 + k[103] * s0 * q3
-        + k[104] * s0 * q4;
-    B(2, 7) = B(7, 2) = k[105] + k[106] * c0 + k[107] * s0 * q2 + k[108] * s0 * q3
-        + k[109] * s0 * q4;
-    B(3, 3) = k[110] + k[111] * c0 + k[112] * s0 * q5 + k[113] * s0 * q6 + k[114] * s0 * q7;
-    B(3, 4) = B(4, 3) = k[115] + k[116] * c0 + k[117] * s0 * q5 + k[118] * s0 * q6
-        + k[119] * s0 * q7;
-    B(3, 5) = B(5, 3) = k[120] + k[121] * c0 + k[122] * s0 * q2 + k[123] * s0 * q3
-        + k[124] * s0 * q4;
-    B(3, 6) = B(6, 3) = k[125] + k[126] * c0 + k[127] * s0 * q2 + k[128] * s0 * q3
-        + k[129] * s0 * q4;
-    B(3, 7) = B(7, 3) = k[130] + k[131] * c0 + k[132] * s0 * q2 + k[133] * s0 * q3
-        + k[134] * s0 * q4;
-    B(4, 4) = k[135] + k[136] * c0 + k[137] * s0 * q5 + k[138] * s0 * q6 + k[139] * s0 * q7;
-    B(4, 5) = B(5, 4) = k[140] + k[141] * c0 + k[142] * s0 * q2 + k[143] * s0 * q3
-        + k[144] * s0 * q4;
-    B(4, 6) = B(6, 4) = k[145] + k[146] * c0 + k[147] * s0 * q2 + k[148] * s0 * q3
-        + k[149] * s0 * q4;
-    B(4, 7) = B(7, 4) = k[150] + k[151] * c0 + k[152] * s0 * q2 + k[153] * s0 * q3
-        + k[154] * s0 * q4;
+    B(2, 2) = k[80] + k[81] * c0 + k[82] * b14 + k[83] * b17 + k[84] * b20;
+    B(2, 3) = B(3, 2) = k[85] + k[86] * c0 + k[87] * b14 + k[88] * b17 + k[89] * b20;
+    B(2, 4) = B(4, 2) = k[90] + k[91] * c0 + k[92] * b14 + k[93] * b17 + k[94] * b20;
+    B(2, 5) = B(5, 2) = k[95] + k[96] * c0 + k[97] * b5 + k[98] * b8 + k[99] * b11;
+    B(2, 6) = B(6, 2) = k[100] + k[101] * c0 + k[102] * b5 + k[103] * b8 + k[104] * b11;
+    B(2, 7) = B(7, 2) = k[105] + k[106] * c0 + k[107] * b5 + k[108] * b8 + k[109] * b11;
+    B(3, 3) = k[110] + k[111] * c0 + k[112] * b14 + k[113] * b17 + k[114] * b20;
+    B(3, 4) = B(4, 3) = k[115] + k[116] * c0 + k[117] * b14 + k[118] * b17 + k[119] * b20;
+    B(3, 5) = B(5, 3) = k[120] + k[121] * c0 + k[122] * b5 + k[123] * b8 + k[124] * b11;
+    B(3, 6) = B(6, 3) = k[125] + k[126] * c0 + k[127] * b5 + k[128] * b8 + k[129] * b11;
+    B(3, 7) = B(7, 3) = k[130] + k[131] * c0 + k[132] * b5 + k[133] * b8 + k[134] * b11;
+    B(4, 4) = k[135] + k[136] * c0 + k[137] * b14 + k[138] * b17 + k[139] * b20;
+    B(4, 5) = B(5, 4) = k[140] + k[141] * c0 + k[142] * b5 + k[143] * b8 + k[144] * b11;
+    B(4, 6) = B(6, 4) = k[145] + k[146] * c0 + k[147] * b5 + k[148] * b8 + k[149] * b11;
+    B(4, 7) = B(7, 4) = k[150] + k[151] * c0 + k[152] * b5 + k[153] * b8 + k[154] * b11;
     B(5, 5) = k[155];
     B(5, 6) = B(6, 5) = k[156];
     B(5, 7) = B(7, 5) = k[157];
@@ -605,105 +783,315 @@ struct GeneratedKernel<ArmSizes<2, 3, 3>> {
     const double r14 = (c0 * w0 * q5 + s0 * v5);
     const double r17 = (c0 * w0 * q6 + s0 * v6);
     const double r20 = (c0 * w0 * q7 + s0 * v7);
-    const double d0_0 = k[1] * r1 + k[2] * r5 + k[3] * r8 + k[4] * r11 + k[5] * r14 + k[6] * r17
+    double hd0 = 0.0;
+    double hd1 = 0.0;
+    double hd2 = 0.0;
+    double hd3 = 0.0;
+    double hd4 = 0.0;
+    double hd5 = 0.0;
+    double hd6 = 0.0;
+    double hd7 = 0.0;
+    double W1 = 0.0;
+    double W5 = 0.0;
+    double W8 = 0.0;
+    double W11 = 0.0;
+    double W14 = 0.0;
+    double W17 = 0.0;
+    double W20 = 0.0;
+    {  // B_0_0
+      const double d = k[1] * r1 + k[2] * r5 + k[3] * r8 + k[4] * r11 + k[5] * r14 + k[6] * r17
         + k[7] * r20;
-    const double p0_0 = v0 * v0;
-    const double d0_1 = k[9] * r1 + k[10] * r5 + k[11] * r8 + k[12] * r11 + k[13] * r14
+      hd0 += d * v0;
+      const double p = 0.5 * v0 * v0;
+      W1 += k[1] * p;
+      W5 += k[2] * p;
+      W8 += k[3] * p;
+      W11 += k[4] * p;
+      W14 += k[5] * p;
+      W17 += k[6] * p;
+      W20 += k[7] * p;
+    }
+    {  // B_0_1
+      const double d = k[9] * r1 + k[10] * r5 + k[11] * r8 + k[12] * r11 + k[13] * r14
         + k[14] * r17 + k[15] * r20;
-    const double p0_1 = 2.0 * v0 * v1;
-    const double d0_2 = k[17] * r1 + k[18] * r8 + k[19] * r11 + k[20] * r14 + k[21] * r17
+      hd0 += d * v1;
+      hd1 += d * v0;
+      const double p = v0 * v1;
+      W1 += k[9] * p;
+      W5 += k[10] * p;
+      W8 += k[11] * p;
+      W11 += k[12] * p;
+      W14 += k[13] * p;
+      W17 += k[14] * p;
+      W20 += k[15] * p;
+    }
+    {  // B_0_2
+      const double d = k[17] * r1 + k[18] * r8 + k[19] * r11 + k[20] * r14 + k[21] * r17
         + k[22] * r20;
-    const double p0_2 = 2.0 * v0 * v2;
-    const double d0_3 = k[24] * r1 + k[25] * r5 + k[26] * r11 + k[27] * r14 + k[28] * r17
+      hd0 += d * v2;
+      hd2 += d * v0;
+      const double p = v0 * v2;
+      W1 += k[17] * p;
+      W8 += k[18] * p;
+      W11 += k[19] * p;
+      W14 += k[20] * p;
+      W17 += k[21] * p;
+      W20 += k[22] * p;
+    }
+    {  // B_0_3
+      const double d = k[24] * r1 + k[25] * r5 + k[26] * r11 + k[27] * r14 + k[28] * r17
         + k[29] * r20;
-    const double p0_3 = 2.0 * v0 * v3;
-    const double d0_4 = k[31] * r1 + k[32] * r5 + k[33] * r8 + k[34] * r14 + k[35] * r17
+      hd0 += d * v3;
+      hd3 += d * v0;
+      const double p = v0 * v3;
+      W1 += k[24] * p;
+      W5 += k[25] * p;
+      W11 += k[26] * p;
+      W14 += k[27] * p;
+      W17 += k[28] * p;
+      W20 += k[29] * p;
+    }
+    {  // B_0_4
+      const double d = k[31] * r1 + k[32] * r5 + k[33] * r8 + k[34] * r14 + k[35] * r17
         + k[36] * r20;
-    const double p0_4 = 2.0 * v0 * v4;
-    const double d0_5 = k[38] * r1 + k[39] * r5 + k[40] * r8 + k[41] * r11;
-    const double p0_5 = 2.0 * v0 * v5;
-    const double d0_6 = k[43] * r1 + k[44] * r5 + k[45] * r8 + k[46] * r11;
-    const double p0_6 = 2.0 * v0 * v6;
-    const double d0_7 = k[48] * r1 + k[49] * r5 + k[50] * r8 + k[51] * r11;
-    const double p0_7 = 2.0 * v0 * v7;
-    const double d1_2 = k[54] * r1 + k[55] * r5 + k[56] * r8 + k[57] * r11 + k[58] * r14
+      hd0 += d * v4;
+      hd4 += d * v0;
+      const double p = v0 * v4;
+      W1 += k[31] * p;
+      W5 += k[32] * p;
+      W8 += k[33] * p;
+      W14 += k[34] * p;
+      W17 += k[35] * p;
+      W20 += k[36] * p;
+    }
+    {  // B_0_5
+      const double d = k[38] * r1 + k[39] * r5 + k[40] * r8 + k[41] * r11;
+      hd0 += d * v5;
+      hd5 += d * v0;
+      const double p = v0 * v5;
+      W1 += k[38] * p;
+      W5 += k[39] * p;
+      W8 += k[40] * p;
+      W11 += k[41] * p;
+    }
+    {  // B_0_6
+      const double d = k[43] * r1 + k[44] * r5 + k[45] * r8 + k[46] * r11;
+      hd0 += d * v6;
+      hd6 += d * v0;
+      const double p = v0 * v6;
+      W1 += k[43] * p;
+      W5 += k[44] * p;
+      W8 += k[45] * p;
+      W11 += k[46] * p;
+    }
+    {  // B_0_7
+      const double d = k[48] * r1 + k[49] * r5 + k[50] * r8 + k[51] * r11;
+      hd0 += d * v7;
+      hd7 += d * v0;
+      const double p = v0 * v7;
+      W1 += k[48] * p;
+      W5 += k[49] * p;
+      W8 += k[50] * p;
+      W11 += k[51] * p;
+    }
+    {  // B_1_2
+      const double d = k[54] * r1 + k[55] * r5 + k[56] * r8 + k[57] * r11 + k[58] * r14
         + k[59] * r17 + k[60] * r20;
-    const double p1_2 = 2.0 * v1 * v2;
-    const double d1_3 = k[62] * r1 + k[63] * r5 + k[64] * r8 + k[65] * r11 + k[66] * r14
+      hd1 += d * v2;
+      hd2 += d * v1;
+      const double p = v1 * v2;
+      W1 += k[54] * p;
+      W5 += k[55] * p;
+      W8 += k[56] * p;
+      W11 += k[57] * p;
+      W14 += k[58] * p;
+      W17 += k[59] * p;
+      W20 += k[60] * p;
+    }
+    {  // B_1_3
+      const double d = k[62] * r1 + k[63] * r5 + k[64] * r8 + k[65] * r11 + k[66] * r14
         + k[67] * r17 + k[68] * r20;
-    const double p1_3 = 2.0 * v1 * v3;
-    const double d1_4 = k[70] * r1 + k[71] * r5 + k[72] * r8 + k[73] * r11 + k[74] * r14
+      hd1 += d * v3;
+      hd3 += d * v1;
+      const double p = v1 * v3;
+      W1 += k[62] * p;
+      W5 += k[63] * p;
+      W8 += k[64] * p;
+      W11 += k[65] * p;
+      W14 += k[66] * p;
+      W17 += k[67] * p;
+      W20 += k[68] * p;
+    }
+    {  // B_1_4
+      const double d = k[70] * r1 + k[71] * r5 + k[72] * r8 + k[73] * r11 + k[74] * r14
         + k[75] * r17 + k[76] * r20;
-    const double p1_4 = 2.0 * v1 * v4;
-    const double d2_2 = k[81] * r1 + k[82] * r14 + k[83] * r17 + k[84] * r20;
-    const double p2_2 = v2 * v2;
-    const double d2_3 = k[86] * r1 + k[87] * r14 + k[88] * r17 + k[89] * r20;
-    const double p2_3 = 2.0 * v2 * v3;
-    const double d2_4 = k[91] * r1 + k[92] * r14 + k[93] * r17 + k[94] * r20;
-    const double p2_4 = 2.0 * v2 * v4;
-    const double d2_5 = k[96] * r1 + k[97] * r5 + k[98] * r8 + k[99] * r11;
-    const double p2_5 = 2.0 * v2 * v5;
-    const double d2_6 = k[101] * r1 + k[102] * r5 + k[103] * r8 + k[104] * r11;
-    const double p2_6 = 2.0 * v2 * v6;
-    const double d2_7 = k[106] * r1 + k[107] * r5 + k[108] * r8 + k[109] * r11;
-    const double p2_7 = 2.0 * v2 * v7;
-    const double d3_3 = k[111] * r1 + k[112] * r14 + k[113] * r17 + k[114] * r20;
-    const double p3_3 = v3 * v3;
-    const double d3_4 = k[116] * r1 + k[117] * r14 + k[118] * r17 + k[119] * r20;
-    const double p3_4 = 2.0 * v3 * v4;
-    const double d3_5 = k[121] * r1 + k[122] * r5 + k[123] * r8 + k[124] * r11;
-    const double p3_5 = 2.0 * v3 * v5;
-    const double d3_6 = k[126] * r1 + k[127] * r5 + k[128] * r8 + k[129] * r11;
-    const double p3_6 = 2.0 * v3 * v6;
-    const double d3_7 = k[131] * r1 + k[132] * r5 + k[133] * r8 + k[134] * r11;
-    const double p3_7 = 2.0 * v3 * v7;
-    const double d4_4 = k[136] * r1 + k[137] * r14 + k[138] * r17 + k[139] * r20;
-    const double p4_4 = v4 * v4;
-    const double d4_5 = k[141] * r1 + k[142] * r5 + k[143] * r8 + k[144] * r11;
-    const double p4_5 = 2.0 * v4 * v5;
-    const double d4_6 = k[146] * r1 + k[147] * r5 + k[148] * r8 + k[149] * r11;
-    const double p4_6 = 2.0 * v4 * v6;
-    const double d4_7 = k[151] * r1 + k[152] * r5 + k[153] * r8 + k[154] * r11;
-    const double p4_7 = 2.0 * v4 * v7;
-    const double W1 = k[1] * p0_0 + k[9] * p0_1 + k[17] * p0_2 + k[24] * p0_3 + k[31] * p0_4
-        + k[38] * p0_5 + k[43] * p0_6 + k[48] * p0_7 + k[54] * p1_2 + k[62] * p1_3 + k[70] * p1_4
-        + k[81] * p2_2 + k[86] * p2_3 + k[91] * p2_4 + k[96] * p2_5 + k[101] * p2_6
-        + k[106] * p2_7 + k[111] * p3_3 + k[116] * p3_4 + k[121] * p3_5 + k[126] * p3_6
-        + k[131] * p3_7 + k[136] * p4_4 + k[141] * p4_5 + k[146] * p4_6 + k[151] * p4_7;
-    const double W5 = k[2] * p0_0 + k[10] * p0_1 + k[25] * p0_3 + k[32] * p0_4 + k[39] * p0_5
-        + k[44] * p0_6 + k[49] * p0_7 + k[55] * p1_2 + k[63] * p1_3 + k[71] * p1_4 + k[97] * p2_5
-        + k[102] * p2_6 + k[107] * p2_7 + k[122] * p3_5 + k[127] * p3_6 + k[132] * p3_7
-        + k[142] * p4_5 + k[147] * p4_6 + k[152] * p4_7;
-    const double W8 = k[3] * p0_0 + k[11] * p0_1 + k[18] * p0_2 + k[33] * p0_4 + k[40] * p0_5
-        + k[45] * p0_6 + k[50] * p0_7 + k[56] * p1_2 + k[64] * p1_3 + k[72] * p1_4 + k[98] * p2_5
-        + k[103] * p2_6 + k[108] * p2_7 + k[123] * p3_5 + k[128] * p3_6 + k[133] * p3_7
-        + k[143] * p4_5 + k[148] * p4_6 + k[153] * p4_7;
-    const double W11 = k[4] * p0_0 + k[12] * p0_1 + k[19] * p0_2 + k[26] * p0_3 + k[41] * p0_5
-        + k[46] * p0_6 + k[51] * p0_7 + k[57] * p1_2 + k[65] * p1_3 + k[73] * p1_4 + k[99] * p2_5
-        + k[104] * p2_6 + k[109] * p2_7 + k[124] * p3_5 + k[129] * p3_6 + k[134] * p3_7
-        + k[144] * p4_5 + k[149] * p4_6 + k[154] * p4_7;
-    const double W14 = k[5] * p0_0 + k[13] * p0_1 + k[20] * p0_2 + k[27] * p0_3 + k[34] * p0_4
-        + k[58] * p1_2 + k[66] * p1_3 + k[74] * p1_4 + k[82] * p2_2 + k[87] * p2_3 + k[92] * p2_4
-        + k[112] * p3_3 + k[117] * p3_4 + k[137] * p4_4;
-    const double W17 = k[6] * p0_0 + k[14] * p0_1 + k[21] * p0_2 + k[28] * p0_3 + k[35] * p0_4
-        + k[59] * p1_2 + k[67] * p1_3 + k[75] * p1_4 + k[83] * p2_2 + k[88] * p2_3 + k[93] * p2_4
-        + k[113] * p3_3 + k[118] * p3_4 + k[138] * p4_4;
-    const double W20 = k[7] * p0_0 + k[15] * p0_1 + k[22] * p0_2 + k[29] * p0_3 + k[36] * p0_4
-        + k[60] * p1_2 + k[68] * p1_3 + k[76] * p1_4 + k[84] * p2_2 + k[89] * p2_3 + k[94] * p2_4
-        + k[114] * p3_3 + k[119] * p3_4 + k[139] * p4_4;
+      hd1 += d * v4;
+      hd4 += d * v1;
+      const double p = v1 * v4;
+      W1 += k[70] * p;
+      W5 += k[71] * p;
+      W8 += k[72] * p;
+      W11 += k[73] * p;
+      W14 += k[74] * p;
+      W17 += k[75] * p;
+      W20 += k[76] * p;
+    }
+    {  // B_2_2
+      const double d = k[81] * r1 + k[82] * r14 + k[83] * r17 + k[84] * r20;
+      hd2 += d * v2;
+      const double p = 0.5 * v2 * v2;
+      W1 += k[81] * p;
+      W14 += k[82] * p;
+      W17 += k[83] * p;
+      W20 += k[84] * p;
+    }
+    {  // B_2_3
+      const double d = k[86] * r1 + k[87] * r14 + k[88] * r17 + k[89] * r20;
+      hd2 += d * v3;
+      hd3 += d * v2;
+      const double p = v2 * v3;
+      W1 += k[86] * p;
+      W14 += k[87] * p;
+      W17 += k[88] * p;
+      W20 += k[89] * p;
+    }
+    {  // B_2_4
+      const double d = k[91] * r1 + k[92] * r14 + k[93] * r17 + k[94] * r20;
+      hd2 += d * v4;
+      hd4 += d * v2;
+      const double p = v2 * v4;
+      W1 += k[91] * p;
+      W14 += k[92] * p;
+      W17 += k[93] * p;
+      W20 += k[94] * p;
+    }
+    {  // B_2_5
+      const double d = k[96] * r1 + k[97] * r5 + k[98] * r8 + k[99] * r11;
+      hd2 += d * v5;
+      hd5 += d * v2;
+      const double p = v2 * v5;
+      W1 += k[96] * p;
+      W5 += k[97] * p;
+      W8 += k[98] * p;
+      W11 += k[99] * p;
+    }
+    {  // B_2_6
+      const double d = k[101] * r1 + k[102] * r5 + k[103] * r8 + k[104] * r11;
+      hd2 += d * v6;
+      hd6 += d * v2;
+      const double p = v2 * v6;
+      W1 += k[101] * p;
+      W5 += k[102] * p;
+      W8 += k[103] * p;
+      W11 += k[104] * p;
+    }
+    {  // B_2_7
+      const double d = k[106] * r1 + k[107] * r5 + k[108] * r8 + k[109] * r11;
+      hd2 += d * v7;
+      hd7 += d * v2;
+      const double p = v2 * v7;
+      W1 += k[106] * p;
+      W5 += k[107] * p;
+      W8 += k[108] * p;
+      W11 += k[109] * p;
+    }
+    {  // B_3_3
+      const double d = k[111] * r1 + k[112] * r14 + k[113] * r17 + k[114] * r20;
+      hd3 += d * v3;
+      const double p = 0.5 * v3 * v3;
+      W1 += k[111] * p;
+      W14 += k[112] * p;
+      W17 += k[113] * p;
+      W20 += k[114] * p;
+    }
+    {  // B_3_4
+      const double d = k[116] * r1 + k[117] * r14 + k[118] * r17 + k[119] * r20;
+      hd3 += d * v4;
+      hd4 += d * v3;
+      const double p = v3 * v4;
+      W1 += k[116] * p;
+      W14 += k[117] * p;
+      W17 += k[118] * p;
+      W20 += k[119] * p;
+    }
+    {  // B_3_5
+      const double d = k[121] * r1 + k[122] * r5 + k[123] * r8 + k[124] * r11;
+      hd3 += d * v5;
+      hd5 += d * v3;
+      const double p = v3 * v5;
+      W1 += k[121] * p;
+      W5 += k[122] * p;
+      W8 += k[123] * p;
+      W11 += k[124] * p;
+    }
+    {  // B_3_6
+      const double d = k[126] * r1 + k[127] * r5 + k[128] * r8 + k[129] * r11;
+      hd3 += d * v6;
+      hd6 += d * v3;
+      const double p = v3 * v6;
+      W1 += k[126] * p;
+      W5 += k[127] * p;
+      W8 += k[128] * p;
+      W11 += k[129] * p;
+    }
+    {  // B_3_7
+      const double d = k[131] * r1 + k[132] * r5 + k[133] * r8 + k[134] * r11;
+      hd3 += d * v7;
+      hd7 += d * v3;
+      const double p = v3 * v7;
+      W1 += k[131] * p;
+      W5 += k[132] * p;
+      W8 += k[133] * p;
+      W11 += k[134] * p;
+    }
+    {  // B_4_4
+      const double d = k[136] * r1 + k[137] * r14 + k[138] * r17 + k[139] * r20;
+      hd4 += d * v4;
+      const double p = 0.5 * v4 * v4;
+      W1 += k[136] * p;
+      W14 += k[137] * p;
+      W17 += k[138] * p;
+      W20 += k[139] * p;
+    }
+    {  // B_4_5
+      const double d = k[141] * r1 + k[142] * r5 + k[143] * r8 + k[144] * r11;
+      hd4 += d * v5;
+      hd5 += d * v4;
+      const double p = v4 * v5;
+      W1 += k[141] * p;
+      W5 += k[142] * p;
+      W8 += k[143] * p;
+      W11 += k[144] * p;
+    }
+    {  // B_4_6
+      const double d = k[146] * r1 + k[147] * r5 + k[148] * r8 + k[149] * r11;
+      hd4 += d * v6;
+      hd6 += d * v4;
+      const double p = v4 * v6;
+      W1 += k[146] * p;
+      W5 += k[147] * p;
+      W8 += k[148] * p;
+      W11 += k[149] * p;
+    }
+    {  // B_4_7
+      const double d = k[151] * r1 + k[152] * r5 + k[153] * r8 + k[154] * r11;
+      hd4 += d * v7;
+      hd7 += d * v4;
+      const double p = v4 * v7;
+      W1 += k[151] * p;
+      W5 += k[152] * p;
+      W8 += k[153] * p;
+      W11 += k[154] * p;
+    }
     const double G0 = c0 * (W5 * q2 + W8 * q3 + W11 * q4 + W14 * q5 + W17 * q6 + W20 * q7) - s0 * (W1);
-    h(0) = d0_0 * v0 + d0_1 * v1 + d0_2 * v2 + d0_3 * v3 + d0_4 * v4 + d0_5 * v5 + d0_6 * v6
-        + d0_7 * v7;
-    h(1) = d0_1 * v0 + d1_2 * v2 + d1_3 * v3 + d1_4 * v4 - 0.5 * (G0);
-    h(2) = d0_2 * v0 + d1_2 * v1 + d2_2 * v2 + d2_3 * v3 + d2_4 * v4 + d2_5 * v5 + d2_6 * v6
-        + d2_7 * v7 - 0.5 * (W5 * s0);
-    h(3) = d0_3 * v0 + d1_3 * v1 + d2_3 * v2 + d3_3 * v3 + d3_4 * v4 + d3_5 * v5 + d3_6 * v6
-        + d3_7 * v7 - 0.5 * (W8 * s0);
-    h(4) = d0_4 * v0 + d1_4 * v1 + d2_4 * v2 + d3_4 * v3 + d4_4 * v4 + d4_5 * v5 + d4_6 * v6
-        + d4_7 * v7 - 0.5 * (W11 * s0);
-    h(5) = d0_5 * v0 + d2_5 * v2 + d3_5 * v3 + d4_5 * v4 - 0.5 * (W14 * s0);
-    h(6) = d0_6 * v0 + d2_6 * v2 + d3_6 * v3 + d4_6 * v4 - 0.5 * (W17 * s0);
-    h(7) = d0_7 * v0 + d2_7 * v2 + d3_7 * v3 + d4_7 * v4 - 0.5 * (W20 * s0);
+    h(0) = hd0;
+    h(1) = hd1 - (G0);
+    h(2) = hd2 - (W5 * s0);
+    h(3) = hd3 - (W8 * s0);
+    h(4) = hd4 - (W11 * s0);
+    h(5) = hd5 - (W14 * s0);
+    h(6) = hd6 - (W17 * s0);
+    h(7) = hd7 - (W20 * s0);
   }
 };
 
@@ -767,93 +1155,91 @@ struct GeneratedKernel<ArmSizes<2, 4, 4>> {
     const double q7 = q(7);
     const double q8 = q(8);
     const double q9 = q(9);
-    B(0, 0) = k[0] + k[1] * c0 + k[2] * s0 * q2 + k[3] * s0 * q3 + k[4] * s0 * q4 + k[5] * s0 * q5
-        + k[6] * s0 * q6 + k[7] * s0 * q7 + k[8] * s0 * q8 + k[9] * s0 * q9;
-    B(0, 1) = B(1, 0) = k[10] + k[11] * c0 + k[12] * s0 * q2 + k[13] * s0 * q3 + k[14] * s0 * q4
-        + k[15] * s0 * q5 + k[16] * s0 * q6 + k[17] * s0 * q7 + k[18] * s0 * q8 + k[19] * s0 * q9;
-    B(0, 2) = B(2, 0) = k[20] + k[21] * c0 + k[22] * s0 * q3 + k[23] * s0 * q4 + k[24] * s0 * q5
-        + k[25] * s0 * q6 + k[26] * s0 * q7 + k[27] * s0 * q8 + k[28] * s0 * q9;
-    B(0, 3) = B(3, 0) = k[29] + k[30] * c0 + k[31] * s0 * q2 + k[32] * s0 * q4 + k[33] * s0 * q5
-        + k[34] * s0 * q6 + k[35] * s0 * q7 + k[36] * s0 * q8 + k[37] * s0 * q9;
-    B(0, 4) = B(4, 0) = k[38] + k[39] * c0 + k[40] * s0 * q2 + k[41] * s0 * q3 + k[42] * s0 * q5
-        + k[43] * s0 * q6 + k[44] * s0 * q7 + k[45] * s0 * q8 + k[46] * s0 * q9;
-    B(0, 5) = B(5, 0) = k[47] + k[48] * c0 + k[49] * s0 * q2 + k[50] * s0 * q3 + k[51] * s0 * q4
-        + k[52] * s0 * q6 + k[53] * s0 * q7 + k[54] * s0 * q8 + k[55] * s0 * q9;
-    B(0, 6) = B(6, 0) = k[56] + k[57] * c0 + k[58] * s0 * q2 + k[59] * s0 * q3 + k[60] * s0 * q4
-        + k[61] * s0 * q5;
-    B(0, 7) = B(7, 0) = k[62] + k[63] * c0 + k[64] * s0 * q2 + k[65] * s0 * q3 + k[66] * s0 * q4
-        + k[67] * s0 * q5;
-    B(0, 8) = B(8, 0) = k[68] + k[69] * c0 + k[70] * s0 * q2 + k[71] * s0 * q3 + k[72] * s0 * q4
-        + k[73] * s0 * q5;
-    B(0, 9) = B(9, 0) = k[74] + k[75] * c0 + k[76] * s0 * q2 + k[77] * s0 * q3 + k[78] * s0 * q4
-        + k[79] * s0 * q5;
+    const double b5 = s0 * q2;
+    const double b8 = s0 * q3;
+    const double b11 = s0 * q4;
+    const double b14 = s0 * q5;
+    const double b17 = s0 * q6;
+    const double b20 = s0 * q7;
+    const double b23 = s0 * q8;
+    const double b26 = s0 * q9;
+    B(0, 0) = k[0] + k[1] * c0 + k[2] * b5 + k[3] * b8 + k[4] * b11 + k[5] * b14 + k[6] * b17
+        + k[7] * b20 + k[8] * b23 + k[9] * b26;
+    B(0, 1) = B(1, 0) = k[10] + k[11] * c0 + k[12] * b5 + k[13] * b8 + k[14] * b11 + k[15] * b14
+        + k[16] * b17 + k[17] * b20 + k[18] * b23 + k[19] * b26;
+    B(0, 2) = B(2, 0) = k[20] + k[21] * c0 + k[22] * b8 + k[23] * b11 + k[24] * b14 + k[25] * b17
+        + k[26] * b20 + k[27] * b23 + k[28] * b26;
+    B(0, 3) = B(3, 0) = k[29] + k[30] * c0 + k[31] * b5 + k[32] * b11 + k[33] * b14 + k[34] * b17
+        + k[35] * b20 + k[36] * b23 + k[37] * b26;
+    B(0, 4) = B(4, 0) = k[38] + k[39] * c0 + k[40] * b5 + k[41] * b8 + k[42] * b14 + k[43] * b17
+        + k[44] * b20 + k[45] * b23 + k[46] * b26;
+    B(0, 5) = B(5, 0) = k[47] + k[48] * c0 + k[49] * b5 + k[50] * b8 + k[51] * b11 + k[52] * b17
+        + k[53] * b20 + k[54] * b23 + k[55] * b26;
+    B(0, 6) = B(6, 0) = k[56] + k[57] * c0 + k[58] * b5 + k[59] * b8 + k[60] * b11 + k[61] * b14;
+    B(0, 7) = B(7, 0) = k[62] + k[63] * c0 + k[64] * b5 + k[65] * b8 + k[66] * b11 + k[67] * b14;
+    B(0, 8) = B(8, 0) = k[68] + k[69] * c0 + k[70] * b5 + k[71] * b8 + k[72] * b11 + k[73] * b14;
+    B(0, 9) = B(9, 0) = k[74] + k[75] * c0 + k[76] * b5 + k[77] * b8 + k[78] * b11 + k[79] * b14;
     B(1, 1) = k[80];
-    B(1, 2) = B(2, 1) = k[81] + k[82] * c0 + k[83] * s0 * q2 + k[84] * s0 * q3 + k[85] * s0 * q4
-        + k[86] * s0 * q5 + k[87] * s0 * q6 + k[88] * s0 * q7 + k[89] * s0 * q8 + k[90] * s0 * q9;
-    B(1, 3) = B(3, 1) = k[91] + k[92] * c0 + k[93] * s0 * q2 + k[94] * s0 * q3 + k[95] * s0 * q4
-        + k[96] * s0 * q5 + k[97] * s0 * q6 + k[98] * s0 * q7 + k[99] * s0 * q8 + k[100] * s0 * q9;
-    B(1, 4) = B(4, 1) = k[101] + k[102] * c0 + k[103] * s0 * q2 + k[104] * s0 * q3
-        + k[105] * s0 * q4 + k[106] * s0 * q5 + k[107] * s0 * q6 + k[108] * s0 * q7
-        + k[109] * s0 * q8 + k[110] * s0 * q9;
-    B(1, 5) = B(5, 1) = k[111] + k[112] * c0 + k[113] * s0 * q2 + k[114] * s0 * q3
-        + k[115] * s0 * q4 + k[116] * s0 * q5 + k[117] * s0 * q6 + k[118] * s0 * q7
-        + k[119] * s0 * q8 + k[120] * s0 * q9;
+    B(1, 2) = B(2, 1) = k[81] + k[82] * c0 + k[83] * b5 + k[84] * b8 + k[85] * b11 + k[86] * b14
+        + k[87] * b17 + k[88] * b20 + k[89] * b23 + k[90] * b26;
+    B(1, 3) = B(3, 1) = k[91] + k[92] * c0 + k[93] * b5 + k[94] * b8 + k[95] * b11 + k[96] * b14
+        + k[97] * b17 + k[98] * b20 + k[99] * b23 + k[100] * b26;
+    B(1, 4) = B(4, 1) = k[101] + k[102] * c0 + k[103] * b5 + k[104] * b8 + k[105] * b11
+        + k[106] * b14 + k[107] * b17 + k[108] * b20 + k[109] * b23 + k[110] * b26;
+    B(1, 5) = B(5, 1) = k[111] + k[112] * c0 + k[113] * b5 + k[114] * b8 + k[115] * b11
+        + k[116] * b14 + k[117] * b17 + k[118] * b20 + k[119] * b23 + k[120] * b26;
     B(1, 6) = B(6, 1) = k[121];
     B(1, 7) = B(7, 1) = k[122];
     B(1, 8) = B(8, 1) = k[123];
     B(1, 9) = B(9, 1) = k[124];
-    B(2, 2) = k[125] + k[126] * c0 + k[127] * s0 * q6 + k[128] * s0 * q7 + k[129] * s0 * q8
-        + k[130] * s0 * q9;
-    B(2, 3) = B(3, 2) = k[131] + k[132] * c0 + k[133] * s0 * q6 + k[134] * s0 * q7
-        + k[135] * s0 * q8 + k[136] * s0 * q9;
-    B(2, 4) = B(4, 2) = k[137] + k[138] * c0 + k[139] * s0 * q6 + k[140] * s0 * q7
-        + k[141] * s0 * q8 + k[142] * s0 * q9;
-    B(2, 5) = B(5, 2) = k[143] + k[144] * c0 + k[145] * s0 * q6 + k[146] * s0 * q7
-        + k[147] * s0 * q8 + k[148] * s0 * q9;
-    B(2, 6) = B(6, 2) = k[149] + k[150] * c0 + k[151] * s0 * q2 + k[152] * s0 * q3
-        + k[153] * s0 * q4 + k[154] * s0 * q5;
-    B(2, 7) = B(7, 2) = k[155] + k[156] * c0 + k[157] * s0 * q2 + k[158] * s0 * q3
-        + k[159] * s0 * q4 + k[160] * s0 * q5;
-    B(2, 8) = B(8, 2) = k[161] + k[162] * c0 + k[163] * s0 * q2 + k[164] * s0 * q3
-        + k[165] * s0 * q4 + k[166] * s0 * q5;
-    B(2, 9) = B(9, 2) = k[167] + k[168] * c0 + k[169] * s0 * q2 + k[170] * s0 * q3
-        + k[171] * s0 * q4 + k[172] * s0 * q5;
-    B(3, 3) = k[173] + k[174] * c0 + k[175] * s0 * q6 + k[176] * s0 * q7 + k[177] * s0 * q8
-        + k[178] * s0 * q9;
-    B(3, 4) = B(4, 3) = k[179] + k[180] * c0 + k[181] * s0 * q6 + k[182] * s0 * q7
-        + k[183] * s0 * q8 + k[184] * s0 * q9;
-    B(3, 5) = B(5, 3) = k[185] + k[186] * c0 + k[187] * s0 * q6 + k[188] * s0 * q7
-        + k[189] * s0 * q8 + k[190] * s0 * q9;
-    B(3, 6) = B(6, 3) = k[191] + k[192] * c0 + k[193] * s0 * q2 + k[194] * s0 * q3
-        + k[195] * s0 * q4 + k[196] * s0 * q5;
-    B(3, 7) = B(7, 3) = k[197] + k[198] * c0 + k[199] * s0 * q2 + k[200] * s0 * q3
-        + k[201] * s0 * q4 + k[202] * s0 * q5;
-    B(3, 8) = B(8, 3) = k[203] + k[204] * c0 + k[205] * s0 * q2 + k[206] * s0 * q3
-        + k[207] * s0 * q4 + k[208] * s0 * q5;
-    B(3, 9) = B(9, 3) = k[209] + k[210] * c0 + k[211] * s0 * q2 + k[212] * s0 * q3
-        + k[213] * s0 * q4 + k[214] * s0 * q5;
-    B(4, 4) = k[215] + k[216] * c0 + k[217] * s0 * q6 + k[218] * s0 * q7 + k[219] * s0 * q8
-        + k[220] * s0 * q9;
-    B(4, 5) = B(5, 4) = k[221] + k[222] * c0 + k[223] * s0 * q6 + k[224] * s0 * q7
-        + k[225] * s0 * q8 + k[226] * s0 * q9;
-    B(4, 6) = B(6, 4) = k[227] + k[228] * c0 + k[229] * s0 * q2 + k[230] * s0 * q3
-        + k[231] * s0 * q4 + k[232] * s0 * q5;
-    B(4, 7) = B(7, 4) = k[233] + k[234] * c0 + k[235] * s0 * q2 + k[236] * s0 * q3
-        + k[237] * s0 * q4 + k[238] * s0 * q5;
-    B(4, 8) = B(8, 4) = k[239] + k[240] * c0 + k[241] * s0 * q2 + k[242] * s0 * q3
-        + k[243] * s0 * q4 + k[244] * s0 * q5;
-    B(4, 9) = B(9, 4) = k[245] + k[246] * c0 + k[247] * s0 * q2 + k[248] * s0 * q3
-        + k[249] * s0 * q4 + k[250] * s0 * q5;
-    B(5, 5) = k[251] + k[252] * c0 + k[253] * s0 * q6 + k[254] * s0 * q7 + k[255] * s0 * q8
-        + k[256] * s0 * q9;
-    B(5, 6) = B(6, 5) = k[257] + k[258] * c0 + k[259] * s0 * q2 + k[260] * s0 * q3
-        + k[261] * s0 * q4 + k[262] * s0 * q5;
-    B(5, 7) = B(7, 5) = k[263] + k[264] * c0 + k[265] * s0 * q2 + k[266] * s0 * q3
-        + k[267] * s0 * q4 + k[268] * s0 * q5;
-    B(5, 8) = B(8, 5) = k[269] + k[270] * c0 + k[271] * s0 * q2 + k[272] * s0 * q3
-        + k[273] * s0 * q4 + k[274] * s0 * q5;
-    B(5, 9) = B(9, 5) = k[275] + k[276] * c0 + k[277] * s0 * q2 + k[278] * s0 * q3
-        + k[279] * s0 * q4 + k[280] * s0 * q5;
+    B(2, 2) = k[125] + k[126] * c0 + k[127] * b17 + k[128] * b20 + k[129] * b23 + k[130] * b26;
+    B(2, 3) = B(3, 2) = k[131] + k[132] * c0 + k[133] * b17 + k[134] * b20 + k[135] * b23
+        + k[136] * b26;
+    B(2, 4) = B(4, 2) = k[137] + k[138] * c0 + k[139] * b17 + k[140] * b20 + k[141] * b23
+        + k[142] * b26;
+    B(2, 5) = B(5, 2) = k[143] + k[144] * c0 + k[145] * b17 + k[146] * b20 + k[147] * b23
+        + k[148] * b26;
+    B(2, 6) = B(6, 2) = k[149] + k[150] * c0 + k[151] * b5 + k[152] * b8 + k[153] * b11
+        + k[154] * b14;
+    B(2, 7) = B(7, 2) = k[155] + k[156] * c0 + k[157] * b5 + k[158] * b8 + k[159] * b11
+        + k[160] * b14;
+    B(2, 8) = B(8, 2) = k[161] + k[162] * c0 + k[163] * b5 + k[164] * b8 + k[165] * b11
+        + k[166] * b14;
+    B(2, 9) = B(9, 2) = k[167] + k[168] * c0 + k[169] * b5 + k[170] * b8 + k[171] * b11
+        + k[172] * b14;
+    B(3, 3) = k[173] + k[174] * c0 + k[175] * b17 + k[176] * b20 + k[177] * b23 + k[178] * b26;
+    B(3, 4) = B(4, 3) = k[179] + k[180] * c0 + k[181] * b17 + k[182] * b20 + k[183] * b23
+        + k[184] * b26;
+    B(3, 5) = B(5, 3) = k[185] + k[186] * c0 + k[187] * b17 + k[188] * b20 + k[189] * b23
+        + k[190] * b26;
+    B(3, 6) = B(6, 3) = k[191] + k[192] * c0 + k[193] * b5 + k[194] * b8 + k[195] * b11
+        + k[196] * b14;
+    B(3, 7) = B(7, 3) = k[197] + k[198] * c0 + k[199] * b5 + k[200] * b8 + k[201] * b11
+        + k[202] * b14;
+    B(3, 8) = B(8, 3) = k[203] + k[204] * c0 + k[205] * b5 + k[206] * b8 + k[207] * b11
+        + k[208] * b14;
+    B(3, 9) = B(9, 3) = k[209] + k[210] * c0 + k[211] * b5 + k[212] * b8 + k[213] * b11
+        + k[214] * b14;
+    B(4, 4) = k[215] + k[216] * c0 + k[217] * b17 + k[218] * b20 + k[219] * b23 + k[220] * b26;
+    B(4, 5) = B(5, 4) = k[221] + k[222] * c0 + k[223] * b17 + k[224] * b20 + k[225] * b23
+        + k[226] * b26;
+    B(4, 6) = B(6, 4) = k[227] + k[228] * c0 + k[229] * b5 + k[230] * b8 + k[231] * b11
+        + k[232] * b14;
+    B(4, 7) = B(7, 4) = k[233] + k[234] * c0 + k[235] * b5 + k[236] * b8 + k[237] * b11
+        + k[238] * b14;
+    B(4, 8) = B(8, 4) = k[239] + k[240] * c0 + k[241] * b5 + k[242] * b8 + k[243] * b11
+        + k[244] * b14;
+    B(4, 9) = B(9, 4) = k[245] + k[246] * c0 + k[247] * b5 + k[248] * b8 + k[249] * b11
+        + k[250] * b14;
+    B(5, 5) = k[251] + k[252] * c0 + k[253] * b17 + k[254] * b20 + k[255] * b23 + k[256] * b26;
+    B(5, 6) = B(6, 5) = k[257] + k[258] * c0 + k[259] * b5 + k[260] * b8 + k[261] * b11
+        + k[262] * b14;
+    B(5, 7) = B(7, 5) = k[263] + k[264] * c0 + k[265] * b5 + k[266] * b8 + k[267] * b11
+        + k[268] * b14;
+    B(5, 8) = B(8, 5) = k[269] + k[270] * c0 + k[271] * b5 + k[272] * b8 + k[273] * b11
+        + k[274] * b14;
+    B(5, 9) = B(9, 5) = k[275] + k[276] * c0 + k[277] * b5 + k[278] * b8 + k[279] * b11
+        + k[280] * b14;
     B(6, 6) = k[281];
     B(6, 7) = B(7, 6) = k[282];
     B(6, 8) = B(8, 6) = k[283];
@@ -899,161 +1285,518 @@ struct GeneratedKernel<ArmSizes<2, 4, 4>> {
     const double r20 = (c0 * w0 * q7 + s0 * v7);
     const double r23 = (c0 * w0 * q8 + s0 * v8);
     const double r26 = (c0 * w0 * q9 + s0 * v9);
-    const double d0_0 = k[1] * r1 + k[2] * r5 + k[3] * r8 + k[4] * r11 + k[5] * r14 + k[6] * r17
+    double hd0 = 0.0;
+    double hd1 = 0.0;
+    double hd2 = 0.0;
+    double hd3 = 0.0;
+    double hd4 = 0.0;
+    double hd5 = 0.0;
+    double hd6 = 0.0;
+    double hd7 = 0.0;
+    double hd8 = 0.0;
+    double hd9 = 0.0;
+    double W1 = 0.0;
+    double W5 = 0.0;
+    double W8 = 0.0;
+    double W11 = 0.0;
+    double W14 = 0.0;
+    double W17 = 0.0;
+    double W20 = 0.0;
+    double W23 = 0.0;
+    double W26 = 0.0;
+    {  // B_0_0
+      const double d = k[1] * r1 + k[2] * r5 + k[3] * r8 + k[4] * r11 + k[5] * r14 + k[6] * r17
         + k[7] * r20 + k[8] * r23 + k[9] * r26;
-    const double p0_0 = v0 * v0;
-    const double d0_1 = k[11] * r1 + k[12] * r5 + k[13] * r8 + k[14] * r11 + k[15] * r14
+      hd0 += d * v0;
+      const double p = 0.5 * v0 * v0;
+      W1 += k[1] * p;
+      W5 += k[2] * p;
+      W8 += k[3] * p;
+      W11 += k[4] * p;
+      W14 += k[5] * p;
+      W17 += k[6] * p;
+      W20 += k[7] * p;
+      W23 += k[8] * p;
+      W26 += k[9] * p;
+    }
+    {  // B_0_1
+      const double d = k[11] * r1 + k[12] * r5 + k[13] * r8 + k[14] * r11 + k[15] * r14
         + k[16] * r17 + k[17] * r20 + k[18] * r23 + k[19] * r26;
-    const double p0_1 = 2.0 * v0 * v1;
-    const double d0_2 = k[21] * r1 + k[22] * r8 + k[23] * r11 + k[24] * r14 + k[25] * r17
+      hd0 += d * v1;
+      hd1 += d * v0;
+      const double p = v0 * v1;
+      W1 += k[11] * p;
+      W5 += k[12] * p;
+      W8 += k[13] * p;
+      W11 += k[14] * p;
+      W14 += k[15] * p;
+      W17 += k[16] * p;
+      W20 += k[17] * p;
+      W23 += k[18] * p;
+      W26 += k[19] * p;
+    }
+    {  // B_0_2
+      const double d = k[21] * r1 + k[22] * r8 + k[23] * r11 + k[24] * r14 + k[25] * r17
         + k[26] * r20 + k[27] * r23 + k[28] * r26;
-    const double p0_2 = 2.0 * v0 * v2;
-    const double d0_3 = k[30] * r1 + k[31] * r5 + k[32] * r11 + k[33] * r14 + k[34] * r17
+      hd0 += d * v2;
+      hd2 += d * v0;
+      const double p = v0 * v2;
+      W1 += k[21] * p;
+      W8 += k[22] * p;
+      W11 += k[23] * p;
+      W14 += k[24] * p;
+      W17 += k[25] * p;
+      W20 += k[26] * p;
+      W23 += k[27] * p;
+      W26 += k[28] * p;
+    }
+    {  // B_0_3
+      const double d = k[30] * r1 + k[31] * r5 + k[32] * r11 + k[33] * r14 + k[34] * r17
         + k[35] * r20 + k[36] * r23 + k[37] * r26;
-    const double p0_3 = 2.0 * v0 * v3;
-    const double d0_4 = k[39] * r1 + k[40] * r5 + k[41] * r8 + k[42] * r14 + k[43] * r17
+      hd0 += d * v3;
+      hd3 += d * v0;
+      const double p = v0 * v3;
+      W1 += k[30] * p;
+      W5 += k[31] * p;
+      W11 += k[32] * p;
+      W14 += k[33] * p;
+      W17 += k[34] * p;
+      W20 += k[35] * p;
+      W23 += k[36] * p;
+      W26 += k[37] * p;
+    }
+    {  // B_0_4
+      const double d = k[39] * r1 + k[40] * r5 + k[41] * r8 + k[42] * r14 + k[43] * r17
         + k[44] * r20 + k[45] * r23 + k[46] * r26;
-    const double p0_4 = 2.0 * v0 * v4;
-    const double d0_5 = k[48] * r1 + k[49] * r5 + k[50] * r8 + k[51] * r11 + k[52] * r17
+      hd0 += d * v4;
+      hd4 += d * v0;
+      const double p = v0 * v4;
+      W1 += k[39] * p;
+      W5 += k[40] * p;
+      W8 += k[41] * p;
+      W14 += k[42] * p;
+      W17 += k[43] * p;
+      W20 += k[44] * p;
+      W23 += k[45] * p;
+      W26 += k[46] * p;
+    }
+    {  // B_0_5
+      const double d = k[48] * r1 + k[49] * r5 + k[50] * r8 + k[51] * r11 + k[52] * r17
         + k[53] * r20 + k[54] * r23 + k[55] * r26;
-    const double p0_5 = 2.0 * v0 * v5;
-    const double d0_6 = k[57] * r1 + k[58] * r5 + k[59] * r8 + k[60] * r11 + k[61] * r14;
-    const double p0_6 = 2.0 * v0 * v6;
-    const double d0_7 = k[63] * r1 + k[64] * r5 + k[65] * r8 + k[66] * r11 + k[67] * r14;
-    const double p0_7 = 2.0 * v0 * v7;
-    const double d0_8 = k[69] * r1 + k[70] * r5 + k[71] * r8 + k[72] * r11 + k[73] * r14;
-    const double p0_8 = 2.0 * v0 * v8;
-    const double d0_9 = k[75] * r1 + k[76] * r5 + k[77] * r8 + k[78] * r11 + k[79] * r14;
-    const double p0_9 = 2.0 * v0 * v9;
-    const double d1_2 = k[82] * r1 + k[83] * r5 + k[84] * r8 + k[85] * r11 + k[86] * r14
+      hd0 += d * v5;
+      hd5 += d * v0;
+      const double p = v0 * v5;
+      W1 += k[48] * p;
+      W5 += k[49] * p;
+      W8 += k[50] * p;
+      W11 += k[51] * p;
+      W17 += k[52] * p;
+      W20 += k[53] * p;
+      W23 += k[54] * p;
+      W26 += k[55] * p;
+    }
+    {  // B_0_6
+      const double d = k[57] * r1 + k[58] * r5 + k[59] * r8 + k[60] * r11 + k[61] * r14;
+      hd0 += d * v6;
+      hd6 += d * v0;
+      const double p = v0 * v6;
+      W1 += k[57] * p;
+      W5 += k[58] * p;
+      W8 += k[59] * p;
+      W11 += k[60] * p;
+      W14 += k[61] * p;
+    }
+    {  // B_0_7
+      const double d = k[63] * r1 + k[64] * r5 + k[65] * r8 + k[66] * r11 + k[67] * r14;
+      hd0 += d * v7;
+      hd7 += d * v0;
+      const double p = v0 * v7;
+      W1 += k[63] * p;
+      W5 += k[64] * p;
+      W8 += k[65] * p;
+      W11 += k[66] * p;
+      W14 += k[67] * p;
+    }
+    {  // B_0_8
+      const double d = k[69] * r1 + k[70] * r5 + k[71] * r8 + k[72] * r11 + k[73] * r14;
+      hd0 += d * v8;
+      hd8 += d * v0;
+      const double p = v0 * v8;
+      W1 += k[69] * p;
+      W5 += k[70] * p;
+      W8 += k[71] * p;
+      W11 += k[72] * p;
+      W14 += k[73] * p;
+    }
+    {  // B_0_9
+      const double d = k[75] * r1 + k[76] * r5 + k[77] * r8 + k[78] * r11 + k[79] * r14;
+      hd0 += d * v9;
+      hd9 += d * v0;
+      const double p = v0 * v9;
+      W1 += k[75] * p;
+      W5 += k[76] * p;
+      W8 += k[77] * p;
+      W11 += k[78] * p;
+      W14 += k[79] * p;
+    }
+    {  // B_1_2
+      const double d = k[82] * r1 + k[83] * r5 + k[84] * r8 + k[85] * r11 + k[86] * r14
         + k[87] * r17 + k[88] * r20 + k[89] * r23 + k[90] * r26;
-    const double p1_2 = 2.0 * v1 * v2;
-    const double d1_3 = k[92] * r1 + k[93] * r5 + k[94] * r8 + k[95] * r11 + k[96] * r14
+      hd1 += d * v2;
+      hd2 += d * v1;
+      const double p = v1 * v2;
+      W1 += k[82] * p;
+      W5 += k[83] * p;
+      W8 += k[84] * p;
+      W11 += k[85] * p;
+      W14 += k[86] * p;
+      W17 += k[87] * p;
+      W20 += k[88] * p;
+      W23 += k[89] * p;
+      W26 += k[90] * p;
+    }
+    {  // B_1_3
+      const double d = k[92] * r1 + k[93] * r5 + k[94] * r8 + k[95] * r11 + k[96] * r14
         + k[97] * r17 + k[98] * r20 + k[99] * r23 + k[100] * r26;
-    const double p1_3 = 2.0 * v1 * v3;
-    const double d1_4 = k[102] * r1 + k[103] * r5 + k[104] * r8 + k[105] * r11 + k[106] * r14
+      hd1 += d * v3;
+      hd3 += d * v1;
+      const double p = v1 * v3;
+      W1 += k[92] * p;
+      W5 += k[93] * p;
+      W8 += k[94] * p;
+      W11 += k[95] * p;
+      W14 += k[96] * p;
+      W17 += k[97] * p;
+      W20 += k[98] * p;
+      W23 += k[99] * p;
+      W26 += k[100] * p;
+    }
+    {  // B_1_4
+      const double d = k[102] * r1 + k[103] * r5 + k[104] * r8 + k[105] * r11 + k[106] * r14
         + k[107] * r17 + k[108] * r20 + k[109] * r23 + k[110] * r26;
-    const double p1_4 = 2.0 * v1 * v4;
-    const double d1_5 = k[112] * r1 + k[113] * r5 + k[114] * r8 + k[115] * r11 + k[116] * r14
+      hd1 += d * v4;
+      hd4 += d * v1;
+      const double p = v1 * v4;
+      W1 += k[102] * p;
+      W5 += k[103] * p;
+      W8 += k[104] * p;
+      W11 += k[105] * p;
+      W14 += k[106] * p;
+      W17 += k[107] * p;
+      W20 += k[108] * p;
+      W23 += k[109] * p;
+      W26 += k[110] * p;
+    }
+    {  // B_1_5
+      const double d = k[112] * r1 + k[113] * r5 + k[114] * r8 + k[115] * r11 + k[116] * r14
         + k[117] * r17 + k[118] * r20 + k[119] * r23 + k[120] * r26;
-    const double p1_5 = 2.0 * v1 * v5;
-    const double d2_2 = k[126] * r1 + k[127] * r17 + k[128] * r20 + k[129] * r23 + k[130] * r26;
-    const double p2_2 = v2 * v2;
-    const double d2_3 = k[132] * r1 + k[133] * r17 + k[134] * r20 + k[135] * r23 + k[136] * r26;
-    const double p2_3 = 2.0 * v2 * v3;
-    const double d2_4 = k[138] * r1 + k[139] * r17 + k[140] * r20 + k[141] * r23 + k[142] * r26;
-    const double p2_4 = 2.0 * v2 * v4;
-    const double d2_5 = k[144] * r1 + k[145] * r17 + k[146] * r20 + k[147] * r23 + k[148] * r26;
-    const double p2_5 = 2.0 * v2 * v5;
-    const double d2_6 = k[150] * r1 + k[151] * r5 + k[152] * r8 + k[153] * r11 + k[154] * r14;
-    const double p2_6 = 2.0 * v2 * v6;
-    const double d2_7 = k[156] * r1 + k[157] * r5 + k[158] * r8 + k[159] * r11 + k[160] * r14;
-    const double p2_7 = 2.0 * v2 * v7;
-    const double d2_8 = k[162] * r1 + k[163] * r5 + k[164] * r8 + k[165] * r11 + k[166] * r14;
-    const double p2_8 = 2.0 * v2 * v8;
-    const double d2_9 = k[168] * r1 + k[169] * r5 + k[170] * r8 + k[171] * r11 + k[172] * r14;
-    const double p2_9 = 2.0 * v2 * v9;
-    const double d3_3 = k[174] * r1 + k[175] * r17 + k[176] * r20 + k[177] * r23 + k[178] * r26;
-    const double p3_3 = v3 * v3;
-    const double d3_4 = k[180] * r1 + k[181] * r17 + k[182] * r20 + k[183] * r23 + k[184] * r26;
-    const double p3_4 = 2.0 * v3 * v4;
-    const double d3_5 = k[186] * r1 + k[187] * r17 + k[188] * r20 + k[189] * r23 + k[190] * r26;
-    const double p3_5 = 2.0 * v3 * v5;
-    const double d3_6 = k[192] * r1 + k[193] * r5 + k[194] * r8 + k[195] * r11 + k[196] * r14;
-    const double p3_6 = 2.0 * v3 * v6;
-    const double d3_7 = k[198] * r1 + k[199] * r5 + k[200] * r8 + k[201] * r11 + k[202] * r14;
-    const double p3_7 = 2.0 * v3 * v7;
-    const double d3_8 = k[204] * r1 + k[205] * r5 + k[206] * r8 + k[207] * r11 + k[208] * r14;
-    const double p3_8 = 2.0 * v3 * v8;
-    const double d3_9 = k[210] * r1 + k[211] * r5 + k[212] * r8 + k[213] * r11 + k[214] * r14;
-    const double p3_9 = 2.0 * v3 * v9;
-    const double d4_4 = k[216] * r1 + k[217] * r17 + k[218] * r20 + k[219] * r23 + k[220] * r26;
-    const double p4_4 = v4 * v4;
-    const double d4_5 = k[222] * r1 + k[223] * r17 + k[224] * r20 + k[225] * r23 + k[226] * r26;
-    const double p4_5 = 2.0 * v4 * v5;
-    const double d4_6 = k[228] * r1 + k[229] * r5 + k[230] * r8 + k[231] * r11 + k[232] * r14;
-    const double p4_6 = 2.0 * v4 * v6;
-    const double d4_7 = k[234] * r1 + k[235] * r5 + k[236] * r8 + k[237] * r11 + k[238] * r14;
-    const double p4_7 = 2.0 * v4 * v7;
-    const double d4_8 = k[240] * r1 + k[241] * r5 + k[242] * r8 + k[243] * r11 + k[244] * r14;
-    const double p4_8 = 2.0 * v4 * v8;
-    const double d4_9 = k[246] * r1 + k[247] * r5 + k[248] * r8 + k[249] * r11 + k[250] * r14;
-    const double p4_9 = 2.0 * v4 * v9;
-    const double d5_5 = k[252] * r1 + k[253] * r17 + k[254] * r20 + k[255] * r23 + k[256] * r26;
-    const double p5_5 = v5 * v5;
-    const double d5_6 = k[258] * r1 + k[259] * r5 + k[260] * r8 + k[261] * r11 + k[262] * r14;
-    const double p5_6 = 2.0 * v5 * v6;
-    const double d5_7 = k[264] * r1 + k[265] * r5 + k[266] * r8 + k[267] * r11 + k[268] * r14;
-    const double p5_7 = 2.0 * v5 * v7;
-    const double d5_8 = k[270] * r1 + k[271] * r5 + k[272] * r8 + k[273] * r11 + k[274] * r14;
-    const double p5_8 = 2.0 * v5 * v8;
-    const double d5_9 = k[276] * r1 + k[277] * r5 + k[278] * r8 + k[279] * r11 + k[280] * r14;
-    const double p5_9 = 2.0 * v5 * v9;
-    const double W1 = k[1] * p0_0 + k[11] * p0_1 + k[21] * p0_2 + k[30] * p0_3 + k[39] * p0_4
-        + k[48] * p0_5 + k[57] * p0_6 + k[63] * p0_7 + k[69] * p0_8 + k[75] * p0_9 + k[82] * p1_2
-        + k[92] * p1_3 + k[102] * p1_4 + k[112] * p1_5 + k[126] * p2_2 + k[132] * p2_3
-        + k[138] * p2_4 + k[144] * p2_5 + k[150] * p2_6 + k[156] * p2_7 + k[162] * p2_8
-        + k[168] * p2_9 + k[174] * p3_3 + k[180] * p3_4 + k[186] * p3_5 + k[192] * p3_6
-        + k[198] * p3_7 + k[204] * p3_8 + k[210] * p3_9 + k[216] * p4_4 + k[222] * p4_5
-        + k[228] * p4_6 + k[234] * p4_7 + k[240] * p4_8 + k[246] * p4_9 + k[252] * p5_5
-        + k[258] * p5_6 + k[264] * p5_7 + k[270] * p5_8 + k[276] * p5_9;
-    const double W5 = k[2] * p0_0 + k[12] * p0_1 + k[31] * p0_3 + k[40] * p0_4 + k[49] * p0_5
-        + k[58] * p0_6 + k[64] * p0_7 + k[70] * p0_8 + k[76] * p0_9 + k[83] * p1_2 + k[93] * p1_3
-        + k[103] * p1_4 + k[113] * p1_5 + k[151] * p2_6 + k[157] * p2_7 + k[163] * p2_8
-        + k[169] * p2_9 + k[193] * p3_6 + k[199] * p3_7 + k[205] * p3_8 + k[211] * p3_9
-        + k[229] * p4_6 + k[235] * p4_7 + k[241] * p4_8 + k[247] * p4_9 + k[259] * p5_6
-        + k[265] * p5_7 + k[271] * p5_8 + k[277] * p5_9;
-    const double W8 = k[3] * p0_0 + k[13] * p0_1 + k[22] * p0_2 + k[41] * p0_4 + k[50] * p0_5
-        + k[59] * p0_6 + k[65] * p0_7 + k[71] * p0_8 + k[77] * p0_9 + k[84] * p1_2 + k[94] * p1_3
-        + k[104] * p1_4 + k[114] * p1_5 + k[152] * p2_6 + k[158] * p2_7 + k[164] * p2_8
-        + k[170] * p2_9 + k[194] * p3_6 + k[200] * p3_7 + k[206] * p3_8 + k[212] * p3_9
-        + k[230] * p4_6 + k[236] * p4_7 + k[242] * p4_8 + k[248] * p4_9 + k[260] * p5_6
-        + k[266] * p5_7 + k[272] * p5_8 + k[278] * p5_9;
-    const double W11 = k[4] * p0_0 + k[14] * p0_1 + k[23] * p0_2 + k[32] * p0_3 + k[51] * p0_5
-        + k[60] * p0_6 + k[66] * p0_7 + k[72] * p0_8 + k[78] * p0_9 + k[85] * p1_2 + k[95] * p1_3
-        + k[105] * p1_4 + k[115] * p1_5 + k[153] * p2_6 + k[159] * p2_7 + k[165] * p2_8
-        + k[171] * p2_9 + k[195] * p3_6 + k[201] * p3_7 + k[207] * p3_8 + k[213] * p3_9
-        + k[231] * p4_6 + k[237] * p4_7 + k[243] * p4_8 + k[249] * p4_9 + k[261] * p5_6
-        + k[267] * p5_7 + k[273] * p5_8 + k[279] * p5_9;
-    const double W14 = k[5] * p0_0 + k[15] * p0_1 + k[24] * p0_2 + k[33] * p0_3 + k[42] * p0_4
-        + k[61] * p0_6 + k[67] * p0_7 + k[73] * p0_8 + k[79] * p0_9 + k[86] * p1_2 + k[96] * p1_3
-        + k[106] * p1_4 + k[116] * p1_5 + k[154] * p2_6 + k[160] * p2_7 + k[166] * p2_8
-        + k[172] * p2_9 + k[196] * p3_6 + k[202] * p3_7 + k[208] * p3_8 + k[214] * p3_9
-        + k[232] * p4_6 + k[238] * p4_7 + k[244] * p4_8 + k[250] * p4_9 + k[262] * p5_6
-        + k[268] * p5_7 + k[274] * p5_8 + k[280] * p5_9;
-    const double W17 = k[6] * p0_0 + k[16] * p0_1 + k[25] * p0_2 + k[34] * p0_3 + k[43] * p0_4
-        + k[52] * p0_5 + k[87] * p1_2 + k[97] * p1_3 + k[107] * p1_4 + k[117] * p1_5
-        + k[127] * p2_2 + k[133] * p2_3 + k[139] * p2_4 + k[145] * p2_5 + k[175] * p3_3
-        + k[181] * p3_4 + k[187] * p3_5 + k[217] * p4_4 + k[223] * p4_5 + k[253] * p5_5;
-    const double W20 = k[7] * p0_0 + k[17] * p0_1 + k[26] * p0_2 + k[35] * p0_3 + k[44] * p0_4
-        + k[53] * p0_5 + k[88] * p1_2 + k[98] * p1_3 + k[108] * p1_4 + k[118] * p1_5
-        + k[128] * p2_2 + k[134] * p2_3 + k[140] * p2_4 + k[146] * p2_5 + k[176] * p3_3
-        + k[182] * p3_4 + k[188] * p3_5 + k[218] * p4_4 + k[224] * p4_5 + k[254] * p5_5;
-    const double W23 = k[8] * p0_0 + k[18] * p0_1 + k[27] * p0_2 + k[36] * p0_3 + k[45] * p0_4
-        + k[54] * p0_5 + k[89] * p1_2 + k[99] * p1_3 + k[109] * p1_4 + k[119] * p1_5
-        + k[129] * p2_2 + k[135] * p2_3 + k[141] * p2_4 + k[147] * p2_5 + k[177] * p3_3
-        + k[183] * p3_4 + k[189] * p3_5 + k[219] * p4_4 + k[225] * p4_5 + k[255] * p5_5;
-    const double W26 = k[9] * p0_0 + k[19] * p0_1 + k[28] * p0_2 + k[37] * p0_3 + k[46] * p0_4
-        + k[55] * p0_5 + k[90] * p1_2 + k[100] * p1_3 + k[110] * p1_4 + k[120] * p1_5
-        + k[130] * p2_2 + k[136] * p2_3 + k[142] * p2_4 + k[148] * p2_5 + k[178] * p3_3
-        + k[184] * p3_4 + k[190] * p3_5 + k[220] * p4_4 + k[226] * p4_5 + k[256] * p5_5;
+      hd1 += d * v5;
+      hd5 += d * v1;
+      const double p = v1 * v5;
+      W1 += k[112] * p;
+      W5 += k[113] * p;
+      W8 += k[114] * p;
+      W11 += k[115] * p;
+      W14 += k[116] * p;
+      W17 += k[117] * p;
+      W20 += k[118] * p;
+      W23 += k[119] * p;
+      W26 += k[120] * p;
+    }
+    {  // B_2_2
+      const double d = k[126] * r1 + k[127] * r17 + k[128] * r20 + k[129] * r23 + k[130] * r26;
+      hd2 += d * v2;
+      const double p = 0.5 * v2 * v2;
+      W1 += k[126] * p;
+      W17 += k[127] * p;
+      W20 += k[128] * p;
+      W23 += k[129] * p;
+      W26 += k[130] * p;
+    }
+    {  // B_2_3
+      const double d = k[132] * r1 + k[133] * r17 + k[134] * r20 + k[135] * r23 + k[136] * r26;
+      hd2 += d * v3;
+      hd3 += d * v2;
+      const double p = v2 * v3;
+      W1 += k[132] * p;
+      W17 += k[133] * p;
+      W20 += k[134] * p;
+      W23 += k[135] * p;
+      W26 += k[136] * p;
+    }
+    {  // B_2_4
+      const double d = k[138] * r1 + k[139] * r17 + k[140] * r20 + k[141] * r23 + k[142] * r26;
+      hd2 += d * v4;
+      hd4 += d * v2;
+      const double p = v2 * v4;
+      W1 += k[138] * p;
+      W17 += k[139] * p;
+      W20 += k[140] * p;
+      W23 += k[141] * p;
+      W26 += k[142] * p;
+    }
+    {  // B_2_5
+      const double d = k[144] * r1 + k[145] * r17 + k[146] * r20 + k[147] * r23 + k[148] * r26;
+      hd2 += d * v5;
+      hd5 += d * v2;
+      const double p = v2 * v5;
+      W1 += k[144] * p;
+      W17 += k[145] * p;
+      W20 += k[146] * p;
+      W23 += k[147] * p;
+      W26 += k[148] * p;
+    }
+    {  // B_2_6
+      const double d = k[150] * r1 + k[151] * r5 + k[152] * r8 + k[153] * r11 + k[154] * r14;
+      hd2 += d * v6;
+      hd6 += d * v2;
+      const double p = v2 * v6;
+      W1 += k[150] * p;
+      W5 += k[151] * p;
+      W8 += k[152] * p;
+      W11 += k[153] * p;
+      W14 += k[154] * p;
+    }
+    {  // B_2_7
+      const double d = k[156] * r1 + k[157] * r5 + k[158] * r8 + k[159] * r11 + k[160] * r14;
+      hd2 += d * v7;
+      hd7 += d * v2;
+      const double p = v2 * v7;
+      W1 += k[156] * p;
+      W5 += k[157] * p;
+      W8 += k[158] * p;
+      W11 += k[159] * p;
+      W14 += k[160] * p;
+    }
+    {  // B_2_8
+      const double d = k[162] * r1 + k[163] * r5 + k[164] * r8 + k[165] * r11 + k[166] * r14;
+      hd2 += d * v8;
+      hd8 += d * v2;
+      const double p = v2 * v8;
+      W1 += k[162] * p;
+      W5 += k[163] * p;
+      W8 += k[164] * p;
+      W11 += k[165] * p;
+      W14 += k[166] * p;
+    }
+    {  // B_2_9
+      const double d = k[168] * r1 + k[169] * r5 + k[170] * r8 + k[171] * r11 + k[172] * r14;
+      hd2 += d * v9;
+      hd9 += d * v2;
+      const double p = v2 * v9;
+      W1 += k[168] * p;
+      W5 += k[169] * p;
+      W8 += k[170] * p;
+      W11 += k[171] * p;
+      W14 += k[172] * p;
+    }
+    {  // B_3_3
+      const double d = k[174] * r1 + k[175] * r17 + k[176] * r20 + k[177] * r23 + k[178] * r26;
+      hd3 += d * v3;
+      const double p = 0.5 * v3 * v3;
+      W1 += k[174] * p;
+      W17 += k[175] * p;
+      W20 += k[176] * p;
+      W23 += k[177] * p;
+      W26 += k[178] * p;
+    }
+    {  // B_3_4
+      const double d = k[180] * r1 + k[181] * r17 + k[182] * r20 + k[183] * r23 + k[184] * r26;
+      hd3 += d * v4;
+      hd4 += d * v3;
+      const double p = v3 * v4;
+      W1 += k[180] * p;
+      W17 += k[181] * p;
+      W20 += k[182] * p;
+      W23 += k[183] * p;
+      W26 += k[184] * p;
+    }
+    {  // B_3_5
+      const double d = k[186] * r1 + k[187] * r17 + k[188] * r20 + k[189] * r23 + k[190] * r26;
+      hd3 += d * v5;
+      hd5 += d * v3;
+      const double p = v3 * v5;
+      W1 += k[186] * p;
+      W17 += k[187] * p;
+      W20 += k[188] * p;
+      W23 += k[189] * p;
+      W26 += k[190] * p;
+    }
+    {  // B_3_6
+      const double d = k[192] * r1 + k[193] * r5 + k[194] * r8 + k[195] * r11 + k[196] * r14;
+      hd3 += d * v6;
+      hd6 += d * v3;
+      const double p = v3 * v6;
+      W1 += k[192] * p;
+      W5 += k[193] * p;
+      W8 += k[194] * p;
+      W11 += k[195] * p;
+      W14 += k[196] * p;
+    }
+    {  // B_3_7
+      const double d = k[198] * r1 + k[199] * r5 + k[200] * r8 + k[201] * r11 + k[202] * r14;
+      hd3 += d * v7;
+      hd7 += d * v3;
+      const double p = v3 * v7;
+      W1 += k[198] * p;
+      W5 += k[199] * p;
+      W8 += k[200] * p;
+      W11 += k[201] * p;
+      W14 += k[202] * p;
+    }
+    {  // B_3_8
+      const double d = k[204] * r1 + k[205] * r5 + k[206] * r8 + k[207] * r11 + k[208] * r14;
+      hd3 += d * v8;
+      hd8 += d * v3;
+      const double p = v3 * v8;
+      W1 += k[204] * p;
+      W5 += k[205] * p;
+      W8 += k[206] * p;
+      W11 += k[207] * p;
+      W14 += k[208] * p;
+    }
+    {  // B_3_9
+      const double d = k[210] * r1 + k[211] * r5 + k[212] * r8 + k[213] * r11 + k[214] * r14;
+      hd3 += d * v9;
+      hd9 += d * v3;
+      const double p = v3 * v9;
+      W1 += k[210] * p;
+      W5 += k[211] * p;
+      W8 += k[212] * p;
+      W11 += k[213] * p;
+      W14 += k[214] * p;
+    }
+    {  // B_4_4
+      const double d = k[216] * r1 + k[217] * r17 + k[218] * r20 + k[219] * r23 + k[220] * r26;
+      hd4 += d * v4;
+      const double p = 0.5 * v4 * v4;
+      W1 += k[216] * p;
+      W17 += k[217] * p;
+      W20 += k[218] * p;
+      W23 += k[219] * p;
+      W26 += k[220] * p;
+    }
+    {  // B_4_5
+      const double d = k[222] * r1 + k[223] * r17 + k[224] * r20 + k[225] * r23 + k[226] * r26;
+      hd4 += d * v5;
+      hd5 += d * v4;
+      const double p = v4 * v5;
+      W1 += k[222] * p;
+      W17 += k[223] * p;
+      W20 += k[224] * p;
+      W23 += k[225] * p;
+      W26 += k[226] * p;
+    }
+    {  // B_4_6
+      const double d = k[228] * r1 + k[229] * r5 + k[230] * r8 + k[231] * r11 + k[232] * r14;
+      hd4 += d * v6;
+      hd6 += d * v4;
+      const double p = v4 * v6;
+      W1 += k[228] * p;
+      W5 += k[229] * p;
+      W8 += k[230] * p;
+      W11 += k[231] * p;
+      W14 += k[232] * p;
+    }
+    {  // B_4_7
+      const double d = k[234] * r1 + k[235] * r5 + k[236] * r8 + k[237] * r11 + k[238] * r14;
+      hd4 += d * v7;
+      hd7 += d * v4;
+      const double p = v4 * v7;
+      W1 += k[234] * p;
+      W5 += k[235] * p;
+      W8 += k[236] * p;
+      W11 += k[237] * p;
+      W14 += k[238] * p;
+    }
+    {  // B_4_8
+      const double d = k[240] * r1 + k[241] * r5 + k[242] * r8 + k[243] * r11 + k[244] * r14;
+      hd4 += d * v8;
+      hd8 += d * v4;
+      const double p = v4 * v8;
+      W1 += k[240] * p;
+      W5 += k[241] * p;
+      W8 += k[242] * p;
+      W11 += k[243] * p;
+      W14 += k[244] * p;
+    }
+    {  // B_4_9
+      const double d = k[246] * r1 + k[247] * r5 + k[248] * r8 + k[249] * r11 + k[250] * r14;
+      hd4 += d * v9;
+      hd9 += d * v4;
+      const double p = v4 * v9;
+      W1 += k[246] * p;
+      W5 += k[247] * p;
+      W8 += k[248] * p;
+      W11 += k[249] * p;
+      W14 += k[250] * p;
+    }
+    {  // B_5_5
+      const double d = k[252] * r1 + k[253] * r17 + k[254] * r20 + k[255] * r23 + k[256] * r26;
+      hd5 += d * v5;
+      const double p = 0.5 * v5 * v5;
+      W1 += k[252] * p;
+      W17 += k[253] * p;
+      W20 += k[254] * p;
+      W23 += k[255] * p;
+      W26 += k[256] * p;
+    }
+    {  // B_5_6
+      const double d = k[258] * r1 + k[259] * r5 + k[260] * r8 + k[261] * r11 + k[262] * r14;
+      hd5 += d * v6;
+      hd6 += d * v5;
+      const double p = v5 * v6;
+      W1 += k[258] * p;
+      W5 += k[259] * p;
+      W8 += k[260] * p;
+      W11 += k[261] * p;
+      W14 += k[262] * p;
+    }
+    {  // B_5_7
+      const double d = k[264] * r1 + k[265] * r5 + k[266] * r8 + k[267] * r11 + k[268] * r14;
+      hd5 += d * v7;
+      hd7 += d * v5;
+      const double p = v5 * v7;
+      W1 += k[264] * p;
+      W5 += k[265] * p;
+      W8 += k[266] * p;
+      W11 += k[267] * p;
+      W14 += k[268] * p;
+    }
+    {  // B_5_8
+      const double d = k[270] * r1 + k[271] * r5 + k[272] * r8 + k[273] * r11 + k[274] * r14;
+      hd5 += d * v8;
+      hd8 += d * v5;
+      const double p = v5 * v8;
+      W1 += k[270] * p;
+      W5 += k[271] * p;
+      W8 += k[272] * p;
+      W11 += k[273] * p;
+      W14 += k[274] * p;
+    }
+    {  // B_5_9
+      const double d = k[276] * r1 + k[277] * r5 + k[278] * r8 + k[279] * r11 + k[280] * r14;
+      hd5 += d * v9;
+      hd9 += d * v5;
+      const double p = v5 * v9;
+      W1 += k[276] * p;
+      W5 += k[277] * p;
+      W8 += k[278] * p;
+      W11 += k[279] * p;
+      W14 += k[280] * p;
+    }
     const double G0 = c0 * (W5 * q2 + W8 * q3 + W11 * q4 + W14 * q5 + W17 * q6 + W20 * q7 + W23 * q8
         + W26 * q9) - s0 * (W1);
-    h(0) = d0_0 * v0 + d0_1 * v1 + d0_2 * v2 + d0_3 * v3 + d0_4 * v4 + d0_5 * v5 + d0_6 * v6
-        + d0_7 * v7 + d0_8 * v8 + d0_9 * v9;
-    h(1) = d0_1 * v0 + d1_2 * v2 + d1_3 * v3 + d1_4 * v4 + d1_5 * v5 - 0.5 * (G0);
-    h(2) = d0_2 * v0 + d1_2 * v1 + d2_2 * v2 + d2_3 * v3 + d2_4 * v4 + d2_5 * v5 + d2_6 * v6
-        + d2_7 * v7 + d2_8 * v8 + d2_9 * v9 - 0.5 * (W5 * s0);
-    h(3) = d0_3 * v0 + d1_3 * v1 + d2_3 * v2 + d3_3 * v3 + d3_4 * v4 + d3_5 * v5 + d3_6 * v6
-        + d3_7 * v7 + d3_8 * v8 + d3_9 * v9 - 0.5 * (W8 * s0);
-    h(4) = d0_4 * v0 + d1_4 * v1 + d2_4 * v2 + d3_4 * v3 + d4_4 * v4 + d4_5 * v5 + d4_6 * v6
-        + d4_7 * v7 + d4_8 * v8 + d4_9 * v9 - 0.5 * (W11 * s0);
-    h(5) = d0_5 * v0 + d1_5 * v1 + d2_5 * v2 + d3_5 * v3 + d4_5 * v4 + d5_5 * v5 + d5_6 * v6
-        + d5_7 * v7 + d5_8 * v8 + d5_9 * v9 - 0.5 * (W14 * s0);
-    h(6) = d0_6 * v0 + d2_6 * v2 + d3_6 * v3 + d4_6 * v4 + d5_6 * v5 - 0.5 * (W17 * s0);
-    h(7) = d0_7 * v0 + d2_7 * v2 + d3_7 * v3 + d4_7 * v4 + d5_7 * v5 - 0.5 * (W20 * s0);
-    h(8) = d0_8 * v0 + d2_8 * v2 + d3_8 * v3 + d4_8 * v4 + d5_8 * v5 - 0.5 * (W23 * s0);
-    h(9) = d0_9 * v0 + d2_9 * v2 + d3_9 * v3 + d4_9 * v4 + d5_9 * v5 - 0.5 * (W26 * s0);
+    h(0) = hd0;
+    h(1) = hd1 - (G0);
+    h(2) = hd2 - (W5 * s0);
+    h(3) = hd3 - (W8 * s0);
+    h(4) = hd4 - (W11 * s0);
+    h(5) = hd5 - (W14 * s0);
+    h(6) = hd6 - (W17 * s0);
+    h(7) = hd7 - (W20 * s0);
+    h(8) = hd8 - (W23 * s0);
+    h(9) = hd9 - (W26 * s0);
   }
 };
 
@@ -1137,138 +1880,141 @@ struct GeneratedKernel<ArmSizes<2, 5, 5>> {
     const double q9 = q(9);
     const double q10 = q(10);
     const double q11 = q(11);
-    B(0, 0) = k[0] + k[1] * c0 + k[2] * s0 * q2 + k[3] * s0 * q3 + k[4] * s0 * q4 + k[5] * s0 * q5
-        + k[6] * s0 * q6 + k[7] * s0 * q7 + k[8] * s0 * q8 + k[9] * s0 * q9 + k[10] * s0 * q10
-        + k[11] * s0 * q11;
-    B(0, 1) = B(1, 0) = k[12] + k[13] * c0 + k[14] * s0 * q2 + k[15] * s0 * q3 + k[16] * s0 * q4
-        + k[17] * s0 * q5 + k[18] * s0 * q6 + k[19] * s0 * q7 + k[20] * s0 * q8 + k[21] * s0 * q9
-        + k[22] * s0 * q10 + k[23] * s0 * q11;
-    B(0, 2) = B(2, 0) = k[24] + k[25] * c0 + k[26] * s0 * q3 + k[27] * s0 * q4 + k[28] * s0 * q5
-        + k[29] * s0 * q6 + k[30] * s0 * q7 + k[31] * s0 * q8 + k[32] * s0 * q9 + k[33] * s0 * q10
-        + k[34] * s0 * q11;
-    B(0, 3) = B(3, 0) = k[35] + k[36] * c0 + k[37] * s0 * q2 + k[38] * s0 * q4 + k[39] * s0 * q5
-        + k[40] * s0 * q6 + k[41] * s0 * q7 + k[42] * s0 * q8 + k[43] * s0 * q9 + k[44] * s0 * q10
-        + k[45] * s0 * q11;
-    B(0, 4) = B(4, 0) = k[46] + k[47] * c0 + k[48] * s0 * q2 + k[49] * s0 * q3 + k[50] * s0 * q5
-        + k[51] * s0 * q6 + k[52] * s0 * q7 + k[53] * s0 * q8 + k[54] * s0 * q9 + k[55] * s0 * q10
-        + k[56] * s0 * q11;
-    B(0, 5) = B(5, 0) = k[57] + k[58] * c0 + k[59] * s0 * q2 + k[60] * s0 * q3 + k[61] * s0 * q4
-        + k[62] * s0 * q6 + k[63] * s0 * q7 + k[64] * s0 * q8 + k[65] * s0 * q9 + k[66] * s0 * q10
-        + k[67] * s0 * q11;
-    B(0, 6) = B(6, 0) = k[68] + k[69] * c0 + k[70] * s0 * q2 + k[71] * s0 * q3 + k[72] * s0 * q4
-        + k[73] * s0 * q5 + k[74] * s0 * q7 + k[75] * s0 * q8 + k[76] * s0 * q9 + k[77] * s0 * q10
-        + k[78] * s0 * q11;
-    B(0, 7) = B(7, 0) = k[79] + k[80] * c0 + k[81] * s0 * q2 + k[82] * s0 * q3 + k[83] * s0 * q4
-        + k[84] * s0 * q5 + k[85] * s0 * q6;
-    B(0, 8) = B(8, 0) = k[86] + k[87] * c0 + k[88] * s0 * q2 + k[89] * s0 * q3 + k[90] * s0 * q4
-        + k[91] * s0 * q5 + k[92] * s0 * q6;
-    B(0, 9) = B(9, 0) = k[93] + k[94] * c0 + k[95] * s0 * q2 + k[96] * s0 * q3 + k[97] * s0 * q4
-        + k[98] * s0 * q5 + k[99] * s0 * q6;
-    B(0, 10) = B(10, 0) = k[100] + k[101] * c0 + k[102] * s0 * q2 + k[103] * s0 * q3
-        + k[104] * s0 * q4 + k[105] * s0 * q5 + k[106] * s0 * q6;
-    B(0, 11) = B(11, 0) = k[107] + k[108] * c0 + k[109] * s0 * q2 + k[110] * s0 * q3
-        + k[111] * s0 * q4 + k[112] * s0 * q5 + k[113] * s0 * q6;
+    const double b5 = s0 * q2;
+    const double b8 = s0 * q3;
+    const double b11 = s0 * q4;
+    const double b14 = s0 * q5;
+    const double b17 = s0 * q6;
+    const double b20 = s0 * q7;
+    const double b23 = s0 * q8;
+    const double b26 = s0 * q9;
+    const double b29 = s0 * q10;
+    const double b32 = s0 * q11;
+    B(0, 0) = k[0] + k[1] * c0 + k[2] * b5 + k[3] * b8 + k[4] * b11 + k[5] * b14 + k[6] * b17
+        + k[7] * b20 + k[8] * b23 + k[9] * b26 + k[10] * b29 + k[11] * b32;
+    B(0, 1) = B(1, 0) = k[12] + k[13] * c0 + k[14] * b5 + k[15] * b8 + k[16] * b11 + k[17] * b14
+        + k[18] * b17 + k[19] * b20 + k[20] * b23 + k[21] * b26 + k[22] * b29 + k[23] * b32;
+    B(0, 2) = B(2, 0) = k[24] + k[25] * c0 + k[26] * b8 + k[27] * b11 + k[28] * b14 + k[29] * b17
+        + k[30] * b20 + k[31] * b23 + k[32] * b26 + k[33] * b29 + k[34] * b32;
+    B(0, 3) = B(3, 0) = k[35] + k[36] * c0 + k[37] * b5 + k[38] * b11 + k[39] * b14 + k[40] * b17
+        + k[41] * b20 + k[42] * b23 + k[43] * b26 + k[44] * b29 + k[45] * b32;
+    B(0, 4) = B(4, 0) = k[46] + k[47] * c0 + k[48] * b5 + k[49] * b8 + k[50] * b14 + k[51] * b17
+        + k[52] * b20 + k[53] * b23 + k[54] * b26 + k[55] * b29 + k[56] * b32;
+    B(0, 5) = B(5, 0) = k[57] + k[58] * c0 + k[59] * b5 + k[60] * b8 + k[61] * b11 + k[62] * b17
+        + k[63] * b20 + k[64] * b23 + k[65] * b26 + k[66] * b29 + k[67] * b32;
+    B(0, 6) = B(6, 0) = k[68] + k[69] * c0 + k[70] * b5 + k[71] * b8 + k[72] * b11 + k[73] * b14
+        + k[74] * b20 + k[75] * b23 + k[76] * b26 + k[77] * b29 + k[78] * b32;
+    B(0, 7) = B(7, 0) = k[79] + k[80] * c0 + k[81] * b5 + k[82] * b8 + k[83] * b11 + k[84] * b14
+        + k[85] * b17;
+    B(0, 8) = B(8, 0) = k[86] + k[87] * c0 + k[88] * b5 + k[89] * b8 + k[90] * b11 + k[91] * b14
+        + k[92] * b17;
+    B(0, 9) = B(9, 0) = k[93] + k[94] * c0 + k[95] * b5 + k[96] * b8 + k[97] * b11 + k[98] * b14
+        + k[99] * b17;
+    B(0, 10) = B(10, 0) = k[100] + k[101] * c0 + k[102] * b5 + k[103] * b8 + k[104] * b11
+        + k[105] * b14 + k[106] * b17;
+    B(0, 11) = B(11, 0) = k[107] + k[108] * c0 + k[109] * b5 + k[110] * b8 + k[111] * b11
+        + k[112] * b14 + k[113] * b17;
     B(1, 1) = k[114];
-    B(1, 2) = B(2, 1) = k[115] + k[116] * c0 + k[117] * s0 * q2 + k[118] * s0 * q3
-        + k[119] * s0 * q4 + k[120] * s0 * q5 + k[121] * s0 * q6 + k[122] * s0 * q7
-        + k[123] * s0 * q8 + k[124] * s0 * q9 + k[125] * s0 * q10 + k[126] * s0 * q11;
-    B(1, 3) = B(3, 1) = k[127] + k[128] * c0 + k[129] * s0 * q2 + k[130] * s0 * q3
-        + k[131] * s0 * q4 + k[132] * s0 * q5 + k[133] * s0 * q6 + k[134] * s0 * q7
-        + k[135] * s0 * q8 + k[136] * s0 * q9 + k[137] * s0 * q10 + k[138] * s0 * q11;
-    B(1, 4) = B(4, 1) = k[139] + k[140] * c0 + k[141] * s0 * q2 + k[142] * s0 * q3
-        + k[143] * s0 * q4 + k[144] * s0 * q5 + k[145] * s0 * q6 + k[146] * s0 * q7
-        + k[147] * s0 * q8 + k[148] * s0 * q9 + k[149] * s0 * q10 + k[150] * s0 * q11;
-    B(1, 5) = B(5, 1) = k[151] + k[152] * c0 + k[153] * s0 * q2 + k[154] * s0 * q3
-        + k[155] * s0 * q4 + k[156] * s0 * q5 + k[157] * s0 * q6 + k[158] * s0 * q7
-        + k[159] * s0 * q8 + k[160] * s0 * q9 + k[161] * s0 * q10 + k[162] * s0 * q11;
-    B(1, 6) = B(6, 1) = k[163] + k[164] * c0 + k[165] * s0 * q2 + k[166] * s0 * q3
-        + k[167] * s0 * q4 + k[168] * s0 * q5 + k[169] * s0 * q6 + k[170] * s0 * q7
-        + k[171] * s0 * q8 + k[172] * s0 * q9 + k[173] * s0 * q10 + k[174] * s0 * q11;
+    B(1, 2) = B(2, 1) = k[115] + k[116] * c0 + k[117] * b5 + k[118] * b8 + k[119] * b11
+        + k[120] * b14 + k[121] * b17 + k[122] * b20 + k[123] * b23 + k[124] * b26 + k[125] * b29
+        + k[126] * b32;
+    B(1, 3) = B(3, 1) = k[127] + k[128] * c0 + k[129] * b5 + k[130] * b8 + k[131] * b11
+        + k[132] * b14 + k[133] * b17 + k[134] * b20 + k[135] * b23 + k[136] * b26 + k[137] * b29
+        + k[138] * b32;
+    B(1, 4) = B(4, 1) = k[139] + k[140] * c0 + k[141] * b5 + k[142] * b8 + k[143] * b11
+        + k[144] * b14 + k[145] * b17 + k[146] * b20 + k[147] * b23 + k[148] * b26 + k[149] * b29
+        + k[150] * b32;
+    B(1, 5) = B(5, 1) = k[151] + k[152] * c0 + k[153] * b5 + k[154] * b8 + k[155] * b11
+        + k[156] * b14 + k[157] * b17 + k[158] * b20 + k[159] * b23 + k[160] * b26 + k[161] * b29
+        + k[162] * b32;
+    B(1, 6) = B(6, 1) = k[163] + k[164] * c0 + k[165] * b5 + k[166] * b8 + k[167] * b11
+        + k[168] * b14 + k[169] * b17 + k[170] * b20 + k[171] * b23 + k[172] * b26 + k[173] * b29
+        + k[174] * b32;
     B(1, 7) = B(7, 1) = k[175];
     B(1, 8) = B(8, 1) = k[176];
     B(1, 9) = B(9, 1) = k[177];
     B(1, 10) = B(10, 1) = k[178];
     B(1, 11) = B(11, 1) = k[179];
-    B(2, 2) = k[180] + k[181] * c0 + k[182] * s0 * q7 + k[183] * s0 * q8 + k[184] * s0 * q9
-        + k[185] * s0 * q10 + k[186] * s0 * q11;
-    B(2, 3) = B(3, 2) = k[187] + k[188] * c0 + k[189] * s0 * q7 + k[190] * s0 * q8
-        + k[191] * s0 * q9 + k[192] * s0 * q10 + k[193] * s0 * q11;
-    B(2, 4) = B(4, 2) = k[194] + k[195] * c0 + k[196] * s0 * q7 + k[197] * s0 * q8
-        + k[198] * s0 * q9 + k[199] * s0 * q10 + k[200] * s0 * q11;
-    B(2, 5) = B(5, 2) = k[201] + k[202] * c0 + k[203] * s0 * q7 + k[204] * s0 * q8
-        + k[205] * s0 * q9 + k[206] * s0 * q10 + k[207] * s0 * q11;
-    B(2, 6) = B(6, 2) = k[208] + k[209] * c0 + k[210] * s0 * q7 + k[211] * s0 * q8
-        + k[212] * s0 * q9 + k[213] * s0 * q10 + k[214] * s0 * q11;
-    B(2, 7) = B(7, 2) = k[215] + k[216] * c0 + k[217] * s0 * q2 + k[218] * s0 * q3
-        + k[219] * s0 * q4 + k[220] * s0 * q5 + k[221] * s0 * q6;
-    B(2, 8) = B(8, 2) = k[222] + k[223] * c0 + k[224] * s0 * q2 + k[225] * s0 * q3
-        + k[226] * s0 * q4 + k[227] * s0 * q5 + k[228] * s0 * q6;
-    B(2, 9) = B(9, 2) = k[229] + k[230] * c0 + k[231] * s0 * q2 + k[232] * s0 * q3
-        + k[233] * s0 * q4 + k[234] * s0 * q5 + k[235] * s0 * q6;
-    B(2, 10) = B(10, 2) = k[236] + k[237] * c0 + k[238] * s0 * q2 + k[239] * s0 * q3
-        + k[240] * s0 * q4 + k[241] * s0 * q5 + k[242] * s0 * q6;
-    B(2, 11) = B(11, 2) = k[243] + k[244] * c0 + k[245] * s0 * q2 + k[246] * s0 * q3
-        + k[247] * s0 * q4 + k[248] * s0 * q5 + k[249] * s0 * q6;
-    B(3, 3) = k[250] + k[251] * c0 + k[252] * s0 * q7 + k[253] * s0 * q8 + k[254] * s0 * q9
-        + k[255] * s0 * q10 + k[256] * s0 * q11;
-    B(3, 4) = B(4, 3) = k[257] + k[258] * c0 + k[259] * s0 * q7 + k[260] * s0 * q8
-        + k[261] * s0 * q9 + k[262] * s0 * q10 + k[263] * s0 * q11;
-    B(3, 5) = B(5, 3) = k[264] + k[265] * c0 + k[266] * s0 * q7 + k[267] * s0 * q8
-        + k[268] * s0 * q9 + k[269] * s0 * q10 + k[270] * s0 * q11;
-    B(3, 6) = B(6, 3) = k[271] + k[272] * c0 + k[273] * s0 * q7 + k[274] * s0 * q8
-        + k[275] * s0 * q9 + k[276] * s0 * q10 + k[277] * s0 * q11;
-    B(3, 7) = B(7, 3) = k[278] + k[279] * c0 + k[280] * s0 * q2 + k[281] * s0 * q3
-        + k[282] * s0 * q4 + k[283] * s0 * q5 + k[284] * s0 * q6;
-    B(3, 8) = B(8, 3) = k[285] + k[286] * c0 + k[287] * s0 * q2 + k[288] * s0 * q3
-        + k[289] * s0 * q4 + k[290] * s0 * q5 + k[291] * s0 * q6;
-    B(3, 9) = B(9, 3) = k[292] + k[293] * c0 + k[294] * s0 * q2 + k[295] * s0 * q3
-        + k[296] * s0 * q4 + k[297] * s0 * q5 + k[298] * s0 * q6;
-    B(3, 10) = B(10, 3) = k[299] + k[300] * c0 + k[301] * s0 * q2 + k[302] * s0 * q3
-        + k[303] * s0 * q4 + k[304] * s0 * q5 + k[305] * s0 * q6;
-    B(3, 11) = B(11, 3) = k[306] + k[307] * c0 + k[308] * s0 * q2 + k[309] * s0 * q3
-        + k[310] * s0 * q4 + k[311] * s0 * q5 + k[312] * s0 * q6;
-    B(4, 4) = k[313] + k[314] * c0 + k[315] * s0 * q7 + k[316] * s0 * q8 + k[317] * s0 * q9
-        + k[318] * s0 * q10 + k[319] * s0 * q11;
-    B(4, 5) = B(5, 4) = k[320] + k[321] * c0 + k[322] * s0 * q7 + k[323] * s0 * q8
-        + k[324] * s0 * q9 + k[325] * s0 * q10 + k[326] * s0 * q11;
-    B(4, 6) = B(6, 4) = k[327] + k[328] * c0 + k[329] * s0 * q7 + k[330] * s0 * q8
-        + k[331] * s0 * q9 + k[332] * s0 * q10 + k[333] * s0 * q11;
-    B(4, 7) = B(7, 4) = k[334] + k[335] * c0 + k[336] * s0 * q2 + k[337] * s0 * q3
-        + k[338] * s0 * q4 + k[339] * s0 * q5 + k[340] * s0 * q6;
-    B(4, 8) = B(8, 4) = k[341] + k[342] * c0 + k[343] * s0 * q2 + k[344] * s0 * q3
-        + k[345] * s0 * q4 + k[346] * s0 * q5 + k[347] * s0 * q6;
-    B(4, 9) = B(9, 4) = k[348] + k[349] * c0 + k[350] * s0 * q2 + k[351] * s0 * q3
-        + k[352] * s0 * q4 + k[353] * s0 * q5 + k[354] * s0 * q6;
-    B(4, 10) = B(10, 4) = k[355] + k[356] * c0 + k[357] * s0 * q2 + k[358] * s0 * q3
-        + k[359] * s0 * q4 + k[360] * s0 * q5 + k[361] * s0 * q6;
-    B(4, 11) = B(11, 4) = k[362] + k[363] * c0 + k[364] * s0 * q2 + k[365] * s0 * q3
-        + k[366] * s0 * q4 + k[367] * s0 * q5 + k[368] * s0 * q6;
-    B(5, 5) = k[369] + k[370] * c0 + k[371] * s0 * q7 + k[372] * s0 * q8 + k[373] * s0 * q9
-        + k[374] * s0 * q10 + k[375] * s0 * q11;
-    B(5, 6) = B(6, 5) = k[376] + k[377] * c0 + k[378] * s0 * q7 + k[379] * s0 * q8
-        + k[380] * s0 * q9 + k[381] * s0 * q10 + k[382] * s0 * q11;
-    B(5, 7) = B(7, 5) = k[383] + k[384] * c0 + k[385] * s0 * q2 + k[386] * s0 * q3
-        + k[387] * s0 * q4 + k[388] * s0 * q5 + k[389] * s0 * q6;
-    B(5, 8) = B(8, 5) = k[390] + k[391] * c0 + k[392] * s0 * q2 + k[393] * s0 * q3
-        + k[394] * s0 * q4 + k[395] * s0 * q5 + k[396] * s0 * q6;
-    B(5, 9) = B(9, 5) = k[397] + k[398] * c0 + k[399] * s0 * q2 + k[400] * s0 * q3
-        + k[401] * s0 * q4 + k[402] * s0 * q5 + k[403] * s0 * q6;
-    B(5, 10) = B(10, 5) = k[404] + k[405] * c0 + k[406] * s0 * q2 + k[407] * s0 * q3
-        + k[408] * s0 * q4 + k[409] * s0 * q5 + k[410] * s0 * q6;
-    B(5, 11) = B(11, 5) = k[411] + k[412] * c0 + k[413] * s0 * q2 + k[414] * s0 * q3
-        + k[415] * s0 * q4 + k[416] * s0 * q5 + k[417] * s0 * q6;
-    B(6, 6) = k[418] + k[419] * c0 + k[420] * s0 * q7 + k[421] * s0 * q8 + k[422] * s0 * q9
-        + k[423] * s0 * q10 + k[424] * s0 * q11;
-    B(6, 7) = B(7, 6) = k[425] + k[426] * c0 + k[427] * s0 * q2 + k[428] * s0 * q3
-        + k[429] * s0 * q4 + k[430] * s0 * q5 + k[431] * s0 * q6;
-    B(6, 8) = B(8, 6) = k[432] + k[433] * c0 + k[434] * s0 * q2 + k[435] * s0 * q3
-        + k[436] * s0 * q4 + k[437] * s0 * q5 + k[438] * s0 * q6;
-    B(6, 9) = B(9, 6) = k[439] + k[440] * c0 + k[441] * s0 * q2 + k[442] * s0 * q3
-        + k[443] * s0 * q4 + k[444] * s0 * q5 + k[445] * s0 * q6;
-    B(6, 10) = B(10, 6) = k[446] + k[447] * c0 + k[448] * s0 * q2 + k[449] * s0 * q3
-        + k[450] * s0 * q4 + k[451] * s0 * q5 + k[452] * s0 * q6;
-    B(6, 11) = B(11, 6) = k[453] + k[454] * c0 + k[455] * s0 * q2 + k[456] * s0 * q3
-        + k[457] * s0 * q4 + k[458] * s0 * q5 + k[459] * s0 * q6;
+    B(2, 2) = k[180] + k[181] * c0 + k[182] * b20 + k[183] * b23 + k[184] * b26 + k[185] * b29
+        + k[186] * b32;
+    B(2, 3) = B(3, 2) = k[187] + k[188] * c0 + k[189] * b20 + k[190] * b23 + k[191] * b26
+        + k[192] * b29 + k[193] * b32;
+    B(2, 4) = B(4, 2) = k[194] + k[195] * c0 + k[196] * b20 + k[197] * b23 + k[198] * b26
+        + k[199] * b29 + k[200] * b32;
+    B(2, 5) = B(5, 2) = k[201] + k[202] * c0 + k[203] * b20 + k[204] * b23 + k[205] * b26
+        + k[206] * b29 + k[207] * b32;
+    B(2, 6) = B(6, 2) = k[208] + k[209] * c0 + k[210] * b20 + k[211] * b23 + k[212] * b26
+        + k[213] * b29 + k[214] * b32;
+    B(2, 7) = B(7, 2) = k[215] + k[216] * c0 + k[217] * b5 + k[218] * b8 + k[219] * b11
+        + k[220] * b14 + k[221] * b17;
+    B(2, 8) = B(8, 2) = k[222] + k[223] * c0 + k[224] * b5 + k[225] * b8 + k[226] * b11
+        + k[227] * b14 + k[228] * b17;
+    B(2, 9) = B(9, 2) = k[229] + k[230] * c0 + k[231] * b5 + k[232] * b8 + k[233] * b11
+        + k[234] * b14 + k[235] * b17;
+    B(2, 10) = B(10, 2) = k[236] + k[237] * c0 + k[238] * b5 + k[239] * b8 + k[240] * b11
+        + k[241] * b14 + k[242] * b17;
+    B(2, 11) = B(11, 2) = k[243] + k[244] * c0 + k[245] * b5 + k[246] * b8 + k[247] * b11
+        + k[248] * b14 + k[249] * b17;
+    B(3, 3) = k[250] + k[251] * c0 + k[252] * b20 + k[253] * b23 + k[254] * b26 + k[255] * b29
+        + k[256] * b32;
+    B(3, 4) = B(4, 3) = k[257] + k[258] * c0 + k[259] * b20 + k[260] * b23 + k[261] * b26
+        + k[262] * b29 + k[263] * b32;
+    B(3, 5) = B(5, 3) = k[264] + k[265] * c0 + k[266] * b20 + k[267] * b23 + k[268] * b26
+        + k[269] * b29 + k[270] * b32;
+    B(3, 6) = B(6, 3) = k[271] + k[272] * c0 + k[273] * b20 + k[274] * b23 + k[275] * b26
+        + k[276] * b29 + k[277] * b32;
+    B(3, 7) = B(7, 3) = k[278] + k[279] * c0 + k[280] * b5 + k[281] * b8 + k[282] * b11
+        + k[283] * b14 + k[284] * b17;
+    B(3, 8) = B(8, 3) = k[285] + k[286] * c0 + k[287] * b5 + k[288] * b8 + k[289] * b11
+        + k[290] * b14 + k[291] * b17;
+    B(3, 9) = B(9, 3) = k[292] + k[293] * c0 + k[294] * b5 + k[295] * b8 + k[296] * b11
+        + k[297] * b14 + k[298] * b17;
+    B(3, 10) = B(10, 3) = k[299] + k[300] * c0 + k[301] * b5 + k[302] * b8 + k[303] * b11
+        + k[304] * b14 + k[305] * b17;
+    B(3, 11) = B(11, 3) = k[306] + k[307] * c0 + k[308] * b5 + k[309] * b8 + k[310] * b11
+        + k[311] * b14 + k[312] * b17;
+    B(4, 4) = k[313] + k[314] * c0 + k[315] * b20 + k[316] * b23 + k[317] * b26 + k[318] * b29
+        + k[319] * b32;
+    B(4, 5) = B(5, 4) = k[320] + k[321] * c0 + k[322] * b20 + k[323] * b23 + k[324] * b26
+        + k[325] * b29 + k[326] * b32;
+    B(4, 6) = B(6, 4) = k[327] + k[328] * c0 + k[329] * b20 + k[330] * b23 + k[331] * b26
+        + k[332] * b29 + k[333] * b32;
+    B(4, 7) = B(7, 4) = k[334] + k[335] * c0 + k[336] * b5 + k[337] * b8 + k[338] * b11
+        + k[339] * b14 + k[340] * b17;
+    B(4, 8) = B(8, 4) = k[341] + k[342] * c0 + k[343] * b5 + k[344] * b8 + k[345] * b11
+        + k[346] * b14 + k[347] * b17;
+    B(4, 9) = B(9, 4) = k[348] + k[349] * c0 + k[350] * b5 + k[351] * b8 + k[352] * b11
+        + k[353] * b14 + k[354] * b17;
+    B(4, 10) = B(10, 4) = k[355] + k[356] * c0 + k[357] * b5 + k[358] * b8 + k[359] * b11
+        + k[360] * b14 + k[361] * b17;
+    B(4, 11) = B(11, 4) = k[362] + k[363] * c0 + k[364] * b5 + k[365] * b8 + k[366] * b11
+        + k[367] * b14 + k[368] * b17;
+    B(5, 5) = k[369] + k[370] * c0 + k[371] * b20 + k[372] * b23 + k[373] * b26 + k[374] * b29
+        + k[375] * b32;
+    B(5, 6) = B(6, 5) = k[376] + k[377] * c0 + k[378] * b20 + k[379] * b23 + k[380] * b26
+        + k[381] * b29 + k[382] * b32;
+    B(5, 7) = B(7, 5) = k[383] + k[384] * c0 + k[385] * b5 + k[386] * b8 + k[387] * b11
+        + k[388] * b14 + k[389] * b17;
+    B(5, 8) = B(8, 5) = k[390] + k[391] * c0 + k[392] * b5 + k[393] * b8 + k[394] * b11
+        + k[395] * b14 + k[396] * b17;
+    B(5, 9) = B(9, 5) = k[397] + k[398] * c0 + k[399] * b5 + k[400] * b8 + k[401] * b11
+        + k[402] * b14 + k[403] * b17;
+    B(5, 10) = B(10, 5) = k[404] + k[405] * c0 + k[406] * b5 + k[407] * b8 + k[408] * b11
+        + k[409] * b14 + k[410] * b17;
+    B(5, 11) = B(11, 5) = k[411] + k[412] * c0 + k[413] * b5 + k[414] * b8 + k[415] * b11
+        + k[416] * b14 + k[417] * b17;
+    B(6, 6) = k[418] + k[419] * c0 + k[420] * b20 + k[421] * b23 + k[422] * b26 + k[423] * b29
+        + k[424] * b32;
+    B(6, 7) = B(7, 6) = k[425] + k[426] * c0 + k[427] * b5 + k[428] * b8 + k[429] * b11
+        + k[430] * b14 + k[431] * b17;
+    B(6, 8) = B(8, 6) = k[432] + k[433] * c0 + k[434] * b5 + k[435] * b8 + k[436] * b11
+        + k[437] * b14 + k[438] * b17;
+    B(6, 9) = B(9, 6) = k[439] + k[440] * c0 + k[441] * b5 + k[442] * b8 + k[443] * b11
+        + k[444] * b14 + k[445] * b17;
+    B(6, 10) = B(10, 6) = k[446] + k[447] * c0 + k[448] * b5 + k[449] * b8 + k[450] * b11
+        + k[451] * b14 + k[452] * b17;
+    B(6, 11) = B(11, 6) = k[453] + k[454] * c0 + k[455] * b5 + k[456] * b8 + k[457] * b11
+        + k[458] * b14 + k[459] * b17;
     B(7, 7) = k[460];
     B(7, 8) = B(8, 7) = k[461];
     B(7, 9) = B(9, 7) = k[462];
@@ -1325,284 +2071,833 @@ struct GeneratedKernel<ArmSizes<2, 5, 5>> {
     const double r26 = (c0 * w0 * q9 + s0 * v9);
     const double r29 = (c0 * w0 * q10 + s0 * v10);
     const double r32 = (c0 * w0 * q11 + s0 * v11);
-    const double d0_0 = k[1] * r1 + k[2] * r5 + k[3] * r8 + k[4] * r11 + k[5] * r14 + k[6] * r17
+    double hd0 = 0.0;
+    double hd1 = 0.0;
+    double hd2 = 0.0;
+    double hd3 = 0.0;
+    double hd4 = 0.0;
+    double hd5 = 0.0;
+    double hd6 = 0.0;
+    double hd7 = 0.0;
+    double hd8 = 0.0;
+    double hd9 = 0.0;
+    double hd10 = 0.0;
+    double hd11 = 0.0;
+    double W1 = 0.0;
+    double W5 = 0.0;
+    double W8 = 0.0;
+    double W11 = 0.0;
+    double W14 = 0.0;
+    double W17 = 0.0;
+    double W20 = 0.0;
+    double W23 = 0.0;
+    double W26 = 0.0;
+    double W29 = 0.0;
+    double W32 = 0.0;
+    {  // B_0_0
+      const double d = k[1] * r1 + k[2] * r5 + k[3] * r8 + k[4] * r11 + k[5] * r14 + k[6] * r17
         + k[7] * r20 + k[8] * r23 + k[9] * r26 + k[10] * r29 + k[11] * r32;
-    const double p0_0 = v0 * v0;
-    const double d0_1 = k[13] * r1 + k[14] * r5 + k[15] * r8 + k[16] * r11 + k[17] * r14
+      hd0 += d * v0;
+      const double p = 0.5 * v0 * v0;
+      W1 += k[1] * p;
+      W5 += k[2] * p;
+      W8 += k[3] * p;
+      W11 += k[4] * p;
+      W14 += k[5] * p;
+      W17 += k[6] * p;
+      W20 += k[7] * p;
+      W23 += k[8] * p;
+      W26 += k[9] * p;
+      W29 += k[10] * p;
+      W32 += k[11] * p;
+    }
+    {  // B_0_1
+      const double d = k[13] * r1 + k[14] * r5 + k[15] * r8 + k[16] * r11 + k[17] * r14
         + k[18] * r17 + k[19] * r20 + k[20] * r23 + k[21] * r26 + k[22] * r29 + k[23] * r32;
-    const double p0_1 = 2.0 * v0 * v1;
-    const double d0_2 = k[25] * r1 + k[26] * r8 + k[27] * r11 + k[28] * r14 + k[29] * r17
+      hd0 += d * v1;
+      hd1 += d * v0;
+      const double p = v0 * v1;
+      W1 += k[13] * p;
+      W5 += k[14] * p;
+      W8 += k[15] * p;
+      W11 += k[16] * p;
+      W14 += k[17] * p;
+      W17 += k[18] * p;
+      W20 += k[19] * p;
+      W23 += k[20] * p;
+      W26 += k[21] * p;
+      W29 += k[22] * p;
+      W32 += k[23] * p;
+    }
+    {  // B_0_2
+      const double d = k[25] * r1 + k[26] * r8 + k[27] * r11 + k[28] * r14 + k[29] * r17
         + k[30] * r20 + k[31] * r23 + k[32] * r26 + k[33] * r29 + k[34] * r32;
-    const double p0_2 = 2.0 * v0 * v2;
-    const double d0_3 = k[36] * r1 + k[37] * r5 + k[38] * r11 + k[39] * r14 + k[40] * r17
+      hd0 += d * v2;
+      hd2 += d * v0;
+      const double p = v0 * v2;
+      W1 += k[25] * p;
+      W8 += k[26] * p;
+      W11 += k[27] * p;
+      W14 += k[28] * p;
+      W17 += k[29] * p;
+      W20 += k[30] * p;
+      W23 += k[31] * p;
+      W26 += k[32] * p;
+      W29 += k[33] * p;
+      W32 += k[34] * p;
+    }
+    {  // B_0_3
+      const double d = k[36] * r1 + k[37] * r5 + k[38] * r11 + k[39] * r14 + k[40] * r17
         + k[41] * r20 + k[42] * r23 + k[43] * r26 + k[44] * r29 + k[45] * r32;
-    const double p0_3 = 2.0 * v0 * v3;
-    const double d0_4 = k[47] * r1 + k[48] * r5 + k[49] * r8 + k[50] * r14 + k[51] * r17
+      hd0 += d * v3;
+      hd3 += d * v0;
+      const double p = v0 * v3;
+      W1 += k[36] * p;
+      W5 += k[37] * p;
+      W11 += k[38] * p;
+      W14 += k[39] * p;
+      W17 += k[40] * p;
+      W20 += k[41] * p;
+      W23 += k[42] * p;
+      W26 += k[43] * p;
+      W29 += k[44] * p;
+      W32 += k[45] * p;
+    }
+    {  // B_0_4
+      const double d = k[47] * r1 + k[48] * r5 + k[49] * r8 + k[50] * r14 + k[51] * r17
         + k[52] * r20 + k[53] * r23 + k[54] * r26 + k[55] * r29 + k[56] * r32;
-    const double p0_4 = 2.0 * v0 * v4;
-    const double d0_5 = k[58] * r1 + k[59] * r5 + k[60] * r8 + k[61] * r11 + k[62] * r17
+      hd0 += d * v4;
+      hd4 += d * v0;
+      const double p = v0 * v4;
+      W1 += k[47] * p;
+      W5 += k[48] * p;
+      W8 += k[49] * p;
+      W14 += k[50] * p;
+      W17 += k[51] * p;
+      W20 += k[52] * p;
+      W23 += k[53] * p;
+      W26 += k[54] * p;
+      W29 += k[55] * p;
+      W32 += k[56] * p;
+    }
+    {  // B_0_5
+      const double d = k[58] * r1 + k[59] * r5 + k[60] * r8 + k[61] * r11 + k[62] * r17
         + k[63] * r20 + k[64] * r23 + k[65] * r26 + k[66] * r29 + k[67] * r32;
-    const double p0_5 = 2.0 * v0 * v5;
-    const double d0_6 = k[69] * r1 + k[70] * r5 + k[71] * r8 + k[72] * r11 + k[73] * r14
+      hd0 += d * v5;
+      hd5 += d * v0;
+      const double p = v0 * v5;
+      W1 += k[58] * p;
+      W5 += k[59] * p;
+      W8 += k[60] * p;
+      W11 += k[61] * p;
+      W17 += k[62] * p;
+      W20 += k[63] * p;
+      W23 += k[64] * p;
+      W26 += k[65] * p;
+      W29 += k[66] * p;
+      W32 += k[67] * p;
+    }
+    {  // B_0_6
+      const double d = k[69] * r1 + k[70] * r5 + k[71] * r8 + k[72] * r11 + k[73] * r14
         + k[74] * r20 + k[75] * r23 + k[76] * r26 + k[77] * r29 + k[78] * r32;
-    const double p0_6 = 2.0 * v0 * v6;
-    const double d0_7 = k[80] * r1 + k[81] * r5 + k[82] * r8 + k[83] * r11 + k[84] * r14
+      hd0 += d * v6;
+      hd6 += d * v0;
+      const double p = v0 * v6;
+      W1 += k[69] * p;
+      W5 += k[70] * p;
+      W8 += k[71] * p;
+      W11 += k[72] * p;
+      W14 += k[73] * p;
+      W20 += k[74] * p;
+      W23 += k[75] * p;
+      W26 += k[76] * p;
+      W29 += k[77] * p;
+      W32 += k[78] * p;
+    }
+    {  // B_0_7
+      const double d = k[80] * r1 + k[81] * r5 + k[82] * r8 + k[83] * r11 + k[84] * r14
         + k[85] * r17;
-    const double p0_7 = 2.0 * v0 * v7;
-    const double d0_8 = k[87] * r1 + k[88] * r5 + k[89] * r8 + k[90] * r11 + k[91] * r14
+      hd0 += d * v7;
+      hd7 += d * v0;
+      const double p = v0 * v7;
+      W1 += k[80] * p;
+      W5 += k[81] * p;
+      W8 += k[82] * p;
+      W11 += k[83] * p;
+      W14 += k[84] * p;
+      W17 += k[85] * p;
+    }
+    {  // B_0_8
+      const double d = k[87] * r1 + k[88] * r5 + k[89] * r8 + k[90] * r11 + k[91] * r14
         + k[92] * r17;
-    const double p0_8 = 2.0 * v0 * v8;
-    const double d0_9 = k[94] * r1 + k[95] * r5 + k[96] * r8 + k[97] * r11 + k[98] * r14
+      hd0 += d * v8;
+      hd8 += d * v0;
+      const double p = v0 * v8;
+      W1 += k[87] * p;
+      W5 += k[88] * p;
+      W8 += k[89] * p;
+      W11 += k[90] * p;
+      W14 += k[91] * p;
+      W17 += k[92] * p;
+    }
+    {  // B_0_9
+      const double d = k[94] * r1 + k[95] * r5 + k[96] * r8 + k[97] * r11 + k[98] * r14
         + k[99] * r17;
-    const double p0_9 = 2.0 * v0 * v9;
-    const double d0_10 = k[101] * r1 + k[102] * r5 + k[103] * r8 + k[104] * r11 + k[105] * r14
+      hd0 += d * v9;
+      hd9 += d * v0;
+      const double p = v0 * v9;
+      W1 += k[94] * p;
+      W5 += k[95] * p;
+      W8 += k[96] * p;
+      W11 += k[97] * p;
+      W14 += k[98] * p;
+      W17 += k[99] * p;
+    }
+    {  // B_0_10
+      const double d = k[101] * r1 + k[102] * r5 + k[103] * r8 + k[104] * r11 + k[105] * r14
         + k[106] * r17;
-    const double p0_10 = 2.0 * v0 * v10;
-    const double d0_11 = k[108] * r1 + k[109] * r5 + k[110] * r8 + k[111] * r11 + k[112] * r14
+      hd0 += d * v10;
+      hd10 += d * v0;
+      const double p = v0 * v10;
+      W1 += k[101] * p;
+      W5 += k[102] * p;
+      W8 += k[103] * p;
+      W11 += k[104] * p;
+      W14 += k[105] * p;
+      W17 += k[106] * p;
+    }
+    {  // B_0_11
+      const double d = k[108] * r1 + k[109] * r5 + k[110] * r8 + k[111] * r11 + k[112] * r14
         + k[113] * r17;
-    const double p0_11 = 2.0 * v0 * v11;
-    const double d1_2 = k[116] * r1 + k[117] * r5 + k[118] * r8 + k[119] * r11 + k[120] * r14
+      hd0 += d * v11;
+      hd11 += d * v0;
+      const double p = v0 * v11;
+      W1 += k[108] * p;
+      W5 += k[109] * p;
+      W8 += k[110] * p;
+      W11 += k[111] * p;
+      W14 += k[112] * p;
+      W17 += k[113] * p;
+    }
+    {  // B_1_2
+      const double d = k[116] * r1 + k[117] * r5 + k[118] * r8 + k[119] * r11 + k[120] * r14
         + k[121] * r17 + k[122] * r20 + k[123] * r23 + k[124] * r26 + k[125] * r29 + k[126] * r32;
-    const double p1_2 = 2.0 * v1 * v2;
-    const double d1_3 = k[128] * r1 + k[129] * r5 + k[130] * r8 + k[131] * r11 + k[132] * r14
+      hd1 += d * v2;
+      hd2 += d * v1;
+      const double p = v1 * v2;
+      W1 += k[116] * p;
+      W5 += k[117] * p;
+      W8 += k[118] * p;
+      W11 += k[119] * p;
+      W14 += k[120] * p;
+      W17 += k[121] * p;
+      W20 += k[122] * p;
+      W23 += k[123] * p;
+      W26 += k[124] * p;
+      W29 += k[125] * p;
+      W32 += k[126] * p;
+    }
+    {  // B_1_3
+      const double d = k[128] * r1 + k[129] * r5 + k[130] * r8 + k[131] * r11 + k[132] * r14
         + k[133] * r17 + k[134] * r20 + k[135] * r23 + k[136] * r26 + k[137] * r29 + k[138] * r32;
-    const double p1_3 = 2.0 * v1 * v3;
-    const double d1_4 = k[140] * r1 + k[141] * r5 + k[142] * r8 + k[143] * r11 + k[144] * r14
+      hd1 += d * v3;
+      hd3 += d * v1;
+      const double p = v1 * v3;
+      W1 += k[128] * p;
+      W5 += k[129] * p;
+      W8 += k[130] * p;
+      W11 += k[131] * p;
+      W14 += k[132] * p;
+      W17 += k[133] * p;
+      W20 += k[134] * p;
+      W23 += k[135] * p;
+      W26 += k[136] * p;
+      W29 += k[137] * p;
+      W32 += k[138] * p;
+    }
+    {  // B_1_4
+      const double d = k[140] * r1 + k[141] * r5 + k[142] * r8 + k[143] * r11 + k[144] * r14
         + k[145] * r17 + k[146] * r20 + k[147] * r23 + k[148] * r26 + k[149] * r29 + k[150] * r32;
-    const double p1_4 = 2.0 * v1 * v4;
-    const double d1_5 = k[152] * r1 + k[153] * r5 + k[154] * r8 + k[155] * r11 + k[156] * r14
+      hd1 += d * v4;
+      hd4 += d * v1;
+      const double p = v1 * v4;
+      W1 += k[140] * p;
+      W5 += k[141] * p;
+      W8 += k[142] * p;
+      W11 += k[143] * p;
+      W14 += k[144] * p;
+      W17 += k[145] * p;
+      W20 += k[146] * p;
+      W23 += k[147] * p;
+      W26 += k[148] * p;
+      W29 += k[149] * p;
+      W32 += k[150] * p;
+    }
+    {  // B_1_5
+      const double d = k[152] * r1 + k[153] * r5 + k[154] * r8 + k[155] * r11 + k[156] * r14
         + k[157] * r17 + k[158] * r20 + k[159] * r23 + k[160] * r26 + k[161] * r29 + k[162] * r32;
-    const double p1_5 = 2.0 * v1 * v5;
-    const double d1_6 = k[164] * r1 + k[165] * r5 + k[166] * r8 + k[167] * r11 + k[168] * r14
+      hd1 += d * v5;
+      hd5 += d * v1;
+      const double p = v1 * v5;
+      W1 += k[152] * p;
+      W5 += k[153] * p;
+      W8 += k[154] * p;
+      W11 += k[155] * p;
+      W14 += k[156] * p;
+      W17 += k[157] * p;
+      W20 += k[158] * p;
+      W23 += k[159] * p;
+      W26 += k[160] * p;
+      W29 += k[161] * p;
+      W32 += k[162] * p;
+    }
+    {  // B_1_6
+      const double d = k[164] * r1 + k[165] * r5 + k[166] * r8 + k[167] * r11 + k[168] * r14
         + k[169] * r17 + k[170] * r20 + k[171] * r23 + k[172] * r26 + k[173] * r29 + k[174] * r32;
-    const double p1_6 = 2.0 * v1 * v6;
-    const double d2_2 = k[181] * r1 + k[182] * r20 + k[183] * r23 + k[184] * r26 + k[185] * r29
+      hd1 += d * v6;
+      hd6 += d * v1;
+      const double p = v1 * v6;
+      W1 += k[164] * p;
+      W5 += k[165] * p;
+      W8 += k[166] * p;
+      W11 += k[167] * p;
+      W14 += k[168] * p;
+      W17 += k[169] * p;
+      W20 += k[170] * p;
+      W23 += k[171] * p;
+      W26 += k[172] * p;
+      W29 += k[173] * p;
+      W32 += k[174] * p;
+    }
+    {  // B_2_2
+      const double d = k[181] * r1 + k[182] * r20 + k[183] * r23 + k[184] * r26 + k[185] * r29
         + k[186] * r32;
-    const double p2_2 = v2 * v2;
-    const double d2_3 = k[188] * r1 + k[189] * r20 + k[190] * r23 + k[191] * r26 + k[192] * r29
+      hd2 += d * v2;
+      const double p = 0.5 * v2 * v2;
+      W1 += k[181] * p;
+      W20 += k[182] * p;
+      W23 += k[183] * p;
+      W26 += k[184] * p;
+      W29 += k[185] * p;
+      W32 += k[186] * p;
+    }
+    {  // B_2_3
+      const double d = k[188] * r1 + k[189] * r20 + k[190] * r23 + k[191] * r26 + k[192] * r29
         + k[193] * r32;
-    const double p2_3 = 2.0 * v2 * v3;
-    const double d2_4 = k[195] * r1 + k[196] * r20 + k[197] * r23 + k[198] * r26 + k[199] * r29
+      hd2 += d * v3;
+      hd3 += d * v2;
+      const double p = v2 * v3;
+      W1 += k[188] * p;
+      W20 += k[189] * p;
+      W23 += k[190] * p;
+      W26 += k[191] * p;
+      W29 += k[192] * p;
+      W32 += k[193] * p;
+    }
+    {  // B_2_4
+      const double d = k[195] * r1 + k[196] * r20 + k[197] * r23 + k[198] * r26 + k[199] * r29
         + k[200] * r32;
-    const double p2_4 = 2.0 * v2 * v4;
-    const double d2_5 = k[202] * r1 + k[203] * r20 + k[204] * r23 + k[205] * r26 + k[206] * r29
+      hd2 += d * v4;
+      hd4 += d * v2;
+      const double p = v2 * v4;
+      W1 += k[195] * p;
+      W20 += k[196] * p;
+      W23 += k[197] * p;
+      W26 += k[198] * p;
+      W29 += k[199] * p;
+      W32 += k[200] * p;
+    }
+    {  // B_2_5
+      const double d = k[202] * r1 + k[203] * r20 + k[204] * r23 + k[205] * r26 + k[206] * r29
         + k[207] * r32;
-    const double p2_5 = 2.0 * v2 * v5;
-    const double d2_6 = k[209] * r1 + k[210] * r20 + k[211] * r23 + k[212] * r26 + k[213] * r29
+      hd2 += d * v5;
+      hd5 += d * v2;
+      const double p = v2 * v5;
+      W1 += k[202] * p;
+      W20 += k[203] * p;
+      W23 += k[204] * p;
+      W26 += k[205] * p;
+      W29 += k[206] * p;
+      W32 += k[207] * p;
+    }
+    {  // B_2_6
+      const double d = k[209] * r1 + k[210] * r20 + k[211] * r23 + k[212] * r26 + k[213] * r29
         + k[214] * r32;
-    const double p2_6 = 2.0 * v2 * v6;
-    const double d2_7 = k[216] * r1 + k[217] * r5 + k[218] * r8 + k[219] * r11 + k[220] * r14
+      hd2 += d * v6;
+      hd6 += d * v2;
+      const double p = v2 * v6;
+      W1 += k[209] * p;
+      W20 += k[210] * p;
+      W23 += k[211] * p;
+      W26 += k[212] * p;
+      W29 += k[213] * p;
+      W32 += k[214] * p;
+    }
+    {  // B_2_7
+      const double d = k[216] * r1 + k[217] * r5 + k[218] * r8 + k[219] * r11 + k[220] * r14
         + k[221] * r17;
-    const double p2_7 = 2.0 * v2 * v7;
-    const double d2_8 = k[223] * r1 + k[224] * r5 + k[225] * r8 + k[226] * r11 + k[227] * r14
+      hd2 += d * v7;
+      hd7 += d * v2;
+      const double p = v2 * v7;
+      W1 += k[216] * p;
+      W5 += k[217] * p;
+      W8 += k[218] * p;
+      W11 += k[219] * p;
+      W14 += k[220] * p;
+      W17 += k[221] * p;
+    }
+    {  // B_2_8
+      const double d = k[223] * r1 + k[224] * r5 + k[225] * r8 + k[226] * r11 + k[227] * r14
         + k[228] * r17;
-    const double p2_8 = 2.0 * v2 * v8;
-    const double d2_9 = k[230] * r1 + k[231] * r5 + k[232] * r8 + k[233] * r11 + k[234] * r14
+      hd2 += d * v8;
+      hd8 += d * v2;
+      const double p = v2 * v8;
+      W1 += k[223] * p;
+      W5 += k[224] * p;
+      W8 += k[225] * p;
+      W11 += k[226] * p;
+      W14 += k[227] * p;
+      W17 += k[228] * p;
+    }
+    {  // B_2_9
+      const double d = k[230] * r1 + k[231] * r5 + k[232] * r8 + k[233] * r11 + k[234] * r14
         + k[235] * r17;
-    const double p2_9 = 2.0 * v2 * v9;
-    const double d2_10 = k[237] * r1 + k[238] * r5 + k[239] * r8 + k[240] * r11 + k[241] * r14
+      hd2 += d * v9;
+      hd9 += d * v2;
+      const double p = v2 * v9;
+      W1 += k[230] * p;
+      W5 += k[231] * p;
+      W8 += k[232] * p;
+      W11 += k[233] * p;
+      W14 += k[234] * p;
+      W17 += k[235] * p;
+    }
+    {  // B_2_10
+      const double d = k[237] * r1 + k[238] * r5 + k[239] * r8 + k[240] * r11 + k[241] * r14
         + k[242] * r17;
-    const double p2_10 = 2.0 * v2 * v10;
-    const double d2_11 = k[244] * r1 + k[245] * r5 + k[246] * r8 + k[247] * r11 + k[248] * r14
+      hd2 += d * v10;
+      hd10 += d * v2;
+      const double p = v2 * v10;
+      W1 += k[237] * p;
+      W5 += k[238] * p;
+      W8 += k[239] * p;
+      W11 += k[240] * p;
+      W14 += k[241] * p;
+      W17 += k[242] * p;
+    }
+    {  // B_2_11
+      const double d = k[244] * r1 + k[245] * r5 + k[246] * r8 + k[247] * r11 + k[248] * r14
         + k[249] * r17;
-    const double p2_11 = 2.0 * v2 * v11;
-    const double d3_3 = k[251] * r1 + k[252] * r20 + k[253] * r23 + k[254] * r26 + k[255] * r29
+      hd2 += d * v11;
+      hd11 += d * v2;
+      const double p = v2 * v11;
+      W1 += k[244] * p;
+      W5 += k[245] * p;
+      W8 += k[246] * p;
+      W11 += k[247] * p;
+      W14 += k[248] * p;
+      W17 += k[249] * p;
+    }
+    {  // B_3_3
+      const double d = k[251] * r1 + k[252] * r20 + k[253] * r23 + k[254] * r26 + k[255] * r29
         + k[256] * r32;
-    const double p3_3 = v3 * v3;
-    const double d3_4 = k[258] * r1 + k[259] * r20 + k[260] * r23 + k[261] * r26 + k[262] * r29
+      hd3 += d * v3;
+      const double p = 0.5 * v3 * v3;
+      W1 += k[251] * p;
+      W20 += k[252] * p;
+      W23 += k[253] * p;
+      W26 += k[254] * p;
+      W29 += k[255] * p;
+      W32 += k[256] * p;
+    }
+    {  // B_3_4
+      const double d = k[258] * r1 + k[259] * r20 + k[260] * r23 + k[261] * r26 + k[262] * r29
         + k[263] * r32;
-    const double p3_4 = 2.0 * v3 * v4;
-    const double d3_5 = k[265] * r1 + k[266] * r20 + k[267] * r23 + k[268] * r26 + k[269] * r29
+      hd3 += d * v4;
+      hd4 += d * v3;
+      const double p = v3 * v4;
+      W1 += k[258] * p;
+      W20 += k[259] * p;
+      W23 += k[260] * p;
+      W26 += k[261] * p;
+      W29 += k[262] * p;
+      W32 += k[263] * p;
+    }
+    {  // B_3_5
+      const double d = k[265] * r1 + k[266] * r20 + k[267] * r23 + k[268] * r26 + k[269] * r29
         + k[270] * r32;
-    const double p3_5 = 2.0 * v3 * v5;
-    const double d3_6 = k[272] * r1 + k[273] * r20 + k[274] * r23 + k[275] * r26 + k[276] * r29
+      hd3 += d * v5;
+      hd5 += d * v3;
+      const double p = v3 * v5;
+      W1 += k[265] * p;
+      W20 += k[266] * p;
+      W23 += k[267] * p;
+      W26 += k[268] * p;
+      W29 += k[269] * p;
+      W32 += k[270] * p;
+    }
+    {  // B_3_6
+      const double d = k[272] * r1 + k[273] * r20 + k[274] * r23 + k[275] * r26 + k[276] * r29
         + k[277] * r32;
-    const double p3_6 = 2.0 * v3 * v6;
-    const double d3_7 = k[279] * r1 + k[280] * r5 + k[281] * r8 + k[282] * r11 + k[283] * r14
+      hd3 += d * v6;
+      hd6 += d * v3;
+      const double p = v3 * v6;
+      W1 += k[272] * p;
+      W20 += k[273] * p;
+      W23 += k[274] * p;
+      W26 += k[275] * p;
+      W29 += k[276] * p;
+      W32 += k[277] * p;
+    }
+    {  // B_3_7
+      const double d = k[279] * r1 + k[280] * r5 + k[281] * r8 + k[282] * r11 + k[283] * r14
         + k[284] * r17;
-    const double p3_7 = 2.0 * v3 * v7;
-    const double d3_8 = k[286] * r1 + k[287] * r5 + k[288] * r8 + k[289] * r11 + k[290] * r14
+      hd3 += d * v7;
+      hd7 += d * v3;
+      const double p = v3 * v7;
+      W1 += k[279] * p;
+      W5 += k[280] * p;
+      W8 += k[281] * p;
+      W11 += k[282] * p;
+      W14 += k[283] * p;
+      W17 += k[284] * p;
+    }
+    {  // B_3_8
+      const double d = k[286] * r1 + k[287] * r5 + k[288] * r8 + k[289] * r11 + k[290] * r14
         + k[291] * r17;
-    const double p3_8 = 2.0 * v3 * v8;
-    const double d3_9 = k[293] * r1 + k[294] * r5 + k[295] * r8 + k[296] * r11 + k[297] * r14
+      hd3 += d * v8;
+      hd8 += d * v3;
+      const double p = v3 * v8;
+      W1 += k[286] * p;
+      W5 += k[287] * p;
+      W8 += k[288] * p;
+      W11 += k[289] * p;
+      W14 += k[290] * p;
+      W17 += k[291] * p;
+    }
+    {  // B_3_9
+      const double d = k[293] * r1 + k[294] * r5 + k[295] * r8 + k[296] * r11 + k[297] * r14
         + k[298] * r17;
-    const double p3_9 = 2.0 * v3 * v9;
-    const double d3_10 = k[300] * r1 + k[301] * r5 + k[302] * r8 + k[303] * r11 + k[304] * r14
+      hd3 += d * v9;
+      hd9 += d * v3;
+      const double p = v3 * v9;
+      W1 += k[293] * p;
+      W5 += k[294] * p;
+      W8 += k[295] * p;
+      W11 += k[296] * p;
+      W14 += k[297] * p;
+      W17 += k[298] * p;
+    }
+    {  // B_3_10
+      const double d = k[300] * r1 + k[301] * r5 + k[302] * r8 + k[303] * r11 + k[304] * r14
         + k[305] * r17;
-    const double p3_10 = 2.0 * v3 * v10;
-    const double d3_11 = k[307] * r1 + k[308] * r5 + k[309] * r8 + k[310] * r11 + k[311] * r14
+      hd3 += d * v10;
+      hd10 += d * v3;
+      const double p = v3 * v10;
+      W1 += k[300] * p;
+      W5 += k[301] * p;
+      W8 += k[302] * p;
+      W11 += k[303] * p;
+      W14 += k[304] * p;
+      W17 += k[305] * p;
+    }
+    {  // B_3_11
+      const double d = k[307] * r1 + k[308] * r5 + k[309] * r8 + k[310] * r11 + k[311] * r14
         + k[312] * r17;
-    const double p3_11 = 2.0 * v3 * v11;
-    const double d4_4 = k[314] * r1 + k[315] * r20 + k[316] * r23 + k[317] * r26 + k[318] * r29
+      hd3 += d * v11;
+      hd11 += d * v3;
+      const double p = v3 * v11;
+      W1 += k[307] * p;
+      W5 += k[308] * p;
+      W8 += k[309] * p;
+      W11 += k[310] * p;
+      W14 += k[311] * p;
+      W17 += k[312] * p;
+    }
+    {  // B_4_4
+      const double d = k[314] * r1 + k[315] * r20 + k[316] * r23 + k[317] * r26 + k[318] * r29
         + k[319] * r32;
-    const double p4_4 = v4 * v4;
-    const double d4_5 = k[321] * r1 + k[322] * r20 + k[323] * r23 + k[324] * r26 + k[325] * r29
+      hd4 += d * v4;
+      const double p = 0.5 * v4 * v4;
+      W1 += k[314] * p;
+      W20 += k[315] * p;
+      W23 += k[316] * p;
+      W26 += k[317] * p;
+      W29 += k[318] * p;
+      W32 += k[319] * p;
+    }
+    {  // B_4_5
+      const double d = k[321] * r1 + k[322] * r20 + k[323] * r23 + k[324] * r26 + k[325] * r29
         + k[326] * r32;
-    const double p4_5 = 2.0 * v4 * v5;
-    const double d4_6 = k[328] * r1 + k[329] * r20 + k[330] * r23 + k[331] * r26 + k[332] * r29
+      hd4 += d * v5;
+      hd5 += d * v4;
+      const double p = v4 * v5;
+      W1 += k[321] * p;
+      W20 += k[322] * p;
+      W23 += k[323] * p;
+      W26 += k[324] * p;
+      W29 += k[325] * p;
+      W32 += k[326] * p;
+    }
+    {  // B_4_6
+      const double d = k[328] * r1 + k[329] * r20 + k[330] * r23 + k[331] * r26 + k[332] * r29
         + k[333] * r32;
-    const double p4_6 = 2.0 * v4 * v6;
-    const double d4_7 = k[335] * r1 + k[336] * r5 + k[337] * r8 + k[338] * r11 + k[339] * r14
+      hd4 += d * v6;
+      hd6 += d * v4;
+      const double p = v4 * v6;
+      W1 += k[328] * p;
+      W20 += k[329] * p;
+      W23 += k[330] * p;
+      W26 += k[331] * p;
+      W29 += k[332] * p;
+      W32 += k[333] * p;
+    }
+    {  // B_4_7
+      const double d = k[335] * r1 + k[336] * r5 + k[337] * r8 + k[338] * r11 + k[339] * r14
         + k[340] * r17;
-    const double p4_7 = 2.0 * v4 * v7;
-    const double d4_8 = k[342] * r1 + k[343] * r5 + k[344] * r8 + k[345] * r11 + k[346] * r14
+      hd4 += d * v7;
+      hd7 += d * v4;
+      const double p = v4 * v7;
+      W1 += k[335] * p;
+      W5 += k[336] * p;
+      W8 += k[337] * p;
+      W11 += k[338] * p;
+      W14 += k[339] * p;
+      W17 += k[340] * p;
+    }
+    {  // B_4_8
+      const double d = k[342] * r1 + k[343] * r5 + k[344] * r8 + k[345] * r11 + k[346] * r14
         + k[347] * r17;
-    const double p4_8 = 2.0 * v4 * v8;
-    const double d4_9 = k[349] * r1 + k[350] * r5 + k[351] * r8 + k[352] * r11 + k[353] * r14
+      hd4 += d * v8;
+      hd8 += d * v4;
+      const double p = v4 * v8;
+      W1 += k[342] * p;
+      W5 += k[343] * p;
+      W8 += k[344] * p;
+      W11 += k[345] * p;
+      W14 += k[346] * p;
+      W17 += k[347] * p;
+    }
+    {  // B_4_9
+      const double d = k[349] * r1 + k[350] * r5 + k[351] * r8 + k[352] * r11 + k[353] * r14
         + k[354] * r17;
-    const double p4_9 = 2.0 * v4 * v9;
-    const double d4_10 = k[356] * r1 + k[357] * r5 + k[358] * r8 + k[359] * r11 + k[360] * r14
+      hd4 += d * v9;
+      hd9 += d * v4;
+      const double p = v4 * v9;
+      W1 += k[349] * p;
+      W5 += k[350] * p;
+      W8 += k[351] * p;
+      W11 += k[352] * p;
+      W14 += k[353] * p;
+      W17 += k[354] * p;
+    }
+    {  // B_4_10
+      const double d = k[356] * r1 + k[357] * r5 + k[358] * r8 + k[359] * r11 + k[360] * r14
         + k[361] * r17;
-    const double p4_10 = 2.0 * v4 * v10;
-    const double d4_11 = k[363] * r1 + k[364] * r5 + k[365] * r8 + k[366] * r11 + k[367] * r14
+      hd4 += d * v10;
+      hd10 += d * v4;
+      const double p = v4 * v10;
+      W1 += k[356] * p;
+      W5 += k[357] * p;
+      W8 += k[358] * p;
+      W11 += k[359] * p;
+      W14 += k[360] * p;
+      W17 += k[361] * p;
+    }
+    {  // B_4_11
+      const double d = k[363] * r1 + k[364] * r5 + k[365] * r8 + k[366] * r11 + k[367] * r14
         + k[368] * r17;
-    const double p4_11 = 2.0 * v4 * v11;
-    const double d5_5 = k[370] * r1 + k[371] * r20 + k[372] * r23 + k[373] * r26 + k[374] * r29
+      hd4 += d * v11;
+      hd11 += d * v4;
+      const double p = v4 * v11;
+      W1 += k[363] * p;
+      W5 += k[364] * p;
+      W8 += k[365] * p;
+      W11 += k[366] * p;
+      W14 += k[367] * p;
+      W17 += k[368] * p;
+    }
+    {  // B_5_5
+      const double d = k[370] * r1 + k[371] * r20 + k[372] * r23 + k[373] * r26 + k[374] * r29
         + k[375] * r32;
-    const double p5_5 = v5 * v5;
-    const double d5_6 = k[377] * r1 + k[378] * r20 + k[379] * r23 + k[380] * r26 + k[381] * r29
+      hd5 += d * v5;
+      const double p = 0.5 * v5 * v5;
+      W1 += k[370] * p;
+      W20 += k[371] * p;
+      W23 += k[372] * p;
+      W26 += k[373] * p;
+      W29 += k[374] * p;
+      W32 += k[375] * p;
+    }
+    {  // B_5_6
+      const double d = k[377] * r1 + k[378] * r20 + k[379] * r23 + k[380] * r26 + k[381] * r29
         + k[382] * r32;
-    const double p5_6 = 2.0 * v5 * v6;
-    const double d5_7 = k[384] * r1 + k[385] * r5 + k[386] * r8 + k[387] * r11 + k[388] * r14
+      hd5 += d * v6;
+      hd6 += d * v5;
+      const double p = v5 * v6;
+      W1 += k[377] * p;
+      W20 += k[378] * p;
+      W23 += k[379] * p;
+      W26 += k[380] * p;
+      W29 += k[381] * p;
+      W32 += k[382] * p;
+    }
+    {  // B_5_7
+      const double d = k[384] * r1 + k[385] * r5 + k[386] * r8 + k[387] * r11 + k[388] * r14
         + k[389] * r17;
-    const double p5_7 = 2.0 * v5 * v7;
-    const double d5_8 = k[391] * r1 + k[392] * r5 + k[393] * r8 + k[394] * r11 + k[395] * r14
+      hd5 += d * v7;
+      hd7 += d * v5;
+      const double p = v5 * v7;
+      W1 += k[384] * p;
+      W5 += k[385] * p;
+      W8 += k[386] * p;
+      W11 += k[387] * p;
+      W14 += k[388] * p;
+      W17 += k[389] * p;
+    }
+    {  // B_5_8
+      const double d = k[391] * r1 + k[392] * r5 + k[393] * r8 + k[394] * r11 + k[395] * r14
         + k[396] * r17;
-    const double p5_8 = 2.0 * v5 * v8;
-    const double d5_9 = k[398] * r1 + k[399] * r5 + k[400] * r8 + k[401] * r11 + k[402] * r14
+      hd5 += d * v8;
+      hd8 += d * v5;
+      const double p = v5 * v8;
+      W1 += k[391] * p;
+      W5 += k[392] * p;
+      W8 += k[393] * p;
+      W11 += k[394] * p;
+      W14 += k[395] * p;
+      W17 += k[396] * p;
+    }
+    {  // B_5_9
+      const double d = k[398] * r1 + k[399] * r5 + k[400] * r8 + k[401] * r11 + k[402] * r14
         + k[403] * r17;
-    const double p5_9 = 2.0 * v5 * v9;
-    const double d5_10 = k[405] * r1 + k[406] * r5 + k[407] * r8 + k[408] * r11 + k[409] * r14
+      hd5 += d * v9;
+      hd9 += d * v5;
+      const double p = v5 * v9;
+      W1 += k[398] * p;
+      W5 += k[399] * p;
+      W8 += k[400] * p;
+      W11 += k[401] * p;
+      W14 += k[402] * p;
+      W17 += k[403] * p;
+    }
+    {  // B_5_10
+      const double d = k[405] * r1 + k[406] * r5 + k[407] * r8 + k[408] * r11 + k[409] * r14
         + k[410] * r17;
-    const double p5_10 = 2.0 * v5 * v10;
-    const double d5_11 = k[412] * r1 + k[413] * r5 + k[414] * r8 + k[415] * r11 + k[416] * r14
+      hd5 += d * v10;
+      hd10 += d * v5;
+      const double p = v5 * v10;
+      W1 += k[405] * p;
+      W5 += k[406] * p;
+      W8 += k[407] * p;
+      W11 += k[408] * p;
+      W14 += k[409] * p;
+      W17 += k[410] * p;
+    }
+    {  // B_5_11
+      const double d = k[412] * r1 + k[413] * r5 + k[414] * r8 + k[415] * r11 + k[416] * r14
         + k[417] * r17;
-    const double p5_11 = 2.0 * v5 * v11;
-    const double d6_6 = k[419] * r1 + k[420] * r20 + k[421] * r23 + k[422] * r26 + k[423] * r29
+      hd5 += d * v11;
+      hd11 += d * v5;
+      const double p = v5 * v11;
+      W1 += k[412] * p;
+      W5 += k[413] * p;
+      W8 += k[414] * p;
+      W11 += k[415] * p;
+      W14 += k[416] * p;
+      W17 += k[417] * p;
+    }
+    {  // B_6_6
+      const double d = k[419] * r1 + k[420] * r20 + k[421] * r23 + k[422] * r26 + k[423] * r29
         + k[424] * r32;
-    const double p6_6 = v6 * v6;
-    const double d6_7 = k[426] * r1 + k[427] * r5 + k[428] * r8 + k[429] * r11 + k[430] * r14
+      hd6 += d * v6;
+      const double p = 0.5 * v6 * v6;
+      W1 += k[419] * p;
+      W20 += k[420] * p;
+      W23 += k[421] * p;
+      W26 += k[422] * p;
+      W29 += k[423] * p;
+      W32 += k[424] * p;
+    }
+    {  // B_6_7
+      const double d = k[426] * r1 + k[427] * r5 + k[428] * r8 + k[429] * r11 + k[430] * r14
         + k[431] * r17;
-    const double p6_7 = 2.0 * v6 * v7;
-    const double d6_8 = k[433] * r1 + k[434] * r5 + k[435] * r8 + k[436] * r11 + k[437] * r14
+      hd6 += d * v7;
+      hd7 += d * v6;
+      const double p = v6 * v7;
+      W1 += k[426] * p;
+      W5 += k[427] * p;
+      W8 += k[428] * p;
+      W11 += k[429] * p;
+      W14 += k[430] * p;
+      W17 += k[431] * p;
+    }
+    {  // B_6_8
+      const double d = k[433] * r1 + k[434] * r5 + k[435] * r8 + k[436] * r11 + k[437] * r14
         + k[438] * r17;
-    const double p6_8 = 2.0 * v6 * v8;
-    const double d6_9 = k[440] * r1 + k[441] * r5 + k[442] * r8 + k[443] * r11 + k[444] * r14
+      hd6 += d * v8;
+      hd8 += d * v6;
+      const double p = v6 * v8;
+      W1 += k[433] * p;
+      W5 += k[434] * p;
+      W8 += k[435] * p;
+      W11 += k[436] * p;
+      W14 += k[437] * p;
+      W17 += k[438] * p;
+    }
+    {  // B_6_9
+      const double d = k[440] * r1 + k[441] * r5 + k[442] * r8 + k[443] * r11 + k[444] * r14
         + k[445] * r17;
-    const double p6_9 = 2.0 * v6 * v9;
-    const double d6_10 = k[447] * r1 + k[448] * r5 + k[449] * r8 + k[450] * r11 + k[451] * r14
+      hd6 += d * v9;
+      hd9 += d * v6;
+      const double p = v6 * v9;
+      W1 += k[440] * p;
+      W5 += k[441] * p;
+      W8 += k[442] * p;
+      W11 += k[443] * p;
+      W14 += k[444] * p;
+      W17 += k[445] * p;
+    }
+    {  // B_6_10
+      const double d = k[447] * r1 + k[448] * r5 + k[449] * r8 + k[450] * r11 + k[451] * r14
         + k[452] * r17;
-    const double p6_10 = 2.0 * v6 * v10;
-    const double d6_11 = k[454] * r1 + k[455] * r5 + k[456] * r8 + k[457] * r11 + k[458] * r14
+      hd6 += d * v10;
+      hd10 += d * v6;
+      const double p = v6 * v10;
+      W1 += k[447] * p;
+      W5 += k[448] * p;
+      W8 += k[449] * p;
+      W11 += k[450] * p;
+      W14 += k[451] * p;
+      W17 += k[452] * p;
+    }
+    {  // B_6_11
+      const double d = k[454] * r1 + k[455] * r5 + k[456] * r8 + k[457] * r11 + k[458] * r14
         + k[459] * r17;
-    const double p6_11 = 2.0 * v6 * v11;
-    const double W1 = k[1] * p0_0 + k[13] * p0_1 + k[25] * p0_2 + k[36] * p0_3 + k[47] * p0_4
-        + k[58] * p0_5 + k[69] * p0_6 + k[80] * p0_7 + k[87] * p0_8 + k[94] * p0_9
-        + k[101] * p0_10 + k[108] * p0_11 + k[116] * p1_2 + k[128] * p1_3 + k[140] * p1_4
-        + k[152] * p1_5 + k[164] * p1_6 + k[181] * p2_2 + k[188] * p2_3 + k[195] * p2_4
-        + k[202] * p2_5 + k[209] * p2_6 + k[216] * p2_7 + k[223] * p2_8 + k[230] * p2_9
-        + k[237] * p2_10 + k[244] * p2_11 + k[251] * p3_3 + k[258] * p3_4 + k[265] * p3_5
-        + k[272] * p3_6 + k[279] * p3_7 + k[286] * p3_8 + k[293] * p3_9 + k[300] * p3_10
-        + k[307] * p3_11 + k[314] * p4_4 + k[321] * p4_5 + k[328] * p4_6 + k[335] * p4_7
-        + k[342] * p4_8 + k[349] * p4_9 + k[356] * p4_10 + k[363] * p4_11 + k[370] * p5_5
-        + k[377] * p5_6 + k[384] * p5_7 + k[391] * p5_8 + k[398] * p5_9 + k[405] * p5_10
-        + k[412] * p5_11 + k[419] * p6_6 + k[426] * p6_7 + k[433] * p6_8 + k[440] * p6_9
-        + k[447] * p6_10 + k[454] * p6_11;
-    const double W5 = k[2] * p0_0 + k[14] * p0_1 + k[37] * p0_3 + k[48] * p0_4 + k[59] * p0_5
-        + k[70] * p0_6 + k[81] * p0_7 + k[88] * p0_8 + k[95] * p0_9 + k[102] * p0_10
-        + k[109] * p0_11 + k[117] * p1_2 + k[129] * p1_3 + k[141] * p1_4 + k[153] * p1_5
-        + k[165] * p1_6 + k[217] * p2_7 + k[224] * p2_8 + k[231] * p2_9 + k[238] * p2_10
-        + k[245] * p2_11 + k[280] * p3_7 + k[287] * p3_8 + k[294] * p3_9 + k[301] * p3_10
-        + k[308] * p3_11 + k[336] * p4_7 + k[343] * p4_8 + k[350] * p4_9 + k[357] * p4_10
-        + k[364] * p4_11 + k[385] * p5_7 + k[392] * p5_8 + k[399] * p5_9 + k[406] * p5_10
-        + k[413] * p5_11 + k[427] * p6_7 + k[434] * p6_8 + k[441] * p6_9 + k[448] * p6_10
-        + k[455] * p6_11;
-    const double W8 = k[3] * p0_0 + k[15] * p0_1 + k[26] * p0_2 + k[49] * p0_4 + k[60] * p0_5
-        + k[71] * p0_6 + k[82] * p0_7 + k[89] * p0_8 + k[96] * p0_9 + k[103] * p0_10
-        + k[110] * p0_11 + k[118] * p1_2 + k[130] * p1_3 + k[142] * p1_4 + k[154] * p1_5
-        + k[166] * p1_6 + k[218] * p2_7 + k[225] * p2_8 + k[232] * p2_9 + k[239] * p2_10
-        + k[246] * p2_11 + k[281] * p3_7 + k[288] * p3_8 + k[295] * p3_9 + k[302] * p3_10
-        + k[309] * p3_11 + k[337] * p4_7 + k[344] * p4_8 + k[351] * p4_9 + k[358] * p4_10
-        + k[365] * p4_11 + k[386] * p5_7 + k[393] * p5_8 + k[400] * p5_9 + k[407] * p5_10
-        + k[414] * p5_11 + k[428] * p6_7 + k[435] * p6_8 + k[442] * p6_9 + k[449] * p6_10
-        + k[456] * p6_11;
-    const double W11 = k[4] * p0_0 + k[16] * p0_1 + k[27] * p0_2 + k[38] * p0_3 + k[61] * p0_5
-        + k[72] * p0_6 + k[83] * p0_7 + k[90] * p0_8 + k[97] * p0_9 + k[104] * p0_10
-        + k[111] * p0_11 + k[119] * p1_2 + k[131] * p1_3 + k[143] * p1_4 + k[155] * p1_5
-        + k[167] * p1_6 + k[219] * p2_7 + k[226] * p2_8 + k[233] * p2_9 + k[240] * p2_10
-        + k[247] * p2_11 + k[282] * p3_7 + k[289] * p3_8 + k[296] * p3_9 + k[303] * p3_10
-        + k[310] * p3_11 + k[338] * p4_7 + k[345] * p4_8 + k[352] * p4_9 + k[359] * p4_10
-        + k[366] * p4_11 + k[387] * p5_7 + k[394] * p5_8 + k[401] * p5_9 + k[408] * p5_10
-        + k[415] * p5_11 + k[429] * p6_7 + k[436] * p6_8 + k[443] * p6_9 + k[450] * p6_10
-        + k[457] * p6_11;
-    const double W14 = k[5] * p0_0 + k[17] * p0_1 + k[28] * p0_2 + k[39] * p0_3 + k[50] * p0_4
-        + k[73] * p0_6 + k[84] * p0_7 + k[91] * p0_8 + k[98] * p0_9 + k[105] * p0_10
-        + k[112] * p0_11 + k[120] * p1_2 + k[132] * p1_3 + k[144] * p1_4 + k[156] * p1_5
-        + k[168] * p1_6 + k[220] * p2_7 + k[227] * p2_8 + k[234] * p2_9 + k[241] * p2_10
-        + k[248] * p2_11 + k[283] * p3_7 + k[290] * p3_8 + k[297] * p3_9 + k[304] * p3_10
-        + k[311] * p3_11 + k[339] * p4_7 + k[346] * p4_8 + k[353] * p4_9 + k[360] * p4_10
-        + k[367] * p4_11 + k[388] * p5_7 + k[395] * p5_8 + k[402] * p5_9 + k[409] * p5_10
-        + k[416] * p5_11 + k[430] * p6_7 + k[437] * p6_8 + k[444] * p6_9 + k[451] * p6_10
-        + k[458] * p6_11;
-    const double W17 = k[6] * p0_0 + k[18] * p0_1 + k[29] * p0_2 + k[40] * p0_3 + k[51] * p0_4
-        + k[62] * p0_5 + k[85] * p0_7 + k[92] * p0_8 + k[99] * p0_9 + k[106] * p0_10
-        + k[113] * p0_11 + k[121] * p1_2 + k[133] * p1_3 + k[145] * p1_4 + k[157] * p1_5
-        + k[169] * p1_6 + k[221] * p2_7 + k[228] * p2_8 + k[235] * p2_9 + k[242] * p2_10
-        + k[249] * p2_11 + k[284] * p3_7 + k[291] * p3_8 + k[298] * p3_9 + k[305] * p3_10
-        + k[312] * p3_11 + k[340] * p4_7 + k[347] * p4_8 + k[354] * p4_9 + k[361] * p4_10
-        + k[368] * p4_11 + k[389] * p5_7 + k[396] * p5_8 + k[403] * p5_9 + k[410] * p5_10
-        + k[417] * p5_11 + k[431] * p6_7 + k[438] * p6_8 + k[445] * p6_9 + k[452] * p6_10
-        + k[459] * p6_11;
-    const double W20 = k[7] * p0_0 + k[19] * p0_1 + k[30] * p0_2 + k[41] * p0_3 + k[52] * p0_4
-        + k[63] * p0_5 + k[74] * p0_6 + k[122] * p1_2 + k[134] * p1_3 + k[146] * p1_4
-        + k[158] * p1_5 + k[170] * p1_6 + k[182] * p2_2 + k[189] * p2_3 + k[196] * p2_4
-        + k[203] * p2_5 + k[210] * p2_6 + k[252] * p3_3 + k[259] * p3_4 + k[266] * p3_5
-        + k[273] * p3_6 + k[315] * p4_4 + k[322] * p4_5 + k[329] * p4_6 + k[371] * p5_5
-        + k[378] * p5_6 + k[420] * p6_6;
-    const double W23 = k[8] * p0_0 + k[20] * p0_1 + k[31] * p0_2 + k[42] * p0_3 + k[53] * p0_4
-        + k[64] * p0_5 + k[75] * p0_6 + k[123] * p1_2 + k[135] * p1_3 + k[147] * p1_4
-        + k[159] * p1_5 + k[171] * p1_6 + k[183] * p2_2 + k[190] * p2_3 + k[197] * p2_4
-        + k[204] * p2_5 + k[211] * p2_6 + k[253] * p3_3 + k[260] * p3_4 + k[267] * p3_5
-        + k[274] * p3_6 + k[316] * p4_4 + k[323] * p4_5 + k[330] * p4_6 + k[372] * p5_5
-        + k[379] * p5_6 + k[421] * p6_6;
-    const double W26 = k[9] * p0_0 + k[21] * p0_1 + k[32] * p0_2 + k[43] * p0_3 + k[54] * p0_4
-        + k[65] * p0_5 + k[76] * p0_6 + k[124] * p1_2 + k[136] * p1_3 + k[148] * p1_4
-        + k[160] * p1_5 + k[172] * p1_6 + k[184] * p2_2 + k[191] * p2_3 + k[198] * p2_4
-        + k[205] * p2_5 + k[212] * p2_6 + k[254] * p3_3 + k[261] * p3_4 + k[268] * p3_5
-        + k[275] * p3_6 + k[317] * p4_4 + k[324] * p4_5 + k[331] * p4_6 + k[373] * p5_5
-        + k[380] * p5_6 + k[422] * p6_6;
-    const double W29 = k[10] * p0_0 + k[22] * p0_1 + k[33] * p0_2 + k[44] * p0_3 + k[55] * p0_4
-        + k[66] * p0_5 + k[77] * p0_6 + k[125] * p1_2 + k[137] * p1_3 + k[149] * p1_4
-        + k[161] * p1_5 + k[173] * p1_6 + k[185] * p2_2 + k[192] * p2_3 + k[199] * p2_4
-        + k[206] * p2_5 + k[213] * p2_6 + k[255] * p3_3 + k[262] * p3_4 + k[269] * p3_5
-        + k[276] * p3_6 + k[318] * p4_4 + k[325] * p4_5 + k[332] * p4_6 + k[374] * p5_5
-        + k[381] * p5_6 + k[423] * p6_6;
-    const double W32 = k[11] * p0_0 + k[23] * p0_1 + k[34] * p0_2 + k[45] * p0_3 + k[56] * p0_4
-        + k[67] * p0_5 + k[78] * p0_6 + k[126] * p1_2 + k[138] * p1_3 + k[150] * p1_4
-        + k[162] * p1_5 + k[174] * p1_6 + k[186] * p2_2 + k[193] * p2_3 + k[200] * p2_4
-        + k[207] * p2_5 + k[214] * p2_6 + k[256] * p3_3 + k[263] * p3_4 + k[270] * p3_5
-        + k[277] * p3_6 + k[319] * p4_4 + k[326] * p4_5 + k[333] * p4_6 + k[375] * p5_5
-        + k[382] * p5_6 + k[424] * p6_6;
+      hd6 += d * v11;
+      hd11 += d * v6;
+      const double p = v6 * v11;
+      W1 += k[454] * p;
+      W5 += k[455] * p;
+      W8 += k[456] * p;
+      W11 += k[457] * p;
+      W14 += k[458] * p;
+      W17 += k[459] * p;
+    }
     const double G0 = c0 * (W5 * q2 + W8 * q3 + W11 * q4 + W14 * q5 + W17 * q6 + W20 * q7 + W23 * q8
         + W26 * q9 + W29 * q10 + W32 * q11) - s0 * (W1);
-    h(0) = d0_0 * v0 + d0_1 * v1 + d0_2 * v2 + d0_3 * v3 + d0_4 * v4 + d0_5 * v5 + d0_6 * v6
-        + d0_7 * v7 + d0_8 * v8 + d0_9 * v9 + d0_10 * v10 + d0_11 * v11;
-    h(1) = d0_1 * v0 + d1_2 * v2 + d1_3 * v3 + d1_4 * v4 + d1_5 * v5 + d1_6 * v6 - 0.5 * (G0);
-    h(2) = d0_2 * v0 + d1_2 * v1 + d2_2 * v2 + d2_3 * v3 + d2_4 * v4 + d2_5 * v5 + d2_6 * v6
-        + d2_7 * v7 + d2_8 * v8 + d2_9 * v9 + d2_10 * v10 + d2_11 * v11 - 0.5 * (W5 * s0);
-    h(3) = d0_3 * v0 + d1_3 * v1 + d2_3 * v2 + d3_3 * v3 + d3_4 * v4 + d3_5 * v5 + d3_6 * v6
-        + d3_7 * v7 + d3_8 * v8 + d3_9 * v9 + d3_10 * v10 + d3_11 * v11 - 0.5 * (W8 * s0);
-    h(4) = d0_4 * v0 + d1_4 * v1 + d2_4 * v2 + d3_4 * v3 + d4_4 * v4 + d4_5 * v5 + d4_6 * v6
-        + d4_7 * v7 + d4_8 * v8 + d4_9 * v9 + d4_10 * v10 + d4_11 * v11 - 0.5 * (W11 * s0);
-    h(5) = d0_5 * v0 + d1_5 * v1 + d2_5 * v2 + d3_5 * v3 + d4_5 * v4 + d5_5 * v5 + d5_6 * v6
-        + d5_7 * v7 + d5_8 * v8 + d5_9 * v9 + d5_10 * v10 + d5_11 * v11 - 0.5 * (W14 * s0);
-    h(6) = d0_6 * v0 + d1_6 * v1 + d2_6 * v2 + d3_6 * v3 + d4_6 * v4 + d5_6 * v5 + d6_6 * v6
-        + d6_7 * v7 + d6_8 * v8 + d6_9 * v9 + d6_10 * v10 + d6_11 * v11 - 0.5 * (W17 * s0);
-    h(7) = d0_7 * v0 + d2_7 * v2 + d3_7 * v3 + d4_7 * v4 + d5_7 * v5 + d6_7 * v6 - 0.5 * (W20 * s0);
-    h(8) = d0_8 * v0 + d2_8 * v2 + d3_8 * v3 + d4_8 * v4 + d5_8 * v5 + d6_8 * v6 - 0.5 * (W23 * s0);
-    h(9) = d0_9 * v0 + d2_9 * v2 + d3_9 * v3 + d4_9 * v4 + d5_9 * v5 + d6_9 * v6 - 0.5 * (W26 * s0);
-    h(10) = d0_10 * v0 + d2_10 * v2 + d3_10 * v3 + d4_10 * v4 + d5_10 * v5 + d6_10 * v6 - 0.5 * (W29 * s0);
-    h(11) = d0_11 * v0 + d2_11 * v2 + d3_11 * v3 + d4_11 * v4 + d5_11 * v5 + d6_11 * v6 - 0.5 * (W32 * s0);
+    h(0) = hd0;
+    h(1) = hd1 - (G0);
+    h(2) = hd2 - (W5 * s0);
+    h(3) = hd3 - (W8 * s0);
+    h(4) = hd4 - (W11 * s0);
+    h(5) = hd5 - (W14 * s0);
+    h(6) = hd6 - (W17 * s0);
+    h(7) = hd7 - (W20 * s0);
+    h(8) = hd8 - (W23 * s0);
+    h(9) = hd9 - (W26 * s0);
+    h(10) = hd10 - (W29 * s0);
+    h(11) = hd11 - (W32 * s0);
   }
 };
 
@@ -1653,39 +2948,44 @@ struct GeneratedKernel<ArmSizes<3, 1, 1, 1>> {
     const double q3 = q(3);
     const double q4 = q(4);
     const double q5 = q(5);
-    B(0, 0) = k[0] + k[1] * c0 + k[2] * s0 * q3 + k[3] * s0 * q4 + k[4] * c1 + k[5] * s1 * q3
-        + k[6] * s1 * q4 + k[7] * s1 * q5 + k[8] * c2 + k[9] * s2 * q4 + k[10] * s2 * q5;
-    B(0, 1) = B(1, 0) = k[11] + k[12] * c0 + k[13] * s0 * q3 + k[14] * s0 * q4 + k[15] * c1
-        + k[16] * s1 * q3 + k[17] * s1 * q4 + k[18] * s1 * q5 + k[19] * c2 + k[20] * s2 * q4
-        + k[21] * s2 * q5;
-    B(0, 2) = B(2, 0) = k[22] + k[23] * c1 + k[24] * s1 * q3 + k[25] * s1 * q4 + k[26] * s1 * q5
-        + k[27] * c2 + k[28] * s2 * q4 + k[29] * s2 * q5;
-    B(0, 3) = B(3, 0) = k[30] + k[31] * c0 + k[32] * s0 * q4 + k[33] * c1 + k[34] * s1 * q4
-        + k[35] * s1 * q5 + k[36] * c2 + k[37] * s2 * q4 + k[38] * s2 * q5;
-    B(0, 4) = B(4, 0) = k[39] + k[40] * c0 + k[41] * s0 * q3 + k[42] * c1 + k[43] * s1 * q3
-        + k[44] * s1 * q5 + k[45] * c2 + k[46] * s2 * q5;
-    B(0, 5) = B(5, 0) = k[47] + k[48] * c1 + k[49] * s1 * q3 + k[50] * s1 * q4 + k[51] * c2
-        + k[52] * s2 * q4;
-    B(1, 1) = k[53] + k[54] * c2 + k[55] * s2 * q4 + k[56] * s2 * q5;
-    B(1, 2) = B(2, 1) = k[57] + k[58] * c2 + k[59] * s2 * q4 + k[60] * s2 * q5;
-    B(1, 3) = B(3, 1) = k[61] + k[62] * c0 + k[63] * s0 * q3 + k[64] * s0 * q4 + k[65] * c1
-        + k[66] * s1 * q3 + k[67] * s1 * q4 + k[68] * s1 * q5 + k[69] * c2 + k[70] * s2 * q4
-        + k[71] * s2 * q5;
-    B(1, 4) = B(4, 1) = k[72] + k[73] * c2 + k[74] * s2 * q5;
-    B(1, 5) = B(5, 1) = k[75] + k[76] * c2 + k[77] * s2 * q4;
+    const double b9 = s0 * q3;
+    const double b16 = s0 * q4;
+    const double b11 = s1 * q3;
+    const double b18 = s1 * q4;
+    const double b25 = s1 * q5;
+    const double b20 = s2 * q4;
+    const double b27 = s2 * q5;
+    const double b13 = s2 * q3;
+    B(0, 0) = k[0] + k[1] * c0 + k[2] * b9 + k[3] * b16 + k[4] * c1 + k[5] * b11 + k[6] * b18
+        + k[7] * b25 + k[8] * c2 + k[9] * b20 + k[10] * b27;
+    B(0, 1) = B(1, 0) = k[11] + k[12] * c0 + k[13] * b9 + k[14] * b16 + k[15] * c1 + k[16] * b11
+        + k[17] * b18 + k[18] * b25 + k[19] * c2 + k[20] * b20 + k[21] * b27;
+    B(0, 2) = B(2, 0) = k[22] + k[23] * c1 + k[24] * b11 + k[25] * b18 + k[26] * b25 + k[27] * c2
+        + k[28] * b20 + k[29] * b27;
+    B(0, 3) = B(3, 0) = k[30] + k[31] * c0 + k[32] * b16 + k[33] * c1 + k[34] * b18 + k[35] * b25
+        + k[36] * c2 + k[37] * b20 + k[38] * b27;
+    B(0, 4) = B(4, 0) = k[39] + k[40] * c0 + k[41] * b9 + k[42] * c1 + k[43] * b11 + k[44] * b25
+        + k[45] * c2 + k[46] * b27;
+    B(0, 5) = B(5, 0) = k[47] + k[48] * c1 + k[49] * b11 + k[50] * b18 + k[51] * c2 + k[52] * b20;
+    B(1, 1) = k[53] + k[54] * c2 + k[55] * b20 + k[56] * b27;
+    B(1, 2) = B(2, 1) = k[57] + k[58] * c2 + k[59] * b20 + k[60] * b27;
+    B(1, 3) = B(3, 1) = k[61] + k[62] * c0 + k[63] * b9 + k[64] * b16 + k[65] * c1 + k[66] * b11
+        + k[67] * b18 + k[68] * b25 + k[69] * c2 + k[70] * b20 + k[71] * b27;
+    B(1, 4) = B(4, 1) = k[72] + k[73] * c2 + k[74] * b27;
+    B(1, 5) = B(5, 1) = k[75] + k[76] * c2 + k[77] * b20;
     B(2, 2) = k[78];
-    B(2, 3) = B(3, 2) = k[79] + k[80] * c1 + k[81] * s1 * q3 + k[82] * s1 * q4 + k[83] * s1 * q5
-        + k[84] * c2 + k[85] * s2 * q3 + k[86] * s2 * q4 + k[87] * s2 * q5;
-    B(2, 4) = B(4, 2) = k[88] + k[89] * c2 + k[90] * s2 * q4 + k[91] * s2 * q5;
+    B(2, 3) = B(3, 2) = k[79] + k[80] * c1 + k[81] * b11 + k[82] * b18 + k[83] * b25 + k[84] * c2
+        + k[85] * b13 + k[86] * b20 + k[87] * b27;
+    B(2, 4) = B(4, 2) = k[88] + k[89] * c2 + k[90] * b20 + k[91] * b27;
     B(2, 5) = B(5, 2) = k[92];
-    B(3, 3) = k[93] + k[94] * c0 + k[95] * s0 * q4 + k[96] * c1 + k[97] * s1 * q4
-        + k[98] * s1 * q5 + k[99] * c2 + k[100] * s2 * q4 + k[101] * s2 * q5;
-    B(3, 4) = B(4, 3) = k[102] + k[103] * c0 + k[104] * s0 * q3 + k[105] * c1 + k[106] * s1 * q3
-        + k[107] * s1 * q5 + k[108] * c2 + k[109] * s2 * q3 + k[110] * s2 * q5;
-    B(3, 5) = B(5, 3) = k[111] + k[112] * c1 + k[113] * s1 * q3 + k[114] * s1 * q4 + k[115] * c2
-        + k[116] * s2 * q3 + k[117] * s2 * q4;
-    B(4, 4) = k[118] + k[119] * c2 + k[120] * s2 * q5;
-    B(4, 5) = B(5, 4) = k[121] + k[122] * c2 + k[123] * s2 * q4;
+    B(3, 3) = k[93] + k[94] * c0 + k[95] * b16 + k[96] * c1 + k[97] * b18 + k[98] * b25
+        + k[99] * c2 + k[100] * b20 + k[101] * b27;
+    B(3, 4) = B(4, 3) = k[102] + k[103] * c0 + k[104] * b9 + k[105] * c1 + k[106] * b11
+        + k[107] * b25 + k[108] * c2 + k[109] * b13 + k[110] * b27;
+    B(3, 5) = B(5, 3) = k[111] + k[112] * c1 + k[113] * b11 + k[114] * b18 + k[115] * c2
+        + k[116] * b13 + k[117] * b20;
+    B(4, 4) = k[118] + k[119] * c2 + k[120] * b27;
+    B(4, 5) = B(5, 4) = k[121] + k[122] * c2 + k[123] * b20;
     B(5, 5) = k[124];
   }
 
@@ -1721,85 +3021,250 @@ struct GeneratedKernel<ArmSizes<3, 1, 1, 1>> {
     const double r20 = (c2 * w2 * q4 + s2 * v4);
     const double r25 = (c1 * w1 * q5 + s1 * v5);
     const double r27 = (c2 * w2 * q5 + s2 * v5);
-    const double d0_0 = k[1] * r1 + k[2] * r9 + k[3] * r16 + k[4] * r3 + k[5] * r11 + k[6] * r18
+    double hd0 = 0.0;
+    double hd1 = 0.0;
+    double hd2 = 0.0;
+    double hd3 = 0.0;
+    double hd4 = 0.0;
+    double hd5 = 0.0;
+    double W1 = 0.0;
+    double W3 = 0.0;
+    double W5 = 0.0;
+    double W9 = 0.0;
+    double W11 = 0.0;
+    double W13 = 0.0;
+    double W16 = 0.0;
+    double W18 = 0.0;
+    double W20 = 0.0;
+    double W25 = 0.0;
+    double W27 = 0.0;
+    {  // B_0_0
+      const double d = k[1] * r1 + k[2] * r9 + k[3] * r16 + k[4] * r3 + k[5] * r11 + k[6] * r18
         + k[7] * r25 + k[8] * r5 + k[9] * r20 + k[10] * r27;
-    const double p0_0 = v0 * v0;
-    const double d0_1 = k[12] * r1 + k[13] * r9 + k[14] * r16 + k[15] * r3 + k[16] * r11
+      hd0 += d * v0;
+      const double p = 0.5 * v0 * v0;
+      W1 += k[1] * p;
+      W9 += k[2] * p;
+      W16 += k[3] * p;
+      W3 += k[4] * p;
+      W11 += k[5] * p;
+      W18 += k[6] * p;
+      W25 += k[7] * p;
+      W5 += k[8] * p;
+      W20 += k[9] * p;
+      W27 += k[10] * p;
+    }
+    {  // B_0_1
+      const double d = k[12] * r1 + k[13] * r9 + k[14] * r16 + k[15] * r3 + k[16] * r11
         + k[17] * r18 + k[18] * r25 + k[19] * r5 + k[20] * r20 + k[21] * r27;
-    const double p0_1 = 2.0 * v0 * v1;
-    const double d0_2 = k[23] * r3 + k[24] * r11 + k[25] * r18 + k[26] * r25 + k[27] * r5
+      hd0 += d * v1;
+      hd1 += d * v0;
+      const double p = v0 * v1;
+      W1 += k[12] * p;
+      W9 += k[13] * p;
+      W16 += k[14] * p;
+      W3 += k[15] * p;
+      W11 += k[16] * p;
+      W18 += k[17] * p;
+      W25 += k[18] * p;
+      W5 += k[19] * p;
+      W20 += k[20] * p;
+      W27 += k[21] * p;
+    }
+    {  // B_0_2
+      const double d = k[23] * r3 + k[24] * r11 + k[25] * r18 + k[26] * r25 + k[27] * r5
         + k[28] * r20 + k[29] * r27;
-    const double p0_2 = 2.0 * v0 * v2;
-    const double d0_3 = k[31] * r1 + k[32] * r16 + k[33] * r3 + k[34] * r18 + k[35] * r25
+      hd0 += d * v2;
+      hd2 += d * v0;
+      const double p = v0 * v2;
+      W3 += k[23] * p;
+      W11 += k[24] * p;
+      W18 += k[25] * p;
+      W25 += k[26] * p;
+      W5 += k[27] * p;
+      W20 += k[28] * p;
+      W27 += k[29] * p;
+    }
+    {  // B_0_3
+      const double d = k[31] * r1 + k[32] * r16 + k[33] * r3 + k[34] * r18 + k[35] * r25
         + k[36] * r5 + k[37] * r20 + k[38] * r27;
-    const double p0_3 = 2.0 * v0 * v3;
-    const double d0_4 = k[40] * r1 + k[41] * r9 + k[42] * r3 + k[43] * r11 + k[44] * r25
+      hd0 += d * v3;
+      hd3 += d * v0;
+      const double p = v0 * v3;
+      W1 += k[31] * p;
+      W16 += k[32] * p;
+      W3 += k[33] * p;
+      W18 += k[34] * p;
+      W25 += k[35] * p;
+      W5 += k[36] * p;
+      W20 += k[37] * p;
+      W27 += k[38] * p;
+    }
+    {  // B_0_4
+      const double d = k[40] * r1 + k[41] * r9 + k[42] * r3 + k[43] * r11 + k[44] * r25
         + k[45] * r5 + k[46] * r27;
-    const double p0_4 = 2.0 * v0 * v4;
-    const double d0_5 = k[48] * r3 + k[49] * r11 + k[50] * r18 + k[51] * r5 + k[52] * r20;
-    const double p0_5 = 2.0 * v0 * v5;
-    const double d1_1 = k[54] * r5 + k[55] * r20 + k[56] * r27;
-    const double p1_1 = v1 * v1;
-    const double d1_2 = k[58] * r5 + k[59] * r20 + k[60] * r27;
-    const double p1_2 = 2.0 * v1 * v2;
-    const double d1_3 = k[62] * r1 + k[63] * r9 + k[64] * r16 + k[65] * r3 + k[66] * r11
+      hd0 += d * v4;
+      hd4 += d * v0;
+      const double p = v0 * v4;
+      W1 += k[40] * p;
+      W9 += k[41] * p;
+      W3 += k[42] * p;
+      W11 += k[43] * p;
+      W25 += k[44] * p;
+      W5 += k[45] * p;
+      W27 += k[46] * p;
+    }
+    {  // B_0_5
+      const double d = k[48] * r3 + k[49] * r11 + k[50] * r18 + k[51] * r5 + k[52] * r20;
+      hd0 += d * v5;
+      hd5 += d * v0;
+      const double p = v0 * v5;
+      W3 += k[48] * p;
+      W11 += k[49] * p;
+      W18 += k[50] * p;
+      W5 += k[51] * p;
+      W20 += k[52] * p;
+    }
+    {  // B_1_1
+      const double d = k[54] * r5 + k[55] * r20 + k[56] * r27;
+      hd1 += d * v1;
+      const double p = 0.5 * v1 * v1;
+      W5 += k[54] * p;
+      W20 += k[55] * p;
+      W27 += k[56] * p;
+    }
+    {  // B_1_2
+      const double d = k[58] * r5 + k[59] * r20 + k[60] * r27;
+      hd1 += d * v2;
+      hd2 += d * v1;
+      const double p = v1 * v2;
+      W5 += k[58] * p;
+      W20 += k[59] * p;
+      W27 += k[60] * p;
+    }
+    {  // B_1_3
+      const double d = k[62] * r1 + k[63] * r9 + k[64] * r16 + k[65] * r3 + k[66] * r11
         + k[67] * r18 + k[68] * r25 + k[69] * r5 + k[70] * r20 + k[71] * r27;
-    const double p1_3 = 2.0 * v1 * v3;
-    const double d1_4 = k[73] * r5 + k[74] * r27;
-    const double p1_4 = 2.0 * v1 * v4;
-    const double d1_5 = k[76] * r5 + k[77] * r20;
-    const double p1_5 = 2.0 * v1 * v5;
-    const double d2_3 = k[80] * r3 + k[81] * r11 + k[82] * r18 + k[83] * r25 + k[84] * r5
+      hd1 += d * v3;
+      hd3 += d * v1;
+      const double p = v1 * v3;
+      W1 += k[62] * p;
+      W9 += k[63] * p;
+      W16 += k[64] * p;
+      W3 += k[65] * p;
+      W11 += k[66] * p;
+      W18 += k[67] * p;
+      W25 += k[68] * p;
+      W5 += k[69] * p;
+      W20 += k[70] * p;
+      W27 += k[71] * p;
+    }
+    {  // B_1_4
+      const double d = k[73] * r5 + k[74] * r27;
+      hd1 += d * v4;
+      hd4 += d * v1;
+      const double p = v1 * v4;
+      W5 += k[73] * p;
+      W27 += k[74] * p;
+    }
+    {  // B_1_5
+      const double d = k[76] * r5 + k[77] * r20;
+      hd1 += d * v5;
+      hd5 += d * v1;
+      const double p = v1 * v5;
+      W5 += k[76] * p;
+      W20 += k[77] * p;
+    }
+    {  // B_2_3
+      const double d = k[80] * r3 + k[81] * r11 + k[82] * r18 + k[83] * r25 + k[84] * r5
         + k[85] * r13 + k[86] * r20 + k[87] * r27;
-    const double p2_3 = 2.0 * v2 * v3;
-    const double d2_4 = k[89] * r5 + k[90] * r20 + k[91] * r27;
-    const double p2_4 = 2.0 * v2 * v4;
-    const double d3_3 = k[94] * r1 + k[95] * r16 + k[96] * r3 + k[97] * r18 + k[98] * r25
+      hd2 += d * v3;
+      hd3 += d * v2;
+      const double p = v2 * v3;
+      W3 += k[80] * p;
+      W11 += k[81] * p;
+      W18 += k[82] * p;
+      W25 += k[83] * p;
+      W5 += k[84] * p;
+      W13 += k[85] * p;
+      W20 += k[86] * p;
+      W27 += k[87] * p;
+    }
+    {  // B_2_4
+      const double d = k[89] * r5 + k[90] * r20 + k[91] * r27;
+      hd2 += d * v4;
+      hd4 += d * v2;
+      const double p = v2 * v4;
+      W5 += k[89] * p;
+      W20 += k[90] * p;
+      W27 += k[91] * p;
+    }
+    {  // B_3_3
+      const double d = k[94] * r1 + k[95] * r16 + k[96] * r3 + k[97] * r18 + k[98] * r25
         + k[99] * r5 + k[100] * r20 + k[101] * r27;
-    const double p3_3 = v3 * v3;
-    const double d3_4 = k[103] * r1 + k[104] * r9 + k[105] * r3 + k[106] * r11 + k[107] * r25
+      hd3 += d * v3;
+      const double p = 0.5 * v3 * v3;
+      W1 += k[94] * p;
+      W16 += k[95] * p;
+      W3 += k[96] * p;
+      W18 += k[97] * p;
+      W25 += k[98] * p;
+      W5 += k[99] * p;
+      W20 += k[100] * p;
+      W27 += k[101] * p;
+    }
+    {  // B_3_4
+      const double d = k[103] * r1 + k[104] * r9 + k[105] * r3 + k[106] * r11 + k[107] * r25
         + k[108] * r5 + k[109] * r13 + k[110] * r27;
-    const double p3_4 = 2.0 * v3 * v4;
-    const double d3_5 = k[112] * r3 + k[113] * r11 + k[114] * r18 + k[115] * r5 + k[116] * r13
+      hd3 += d * v4;
+      hd4 += d * v3;
+      const double p = v3 * v4;
+      W1 += k[103] * p;
+      W9 += k[104] * p;
+      W3 += k[105] * p;
+      W11 += k[106] * p;
+      W25 += k[107] * p;
+      W5 += k[108] * p;
+      W13 += k[109] * p;
+      W27 += k[110] * p;
+    }
+    {  // B_3_5
+      const double d = k[112] * r3 + k[113] * r11 + k[114] * r18 + k[115] * r5 + k[116] * r13
         + k[117] * r20;
-    const double p3_5 = 2.0 * v3 * v5;
-    const double d4_4 = k[119] * r5 + k[120] * r27;
-    const double p4_4 = v4 * v4;
-    const double d4_5 = k[122] * r5 + k[123] * r20;
-    const double p4_5 = 2.0 * v4 * v5;
-    const double W1 = k[1] * p0_0 + k[12] * p0_1 + k[31] * p0_3 + k[40] * p0_4 + k[62] * p1_3
-        + k[94] * p3_3 + k[103] * p3_4;
-    const double W3 = k[4] * p0_0 + k[15] * p0_1 + k[23] * p0_2 + k[33] * p0_3 + k[42] * p0_4
-        + k[48] * p0_5 + k[65] * p1_3 + k[80] * p2_3 + k[96] * p3_3 + k[105] * p3_4
-        + k[112] * p3_5;
-    const double W5 = k[8] * p0_0 + k[19] * p0_1 + k[27] * p0_2 + k[36] * p0_3 + k[45] * p0_4
-        + k[51] * p0_5 + k[54] * p1_1 + k[58] * p1_2 + k[69] * p1_3 + k[73] * p1_4 + k[76] * p1_5
-        + k[84] * p2_3 + k[89] * p2_4 + k[99] * p3_3 + k[108] * p3_4 + k[115] * p3_5
-        + k[119] * p4_4 + k[122] * p4_5;
-    const double W9 = k[2] * p0_0 + k[13] * p0_1 + k[41] * p0_4 + k[63] * p1_3 + k[104] * p3_4;
-    const double W11 = k[5] * p0_0 + k[16] * p0_1 + k[24] * p0_2 + k[43] * p0_4 + k[49] * p0_5
-        + k[66] * p1_3 + k[81] * p2_3 + k[106] * p3_4 + k[113] * p3_5;
-    const double W13 = k[85] * p2_3 + k[109] * p3_4 + k[116] * p3_5;
-    const double W16 = k[3] * p0_0 + k[14] * p0_1 + k[32] * p0_3 + k[64] * p1_3 + k[95] * p3_3;
-    const double W18 = k[6] * p0_0 + k[17] * p0_1 + k[25] * p0_2 + k[34] * p0_3 + k[50] * p0_5
-        + k[67] * p1_3 + k[82] * p2_3 + k[97] * p3_3 + k[114] * p3_5;
-    const double W20 = k[9] * p0_0 + k[20] * p0_1 + k[28] * p0_2 + k[37] * p0_3 + k[52] * p0_5
-        + k[55] * p1_1 + k[59] * p1_2 + k[70] * p1_3 + k[77] * p1_5 + k[86] * p2_3 + k[90] * p2_4
-        + k[100] * p3_3 + k[117] * p3_5 + k[123] * p4_5;
-    const double W25 = k[7] * p0_0 + k[18] * p0_1 + k[26] * p0_2 + k[35] * p0_3 + k[44] * p0_4
-        + k[68] * p1_3 + k[83] * p2_3 + k[98] * p3_3 + k[107] * p3_4;
-    const double W27 = k[10] * p0_0 + k[21] * p0_1 + k[29] * p0_2 + k[38] * p0_3 + k[46] * p0_4
-        + k[56] * p1_1 + k[60] * p1_2 + k[71] * p1_3 + k[74] * p1_4 + k[87] * p2_3 + k[91] * p2_4
-        + k[101] * p3_3 + k[110] * p3_4 + k[120] * p4_4;
+      hd3 += d * v5;
+      hd5 += d * v3;
+      const double p = v3 * v5;
+      W3 += k[112] * p;
+      W11 += k[113] * p;
+      W18 += k[114] * p;
+      W5 += k[115] * p;
+      W13 += k[116] * p;
+      W20 += k[117] * p;
+    }
+    {  // B_4_4
+      const double d = k[119] * r5 + k[120] * r27;
+      hd4 += d * v4;
+      const double p = 0.5 * v4 * v4;
+      W5 += k[119] * p;
+      W27 += k[120] * p;
+    }
+    {  // B_4_5
+      const double d = k[122] * r5 + k[123] * r20;
+      hd4 += d * v5;
+      hd5 += d * v4;
+      const double p = v4 * v5;
+      W5 += k[122] * p;
+      W20 += k[123] * p;
+    }
     const double G0 = c0 * (W9 * q3 + W16 * q4) - s0 * (W1);
     const double G1 = c1 * (W11 * q3 + W18 * q4 + W25 * q5) - s1 * (W3);
     const double G2 = c2 * (W13 * q3 + W20 * q4 + W27 * q5) - s2 * (W5);
-    h(0) = d0_0 * v0 + d0_1 * v1 + d0_2 * v2 + d0_3 * v3 + d0_4 * v4 + d0_5 * v5;
-    h(1) = d0_1 * v0 + d1_1 * v1 + d1_2 * v2 + d1_3 * v3 + d1_4 * v4 + d1_5 * v5 - 0.5 * (G0 + G1);
-    h(2) = d0_2 * v0 + d1_2 * v1 + d2_3 * v3 + d2_4 * v4 - 0.5 * (G1 + G2);
-    h(3) = d0_3 * v0 + d1_3 * v1 + d2_3 * v2 + d3_3 * v3 + d3_4 * v4 + d3_5 * v5 - 0.5 * (W9 * s0 + W11 * s1 + W13 * s2);
-    h(4) = d0_4 * v0 + d1_4 * v1 + d2_4 * v2 + d3_4 * v3 + d4_4 * v4 + d4_5 * v5 - 0.5 * (W16 * s0 + W18 * s1 + W20 * s2);
-    h(5) = d0_5 * v0 + d1_5 * v1 + d3_5 * v3 + d4_5 * v4 - 0.5 * (W25 * s1 + W27 * s2);
+    h(0) = hd0;
+    h(1) = hd1 - (G0 + G1);
+    h(2) = hd2 - (G1 + G2);
+    h(3) = hd3 - (W9 * s0 + W11 * s1 + W13 * s2);
+    h(4) = hd4 - (W16 * s0 + W18 * s1 + W20 * s2);
+    h(5) = hd5 - (W25 * s1 + W27 * s2);
   }
 };
 
@@ -1881,112 +3346,111 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
     const double q6 = q(6);
     const double q7 = q(7);
     const double q8 = q(8);
-    B(0, 0) = k[0] + k[1] * c0 + k[2] * s0 * q3 + k[3] * s0 * q4 + k[4] * s0 * q5 + k[5] * s0 * q6
-        + k[6] * c1 + k[7] * s1 * q3 + k[8] * s1 * q4 + k[9] * s1 * q5 + k[10] * s1 * q6
-        + k[11] * s1 * q7 + k[12] * s1 * q8 + k[13] * c2 + k[14] * s2 * q5 + k[15] * s2 * q6
-        + k[16] * s2 * q7 + k[17] * s2 * q8;
-    B(0, 1) = B(1, 0) = k[18] + k[19] * c0 + k[20] * s0 * q3 + k[21] * s0 * q4 + k[22] * s0 * q5
-        + k[23] * s0 * q6 + k[24] * c1 + k[25] * s1 * q3 + k[26] * s1 * q4 + k[27] * s1 * q5
-        + k[28] * s1 * q6 + k[29] * s1 * q7 + k[30] * s1 * q8 + k[31] * c2 + k[32] * s2 * q5
-        + k[33] * s2 * q6 + k[34] * s2 * q7 + k[35] * s2 * q8;
-    B(0, 2) = B(2, 0) = k[36] + k[37] * c1 + k[38] * s1 * q3 + k[39] * s1 * q4 + k[40] * s1 * q5
-        + k[41] * s1 * q6 + k[42] * s1 * q7 + k[43] * s1 * q8 + k[44] * c2 + k[45] * s2 * q5
-        + k[46] * s2 * q6 + k[47] * s2 * q7 + k[48] * s2 * q8;
-    B(0, 3) = B(3, 0) = k[49] + k[50] * c0 + k[51] * s0 * q4 + k[52] * s0 * q5 + k[53] * s0 * q6
-        + k[54] * c1 + k[55] * s1 * q4 + k[56] * s1 * q5 + k[57] * s1 * q6 + k[58] * s1 * q7
-        + k[59] * s1 * q8 + k[60] * c2 + k[61] * s2 * q5 + k[62] * s2 * q6 + k[63] * s2 * q7
-        + k[64] * s2 * q8;
-    B(0, 4) = B(4, 0) = k[65] + k[66] * c0 + k[67] * s0 * q3 + k[68] * s0 * q5 + k[69] * s0 * q6
-        + k[70] * c1 + k[71] * s1 * q3 + k[72] * s1 * q5 + k[73] * s1 * q6 + k[74] * s1 * q7
-        + k[75] * s1 * q8 + k[76] * c2 + k[77] * s2 * q5 + k[78] * s2 * q6 + k[79] * s2 * q7
-        + k[80] * s2 * q8;
-    B(0, 5) = B(5, 0) = k[81] + k[82] * c0 + k[83] * s0 * q3 + k[84] * s0 * q4 + k[85] * c1
-        + k[86] * s1 * q3 + k[87] * s1 * q4 + k[88] * s1 * q7 + k[89] * s1 * q8 + k[90] * c2
-        + k[91] * s2 * q6 + k[92] * s2 * q7 + k[93] * s2 * q8;
-    B(0, 6) = B(6, 0) = k[94] + k[95] * c0 + k[96] * s0 * q3 + k[97] * s0 * q4 + k[98] * c1
-        + k[99] * s1 * q3 + k[100] * s1 * q4 + k[101] * s1 * q7 + k[102] * s1 * q8 + k[103] * c2
-        + k[104] * s2 * q5 + k[105] * s2 * q7 + k[106] * s2 * q8;
-    B(0, 7) = B(7, 0) = k[107] + k[108] * c1 + k[109] * s1 * q3 + k[110] * s1 * q4
-        + k[111] * s1 * q5 + k[112] * s1 * q6 + k[113] * c2 + k[114] * s2 * q5 + k[115] * s2 * q6;
-    B(0, 8) = B(8, 0) = k[116] + k[117] * c1 + k[118] * s1 * q3 + k[119] * s1 * q4
-        + k[120] * s1 * q5 + k[121] * s1 * q6 + k[122] * c2 + k[123] * s2 * q5 + k[124] * s2 * q6;
-    B(1, 1) = k[125] + k[126] * c2 + k[127] * s2 * q5 + k[128] * s2 * q6 + k[129] * s2 * q7
-        + k[130] * s2 * q8;
-    B(1, 2) = B(2, 1) = k[131] + k[132] * c2 + k[133] * s2 * q5 + k[134] * s2 * q6
-        + k[135] * s2 * q7 + k[136] * s2 * q8;
-    B(1, 3) = B(3, 1) = k[137] + k[138] * c0 + k[139] * s0 * q3 + k[140] * s0 * q4
-        + k[141] * s0 * q5 + k[142] * s0 * q6 + k[143] * c1 + k[144] * s1 * q3 + k[145] * s1 * q4
-        + k[146] * s1 * q5 + k[147] * s1 * q6 + k[148] * s1 * q7 + k[149] * s1 * q8 + k[150] * c2
-        + k[151] * s2 * q5 + k[152] * s2 * q6 + k[153] * s2 * q7 + k[154] * s2 * q8;
-    B(1, 4) = B(4, 1) = k[155] + k[156] * c0 + k[157] * s0 * q3 + k[158] * s0 * q4
-        + k[159] * s0 * q5 + k[160] * s0 * q6 + k[161] * c1 + k[162] * s1 * q3 + k[163] * s1 * q4
-        + k[164] * s1 * q5 + k[165] * s1 * q6 + k[166] * s1 * q7 + k[167] * s1 * q8 + k[168] * c2
-        + k[169] * s2 * q5 + k[170] * s2 * q6 + k[171] * s2 * q7 + k[172] * s2 * q8;
-    B(1, 5) = B(5, 1) = k[173] + k[174] * c2 + k[175] * s2 * q6 + k[176] * s2 * q7
-        + k[177] * s2 * q8;
-    B(1, 6) = B(6, 1) = k[178] + k[179] * c2 + k[180] * s2 * q5 + k[181] * s2 * q7
-        + k[182] * s2 * q8;
-    B(1, 7) = B(7, 1) = k[183] + k[184] * c2 + k[185] * s2 * q5 + k[186] * s2 * q6;
-    B(1, 8) = B(8, 1) = k[187] + k[188] * c2 + k[189] * s2 * q5 + k[190] * s2 * q6;
+    const double b9 = s0 * q3;
+    const double b16 = s0 * q4;
+    const double b23 = s0 * q5;
+    const double b30 = s0 * q6;
+    const double b11 = s1 * q3;
+    const double b18 = s1 * q4;
+    const double b25 = s1 * q5;
+    const double b32 = s1 * q6;
+    const double b39 = s1 * q7;
+    const double b46 = s1 * q8;
+    const double b27 = s2 * q5;
+    const double b34 = s2 * q6;
+    const double b41 = s2 * q7;
+    const double b48 = s2 * q8;
+    const double b13 = s2 * q3;
+    const double b20 = s2 * q4;
+    B(0, 0) = k[0] + k[1] * c0 + k[2] * b9 + k[3] * b16 + k[4] * b23 + k[5] * b30 + k[6] * c1
+        + k[7] * b11 + k[8] * b18 + k[9] * b25 + k[10] * b32 + k[11] * b39 + k[12] * b46
+        + k[13] * c2 + k[14] * b27 + k[15] * b34 + k[16] * b41 + k[17] * b48;
+    B(0, 1) = B(1, 0) = k[18] + k[19] * c0 + k[20] * b9 + k[21] * b16 + k[22] * b23 + k[23] * b30
+        + k[24] * c1 + k[25] * b11 + k[26] * b18 + k[27] * b25 + k[28] * b32 + k[29] * b39
+        + k[30] * b46 + k[31] * c2 + k[32] * b27 + k[33] * b34 + k[34] * b41 + k[35] * b48;
+    B(0, 2) = B(2, 0) = k[36] + k[37] * c1 + k[38] * b11 + k[39] * b18 + k[40] * b25 + k[41] * b32
+        + k[42] * b39 + k[43] * b46 + k[44] * c2 + k[45] * b27 + k[46] * b34 + k[47] * b41
+        + k[48] * b48;
+    B(0, 3) = B(3, 0) = k[49] + k[50] * c0 + k[51] * b16 + k[52] * b23 + k[53] * b30 + k[54] * c1
+        + k[55] * b18 + k[56] * b25 + k[57] * b32 + k[58] * b39 + k[59] * b46 + k[60] * c2
+        + k[61] * b27 + k[62] * b34 + k[63] * b41 + k[64] * b48;
+    B(0, 4) = B(4, 0) = k[65] + k[66] * c0 + k[67] * b9 + k[68] * b23 + k[69] * b30 + k[70] * c1
+        + k[71] * b11 + k[72] * b25 + k[73] * b32 + k[74] * b39 + k[75] * b46 + k[76] * c2
+        + k[77] * b27 + k[78] * b34 + k[79] * b41 + k[80] * b48;
+    B(0, 5) = B(5, 0) = k[81] + k[82] * c0 + k[83] * b9 + k[84] * b16 + k[85] * c1 + k[86] * b11
+        + k[87] * b18 + k[88] * b39 + k[89] * b46 + k[90] * c2 + k[91] * b34 + k[92] * b41
+        + k[93] * b48;
+    B(0, 6) = B(6, 0) = k[94] + k[95] * c0 + k[96] * b9 + k[97] * b16 + k[98] * c1 + k[99] * b11
+        + k[100] * b18 + k[101] * b39 + k[102] * b46 + k[103] * c2 + k[104] * b27 + k[105] * b41
+        + k[106] * b48;
+    B(0, 7) = B(7, 0) = k[107] + k[108] * c1 + k[109] * b11 + k[110] * b18 + k[111] * b25
+        + k[112] * b32 + k[113] * c2 + k[114] * b27 + k[115] * b34;
+    B(0, 8) = B(8, 0) = k[116] + k[117] * c1 + k[118] * b11 + k[119] * b18 + k[120] * b25
+        + k[121] * b32 + k[122] * c2 + k[123] * b27 + k[124] * b34;
+    B(1, 1) = k[125] + k[126] * c2 + k[127] * b27 + k[128] * b34 + k[129] * b41 + k[130] * b48;
+    B(1, 2) = B(2, 1) = k[131] + k[132] * c2 + k[133] * b27 + k[134] * b34 + k[135] * b41
+        + k[136] * b48;
+    B(1, 3) = B(3, 1) = k[137] + k[138] * c0 + k[139] * b9 + k[140] * b16 + k[141] * b23
+        + k[142] * b30 + k[143] * c1 + k[144] * b11 + k[145] * b18 + k[146] * b25 + k[147] * b32
+        + k[148] * b39 + k[149] * b46 + k[150] * c2 + k[151] * b27 + k[152] * b34 + k[153] * b41
+        + k[154] * b48;
+    B(1, 4) = B(4, 1) = k[155] + k[156] * c0 + k[157] * b9 + k[158] * b16 + k[159] * b23
+        + k[160] * b30 + k[161] * c1 + k[162] * b11 + k[163] * b18 + k[164] * b25 + k[165] * b32
+        + k[166] * b39 + k[167] * b46 + k[168] * c2 + k[169] * b27 + k[170] * b34 + k[171] * b41
+        + k[172] * b48;
+    B(1, 5) = B(5, 1) = k[173] + k[174] * c2 + k[175] * b34 + k[176] * b41 + k[177] * b48;
+    B(1, 6) = B(6, 1) = k[178] + k[179] * c2 + k[180] * b27 + k[181] * b41 + k[182] * b48;
+    B(1, 7) = B(7, 1) = k[183] + k[184] * c2 + k[185] * b27 + k[186] * b34;
+    B(1, 8) = B(8, 1) = k[187] + k[188] * c2 + k[189] * b27 + k[190] * b34;
     B(2, 2) = k[191];
-    B(2, 3) = B(3, 2) = k[192] + k[193] * c1 + k[194] * s1 * q3 + k[195] * s1 * q4
-        + k[196] * s1 * q5 + k[197] * s1 * q6 + k[198] * s1 * q7 + k[199] * s1 * q8 + k[200] * c2
-        + k[201] * s2 * q3 + k[202] * s2 * q4 + k[203] * s2 * q5 + k[204] * s2 * q6
-        + k[205] * s2 * q7 + k[206] * s2 * q8;
-    B(2, 4) = B(4, 2) = k[207] + k[208] * c1 + k[209] * s1 * q3 + k[210] * s1 * q4
-        + k[211] * s1 * q5 + k[212] * s1 * q6 + k[213] * s1 * q7 + k[214] * s1 * q8 + k[215] * c2
-        + k[216] * s2 * q3 + k[217] * s2 * q4 + k[218] * s2 * q5 + k[219] * s2 * q6
-        + k[220] * s2 * q7 + k[221] * s2 * q8;
-    B(2, 5) = B(5, 2) = k[222] + k[223] * c2 + k[224] * s2 * q5 + k[225] * s2 * q6
-        + k[226] * s2 * q7 + k[227] * s2 * q8;
-    B(2, 6) = B(6, 2) = k[228] + k[229] * c2 + k[230] * s2 * q5 + k[231] * s2 * q6
-        + k[232] * s2 * q7 + k[233] * s2 * q8;
+    B(2, 3) = B(3, 2) = k[192] + k[193] * c1 + k[194] * b11 + k[195] * b18 + k[196] * b25
+        + k[197] * b32 + k[198] * b39 + k[199] * b46 + k[200] * c2 + k[201] * b13 + k[202] * b20
+        + k[203] * b27 + k[204] * b34 + k[205] * b41 + k[206] * b48;
+    B(2, 4) = B(4, 2) = k[207] + k[208] * c1 + k[209] * b11 + k[210] * b18 + k[211] * b25
+        + k[212] * b32 + k[213] * b39 + k[214] * b46 + k[215] * c2 + k[216] * b13 + k[217] * b20
+        + k[218] * b27 + k[219] * b34 + k[220] * b41 + k[221] * b48;
+    B(2, 5) = B(5, 2) = k[222] + k[223] * c2 + k[224] * b27 + k[225] * b34 + k[226] * b41
+        + k[227] * b48;
+    B(2, 6) = B(6, 2) = k[228] + k[229] * c2 + k[230] * b27 + k[231] * b34 + k[232] * b41
+        + k[233] * b48;
     B(2, 7) = B(7, 2) = k[234];
     B(2, 8) = B(8, 2) = k[235];
-    B(3, 3) = k[236] + k[237] * c0 + k[238] * s0 * q5 + k[239] * s0 * q6 + k[240] * c1
-        + k[241] * s1 * q5 + k[242] * s1 * q6 + k[243] * s1 * q7 + k[244] * s1 * q8 + k[245] * c2
-        + k[246] * s2 * q5 + k[247] * s2 * q6 + k[248] * s2 * q7 + k[249] * s2 * q8;
-    B(3, 4) = B(4, 3) = k[250] + k[251] * c0 + k[252] * s0 * q5 + k[253] * s0 * q6 + k[254] * c1
-        + k[255] * s1 * q5 + k[256] * s1 * q6 + k[257] * s1 * q7 + k[258] * s1 * q8 + k[259] * c2
-        + k[260] * s2 * q5 + k[261] * s2 * q6 + k[262] * s2 * q7 + k[263] * s2 * q8;
-    B(3, 5) = B(5, 3) = k[264] + k[265] * c0 + k[266] * s0 * q3 + k[267] * s0 * q4 + k[268] * c1
-        + k[269] * s1 * q3 + k[270] * s1 * q4 + k[271] * s1 * q7 + k[272] * s1 * q8 + k[273] * c2
-        + k[274] * s2 * q3 + k[275] * s2 * q4 + k[276] * s2 * q6 + k[277] * s2 * q7
-        + k[278] * s2 * q8;
-    B(3, 6) = B(6, 3) = k[279] + k[280] * c0 + k[281] * s0 * q3 + k[282] * s0 * q4 + k[283] * c1
-        + k[284] * s1 * q3 + k[285] * s1 * q4 + k[286] * s1 * q7 + k[287] * s1 * q8 + k[288] * c2
-        + k[289] * s2 * q3 + k[290] * s2 * q4 + k[291] * s2 * q5 + k[292] * s2 * q7
-        + k[293] * s2 * q8;
-    B(3, 7) = B(7, 3) = k[294] + k[295] * c1 + k[296] * s1 * q3 + k[297] * s1 * q4
-        + k[298] * s1 * q5 + k[299] * s1 * q6 + k[300] * c2 + k[301] * s2 * q3 + k[302] * s2 * q4
-        + k[303] * s2 * q5 + k[304] * s2 * q6;
-    B(3, 8) = B(8, 3) = k[305] + k[306] * c1 + k[307] * s1 * q3 + k[308] * s1 * q4
-        + k[309] * s1 * q5 + k[310] * s1 * q6 + k[311] * c2 + k[312] * s2 * q3 + k[313] * s2 * q4
-        + k[314] * s2 * q5 + k[315] * s2 * q6;
-    B(4, 4) = k[316] + k[317] * c0 + k[318] * s0 * q5 + k[319] * s0 * q6 + k[320] * c1
-        + k[321] * s1 * q5 + k[322] * s1 * q6 + k[323] * s1 * q7 + k[324] * s1 * q8 + k[325] * c2
-        + k[326] * s2 * q5 + k[327] * s2 * q6 + k[328] * s2 * q7 + k[329] * s2 * q8;
-    B(4, 5) = B(5, 4) = k[330] + k[331] * c0 + k[332] * s0 * q3 + k[333] * s0 * q4 + k[334] * c1
-        + k[335] * s1 * q3 + k[336] * s1 * q4 + k[337] * s1 * q7 + k[338] * s1 * q8 + k[339] * c2
-        + k[340] * s2 * q3 + k[341] * s2 * q4 + k[342] * s2 * q6 + k[343] * s2 * q7
-        + k[344] * s2 * q8;
-    B(4, 6) = B(6, 4) = k[345] + k[346] * c0 + k[347] * s0 * q3 + k[348] * s0 * q4 + k[349] * c1
-        + k[350] * s1 * q3 + k[351] * s1 * q4 + k[352] * s1 * q7 + k[353] * s1 * q8 + k[354] * c2
-        + k[355] * s2 * q3 + k[356] * s2 * q4 + k[357] * s2 * q5 + k[358] * s2 * q7
-        + k[359] * s2 * q8;
-    B(4, 7) = B(7, 4) = k[360] + k[361] * c1 + k[362] * s1 * q3 + k[363] * s1 * q4
-        + k[364] * s1 * q5 + k[365] * s1 * q6 + k[366] * c2 + k[367] * s2 * q3 + k[368] * s2 * q4
-        + k[369] * s2 * q5 + k[370] * s2 * q6;
-    B(4, 8) = B(8, 4) = k[371] + k[372] * c1 + k[373] * s1 * q3 + k[374] * s1 * q4
-        + k[375] * s1 * q5 + k[376] * s1 * q6 + k[377] * c2 + k[378] * s2 * q3 + k[379] * s2 * q4
-        + k[380] * s2 * q5 + k[381] * s2 * q6;
-    B(5, 5) = k[382] + k[383] * c2 + k[384] * s2 * q7 + k[385] * s2 * q8;
-    B(5, 6) = B(6, 5) = k[386] + k[387] * c2 + k[388] * s2 * q7 + k[389] * s2 * q8;
-    B(5, 7) = B(7, 5) = k[390] + k[391] * c2 + k[392] * s2 * q5 + k[393] * s2 * q6;
-    B(5, 8) = B(8, 5) = k[394] + k[395] * c2 + k[396] * s2 * q5 + k[397] * s2 * q6;
-    B(6, 6) = k[398] + k[399] * c2 + k[400] * s2 * q7 + k[401] * s2 * q8;
-    B(6, 7) = B(7, 6) = k[402] + k[403] * c2 + k[404] * s2 * q5 + k[405] * s2 * q6;
-    B(6, 8) = B(8, 6) = k[406] + k[407] * c2 + k[408] * s2 * q5 + k[409] * s2 * q6;
+    B(3, 3) = k[236] + k[237] * c0 + k[238] * b23 + k[239] * b30 + k[240] * c1 + k[241] * b25
+        + k[242] * b32 + k[243] * b39 + k[244] * b46 + k[245] * c2 + k[246] * b27 + k[247] * b34
+        + k[248] * b41 + k[249] * b48;
+    B(3, 4) = B(4, 3) = k[250] + k[251] * c0 + k[252] * b23 + k[253] * b30 + k[254] * c1
+        + k[255] * b25 + k[256] * b32 + k[257] * b39 + k[258] * b46 + k[259] * c2 + k[260] * b27
+        + k[261] * b34 + k[262] * b41 + k[263] * b48;
+    B(3, 5) = B(5, 3) = k[264] + k[265] * c0 + k[266] * b9 + k[267] * b16 + k[268] * c1
+        + k[269] * b11 + k[270] * b18 + k[271] * b39 + k[272] * b46 + k[273] * c2 + k[274] * b13
+        + k[275] * b20 + k[276] * b34 + k[277] * b41 + k[278] * b48;
+    B(3, 6) = B(6, 3) = k[279] + k[280] * c0 + k[281] * b9 + k[282] * b16 + k[283] * c1
+        + k[284] * b11 + k[285] * b18 + k[286] * b39 + k[287] * b46 + k[288] * c2 + k[289] * b13
+        + k[290] * b20 + k[291] * b27 + k[292] * b41 + k[293] * b48;
+    B(3, 7) = B(7, 3) = k[294] + k[295] * c1 + k[296] * b11 + k[297] * b18 + k[298] * b25
+        + k[299] * b32 + k[300] * c2 + k[301] * b13 + k[302] * b20 + k[303] * b27 + k[304] * b34;
+    B(3, 8) = B(8, 3) = k[305] + k[306] * c1 + k[307] * b11 + k[308] * b18 + k[309] * b25
+        + k[310] * b32 + k[311] * c2 + k[312] * b13 + k[313] * b20 + k[314] * b27 + k[315] * b34;
+    B(4, 4) = k[316] + k[317] * c0 + k[318] * b23 + k[319] * b30 + k[320] * c1 + k[321] * b25
+        + k[322] * b32 + k[323] * b39 + k[324] * b46 + k[325] * c2 + k[326] * b27 + k[327] * b34
+        + k[328] * b41 + k[329] * b48;
+    B(4, 5) = B(5, 4) = k[330] + k[331] * c0 + k[332] * b9 + k[333] * b16 + k[334] * c1
+        + k[335] * b11 + k[336] * b18 + k[337] * b39 + k[338] * b46 + k[339] * c2 + k[340] * b13
+        + k[341] * b20 + k[342] * b34 + k[343] * b41 + k[344] * b48;
+    B(4, 6) = B(6, 4) = k[345] + k[346] * c0 + k[347] * b9 + k[348] * b16 + k[349] * c1
+        + k[350] * b11 + k[351] * b18 + k[352] * b39 + k[353] * b46 + k[354] * c2 + k[355] * b13
+        + k[356] * b20 + k[357] * b27 + k[358] * b41 + k[359] * b48;
+    B(4, 7) = B(7, 4) = k[360] + k[361] * c1 + k[362] * b11 + k[363] * b18 + k[364] * b25
+        + k[365] * b32 + k[366] * c2 + k[367] * b13 + k[368] * b20 + k[369] * b27 + k[370] * b34;
+    B(4, 8) = B(8, 4) = k[371] + k[372] * c1 + k[373] * b11 + k[374] * b18 + k[375] * b25
+        + k[376] * b32 + k[377] * c2 + k[378] * b13 + k[379] * b20 + k[380] * b27 + k[381] * b34;
+    B(5, 5) = k[382] + k[383] * c2 + k[384] * b41 + k[385] * b48;
+    B(5, 6) = B(6, 5) = k[386] + k[387] * c2 + k[388] * b41 + k[389] * b48;
+    B(5, 7) = B(7, 5) = k[390] + k[391] * c2 + k[392] * b27 + k[393] * b34;
+    B(5, 8) = B(8, 5) = k[394] + k[395] * c2 + k[396] * b27 + k[397] * b34;
+    B(6, 6) = k[398] + k[399] * c2 + k[400] * b41 + k[401] * b48;
+    B(6, 7) = B(7, 6) = k[402] + k[403] * c2 + k[404] * b27 + k[405] * b34;
+    B(6, 8) = B(8, 6) = k[406] + k[407] * c2 + k[408] * b27 + k[409] * b34;
     B(7, 7) = k[410];
     B(7, 8) = B(8, 7) = k[411];
     B(8, 8) = k[412];
@@ -2038,224 +3502,684 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
     const double r41 = (c2 * w2 * q7 + s2 * v7);
     const double r46 = (c1 * w1 * q8 + s1 * v8);
     const double r48 = (c2 * w2 * q8 + s2 * v8);
-    const double d0_0 = k[1] * r1 + k[2] * r9 + k[3] * r16 + k[4] * r23 + k[5] * r30 + k[6] * r3
+    double hd0 = 0.0;
+    double hd1 = 0.0;
+    double hd2 = 0.0;
+    double hd3 = 0.0;
+    double hd4 = 0.0;
+    double hd5 = 0.0;
+    double hd6 = 0.0;
+    double hd7 = 0.0;
+    double hd8 = 0.0;
+    double W1 = 0.0;
+    double W3 = 0.0;
+    double W5 = 0.0;
+    double W9 = 0.0;
+    double W11 = 0.0;
+    double W13 = 0.0;
+    double W16 = 0.0;
+    double W18 = 0.0;
+    double W20 = 0.0;
+    double W23 = 0.0;
+    double W25 = 0.0;
+    double W27 = 0.0;
+    double W30 = 0.0;
+    double W32 = 0.0;
+    double W34 = 0.0;
+    double W39 = 0.0;
+    double W41 = 0.0;
+    double W46 = 0.0;
+    double W48 = 0.0;
+    {  // B_0_0
+      const double d = k[1] * r1 + k[2] * r9 + k[3] * r16 + k[4] * r23 + k[5] * r30 + k[6] * r3
         + k[7] * r11 + k[8] * r18 + k[9] * r25 + k[10] * r32 + k[11] * r39 + k[12] * r46
         + k[13] * r5 + k[14] * r27 + k[15] * r34 + k[16] * r41 + k[17] * r48;
-    const double p0_0 = v0 * v0;
-    const double d0_1 = k[19] * r1 + k[20] * r9 + k[21] * r16 + k[22] * r23 + k[23] * r30
+      hd0 += d * v0;
+      const double p = 0.5 * v0 * v0;
+      W1 += k[1] * p;
+      W9 += k[2] * p;
+      W16 += k[3] * p;
+      W23 += k[4] * p;
+      W30 += k[5] * p;
+      W3 += k[6] * p;
+      W11 += k[7] * p;
+      W18 += k[8] * p;
+      W25 += k[9] * p;
+      W32 += k[10] * p;
+      W39 += k[11] * p;
+      W46 += k[12] * p;
+      W5 += k[13] * p;
+      W27 += k[14] * p;
+      W34 += k[15] * p;
+      W41 += k[16] * p;
+      W48 += k[17] * p;
+    }
+    {  // B_0_1
+      const double d = k[19] * r1 + k[20] * r9 + k[21] * r16 + k[22] * r23 + k[23] * r30
         + k[24] * r3 + k[25] * r11 + k[26] * r18 + k[27] * r25 + k[28] * r32 + k[29] * r39
         + k[30] * r46 + k[31] * r5 + k[32] * r27 + k[33] * r34 + k[34] * r41 + k[35] * r48;
-    const double p0_1 = 2.0 * v0 * v1;
-    const double d0_2 = k[37] * r3 + k[38] * r11 + k[39] * r18 + k[40] * r25 + k[41] * r32
+      hd0 += d * v1;
+      hd1 += d * v0;
+      const double p = v0 * v1;
+      W1 += k[19] * p;
+      W9 += k[20] * p;
+      W16 += k[21] * p;
+      W23 += k[22] * p;
+      W30 += k[23] * p;
+      W3 += k[24] * p;
+      W11 += k[25] * p;
+      W18 += k[26] * p;
+      W25 += k[27] * p;
+      W32 += k[28] * p;
+      W39 += k[29] * p;
+      W46 += k[30] * p;
+      W5 += k[31] * p;
+      W27 += k[32] * p;
+      W34 += k[33] * p;
+      W41 += k[34] * p;
+      W48 += k[35] * p;
+    }
+    {  // B_0_2
+      const double d = k[37] * r3 + k[38] * r11 + k[39] * r18 + k[40] * r25 + k[41] * r32
         + k[42] * r39 + k[43] * r46 + k[44] * r5 + k[45] * r27 + k[46] * r34 + k[47] * r41
         + k[48] * r48;
-    const double p0_2 = 2.0 * v0 * v2;
-    const double d0_3 = k[50] * r1 + k[51] * r16 + k[52] * r23 + k[53] * r30 + k[54] * r3
+      hd0 += d * v2;
+      hd2 += d * v0;
+      const double p = v0 * v2;
+      W3 += k[37] * p;
+      W11 += k[38] * p;
+      W18 += k[39] * p;
+      W25 += k[40] * p;
+      W32 += k[41] * p;
+      W39 += k[42] * p;
+      W46 += k[43] * p;
+      W5 += k[44] * p;
+      W27 += k[45] * p;
+      W34 += k[46] * p;
+      W41 += k[47] * p;
+      W48 += k[48] * p;
+    }
+    {  // B_0_3
+      const double d = k[50] * r1 + k[51] * r16 + k[52] * r23 + k[53] * r30 + k[54] * r3
         + k[55] * r18 + k[56] * r25 + k[57] * r32 + k[58] * r39 + k[59] * r46 + k[60] * r5
         + k[61] * r27 + k[62] * r34 + k[63] * r41 + k[64] * r48;
-    const double p0_3 = 2.0 * v0 * v3;
-    const double d0_4 = k[66] * r1 + k[67] * r9 + k[68] * r23 + k[69] * r30 + k[70] * r3
+      hd0 += d * v3;
+      hd3 += d * v0;
+      const double p = v0 * v3;
+      W1 += k[50] * p;
+      W16 += k[51] * p;
+      W23 += k[52] * p;
+      W30 += k[53] * p;
+      W3 += k[54] * p;
+      W18 += k[55] * p;
+      W25 += k[56] * p;
+      W32 += k[57] * p;
+      W39 += k[58] * p;
+      W46 += k[59] * p;
+      W5 += k[60] * p;
+      W27 += k[61] * p;
+      W34 += k[62] * p;
+      W41 += k[63] * p;
+      W48 += k[64] * p;
+    }
+    {  // B_0_4
+      const double d = k[66] * r1 + k[67] * r9 + k[68] * r23 + k[69] * r30 + k[70] * r3
         + k[71] * r11 + k[72] * r25 + k[73] * r32 + k[74] * r39 + k[75] * r46 + k[76] * r5
         + k[77] * r27 + k[78] * r34 + k[79] * r41 + k[80] * r48;
-    const double p0_4 = 2.0 * v0 * v4;
-    const double d0_5 = k[82] * r1 + k[83] * r9 + k[84] * r16 + k[85] * r3 + k[86] * r11
+      hd0 += d * v4;
+      hd4 += d * v0;
+      const double p = v0 * v4;
+      W1 += k[66] * p;
+      W9 += k[67] * p;
+      W23 += k[68] * p;
+      W30 += k[69] * p;
+      W3 += k[70] * p;
+      W11 += k[71] * p;
+      W25 += k[72] * p;
+      W32 += k[73] * p;
+      W39 += k[74] * p;
+      W46 += k[75] * p;
+      W5 += k[76] * p;
+      W27 += k[77] * p;
+      W34 += k[78] * p;
+      W41 += k[79] * p;
+      W48 += k[80] * p;
+    }
+    {  // B_0_5
+      const double d = k[82] * r1 + k[83] * r9 + k[84] * r16 + k[85] * r3 + k[86] * r11
         + k[87] * r18 + k[88] * r39 + k[89] * r46 + k[90] * r5 + k[91] * r34 + k[92] * r41
         + k[93] * r48;
-    const double p0_5 = 2.0 * v0 * v5;
-    const double d0_6 = k[95] * r1 + k[96] * r9 + k[97] * r16 + k[98] * r3 + k[99] * r11
+      hd0 += d * v5;
+      hd5 += d * v0;
+      const double p = v0 * v5;
+      W1 += k[82] * p;
+      W9 += k[83] * p;
+      W16 += k[84] * p;
+      W3 += k[85] * p;
+      W11 += k[86] * p;
+      W18 += k[87] * p;
+      W39 += k[88] * p;
+      W46 += k[89] * p;
+      W5 += k[90] * p;
+      W34 += k[91] * p;
+      W41 += k[92] * p;
+      W48 += k[93] * p;
+    }
+    {  // B_0_6
+      const double d = k[95] * r1 + k[96] * r9 + k[97] * r16 + k[98] * r3 + k[99] * r11
         + k[100] * r18 + k[101] * r39 + k[102] * r46 + k[103] * r5 + k[104] * r27 + k[105] * r41
         + k[106] * r48;
-    const double p0_6 = 2.0 * v0 * v6;
-    const double d0_7 = k[108] * r3 + k[109] * r11 + k[110] * r18 + k[111] * r25 + k[112] * r32
+      hd0 += d * v6;
+      hd6 += d * v0;
+      const double p = v0 * v6;
+      W1 += k[95] * p;
+      W9 += k[96] * p;
+      W16 += k[97] * p;
+      W3 += k[98] * p;
+      W11 += k[99] * p;
+      W18 += k[100] * p;
+      W39 += k[101] * p;
+      W46 += k[102] * p;
+      W5 += k[103] * p;
+      W27 += k[104] * p;
+      W41 += k[105] * p;
+      W48 += k[106] * p;
+    }
+    {  // B_0_7
+      const double d = k[108] * r3 + k[109] * r11 + k[110] * r18 + k[111] * r25 + k[112] * r32
         + k[113] * r5 + k[114] * r27 + k[115] * r34;
-    const double p0_7 = 2.0 * v0 * v7;
-    const double d0_8 = k[117] * r3 + k[118] * r11 + k[119] * r18 + k[120] * r25 + k[121] * r32
+      hd0 += d * v7;
+      hd7 += d * v0;
+      const double p = v0 * v7;
+      W3 += k[108] * p;
+      W11 += k[109] * p;
+      W18 += k[110] * p;
+      W25 += k[111] * p;
+      W32 += k[112] * p;
+      W5 += k[113] * p;
+      W27 += k[114] * p;
+      W34 += k[115] * p;
+    }
+    {  // B_0_8
+      const double d = k[117] * r3 + k[118] * r11 + k[119] * r18 + k[120] * r25 + k[121] * r32
         + k[122] * r5 + k[123] * r27 + k[124] * r34;
-    const double p0_8 = 2.0 * v0 * v8;
-    const double d1_1 = k[126] * r5 + k[127] * r27 + k[128] * r34 + k[129] * r41 + k[130] * r48;
-    const double p1_1 = v1 * v1;
-    const double d1_2 = k[132] * r5 + k[133] * r27 + k[134] * r34 + k[135] * r41 + k[136] * r48;
-    const double p1_2 = 2.0 * v1 * v2;
-    const double d1_3 = k[138] * r1 + k[139] * r9 + k[140] * r16 + k[141] * r23 + k[142] * r30
+      hd0 += d * v8;
+      hd8 += d * v0;
+      const double p = v0 * v8;
+      W3 += k[117] * p;
+      W11 += k[118] * p;
+      W18 += k[119] * p;
+      W25 += k[120] * p;
+      W32 += k[121] * p;
+      W5 += k[122] * p;
+      W27 += k[123] * p;
+      W34 += k[124] * p;
+    }
+    {  // B_1_1
+      const double d = k[126] * r5 + k[127] * r27 + k[128] * r34 + k[129] * r41 + k[130] * r48;
+      hd1 += d * v1;
+      const double p = 0.5 * v1 * v1;
+      W5 += k[126] * p;
+      W27 += k[127] * p;
+      W34 += k[128] * p;
+      W41 += k[129] * p;
+      W48 += k[130] * p;
+    }
+    {  // B_1_2
+      const double d = k[132] * r5 + k[133] * r27 + k[134] * r34 + k[135] * r41 + k[136] * r48;
+      hd1 += d * v2;
+      hd2 += d * v1;
+      const double p = v1 * v2;
+      W5 += k[132] * p;
+      W27 += k[133] * p;
+      W34 += k[134] * p;
+      W41 += k[135] * p;
+      W48 += k[136] * p;
+    }
+    {  // B_1_3
+      const double d = k[138] * r1 + k[139] * r9 + k[140] * r16 + k[141] * r23 + k[142] * r30
         + k[143] * r3 + k[144] * r11 + k[145] * r18 + k[146] * r25 + k[147] * r32 + k[148] * r39
         + k[149] * r46 + k[150] * r5 + k[151] * r27 + k[152] * r34 + k[153] * r41 + k[154] * r48;
-    const double p1_3 = 2.0 * v1 * v3;
-    const double d1_4 = k[156] * r1 + k[157] * r9 + k[158] * r16 + k[159] * r23 + k[160] * r30
+      hd1 += d * v3;
+      hd3 += d * v1;
+      const double p = v1 * v3;
+      W1 += k[138] * p;
+      W9 += k[139] * p;
+      W16 += k[140] * p;
+      W23 += k[141] * p;
+      W30 += k[142] * p;
+      W3 += k[143] * p;
+      W11 += k[144] * p;
+      W18 += k[145] * p;
+      W25 += k[146] * p;
+      W32 += k[147] * p;
+      W39 += k[148] * p;
+      W46 += k[149] * p;
+      W5 += k[150] * p;
+      W27 += k[151] * p;
+      W34 += k[152] * p;
+      W41 += k[153] * p;
+      W48 += k[154] * p;
+    }
+    {  // B_1_4
+      const double d = k[156] * r1 + k[157] * r9 + k[158] * r16 + k[159] * r23 + k[160] * r30
         + k[161] * r3 + k[162] * r11 + k[163] * r18 + k[164] * r25 + k[165] * r32 + k[166] * r39
         + k[167] * r46 + k[168] * r5 + k[169] * r27 + k[170] * r34 + k[171] * r41 + k[172] * r48;
-    const double p1_4 = 2.0 * v1 * v4;
-    const double d1_5 = k[174] * r5 + k[175] * r34 + k[176] * r41 + k[177] * r48;
-    const double p1_5 = 2.0 * v1 * v5;
-    const double d1_6 = k[179] * r5 + k[180] * r27 + k[181] * r41 + k[182] * r48;
-    const double p1_6 = 2.0 * v1 * v6;
-    const double d1_7 = k[184] * r5 + k[185] * r27 + k[186] * r34;
-    const double p1_7 = 2.0 * v1 * v7;
-    const double d1_8 = k[188] * r5 + k[189] * r27 + k[190] * r34;
-    const double p1_8 = 2.0 * v1 * v8;
-    const double d2_3 = k[193] * r3 + k[194] * r11 + k[195] * r18 + k[196] * r25 + k[197] * r32
+      hd1 += d * v4;
+      hd4 += d * v1;
+      const double p = v1 * v4;
+      W1 += k[156] * p;
+      W9 += k[157] * p;
+      W16 += k[158] * p;
+      W23 += k[159] * p;
+      W30 += k[160] * p;
+      W3 += k[161] * p;
+      W11 += k[162] * p;
+      W18 += k[163] * p;
+      W25 += k[164] * p;
+      W32 += k[165] * p;
+      W39 += k[166] * p;
+      W46 += k[167] * p;
+      W5 += k[168] * p;
+      W27 += k[169] * p;
+      W34 += k[170] * p;
+      W41 += k[171] * p;
+      W48 += k[172] * p;
+    }
+    {  // B_1_5
+      const double d = k[174] * r5 + k[175] * r34 + k[176] * r41 + k[177] * r48;
+      hd1 += d * v5;
+      hd5 += d * v1;
+      const double p = v1 * v5;
+      W5 += k[174] * p;
+      W34 += k[175] * p;
+      W41 += k[176] * p;
+      W48 += k[177] * p;
+    }
+    {  // B_1_6
+      const double d = k[179] * r5 + k[180] * r27 + k[181] * r41 + k[182] * r48;
+      hd1 += d * v6;
+      hd6 += d * v1;
+      const double p = v1 * v6;
+      W5 += k[179] * p;
+      W27 += k[180] * p;
+      W41 += k[181] * p;
+      W48 += k[182] * p;
+    }
+    {  // B_1_7
+      const double d = k[184] * r5 + k[185] * r27 + k[186] * r34;
+      hd1 += d * v7;
+      hd7 += d * v1;
+      const double p = v1 * v7;
+      W5 += k[184] * p;
+      W27 += k[185] * p;
+      W34 += k[186] * p;
+    }
+    {  // B_1_8
+      const double d = k[188] * r5 + k[189] * r27 + k[190] * r34;
+      hd1 += d * v8;
+      hd8 += d * v1;
+      const double p = v1 * v8;
+      W5 += k[188] * p;
+      W27 += k[189] * p;
+      W34 += k[190] * p;
+    }
+    {  // B_2_3
+      const double d = k[193] * r3 + k[194] * r11 + k[195] * r18 + k[196] * r25 + k[197] * r32
         + k[198] * r39 + k[199] * r46 + k[200] * r5 + k[201] * r13 + k[202] * r20 + k[203] * r27
         + k[204] * r34 + k[205] * r41 + k[206] * r48;
-    const double p2_3 = 2.0 * v2 * v3;
-    const double d2_4 = k[208] * r3 + k[209] * r11 + k[210] * r18 + k[211] * r25 + k[212] * r32
+      hd2 += d * v3;
+      hd3 += d * v2;
+      const double p = v2 * v3;
+      W3 += k[193] * p;
+      W11 += k[194] * p;
+      W18 += k[195] * p;
+      W25 += k[196] * p;
+      W32 += k[197] * p;
+      W39 += k[198] * p;
+      W46 += k[199] * p;
+      W5 += k[200] * p;
+      W13 += k[201] * p;
+      W20 += k[202] * p;
+      W27 += k[203] * p;
+      W34 += k[204] * p;
+      W41 += k[205] * p;
+      W48 += k[206] * p;
+    }
+    {  // B_2_4
+      const double d = k[208] * r3 + k[209] * r11 + k[210] * r18 + k[211] * r25 + k[212] * r32
         + k[213] * r39 + k[214] * r46 + k[215] * r5 + k[216] * r13 + k[217] * r20 + k[218] * r27
         + k[219] * r34 + k[220] * r41 + k[221] * r48;
-    const double p2_4 = 2.0 * v2 * v4;
-    const double d2_5 = k[223] * r5 + k[224] * r27 + k[225] * r34 + k[226] * r41 + k[227] * r48;
-    const double p2_5 = 2.0 * v2 * v5;
-    const double d2_6 = k[229] * r5 + k[230] * r27 + k[231] * r34 + k[232] * r41 + k[233] * r48;
-    const double p2_6 = 2.0 * v2 * v6;
-    const double d3_3 = k[237] * r1 + k[238] * r23 + k[239] * r30 + k[240] * r3 + k[241] * r25
+      hd2 += d * v4;
+      hd4 += d * v2;
+      const double p = v2 * v4;
+      W3 += k[208] * p;
+      W11 += k[209] * p;
+      W18 += k[210] * p;
+      W25 += k[211] * p;
+      W32 += k[212] * p;
+      W39 += k[213] * p;
+      W46 += k[214] * p;
+      W5 += k[215] * p;
+      W13 += k[216] * p;
+      W20 += k[217] * p;
+      W27 += k[218] * p;
+      W34 += k[219] * p;
+      W41 += k[220] * p;
+      W48 += k[221] * p;
+    }
+    {  // B_2_5
+      const double d = k[223] * r5 + k[224] * r27 + k[225] * r34 + k[226] * r41 + k[227] * r48;
+      hd2 += d * v5;
+      hd5 += d * v2;
+      const double p = v2 * v5;
+      W5 += k[223] * p;
+      W27 += k[224] * p;
+      W34 += k[225] * p;
+      W41 += k[226] * p;
+      W48 += k[227] * p;
+    }
+    {  // B_2_6
+      const double d = k[229] * r5 + k[230] * r27 + k[231] * r34 + k[232] * r41 + k[233] * r48;
+      hd2 += d * v6;
+      hd6 += d * v2;
+      const double p = v2 * v6;
+      W5 += k[229] * p;
+      W27 += k[230] * p;
+      W34 += k[231] * p;
+      W41 += k[232] * p;
+      W48 += k[233] * p;
+    }
+    {  // B_3_3
+      const double d = k[237] * r1 + k[238] * r23 + k[239] * r30 + k[240] * r3 + k[241] * r25
         + k[242] * r32 + k[243] * r39 + k[244] * r46 + k[245] * r5 + k[246] * r27 + k[247] * r34
         + k[248] * r41 + k[249] * r48;
-    const double p3_3 = v3 * v3;
-    const double d3_4 = k[251] * r1 + k[252] * r23 + k[253] * r30 + k[254] * r3 + k[255] * r25
+      hd3 += d * v3;
+      const double p = 0.5 * v3 * v3;
+      W1 += k[237] * p;
+      W23 += k[238] * p;
+      W30 += k[239] * p;
+      W3 += k[240] * p;
+      W25 += k[241] * p;
+      W32 += k[242] * p;
+      W39 += k[243] * p;
+      W46 += k[244] * p;
+      W5 += k[245] * p;
+      W27 += k[246] * p;
+      W34 += k[247] * p;
+      W41 += k[248] * p;
+      W48 += k[249] * p;
+    }
+    {  // B_3_4
+      const double d = k[251] * r1 + k[252] * r23 + k[253] * r30 + k[254] * r3 + k[255] * r25
         + k[256] * r32 + k[257] * r39 + k[258] * r46 + k[259] * r5 + k[260] * r27 + k[261] * r34
         + k[262] * r41 + k[263] * r48;
-    const double p3_4 = 2.0 * v3 * v4;
-    const double d3_5 = k[265] * r1 + k[266] * r9 + k[267] * r16 + k[268] * r3 + k[269] * r11
+      hd3 += d * v4;
+      hd4 += d * v3;
+      const double p = v3 * v4;
+      W1 += k[251] * p;
+      W23 += k[252] * p;
+      W30 += k[253] * p;
+      W3 += k[254] * p;
+      W25 += k[255] * p;
+      W32 += k[256] * p;
+      W39 += k[257] * p;
+      W46 += k[258] * p;
+      W5 += k[259] * p;
+      W27 += k[260] * p;
+      W34 += k[261] * p;
+      W41 += k[262] * p;
+      W48 += k[263] * p;
+    }
+    {  // B_3_5
+      const double d = k[265] * r1 + k[266] * r9 + k[267] * r16 + k[268] * r3 + k[269] * r11
         + k[270] * r18 + k[271] * r39 + k[272] * r46 + k[273] * r5 + k[274] * r13 + k[275] * r20
         + k[276] * r34 + k[277] * r41 + k[278] * r48;
-    const double p3_5 = 2.0 * v3 * v5;
-    const double d3_6 = k[280] * r1 + k[281] * r9 + k[282] * r16 + k[283] * r3 + k[284] * r11
+      hd3 += d * v5;
+      hd5 += d * v3;
+      const double p = v3 * v5;
+      W1 += k[265] * p;
+      W9 += k[266] * p;
+      W16 += k[267] * p;
+      W3 += k[268] * p;
+      W11 += k[269] * p;
+      W18 += k[270] * p;
+      W39 += k[271] * p;
+      W46 += k[272] * p;
+      W5 += k[273] * p;
+      W13 += k[274] * p;
+      W20 += k[275] * p;
+      W34 += k[276] * p;
+      W41 += k[277] * p;
+      W48 += k[278] * p;
+    }
+    {  // B_3_6
+      const double d = k[280] * r1 + k[281] * r9 + k[282] * r16 + k[283] * r3 + k[284] * r11
         + k[285] * r18 + k[286] * r39 + k[287] * r46 + k[288] * r5 + k[289] * r13 + k[290] * r20
         + k[291] * r27 + k[292] * r41 + k[293] * r48;
-    const double p3_6 = 2.0 * v3 * v6;
-    const double d3_7 = k[295] * r3 + k[296] * r11 + k[297] * r18 + k[298] * r25 + k[299] * r32
+      hd3 += d * v6;
+      hd6 += d * v3;
+      const double p = v3 * v6;
+      W1 += k[280] * p;
+      W9 += k[281] * p;
+      W16 += k[282] * p;
+      W3 += k[283] * p;
+      W11 += k[284] * p;
+      W18 += k[285] * p;
+      W39 += k[286] * p;
+      W46 += k[287] * p;
+      W5 += k[288] * p;
+      W13 += k[289] * p;
+      W20 += k[290] * p;
+      W27 += k[291] * p;
+      W41 += k[292] * p;
+      W48 += k[293] * p;
+    }
+    {  // B_3_7
+      const double d = k[295] * r3 + k[296] * r11 + k[297] * r18 + k[298] * r25 + k[299] * r32
         + k[300] * r5 + k[301] * r13 + k[302] * r20 + k[303] * r27 + k[304] * r34;
-    const double p3_7 = 2.0 * v3 * v7;
-    const double d3_8 = k[306] * r3 + k[307] * r11 + k[308] * r18 + k[309] * r25 + k[310] * r32
+      hd3 += d * v7;
+      hd7 += d * v3;
+      const double p = v3 * v7;
+      W3 += k[295] * p;
+      W11 += k[296] * p;
+      W18 += k[297] * p;
+      W25 += k[298] * p;
+      W32 += k[299] * p;
+      W5 += k[300] * p;
+      W13 += k[301] * p;
+      W20 += k[302] * p;
+      W27 += k[303] * p;
+      W34 += k[304] * p;
+    }
+    {  // B_3_8
+      const double d = k[306] * r3 + k[307] * r11 + k[308] * r18 + k[309] * r25 + k[310] * r32
         + k[311] * r5 + k[312] * r13 + k[313] * r20 + k[314] * r27 + k[315] * r34;
-    const double p3_8 = 2.0 * v3 * v8;
-    const double d4_4 = k[317] * r1 + k[318] * r23 + k[319] * r30 + k[320] * r3 + k[321] * r25
+      hd3 += d * v8;
+      hd8 += d * v3;
+      const double p = v3 * v8;
+      W3 += k[306] * p;
+      W11 += k[307] * p;
+      W18 += k[308] * p;
+      W25 += k[309] * p;
+      W32 += k[310] * p;
+      W5 += k[311] * p;
+      W13 += k[312] * p;
+      W20 += k[313] * p;
+      W27 += k[314] * p;
+      W34 += k[315] * p;
+    }
+    {  // B_4_4
+      const double d = k[317] * r1 + k[318] * r23 + k[319] * r30 + k[320] * r3 + k[321] * r25
         + k[322] * r32 + k[323] * r39 + k[324] * r46 + k[325] * r5 + k[326] * r27 + k[327] * r34
         + k[328] * r41 + k[329] * r48;
-    const double p4_4 = v4 * v4;
-    const double d4_5 = k[331] * r1 + k[332] * r9 + k[333] * r16 + k[334] * r3 + k[335] * r11
+      hd4 += d * v4;
+      const double p = 0.5 * v4 * v4;
+      W1 += k[317] * p;
+      W23 += k[318] * p;
+      W30 += k[319] * p;
+      W3 += k[320] * p;
+      W25 += k[321] * p;
+      W32 += k[322] * p;
+      W39 += k[323] * p;
+      W46 += k[324] * p;
+      W5 += k[325] * p;
+      W27 += k[326] * p;
+      W34 += k[327] * p;
+      W41 += k[328] * p;
+      W48 += k[329] * p;
+    }
+    {  // B_4_5
+      const double d = k[331] * r1 + k[332] * r9 + k[333] * r16 + k[334] * r3 + k[335] * r11
         + k[336] * r18 + k[337] * r39 + k[338] * r46 + k[339] * r5 + k[340] * r13 + k[341] * r20
         + k[342] * r34 + k[343] * r41 + k[344] * r48;
-    const double p4_5 = 2.0 * v4 * v5;
-    const double d4_6 = k[346] * r1 + k[347] * r9 + k[348] * r16 + k[349] * r3 + k[350] * r11
+      hd4 += d * v5;
+      hd5 += d * v4;
+      const double p = v4 * v5;
+      W1 += k[331] * p;
+      W9 += k[332] * p;
+      W16 += k[333] * p;
+      W3 += k[334] * p;
+      W11 += k[335] * p;
+      W18 += k[336] * p;
+      W39 += k[337] * p;
+      W46 += k[338] * p;
+      W5 += k[339] * p;
+      W13 += k[340] * p;
+      W20 += k[341] * p;
+      W34 += k[342] * p;
+      W41 += k[343] * p;
+      W48 += k[344] * p;
+    }
+    {  // B_4_6
+      const double d = k[346] * r1 + k[347] * r9 + k[348] * r16 + k[349] * r3 + k[350] * r11
         + k[351] * r18 + k[352] * r39 + k[353] * r46 + k[354] * r5 + k[355] * r13 + k[356] * r20
         + k[357] * r27 + k[358] * r41 + k[359] * r48;
-    const double p4_6 = 2.0 * v4 * v6;
-    const double d4_7 = k[361] * r3 + k[362] * r11 + k[363] * r18 + k[364] * r25 + k[365] * r32
+      hd4 += d * v6;
+      hd6 += d * v4;
+      const double p = v4 * v6;
+      W1 += k[346] * p;
+      W9 += k[347] * p;
+      W16 += k[348] * p;
+      W3 += k[349] * p;
+      W11 += k[350] * p;
+      W18 += k[351] * p;
+      W39 += k[352] * p;
+      W46 += k[353] * p;
+      W5 += k[354] * p;
+      W13 += k[355] * p;
+      W20 += k[356] * p;
+      W27 += k[357] * p;
+      W41 += k[358] * p;
+      W48 += k[359] * p;
+    }
+    {  // B_4_7
+      const double d = k[361] * r3 + k[362] * r11 + k[363] * r18 + k[364] * r25 + k[365] * r32
         + k[366] * r5 + k[367] * r13 + k[368] * r20 + k[369] * r27 + k[370] * r34;
-    const double p4_7 = 2.0 * v4 * v7;
-    const double d4_8 = k[372] * r3 + k[373] * r11 + k[374] * r18 + k[375] * r25 + k[376] * r32
+      hd4 += d * v7;
+      hd7 += d * v4;
+      const double p = v4 * v7;
+      W3 += k[361] * p;
+      W11 += k[362] * p;
+      W18 += k[363] * p;
+      W25 += k[364] * p;
+      W32 += k[365] * p;
+      W5 += k[366] * p;
+      W13 += k[367] * p;
+      W20 += k[368] * p;
+      W27 += k[369] * p;
+      W34 += k[370] * p;
+    }
+    {  // B_4_8
+      const double d = k[372] * r3 + k[373] * r11 + k[374] * r18 + k[375] * r25 + k[376] * r32
         + k[377] * r5 + k[378] * r13 + k[379] * r20 + k[380] * r27 + k[381] * r34;
-    const double p4_8 = 2.0 * v4 * v8;
-    const double d5_5 = k[383] * r5 + k[384] * r41 + k[385] * r48;
-    const double p5_5 = v5 * v5;
-    const double d5_6 = k[387] * r5 + k[388] * r41 + k[389] * r48;
-    const double p5_6 = 2.0 * v5 * v6;
-    const double d5_7 = k[391] * r5 + k[392] * r27 + k[393] * r34;
-    const double p5_7 = 2.0 * v5 * v7;
-    const double d5_8 = k[395] * r5 + k[396] * r27 + k[397] * r34;
-    const double p5_8 = 2.0 * v5 * v8;
-    const double d6_6 = k[399] * r5 + k[400] * r41 + k[401] * r48;
-    const double p6_6 = v6 * v6;
-    const double d6_7 = k[403] * r5 + k[404] * r27 + k[405] * r34;
-    const double p6_7 = 2.0 * v6 * v7;
-    const double d6_8 = k[407] * r5 + k[408] * r27 + k[409] * r34;
-    const double p6_8 = 2.0 * v6 * v8;
-    const double W1 = k[1] * p0_0 + k[19] * p0_1 + k[50] * p0_3 + k[66] * p0_4 + k[82] * p0_5
-        + k[95] * p0_6 + k[138] * p1_3 + k[156] * p1_4 + k[237] * p3_3 + k[251] * p3_4
-        + k[265] * p3_5 + k[280] * p3_6 + k[317] * p4_4 + k[331] * p4_5 + k[346] * p4_6;
-    const double W3 = k[6] * p0_0 + k[24] * p0_1 + k[37] * p0_2 + k[54] * p0_3 + k[70] * p0_4
-        + k[85] * p0_5 + k[98] * p0_6 + k[108] * p0_7 + k[117] * p0_8 + k[143] * p1_3
-        + k[161] * p1_4 + k[193] * p2_3 + k[208] * p2_4 + k[240] * p3_3 + k[254] * p3_4
-        + k[268] * p3_5 + k[283] * p3_6 + k[295] * p3_7 + k[306] * p3_8 + k[320] * p4_4
-        + k[334] * p4_5 + k[349] * p4_6 + k[361] * p4_7 + k[372] * p4_8;
-    const double W5 = k[13] * p0_0 + k[31] * p0_1 + k[44] * p0_2 + k[60] * p0_3 + k[76] * p0_4
-        + k[90] * p0_5 + k[103] * p0_6 + k[113] * p0_7 + k[122] * p0_8 + k[126] * p1_1
-        + k[132] * p1_2 + k[150] * p1_3 + k[168] * p1_4 + k[174] * p1_5 + k[179] * p1_6
-        + k[184] * p1_7 + k[188] * p1_8 + k[200] * p2_3 + k[215] * p2_4 + k[223] * p2_5
-        + k[229] * p2_6 + k[245] * p3_3 + k[259] * p3_4 + k[273] * p3_5 + k[288] * p3_6
-        + k[300] * p3_7 + k[311] * p3_8 + k[325] * p4_4 + k[339] * p4_5 + k[354] * p4_6
-        + k[366] * p4_7 + k[377] * p4_8 + k[383] * p5_5 + k[387] * p5_6 + k[391] * p5_7
-        + k[395] * p5_8 + k[399] * p6_6 + k[403] * p6_7 + k[407] * p6_8;
-    const double W9 = k[2] * p0_0 + k[20] * p0_1 + k[67] * p0_4 + k[83] * p0_5 + k[96] * p0_6
-        + k[139] * p1_3 + k[157] * p1_4 + k[266] * p3_5 + k[281] * p3_6 + k[332] * p4_5
-        + k[347] * p4_6;
-    const double W11 = k[7] * p0_0 + k[25] * p0_1 + k[38] * p0_2 + k[71] * p0_4 + k[86] * p0_5
-        + k[99] * p0_6 + k[109] * p0_7 + k[118] * p0_8 + k[144] * p1_3 + k[162] * p1_4
-        + k[194] * p2_3 + k[209] * p2_4 + k[269] * p3_5 + k[284] * p3_6 + k[296] * p3_7
-        + k[307] * p3_8 + k[335] * p4_5 + k[350] * p4_6 + k[362] * p4_7 + k[373] * p4_8;
-    const double W13 = k[201] * p2_3 + k[216] * p2_4 + k[274] * p3_5 + k[289] * p3_6 + k[301] * p3_7
-        + k[312] * p3_8 + k[340] * p4_5 + k[355] * p4_6 + k[367] * p4_7 + k[378] * p4_8;
-    const double W16 = k[3] * p0_0 + k[21] * p0_1 + k[51] * p0_3 + k[84] * p0_5 + k[97] * p0_6
-        + k[140] * p1_3 + k[158] * p1_4 + k[267] * p3_5 + k[282] * p3_6 + k[333] * p4_5
-        + k[348] * p4_6;
-    const double W18 = k[8] * p0_0 + k[26] * p0_1 + k[39] * p0_2 + k[55] * p0_3 + k[87] * p0_5
-        + k[100] * p0_6 + k[110] * p0_7 + k[119] * p0_8 + k[145] * p1_3 + k[163] * p1_4
-        + k[195] * p2_3 + k[210] * p2_4 + k[270] * p3_5 + k[285] * p3_6 + k[297] * p3_7
-        + k[308] * p3_8 + k[336] * p4_5 + k[351] * p4_6 + k[363] * p4_7 + k[374] * p4_8;
-    const double W20 = k[202] * p2_3 + k[217] * p2_4 + k[275] * p3_5 + k[290] * p3_6 + k[302] * p3_7
-        + k[313] * p3_8 + k[341] * p4_5 + k[356] * p4_6 + k[368] * p4_7 + k[379] * p4_8;
-    const double W23 = k[4] * p0_0 + k[22] * p0_1 + k[52] * p0_3 + k[68] * p0_4 + k[141] * p1_3
-        + k[159] * p1_4 + k[238] * p3_3 + k[252] * p3_4 + k[318] * p4_4;
-    const double W25 = k[9] * p0_0 + k[27] * p0_1 + k[40] * p0_2 + k[56] * p0_3 + k[72] * p0_4
-        + k[111] * p0_7 + k[120] * p0_8 + k[146] * p1_3 + k[164] * p1_4 + k[196] * p2_3
-        + k[211] * p2_4 + k[241] * p3_3 + k[255] * p3_4 + k[298] * p3_7 + k[309] * p3_8
-        + k[321] * p4_4 + k[364] * p4_7 + k[375] * p4_8;
-    const double W27 = k[14] * p0_0 + k[32] * p0_1 + k[45] * p0_2 + k[61] * p0_3 + k[77] * p0_4
-        + k[104] * p0_6 + k[114] * p0_7 + k[123] * p0_8 + k[127] * p1_1 + k[133] * p1_2
-        + k[151] * p1_3 + k[169] * p1_4 + k[180] * p1_6 + k[185] * p1_7 + k[189] * p1_8
-        + k[203] * p2_3 + k[218] * p2_4 + k[224] * p2_5 + k[230] * p2_6 + k[246] * p3_3
-        + k[260] * p3_4 + k[291] * p3_6 + k[303] * p3_7 + k[314] * p3_8 + k[326] * p4_4
-        + k[357] * p4_6 + k[369] * p4_7 + k[380] * p4_8 + k[392] * p5_7 + k[396] * p5_8
-        + k[404] * p6_7 + k[408] * p6_8;
-    const double W30 = k[5] * p0_0 + k[23] * p0_1 + k[53] * p0_3 + k[69] * p0_4 + k[142] * p1_3
-        + k[160] * p1_4 + k[239] * p3_3 + k[253] * p3_4 + k[319] * p4_4;
-    const double W32 = k[10] * p0_0 + k[28] * p0_1 + k[41] * p0_2 + k[57] * p0_3 + k[73] * p0_4
-        + k[112] * p0_7 + k[121] * p0_8 + k[147] * p1_3 + k[165] * p1_4 + k[197] * p2_3
-        + k[212] * p2_4 + k[242] * p3_3 + k[256] * p3_4 + k[299] * p3_7 + k[310] * p3_8
-        + k[322] * p4_4 + k[365] * p4_7 + k[376] * p4_8;
-    const double W34 = k[15] * p0_0 + k[33] * p0_1 + k[46] * p0_2 + k[62] * p0_3 + k[78] * p0_4
-        + k[91] * p0_5 + k[115] * p0_7 + k[124] * p0_8 + k[128] * p1_1 + k[134] * p1_2
-        + k[152] * p1_3 + k[170] * p1_4 + k[175] * p1_5 + k[186] * p1_7 + k[190] * p1_8
-        + k[204] * p2_3 + k[219] * p2_4 + k[225] * p2_5 + k[231] * p2_6 + k[247] * p3_3
-        + k[261] * p3_4 + k[276] * p3_5 + k[304] * p3_7 + k[315] * p3_8 + k[327] * p4_4
-        + k[342] * p4_5 + k[370] * p4_7 + k[381] * p4_8 + k[393] * p5_7 + k[397] * p5_8
-        + k[405] * p6_7 + k[409] * p6_8;
-    const double W39 = k[11] * p0_0 + k[29] * p0_1 + k[42] * p0_2 + k[58] * p0_3 + k[74] * p0_4
-        + k[88] * p0_5 + k[101] * p0_6 + k[148] * p1_3 + k[166] * p1_4 + k[198] * p2_3
-        + k[213] * p2_4 + k[243] * p3_3 + k[257] * p3_4 + k[271] * p3_5 + k[286] * p3_6
-        + k[323] * p4_4 + k[337] * p4_5 + k[352] * p4_6;
-    const double W41 = k[16] * p0_0 + k[34] * p0_1 + k[47] * p0_2 + k[63] * p0_3 + k[79] * p0_4
-        + k[92] * p0_5 + k[105] * p0_6 + k[129] * p1_1 + k[135] * p1_2 + k[153] * p1_3
-        + k[171] * p1_4 + k[176] * p1_5 + k[181] * p1_6 + k[205] * p2_3 + k[220] * p2_4
-        + k[226] * p2_5 + k[232] * p2_6 + k[248] * p3_3 + k[262] * p3_4 + k[277] * p3_5
-        + k[292] * p3_6 + k[328] * p4_4 + k[343] * p4_5 + k[358] * p4_6 + k[384] * p5_5
-        + k[388] * p5_6 + k[400] * p6_6;
-    const double W46 = k[12] * p0_0 + k[30] * p0_1 + k[43] * p0_2 + k[59] * p0_3 + k[75] * p0_4
-        + k[89] * p0_5 + k[102] * p0_6 + k[149] * p1_3 + k[167] * p1_4 + k[199] * p2_3
-        + k[214] * p2_4 + k[244] * p3_3 + k[258] * p3_4 + k[272] * p3_5 + k[287] * p3_6
-        + k[324] * p4_4 + k[338] * p4_5 + k[353] * p4_6;
-    const double W48 = k[17] * p0_0 + k[35] * p0_1 + k[48] * p0_2 + k[64] * p0_3 + k[80] * p0_4
-        + k[93] * p0_5 + k[106] * p0_6 + k[130] * p1_1 + k[136] * p1_2 + k[154] * p1_3
-        + k[172] * p1_4 + k[177] * p1_5 + k[182] * p1_6 + k[206] * p2_3 + k[221] * p2_4
-        + k[227] * p2_5 + k[233] * p2_6 + k[249] * p3_3 + k[263] * p3_4 + k[278] * p3_5
-        + k[293] * p3_6 + k[329] * p4_4 + k[344] * p4_5 + k[359] * p4_6 + k[385] * p5_5
-        + k[389] * p5_6 + k[401] * p6_6;
+      hd4 += d * v8;
+      hd8 += d * v4;
+      const double p = v4 * v8;
+      W3 += k[372] * p;
+      W11 += k[373] * p;
+      W18 += k[374] * p;
+      W25 += k[375] * p;
+      W32 += k[376] * p;
+      W5 += k[377] * p;
+      W13 += k[378] * p;
+      W20 += k[379] * p;
+      W27 += k[380] * p;
+      W34 += k[381] * p;
+    }
+    {  // B_5_5
+      const double d = k[383] * r5 + k[384] * r41 + k[385] * r48;
+      hd5 += d * v5;
+      const double p = 0.5 * v5 * v5;
+      W5 += k[383] * p;
+      W41 += k[384] * p;
+      W48 += k[385] * p;
+    }
+    {  // B_5_6
+      const double d = k[387] * r5 + k[388] * r41 + k[389] * r48;
+      hd5 += d * v6;
+      hd6 += d * v5;
+      const double p = v5 * v6;
+      W5 += k[387] * p;
+      W41 += k[388] * p;
+      W48 += k[389] * p;
+    }
+    {  // B_5_7
+      const double d = k[391] * r5 + k[392] * r27 + k[393] * r34;
+      hd5 += d * v7;
+      hd7 += d * v5;
+      const double p = v5 * v7;
+      W5 += k[391] * p;
+      W27 += k[392] * p;
+      W34 += k[393] * p;
+    }
+    {  // B_5_8
+      const double d = k[395] * r5 + k[396] * r27 + k[397] * r34;
+      hd5 += d * v8;
+      hd8 += d * v5;
+      const double p = v5 * v8;
+      W5 += k[395] * p;
+      W27 += k[396] * p;
+      W34 += k[397] * p;
+    }
+    {  // B_6_6
+      const double d = k[399] * r5 + k[400] * r41 + k[401] * r48;
+      hd6 += d * v6;
+      const double p = 0.5 * v6 * v6;
+      W5 += k[399] * p;
+      W41 += k[400] * p;
+      W48 += k[401] * p;
+    }
+    {  // B_6_7
+      const double d = k[403] * r5 + k[404] * r27 + k[405] * r34;
+      hd6 += d * v7;
+      hd7 += d * v6;
+      const double p = v6 * v7;
+      W5 += k[403] * p;
+      W27 += k[404] * p;
+      W34 += k[405] * p;
+    }
+    {  // B_6_8
+      const double d = k[407] * r5 + k[408] * r27 + k[409] * r34;
+      hd6 += d * v8;
+      hd8 += d * v6;
+      const double p = v6 * v8;
+      W5 += k[407] * p;
+      W27 += k[408] * p;
+      W34 += k[409] * p;
+    }
     const double G0 = c0 * (W9 * q3 + W16 * q4 + W23 * q5 + W30 * q6) - s0 * (W1);
     const double G1 = c1 * (W11 * q3 + W18 * q4 + W25 * q5 + W32 * q6 + W39 * q7 + W46 * q8) - s1 * (W3);
     const double G2 = c2 * (W13 * q3 + W20 * q4 + W27 * q5 + W34 * q6 + W41 * q7 + W48 * q8) - s2 * (W5);
-    h(0) = d0_0 * v0 + d0_1 * v1 + d0_2 * v2 + d0_3 * v3 + d0_4 * v4 + d0_5 * v5 + d0_6 * v6
-        + d0_7 * v7 + d0_8 * v8;
-    h(1) = d0_1 * v0 + d1_1 * v1 + d1_2 * v2 + d1_3 * v3 + d1_4 * v4 + d1_5 * v5 + d1_6 * v6
-        + d1_7 * v7 + d1_8 * v8 - 0.5 * (G0 + G1);
-    h(2) = d0_2 * v0 + d1_2 * v1 + d2_3 * v3 + d2_4 * v4 + d2_5 * v5 + d2_6 * v6 - 0.5 * (G1 + G2);
-    h(3) = d0_3 * v0 + d1_3 * v1 + d2_3 * v2 + d3_3 * v3 + d3_4 * v4 + d3_5 * v5 + d3_6 * v6
-        + d3_7 * v7 + d3_8 * v8 - 0.5 * (W9 * s0 + W11 * s1 + W13 * s2);
-    h(4) = d0_4 * v0 + d1_4 * v1 + d2_4 * v2 + d3_4 * v3 + d4_4 * v4 + d4_5 * v5 + d4_6 * v6
-        + d4_7 * v7 + d4_8 * v8 - 0.5 * (W16 * s0 + W18 * s1 + W20 * s2);
-    h(5) = d0_5 * v0 + d1_5 * v1 + d2_5 * v2 + d3_5 * v3 + d4_5 * v4 + d5_5 * v5 + d5_6 * v6
-        + d5_7 * v7 + d5_8 * v8 - 0.5 * (W23 * s0 + W25 * s1 + W27 * s2);
-    h(6) = d0_6 * v0 + d1_6 * v1 + d2_6 * v2 + d3_6 * v3 + d4_6 * v4 + d5_6 * v5 + d6_6 * v6
-        + d6_7 * v7 + d6_8 * v8 - 0.5 * (W30 * s0 + W32 * s1 + W34 * s2);
-    h(7) = d0_7 * v0 + d1_7 * v1 + d3_7 * v3 + d4_7 * v4 + d5_7 * v5 + d6_7 * v6 - 0.5 * (W39 * s1 + W41 * s2);
-    h(8) = d0_8 * v0 + d1_8 * v1 + d3_8 * v3 + d4_8 * v4 + d5_8 * v5 + d6_8 * v6 - 0.5 * (W46 * s1 + W48 * s2);
+    h(0) = hd0;
+    h(1) = hd1 - (G0 + G1);
+    h(2) = hd2 - (G1 + G2);
+    h(3) = hd3 - (W9 * s0 + W11 * s1 + W13 * s2);
+    h(4) = hd4 - (W16 * s0 + W18 * s1 + W20 * s2);
+    h(5) = hd5 - (W23 * s0 + W25 * s1 + W27 * s2);
+    h(6) = hd6 - (W30 * s0 + W32 * s1 + W34 * s2);
+    h(7) = hd7 - (W39 * s1 + W41 * s2);
+    h(8) = hd8 - (W46 * s1 + W48 * s2);
   }
 };
 
@@ -2396,262 +4320,227 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
     const double q9 = q(9);
     const double q10 = q(10);
     const double q11 = q(11);
-    B(0, 0) = k[0] + k[1] * c0 + k[2] * s0 * q3 + k[3] * s0 * q4 + k[4] * s0 * q5 + k[5] * s0 * q6
-        + k[6] * s0 * q7 + k[7] * s0 * q8 + k[8] * c1 + k[9] * s1 * q3 + k[10] * s1 * q4
-        + k[11] * s1 * q5 + k[12] * s1 * q6 + k[13] * s1 * q7 + k[14] * s1 * q8 + k[15] * s1 * q9
-        + k[16] * s1 * q10 + k[17] * s1 * q11 + k[18] * c2 + k[19] * s2 * q6 + k[20] * s2 * q7
-        + k[21] * s2 * q8 + k[22] * s2 * q9 + k[23] * s2 * q10 + k[24] * s2 * q11;
-    B(0, 1) = B(1, 0) = k[25] + k[26] * c0 + k[27] * s0 * q3 + k[28] * s0 * q4 + k[29] * s0 * q5
-        + k[30] * s0 * q6 + k[31] * s0 * q7 + k[32] * s0 * q8 + k[33] * c1 + k[34] * s1 * q3
-        + k[35] * s1 * q4 + k[36] * s1 * q5 + k[37] * s1 * q6 + k[38] * s1 * q7 + k[39] * s1 * q8
-        + k[40] * s1 * q9 + k[41] * s1 * q10 + k[42] * s1 * q11 + k[43] * c2 + k[44] * s2 * q6
-        + k[45] * s2 * q7 + k[46] * s2 * q8 + k[47] * s2 * q9 + k[48] * s2 * q10
-        + k[49] * s2 * q11;
-    B(0, 2) = B(2, 0) = k[50] + k[51] * c1 + k[52] * s1 * q3 + k[53] * s1 * q4 + k[54] * s1 * q5
-        + k[55] * s1 * q6 + k[56] * s1 * q7 + k[57] * s1 * q8 + k[58] * s1 * q9 + k[59] * s1 * q10
-        + k[60] * s1 * q11 + k[61] * c2 + k[62] * s2 * q6 + k[63] * s2 * q7 + k[64] * s2 * q8
-        + k[65] * s2 * q9 + k[66] * s2 * q10 + k[67] * s2 * q11;
-    B(0, 3) = B(3, 0) = k[68] + k[69] * c0 + k[70] * s0 * q4 + k[71] * s0 * q5 + k[72] * s0 * q6
-        + k[73] * s0 * q7 + k[74] * s0 * q8 + k[75] * c1 + k[76] * s1 * q4 + k[77] * s1 * q5
-        + k[78] * s1 * q6 + k[79] * s1 * q7 + k[80] * s1 * q8 + k[81] * s1 * q9 + k[82] * s1 * q10
-        + k[83] * s1 * q11 + k[84] * c2 + k[85] * s2 * q6 + k[86] * s2 * q7 + k[87] * s2 * q8
-        + k[88] * s2 * q9 + k[89] * s2 * q10 + k[90] * s2 * q11;
-    B(0, 4) = B(4, 0) = k[91] + k[92] * c0 + k[93] * s0 * q3 + k[94] * s0 * q5 + k[95] * s0 * q6
-        + k[96] * s0 * q7 + k[97] * s0 * q8 + k[98] * c1 + k[99] * s1 * q3 + k[100] * s1 * q5
-        + k[101] * s1 * q6 + k[102] * s1 * q7 + k[103] * s1 * q8 + k[104] * s1 * q9
-        + k[105] * s1 * q10 + k[106] * s1 * q11 + k[107] * c2 + k[108] * s2 * q6
-        + k[109] * s2 * q7 + k[110] * s2 * q8 + k[111] * s2 * q9 + k[112] * s2 * q10
-        + k[113] * s2 * q11;
-    B(0, 5) = B(5, 0) = k[114] + k[115] * c0 + k[116] * s0 * q3 + k[117] * s0 * q4
-        + k[118] * s0 * q6 + k[119] * s0 * q7 + k[120] * s0 * q8 + k[121] * c1 + k[122] * s1 * q3
-        + k[123] * s1 * q4 + k[124] * s1 * q6 + k[125] * s1 * q7 + k[126] * s1 * q8
-        + k[127] * s1 * q9 + k[128] * s1 * q10 + k[129] * s1 * q11 + k[130] * c2
-        + k[131] * s2 * q6 + k[132] * s2 * q7 + k[133] * s2 * q8 + k[134] * s2 * q9
-        + k[135] * s2 * q10 + k[136] * s2 * q11;
-    B(0, 6) = B(6, 0) = k[137] + k[138] * c0 + k[139] * s0 * q3 + k[140] * s0 * q4
-        + k[141] * s0 * q5 + k[142] * c1 + k[143] * s1 * q3 + k[144] * s1 * q4 + k[145] * s1 * q5
-        + k[146] * s1 * q9 + k[147] * s1 * q10 + k[148] * s1 * q11 + k[149] * c2
-        + k[150] * s2 * q7 + k[151] * s2 * q8 + k[152] * s2 * q9 + k[153] * s2 * q10
-        + k[154] * s2 * q11;
-    B(0, 7) = B(7, 0) = k[155] + k[156] * c0 + k[157] * s0 * q3 + k[158] * s0 * q4
-        + k[159] * s0 * q5 + k[160] * c1 + k[161] * s1 * q3 + k[162] * s1 * q4 + k[163] * s1 * q5
-        + k[164] * s1 * q9 + k[165] * s1 * q10 + k[166] * s1 * q11 + k[167] * c2
-        + k[168] * s2 * q6 + k[169] * s2 * q8 + k[170] * s2 * q9 + k[171] * s2 * q10
-        + k[172] * s2 * q11;
-    B(0, 8) = B(8, 0) = k[173] + k[174] * c0 + k[175] * s0 * q3 + k[176] * s0 * q4
-        + k[177] * s0 * q5 + k[178] * c1 + k[179] * s1 * q3 + k[180] * s1 * q4 + k[181] * s1 * q5
-        + k[182] * s1 * q9 + k[183] * s1 * q10 + k[184] * s1 * q11 + k[185] * c2
-        + k[186] * s2 * q6 + k[187] * s2 * q7 + k[188] * s2 * q9 + k[189] * s2 * q10
-        + k[190] * s2 * q11;
-    B(0, 9) = B(9, 0) = k[191] + k[192] * c1 + k[193] * s1 * q3 + k[194] * s1 * q4
-        + k[195] * s1 * q5 + k[196] * s1 * q6 + k[197] * s1 * q7 + k[198] * s1 * q8 + k[199] * c2
-        + k[200] * s2 * q6 + k[201] * s2 * q7 + k[202] * s2 * q8;
-    B(0, 10) = B(10, 0) = k[203] + k[204] * c1 + k[205] * s1 * q3 + k[206] * s1 * q4
-        + k[207] * s1 * q5 + k[208] * s1 * q6 + k[209] * s1 * q7 + k[210] * s1 * q8 + k[211] * c2
-        + k[212] * s2 * q6 + k[213] * s2 * q7 + k[214] * s2 * q8;
-    B(0, 11) = B(11, 0) = k[215] + k[216] * c1 + k[217] * s1 * q3 + k[218] * s1 * q4
-        + k[219] * s1 * q5 + k[220] * s1 * q6 + k[221] * s1 * q7 + k[222] * s1 * q8 + k[223] * c2
-        + k[224] * s2 * q6 + k[225] * s2 * q7 + k[226] * s2 * q8;
-    B(1, 1) = k[227] + k[228] * c2 + k[229] * s2 * q6 + k[230] * s2 * q7 + k[231] * s2 * q8
-        + k[232] * s2 * q9 + k[233] * s2 * q10 + k[234] * s2 * q11;
-    B(1, 2) = B(2, 1) = k[235] + k[236] * c2 + k[237] * s2 * q6 + k[238] * s2 * q7
-        + k[239] * s2 * q8 + k[240] * s2 * q9 + k[241] * s2 * q10 + k[242] * s2 * q11;
-    B(1, 3) = B(3, 1) = k[243] + k[244] * c0 + k[245] * s0 * q3 + k[246] * s0 * q4
-        + k[247] * s0 * q5 + k[248] * s0 * q6 + k[249] * s0 * q7 + k[250] * s0 * q8 + k[251] * c1
-        + k[252] * s1 * q3 + k[253] * s1 * q4 + k[254] * s1 * q5 + k[255] * s1 * q6
-        + k[256] * s1 * q7 + k[257] * s1 * q8 + k[258] * s1 * q9 + k[259] * s1 * q10
-        + k[260] * s1 * q11 + k[261] * c2 + k[262] * s2 * q6 + k[263] * s2 * q7 + k[264] * s2 * q8
-        + k[265] * s2 * q9 + k[266] * s2 * q10 + k[267] * s2 * q11;
-    B(1, 4) = B(4, 1) = k[268] + k[269] * c0 + k[270] * s0 * q3 + k[271] * s0 * q4
-        + k[272] * s0 * q5 + k[273] * s0 * q6 + k[274] * s0 * q7 + k[275] * s0 * q8 + k[276] * c1
-        + k[277] * s1 * q3 + k[278] * s1 * q4 + k[279] * s1 * q5 + k[280] * s1 * q6
-        + k[281] * s1 * q7 + k[282] * s1 * q8 + k[283] * s1 * q9 + k[284] * s1 * q10
-        + k[285] * s1 * q11 + k[286] * c2 + k[287] * s2 * q6 + k[288] * s2 * q7 + k[289] * s2 * q8
-        + k[290] * s2 * q9 + k[291] * s2 * q10 + k[292] * s2 * q11;
-    B(1, 5) = B(5, 1) = k[293] + k[294] * c0 + k[295] * s0 * q3 + k[296] * s0 * q4
-        + k[297] * s0 * q5 + k[298] * s0 * q6 + k[299] * s0 * q7 + k[300] * s0 * q8 + k[301] * c1
-        + k[302] * s1 * q3 + k[303] * s1 * q4 + k[304] * s1 * q5 + k[305] * s1 * q6
-        + k[306] * s1 * q7 + k[307] * s1 * q8 + k[308] * s1 * q9 + k[309] * s1 * q10
-        + k[310] * s1 * q11 + k[311] * c2 + k[312] * s2 * q6 + k[313] * s2 * q7 + k[314] * s2 * q8
-        + k[315] * s2 * q9 + k[316] * s2 * q10 + k[317] * s2 * q11;
-    B(1, 6) = B(6, 1) = k[318] + k[319] * c2 + k[320] * s2 * q7 + k[321] * s2 * q8
-        + k[322] * s2 * q9 + k[323] * s2 * q10 + k[324] * s2 * q11;
-    B(1, 7) = B(7, 1) = k[325] + k[326] * c2 + k[327] * s2 * q6 + k[328] * s2 * q8
-        + k[329] * s2 * q9 + k[330] * s2 * q10 + k[331] * s2 * q11;
-    B(1, 8) = B(8, 1) = k[332] + k[333] * c2 + k[334] * s2 * q6 + k[335] * s2 * q7
-        + k[336] * s2 * q9 + k[337] * s2 * q10 + k[338] * s2 * q11;
-    B(1, 9) = B(9, 1) = k[339] + k[340] * c2 + k[341] * s2 * q6 + k[342] * s2 * q7
-        + k[343] * s2 * q8;
-    B(1, 10) = B(10, 1) = k[344] + k[345] * c2 + k[346] * s2 * q6 + k[347] * s2 * q7
-        + k[348] * s2 * q8;
-    B(1, 11) = B(11, 1) = k[349] + k[350] * c2 + k[351] * s2 * q6 + k[352] * s2 * q7
-        + k[353] * s2 * q8;
+    const double b9 = s0 * q3;
+    const double b16 = s0 * q4;
+    const double b23 = s0 * q5;
+    const double b30 = s0 * q6;
+    const double b37 = s0 * q7;
+    const double b44 = s0 * q8;
+    const double b11 = s1 * q3;
+    const double b18 = s1 * q4;
+    const double b25 = s1 * q5;
+    const double b32 = s1 * q6;
+    const double b39 = s1 * q7;
+    const double b46 = s1 * q8;
+    const double b53 = s1 * q9;
+    const double b60 = s1 * q10;
+    const double b67 = s1 * q11;
+    const double b34 = s2 * q6;
+    const double b41 = s2 * q7;
+    const double b48 = s2 * q8;
+    const double b55 = s2 * q9;
+    const double b62 = s2 * q10;
+    const double b69 = s2 * q11;
+    const double b13 = s2 * q3;
+    const double b20 = s2 * q4;
+    const double b27 = s2 * q5;
+    B(0, 0) = k[0] + k[1] * c0 + k[2] * b9 + k[3] * b16 + k[4] * b23 + k[5] * b30 + k[6] * b37
+        + k[7] * b44 + k[8] * c1 + k[9] * b11 + k[10] * b18 + k[11] * b25 + k[12] * b32
+        + k[13] * b39 + k[14] * b46 + k[15] * b53 + k[16] * b60 + k[17] * b67 + k[18] * c2
+        + k[19] * b34 + k[20] * b41 + k[21] * b48 + k[22] * b55 + k[23] * b62 + k[24] * b69;
+    B(0, 1) = B(1, 0) = k[25] + k[26] * c0 + k[27] * b9 + k[28] * b16 + k[29] * b23 + k[30] * b30
+        + k[31] * b37 + k[32] * b44 + k[33] * c1 + k[34] * b11 + k[35] * b18 + k[36] * b25
+        + k[37] * b32 + k[38] * b39 + k[39] * b46 + k[40] * b53 + k[41] * b60 + k[42] * b67
+        + k[43] * c2 + k[44] * b34 + k[45] * b41 + k[46] * b48 + k[47] * b55 + k[48] * b62
+        + k[49] * b69;
+    B(0, 2) = B(2, 0) = k[50] + k[51] * c1 + k[52] * b11 + k[53] * b18 + k[54] * b25 + k[55] * b32
+        + k[56] * b39 + k[57] * b46 + k[58] * b53 + k[59] * b60 + k[60] * b67 + k[61] * c2
+        + k[62] * b34 + k[63] * b41 + k[64] * b48 + k[65] * b55 + k[66] * b62 + k[67] * b69;
+    B(0, 3) = B(3, 0) = k[68] + k[69] * c0 + k[70] * b16 + k[71] * b23 + k[72] * b30 + k[73] * b37
+        + k[74] * b44 + k[75] * c1 + k[76] * b18 + k[77] * b25 + k[78] * b32 + k[79] * b39
+        + k[80] * b46 + k[81] * b53 + k[82] * b60 + k[83] * b67 + k[84] * c2 + k[85] * b34
+        + k[86] * b41 + k[87] * b48 + k[88] * b55 + k[89] * b62 + k[90] * b69;
+    B(0, 4) = B(4, 0) = k[91] + k[92] * c0 + k[93] * b9 + k[94] * b23 + k[95] * b30 + k[96] * b37
+        + k[97] * b44 + k[98] * c1 + k[99] * b11 + k[100] * b25 + k[101] * b32 + k[102] * b39
+        + k[103] * b46 + k[104] * b53 + k[105] * b60 + k[106] * b67 + k[107] * c2 + k[108] * b34
+        + k[109] * b41 + k[110] * b48 + k[111] * b55 + k[112] * b62 + k[113] * b69;
+    B(0, 5) = B(5, 0) = k[114] + k[115] * c0 + k[116] * b9 + k[117] * b16 + k[118] * b30
+        + k[119] * b37 + k[120] * b44 + k[121] * c1 + k[122] * b11 + k[123] * b18 + k[124] * b32
+        + k[125] * b39 + k[126] * b46 + k[127] * b53 + k[128] * b60 + k[129] * b67 + k[130] * c2
+        + k[131] * b34 + k[132] * b41 + k[133] * b48 + k[134] * b55 + k[135] * b62 + k[136] * b69;
+    B(0, 6) = B(6, 0) = k[137] + k[138] * c0 + k[139] * b9 + k[140] * b16 + k[141] * b23
+        + k[142] * c1 + k[143] * b11 + k[144] * b18 + k[145] * b25 + k[146] * b53 + k[147] * b60
+        + k[148] * b67 + k[149] * c2 + k[150] * b41 + k[151] * b48 + k[152] * b55 + k[153] * b62
+        + k[154] * b69;
+    B(0, 7) = B(7, 0) = k[155] + k[156] * c0 + k[157] * b9 + k[158] * b16 + k[159] * b23
+        + k[160] * c1 + k[161] * b11 + k[162] * b18 + k[163] * b25 + k[164] * b53 + k[165] * b60
+        + k[166] * b67 + k[167] * c2 + k[168] * b34 + k[169] * b48 + k[170] * b55 + k[171] * b62
+        + k[172] * b69;
+    B(0, 8) = B(8, 0) = k[173] + k[174] * c0 + k[175] * b9 + k[176] * b16 + k[177] * b23
+        + k[178] * c1 + k[179] * b11 + k[180] * b18 + k[181] * b25 + k[182] * b53 + k[183] * b60
+        + k[184] * b67 + k[185] * c2 + k[186] * b34 + k[187] * b41 + k[188] * b55 + k[189] * b62
+        + k[190] * b69;
+    B(0, 9) = B(9, 0) = k[191] + k[192] * c1 + k[193] * b11 + k[194] * b18 + k[195] * b25
+        + k[196] * b32 + k[197] * b39 + k[198] * b46 + k[199] * c2 + k[200] * b34 + k[201] * b41
+        + k[202] * b48;
+    B(0, 10) = B(10, 0) = k[203] + k[204] * c1 + k[205] * b11 + k[206] * b18 + k[207] * b25
+        + k[208] * b32 + k[209] * b39 + k[210] * b46 + k[211] * c2 + k[212] * b34 + k[213] * b41
+        + k[214] * b48;
+    B(0, 11) = B(11, 0) = k[215] + k[216] * c1 + k[217] * b11 + k[218] * b18 + k[219] * b25
+        + k[220] * b32 + k[221] * b39 + k[222] * b46 + k[223] * c2 + k[224] * b34 + k[225] * b41
+        + k[226] * b48;
+    B(1, 1) = k[227] + k[228] * c2 + k[229] * b34 + k[230] * b41 + k[231] * b48 + k[232] * b55
+        + k[233] * b62 + k[234] * b69;
+    B(1, 2) = B(2, 1) = k[235] + k[236] * c2 + k[237] * b34 + k[238] * b41 + k[239] * b48
+        + k[240] * b55 + k[241] * b62 + k[242] * b69;
+    B(1, 3) = B(3, 1) = k[243] + k[244] * c0 + k[245] * b9 + k[246] * b16 + k[247] * b23
+        + k[248] * b30 + k[249] * b37 + k[250] * b44 + k[251] * c1 + k[252] * b11 + k[253] * b18
+        + k[254] * b25 + k[255] * b32 + k[256] * b39 + k[257] * b46 + k[258] * b53 + k[259] * b60
+        + k[260] * b67 + k[261] * c2 + k[262] * b34 + k[263] * b41 + k[264] * b48 + k[265] * b55
+        + k[266] * b62 + k[267] * b69;
+    B(1, 4) = B(4, 1) = k[268] + k[269] * c0 + k[270] * b9 + k[271] * b16 + k[272] * b23
+        + k[273] * b30 + k[274] * b37 + k[275] * b44 + k[276] * c1 + k[277] * b11 + k[278] * b18
+        + k[279] * b25 + k[280] * b32 + k[281] * b39 + k[282] * b46 + k[283] * b53 + k[284] * b60
+        + k[285] * b67 + k[286] * c2 + k[287] * b34 + k[288] * b41 + k[289] * b48 + k[290] * b55
+        + k[291] * b62 + k[292] * b69;
+    B(1, 5) = B(5, 1) = k[293] + k[294] * c0 + k[295] * b9 + k[296] * b16 + k[297] * b23
+        + k[298] * b30 + k[299] * b37 + k[300] * b44 + k[301] * c1 + k[302] * b11 + k[303] * b18
+        + k[304] * b25 + k[305] * b32 + k[306] * b39 + k[307] * b46 + k[308] * b53 + k[309] * b60
+        + k[310] * b67 + k[311] * c2 + k[312] * b34 + k[313] * b41 + k[314] * b48 + k[315] * b55
+        + k[316] * b62 + k[317] * b69;
+    B(1, 6) = B(6, 1) = k[318] + k[319] * c2 + k[320] * b41 + k[321] * b48 + k[322] * b55
+        + k[323] * b62 + k[324] * b69;
+    B(1, 7) = B(7, 1) = k[325] + k[326] * c2 + k[327] * b34 + k[328] * b48 + k[329] * b55
+        + k[330] * b62 + k[331] * b69;
+    B(1, 8) = B(8, 1) = k[332] + k[333] * c2 + k[334] * b34 + k[335] * b41 + k[336] * b55
+        + k[337] * b62 + k[338] * b69;
+    B(1, 9) = B(9, 1) = k[339] + k[340] * c2 + k[341] * b34 + k[342] * b41 + k[343] * b48;
+    B(1, 10) = B(10, 1) = k[344] + k[345] * c2 + k[346] * b34 + k[347] * b41 + k[348] * b48;
+    B(1, 11) = B(11, 1) = k[349] + k[350] * c2 + k[351] * b34 + k[352] * b41 + k[353] * b48;
     B(2, 2) = k[354];
-    B(2, 3) = B(3, 2) = k[355] + k[356] * c1 + k[357] * s1 * q3 + k[358] * s1 * q4
-        + k[359] * s1 * q5 + k[360] * s1 * q6 + k[361] * s1 * q7 + k[362] * s1 * q8
-        + k[363] * s1 * q9 + k[364] * s1 * q10 + k[365] * s1 * q11 + k[366] * c2
-        + k[367] * s2 * q3 + k[368] * s2 * q4 + k[369] * s2 * q5 + k[370] * s2 * q6
-        + k[371] * s2 * q7 + k[372] * s2 * q8 + k[373] * s2 * q9 + k[374] * s2 * q10
-        + k[375] * s2 * q11;
-    B(2, 4) = B(4, 2) = k[376] + k[377] * c1 + k[378] * s1 * q3 + k[379] * s1 * q4
-        + k[380] * s1 * q5 + k[381] * s1 * q6 + k[382] * s1 * q7 + k[383] * s1 * q8
-        + k[384] * s1 * q9 + k[385] * s1 * q10 + k[386] * s1 * q11 + k[387] * c2
-        + k[388] * s2 * q3 + k[389] * s2 * q4 + k[390] * s2 * q5 + k[391] * s2 * q6
-        + k[392] * s2 * q7 + k[393] * s2 * q8 + k[394] * s2 * q9 + k[395] * s2 * q10
-        + k[396] * s2 * q11;
-    B(2, 5) = B(5, 2) = k[397] + k[398] * c1 + k[399] * s1 * q3 + k[400] * s1 * q4
-        + k[401] * s1 * q5 + k[402] * s1 * q6 + k[403] * s1 * q7 + k[404] * s1 * q8
-        + k[405] * s1 * q9 + k[406] * s1 * q10 + k[407] * s1 * q11 + k[408] * c2
-        + k[409] * s2 * q3 + k[410] * s2 * q4 + k[411] * s2 * q5 + k[412] * s2 * q6
-        + k[413] * s2 * q7 + k[414] * s2 * q8 + k[415] * s2 * q9 + k[416] * s2 * q10
-        + k[417] * s2 * q11;
-    B(2, 6) = B(6, 2) = k[418] + k[419] * c2 + k[420] * s2 * q6 + k[421] * s2 * q7
-        + k[422] * s2 * q8 + k[423] * s2 * q9 + k[424] * s2 * q10 + k[425] * s2 * q11;
-    B(2, 7) = B(7, 2) = k[426] + k[427] * c2 + k[428] * s2 * q6 + k[429] * s2 * q7
-        + k[430] * s2 * q8 + k[431] * s2 * q9 + k[432] * s2 * q10 + k[433] * s2 * q11;
-    B(2, 8) = B(8, 2) = k[434] + k[435] * c2 + k[436] * s2 * q6 + k[437] * s2 * q7
-        + k[438] * s2 * q8 + k[439] * s2 * q9 + k[440] * s2 * q10 + k[441] * s2 * q11;
+    B(2, 3) = B(3, 2) = k[355] + k[356] * c1 + k[357] * b11 + k[358] * b18 + k[359] * b25
+        + k[360] * b32 + k[361] * b39 + k[362] * b46 + k[363] * b53 + k[364] * b60 + k[365] * b67
+        + k[366] * c2 + k[367] * b13 + k[368] * b20 + k[369] * b27 + k[370] * b34 + k[371] * b41
+        + k[372] * b48 + k[373] * b55 + k[374] * b62 + k[375] * b69;
+    B(2, 4) = B(4, 2) = k[376] + k[377] * c1 + k[378] * b11 + k[379] * b18 + k[380] * b25
+        + k[381] * b32 + k[382] * b39 + k[383] * b46 + k[384] * b53 + k[385] * b60 + k[386] * b67
+        + k[387] * c2 + k[388] * b13 + k[389] * b20 + k[390] * b27 + k[391] * b34 + k[392] * b41
+        + k[393] * b48 + k[394] * b55 + k[395] * b62 + k[396] * b69;
+    B(2, 5) = B(5, 2) = k[397] + k[398] * c1 + k[399] * b11 + k[400] * b18 + k[401] * b25
+        + k[402] * b32 + k[403] * b39 + k[404] * b46 + k[405] * b53 + k[406] * b60 + k[407] * b67
+        + k[408] * c2 + k[409] * b13 + k[410] * b20 + k[411] * b27 + k[412] * b34 + k[413] * b41
+        + k[414] * b48 + k[415] * b55 + k[416] * b62 + k[417] * b69;
+    B(2, 6) = B(6, 2) = k[418] + k[419] * c2 + k[420] * b34 + k[421] * b41 + k[422] * b48
+        + k[423] * b55 + k[424] * b62 + k[425] * b69;
+    B(2, 7) = B(7, 2) = k[426] + k[427] * c2 + k[428] * b34 + k[429] * b41 + k[430] * b48
+        + k[431] * b55 + k[432] * b62 + k[433] * b69;
+    B(2, 8) = B(8, 2) = k[434] + k[435] * c2 + k[436] * b34 + k[437] * b41 + k[438] * b48
+        + k[439] * b55 + k[440] * b62 + k[441] * b69;
     B(2, 9) = B(9, 2) = k[442];
     B(2, 10) = B(10, 2) = k[443];
     B(2, 11) = B(11, 2) = k[444];
-    B(3, 3) = k[445] + k[446] * c0 + k[447] * s0 * q6 + k[448] * s0 * q7 + k[449] * s0 * q8
-        + k[450] * c1 + k[451] * s1 * q6 + k[452] * s1 * q7 + k[453] * s1 * q8 + k[454] * s1 * q9
-        + k[455] * s1 * q10 + k[456] * s1 * q11 + k[457] * c2 + k[458] * s2 * q6
-        + k[459] * s2 * q7 + k[460] * s2 * q8 + k[461] * s2 * q9 + k[462] * s2 * q10
-        + k[463] * s2 * q11;
-    B(3, 4) = B(4, 3) = k[464] + k[465] * c0 + k[466] * s0 * q6 + k[467] * s0 * q7
-        + k[468] * s0 * q8 + k[469] * c1 + k[470] * s1 * q6 + k[471] * s1 * q7 + k[472] * s1 * q8
-        + k[473] * s1 * q9 + k[474] * s1 * q10 + k[475] * s1 * q11 + k[476] * c2
-        + k[477] * s2 * q6 + k[478] * s2 * q7 + k[479] * s2 * q8 + k[480] * s2 * q9
-        + k[481] * s2 * q10 + k[482] * s2 * q11;
-    B(3, 5) = B(5, 3) = k[483] + k[484] * c0 + k[485] * s0 * q6 + k[486] * s0 * q7
-        + k[487] * s0 * q8 + k[488] * c1 + k[489] * s1 * q6 + k[490] * s1 * q7 + k[491] * s1 * q8
-        + k[492] * s1 * q9 + k[493] * s1 * q10 + k[494] * s1 * q11 + k[495] * c2
-        + k[496] * s2 * q6 + k[497] * s2 * q7 + k[498] * s2 * q8 + k[499] * s2 * q9
-        + k[500] * s2 * q10 + k[501] * s2 * q11;
-    B(3, 6) = B(6, 3) = k[502] + k[503] * c0 + k[504] * s0 * q3 + k[505] * s0 * q4
-        + k[506] * s0 * q5 + k[507] * c1 + k[508] * s1 * q3 + k[509] * s1 * q4 + k[510] * s1 * q5
-        + k[511] * s1 * q9 + k[512] * s1 * q10 + k[513] * s1 * q11 + k[514] * c2
-        + k[515] * s2 * q3 + k[516] * s2 * q4 + k[517] * s2 * q5 + k[518] * s2 * q7
-        + k[519] * s2 * q8 + k[520] * s2 * q9 + k[521] * s2 * q10 + k[522] * s2 * q11;
-    B(3, 7) = B(7, 3) = k[523] + k[524] * c0 + k[525] * s0 * q3 + k[526] * s0 * q4
-        + k[527] * s0 * q5 + k[528] * c1 + k[529] * s1 * q3 + k[530] * s1 * q4 + k[531] * s1 * q5
-        + k[532] * s1 * q9 + k[533] * s1 * q10 + k[534] * s1 * q11 + k[535] * c2
-        + k[536] * s2 * q3 + k[537] * s2 * q4 + k[538] * s2 * q5 + k[539] * s2 * q6
-        + k[540] * s2 * q8 + k[541] * s2 * q9 + k[542] * s2 * q10 + k[543] * s2 * q11;
-    B(3, 8) = B(8, 3) = k[544] + k[545] * c0 + k[546] * s0 * q3 + k[547] * s0 * q4
-        + k[548] * s0 * q5 + k[549] * c1 + k[550] * s1 * q3 + k[551] * s1 * q4 + k[552] * s1 * q5
-        + k[553] * s1 * q9 + k[554] * s1 * q10 + k[555] * s1 * q11 + k[556] * c2
-        + k[557] * s2 * q3 + k[558] * s2 * q4 + k[559] * s2 * q5 + k[560] * s2 * q6
-        + k[561] * s2 * q7 + k[562] * s2 * q9 + k[563] * s2 * q10 + k[564] * s2 * q11;
-    B(3, 9) = B(9, 3) = k[565] + k[566] * c1 + k[567] * s1 * q3 + k[568] * s1 * q4
-        + k[569] * s1 * q5 + k[570] * s1 * q6 + k[571] * s1 * q7 + k[572] * s1 * q8 + k[573] * c2
-        + k[574] * s2 * q3 + k[575] * s2 * q4 + k[576] * s2 * q5 + k[577] * s2 * q6
-        + k[578] * s2 * q7 + k[579] * s2 * q8;
-    B(3, 10) = B(10, 3) = k[580] + k[581] * c1 + k[582] * s1 * q3 + k[583] * s1 * q4
-        + k[584] * s1 * q5 + k[585] * s1 * q6 + k[586] * s1 * q7 + k[587] * s1 * q8 + k[588] * c2
-        + k[589] * s2 * q3 + k[590] * s2 * q4 + k[591] * s2 * q5 + k[592] * s2 * q6
-        + k[593] * s2 * q7 + k[594] * s2 * q8;
-    B(3, 11) = B(11, 3) = k[595] + k[596] * c1 + k[597] * s1 * q3 + k[598] * s1 * q4
-        + k[599] * s1 * q5 + k[600] * s1 * q6 + k[601] * s1 * q7 + k[602] * s1 * q8 + k[603] * c2
-        + k[604] * s2 * q3 + k[605] * s2 * q4 + k[606] * s2 * q5 + k[607] * s2 * q6
-        + k[608] * s2 * q7 + k[609] * s2 * q8;
-    B(4, 4) = k[610] + k[611] * c0 + k[612] * s0 * q6 + k[613] * s0 * q7 + k[614] * s0 * q8
-        + k[615] * c1 + k[616] * s1 * q6 + k[617] * s1 * q7 + k[618] * s1 * q8 + k[619] * s1 * q9
-        + k[620] * s1 * q10 + k[621] * s1 * q11 + k[622] * c2 + k[623] * s2 * q6
-        + k[624] * s2 * q7 + k[625] * s2 * q8 + k[626] * s2 * q9 + k[627] * s2 * q10
-        + k[628] * s2 * q11;
-    B(4, 5) = B(5, 4) = k[629] + k[630] * c0 + k[631] * s0 * q6 + k[632] * s0 * q7
-        + k[633] * s0 * q8 + k[634] * c1 + k[635] * s1 * q6 + k[636] * s1 * q7 + k[637] * s1 * q8
-        + k[638] * s1 * q9 + k[639] * s1 * q10 + k[640] * s1 * q11 + k[641] * c2
-        + k[642] * s2 * q6 + k[643] * s2 * q7 + k[644] * s2 * q8 + k[645] * s2 * q9
-        + k[646] * s2 * q10 + k[647] * s2 * q11;
-    B(4, 6) = B(6, 4) = k[648] + k[649] * c0 + k[650] * s0 * q3 + k[651] * s0 * q4
-        + k[652] * s0 * q5 + k[653] * c1 + k[654] * s1 * q3 + k[655] * s1 * q4 + k[656] * s1 * q5
-        + k[657] * s1 * q9 + k[658] * s1 * q10 + k[659] * s1 * q11 + k[660] * c2
-        + k[661] * s2 * q3 + k[662] * s2 * q4 + k[663] * s2 * q5 + k[664] * s2 * q7
-        + k[665] * s2 * q8 + k[666] * s2 * q9 + k[667] * s2 * q10 + k[668] * s2 * q11;
-    B(4, 7) = B(7, 4) = k[669] + k[670] * c0 + k[671] * s0 * q3 + k[672] * s0 * q4
-        + k[673] * s0 * q5 + k[674] * c1 + k[675] * s1 * q3 + k[676] * s1 * q4 + k[677] * s1 * q5
-        + k[678] * s1 * q9 + k[679] * s1 * q10 + k[680] * s1 * q11 + k[681] * c2
-        + k[682] * s2 * q3 + k[683] * s2 * q4 + k[684] * s2 * q5 + k[685] * s2 * q6
-        + k[686] * s2 * q8 + k[687] * s2 * q9 + k[688] * s2 * q10 + k[689] * s2 * q11;
-    B(4, 8) = B(8, 4) = k[690] + k[691] * c0 + k[692] * s0 * q3 + k[693] * s0 * q4
-        + k[694] * s0 * q5 + k[695] * c1 + k[696] * s1 * q3 + k[697] * s1 * q4 + k[698] * s1 * q5
-        + k[699] * s1 * q9 + k[700] * s1 * q10 + k[701] * s1 * q11 + k[702] * c2
-        + k[703] * s2 * q3 + k[704] * s2 * q4 + k[705] * s2 * q5 + k[706] * s2 * q6
-        + k[707] * s2 * q7 + k[708] * s2 * q9 + k[709] * s2 * q10 + k[710] * s2 * q11;
-    B(4, 9) = B(9, 4) = k[711] + k[712] * c1 + k[713] * s1 * q3 + k[714] * s1 * q4
-        + k[715] * s1 * q5 + k[716] * s1 * q6 + k[717] * s1 * q7 + k[718] * s1 * q8 + k[719] * c2
-        + k[720] * s2 * q3 + k[721] * s2 * q4 + k[722] * s2 * q5 + k[723] * s2 * q6
-        + k[724] * s2 * q7 + k[725] * s2 * q8;
-    B(4, 10) = B(10, 4) = k[726] + k[727] * c1 + k[728] * s1 * q3 + k[729] * s1 * q4
-        + k[730] * s1 * q5 + k[731] * s1 * q6 + k[732] * s1 * q7 + k[733] * s1 * q8 + k[734] * c2
-        + k[735] * s2 * q3 + k[736] * s2 * q4 + k[737] * s2 * q5 + k[738] * s2 * q6
-        + k[739] * s2 * q7 + k[740] * s2 * q8;
-    B(4, 11) = B(11, 4) = k[741] + k[742] * c1 + k[743] * s1 * q3 + k[744] * s1 * q4
-        + k[745] * s1 * q5 + k[746] * s1 * q6 + k[747] * s1 * q7 + k[748] * s1 * q8 + k[749] * c2
-        + k[750] * s2 * q3 + k[751] * s2 * q4 + k[752] * s2 * q5 + k[753] * s2 * q6
-        + k[754] * s2 * q7 + k[755] * s2 * q8;
-    B(5, 5) = k[756] + k[757] * c0 + k[758] * s0 * q6 + k[759] * s0 * q7 + k[760] * s0 * q8
-        + k[761] * c1 + k[762] * s1 * q6 + k[763] * s1 * q7 + k[764] * s1 * q8 + k[765] * s1 * q9
-        + k[766] * s1 * q10 + k[767] * s1 * q11 + k[768] * c2 + k[769] * s2 * q6
-        + k[770] * s2 * q7 + k[771] * s2 * q8 + k[772] * s2 * q9 + k[773] * s2 * q10
-        + k[774] * s2 * q11;
-    B(5, 6) = B(6, 5) = k[775] + k[776] * c0 + k[777] * s0 * q3 + k[778] * s0 * q4
-        + k[779] * s0 * q5 + k[780] * c1 + k[781] * s1 * q3 + k[782] * s1 * q4 + k[783] * s1 * q5
-        + k[784] * s1 * q9 + k[785] * s1 * q10 + k[786] * s1 * q11 + k[787] * c2
-        + k[788] * s2 * q3 + k[789] * s2 * q4 + k[790] * s2 * q5 + k[791] * s2 * q7
-        + k[792] * s2 * q8 + k[793] * s2 * q9 + k[794] * s2 * q10 + k[795] * s2 * q11;
-    B(5, 7) = B(7, 5) = k[796] + k[797] * c0 + k[798] * s0 * q3 + k[799] * s0 * q4
-        + k[800] * s0 * q5 + k[801] * c1 + k[802] * s1 * q3 + k[803] * s1 * q4 + k[804] * s1 * q5
-        + k[805] * s1 * q9 + k[806] * s1 * q10 + k[807] * s1 * q11 + k[808] * c2
-        + k[809] * s2 * q3 + k[810] * s2 * q4 + k[811] * s2 * q5 + k[812] * s2 * q6
-        + k[813] * s2 * q8 + k[814] * s2 * q9 + k[815] * s2 * q10 + k[816] * s2 * q11;
-    B(5, 8) = B(8, 5) = k[817] + k[818] * c0 + k[819] * s0 * q3 + k[820] * s0 * q4
-        + k[821] * s0 * q5 + k[822] * c1 + k[823] * s1 * q3 + k[824] * s1 * q4 + k[825] * s1 * q5
-        + k[826] * s1 * q9 + k[827] * s1 * q10 + k[828] * s1 * q11 + k[829] * c2
-        + k[830] * s2 * q3 + k[831] * s2 * q4 + k[832] * s2 * q5 + k[833] * s2 * q6
-        + k[834] * s2 * q7 + k[835] * s2 * q9 + k[836] * s2 * q10 + k[837] * s2 * q11;
-    B(5, 9) = B(9, 5) = k[838] + k[839] * c1 + k[840] * s1 * q3 + k[841] * s1 * q4
-        + k[842] * s1 * q5 + k[843] * s1 * q6 + k[844] * s1 * q7 + k[845] * s1 * q8 + k[846] * c2
-        + k[847] * s2 * q3 + k[848] * s2 * q4 + k[849] * s2 * q5 + k[850] * s2 * q6
-        + k[851] * s2 * q7 + k[852] * s2 * q8;
-    B(5, 10) = B(10, 5) = k[853] + k[854] * c1 + k[855] * s1 * q3 + k[856] * s1 * q4
-        + k[857] * s1 * q5 + k[858] * s1 * q6 + k[859] * s1 * q7 + k[860] * s1 * q8 + k[861] * c2
-        + k[862] * s2 * q3 + k[863] * s2 * q4 + k[864] * s2 * q5 + k[865] * s2 * q6
-        + k[866] * s2 * q7 + k[867] * s2 * q8;
-    B(5, 11) = B(11, 5) = k[868] + k[869] * c1 + k[870] * s1 * q3 + k[871] * s1 * q4
-        + k[872] * s1 * q5 + k[873] * s1 * q6 + k[874] * s1 * q7 + k[875] * s1 * q8 + k[876] * c2
-        + k[877] * s2 * q3 + k[878] * s2 * q4 + k[879] * s2 * q5 + k[880] * s2 * q6
-        + k[881] * s2 * q7 + k[882] * s2 * q8;
-    B(6, 6) = k[883] + k[884] * c2 + k[885] * s2 * q9 + k[886] * s2 * q10 + k[887] * s2 * q11;
-    B(6, 7) = B(7, 6) = k[888] + k[889] * c2 + k[890] * s2 * q9 + k[891] * s2 * q10
-        + k[892] * s2 * q11;
-    B(6, 8) = B(8, 6) = k[893] + k[894] * c2 + k[895] * s2 * q9 + k[896] * s2 * q10
-        + k[897] * s2 * q11;
-    B(6, 9) = B(9, 6) = k[898] + k[899] * c2 + k[900] * s2 * q6 + k[901] * s2 * q7
-        + k[902] * s2 * q8;
-    B(6, 10) = B(10, 6) = k[903] + k[904] * c2 + k[905] * s2 * q6 + k[906] * s2 * q7
-        + k[907] * s2 * q8;
-    B(6, 11) = B(11, 6) = k[908] + k[909] * c2 + k[910] * s2 * q6 + k[911] * s2 * q7
-        + k[912] * s2 * q8;
-    B(7, 7) = k[913] + k[914] * c2 + k[915] * s2 * q9 + k[916] * s2 * q10 + k[917] * s2 * q11;
-    B(7, 8) = B(8, 7) = k[918] + k[919] * c2 + k[920] * s2 * q9 + k[921] * s2 * q10
-        + k[922] * s2 * q11;
-    B(7, 9) = B(9, 7) = k[923] + k[924] * c2 + k[925] * s2 * q6 + k[926] * s2 * q7
-        + k[927] * s2 * q8;
-    B(7, 10) = B(10, 7) = k[928] + k[929] * c2 + k[930] * s2 * q6 + k[931] * s2 * q7
-        + k[932] * s2 * q8;
-    B(7, 11) = B(11, 7) = k[933] + k[934] * c2 + k[935] * s2 * q6 + k[936] * s2 * q7
-        + k[937] * s2 * q8;
-    B(8, 8) = k[938] + k[939] * c2 + k[940] * s2 * q9 + k[941] * s2 * q10 + k[942] * s2 * q11;
-    B(8, 9) = B(9, 8) = k[943] + k[944] * c2 + k[945] * s2 * q6 + k[946] * s2 * q7
-        + k[947] * s2 * q8;
-    B(8, 10) = B(10, 8) = k[948] + k[949] * c2 + k[950] * s2 * q6 + k[951] * s2 * q7
-        + k[952] * s2 * q8;
-    B(8, 11) = B(11, 8) = k[953] + k[954] * c2 + k[955] * s2 * q6 + k[956] * s2 * q7
-        + k[957] * s2 * q8;
+    B(3, 3) = k[445] + k[446] * c0 + k[447] * b30 + k[448] * b37 + k[449] * b44 + k[450] * c1
+        + k[451] * b32 + k[452] * b39 + k[453] * b46 + k[454] * b53 + k[455] * b60 + k[456] * b67
+        + k[457] * c2 + k[458] * b34 + k[459] * b41 + k[460] * b48 + k[461] * b55 + k[462] * b62
+        + k[463] * b69;
+    B(3, 4) = B(4, 3) = k[464] + k[465] * c0 + k[466] * b30 + k[467] * b37 + k[468] * b44
+        + k[469] * c1 + k[470] * b32 + k[471] * b39 + k[472] * b46 + k[473] * b53 + k[474] * b60
+        + k[475] * b67 + k[476] * c2 + k[477] * b34 + k[478] * b41 + k[479] * b48 + k[480] * b55
+        + k[481] * b62 + k[482] * b69;
+    B(3, 5) = B(5, 3) = k[483] + k[484] * c0 + k[485] * b30 + k[486] * b37 + k[487] * b44
+        + k[488] * c1 + k[489] * b32 + k[490] * b39 + k[491] * b46 + k[492] * b53 + k[493] * b60
+        + k[494] * b67 + k[495] * c2 + k[496] * b34 + k[497] * b41 + k[498] * b48 + k[499] * b55
+        + k[500] * b62 + k[501] * b69;
+    B(3, 6) = B(6, 3) = k[502] + k[503] * c0 + k[504] * b9 + k[505] * b16 + k[506] * b23
+        + k[507] * c1 + k[508] * b11 + k[509] * b18 + k[510] * b25 + k[511] * b53 + k[512] * b60
+        + k[513] * b67 + k[514] * c2 + k[515] * b13 + k[516] * b20 + k[517] * b27 + k[518] * b41
+        + k[519] * b48 + k[520] * b55 + k[521] * b62 + k[522] * b69;
+    B(3, 7) = B(7, 3) = k[523] + k[524] * c0 + k[525] * b9 + k[526] * b16 + k[527] * b23
+        + k[528] * c1 + k[529] * b11 + k[530] * b18 + k[531] * b25 + k[532] * b53 + k[533] * b60
+        + k[534] * b67 + k[535] * c2 + k[536] * b13 + k[537] * b20 + k[538] * b27 + k[539] * b34
+        + k[540] * b48 + k[541] * b55 + k[542] * b62 + k[543] * b69;
+    B(3, 8) = B(8, 3) = k[544] + k[545] * c0 + k[546] * b9 + k[547] * b16 + k[548] * b23
+        + k[549] * c1 + k[550] * b11 + k[551] * b18 + k[552] * b25 + k[553] * b53 + k[554] * b60
+        + k[555] * b67 + k[556] * c2 + k[557] * b13 + k[558] * b20 + k[559] * b27 + k[560] * b34
+        + k[561] * b41 + k[562] * b55 + k[563] * b62 + k[564] * b69;
+    B(3, 9) = B(9, 3) = k[565] + k[566] * c1 + k[567] * b11 + k[568] * b18 + k[569] * b25
+        + k[570] * b32 + k[571] * b39 + k[572] * b46 + k[573] * c2 + k[574] * b13 + k[575] * b20
+        + k[576] * b27 + k[577] * b34 + k[578] * b41 + k[579] * b48;
+    B(3, 10) = B(10, 3) = k[580] + k[581] * c1 + k[582] * b11 + k[583] * b18 + k[584] * b25
+        + k[585] * b32 + k[586] * b39 + k[587] * b46 + k[588] * c2 + k[589] * b13 + k[590] * b20
+        + k[591] * b27 + k[592] * b34 + k[593] * b41 + k[594] * b48;
+    B(3, 11) = B(11, 3) = k[595] + k[596] * c1 + k[597] * b11 + k[598] * b18 + k[599] * b25
+        + k[600] * b32 + k[601] * b39 + k[602] * b46 + k[603] * c2 + k[604] * b13 + k[605] * b20
+        + k[606] * b27 + k[607] * b34 + k[608] * b41 + k[609] * b48;
+    B(4, 4) = k[610] + k[611] * c0 + k[612] * b30 + k[613] * b37 + k[614] * b44 + k[615] * c1
+        + k[616] * b32 + k[617] * b39 + k[618] * b46 + k[619] * b53 + k[620] * b60 + k[621] * b67
+        + k[622] * c2 + k[623] * b34 + k[624] * b41 + k[625] * b48 + k[626] * b55 + k[627] * b62
+        + k[628] * b69;
+    B(4, 5) = B(5, 4) = k[629] + k[630] * c0 + k[631] * b30 + k[632] * b37 + k[633] * b44
+        + k[634] * c1 + k[635] * b32 + k[636] * b39 + k[637] * b46 + k[638] * b53 + k[639] * b60
+        + k[640] * b67 + k[641] * c2 + k[642] * b34 + k[643] * b41 + k[644] * b48 + k[645] * b55
+        + k[646] * b62 + k[647] * b69;
+    B(4, 6) = B(6, 4) = k[648] + k[649] * c0 + k[650] * b9 + k[651] * b16 + k[652] * b23
+        + k[653] * c1 + k[654] * b11 + k[655] * b18 + k[656] * b25 + k[657] * b53 + k[658] * b60
+        + k[659] * b67 + k[660] * c2 + k[661] * b13 + k[662] * b20 + k[663] * b27 + k[664] * b41
+        + k[665] * b48 + k[666] * b55 + k[667] * b62 + k[668] * b69;
+    B(4, 7) = B(7, 4) = k[669] + k[670] * c0 + k[671] * b9 + k[672] * b16 + k[673] * b23
+        + k[674] * c1 + k[675] * b11 + k[676] * b18 + k[677] * b25 + k[678] * b53 + k[679] * b60
+        + k[680] * b67 + k[681] * c2 + k[682] * b13 + k[683] * b20 + k[684] * b27 + k[685] * b34
+        + k[686] * b48 + k[687] * b55 + k[688] * b62 + k[689] * b69;
+    B(4, 8) = B(8, 4) = k[690] + k[691] * c0 + k[692] * b9 + k[693] * b16 + k[694] * b23
+        + k[695] * c1 + k[696] * b11 + k[697] * b18 + k[698] * b25 + k[699] * b53 + k[700] * b60
+        + k[701] * b67 + k[702] * c2 + k[703] * b13 + k[704] * b20 + k[705] * b27 + k[706] * b34
+        + k[707] * b41 + k[708] * b55 + k[709] * b62 + k[710] * b69;
+    B(4, 9) = B(9, 4) = k[711] + k[712] * c1 + k[713] * b11 + k[714] * b18 + k[715] * b25
+        + k[716] * b32 + k[717] * b39 + k[718] * b46 + k[719] * c2 + k[720] * b13 + k[721] * b20
+        + k[722] * b27 + k[723] * b34 + k[724] * b41 + k[725] * b48;
+    B(4, 10) = B(10, 4) = k[726] + k[727] * c1 + k[728] * b11 + k[729] * b18 + k[730] * b25
+        + k[731] * b32 + k[732] * b39 + k[733] * b46 + k[734] * c2 + k[735] * b13 + k[736] * b20
+        + k[737] * b27 + k[738] * b34 + k[739] * b41 + k[740] * b48;
+    B(4, 11) = B(11, 4) = k[741] + k[742] * c1 + k[743] * b11 + k[744] * b18 + k[745] * b25
+        + k[746] * b32 + k[747] * b39 + k[748] * b46 + k[749] * c2 + k[750] * b13 + k[751] * b20
+        + k[752] * b27 + k[753] * b34 + k[754] * b41 + k[755] * b48;
+    B(5, 5) = k[756] + k[757] * c0 + k[758] * b30 + k[759] * b37 + k[760] * b44 + k[761] * c1
+        + k[762] * b32 + k[763] * b39 + k[764] * b46 + k[765] * b53 + k[766] * b60 + k[767] * b67
+        + k[768] * c2 + k[769] * b34 + k[770] * b41 + k[771] * b48 + k[772] * b55 + k[773] * b62
+        + k[774] * b69;
+    B(5, 6) = B(6, 5) = k[775] + k[776] * c0 + k[777] * b9 + k[778] * b16 + k[779] * b23
+        + k[780] * c1 + k[781] * b11 + k[782] * b18 + k[783] * b25 + k[784] * b53 + k[785] * b60
+        + k[786] * b67 + k[787] * c2 + k[788] * b13 + k[789] * b20 + k[790] * b27 + k[791] * b41
+        + k[792] * b48 + k[793] * b55 + k[794] * b62 + k[795] * b69;
+    B(5, 7) = B(7, 5) = k[796] + k[797] * c0 + k[798] * b9 + k[799] * b16 + k[800] * b23
+        + k[801] * c1 + k[802] * b11 + k[803] * b18 + k[804] * b25 + k[805] * b53 + k[806] * b60
+        + k[807] * b67 + k[808] * c2 + k[809] * b13 + k[810] * b20 + k[811] * b27 + k[812] * b34
+        + k[813] * b48 + k[814] * b55 + k[815] * b62 + k[816] * b69;
+    B(5, 8) = B(8, 5) = k[817] + k[818] * c0 + k[819] * b9 + k[820] * b16 + k[821] * b23
+        + k[822] * c1 + k[823] * b11 + k[824] * b18 + k[825] * b25 + k[826] * b53 + k[827] * b60
+        + k[828] * b67 + k[829] * c2 + k[830] * b13 + k[831] * b20 + k[832] * b27 + k[833] * b34
+        + k[834] * b41 + k[835] * b55 + k[836] * b62 + k[837] * b69;
+    B(5, 9) = B(9, 5) = k[838] + k[839] * c1 + k[840] * b11 + k[841] * b18 + k[842] * b25
+        + k[843] * b32 + k[844] * b39 + k[845] * b46 + k[846] * c2 + k[847] * b13 + k[848] * b20
+        + k[849] * b27 + k[850] * b34 + k[851] * b41 + k[852] * b48;
+    B(5, 10) = B(10, 5) = k[853] + k[854] * c1 + k[855] * b11 + k[856] * b18 + k[857] * b25
+        + k[858] * b32 + k[859] * b39 + k[860] * b46 + k[861] * c2 + k[862] * b13 + k[863] * b20
+        + k[864] * b27 + k[865] * b34 + k[866] * b41 + k[867] * b48;
+    B(5, 11) = B(11, 5) = k[868] + k[869] * c1 + k[870] * b11 + k[871] * b18 + k[872] * b25
+        + k[873] * b32 + k[874] * b39 + k[875] * b46 + k[876] * c2 + k[877] * b13 + k[878] * b20
+        + k[879] * b27 + k[880] * b34 + k[881] * b41 + k[882] * b48;
+    B(6, 6) = k[883] + k[884] * c2 + k[885] * b55 + k[886] * b62 + k[887] * b69;
+    B(6, 7) = B(7, 6) = k[888] + k[889] * c2 + k[890] * b55 + k[891] * b62 + k[892] * b69;
+    B(6, 8) = B(8, 6) = k[893] + k[894] * c2 + k[895] * b55 + k[896] * b62 + k[897] * b69;
+    B(6, 9) = B(9, 6) = k[898] + k[899] * c2 + k[900] * b34 + k[901] * b41 + k[902] * b48;
+    B(6, 10) = B(10, 6) = k[903] + k[904] * c2 + k[905] * b34 + k[906] * b41 + k[907] * b48;
+    B(6, 11) = B(11, 6) = k[908] + k[909] * c2 + k[910] * b34 + k[911] * b41 + k[912] * b48;
+    B(7, 7) = k[913] + k[914] * c2 + k[915] * b55 + k[916] * b62 + k[917] * b69;
+    B(7, 8) = B(8, 7) = k[918] + k[919] * c2 + k[920] * b55 + k[921] * b62 + k[922] * b69;
+    B(7, 9) = B(9, 7) = k[923] + k[924] * c2 + k[925] * b34 + k[926] * b41 + k[927] * b48;
+    B(7, 10) = B(10, 7) = k[928] + k[929] * c2 + k[930] * b34 + k[931] * b41 + k[932] * b48;
+    B(7, 11) = B(11, 7) = k[933] + k[934] * c2 + k[935] * b34 + k[936] * b41 + k[937] * b48;
+    B(8, 8) = k[938] + k[939] * c2 + k[940] * b55 + k[941] * b62 + k[942] * b69;
+    B(8, 9) = B(9, 8) = k[943] + k[944] * c2 + k[945] * b34 + k[946] * b41 + k[947] * b48;
+    B(8, 10) = B(10, 8) = k[948] + k[949] * c2 + k[950] * b34 + k[951] * b41 + k[952] * b48;
+    B(8, 11) = B(11, 8) = k[953] + k[954] * c2 + k[955] * b34 + k[956] * b41 + k[957] * b48;
     B(9, 9) = k[958];
     B(9, 10) = B(10, 9) = k[959];
     B(9, 11) = B(11, 9) = k[960];
@@ -2720,475 +4609,1467 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
     const double r62 = (c2 * w2 * q10 + s2 * v10);
     const double r67 = (c1 * w1 * q11 + s1 * v11);
     const double r69 = (c2 * w2 * q11 + s2 * v11);
-    const double d0_0 = k[1] * r1 + k[2] * r9 + k[3] * r16 + k[4] * r23 + k[5] * r30 + k[6] * r37
+    double hd0 = 0.0;
+    double hd1 = 0.0;
+    double hd2 = 0.0;
+    double hd3 = 0.0;
+    double hd4 = 0.0;
+    double hd5 = 0.0;
+    double hd6 = 0.0;
+    double hd7 = 0.0;
+    double hd8 = 0.0;
+    double hd9 = 0.0;
+    double hd10 = 0.0;
+    double hd11 = 0.0;
+    double W1 = 0.0;
+    double W3 = 0.0;
+    double W5 = 0.0;
+    double W9 = 0.0;
+    double W11 = 0.0;
+    double W13 = 0.0;
+    double W16 = 0.0;
+    double W18 = 0.0;
+    double W20 = 0.0;
+    double W23 = 0.0;
+    double W25 = 0.0;
+    double W27 = 0.0;
+    double W30 = 0.0;
+    double W32 = 0.0;
+    double W34 = 0.0;
+    double W37 = 0.0;
+    double W39 = 0.0;
+    double W41 = 0.0;
+    double W44 = 0.0;
+    double W46 = 0.0;
+    double W48 = 0.0;
+    double W53 = 0.0;
+    double W55 = 0.0;
+    double W60 = 0.0;
+    double W62 = 0.0;
+    double W67 = 0.0;
+    double W69 = 0.0;
+    {  // B_0_0
+      const double d = k[1] * r1 + k[2] * r9 + k[3] * r16 + k[4] * r23 + k[5] * r30 + k[6] * r37
         + k[7] * r44 + k[8] * r3 + k[9] * r11 + k[10] * r18 + k[11] * r25 + k[12] * r32
         + k[13] * r39 + k[14] * r46 + k[15] * r53 + k[16] * r60 + k[17] * r67 + k[18] * r5
         + k[19] * r34 + k[20] * r41 + k[21] * r48 + k[22] * r55 + k[23] * r62 + k[24] * r69;
-    const double p0_0 = v0 * v0;
-    const double d0_1 = k[26] * r1 + k[27] * r9 + k[28] * r16 + k[29] * r23 + k[30] * r30
+      hd0 += d * v0;
+      const double p = 0.5 * v0 * v0;
+      W1 += k[1] * p;
+      W9 += k[2] * p;
+      W16 += k[3] * p;
+      W23 += k[4] * p;
+      W30 += k[5] * p;
+      W37 += k[6] * p;
+      W44 += k[7] * p;
+      W3 += k[8] * p;
+      W11 += k[9] * p;
+      W18 += k[10] * p;
+      W25 += k[11] * p;
+      W32 += k[12] * p;
+      W39 += k[13] * p;
+      W46 += k[14] * p;
+      W53 += k[15] * p;
+      W60 += k[16] * p;
+      W67 += k[17] * p;
+      W5 += k[18] * p;
+      W34 += k[19] * p;
+      W41 += k[20] * p;
+      W48 += k[21] * p;
+      W55 += k[22] * p;
+      W62 += k[23] * p;
+      W69 += k[24] * p;
+    }
+    {  // B_0_1
+      const double d = k[26] * r1 + k[27] * r9 + k[28] * r16 + k[29] * r23 + k[30] * r30
         + k[31] * r37 + k[32] * r44 + k[33] * r3 + k[34] * r11 + k[35] * r18 + k[36] * r25
         + k[37] * r32 + k[38] * r39 + k[39] * r46 + k[40] * r53 + k[41] * r60 + k[42] * r67
         + k[43] * r5 + k[44] * r34 + k[45] * r41 + k[46] * r48 + k[47] * r55 + k[48] * r62
         + k[49] * r69;
-    const double p0_1 = 2.0 * v0 * v1;
-    const double d0_2 = k[51] * r3 + k[52] * r11 + k[53] * r18 + k[54] * r25 + k[55] * r32
+      hd0 += d * v1;
+      hd1 += d * v0;
+      const double p = v0 * v1;
+      W1 += k[26] * p;
+      W9 += k[27] * p;
+      W16 += k[28] * p;
+      W23 += k[29] * p;
+      W30 += k[30] * p;
+      W37 += k[31] * p;
+      W44 += k[32] * p;
+      W3 += k[33] * p;
+      W11 += k[34] * p;
+      W18 += k[35] * p;
+      W25 += k[36] * p;
+      W32 += k[37] * p;
+      W39 += k[38] * p;
+      W46 += k[39] * p;
+      W53 += k[40] * p;
+      W60 += k[41] * p;
+      W67 += k[42] * p;
+      W5 += k[43] * p;
+      W34 += k[44] * p;
+      W41 += k[45] * p;
+      W48 += k[46] * p;
+      W55 += k[47] * p;
+      W62 += k[48] * p;
+      W69 += k[49] * p;
+    }
+    {  // B_0_2
+      const double d = k[51] * r3 + k[52] * r11 + k[53] * r18 + k[54] * r25 + k[55] * r32
         + k[56] * r39 + k[57] * r46 + k[58] * r53 + k[59] * r60 + k[60] * r67 + k[61] * r5
         + k[62] * r34 + k[63] * r41 + k[64] * r48 + k[65] * r55 + k[66] * r62 + k[67] * r69;
-    const double p0_2 = 2.0 * v0 * v2;
-    const double d0_3 = k[69] * r1 + k[70] * r16 + k[71] * r23 + k[72] * r30 + k[73] * r37
+      hd0 += d * v2;
+      hd2 += d * v0;
+      const double p = v0 * v2;
+      W3 += k[51] * p;
+      W11 += k[52] * p;
+      W18 += k[53] * p;
+      W25 += k[54] * p;
+      W32 += k[55] * p;
+      W39 += k[56] * p;
+      W46 += k[57] * p;
+      W53 += k[58] * p;
+      W60 += k[59] * p;
+      W67 += k[60] * p;
+      W5 += k[61] * p;
+      W34 += k[62] * p;
+      W41 += k[63] * p;
+      W48 += k[64] * p;
+      W55 += k[65] * p;
+      W62 += k[66] * p;
+      W69 += k[67] * p;
+    }
+    {  // B_0_3
+      const double d = k[69] * r1 + k[70] * r16 + k[71] * r23 + k[72] * r30 + k[73] * r37
         + k[74] * r44 + k[75] * r3 + k[76] * r18 + k[77] * r25 + k[78] * r32 + k[79] * r39
         + k[80] * r46 + k[81] * r53 + k[82] * r60 + k[83] * r67 + k[84] * r5 + k[85] * r34
         + k[86] * r41 + k[87] * r48 + k[88] * r55 + k[89] * r62 + k[90] * r69;
-    const double p0_3 = 2.0 * v0 * v3;
-    const double d0_4 = k[92] * r1 + k[93] * r9 + k[94] * r23 + k[95] * r30 + k[96] * r37
+      hd0 += d * v3;
+      hd3 += d * v0;
+      const double p = v0 * v3;
+      W1 += k[69] * p;
+      W16 += k[70] * p;
+      W23 += k[71] * p;
+      W30 += k[72] * p;
+      W37 += k[73] * p;
+      W44 += k[74] * p;
+      W3 += k[75] * p;
+      W18 += k[76] * p;
+      W25 += k[77] * p;
+      W32 += k[78] * p;
+      W39 += k[79] * p;
+      W46 += k[80] * p;
+      W53 += k[81] * p;
+      W60 += k[82] * p;
+      W67 += k[83] * p;
+      W5 += k[84] * p;
+      W34 += k[85] * p;
+      W41 += k[86] * p;
+      W48 += k[87] * p;
+      W55 += k[88] * p;
+      W62 += k[89] * p;
+      W69 += k[90] * p;
+    }
+    {  // B_0_4
+      const double d = k[92] * r1 + k[93] * r9 + k[94] * r23 + k[95] * r30 + k[96] * r37
         + k[97] * r44 + k[98] * r3 + k[99] * r11 + k[100] * r25 + k[101] * r32 + k[102] * r39
         + k[103] * r46 + k[104] * r53 + k[105] * r60 + k[106] * r67 + k[107] * r5 + k[108] * r34
         + k[109] * r41 + k[110] * r48 + k[111] * r55 + k[112] * r62 + k[113] * r69;
-    const double p0_4 = 2.0 * v0 * v4;
-    const double d0_5 = k[115] * r1 + k[116] * r9 + k[117] * r16 + k[118] * r30 + k[119] * r37
+      hd0 += d * v4;
+      hd4 += d * v0;
+      const double p = v0 * v4;
+      W1 += k[92] * p;
+      W9 += k[93] * p;
+      W23 += k[94] * p;
+      W30 += k[95] * p;
+      W37 += k[96] * p;
+      W44 += k[97] * p;
+      W3 += k[98] * p;
+      W11 += k[99] * p;
+      W25 += k[100] * p;
+      W32 += k[101] * p;
+      W39 += k[102] * p;
+      W46 += k[103] * p;
+      W53 += k[104] * p;
+      W60 += k[105] * p;
+      W67 += k[106] * p;
+      W5 += k[107] * p;
+      W34 += k[108] * p;
+      W41 += k[109] * p;
+      W48 += k[110] * p;
+      W55 += k[111] * p;
+      W62 += k[112] * p;
+      W69 += k[113] * p;
+    }
+    {  // B_0_5
+      const double d = k[115] * r1 + k[116] * r9 + k[117] * r16 + k[118] * r30 + k[119] * r37
         + k[120] * r44 + k[121] * r3 + k[122] * r11 + k[123] * r18 + k[124] * r32 + k[125] * r39
         + k[126] * r46 + k[127] * r53 + k[128] * r60 + k[129] * r67 + k[130] * r5 + k[131] * r34
         + k[132] * r41 + k[133] * r48 + k[134] * r55 + k[135] * r62 + k[136] * r69;
-    const double p0_5 = 2.0 * v0 * v5;
-    const double d0_6 = k[138] * r1 + k[139] * r9 + k[140] * r16 + k[141] * r23 + k[142] * r3
+      hd0 += d * v5;
+      hd5 += d * v0;
+      const double p = v0 * v5;
+      W1 += k[115] * p;
+      W9 += k[116] * p;
+      W16 += k[117] * p;
+      W30 += k[118] * p;
+      W37 += k[119] * p;
+      W44 += k[120] * p;
+      W3 += k[121] * p;
+      W11 += k[122] * p;
+      W18 += k[123] * p;
+      W32 += k[124] * p;
+      W39 += k[125] * p;
+      W46 += k[126] * p;
+      W53 += k[127] * p;
+      W60 += k[128] * p;
+      W67 += k[129] * p;
+      W5 += k[130] * p;
+      W34 += k[131] * p;
+      W41 += k[132] * p;
+      W48 += k[133] * p;
+      W55 += k[134] * p;
+      W62 += k[135] * p;
+      W69 += k[136] * p;
+    }
+    {  // B_0_6
+      const double d = k[138] * r1 + k[139] * r9 + k[140] * r16 + k[141] * r23 + k[142] * r3
         + k[143] * r11 + k[144] * r18 + k[145] * r25 + k[146] * r53 + k[147] * r60 + k[148] * r67
         + k[149] * r5 + k[150] * r41 + k[151] * r48 + k[152] * r55 + k[153] * r62 + k[154] * r69;
-    const double p0_6 = 2.0 * v0 * v6;
-    const double d0_7 = k[156] * r1 + k[157] * r9 + k[158] * r16 + k[159] * r23 + k[160] * r3
+      hd0 += d * v6;
+      hd6 += d * v0;
+      const double p = v0 * v6;
+      W1 += k[138] * p;
+      W9 += k[139] * p;
+      W16 += k[140] * p;
+      W23 += k[141] * p;
+      W3 += k[142] * p;
+      W11 += k[143] * p;
+      W18 += k[144] * p;
+      W25 += k[145] * p;
+      W53 += k[146] * p;
+      W60 += k[147] * p;
+      W67 += k[148] * p;
+      W5 += k[149] * p;
+      W41 += k[150] * p;
+      W48 += k[151] * p;
+      W55 += k[152] * p;
+      W62 += k[153] * p;
+      W69 += k[154] * p;
+    }
+    {  // B_0_7
+      const double d = k[156] * r1 + k[157] * r9 + k[158] * r16 + k[159] * r23 + k[160] * r3
         + k[161] * r11 + k[162] * r18 + k[163] * r25 + k[164] * r53 + k[165] * r60 + k[166] * r67
         + k[167] * r5 + k[168] * r34 + k[169] * r48 + k[170] * r55 + k[171] * r62 + k[172] * r69;
-    const double p0_7 = 2.0 * v0 * v7;
-    const double d0_8 = k[174] * r1 + k[175] * r9 + k[176] * r16 + k[177] * r23 + k[178] * r3
+      hd0 += d * v7;
+      hd7 += d * v0;
+      const double p = v0 * v7;
+      W1 += k[156] * p;
+      W9 += k[157] * p;
+      W16 += k[158] * p;
+      W23 += k[159] * p;
+      W3 += k[160] * p;
+      W11 += k[161] * p;
+      W18 += k[162] * p;
+      W25 += k[163] * p;
+      W53 += k[164] * p;
+      W60 += k[165] * p;
+      W67 += k[166] * p;
+      W5 += k[167] * p;
+      W34 += k[168] * p;
+      W48 += k[169] * p;
+      W55 += k[170] * p;
+      W62 += k[171] * p;
+      W69 += k[172] * p;
+    }
+    {  // B_0_8
+      const double d = k[174] * r1 + k[175] * r9 + k[176] * r16 + k[177] * r23 + k[178] * r3
         + k[179] * r11 + k[180] * r18 + k[181] * r25 + k[182] * r53 + k[183] * r60 + k[184] * r67
         + k[185] * r5 + k[186] * r34 + k[187] * r41 + k[188] * r55 + k[189] * r62 + k[190] * r69;
-    const double p0_8 = 2.0 * v0 * v8;
-    const double d0_9 = k[192] * r3 + k[193] * r11 + k[194] * r18 + k[195] * r25 + k[196] * r32
+      hd0 += d * v8;
+      hd8 += d * v0;
+      const double p = v0 * v8;
+      W1 += k[174] * p;
+      W9 += k[175] * p;
+      W16 += k[176] * p;
+      W23 += k[177] * p;
+      W3 += k[178] * p;
+      W11 += k[179] * p;
+      W18 += k[180] * p;
+      W25 += k[181] * p;
+      W53 += k[182] * p;
+      W60 += k[183] * p;
+      W67 += k[184] * p;
+      W5 += k[185] * p;
+      W34 += k[186] * p;
+      W41 += k[187] * p;
+      W55 += k[188] * p;
+      W62 += k[189] * p;
+      W69 += k[190] * p;
+    }
+    {  // B_0_9
+      const double d = k[192] * r3 + k[193] * r11 + k[194] * r18 + k[195] * r25 + k[196] * r32
         + k[197] * r39 + k[198] * r46 + k[199] * r5 + k[200] * r34 + k[201] * r41 + k[202] * r48;
-    const double p0_9 = 2.0 * v0 * v9;
-    const double d0_10 = k[204] * r3 + k[205] * r11 + k[206] * r18 + k[207] * r25 + k[208] * r32
+      hd0 += d * v9;
+      hd9 += d * v0;
+      const double p = v0 * v9;
+      W3 += k[192] * p;
+      W11 += k[193] * p;
+      W18 += k[194] * p;
+      W25 += k[195] * p;
+      W32 += k[196] * p;
+      W39 += k[197] * p;
+      W46 += k[198] * p;
+      W5 += k[199] * p;
+      W34 += k[200] * p;
+      W41 += k[201] * p;
+      W48 += k[202] * p;
+    }
+    {  // B_0_10
+      const double d = k[204] * r3 + k[205] * r11 + k[206] * r18 + k[207] * r25 + k[208] * r32
         + k[209] * r39 + k[210] * r46 + k[211] * r5 + k[212] * r34 + k[213] * r41 + k[214] * r48;
-    const double p0_10 = 2.0 * v0 * v10;
-    const double d0_11 = k[216] * r3 + k[217] * r11 + k[218] * r18 + k[219] * r25 + k[220] * r32
+      hd0 += d * v10;
+      hd10 += d * v0;
+      const double p = v0 * v10;
+      W3 += k[204] * p;
+      W11 += k[205] * p;
+      W18 += k[206] * p;
+      W25 += k[207] * p;
+      W32 += k[208] * p;
+      W39 += k[209] * p;
+      W46 += k[210] * p;
+      W5 += k[211] * p;
+      W34 += k[212] * p;
+      W41 += k[213] * p;
+      W48 += k[214] * p;
+    }
+    {  // B_0_11
+      const double d = k[216] * r3 + k[217] * r11 + k[218] * r18 + k[219] * r25 + k[220] * r32
         + k[221] * r39 + k[222] * r46 + k[223] * r5 + k[224] * r34 + k[225] * r41 + k[226] * r48;
-    const double p0_11 = 2.0 * v0 * v11;
-    const double d1_1 = k[228] * r5 + k[229] * r34 + k[230] * r41 + k[231] * r48 + k[232] * r55
+      hd0 += d * v11;
+      hd11 += d * v0;
+      const double p = v0 * v11;
+      W3 += k[216] * p;
+      W11 += k[217] * p;
+      W18 += k[218] * p;
+      W25 += k[219] * p;
+      W32 += k[220] * p;
+      W39 += k[221] * p;
+      W46 += k[222] * p;
+      W5 += k[223] * p;
+      W34 += k[224] * p;
+      W41 += k[225] * p;
+      W48 += k[226] * p;
+    }
+    {  // B_1_1
+      const double d = k[228] * r5 + k[229] * r34 + k[230] * r41 + k[231] * r48 + k[232] * r55
         + k[233] * r62 + k[234] * r69;
-    const double p1_1 = v1 * v1;
-    const double d1_2 = k[236] * r5 + k[237] * r34 + k[238] * r41 + k[239] * r48 + k[240] * r55
+      hd1 += d * v1;
+      const double p = 0.5 * v1 * v1;
+      W5 += k[228] * p;
+      W34 += k[229] * p;
+      W41 += k[230] * p;
+      W48 += k[231] * p;
+      W55 += k[232] * p;
+      W62 += k[233] * p;
+      W69 += k[234] * p;
+    }
+    {  // B_1_2
+      const double d = k[236] * r5 + k[237] * r34 + k[238] * r41 + k[239] * r48 + k[240] * r55
         + k[241] * r62 + k[242] * r69;
-    const double p1_2 = 2.0 * v1 * v2;
-    const double d1_3 = k[244] * r1 + k[245] * r9 + k[246] * r16 + k[247] * r23 + k[248] * r30
+      hd1 += d * v2;
+      hd2 += d * v1;
+      const double p = v1 * v2;
+      W5 += k[236] * p;
+      W34 += k[237] * p;
+      W41 += k[238] * p;
+      W48 += k[239] * p;
+      W55 += k[240] * p;
+      W62 += k[241] * p;
+      W69 += k[242] * p;
+    }
+    {  // B_1_3
+      const double d = k[244] * r1 + k[245] * r9 + k[246] * r16 + k[247] * r23 + k[248] * r30
         + k[249] * r37 + k[250] * r44 + k[251] * r3 + k[252] * r11 + k[253] * r18 + k[254] * r25
         + k[255] * r32 + k[256] * r39 + k[257] * r46 + k[258] * r53 + k[259] * r60 + k[260] * r67
         + k[261] * r5 + k[262] * r34 + k[263] * r41 + k[264] * r48 + k[265] * r55 + k[266] * r62
         + k[267] * r69;
-    const double p1_3 = 2.0 * v1 * v3;
-    const double d1_4 = k[269] * r1 + k[270] * r9 + k[271] * r16 + k[272] * r23 + k[273] * r30
+      hd1 += d * v3;
+      hd3 += d * v1;
+      const double p = v1 * v3;
+      W1 += k[244] * p;
+      W9 += k[245] * p;
+      W16 += k[246] * p;
+      W23 += k[247] * p;
+      W30 += k[248] * p;
+      W37 += k[249] * p;
+      W44 += k[250] * p;
+      W3 += k[251] * p;
+      W11 += k[252] * p;
+      W18 += k[253] * p;
+      W25 += k[254] * p;
+      W32 += k[255] * p;
+      W39 += k[256] * p;
+      W46 += k[257] * p;
+      W53 += k[258] * p;
+      W60 += k[259] * p;
+      W67 += k[260] * p;
+      W5 += k[261] * p;
+      W34 += k[262] * p;
+      W41 += k[263] * p;
+      W48 += k[264] * p;
+      W55 += k[265] * p;
+      W62 += k[266] * p;
+      W69 += k[267] * p;
+    }
+    {  // B_1_4
+      const double d = k[269] * r1 + k[270] * r9 + k[271] * r16 + k[272] * r23 + k[273] * r30
         + k[274] * r37 + k[275] * r44 + k[276] * r3 + k[277] * r11 + k[278] * r18 + k[279] * r25
         + k[280] * r32 + k[281] * r39 + k[282] * r46 + k[283] * r53 + k[284] * r60 + k[285] * r67
         + k[286] * r5 + k[287] * r34 + k[288] * r41 + k[289] * r48 + k[290] * r55 + k[291] * r62
         + k[292] * r69;
-    const double p1_4 = 2.0 * v1 * v4;
-    const double d1_5 = k[294] * r1 + k[295] * r9 + k[296] * r16 + k[297] * r23 + k[298] * r30
+      hd1 += d * v4;
+      hd4 += d * v1;
+      const double p = v1 * v4;
+      W1 += k[269] * p;
+      W9 += k[270] * p;
+      W16 += k[271] * p;
+      W23 += k[272] * p;
+      W30 += k[273] * p;
+      W37 += k[274] * p;
+      W44 += k[275] * p;
+      W3 += k[276] * p;
+      W11 += k[277] * p;
+      W18 += k[278] * p;
+      W25 += k[279] * p;
+      W32 += k[280] * p;
+      W39 += k[281] * p;
+      W46 += k[282] * p;
+      W53 += k[283] * p;
+      W60 += k[284] * p;
+      W67 += k[285] * p;
+      W5 += k[286] * p;
+      W34 += k[287] * p;
+      W41 += k[288] * p;
+      W48 += k[289] * p;
+      W55 += k[290] * p;
+      W62 += k[291] * p;
+      W69 += k[292] * p;
+    }
+    {  // B_1_5
+      const double d = k[294] * r1 + k[295] * r9 + k[296] * r16 + k[297] * r23 + k[298] * r30
         + k[299] * r37 + k[300] * r44 + k[301] * r3 + k[302] * r11 + k[303] * r18 + k[304] * r25
         + k[305] * r32 + k[306] * r39 + k[307] * r46 + k[308] * r53 + k[309] * r60 + k[310] * r67
         + k[311] * r5 + k[312] * r34 + k[313] * r41 + k[314] * r48 + k[315] * r55 + k[316] * r62
         + k[317] * r69;
-    const double p1_5 = 2.0 * v1 * v5;
-    const double d1_6 = k[319] * r5 + k[320] * r41 + k[321] * r48 + k[322] * r55 + k[323] * r62
+      hd1 += d * v5;
+      hd5 += d * v1;
+      const double p = v1 * v5;
+      W1 += k[294] * p;
+      W9 += k[295] * p;
+      W16 += k[296] * p;
+      W23 += k[297] * p;
+      W30 += k[298] * p;
+      W37 += k[299] * p;
+      W44 += k[300] * p;
+      W3 += k[301] * p;
+      W11 += k[302] * p;
+      W18 += k[303] * p;
+      W25 += k[304] * p;
+      W32 += k[305] * p;
+      W39 += k[306] * p;
+      W46 += k[307] * p;
+      W53 += k[308] * p;
+      W60 += k[309] * p;
+      W67 += k[310] * p;
+      W5 += k[311] * p;
+      W34 += k[312] * p;
+      W41 += k[313] * p;
+      W48 += k[314] * p;
+      W55 += k[315] * p;
+      W62 += k[316] * p;
+      W69 += k[317] * p;
+    }
+    {  // B_1_6
+      const double d = k[319] * r5 + k[320] * r41 + k[321] * r48 + k[322] * r55 + k[323] * r62
         + k[324] * r69;
-    const double p1_6 = 2.0 * v1 * v6;
-    const double d1_7 = k[326] * r5 + k[327] * r34 + k[328] * r48 + k[329] * r55 + k[330] * r62
+      hd1 += d * v6;
+      hd6 += d * v1;
+      const double p = v1 * v6;
+      W5 += k[319] * p;
+      W41 += k[320] * p;
+      W48 += k[321] * p;
+      W55 += k[322] * p;
+      W62 += k[323] * p;
+      W69 += k[324] * p;
+    }
+    {  // B_1_7
+      const double d = k[326] * r5 + k[327] * r34 + k[328] * r48 + k[329] * r55 + k[330] * r62
         + k[331] * r69;
-    const double p1_7 = 2.0 * v1 * v7;
-    const double d1_8 = k[333] * r5 + k[334] * r34 + k[335] * r41 + k[336] * r55 + k[337] * r62
+      hd1 += d * v7;
+      hd7 += d * v1;
+      const double p = v1 * v7;
+      W5 += k[326] * p;
+      W34 += k[327] * p;
+      W48 += k[328] * p;
+      W55 += k[329] * p;
+      W62 += k[330] * p;
+      W69 += k[331] * p;
+    }
+    {  // B_1_8
+      const double d = k[333] * r5 + k[334] * r34 + k[335] * r41 + k[336] * r55 + k[337] * r62
         + k[338] * r69;
-    const double p1_8 = 2.0 * v1 * v8;
-    const double d1_9 = k[340] * r5 + k[341] * r34 + k[342] * r41 + k[343] * r48;
-    const double p1_9 = 2.0 * v1 * v9;
-    const double d1_10 = k[345] * r5 + k[346] * r34 + k[347] * r41 + k[348] * r48;
-    const double p1_10 = 2.0 * v1 * v10;
-    const double d1_11 = k[350] * r5 + k[351] * r34 + k[352] * r41 + k[353] * r48;
-    const double p1_11 = 2.0 * v1 * v11;
-    const double d2_3 = k[356] * r3 + k[357] * r11 + k[358] * r18 + k[359] * r25 + k[360] * r32
+      hd1 += d * v8;
+      hd8 += d * v1;
+      const double p = v1 * v8;
+      W5 += k[333] * p;
+      W34 += k[334] * p;
+      W41 += k[335] * p;
+      W55 += k[336] * p;
+      W62 += k[337] * p;
+      W69 += k[338] * p;
+    }
+    {  // B_1_9
+      const double d = k[340] * r5 + k[341] * r34 + k[342] * r41 + k[343] * r48;
+      hd1 += d * v9;
+      hd9 += d * v1;
+      const double p = v1 * v9;
+      W5 += k[340] * p;
+      W34 += k[341] * p;
+      W41 += k[342] * p;
+      W48 += k[343] * p;
+    }
+    {  // B_1_10
+      const double d = k[345] * r5 + k[346] * r34 + k[347] * r41 + k[348] * r48;
+      hd1 += d * v10;
+      hd10 += d * v1;
+      const double p = v1 * v10;
+      W5 += k[345] * p;
+      W34 += k[346] * p;
+      W41 += k[347] * p;
+      W48 += k[348] * p;
+    }
+    {  // B_1_11
+      const double d = k[350] * r5 + k[351] * r34 + k[352] * r41 + k[353] * r48;
+      hd1 += d * v11;
+      hd11 += d * v1;
+      const double p = v1 * v11;
+      W5 += k[350] * p;
+      W34 += k[351] * p;
+      W41 += k[352] * p;
+      W48 += k[353] * p;
+    }
+    {  // B_2_3
+      const double d = k[356] * r3 + k[357] * r11 + k[358] * r18 + k[359] * r25 + k[360] * r32
         + k[361] * r39 + k[362] * r46 + k[363] * r53 + k[364] * r60 + k[365] * r67 + k[366] * r5
         + k[367] * r13 + k[368] * r20 + k[369] * r27 + k[370] * r34 + k[371] * r41 + k[372] * r48
         + k[373] * r55 + k[374] * r62 + k[375] * r69;
-    const double p2_3 = 2.0 * v2 * v3;
-    const double d2_4 = k[377] * r3 + k[378] * r11 + k[379] * r18 + k[380] * r25 + k[381] * r32
+      hd2 += d * v3;
+      hd3 += d * v2;
+      const double p = v2 * v3;
+      W3 += k[356] * p;
+      W11 += k[357] * p;
+      W18 += k[358] * p;
+      W25 += k[359] * p;
+      W32 += k[360] * p;
+      W39 += k[361] * p;
+      W46 += k[362] * p;
+      W53 += k[363] * p;
+      W60 += k[364] * p;
+      W67 += k[365] * p;
+      W5 += k[366] * p;
+      W13 += k[367] * p;
+      W20 += k[368] * p;
+      W27 += k[369] * p;
+      W34 += k[370] * p;
+      W41 += k[371] * p;
+      W48 += k[372] * p;
+      W55 += k[373] * p;
+      W62 += k[374] * p;
+      W69 += k[375] * p;
+    }
+    {  // B_2_4
+      const double d = k[377] * r3 + k[378] * r11 + k[379] * r18 + k[380] * r25 + k[381] * r32
         + k[382] * r39 + k[383] * r46 + k[384] * r53 + k[385] * r60 + k[386] * r67 + k[387] * r5
         + k[388] * r13 + k[389] * r20 + k[390] * r27 + k[391] * r34 + k[392] * r41 + k[393] * r48
         + k[394] * r55 + k[395] * r62 + k[396] * r69;
-    const double p2_4 = 2.0 * v2 * v4;
-    const double d2_5 = k[398] * r3 + k[399] * r11 + k[400] * r18 + k[401] * r25 + k[402] * r32
+      hd2 += d * v4;
+      hd4 += d * v2;
+      const double p = v2 * v4;
+      W3 += k[377] * p;
+      W11 += k[378] * p;
+      W18 += k[379] * p;
+      W25 += k[380] * p;
+      W32 += k[381] * p;
+      W39 += k[382] * p;
+      W46 += k[383] * p;
+      W53 += k[384] * p;
+      W60 += k[385] * p;
+      W67 += k[386] * p;
+      W5 += k[387] * p;
+      W13 += k[388] * p;
+      W20 += k[389] * p;
+      W27 += k[390] * p;
+      W34 += k[391] * p;
+      W41 += k[392] * p;
+      W48 += k[393] * p;
+      W55 += k[394] * p;
+      W62 += k[395] * p;
+      W69 += k[396] * p;
+    }
+    {  // B_2_5
+      const double d = k[398] * r3 + k[399] * r11 + k[400] * r18 + k[401] * r25 + k[402] * r32
         + k[403] * r39 + k[404] * r46 + k[405] * r53 + k[406] * r60 + k[407] * r67 + k[408] * r5
         + k[409] * r13 + k[410] * r20 + k[411] * r27 + k[412] * r34 + k[413] * r41 + k[414] * r48
         + k[415] * r55 + k[416] * r62 + k[417] * r69;
-    const double p2_5 = 2.0 * v2 * v5;
-    const double d2_6 = k[419] * r5 + k[420] * r34 + k[421] * r41 + k[422] * r48 + k[423] * r55
+      hd2 += d * v5;
+      hd5 += d * v2;
+      const double p = v2 * v5;
+      W3 += k[398] * p;
+      W11 += k[399] * p;
+      W18 += k[400] * p;
+      W25 += k[401] * p;
+      W32 += k[402] * p;
+      W39 += k[403] * p;
+      W46 += k[404] * p;
+      W53 += k[405] * p;
+      W60 += k[406] * p;
+      W67 += k[407] * p;
+      W5 += k[408] * p;
+      W13 += k[409] * p;
+      W20 += k[410] * p;
+      W27 += k[411] * p;
+      W34 += k[412] * p;
+      W41 += k[413] * p;
+      W48 += k[414] * p;
+      W55 += k[415] * p;
+      W62 += k[416] * p;
+      W69 += k[417] * p;
+    }
+    {  // B_2_6
+      const double d = k[419] * r5 + k[420] * r34 + k[421] * r41 + k[422] * r48 + k[423] * r55
         + k[424] * r62 + k[425] * r69;
-    const double p2_6 = 2.0 * v2 * v6;
-    const double d2_7 = k[427] * r5 + k[428] * r34 + k[429] * r41 + k[430] * r48 + k[431] * r55
+      hd2 += d * v6;
+      hd6 += d * v2;
+      const double p = v2 * v6;
+      W5 += k[419] * p;
+      W34 += k[420] * p;
+      W41 += k[421] * p;
+      W48 += k[422] * p;
+      W55 += k[423] * p;
+      W62 += k[424] * p;
+      W69 += k[425] * p;
+    }
+    {  // B_2_7
+      const double d = k[427] * r5 + k[428] * r34 + k[429] * r41 + k[430] * r48 + k[431] * r55
         + k[432] * r62 + k[433] * r69;
-    const double p2_7 = 2.0 * v2 * v7;
-    const double d2_8 = k[435] * r5 + k[436] * r34 + k[437] * r41 + k[438] * r48 + k[439] * r55
+      hd2 += d * v7;
+      hd7 += d * v2;
+      const double p = v2 * v7;
+      W5 += k[427] * p;
+      W34 += k[428] * p;
+      W41 += k[429] * p;
+      W48 += k[430] * p;
+      W55 += k[431] * p;
+      W62 += k[432] * p;
+      W69 += k[433] * p;
+    }
+    {  // B_2_8
+      const double d = k[435] * r5 + k[436] * r34 + k[437] * r41 + k[438] * r48 + k[439] * r55
         + k[440] * r62 + k[441] * r69;
-    const double p2_8 = 2.0 * v2 * v8;
-    const double d3_3 = k[446] * r1 + k[447] * r30 + k[448] * r37 + k[449] * r44 + k[450] * r3
+      hd2 += d * v8;
+      hd8 += d * v2;
+      const double p = v2 * v8;
+      W5 += k[435] * p;
+      W34 += k[436] * p;
+      W41 += k[437] * p;
+      W48 += k[438] * p;
+      W55 += k[439] * p;
+      W62 += k[440] * p;
+      W69 += k[441] * p;
+    }
+    {  // B_3_3
+      const double d = k[446] * r1 + k[447] * r30 + k[448] * r37 + k[449] * r44 + k[450] * r3
         + k[451] * r32 + k[452] * r39 + k[453] * r46 + k[454] * r53 + k[455] * r60 + k[456] * r67
         + k[457] * r5 + k[458] * r34 + k[459] * r41 + k[460] * r48 + k[461] * r55 + k[462] * r62
         + k[463] * r69;
-    const double p3_3 = v3 * v3;
-    const double d3_4 = k[465] * r1 + k[466] * r30 + k[467] * r37 + k[468] * r44 + k[469] * r3
+      hd3 += d * v3;
+      const double p = 0.5 * v3 * v3;
+      W1 += k[446] * p;
+      W30 += k[447] * p;
+      W37 += k[448] * p;
+      W44 += k[449] * p;
+      W3 += k[450] * p;
+      W32 += k[451] * p;
+      W39 += k[452] * p;
+      W46 += k[453] * p;
+      W53 += k[454] * p;
+      W60 += k[455] * p;
+      W67 += k[456] * p;
+      W5 += k[457] * p;
+      W34 += k[458] * p;
+      W41 += k[459] * p;
+      W48 += k[460] * p;
+      W55 += k[461] * p;
+      W62 += k[462] * p;
+      W69 += k[463] * p;
+    }
+    {  // B_3_4
+      const double d = k[465] * r1 + k[466] * r30 + k[467] * r37 + k[468] * r44 + k[469] * r3
         + k[470] * r32 + k[471] * r39 + k[472] * r46 + k[473] * r53 + k[474] * r60 + k[475] * r67
         + k[476] * r5 + k[477] * r34 + k[478] * r41 + k[479] * r48 + k[480] * r55 + k[481] * r62
         + k[482] * r69;
-    const double p3_4 = 2.0 * v3 * v4;
-    const double d3_5 = k[484] * r1 + k[485] * r30 + k[486] * r37 + k[487] * r44 + k[488] * r3
+      hd3 += d * v4;
+      hd4 += d * v3;
+      const double p = v3 * v4;
+      W1 += k[465] * p;
+      W30 += k[466] * p;
+      W37 += k[467] * p;
+      W44 += k[468] * p;
+      W3 += k[469] * p;
+      W32 += k[470] * p;
+      W39 += k[471] * p;
+      W46 += k[472] * p;
+      W53 += k[473] * p;
+      W60 += k[474] * p;
+      W67 += k[475] * p;
+      W5 += k[476] * p;
+      W34 += k[477] * p;
+      W41 += k[478] * p;
+      W48 += k[479] * p;
+      W55 += k[480] * p;
+      W62 += k[481] * p;
+      W69 += k[482] * p;
+    }
+    {  // B_3_5
+      const double d = k[484] * r1 + k[485] * r30 + k[486] * r37 + k[487] * r44 + k[488] * r3
         + k[489] * r32 + k[490] * r39 + k[491] * r46 + k[492] * r53 + k[493] * r60 + k[494] * r67
         + k[495] * r5 + k[496] * r34 + k[497] * r41 + k[498] * r48 + k[499] * r55 + k[500] * r62
         + k[501] * r69;
-    const double p3_5 = 2.0 * v3 * v5;
-    const double d3_6 = k[503] * r1 + k[504] * r9 + k[505] * r16 + k[506] * r23 + k[507] * r3
+      hd3 += d * v5;
+      hd5 += d * v3;
+      const double p = v3 * v5;
+      W1 += k[484] * p;
+      W30 += k[485] * p;
+      W37 += k[486] * p;
+      W44 += k[487] * p;
+      W3 += k[488] * p;
+      W32 += k[489] * p;
+      W39 += k[490] * p;
+      W46 += k[491] * p;
+      W53 += k[492] * p;
+      W60 += k[493] * p;
+      W67 += k[494] * p;
+      W5 += k[495] * p;
+      W34 += k[496] * p;
+      W41 += k[497] * p;
+      W48 += k[498] * p;
+      W55 += k[499] * p;
+      W62 += k[500] * p;
+      W69 += k[501] * p;
+    }
+    {  // B_3_6
+      const double d = k[503] * r1 + k[504] * r9 + k[505] * r16 + k[506] * r23 + k[507] * r3
         + k[508] * r11 + k[509] * r18 + k[510] * r25 + k[511] * r53 + k[512] * r60 + k[513] * r67
         + k[514] * r5 + k[515] * r13 + k[516] * r20 + k[517] * r27 + k[518] * r41 + k[519] * r48
         + k[520] * r55 + k[521] * r62 + k[522] * r69;
-    const double p3_6 = 2.0 * v3 * v6;
-    const double d3_7 = k[524] * r1 + k[525] * r9 + k[526] * r16 + k[527] * r23 + k[528] * r3
+      hd3 += d * v6;
+      hd6 += d * v3;
+      const double p = v3 * v6;
+      W1 += k[503] * p;
+      W9 += k[504] * p;
+      W16 += k[505] * p;
+      W23 += k[506] * p;
+      W3 += k[507] * p;
+      W11 += k[508] * p;
+      W18 += k[509] * p;
+      W25 += k[510] * p;
+      W53 += k[511] * p;
+      W60 += k[512] * p;
+      W67 += k[513] * p;
+      W5 += k[514] * p;
+      W13 += k[515] * p;
+      W20 += k[516] * p;
+      W27 += k[517] * p;
+      W41 += k[518] * p;
+      W48 += k[519] * p;
+      W55 += k[520] * p;
+      W62 += k[521] * p;
+      W69 += k[522] * p;
+    }
+    {  // B_3_7
+      const double d = k[524] * r1 + k[525] * r9 + k[526] * r16 + k[527] * r23 + k[528] * r3
         + k[529] * r11 + k[530] * r18 + k[531] * r25 + k[532] * r53 + k[533] * r60 + k[534] * r67
         + k[535] * r5 + k[536] * r13 + k[537] * r20 + k[538] * r27 + k[539] * r34 + k[540] * r48
         + k[541] * r55 + k[542] * r62 + k[543] * r69;
-    const double p3_7 = 2.0 * v3 * v7;
-    const double d3_8 = k[545] * r1 + k[546] * r9 + k[547] * r16 + k[548] * r23 + k[549] * r3
+      hd3 += d * v7;
+      hd7 += d * v3;
+      const double p = v3 * v7;
+      W1 += k[524] * p;
+      W9 += k[525] * p;
+      W16 += k[526] * p;
+      W23 += k[527] * p;
+      W3 += k[528] * p;
+      W11 += k[529] * p;
+      W18 += k[530] * p;
+      W25 += k[531] * p;
+      W53 += k[532] * p;
+      W60 += k[533] * p;
+      W67 += k[534] * p;
+      W5 += k[535] * p;
+      W13 += k[536] * p;
+      W20 += k[537] * p;
+      W27 += k[538] * p;
+      W34 += k[539] * p;
+      W48 += k[540] * p;
+      W55 += k[541] * p;
+      W62 += k[542] * p;
+      W69 += k[543] * p;
+    }
+    {  // B_3_8
+      const double d = k[545] * r1 + k[546] * r9 + k[547] * r16 + k[548] * r23 + k[549] * r3
         + k[550] * r11 + k[551] * r18 + k[552] * r25 + k[553] * r53 + k[554] * r60 + k[555] * r67
         + k[556] * r5 + k[557] * r13 + k[558] * r20 + k[559] * r27 + k[560] * r34 + k[561] * r41
         + k[562] * r55 + k[563] * r62 + k[564] * r69;
-    const double p3_8 = 2.0 * v3 * v8;
-    const double d3_9 = k[566] * r3 + k[567] * r11 + k[568] * r18 + k[569] * r25 + k[570] * r32
+      hd3 += d * v8;
+      hd8 += d * v3;
+      const double p = v3 * v8;
+      W1 += k[545] * p;
+      W9 += k[546] * p;
+      W16 += k[547] * p;
+      W23 += k[548] * p;
+      W3 += k[549] * p;
+      W11 += k[550] * p;
+      W18 += k[551] * p;
+      W25 += k[552] * p;
+      W53 += k[553] * p;
+      W60 += k[554] * p;
+      W67 += k[555] * p;
+      W5 += k[556] * p;
+      W13 += k[557] * p;
+      W20 += k[558] * p;
+      W27 += k[559] * p;
+      W34 += k[560] * p;
+      W41 += k[561] * p;
+      W55 += k[562] * p;
+      W62 += k[563] * p;
+      W69 += k[564] * p;
+    }
+    {  // B_3_9
+      const double d = k[566] * r3 + k[567] * r11 + k[568] * r18 + k[569] * r25 + k[570] * r32
         + k[571] * r39 + k[572] * r46 + k[573] * r5 + k[574] * r13 + k[575] * r20 + k[576] * r27
         + k[577] * r34 + k[578] * r41 + k[579] * r48;
-    const double p3_9 = 2.0 * v3 * v9;
-    const double d3_10 = k[581] * r3 + k[582] * r11 + k[583] * r18 + k[584] * r25 + k[585] * r32
+      hd3 += d * v9;
+      hd9 += d * v3;
+      const double p = v3 * v9;
+      W3 += k[566] * p;
+      W11 += k[567] * p;
+      W18 += k[568] * p;
+      W25 += k[569] * p;
+      W32 += k[570] * p;
+      W39 += k[571] * p;
+      W46 += k[572] * p;
+      W5 += k[573] * p;
+      W13 += k[574] * p;
+      W20 += k[575] * p;
+      W27 += k[576] * p;
+      W34 += k[577] * p;
+      W41 += k[578] * p;
+      W48 += k[579] * p;
+    }
+    {  // B_3_10
+      const double d = k[581] * r3 + k[582] * r11 + k[583] * r18 + k[584] * r25 + k[585] * r32
         + k[586] * r39 + k[587] * r46 + k[588] * r5 + k[589] * r13 + k[590] * r20 + k[591] * r27
         + k[592] * r34 + k[593] * r41 + k[594] * r48;
-    const double p3_10 = 2.0 * v3 * v10;
-    const double d3_11 = k[596] * r3 + k[597] * r11 + k[598] * r18 + k[599] * r25 + k[600] * r32
+      hd3 += d * v10;
+      hd10 += d * v3;
+      const double p = v3 * v10;
+      W3 += k[581] * p;
+      W11 += k[582] * p;
+      W18 += k[583] * p;
+      W25 += k[584] * p;
+      W32 += k[585] * p;
+      W39 += k[586] * p;
+      W46 += k[587] * p;
+      W5 += k[588] * p;
+      W13 += k[589] * p;
+      W20 += k[590] * p;
+      W27 += k[591] * p;
+      W34 += k[592] * p;
+      W41 += k[593] * p;
+      W48 += k[594] * p;
+    }
+    {  // B_3_11
+      const double d = k[596] * r3 + k[597] * r11 + k[598] * r18 + k[599] * r25 + k[600] * r32
         + k[601] * r39 + k[602] * r46 + k[603] * r5 + k[604] * r13 + k[605] * r20 + k[606] * r27
         + k[607] * r34 + k[608] * r41 + k[609] * r48;
-    const double p3_11 = 2.0 * v3 * v11;
-    const double d4_4 = k[611] * r1 + k[612] * r30 + k[613] * r37 + k[614] * r44 + k[615] * r3
+      hd3 += d * v11;
+      hd11 += d * v3;
+      const double p = v3 * v11;
+      W3 += k[596] * p;
+      W11 += k[597] * p;
+      W18 += k[598] * p;
+      W25 += k[599] * p;
+      W32 += k[600] * p;
+      W39 += k[601] * p;
+      W46 += k[602] * p;
+      W5 += k[603] * p;
+      W13 += k[604] * p;
+      W20 += k[605] * p;
+      W27 += k[606] * p;
+      W34 += k[607] * p;
+      W41 += k[608] * p;
+      W48 += k[609] * p;
+    }
+    {  // B_4_4
+      const double d = k[611] * r1 + k[612] * r30 + k[613] * r37 + k[614] * r44 + k[615] * r3
         + k[616] * r32 + k[617] * r39 + k[618] * r46 + k[619] * r53 + k[620] * r60 + k[621] * r67
         + k[622] * r5 + k[623] * r34 + k[624] * r41 + k[625] * r48 + k[626] * r55 + k[627] * r62
         + k[628] * r69;
-    const double p4_4 = v4 * v4;
-    const double d4_5 = k[630] * r1 + k[631] * r30 + k[632] * r37 + k[633] * r44 + k[634] * r3
+      hd4 += d * v4;
+      const double p = 0.5 * v4 * v4;
+      W1 += k[611] * p;
+      W30 += k[612] * p;
+      W37 += k[613] * p;
+      W44 += k[614] * p;
+      W3 += k[615] * p;
+      W32 += k[616] * p;
+      W39 += k[617] * p;
+      W46 += k[618] * p;
+      W53 += k[619] * p;
+      W60 += k[620] * p;
+      W67 += k[621] * p;
+      W5 += k[622] * p;
+      W34 += k[623] * p;
+      W41 += k[624] * p;
+      W48 += k[625] * p;
+      W55 += k[626] * p;
+      W62 += k[627] * p;
+      W69 += k[628] * p;
+    }
+    {  // B_4_5
+      const double d = k[630] * r1 + k[631] * r30 + k[632] * r37 + k[633] * r44 + k[634] * r3
         + k[635] * r32 + k[636] * r39 + k[637] * r46 + k[638] * r53 + k[639] * r60 + k[640] * r67
         + k[641] * r5 + k[642] * r34 + k[643] * r41 + k[644] * r48 + k[645] * r55 + k[646] * r62
         + k[647] * r69;
-    const double p4_5 = 2.0 * v4 * v5;
-    const double d4_6 = k[649] * r1 + k[650] * r9 + k[651] * r16 + k[652] * r23 + k[653] * r3
+      hd4 += d * v5;
+      hd5 += d * v4;
+      const double p = v4 * v5;
+      W1 += k[630] * p;
+      W30 += k[631] * p;
+      W37 += k[632] * p;
+      W44 += k[633] * p;
+      W3 += k[634] * p;
+      W32 += k[635] * p;
+      W39 += k[636] * p;
+      W46 += k[637] * p;
+      W53 += k[638] * p;
+      W60 += k[639] * p;
+      W67 += k[640] * p;
+      W5 += k[641] * p;
+      W34 += k[642] * p;
+      W41 += k[643] * p;
+      W48 += k[644] * p;
+      W55 += k[645] * p;
+      W62 += k[646] * p;
+      W69 += k[647] * p;
+    }
+    {  // B_4_6
+      const double d = k[649] * r1 + k[650] * r9 + k[651] * r16 + k[652] * r23 + k[653] * r3
         + k[654] * r11 + k[655] * r18 + k[656] * r25 + k[657] * r53 + k[658] * r60 + k[659] * r67
         + k[660] * r5 + k[661] * r13 + k[662] * r20 + k[663] * r27 + k[664] * r41 + k[665] * r48
         + k[666] * r55 + k[667] * r62 + k[668] * r69;
-    const double p4_6 = 2.0 * v4 * v6;
-    const double d4_7 = k[670] * r1 + k[671] * r9 + k[672] * r16 + k[673] * r23 + k[674] * r3
+      hd4 += d * v6;
+      hd6 += d * v4;
+      const double p = v4 * v6;
+      W1 += k[649] * p;
+      W9 += k[650] * p;
+      W16 += k[651] * p;
+      W23 += k[652] * p;
+      W3 += k[653] * p;
+      W11 += k[654] * p;
+      W18 += k[655] * p;
+      W25 += k[656] * p;
+      W53 += k[657] * p;
+      W60 += k[658] * p;
+      W67 += k[659] * p;
+      W5 += k[660] * p;
+      W13 += k[661] * p;
+      W20 += k[662] * p;
+      W27 += k[663] * p;
+      W41 += k[664] * p;
+      W48 += k[665] * p;
+      W55 += k[666] * p;
+      W62 += k[667] * p;
+      W69 += k[668] * p;
+    }
+    {  // B_4_7
+      const double d = k[670] * r1 + k[671] * r9 + k[672] * r16 + k[673] * r23 + k[674] * r3
         + k[675] * r11 + k[676] * r18 + k[677] * r25 + k[678] * r53 + k[679] * r60 + k[680] * r67
         + k[681] * r5 + k[682] * r13 + k[683] * r20 + k[684] * r27 + k[685] * r34 + k[686] * r48
         + k[687] * r55 + k[688] * r62 + k[689] * r69;
-    const double p4_7 = 2.0 * v4 * v7;
-    const double d4_8 = k[691] * r1 + k[692] * r9 + k[693] * r16 + k[694] * r23 + k[695] * r3
+      hd4 += d * v7;
+      hd7 += d * v4;
+      const double p = v4 * v7;
+      W1 += k[670] * p;
+      W9 += k[671] * p;
+      W16 += k[672] * p;
+      W23 += k[673] * p;
+      W3 += k[674] * p;
+      W11 += k[675] * p;
+      W18 += k[676] * p;
+      W25 += k[677] * p;
+      W53 += k[678] * p;
+      W60 += k[679] * p;
+      W67 += k[680] * p;
+      W5 += k[681] * p;
+      W13 += k[682] * p;
+      W20 += k[683] * p;
+      W27 += k[684] * p;
+      W34 += k[685] * p;
+      W48 += k[686] * p;
+      W55 += k[687] * p;
+      W62 += k[688] * p;
+      W69 += k[689] * p;
+    }
+    {  // B_4_8
+      const double d = k[691] * r1 + k[692] * r9 + k[693] * r16 + k[694] * r23 + k[695] * r3
         + k[696] * r11 + k[697] * r18 + k[698] * r25 + k[699] * r53 + k[700] * r60 + k[701] * r67
         + k[702] * r5 + k[703] * r13 + k[704] * r20 + k[705] * r27 + k[706] * r34 + k[707] * r41
         + k[708] * r55 + k[709] * r62 + k[710] * r69;
-    const double p4_8 = 2.0 * v4 * v8;
-    const double d4_9 = k[712] * r3 + k[713] * r11 + k[714] * r18 + k[715] * r25 + k[716] * r32
+      hd4 += d * v8;
+      hd8 += d * v4;
+      const double p = v4 * v8;
+      W1 += k[691] * p;
+      W9 += k[692] * p;
+      W16 += k[693] * p;
+      W23 += k[694] * p;
+      W3 += k[695] * p;
+      W11 += k[696] * p;
+      W18 += k[697] * p;
+      W25 += k[698] * p;
+      W53 += k[699] * p;
+      W60 += k[700] * p;
+      W67 += k[701] * p;
+      W5 += k[702] * p;
+      W13 += k[703] * p;
+      W20 += k[704] * p;
+      W27 += k[705] * p;
+      W34 += k[706] * p;
+      W41 += k[707] * p;
+      W55 += k[708] * p;
+      W62 += k[709] * p;
+      W69 += k[710] * p;
+    }
+    {  // B_4_9
+      const double d = k[712] * r3 + k[713] * r11 + k[714] * r18 + k[715] * r25 + k[716] * r32
         + k[717] * r39 + k[718] * r46 + k[719] * r5 + k[720] * r13 + k[721] * r20 + k[722] * r27
         + k[723] * r34 + k[724] * r41 + k[725] * r48;
-    const double p4_9 = 2.0 * v4 * v9;
-    const double d4_10 = k[727] * r3 + k[728] * r11 + k[729] * r18 + k[730] * r25 + k[731] * r32
+      hd4 += d * v9;
+      hd9 += d * v4;
+      const double p = v4 * v9;
+      W3 += k[712] * p;
+      W11 += k[713] * p;
+      W18 += k[714] * p;
+      W25 += k[715] * p;
+      W32 += k[716] * p;
+      W39 += k[717] * p;
+      W46 += k[718] * p;
+      W5 += k[719] * p;
+      W13 += k[720] * p;
+      W20 += k[721] * p;
+      W27 += k[722] * p;
+      W34 += k[723] * p;
+      W41 += k[724] * p;
+      W48 += k[725] * p;
+    }
+    {  // B_4_10
+      const double d = k[727] * r3 + k[728] * r11 + k[729] * r18 + k[730] * r25 + k[731] * r32
         + k[732] * r39 + k[733] * r46 + k[734] * r5 + k[735] * r13 + k[736] * r20 + k[737] * r27
         + k[738] * r34 + k[739] * r41 + k[740] * r48;
-    const double p4_10 = 2.0 * v4 * v10;
-    const double d4_11 = k[742] * r3 + k[743] * r11 + k[744] * r18 + k[745] * r25 + k[746] * r32
+      hd4 += d * v10;
+      hd10 += d * v4;
+      const double p = v4 * v10;
+      W3 += k[727] * p;
+      W11 += k[728] * p;
+      W18 += k[729] * p;
+      W25 += k[730] * p;
+      W32 += k[731] * p;
+      W39 += k[732] * p;
+      W46 += k[733] * p;
+      W5 += k[734] * p;
+      W13 += k[735] * p;
+      W20 += k[736] * p;
+      W27 += k[737] * p;
+      W34 += k[738] * p;
+      W41 += k[739] * p;
+      W48 += k[740] * p;
+    }
+    {  // B_4_11
+      const double d = k[742] * r3 + k[743] * r11 + k[744] * r18 + k[745] * r25 + k[746] * r32
         + k[747] * r39 + k[748] * r46 + k[749] * r5 + k[750] * r13 + k[751] * r20 + k[752] * r27
         + k[753] * r34 + k[754] * r41 + k[755] * r48;
-    const double p4_11 = 2.0 * v4 * v11;
-    const double d5_5 = k[757] * r1 + k[758] * r30 + k[759] * r37 + k[760] * r44 + k[761] * r3
+      hd4 += d * v11;
+      hd11 += d * v4;
+      const double p = v4 * v11;
+      W3 += k[742] * p;
+      W11 += k[743] * p;
+      W18 += k[744] * p;
+      W25 += k[745] * p;
+      W32 += k[746] * p;
+      W39 += k[747] * p;
+      W46 += k[748] * p;
+      W5 += k[749] * p;
+      W13 += k[750] * p;
+      W20 += k[751] * p;
+      W27 += k[752] * p;
+      W34 += k[753] * p;
+      W41 += k[754] * p;
+      W48 += k[755] * p;
+    }
+    {  // B_5_5
+      const double d = k[757] * r1 + k[758] * r30 + k[759] * r37 + k[760] * r44 + k[761] * r3
         + k[762] * r32 + k[763] * r39 + k[764] * r46 + k[765] * r53 + k[766] * r60 + k[767] * r67
         + k[768] * r5 + k[769] * r34 + k[770] * r41 + k[771] * r48 + k[772] * r55 + k[773] * r62
         + k[774] * r69;
-    const double p5_5 = v5 * v5;
-    const double d5_6 = k[776] * r1 + k[777] * r9 + k[778] * r16 + k[779] * r23 + k[780] * r3
+      hd5 += d * v5;
+      const double p = 0.5 * v5 * v5;
+      W1 += k[757] * p;
+      W30 += k[758] * p;
+      W37 += k[759] * p;
+      W44 += k[760] * p;
+      W3 += k[761] * p;
+      W32 += k[762] * p;
+      W39 += k[763] * p;
+      W46 += k[764] * p;
+      W53 += k[765] * p;
+      W60 += k[766] * p;
+      W67 += k[767] * p;
+      W5 += k[768] * p;
+      W34 += k[769] * p;
+      W41 += k[770] * p;
+      W48 += k[771] * p;
+      W55 += k[772] * p;
+      W62 += k[773] * p;
+      W69 += k[774] * p;
+    }
+    {  // B_5_6
+      const double d = k[776] * r1 + k[777] * r9 + k[778] * r16 + k[779] * r23 + k[780] * r3
         + k[781] * r11 + k[782] * r18 + k[783] * r25 + k[784] * r53 + k[785] * r60 + k[786] * r67
         + k[787] * r5 + k[788] * r13 + k[789] * r20 + k[790] * r27 + k[791] * r41 + k[792] * r48
         + k[793] * r55 + k[794] * r62 + k[795] * r69;
-    const double p5_6 = 2.0 * v5 * v6;
-    const double d5_7 = k[797] * r1 + k[798] * r9 + k[799] * r16 + k[800] * r23 + k[801] * r3
+      hd5 += d * v6;
+      hd6 += d * v5;
+      const double p = v5 * v6;
+      W1 += k[776] * p;
+      W9 += k[777] * p;
+      W16 += k[778] * p;
+      W23 += k[779] * p;
+      W3 += k[780] * p;
+      W11 += k[781] * p;
+      W18 += k[782] * p;
+      W25 += k[783] * p;
+      W53 += k[784] * p;
+      W60 += k[785] * p;
+      W67 += k[786] * p;
+      W5 += k[787] * p;
+      W13 += k[788] * p;
+      W20 += k[789] * p;
+      W27 += k[790] * p;
+      W41 += k[791] * p;
+      W48 += k[792] * p;
+      W55 += k[793] * p;
+      W62 += k[794] * p;
+      W69 += k[795] * p;
+    }
+    {  // B_5_7
+      const double d = k[797] * r1 + k[798] * r9 + k[799] * r16 + k[800] * r23 + k[801] * r3
         + k[802] * r11 + k[803] * r18 + k[804] * r25 + k[805] * r53 + k[806] * r60 + k[807] * r67
         + k[808] * r5 + k[809] * r13 + k[810] * r20 + k[811] * r27 + k[812] * r34 + k[813] * r48
         + k[814] * r55 + k[815] * r62 + k[816] * r69;
-    const double p5_7 = 2.0 * v5 * v7;
-    const double d5_8 = k[818] * r1 + k[819] * r9 + k[820] * r16 + k[821] * r23 + k[822] * r3
+      hd5 += d * v7;
+      hd7 += d * v5;
+      const double p = v5 * v7;
+      W1 += k[797] * p;
+      W9 += k[798] * p;
+      W16 += k[799] * p;
+      W23 += k[800] * p;
+      W3 += k[801] * p;
+      W11 += k[802] * p;
+      W18 += k[803] * p;
+      W25 += k[804] * p;
+      W53 += k[805] * p;
+      W60 += k[806] * p;
+      W67 += k[807] * p;
+      W5 += k[808] * p;
+      W13 += k[809] * p;
+      W20 += k[810] * p;
+      W27 += k[811] * p;
+      W34 += k[812] * p;
+      W48 += k[813] * p;
+      W55 += k[814] * p;
+      W62 += k[815] * p;
+      W69 += k[816] * p;
+    }
+    {  // B_5_8
+      const double d = k[818] * r1 + k[819] * r9 + k[820] * r16 + k[821] * r23 + k[822] * r3
         + k[823] * r11 + k[824] * r18 + k[825] * r25 + k[826] * r53 + k[827] * r60 + k[828] * r67
         + k[829] * r5 + k[830] * r13 + k[831] * r20 + k[832] * r27 + k[833] * r34 + k[834] * r41
         + k[835] * r55 + k[836] * r62 + k[837] * r69;
-    const double p5_8 = 2.0 * v5 * v8;
-    const double d5_9 = k[839] * r3 + k[840] * r11 + k[841] * r18 + k[842] * r25 + k[843] * r32
+      hd5 += d * v8;
+      hd8 += d * v5;
+      const double p = v5 * v8;
+      W1 += k[818] * p;
+      W9 += k[819] * p;
+      W16 += k[820] * p;
+      W23 += k[821] * p;
+      W3 += k[822] * p;
+      W11 += k[823] * p;
+      W18 += k[824] * p;
+      W25 += k[825] * p;
+      W53 += k[826] * p;
+      W60 += k[827] * p;
+      W67 += k[828] * p;
+      W5 += k[829] * p;
+      W13 += k[830] * p;
+      W20 += k[831] * p;
+      W27 += k[832] * p;
+      W34 += k[833] * p;
+      W41 += k[834] * p;
+      W55 += k[835] * p;
+      W62 += k[836] * p;
+      W69 += k[837] * p;
+    }
+    {  // B_5_9
+      const double d = k[839] * r3 + k[840] * r11 + k[841] * r18 + k[842] * r25 + k[843] * r32
         + k[844] * r39 + k[845] * r46 + k[846] * r5 + k[847] * r13 + k[848] * r20 + k[849] * r27
         + k[850] * r34 + k[851] * r41 + k[852] * r48;
-    const double p5_9 = 2.0 * v5 * v9;
-    const double d5_10 = k[854] * r3 + k[855] * r11 + k[856] * r18 + k[857] * r25 + k[858] * r32
+      hd5 += d * v9;
+      hd9 += d * v5;
+      const double p = v5 * v9;
+      W3 += k[839] * p;
+      W11 += k[840] * p;
+      W18 += k[841] * p;
+      W25 += k[842] * p;
+      W32 += k[843] * p;
+      W39 += k[844] * p;
+      W46 += k[845] * p;
+      W5 += k[846] * p;
+      W13 += k[847] * p;
+      W20 += k[848] * p;
+      W27 += k[849] * p;
+      W34 += k[850] * p;
+      W41 += k[851] * p;
+      W48 += k[852] * p;
+    }
+    {  // B_5_10
+      const double d = k[854] * r3 + k[855] * r11 + k[856] * r18 + k[857] * r25 + k[858] * r32
         + k[859] * r39 + k[860] * r46 + k[861] * r5 + k[862] * r13 + k[863] * r20 + k[864] * r27
         + k[865] * r34 + k[866] * r41 + k[867] * r48;
-    const double p5_10 = 2.0 * v5 * v10;
-    const double d5_11 = k[869] * r3 + k[870] * r11 + k[871] * r18 + k[872] * r25 + k[873] * r32
+      hd5 += d * v10;
+      hd10 += d * v5;
+      const double p = v5 * v10;
+      W3 += k[854] * p;
+      W11 += k[855] * p;
+      W18 += k[856] * p;
+      W25 += k[857] * p;
+      W32 += k[858] * p;
+      W39 += k[859] * p;
+      W46 += k[860] * p;
+      W5 += k[861] * p;
+      W13 += k[862] * p;
+      W20 += k[863] * p;
+      W27 += k[864] * p;
+      W34 += k[865] * p;
+      W41 += k[866] * p;
+      W48 += k[867] * p;
+    }
+    {  // B_5_11
+      const double d = k[869] * r3 + k[870] * r11 + k[871] * r18 + k[872] * r25 + k[873] * r32
         + k[874] * r39 + k[875] * r46 + k[876] * r5 + k[877] * r13 + k[878] * r20 + k[879] * r27
         + k[880] * r34 + k[881] * r41 + k[882] * r48;
-    const double p5_11 = 2.0 * v5 * v11;
-    const double d6_6 = k[884] * r5 + k[885] * r55 + k[886] * r62 + k[887] * r69;
-    const double p6_6 = v6 * v6;
-    const double d6_7 = k[889] * r5 + k[890] * r55 + k[891] * r62 + k[892] * r69;
-    const double p6_7 = 2.0 * v6 * v7;
-    const double d6_8 = k[894] * r5 + k[895] * r55 + k[896] * r62 + k[897] * r69;
-    const double p6_8 = 2.0 * v6 * v8;
-    const double d6_9 = k[899] * r5 + k[900] * r34 + k[901] * r41 + k[902] * r48;
-    const double p6_9 = 2.0 * v6 * v9;
-    const double d6_10 = k[904] * r5 + k[905] * r34 + k[906] * r41 + k[907] * r48;
-    const double p6_10 = 2.0 * v6 * v10;
-    const double d6_11 = k[909] * r5 + k[910] * r34 + k[911] * r41 + k[912] * r48;
-    const double p6_11 = 2.0 * v6 * v11;
-    const double d7_7 = k[914] * r5 + k[915] * r55 + k[916] * r62 + k[917] * r69;
-    const double p7_7 = v7 * v7;
-    const double d7_8 = k[919] * r5 + k[920] * r55 + k[921] * r62 + k[922] * r69;
-    const double p7_8 = 2.0 * v7 * v8;
-    const double d7_9 = k[924] * r5 + k[925] * r34 + k[926] * r41 + k[927] * r48;
-    const double p7_9 = 2.0 * v7 * v9;
-    const double d7_10 = k[929] * r5 + k[930] * r34 + k[931] * r41 + k[932] * r48;
-    const double p7_10 = 2.0 * v7 * v10;
-    const double d7_11 = k[934] * r5 + k[935] * r34 + k[936] * r41 + k[937] * r48;
-    const double p7_11 = 2.0 * v7 * v11;
-    const double d8_8 = k[939] * r5 + k[940] * r55 + k[941] * r62 + k[942] * r69;
-    const double p8_8 = v8 * v8;
-    const double d8_9 = k[944] * r5 + k[945] * r34 + k[946] * r41 + k[947] * r48;
-    const double p8_9 = 2.0 * v8 * v9;
-    const double d8_10 = k[949] * r5 + k[950] * r34 + k[951] * r41 + k[952] * r48;
-    const double p8_10 = 2.0 * v8 * v10;
-    const double d8_11 = k[954] * r5 + k[955] * r34 + k[956] * r41 + k[957] * r48;
-    const double p8_11 = 2.0 * v8 * v11;
-    const double W1 = k[1] * p0_0 + k[26] * p0_1 + k[69] * p0_3 + k[92] * p0_4 + k[115] * p0_5
-        + k[138] * p0_6 + k[156] * p0_7 + k[174] * p0_8 + k[244] * p1_3 + k[269] * p1_4
-        + k[294] * p1_5 + k[446] * p3_3 + k[465] * p3_4 + k[484] * p3_5 + k[503] * p3_6
-        + k[524] * p3_7 + k[545] * p3_8 + k[611] * p4_4 + k[630] * p4_5 + k[649] * p4_6
-        + k[670] * p4_7 + k[691] * p4_8 + k[757] * p5_5 + k[776] * p5_6 + k[797] * p5_7
-        + k[818] * p5_8;
-    const double W3 = k[8] * p0_0 + k[33] * p0_1 + k[51] * p0_2 + k[75] * p0_3 + k[98] * p0_4
-        + k[121] * p0_5 + k[142] * p0_6 + k[160] * p0_7 + k[178] * p0_8 + k[192] * p0_9
-        + k[204] * p0_10 + k[216] * p0_11 + k[251] * p1_3 + k[276] * p1_4 + k[301] * p1_5
-        + k[356] * p2_3 + k[377] * p2_4 + k[398] * p2_5 + k[450] * p3_3 + k[469] * p3_4
-        + k[488] * p3_5 + k[507] * p3_6 + k[528] * p3_7 + k[549] * p3_8 + k[566] * p3_9
-        + k[581] * p3_10 + k[596] * p3_11 + k[615] * p4_4 + k[634] * p4_5 + k[653] * p4_6
-        + k[674] * p4_7 + k[695] * p4_8 + k[712] * p4_9 + k[727] * p4_10 + k[742] * p4_11
-        + k[761] * p5_5 + k[780] * p5_6 + k[801] * p5_7 + k[822] * p5_8 + k[839] * p5_9
-        + k[854] * p5_10 + k[869] * p5_11;
-    const double W5 = k[18] * p0_0 + k[43] * p0_1 + k[61] * p0_2 + k[84] * p0_3 + k[107] * p0_4
-        + k[130] * p0_5 + k[149] * p0_6 + k[167] * p0_7 + k[185] * p0_8 + k[199] * p0_9
-        + k[211] * p0_10 + k[223] * p0_11 + k[228] * p1_1 + k[236] * p1_2 + k[261] * p1_3
-        + k[286] * p1_4 + k[311] * p1_5 + k[319] * p1_6 + k[326] * p1_7 + k[333] * p1_8
-        + k[340] * p1_9 + k[345] * p1_10 + k[350] * p1_11 + k[366] * p2_3 + k[387] * p2_4
-        + k[408] * p2_5 + k[419] * p2_6 + k[427] * p2_7 + k[435] * p2_8 + k[457] * p3_3
-        + k[476] * p3_4 + k[495] * p3_5 + k[514] * p3_6 + k[535] * p3_7 + k[556] * p3_8
-        + k[573] * p3_9 + k[588] * p3_10 + k[603] * p3_11 + k[622] * p4_4 + k[641] * p4_5
-        + k[660] * p4_6 + k[681] * p4_7 + k[702] * p4_8 + k[719] * p4_9 + k[734] * p4_10
-        + k[749] * p4_11 + k[768] * p5_5 + k[787] * p5_6 + k[808] * p5_7 + k[829] * p5_8
-        + k[846] * p5_9 + k[861] * p5_10 + k[876] * p5_11 + k[884] * p6_6 + k[889] * p6_7
-        + k[894] * p6_8 + k[899] * p6_9 + k[904] * p6_10 + k[909] * p6_11 + k[914] * p7_7
-        + k[919] * p7_8 + k[924] * p7_9 + k[929] * p7_10 + k[934] * p7_11 + k[939] * p8_8
-        + k[944] * p8_9 + k[949] * p8_10 + k[954] * p8_11;
-    const double W9 = k[2] * p0_0 + k[27] * p0_1 + k[93] * p0_4 + k[116] * p0_5 + k[139] * p0_6
-        + k[157] * p0_7 + k[175] * p0_8 + k[245] * p1_3 + k[270] * p1_4 + k[295] * p1_5
-        + k[504] * p3_6 + k[525] * p3_7 + k[546] * p3_8 + k[650] * p4_6 + k[671] * p4_7
-        + k[692] * p4_8 + k[777] * p5_6 + k[798] * p5_7 + k[819] * p5_8;
-    const double W11 = k[9] * p0_0 + k[34] * p0_1 + k[52] * p0_2 + k[99] * p0_4 + k[122] * p0_5
-        + k[143] * p0_6 + k[161] * p0_7 + k[179] * p0_8 + k[193] * p0_9 + k[205] * p0_10
-        + k[217] * p0_11 + k[252] * p1_3 + k[277] * p1_4 + k[302] * p1_5 + k[357] * p2_3
-        + k[378] * p2_4 + k[399] * p2_5 + k[508] * p3_6 + k[529] * p3_7 + k[550] * p3_8
-        + k[567] * p3_9 + k[582] * p3_10 + k[597] * p3_11 + k[654] * p4_6 + k[675] * p4_7
-        + k[696] * p4_8 + k[713] * p4_9 + k[728] * p4_10 + k[743] * p4_11 + k[781] * p5_6
-        + k[802] * p5_7 + k[823] * p5_8 + k[840] * p5_9 + k[855] * p5_10 + k[870] * p5_11;
-    const double W13 = k[367] * p2_3 + k[388] * p2_4 + k[409] * p2_5 + k[515] * p3_6 + k[536] * p3_7
-        + k[557] * p3_8 + k[574] * p3_9 + k[589] * p3_10 + k[604] * p3_11 + k[661] * p4_6
-        + k[682] * p4_7 + k[703] * p4_8 + k[720] * p4_9 + k[735] * p4_10 + k[750] * p4_11
-        + k[788] * p5_6 + k[809] * p5_7 + k[830] * p5_8 + k[847] * p5_9 + k[862] * p5_10
-        + k[877] * p5_11;
-    const double W16 = k[3] * p0_0 + k[28] * p0_1 + k[70] * p0_3 + k[117] * p0_5 + k[140] * p0_6
-        + k[158] * p0_7 + k[176] * p0_8 + k[246] * p1_3 + k[271] * p1_4 + k[296] * p1_5
-        + k[505] * p3_6 + k[526] * p3_7 + k[547] * p3_8 + k[651] * p4_6 + k[672] * p4_7
-        + k[693] * p4_8 + k[778] * p5_6 + k[799] * p5_7 + k[820] * p5_8;
-    const double W18 = k[10] * p0_0 + k[35] * p0_1 + k[53] * p0_2 + k[76] * p0_3 + k[123] * p0_5
-        + k[144] * p0_6 + k[162] * p0_7 + k[180] * p0_8 + k[194] * p0_9 + k[206] * p0_10
-        + k[218] * p0_11 + k[253] * p1_3 + k[278] * p1_4 + k[303] * p1_5 + k[358] * p2_3
-        + k[379] * p2_4 + k[400] * p2_5 + k[509] * p3_6 + k[530] * p3_7 + k[551] * p3_8
-        + k[568] * p3_9 + k[583] * p3_10 + k[598] * p3_11 + k[655] * p4_6 + k[676] * p4_7
-        + k[697] * p4_8 + k[714] * p4_9 + k[729] * p4_10 + k[744] * p4_11 + k[782] * p5_6
-        + k[803] * p5_7 + k[824] * p5_8 + k[841] * p5_9 + k[856] * p5_10 + k[871] * p5_11;
-    const double W20 = k[368] * p2_3 + k[389] * p2_4 + k[410] * p2_5 + k[516] * p3_6 + k[537] * p3_7
-        + k[558] * p3_8 + k[575] * p3_9 + k[590] * p3_10 + k[605] * p3_11 + k[662] * p4_6
-        + k[683] * p4_7 + k[704] * p4_8 + k[721] * p4_9 + k[736] * p4_10 + k[751] * p4_11
-        + k[789] * p5_6 + k[810] * p5_7 + k[831] * p5_8 + k[848] * p5_9 + k[863] * p5_10
-        + k[878] * p5_11;
-    const double W23 = k[4] * p0_0 + k[29] * p0_1 + k[71] * p0_3 + k[94] * p0_4 + k[141] * p0_6
-        + k[159] * p0_7 + k[177] * p0_8 + k[247] * p1_3 + k[272] * p1_4 + k[297] * p1_5
-        + k[506] * p3_6 + k[527] * p3_7 + k[548] * p3_8 + k[652] * p4_6 + k[673] * p4_7
-        + k[694] * p4_8 + k[779] * p5_6 + k[800] * p5_7 + k[821] * p5_8;
-    const double W25 = k[11] * p0_0 + k[36] * p0_1 + k[54] * p0_2 + k[77] * p0_3 + k[100] * p0_4
-        + k[145] * p0_6 + k[163] * p0_7 + k[181] * p0_8 + k[195] * p0_9 + k[207] * p0_10
-        + k[219] * p0_11 + k[254] * p1_3 + k[279] * p1_4 + k[304] * p1_5 + k[359] * p2_3
-        + k[380] * p2_4 + k[401] * p2_5 + k[510] * p3_6 + k[531] * p3_7 + k[552] * p3_8
-        + k[569] * p3_9 + k[584] * p3_10 + k[599] * p3_11 + k[656] * p4_6 + k[677] * p4_7
-        + k[698] * p4_8 + k[715] * p4_9 + k[730] * p4_10 + k[745] * p4_11 + k[783] * p5_6
-        + k[804] * p5_7 + k[825] * p5_8 + k[842] * p5_9 + k[857] * p5_10 + k[872] * p5_11;
-    const double W27 = k[369] * p2_3 + k[390] * p2_4 + k[411] * p2_5 + k[517] * p3_6 + k[538] * p3_7
-        + k[559] * p3_8 + k[576] * p3_9 + k[591] * p3_10 + k[606] * p3_11 + k[663] * p4_6
-        + k[684] * p4_7 + k[705] * p4_8 + k[722] * p4_9 + k[737] * p4_10 + k[752] * p4_11
-        + k[790] * p5_6 + k[811] * p5_7 + k[832] * p5_8 + k[849] * p5_9 + k[864] * p5_10
-        + k[879] * p5_11;
-    const double W30 = k[5] * p0_0 + k[30] * p0_1 + k[72] * p0_3 + k[95] * p0_4 + k[118] * p0_5
-        + k[248] * p1_3 + k[273] * p1_4 + k[298] * p1_5 + k[447] * p3_3 + k[466] * p3_4
-        + k[485] * p3_5 + k[612] * p4_4 + k[631] * p4_5 + k[758] * p5_5;
-    const double W32 = k[12] * p0_0 + k[37] * p0_1 + k[55] * p0_2 + k[78] * p0_3 + k[101] * p0_4
-        + k[124] * p0_5 + k[196] * p0_9 + k[208] * p0_10 + k[220] * p0_11 + k[255] * p1_3
-        + k[280] * p1_4 + k[305] * p1_5 + k[360] * p2_3 + k[381] * p2_4 + k[402] * p2_5
-        + k[451] * p3_3 + k[470] * p3_4 + k[489] * p3_5 + k[570] * p3_9 + k[585] * p3_10
-        + k[600] * p3_11 + k[616] * p4_4 + k[635] * p4_5 + k[716] * p4_9 + k[731] * p4_10
-        + k[746] * p4_11 + k[762] * p5_5 + k[843] * p5_9 + k[858] * p5_10 + k[873] * p5_11;
-    const double W34 = k[19] * p0_0 + k[44] * p0_1 + k[62] * p0_2 + k[85] * p0_3 + k[108] * p0_4
-        + k[131] * p0_5 + k[168] * p0_7 + k[186] * p0_8 + k[200] * p0_9 + k[212] * p0_10
-        + k[224] * p0_11 + k[229] * p1_1 + k[237] * p1_2 + k[262] * p1_3 + k[287] * p1_4
-        + k[312] * p1_5 + k[327] * p1_7 + k[334] * p1_8 + k[341] * p1_9 + k[346] * p1_10
-        + k[351] * p1_11 + k[370] * p2_3 + k[391] * p2_4 + k[412] * p2_5 + k[420] * p2_6
-        + k[428] * p2_7 + k[436] * p2_8 + k[458] * p3_3 + k[477] * p3_4 + k[496] * p3_5
-        + k[539] * p3_7 + k[560] * p3_8 + k[577] * p3_9 + k[592] * p3_10 + k[607] * p3_11
-        + k[623] * p4_4 + k[642] * p4_5 + k[685] * p4_7 + k[706] * p4_8 + k[723] * p4_9
-        + k[738] * p4_10 + k[753] * p4_11 + k[769] * p5_5 + k[812] * p5_7 + k[833] * p5_8
-        + k[850] * p5_9 + k[865] * p5_10 + k[880] * p5_11 + k[900] * p6_9 + k[905] * p6_10
-        + k[910] * p6_11 + k[925] * p7_9 + k[930] * p7_10 + k[935] * p7_11 + k[945] * p8_9
-        + k[950] * p8_10 + k[955] * p8_11;
-    const double W37 = k[6] * p0_0 + k[31] * p0_1 + k[73] * p0_3 + k[96] * p0_4 + k[119] * p0_5
-        + k[249] * p1_3 + k[274] * p1_4 + k[299] * p1_5 + k[448] * p3_3 + k[467] * p3_4
-        + k[486] * p3_5 + k[613] * p4_4 + k[632] * p4_5 + k[759] * p5_5;
-    const double W39 = k[13] * p0_0 + k[38] * p0_1 + k[56] * p0_2 + k[79] * p0_3 + k[102] * p0_4
-        + k[125] * p0_5 + k[197] * p0_9 + k[209] * p0_10 + k[221] * p0_11 + k[256] * p1_3
-        + k[281] * p1_4 + k[306] * p1_5 + k[361] * p2_3 + k[382] * p2_4 + k[403] * p2_5
-        + k[452] * p3_3 + k[471] * p3_4 + k[490] * p3_5 + k[571] * p3_9 + k[586] * p3_10
-        + k[601] * p3_11 + k[617] * p4_4 + k[636] * p4_5 + k[717] * p4_9 + k[732] * p4_10
-        + k[747] * p4_11 + k[763] * p5_5 + k[844] * p5_9 + k[859] * p5_10 + k[874] * p5_11;
-    const double W41 = k[20] * p0_0 + k[45] * p0_1 + k[63] * p0_2 + k[86] * p0_3 + k[109] * p0_4
-        + k[132] * p0_5 + k[150] * p0_6 + k[187] * p0_8 + k[201] * p0_9 + k[213] * p0_10
-        + k[225] * p0_11 + k[230] * p1_1 + k[238] * p1_2 + k[263] * p1_3 + k[288] * p1_4
-        + k[313] * p1_5 + k[320] * p1_6 + k[335] * p1_8 + k[342] * p1_9 + k[347] * p1_10
-        + k[352] * p1_11 + k[371] * p2_3 + k[392] * p2_4 + k[413] * p2_5 + k[421] * p2_6
-        + k[429] * p2_7 + k[437] * p2_8 + k[459] * p3_3 + k[478] * p3_4 + k[497] * p3_5
-        + k[518] * p3_6 + k[561] * p3_8 + k[578] * p3_9 + k[593] * p3_10 + k[608] * p3_11
-        + k[624] * p4_4 + k[643] * p4_5 + k[664] * p4_6 + k[707] * p4_8 + k[724] * p4_9
-        + k[739] * p4_10 + k[754] * p4_11 + k[770] * p5_5 + k[791] * p5_6 + k[834] * p5_8
-        + k[851] * p5_9 + k[866] * p5_10 + k[881] * p5_11 + k[901] * p6_9 + k[906] * p6_10
-        + k[911] * p6_11 + k[926] * p7_9 + k[931] * p7_10 + k[936] * p7_11 + k[946] * p8_9
-        + k[951] * p8_10 + k[956] * p8_11;
-    const double W44 = k[7] * p0_0 + k[32] * p0_1 + k[74] * p0_3 + k[97] * p0_4 + k[120] * p0_5
-        + k[250] * p1_3 + k[275] * p1_4 + k[300] * p1_5 + k[449] * p3_3 + k[468] * p3_4
-        + k[487] * p3_5 + k[614] * p4_4 + k[633] * p4_5 + k[760] * p5_5;
-    const double W46 = k[14] * p0_0 + k[39] * p0_1 + k[57] * p0_2 + k[80] * p0_3 + k[103] * p0_4
-        + k[126] * p0_5 + k[198] * p0_9 + k[210] * p0_10 + k[222] * p0_11 + k[257] * p1_3
-        + k[282] * p1_4 + k[307] * p1_5 + k[362] * p2_3 + k[383] * p2_4 + k[404] * p2_5
-        + k[453] * p3_3 + k[472] * p3_4 + k[491] * p3_5 + k[572] * p3_9 + k[587] * p3_10
-        + k[602] * p3_11 + k[618] * p4_4 + k[637] * p4_5 + k[718] * p4_9 + k[733] * p4_10
-        + k[748] * p4_11 + k[764] * p5_5 + k[845] * p5_9 + k[860] * p5_10 + k[875] * p5_11;
-    const double W48 = k[21] * p0_0 + k[46] * p0_1 + k[64] * p0_2 + k[87] * p0_3 + k[110] * p0_4
-        + k[133] * p0_5 + k[151] * p0_6 + k[169] * p0_7 + k[202] * p0_9 + k[214] * p0_10
-        + k[226] * p0_11 + k[231] * p1_1 + k[239] * p1_2 + k[264] * p1_3 + k[289] * p1_4
-        + k[314] * p1_5 + k[321] * p1_6 + k[328] * p1_7 + k[343] * p1_9 + k[348] * p1_10
-        + k[353] * p1_11 + k[372] * p2_3 + k[393] * p2_4 + k[414] * p2_5 + k[422] * p2_6
-        + k[430] * p2_7 + k[438] * p2_8 + k[460] * p3_3 + k[479] * p3_4 + k[498] * p3_5
-        + k[519] * p3_6 + k[540] * p3_7 + k[579] * p3_9 + k[594] * p3_10 + k[609] * p3_11
-        + k[625] * p4_4 + k[644] * p4_5 + k[665] * p4_6 + k[686] * p4_7 + k[725] * p4_9
-        + k[740] * p4_10 + k[755] * p4_11 + k[771] * p5_5 + k[792] * p5_6 + k[813] * p5_7
-        + k[852] * p5_9 + k[867] * p5_10 + k[882] * p5_11 + k[902] * p6_9 + k[907] * p6_10
-        + k[912] * p6_11 + k[927] * p7_9 + k[932] * p7_10 + k[937] * p7_11 + k[947] * p8_9
-        + k[952] * p8_10 + k[957] * p8_11;
-    const double W53 = k[15] * p0_0 + k[40] * p0_1 + k[58] * p0_2 + k[81] * p0_3 + k[104] * p0_4
-        + k[127] * p0_5 + k[146] * p0_6 + k[164] * p0_7 + k[182] * p0_8 + k[258] * p1_3
-        + k[283] * p1_4 + k[308] * p1_5 + k[363] * p2_3 + k[384] * p2_4 + k[405] * p2_5
-        + k[454] * p3_3 + k[473] * p3_4 + k[492] * p3_5 + k[511] * p3_6 + k[532] * p3_7
-        + k[553] * p3_8 + k[619] * p4_4 + k[638] * p4_5 + k[657] * p4_6 + k[678] * p4_7
-        + k[699] * p4_8 + k[765] * p5_5 + k[784] * p5_6 + k[805] * p5_7 + k[826] * p5_8;
-    const double W55 = k[22] * p0_0 + k[47] * p0_1 + k[65] * p0_2 + k[88] * p0_3 + k[111] * p0_4
-        + k[134] * p0_5 + k[152] * p0_6 + k[170] * p0_7 + k[188] * p0_8 + k[232] * p1_1
-        + k[240] * p1_2 + k[265] * p1_3 + k[290] * p1_4 + k[315] * p1_5 + k[322] * p1_6
-        + k[329] * p1_7 + k[336] * p1_8 + k[373] * p2_3 + k[394] * p2_4 + k[415] * p2_5
-        + k[423] * p2_6 + k[431] * p2_7 + k[439] * p2_8 + k[461] * p3_3 + k[480] * p3_4
-        + k[499] * p3_5 + k[520] * p3_6 + k[541] * p3_7 + k[562] * p3_8 + k[626] * p4_4
-        + k[645] * p4_5 + k[666] * p4_6 + k[687] * p4_7 + k[708] * p4_8 + k[772] * p5_5
-        + k[793] * p5_6 + k[814] * p5_7 + k[835] * p5_8 + k[885] * p6_6 + k[890] * p6_7
-        + k[895] * p6_8 + k[915] * p7_7 + k[920] * p7_8 + k[940] * p8_8;
-    const double W60 = k[16] * p0_0 + k[41] * p0_1 + k[59] * p0_2 + k[82] * p0_3 + k[105] * p0_4
-        + k[128] * p0_5 + k[147] * p0_6 + k[165] * p0_7 + k[183] * p0_8 + k[259] * p1_3
-        + k[284] * p1_4 + k[309] * p1_5 + k[364] * p2_3 + k[385] * p2_4 + k[406] * p2_5
-        + k[455] * p3_3 + k[474] * p3_4 + k[493] * p3_5 + k[512] * p3_6 + k[533] * p3_7
-        + k[554] * p3_8 + k[620] * p4_4 + k[639] * p4_5 + k[658] * p4_6 + k[679] * p4_7
-        + k[700] * p4_8 + k[766] * p5_5 + k[785] * p5_6 + k[806] * p5_7 + k[827] * p5_8;
-    const double W62 = k[23] * p0_0 + k[48] * p0_1 + k[66] * p0_2 + k[89] * p0_3 + k[112] * p0_4
-        + k[135] * p0_5 + k[153] * p0_6 + k[171] * p0_7 + k[189] * p0_8 + k[233] * p1_1
-        + k[241] * p1_2 + k[266] * p1_3 + k[291] * p1_4 + k[316] * p1_5 + k[323] * p1_6
-        + k[330] * p1_7 + k[337] * p1_8 + k[374] * p2_3 + k[395] * p2_4 + k[416] * p2_5
-        + k[424] * p2_6 + k[432] * p2_7 + k[440] * p2_8 + k[462] * p3_3 + k[481] * p3_4
-        + k[500] * p3_5 + k[521] * p3_6 + k[542] * p3_7 + k[563] * p3_8 + k[627] * p4_4
-        + k[646] * p4_5 + k[667] * p4_6 + k[688] * p4_7 + k[709] * p4_8 + k[773] * p5_5
-        + k[794] * p5_6 + k[815] * p5_7 + k[836] * p5_8 + k[886] * p6_6 + k[891] * p6_7
-        + k[896] * p6_8 + k[916] * p7_7 + k[921] * p7_8 + k[941] * p8_8;
-    const double W67 = k[17] * p0_0 + k[42] * p0_1 + k[60] * p0_2 + k[83] * p0_3 + k[106] * p0_4
-        + k[129] * p0_5 + k[148] * p0_6 + k[166] * p0_7 + k[184] * p0_8 + k[260] * p1_3
-        + k[285] * p1_4 + k[310] * p1_5 + k[365] * p2_3 + k[386] * p2_4 + k[407] * p2_5
-        + k[456] * p3_3 + k[475] * p3_4 + k[494] * p3_5 + k[513] * p3_6 + k[534] * p3_7
-        + k[555] * p3_8 + k[621] * p4_4 + k[640] * p4_5 + k[659] * p4_6 + k[680] * p4_7
-        + k[701] * p4_8 + k[767] * p5_5 + k[786] * p5_6 + k[807] * p5_7 + k[828] * p5_8;
-    const double W69 = k[24] * p0_0 + k[49] * p0_1 + k[67] * p0_2 + k[90] * p0_3 + k[113] * p0_4
-        + k[136] * p0_5 + k[154] * p0_6 + k[172] * p0_7 + k[190] * p0_8 + k[234] * p1_1
-        + k[242] * p1_2 + k[267] * p1_3 + k[292] * p1_4 + k[317] * p1_5 + k[324] * p1_6
-        + k[331] * p1_7 + k[338] * p1_8 + k[375] * p2_3 + k[396] * p2_4 + k[417] * p2_5
-        + k[425] * p2_6 + k[433] * p2_7 + k[441] * p2_8 + k[463] * p3_3 + k[482] * p3_4
-        + k[501] * p3_5 + k[522] * p3_6 + k[543] * p3_7 + k[564] * p3_8 + k[628] * p4_4
-        + k[647] * p4_5 + k[668] * p4_6 + k[689] * p4_7 + k[710] * p4_8 + k[774] * p5_5
-        + k[795] * p5_6 + k[816] * p5_7 + k[837] * p5_8 + k[887] * p6_6 + k[892] * p6_7
-        + k[897] * p6_8 + k[917] * p7_7 + k[922] * p7_8 + k[942] * p8_8;
+      hd5 += d * v11;
+      hd11 += d * v5;
+      const double p = v5 * v11;
+      W3 += k[869] * p;
+      W11 += k[870] * p;
+      W18 += k[871] * p;
+      W25 += k[872] * p;
+      W32 += k[873] * p;
+      W39 += k[874] * p;
+      W46 += k[875] * p;
+      W5 += k[876] * p;
+      W13 += k[877] * p;
+      W20 += k[878] * p;
+      W27 += k[879] * p;
+      W34 += k[880] * p;
+      W41 += k[881] * p;
+      W48 += k[882] * p;
+    }
+    {  // B_6_6
+      const double d = k[884] * r5 + k[885] * r55 + k[886] * r62 + k[887] * r69;
+      hd6 += d * v6;
+      const double p = 0.5 * v6 * v6;
+      W5 += k[884] * p;
+      W55 += k[885] * p;
+      W62 += k[886] * p;
+      W69 += k[887] * p;
+    }
+    {  // B_6_7
+      const double d = k[889] * r5 + k[890] * r55 + k[891] * r62 + k[892] * r69;
+      hd6 += d * v7;
+      hd7 += d * v6;
+      const double p = v6 * v7;
+      W5 += k[889] * p;
+      W55 += k[890] * p;
+      W62 += k[891] * p;
+      W69 += k[892] * p;
+    }
+    {  // B_6_8
+      const double d = k[894] * r5 + k[895] * r55 + k[896] * r62 + k[897] * r69;
+      hd6 += d * v8;
+      hd8 += d * v6;
+      const double p = v6 * v8;
+      W5 += k[894] * p;
+      W55 += k[895] * p;
+      W62 += k[896] * p;
+      W69 += k[897] * p;
+    }
+    {  // B_6_9
+      const double d = k[899] * r5 + k[900] * r34 + k[901] * r41 + k[902] * r48;
+      hd6 += d * v9;
+      hd9 += d * v6;
+      const double p = v6 * v9;
+      W5 += k[899] * p;
+      W34 += k[900] * p;
+      W41 += k[901] * p;
+      W48 += k[902] * p;
+    }
+    {  // B_6_10
+      const double d = k[904] * r5 + k[905] * r34 + k[906] * r41 + k[907] * r48;
+      hd6 += d * v10;
+      hd10 += d * v6;
+      const double p = v6 * v10;
+      W5 += k[904] * p;
+      W34 += k[905] * p;
+      W41 += k[906] * p;
+      W48 += k[907] * p;
+    }
+    {  // B_6_11
+      const double d = k[909] * r5 + k[910] * r34 + k[911] * r41 + k[912] * r48;
+      hd6 += d * v11;
+      hd11 += d * v6;
+      const double p = v6 * v11;
+      W5 += k[909] * p;
+      W34 += k[910] * p;
+      W41 += k[911] * p;
+      W48 += k[912] * p;
+    }
+    {  // B_7_7
+      const double d = k[914] * r5 + k[915] * r55 + k[916] * r62 + k[917] * r69;
+      hd7 += d * v7;
+      const double p = 0.5 * v7 * v7;
+      W5 += k[914] * p;
+      W55 += k[915] * p;
+      W62 += k[916] * p;
+      W69 += k[917] * p;
+    }
+    {  // B_7_8
+      const double d = k[919] * r5 + k[920] * r55 + k[921] * r62 + k[922] * r69;
+      hd7 += d * v8;
+      hd8 += d * v7;
+      const double p = v7 * v8;
+      W5 += k[919] * p;
+      W55 += k[920] * p;
+      W62 += k[921] * p;
+      W69 += k[922] * p;
+    }
+    {  // B_7_9
+      const double d = k[924] * r5 + k[925] * r34 + k[926] * r41 + k[927] * r48;
+      hd7 += d * v9;
+      hd9 += d * v7;
+      const double p = v7 * v9;
+      W5 += k[924] * p;
+      W34 += k[925] * p;
+      W41 += k[926] * p;
+      W48 += k[927] * p;
+    }
+    {  // B_7_10
+      const double d = k[929] * r5 + k[930] * r34 + k[931] * r41 + k[932] * r48;
+      hd7 += d * v10;
+      hd10 += d * v7;
+      const double p = v7 * v10;
+      W5 += k[929] * p;
+      W34 += k[930] * p;
+      W41 += k[931] * p;
+      W48 += k[932] * p;
+    }
+    {  // B_7_11
+      const double d = k[934] * r5 + k[935] * r34 + k[936] * r41 + k[937] * r48;
+      hd7 += d * v11;
+      hd11 += d * v7;
+      const double p = v7 * v11;
+      W5 += k[934] * p;
+      W34 += k[935] * p;
+      W41 += k[936] * p;
+      W48 += k[937] * p;
+    }
+    {  // B_8_8
+      const double d = k[939] * r5 + k[940] * r55 + k[941] * r62 + k[942] * r69;
+      hd8 += d * v8;
+      const double p = 0.5 * v8 * v8;
+      W5 += k[939] * p;
+      W55 += k[940] * p;
+      W62 += k[941] * p;
+      W69 += k[942] * p;
+    }
+    {  // B_8_9
+      const double d = k[944] * r5 + k[945] * r34 + k[946] * r41 + k[947] * r48;
+      hd8 += d * v9;
+      hd9 += d * v8;
+      const double p = v8 * v9;
+      W5 += k[944] * p;
+      W34 += k[945] * p;
+      W41 += k[946] * p;
+      W48 += k[947] * p;
+    }
+    {  // B_8_10
+      const double d = k[949] * r5 + k[950] * r34 + k[951] * r41 + k[952] * r48;
+      hd8 += d * v10;
+      hd10 += d * v8;
+      const double p = v8 * v10;
+      W5 += k[949] * p;
+      W34 += k[950] * p;
+      W41 += k[951] * p;
+      W48 += k[952] * p;
+    }
+    {  // B_8_11
+      const double d = k[954] * r5 + k[955] * r34 + k[956] * r41 + k[957] * r48;
+      hd8 += d * v11;
+      hd11 += d * v8;
+      const double p = v8 * v11;
+      W5 += k[954] * p;
+      W34 += k[955] * p;
+      W41 += k[956] * p;
+      W48 += k[957] * p;
+    }
     const double G0 = c0 * (W9 * q3 + W16 * q4 + W23 * q5 + W30 * q6 + W37 * q7 + W44 * q8) - s0 * (W1);
     const double G1 = c1 * (W11 * q3 + W18 * q4 + W25 * q5 + W32 * q6 + W39 * q7 + W46 * q8 + W53 * q9
         + W60 * q10 + W67 * q11) - s1 * (W3);
     const double G2 = c2 * (W13 * q3 + W20 * q4 + W27 * q5 + W34 * q6 + W41 * q7 + W48 * q8 + W55 * q9
         + W62 * q10 + W69 * q11) - s2 * (W5);
-    h(0) = d0_0 * v0 + d0_1 * v1 + d0_2 * v2 + d0_3 * v3 + d0_4 * v4 + d0_5 * v5 + d0_6 * v6
-        + d0_7 * v7 + d0_8 * v8 + d0_9 * v9 + d0_10 * v10 + d0_11 * v11;
-    h(1) = d0_1 * v0 + d1_1 * v1 + d1_2 * v2 + d1_3 * v3 + d1_4 * v4 + d1_5 * v5 + d1_6 * v6
-        + d1_7 * v7 + d1_8 * v8 + d1_9 * v9 + d1_10 * v10 + d1_11 * v11 - 0.5 * (G0 + G1);
-    h(2) = d0_2 * v0 + d1_2 * v1 + d2_3 * v3 + d2_4 * v4 + d2_5 * v5 + d2_6 * v6 + d2_7 * v7
-        + d2_8 * v8 - 0.5 * (G1 + G2);
-    h(3) = d0_3 * v0 + d1_3 * v1 + d2_3 * v2 + d3_3 * v3 + d3_4 * v4 + d3_5 * v5 + d3_6 * v6
-        + d3_7 * v7 + d3_8 * v8 + d3_9 * v9 + d3_10 * v10 + d3_11 * v11 - 0.5 * (W9 * s0 + W11 * s1 + W13 * s2);
-    h(4) = d0_4 * v0 + d1_4 * v1 + d2_4 * v2 + d3_4 * v3 + d4_4 * v4 + d4_5 * v5 + d4_6 * v6
-        + d4_7 * v7 + d4_8 * v8 + d4_9 * v9 + d4_10 * v10 + d4_11 * v11 - 0.5 * (W16 * s0 + W18 * s1 + W20 * s2);
-    h(5) = d0_5 * v0 + d1_5 * v1 + d2_5 * v2 + d3_5 * v3 + d4_5 * v4 + d5_5 * v5 + d5_6 * v6
-        + d5_7 * v7 + d5_8 * v8 + d5_9 * v9 + d5_10 * v10 + d5_11 * v11 - 0.5 * (W23 * s0 + W25 * s1 + W27 * s2);
-    h(6) = d0_6 * v0 + d1_6 * v1 + d2_6 * v2 + d3_6 * v3 + d4_6 * v4 + d5_6 * v5 + d6_6 * v6
-        + d6_7 * v7 + d6_8 * v8 + d6_9 * v9 + d6_10 * v10 + d6_11 * v11 - 0.5 * (W30 * s0 + W32 * s1 + W34 * s2);
-    h(7) = d0_7 * v0 + d1_7 * v1 + d2_7 * v2 + d3_7 * v3 + d4_7 * v4 + d5_7 * v5 + d6_7 * v6
-        + d7_7 * v7 + d7_8 * v8 + d7_9 * v9 + d7_10 * v10 + d7_11 * v11 - 0.5 * (W37 * s0 + W39 * s1 + W41 * s2);
-    h(8) = d0_8 * v0 + d1_8 * v1 + d2_8 * v2 + d3_8 * v3 + d4_8 * v4 + d5_8 * v5 + d6_8 * v6
-        + d7_8 * v7 + d8_8 * v8 + d8_9 * v9 + d8_10 * v10 + d8_11 * v11 - 0.5 * (W44 * s0 + W46 * s1 + W48 * s2);
-    h(9) = d0_9 * v0 + d1_9 * v1 + d3_9 * v3 + d4_9 * v4 + d5_9 * v5 + d6_9 * v6 + d7_9 * v7
-        + d8_9 * v8 - 0.5 * (W53 * s1 + W55 * s2);
-    h(10) = d0_10 * v0 + d1_10 * v1 + d3_10 * v3 + d4_10 * v4 + d5_10 * v5 + d6_10 * v6
-        + d7_10 * v7 + d8_10 * v8 - 0.5 * (W60 * s1 + W62 * s2);
-    h(11) = d0_11 * v0 + d1_11 * v1 + d3_11 * v3 + d4_11 * v4 + d5_11 * v5 + d6_11 * v6
-        + d7_11 * v7 + d8_11 * v8 - 0.5 * (W67 * s1 + W69 * s2);
+    h(0) = hd0;
+    h(1) = hd1 - (G0 + G1);
+    h(2) = hd2 - (G1 + G2);
+    h(3) = hd3 - (W9 * s0 + W11 * s1 + W13 * s2);
+    h(4) = hd4 - (W16 * s0 + W18 * s1 + W20 * s2);
+    h(5) = hd5 - (W23 * s0 + W25 * s1 + W27 * s2);
+    h(6) = hd6 - (W30 * s0 + W32 * s1 + W34 * s2);
+    h(7) = hd7 - (W37 * s0 + W39 * s1 + W41 * s2);
+    h(8) = hd8 - (W44 * s0 + W46 * s1 + W48 * s2);
+    h(9) = hd9 - (W53 * s1 + W55 * s2);
+    h(10) = hd10 - (W60 * s1 + W62 * s2);
+    h(11) = hd11 - (W67 * s1 + W69 * s2);
   }
 };
 
