@@ -119,6 +119,18 @@ void BM_CholeskySolve_6x6(benchmark::State& s) {
     benchmark::DoNotOptimize(x);
   });
 }
+// The solver forward dynamics uses: the last link's constant block eliminated with its inverse
+// from setup, then the 3x3 Schur complement by cofactors (dynamics.hpp).
+void BM_EliminationSolve_6x6(benchmark::State& s) {
+  std::vector<PaperArm::Matrix> pool;
+  for (std::size_t i = 0; i < 256; ++i) pool.push_back(inertia(paperArm(), qPool()[i]));
+  timeLoop(s, 256, [&](std::size_t i) {
+    PaperArm::Matrix A = pool[i];
+    V6 x = qdPool()[i];
+    detail::solveInertiaInPlace(paperArm(), A, x);
+    benchmark::DoNotOptimize(x);
+  });
+}
 // Analytic h against the finite-difference Christoffel route on a larger arm (N = 12).
 using Arm33 = Arm<3, 3>;
 const Arm33& arm33() {
@@ -282,6 +294,7 @@ BENCHMARK(BM_Bias_3x3);
 BENCHMARK(BM_Bias_3x3_FiniteDifferenceChristoffel);
 BENCHMARK(BM_EigenLLTSolve_6x6);
 BENCHMARK(BM_CholeskySolve_6x6);
+BENCHMARK(BM_EliminationSolve_6x6);
 BENCHMARK(BM_Coriolis_2x2);
 BENCHMARK(BM_ForwardDynamics_2x2);
 BENCHMARK(BM_ForwardDynamics_2x2_Table);
@@ -299,10 +312,11 @@ FLEXLINK_SCALING(2, 1)
 FLEXLINK_SCALING(2, 3)
 FLEXLINK_SCALING(2, 4)
 FLEXLINK_SCALING(2, 5)  // 2x2: above
-    FLEXLINK_SCALING_ROW(3) FLEXLINK_SCALING_ROW(4) FLEXLINK_SCALING_ROW(5) FLEXLINK_SCALING_ROW(6)
-        BENCHMARK(BM_ForwardDynamicsDynamic)
-            ->Name("BM_ForwardDynamics_2x2_Dynamic")
-            ->Args({2, 2});
+FLEXLINK_SCALING_ROW(3)
+FLEXLINK_SCALING_ROW(4) FLEXLINK_SCALING_ROW(5) FLEXLINK_SCALING_ROW(6)
+    BENCHMARK(BM_ForwardDynamicsDynamic)
+        ->Name("BM_ForwardDynamics_2x2_Dynamic")
+        ->Args({2, 2});
 BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_4x3_Dynamic")->Args({4, 3});
 BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_6x5_Dynamic")->Args({6, 5});
 

@@ -52,6 +52,7 @@ def main():
     print(f"| forward dynamics: coefficient table / generated kernel | {ratio('BM_ForwardDynamics_2x2_Table', 'BM_ForwardDynamics_2x2'):.2f} | |")
     print(f"| h: finite-difference Christoffel / analytic | {ratio('BM_Bias_2x2_FiniteDifferenceChristoffel', 'BM_Bias_2x2'):.1f} | >= 20 |")
     print(f"| h (3x3, N = 12): finite-difference Christoffel / analytic | {ratio('BM_Bias_3x3_FiniteDifferenceChristoffel', 'BM_Bias_3x3'):.1f} | >= 20 |")
+    print(f"| 6x6 solve: L D L^T / last-link elimination | {ratio('BM_CholeskySolve_6x6', 'BM_EliminationSolve_6x6'):.2f} | |")
     print(f"| forward dynamics 2x2 / fixed-size 6x6 LDL^T factor + solve | {ratio('BM_ForwardDynamics_2x2', 'BM_CholeskySolve_6x6'):.2f} | |")
     print(f"| forward dynamics 2x2 / Pinocchio ABA (6 joints) | {ratio('BM_ForwardDynamics_2x2', 'BM_Pinocchio_ABA_Planar6'):.2f} | <= 0.5 |")
     if "BM_RK4_PaperRun" in rows:

@@ -309,15 +309,24 @@ TEST_CASE("forward and inverse dynamics are inverse to each other", "[arm]") {
   const TwoLinkExplicitModel paper(arm);
   std::mt19937 rng(8);
   using V = Arm<2, 2>::Vector;
+  double worst = 0.0;
   for (int s = 0; s < 100; ++s) {
     const V q = randomCoordinates<V>(rng, 2, 6, 0.1), qd = randomCoordinates<V>(rng, 2, 6, 1.0);
     const Eigen::Vector2d u = Eigen::Vector2d::Random();
     const V qdd = forwardDynamics(arm, q, qd, u);
     V tau = V::Zero();
     tau.head<2>() = u;
-    CHECK(relativeError(inverseDynamics(arm, q, qd, qdd), tau) < 1e-11);
+    // backward error: relative to the size of the terms that cancel in B qdd + ... = Q u
+    const double scale =
+        std::max({tau.cwiseAbs().maxCoeff(), (inertia(arm, q) * qdd).cwiseAbs().maxCoeff(),
+                  bias(arm, q, qd).cwiseAbs().maxCoeff(),
+                  elasticAndDampingForces(arm, q, qd).cwiseAbs().maxCoeff()});
+    const double residual = (inverseDynamics(arm, q, qd, qdd) - tau).cwiseAbs().maxCoeff();
+    worst = std::max(worst, residual / scale);
+    CHECK(residual < 1e-12 * scale);  // measured 1.3e-13 (L D L^T), 1.9e-13 (elimination)
     CHECK(relativeError(qdd, paper.forwardDynamics(q, qd, u)) < 1e-10);
   }
+  WARN("inverse(forward(u)) - u, relative to the largest term: " << worst);
 }
 
 TEST_CASE("fixed-size and dynamic arms give the same numbers; per-link mode counts", "[arm]") {
@@ -401,7 +410,9 @@ void checkCholesky() {
 TEST_CASE("the fixed-size Cholesky solver equals Eigen's LLT and flags indefinite matrices",
           "[dynamics][solver]") {
   checkCholesky<1>();
-  checkCholesky<2>();
+  checkCholesky<2>();  // cofactors
+  checkCholesky<3>();  // cofactors
+  checkCholesky<4>();  // L D L^T from here
   checkCholesky<6>();
   checkCholesky<9>();
   checkCholesky<12>();
@@ -412,4 +423,57 @@ TEST_CASE("the fixed-size Cholesky solver equals Eigen's LLT and flags indefinit
   Eigen::MatrixXd scratch = A;
   REQUIRE(choleskySolveInPlace(scratch, x));
   CHECK((A * x - b).norm() < 1e-12);
+}
+
+namespace {
+template <class ArmT>
+void checkLastLinkElimination(const ArmParameters& p, std::mt19937& rng) {
+  using V = typename ArmT::Vector;
+  using M = typename ArmT::Matrix;
+  constexpr int n = ArmT::Traits::links, N = ArmT::Traits::coordinates;
+  constexpr int S = ArmT::Traits::lastLinkBlock;
+  const ArmT arm(p);
+  REQUIRE(arm.eliminatesLastLink());
+  // the block of (theta_n, delta_n*) is the same at every state, and its stored inverse is it
+  std::vector<int> block{n - 1};
+  for (int k = N - (S - 1); k < N; ++k) block.push_back(k);
+  double worstBackward = 0.0;
+  for (int s = 0; s < 100; ++s) {
+    const V q = randomCoordinates<V>(rng, n, N, 0.1), qd = randomCoordinates<V>(rng, n, N, 1.0);
+    const M B = inertia(arm, q);
+    typename ArmT::Traits::LastLinkBlock A;
+    for (int i = 0; i < S; ++i) {
+      for (int j = 0; j < S; ++j) A(i, j) = B(block[i], block[j]);
+    }
+    CHECK(relativeError(A * arm.lastLinkBlockInverse(), ArmT::Traits::LastLinkBlock::Identity()) <
+          1e-12);
+    // forward dynamics solves B qdd = rhs with a backward error at rounding level
+    const typename ArmT::JointVector u = ArmT::JointVector::Random();
+    const V qdd = forwardDynamics(arm, q, qd, u);
+    V rhs = -bias(arm, q, qd) - elasticAndDampingForces(arm, q, qd);
+    rhs.head(n) += u;
+    worstBackward =
+        std::max(worstBackward, (B * qdd - rhs).norm() / (B.norm() * qdd.norm() + rhs.norm()));
+  }
+  INFO("largest backward error of B qdd = rhs: " << worstBackward);
+  CHECK(worstBackward < 3e-14);
+  // far outside the model's range B is indefinite: NaN, as with the plain factorisation
+  V q = V::Zero();
+  q.tail(N - n).setConstant(50.0);
+  const M B = inertia(arm, q);
+  if (Eigen::SelfAdjointEigenSolver<M>(B).eigenvalues().minCoeff() < 0.0) {
+    CHECK(forwardDynamics(arm, q, V::Zero(), ArmT::JointVector::Zero().eval()).hasNaN());
+  }
+}
+}  // namespace
+
+TEST_CASE("forward dynamics eliminates the last link's constant block of B", "[dynamics][solver]") {
+  std::mt19937 rng(12);
+  checkLastLinkElimination<Arm<2, 2>>(deLucaSiciliano1991Arm(), rng);
+  checkLastLinkElimination<Arm<2, 2>>(test::randomArm(rng, {2, 2}), rng);
+  checkLastLinkElimination<Arm<3, 2, 1, 3>>(test::randomArm(rng, {2, 1, 3}), rng);
+  checkLastLinkElimination<Arm<2, 3, 0>>(test::randomArm(rng, {3, 0}), rng);  // rigid last link
+  checkLastLinkElimination<Arm<3, 3>>(test::randomArm(rng, {3, 3, 3}), rng);
+  STATIC_REQUIRE(Arm<2, 2>::Traits::lastLinkBlock == 3);
+  STATIC_REQUIRE(DynamicArm::Traits::lastLinkBlock == Eigen::Dynamic);
 }

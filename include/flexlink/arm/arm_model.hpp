@@ -4,6 +4,7 @@
 /// live in dynamics.hpp and kinematics.hpp.
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
@@ -102,6 +103,16 @@ struct ArmTraits {
     constexpr int counts[] = {Modes...};
     return counts[sizeof...(Modes) == 1 ? 0 : i];
   }
+
+  /// Size of the block of B over the last link's coordinates (theta_n, delta_n1..delta_nm),
+  /// which the first-order model makes constant; forward dynamics eliminates it with its inverse
+  /// computed at setup (dynamics.hpp). Eigen::Dynamic for arms sized at run time.
+  static constexpr int lastLinkBlock =
+      (coordinates == Eigen::Dynamic ||
+       modesOf(links == Eigen::Dynamic ? 0 : links - 1) == Eigen::Dynamic)
+          ? Eigen::Dynamic
+          : 1 + modesOf(links == Eigen::Dynamic ? 0 : links - 1);
+  using LastLinkBlock = Eigen::Matrix<double, lastLinkBlock, lastLinkBlock>;
 };
 
 /// Model constants of a planar flexible arm. Construct once from ArmParameters (throws on bad
@@ -169,6 +180,8 @@ class Arm {
   const Vector& stiffness() const noexcept { return stiffness_; }
   /// D: joint viscous friction and link structural damping (eq. 25), diagonal.
   const Matrix& damping() const noexcept { return damping_; }
+  /// The diagonal of D (D is diagonal by construction).
+  const Vector& dampingDiagonal() const noexcept { return dampingDiagonal_; }
   /// Q = [I_n 0]^T (eq. 25).
   const InputMatrix& inputMatrix() const noexcept { return input_; }
   /// The constant coefficients of B (eq. 32 generalised), upper triangle.
@@ -196,6 +209,14 @@ class Arm {
   }
   /// The kernel's coefficients, in the order of Kernel::upper / Kernel::basis.
   const std::array<double, Kernel::terms>& kernelCoefficients() const noexcept { return kernel_; }
+
+  /// Inverse of the constant block of B over the last link's coordinates (theta_n, then
+  /// delta_n1..delta_nm; Traits::lastLinkBlock), and whether forward dynamics uses it (fixed
+  /// sizes with a positive definite block; always for a valid arm).
+  const typename Traits::LastLinkBlock& lastLinkBlockInverse() const noexcept {
+    return lastBlockInverse_;
+  }
+  bool eliminatesLastLink() const noexcept { return eliminateLastLink_; }
 
   /// Gravity acceleration g_x + i g_y in the base frame (0 for the horizontal arm).
   std::complex<double> gravity() const noexcept {
@@ -330,6 +351,7 @@ class Arm {
       }
     }
     buildKernelCoefficients();
+    buildLastLinkBlock();
     input_ = InputMatrix::Zero(N_, n_);
     for (int i = 0; i < n_; ++i) input_(i, i) = 1.0;
     buildDamping();
@@ -365,6 +387,36 @@ class Arm {
     }
   }
 
+  /// The block of B over theta_n and delta_n*: constant if every term of its entries is on the
+  /// basis function 1 (inertia_table.hpp); then its inverse is formed once here.
+  void buildLastLinkBlock() {
+    if constexpr (Traits::lastLinkBlock != Eigen::Dynamic) {
+      constexpr int S = Traits::lastLinkBlock;
+      const auto blockIndex = [&](int coordinate) {  // position in (theta_n, delta_n*), or -1
+        if (coordinate == n_ - 1) return 0;
+        return coordinate >= N_ - (S - 1) ? coordinate - (N_ - S) : -1;
+      };
+      typename Traits::LastLinkBlock block = Traits::LastLinkBlock::Zero();
+      bool constant = true;
+      for (int e = 0; e < table_.entries(); ++e) {
+        const int r = blockIndex(table_.entryRow[static_cast<std::size_t>(e)]),
+                  c = blockIndex(table_.entryCol[static_cast<std::size_t>(e)]);
+        if (r < 0 || c < 0) continue;
+        for (int t = table_.entryStart[static_cast<std::size_t>(e)];
+             t < table_.entryStart[static_cast<std::size_t>(e) + 1]; ++t) {
+          if (table_.basisIndex[static_cast<std::size_t>(t)] != 0) constant = false;
+          block(r, c) += table_.coefficient[static_cast<std::size_t>(t)];
+        }
+        block(c, r) = block(r, c);
+      }
+      const Eigen::LLT<typename Traits::LastLinkBlock> llt(block);
+      eliminateLastLink_ = constant && llt.info() == Eigen::Success;
+      if (eliminateLastLink_) {
+        lastBlockInverse_ = llt.solve(Traits::LastLinkBlock::Identity());
+      }
+    }
+  }
+
   void buildDamping() {
     const Damping& d = parameters_.damping;
     damping_ = Matrix::Zero(N_, N_);
@@ -383,6 +435,7 @@ class Arm {
           break;
       }
     }
+    dampingDiagonal_ = damping_.diagonal();
   }
 
   ArmParameters parameters_;
@@ -393,6 +446,7 @@ class Arm {
   std::vector<std::optional<DynamicModeSet>> modeSets_;
   Vector tipValue_, tipSlope_, stiffness_;
   Matrix damping_;
+  Vector dampingDiagonal_;
   InputMatrix input_;
   std::vector<InertiaTerm> terms_;
   InertiaTable table_;
@@ -402,6 +456,8 @@ class Arm {
   std::array<double, Kernel::terms> kernel_{};
   bool kernelCovers_ = false;
   bool kernelEnabled_ = false;
+  typename Traits::LastLinkBlock lastBlockInverse_;
+  bool eliminateLastLink_ = false;
   typename Traits::FirstMomentTable firstMoment_;
 };
 

@@ -11,6 +11,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
+#include <limits>
 
 #include "flexlink/arm/arm_model.hpp"
 #include "flexlink/arm/gravity.hpp"
@@ -392,13 +393,59 @@ void inertiaAndBias(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
 template <class ArmT, class DerivedQ, class DerivedV>
 typename ArmT::Vector elasticAndDampingForces(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                                               const Eigen::MatrixBase<DerivedV>& qd) noexcept {
-  typename ArmT::Vector f = arm.stiffness().cwiseProduct(q) + arm.damping() * qd;
+  typename ArmT::Vector f =
+      arm.stiffness().cwiseProduct(q) + arm.dampingDiagonal().cwiseProduct(qd);
   return f;
 }
 
-/// Forward dynamics qdd = B^-1 (Q u - h - K q - D qd - g) with a Cholesky factorisation of B
-/// (core/cholesky.hpp); all NaN if B(q) is not positive definite (e.g. deflections far outside
-/// the first-order model's range), which the integrators report as a non-finite state.
+namespace detail {
+/// Overwrites b with B^-1 b. For fixed sizes the constant block of the last link's coordinates
+/// S = (theta_n, delta_n*) is eliminated with its inverse from setup (Arm::lastLinkBlockInverse):
+///   x_R = (B_RR - B_RS A^-1 B_SR)^-1 (b_R - B_RS A^-1 b_S),  x_S = A^-1 (b_S - B_SR x_R),
+/// so only the Schur complement over the other coordinates R is factorised at run time (three
+/// divisions instead of six for the paper's arm). False, and NaN, if B is not positive definite.
+template <class ArmT>
+bool solveInertiaInPlace(const ArmT& arm, typename ArmT::Matrix& B,
+                         typename ArmT::Vector& b) noexcept {
+  using Traits = typename ArmT::Traits;
+  constexpr int NC = Traits::coordinates, S = Traits::lastLinkBlock;
+  if constexpr (S != Eigen::Dynamic && S < NC) {
+    if (arm.eliminatesLastLink()) {
+      constexpr int R = NC - S, n = Traits::links;
+      const auto sIndex = [](int k) { return k == 0 ? n - 1 : NC - S + k; };
+      const auto rIndex = [](int k) { return k < n - 1 ? k : k + 1; };
+      Eigen::Matrix<double, R, S> coupling;  // B_RS
+      Eigen::Matrix<double, R, R> schur;     // B_RR, then its Schur complement
+      Eigen::Matrix<double, S, 1> bS;
+      Eigen::Matrix<double, R, 1> bR;
+      for (int i = 0; i < R; ++i) {
+        for (int j = 0; j < S; ++j) coupling(i, j) = B(rIndex(i), sIndex(j));
+        for (int j = 0; j < R; ++j) schur(i, j) = B(rIndex(i), rIndex(j));
+        bR(i) = b(rIndex(i));
+      }
+      for (int j = 0; j < S; ++j) bS(j) = b(sIndex(j));
+      const Eigen::Matrix<double, R, S> Y = coupling * arm.lastLinkBlockInverse();
+      schur.noalias() -= Y * coupling.transpose();  // (only its lower triangle is read)
+      bR.noalias() -= Y * bS;
+      if (!choleskySolveInPlace(schur, bR)) {
+        b.setConstant(std::numeric_limits<double>::quiet_NaN());
+        return false;
+      }
+      bS.noalias() -= coupling.transpose() * bR;
+      const Eigen::Matrix<double, S, 1> xS = arm.lastLinkBlockInverse() * bS;
+      for (int i = 0; i < R; ++i) b(rIndex(i)) = bR(i);
+      for (int j = 0; j < S; ++j) b(sIndex(j)) = xS(j);
+      return true;
+    }
+  }
+  return choleskySolveInPlace(B, b);
+}
+}  // namespace detail
+
+/// Forward dynamics qdd = B^-1 (Q u - h - K q - D qd - g), B^-1 by detail::solveInertiaInPlace
+/// (the last link's constant block eliminated, then L D L^T); all NaN if B(q) is not positive
+/// definite (e.g. deflections far outside the first-order model's range), which the integrators
+/// report as a non-finite state.
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
 typename ArmT::Vector forwardDynamics(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                                       const Eigen::MatrixBase<DerivedV>& qd,
@@ -415,7 +462,7 @@ typename ArmT::Vector forwardDynamics(const ArmT& arm, const Eigen::MatrixBase<D
     generalizedGravity(arm, q, g);
     rhs -= g;
   }
-  choleskySolveInPlace(B, rhs);  // NaN if B is not positive definite
+  detail::solveInertiaInPlace(arm, B, rhs);  // NaN if B is not positive definite
   return rhs;
 }
 
