@@ -302,21 +302,24 @@ BENCHMARK(BM_ForwardDynamics_2x2_Explicit);
 BENCHMARK(BM_InverseDynamics_2x2);
 BENCHMARK(BM_TipJacobian_2x2);
 
+// Macro invocations without semicolons: kept out of clang-format, which cannot lay them out.
+// clang-format off
 #define FLEXLINK_SCALING(L, M) \
   BENCHMARK_TEMPLATE(BM_ForwardDynamicsFixed, L, M)->Name("BM_ForwardDynamics_" #L "x" #M);
 #define FLEXLINK_SCALING_ROW(L) \
-  FLEXLINK_SCALING(L, 1)        \
-  FLEXLINK_SCALING(L, 2) FLEXLINK_SCALING(L, 3) FLEXLINK_SCALING(L, 4) FLEXLINK_SCALING(L, 5)
+  FLEXLINK_SCALING(L, 1) FLEXLINK_SCALING(L, 2) FLEXLINK_SCALING(L, 3) \
+  FLEXLINK_SCALING(L, 4) FLEXLINK_SCALING(L, 5)
 FLEXLINK_SCALING_ROW(1)
 FLEXLINK_SCALING(2, 1)
 FLEXLINK_SCALING(2, 3)
 FLEXLINK_SCALING(2, 4)
 FLEXLINK_SCALING(2, 5)  // 2x2: above
 FLEXLINK_SCALING_ROW(3)
-FLEXLINK_SCALING_ROW(4) FLEXLINK_SCALING_ROW(5) FLEXLINK_SCALING_ROW(6)
-    BENCHMARK(BM_ForwardDynamicsDynamic)
-        ->Name("BM_ForwardDynamics_2x2_Dynamic")
-        ->Args({2, 2});
+FLEXLINK_SCALING_ROW(4)
+FLEXLINK_SCALING_ROW(5)
+FLEXLINK_SCALING_ROW(6)
+// clang-format on
+BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_2x2_Dynamic")->Args({2, 2});
 BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_4x3_Dynamic")->Args({4, 3});
 BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_6x5_Dynamic")->Args({6, 5});
 

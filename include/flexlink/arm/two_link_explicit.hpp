@@ -306,7 +306,7 @@ class TwoLinkExplicitModel {
     Vector rhs = -bias(q, qd) - stiffness_.cwiseProduct(q) - damping_ * qd;
     rhs.head<2>() += u;
     Matrix B = inertia(q);
-    choleskySolveInPlace(B, rhs);  // the same solver as the general template
+    choleskySolveInPlace(B, rhs);  // L D L^T of all of B (the template eliminates link 2 first)
     return rhs;
   }
 
