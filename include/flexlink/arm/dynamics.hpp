@@ -442,6 +442,74 @@ bool solveInertiaInPlace(const ArmT& arm, typename ArmT::Matrix& B,
 }
 }  // namespace detail
 
+namespace detail {
+/// The part of solveInertiaInPlace that needs only B, for arms whose Schur complement over the
+/// coordinates R outside the last link is at most 3x3: Y = B_RS A^-1 and (B_RR - Y B_SR)^-1 by
+/// cofactors. Forward dynamics forms it before h, so its one division overlaps h; solve() is
+/// then two small products, x_R = (..)^-1 (b_R - Y b_S), x_S = A^-1 b_S - Y^T x_R. One-link
+/// arms (R empty, B constant) solve with A^-1 alone.
+template <class ArmT>
+struct LastLinkElimination {
+  using Traits = typename ArmT::Traits;
+  static constexpr int NC = Traits::coordinates, S = Traits::lastLinkBlock, n = Traits::links;
+  static constexpr bool applicable =
+      NC != Eigen::Dynamic && S != Eigen::Dynamic && S <= NC && NC - S <= 3;
+  static constexpr int R = applicable ? NC - S : 0;
+  static constexpr int RS = R > 0 ? R : 1, SS = applicable ? S : 1;  // storage sizes
+  static constexpr int sIndex(int k) { return k == 0 ? n - 1 : NC - S + k; }
+  static constexpr int rIndex(int k) { return k < n - 1 ? k : k + 1; }
+
+  Eigen::Matrix<double, RS, SS> Y;
+  Eigen::Matrix<double, RS, RS> schurInverse;
+  bool positiveDefinite = true;
+
+  // (forced inline: forward dynamics is large enough for GCC to call these out of line,
+  // which costs the overlap of their division with h)
+  EIGEN_ALWAYS_INLINE LastLinkElimination(const ArmT& arm,
+                                          const typename ArmT::Matrix& B) noexcept {
+    if constexpr (R > 0) {
+      Eigen::Matrix<double, R, S> coupling;  // B_RS
+      Eigen::Matrix<double, R, R> schur;     // B_RR - B_RS A^-1 B_SR
+      for (int i = 0; i < R; ++i) {
+        for (int j = 0; j < S; ++j) coupling(i, j) = B(rIndex(i), sIndex(j));
+        for (int j = 0; j < R; ++j) schur(i, j) = B(rIndex(i), rIndex(j));
+      }
+      Y.noalias() = coupling * arm.lastLinkBlockInverse();
+      schur.noalias() -= Y * coupling.transpose();
+      if constexpr (R == 1) {
+        positiveDefinite = schur(0, 0) > 0.0;
+        schurInverse(0, 0) = 1.0 / schur(0, 0);
+      } else {
+        positiveDefinite = spdInverseByCofactors(schur, schurInverse);
+      }
+    }
+  }
+
+  /// b <- B^-1 b (all NaN if B is not positive definite).
+  EIGEN_ALWAYS_INLINE void solve(const ArmT& arm, typename ArmT::Vector& b) const noexcept {
+    if (!positiveDefinite) {
+      b.setConstant(std::numeric_limits<double>::quiet_NaN());
+      return;
+    }
+    Eigen::Matrix<double, S, 1> bS;
+    for (int j = 0; j < S; ++j) bS(j) = b(sIndex(j));
+    if constexpr (R > 0) {
+      Eigen::Matrix<double, R, 1> bR;
+      for (int i = 0; i < R; ++i) bR(i) = b(rIndex(i));
+      bR.noalias() -= Y * bS;
+      const Eigen::Matrix<double, R, 1> xR = schurInverse * bR;
+      Eigen::Matrix<double, S, 1> xS = arm.lastLinkBlockInverse() * bS;
+      xS.noalias() -= Y.transpose() * xR;
+      for (int i = 0; i < R; ++i) b(rIndex(i)) = xR(i);
+      for (int j = 0; j < S; ++j) b(sIndex(j)) = xS(j);
+    } else {
+      const Eigen::Matrix<double, S, 1> xS = arm.lastLinkBlockInverse() * bS;
+      for (int j = 0; j < S; ++j) b(sIndex(j)) = xS(j);
+    }
+  }
+};
+}  // namespace detail
+
 /// Forward dynamics qdd = B^-1 (Q u - h - K q - D qd - g), B^-1 by detail::solveInertiaInPlace
 /// (the last link's constant block eliminated, then L D L^T); all NaN if B(q) is not positive
 /// definite (e.g. deflections far outside the first-order model's range), which the integrators
@@ -454,14 +522,31 @@ typename ArmT::Vector forwardDynamics(const ArmT& arm, const Eigen::MatrixBase<D
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
   typename ArmT::Matrix B(arm.coordinates(), arm.coordinates());
   typename ArmT::Vector h(arm.coordinates());
-  detail::inertiaAndBias(arm, q, qd, B, h);
-  typename ArmT::Vector rhs = -h - elasticAndDampingForces(arm, q, qd);
-  rhs.head(arm.links()) += u;
-  if (arm.hasGravity()) {
-    typename ArmT::Vector g(arm.coordinates());
-    generalizedGravity(arm, q, g);
-    rhs -= g;
+  const auto generalizedForces = [&] {  // Q u - h - K q - D qd - g
+    typename ArmT::Vector rhs = -h - elasticAndDampingForces(arm, q, qd);
+    rhs.head(arm.links()) += u;
+    if (arm.hasGravity()) {
+      typename ArmT::Vector g(arm.coordinates());
+      generalizedGravity(arm, q, g);
+      rhs -= g;
+    }
+    return rhs;
+  };
+  using Elimination = detail::LastLinkElimination<ArmT>;
+  if constexpr (ArmT::Kernel::available && Elimination::applicable) {
+    if (arm.usesGeneratedKernel() && arm.eliminatesLastLink()) {
+      double trig[ArmT::Kernel::trigSize];
+      ArmT::Kernel::angles(q, trig);
+      ArmT::Kernel::inertia(arm.kernelCoefficients().data(), trig, q, B);
+      const Elimination elimination(arm, B);  // B-only part first: overlaps h
+      ArmT::Kernel::bias(arm.kernelCoefficients().data(), trig, q, qd, h);
+      typename ArmT::Vector rhs = generalizedForces();
+      elimination.solve(arm, rhs);
+      return rhs;
+    }
   }
+  detail::inertiaAndBias(arm, q, qd, B, h);
+  typename ArmT::Vector rhs = generalizedForces();
   detail::solveInertiaInPlace(arm, B, rhs);  // NaN if B is not positive definite
   return rhs;
 }

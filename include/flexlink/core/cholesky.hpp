@@ -12,6 +12,40 @@
 
 namespace flexlink {
 
+/// Inverse of a symmetric positive definite 2x2 or 3x3 matrix by cofactors: one division, off
+/// the serial chain of a factorisation; positive definiteness by Sylvester's criterion (leading
+/// minors > 0). Reads the lower triangle only. False (inverse unset) if A is not PD.
+template <class DerivedA, class DerivedInverse>
+EIGEN_ALWAYS_INLINE bool spdInverseByCofactors(
+    const Eigen::MatrixBase<DerivedA>& A, Eigen::MatrixBase<DerivedInverse>& inverse) noexcept {
+  constexpr int N = DerivedA::RowsAtCompileTime;
+  static_assert(N == 2 || N == 3, "spdInverseByCofactors: 2x2 or 3x3");
+  const double a00 = A(0, 0), a10 = A(1, 0), a11 = A(1, 1);
+  const double minor2 = a00 * a11 - a10 * a10;
+  if (!(a00 > 0.0) || !(minor2 > 0.0)) return false;
+  if constexpr (N == 2) {
+    const double inv = 1.0 / minor2;
+    inverse(0, 0) = a11 * inv;
+    inverse(1, 1) = a00 * inv;
+    inverse(0, 1) = inverse(1, 0) = -a10 * inv;
+  } else {
+    const double a20 = A(2, 0), a21 = A(2, 1), a22 = A(2, 2);
+    const double c00 = a11 * a22 - a21 * a21, c01 = a21 * a20 - a10 * a22,
+                 c02 = a10 * a21 - a11 * a20, c11 = a00 * a22 - a20 * a20,
+                 c12 = a10 * a20 - a00 * a21;
+    const double det = a00 * c00 + a10 * c01 + a20 * c02;
+    if (!(det > 0.0)) return false;
+    const double inv = 1.0 / det;
+    inverse(0, 0) = c00 * inv;
+    inverse(1, 1) = c11 * inv;
+    inverse(2, 2) = minor2 * inv;
+    inverse(0, 1) = inverse(1, 0) = c01 * inv;
+    inverse(0, 2) = inverse(2, 0) = c02 * inv;
+    inverse(1, 2) = inverse(2, 1) = c12 * inv;
+  }
+  return true;
+}
+
 /// Overwrites b with A^-1 b; A is used as scratch (only its lower triangle is read).
 /// Returns false, and fills b with NaN, if A is not numerically positive definite.
 template <class DerivedA, class DerivedB>
@@ -26,27 +60,9 @@ bool choleskySolveInPlace(Eigen::MatrixBase<DerivedA>& A, Eigen::MatrixBase<Deri
     b(0) /= A(0, 0);
     return true;
   } else if constexpr (N == 2 || N == 3) {
-    // Cofactors: one division, off the serial chain of a factorisation; positive definiteness
-    // by Sylvester's criterion (leading minors > 0). Lower triangle only.
-    const double a00 = A(0, 0), a10 = A(1, 0), a11 = A(1, 1);
-    const double minor2 = a00 * a11 - a10 * a10;
-    if (!(a00 > 0.0) || !(minor2 > 0.0)) return fail();
-    if constexpr (N == 2) {
-      const double inv = 1.0 / minor2, b0 = b(0), b1 = b(1);
-      b(0) = (a11 * b0 - a10 * b1) * inv;
-      b(1) = (a00 * b1 - a10 * b0) * inv;
-    } else {
-      const double a20 = A(2, 0), a21 = A(2, 1), a22 = A(2, 2);
-      const double c00 = a11 * a22 - a21 * a21, c01 = a21 * a20 - a10 * a22,
-                   c02 = a10 * a21 - a11 * a20, c11 = a00 * a22 - a20 * a20,
-                   c12 = a10 * a20 - a00 * a21;
-      const double det = a00 * c00 + a10 * c01 + a20 * c02;
-      if (!(det > 0.0)) return fail();
-      const double inv = 1.0 / det, b0 = b(0), b1 = b(1), b2 = b(2);
-      b(0) = (c00 * b0 + c01 * b1 + c02 * b2) * inv;
-      b(1) = (c01 * b0 + c11 * b1 + c12 * b2) * inv;
-      b(2) = (c02 * b0 + c12 * b1 + minor2 * b2) * inv;
-    }
+    Eigen::Matrix<double, N, N> inverse;
+    if (!spdInverseByCofactors(A, inverse)) return fail();
+    b = (inverse * b).eval();
     return true;
   } else if constexpr (N != Eigen::Dynamic && N <= 12) {
     // A = L D L^T (unit L in the strict lower triangle): one division per column and no
