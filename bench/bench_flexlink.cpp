@@ -108,28 +108,27 @@ void BM_EigenLLTSolve_6x6(benchmark::State& s) {
     benchmark::DoNotOptimize(llt.solve(qdPool()[i]));
   });
 }
-// The fixed-size solver forward dynamics uses (core/cholesky.hpp).
-void BM_CholeskySolve_6x6(benchmark::State& s) {
+// A solve of B(q) x = qd over the pool; `solve(A, x)` may overwrite its copy of B.
+template <class Solve>
+void timeSolve(benchmark::State& s, Solve&& solve) {
   std::vector<PaperArm::Matrix> pool;
   for (std::size_t i = 0; i < 256; ++i) pool.push_back(inertia(paperArm(), qPool()[i]));
   timeLoop(s, 256, [&](std::size_t i) {
     PaperArm::Matrix A = pool[i];
     V6 x = qdPool()[i];
-    choleskySolveInPlace(A, x);
+    solve(A, x);
     benchmark::DoNotOptimize(x);
   });
 }
-// The solver forward dynamics uses: the last link's constant block eliminated with its inverse
-// from setup, then the 3x3 Schur complement by cofactors (dynamics.hpp).
+// The whole-B L D L^T of core/cholesky.hpp (what the explicit model's forward dynamics uses).
+void BM_CholeskySolve_6x6(benchmark::State& s) {
+  timeSolve(s, [](PaperArm::Matrix& A, V6& x) { choleskySolveInPlace(A, x); });
+}
+// The last link's constant block eliminated with its setup-time inverse, then the 3x3 Schur
+// complement by cofactors (dynamics.hpp; forward dynamics of kernel arms runs the same steps
+// split around h, detail::LastLinkElimination).
 void BM_EliminationSolve_6x6(benchmark::State& s) {
-  std::vector<PaperArm::Matrix> pool;
-  for (std::size_t i = 0; i < 256; ++i) pool.push_back(inertia(paperArm(), qPool()[i]));
-  timeLoop(s, 256, [&](std::size_t i) {
-    PaperArm::Matrix A = pool[i];
-    V6 x = qdPool()[i];
-    detail::solveInertiaInPlace(paperArm(), A, x);
-    benchmark::DoNotOptimize(x);
-  });
+  timeSolve(s, [](PaperArm::Matrix& A, V6& x) { detail::solveInertiaInPlace(paperArm(), A, x); });
 }
 // Analytic h against the finite-difference Christoffel route on a larger arm (N = 12).
 using Arm33 = Arm<3, 3>;
