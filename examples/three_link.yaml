@@ -19,8 +19,10 @@ scenarios:
     duration: 2.0
     output_step: 0.002
   free:
+    # 1 cm of the first mode (1.7% of the link): with 5 cm the first-order model's B(q)
+    # loses positive definiteness within 0.25 s and CVODE stops.
     description: free vibration from a deformed first link
-    initial: {q: [0, 1.5707963267948966, 0, 0.05, 0.001, 0, 0, 0, 0, 0, 0, 0]}
+    initial: {q: [0, 1.5707963267948966, 0, 0.01, 0, 0, 0, 0, 0, 0, 0, 0]}
     integrator: {type: cvode, method: adams, rtol: 1.0e-9, atol: 1.0e-11}
     duration: 2.0
     output_step: 0.002

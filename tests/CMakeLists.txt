@@ -47,6 +47,17 @@ if(FLEXLINK_BUILD_TOOLS)
   target_compile_definitions(test_cli PRIVATE FLEXLINK_CLI="$<TARGET_FILE:flexlink_cli>"
                                               FLEXLINK_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
   add_dependencies(test_cli flexlink_cli)
+  flexlink_add_test(test_cli_safety LIBS flexlink_arm_file)
+  target_compile_definitions(test_cli_safety PRIVATE FLEXLINK_CLI="$<TARGET_FILE:flexlink_cli>"
+                                                     FLEXLINK_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
+  add_dependencies(test_cli_safety flexlink_cli)
+  # Inputs the fuzzer found (and hand-written hostile ones): each must load or be an InputError.
+  add_executable(fuzz_replay fuzz/fuzz_arm_file.cpp fuzz/replay_main.cpp)
+  target_link_libraries(fuzz_replay PRIVATE flexlink_arm_file)
+  target_compile_options(fuzz_replay PRIVATE ${FLEXLINK_WARNING_FLAGS})
+  add_test(NAME fuzz_regressions
+           COMMAND fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions
+                   ${PROJECT_SOURCE_DIR}/examples)
 endif()
 
 # The README's first command, end to end (Release build of the CLI in its own tree).

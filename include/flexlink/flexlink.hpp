@@ -4,6 +4,7 @@
 #pragma once
 
 #include "flexlink/arm/arm_model.hpp"
+#include "flexlink/arm/conditioning.hpp"
 #include "flexlink/arm/dynamics.hpp"
 #include "flexlink/arm/gravity.hpp"
 #include "flexlink/arm/kinematics.hpp"

@@ -2,7 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <sys/stat.h>
+
 #include <cmath>
+#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -15,12 +18,7 @@ class Reader {
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& path,
                          const std::string& message) const {
-    std::ostringstream out;
-    out << file_;
-    if (at.IsDefined() && at.Mark().line >= 0)
-      out << ":" << at.Mark().line + 1 << ":" << at.Mark().column + 1;
-    out << ": " << path << ": " << message;
-    throw InputError(out.str());
+    throw InputError(locate(at) + ": " + path + ": " + message);
   }
 
   void requireMap(const YAML::Node& node, const std::string& path) const {
@@ -28,11 +26,26 @@ class Reader {
   }
 
   /// Rejects keys outside `allowed` (typos), naming the key's line.
+  /// The keys of a mapping, each a plain scalar and none twice.
+  std::vector<std::string> keys(const YAML::Node& node, const std::string& path) const {
+    requireMap(node, path);
+    std::vector<std::string> seen;
+    for (const auto& kv : node) {
+      if (!kv.first.IsScalar()) fail(kv.first, path, "expected a plain key, got a collection");
+      const std::string key = kv.first.Scalar();
+      for (const auto& k : seen) {
+        if (k == key) fail(kv.first, join(path, key), "duplicate key");
+      }
+      seen.push_back(key);
+    }
+    return seen;
+  }
+
   void checkKeys(const YAML::Node& node, const std::string& path,
                  const std::set<std::string>& allowed) const {
-    requireMap(node, path);
+    keys(node, path);
     for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = kv.first.Scalar();
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
@@ -78,15 +91,42 @@ class Reader {
            : nonNeg ? nonNegative(n, join(path, key))
                     : number(n, join(path, key));
   }
-  int count(const YAML::Node& node, const std::string& path) const {
+  /// A whole number in [low, high].
+  long whole(const YAML::Node& node, const std::string& path, long low, long high,
+             const std::string& why = "") const {
     const double v = number(node, path);
-    if (v < 0.0 || v != std::floor(v) || v > 1000)
-      fail(node, path, "expected a whole number >= 0, got " + node.as<std::string>());
-    return static_cast<int>(v);
+    if (v != std::floor(v) || v < static_cast<double>(low) || v > static_cast<double>(high)) {
+      fail(node, path,
+           "expected a whole number in " + std::to_string(low) + ".." + std::to_string(high) +
+               (why.empty() ? "" : " (" + why + ")") + ", got " + node.Scalar());
+    }
+    return static_cast<long>(v);
+  }
+  /// A number in [low, high] (low > 0: positive).
+  double ranged(const YAML::Node& node, const std::string& path, double low, double high) const {
+    const double v = number(node, path);
+    if (!(v >= low && v <= high)) {
+      fail(node, path,
+           "expected a number in [" + detail::formatValue(low) + ", " + detail::formatValue(high) +
+               "] (README: limits of arm files), got " + node.Scalar());
+    }
+    return v;
+  }
+  double optionalRanged(const YAML::Node& map, const std::string& path, const std::string& key,
+                        double fallback, double low, double high) const {
+    const YAML::Node n = map[key];
+    return n ? ranged(n, join(path, key), low, high) : fallback;
+  }
+  std::string locate(const YAML::Node& at) const {
+    std::ostringstream out;
+    out << file_;
+    if (at.IsDefined() && at.Mark().line >= 0)
+      out << ":" << at.Mark().line + 1 << ":" << at.Mark().column + 1;
+    return out.str();
   }
   std::string text(const YAML::Node& node, const std::string& path) const {
     if (!node.IsScalar()) fail(node, path, "expected a string");
-    return node.as<std::string>();
+    return node.Scalar();
   }
   std::string choice(const YAML::Node& node, const std::string& path,
                      const std::set<std::string>& options) const {
@@ -214,12 +254,44 @@ void readIntegrator(const Reader& r, const YAML::Node& node, const std::string& 
                            ? CvodeOptions::Jacobian::Structured
                            : CvodeOptions::Jacobian::DifferenceQuotient;
   }
-  s.cvode.relativeTolerance =
-      r.optionalNumber(node, path, "rtol", s.cvode.relativeTolerance, true, true);
-  s.cvode.absoluteTolerance =
-      r.optionalNumber(node, path, "atol", s.cvode.absoluteTolerance, true, true);
+  using L = FileLimits;
+  s.cvode.relativeTolerance = r.optionalRanged(node, path, "rtol", s.cvode.relativeTolerance,
+                                               L::minRelativeTolerance, 1.0);
+  s.cvode.absoluteTolerance = r.optionalRanged(node, path, "atol", s.cvode.absoluteTolerance,
+                                               L::minAbsoluteTolerance, 1e6);
   s.cvode.maxStep = r.optionalNumber(node, path, "max_step", 0.0);
-  if (node["max_steps"]) s.cvode.maxSteps = r.count(node["max_steps"], path + ".max_steps");
+  if (node["max_steps"])
+    s.cvode.maxSteps = r.whole(node["max_steps"], path + ".max_steps", 1, L::maxCvodeSteps,
+                               "CVODE steps per output interval");
+}
+
+/// The first byte of `text` that is not valid UTF-8, as a location; line 0 if all valid.
+Location firstInvalidUtf8(const std::string& text) {
+  int line = 1, column = 1;
+  const auto* bytes = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t size = text.size();
+  for (std::size_t i = 0; i < size;) {
+    const unsigned char c = bytes[i];
+    const int extra =
+        c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xe ? 2 : (c >> 3) == 0x1e ? 3 : -1;
+    bool valid = extra >= 0 && i + static_cast<std::size_t>(extra) < size;
+    for (int k = 1; valid && k <= extra; ++k) valid = (bytes[i + k] >> 6) == 0x2;
+    if (valid && extra > 0) {
+      unsigned code = c & (0x3f >> extra);
+      for (int k = 1; k <= extra; ++k) code = (code << 6) | (bytes[i + k] & 0x3f);
+      const unsigned least[] = {0, 0x80, 0x800, 0x10000};
+      valid = code >= least[extra] && code <= 0x10ffff && !(code >= 0xd800 && code <= 0xdfff);
+    }
+    if (!valid || c == 0) return {line, column};
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+    i += static_cast<std::size_t>(extra) + 1;
+  }
+  return {0, 0};
 }
 
 }  // namespace
@@ -235,44 +307,154 @@ const Scenario& ArmFile::scenario(const std::string& wanted) const {
                    "' (the file defines: " + (list.empty() ? "none" : list) + ")");
 }
 
+std::string ArmFile::located(const std::string& message) const {
+  Location at = rootLocation;
+  if (message.rfind("links[", 0) == 0) {
+    const std::size_t close = message.find(']');
+    const std::string index = message.substr(6, close == std::string::npos ? 0 : close - 6);
+    if (!index.empty() && index.find_first_not_of("0123456789") == std::string::npos &&
+        index.size() < 4) {
+      const std::size_t i = std::stoul(index);
+      if (i < linkLocations.size()) at = linkLocations[i];
+    }
+  }
+  return path + ":" + std::to_string(at.line) + ":" + std::to_string(at.column) + ": " + message;
+}
+
+void checkScenarioTimes(const Scenario& s, const std::string& where) {
+  using L = FileLimits;
+  const std::string at = where + ": ";
+  if (!(s.duration > 0.0) || !std::isfinite(s.duration))
+    throw InputError(at + "duration must be positive, got " + detail::formatValue(s.duration));
+  if (!(s.outputStep > 0.0) || !std::isfinite(s.outputStep))
+    throw InputError(at + "output_step must be positive, got " + detail::formatValue(s.outputStep));
+  if (s.outputStep > s.duration * (1 + 1e-12)) {
+    throw InputError(at + "output_step = " + detail::formatValue(s.outputStep) +
+                     " s is longer than the duration " + detail::formatValue(s.duration) + " s");
+  }
+  const double samples = s.duration / s.outputStep;
+  if (samples > L::maxSamples) {
+    throw InputError(at + "duration / output_step = " + detail::formatValue(samples) +
+                     " samples, more than the limit of " + detail::formatValue(L::maxSamples) +
+                     " (raise output_step)");
+  }
+  if (std::abs(samples - std::round(samples)) > 1e-9 * samples) {
+    throw InputError(at + "output_step = " + detail::formatValue(s.outputStep) +
+                     " s does not divide the duration " + detail::formatValue(s.duration) + " s");
+  }
+  if (s.integrator == Scenario::Integrator::Rk4) {
+    if (!(s.step > 0.0) || !std::isfinite(s.step))
+      throw InputError(at + "the RK4 step must be positive, got " + detail::formatValue(s.step));
+    const double steps = s.duration / s.step, every = s.outputStep / s.step;
+    if (steps > L::maxSteps) {
+      throw InputError(at + "duration / step = " + detail::formatValue(steps) +
+                       " RK4 steps, more than the limit of " + detail::formatValue(L::maxSteps));
+    }
+    if (every < 1.0 - 1e-9) {
+      throw InputError(at + "the RK4 step " + detail::formatValue(s.step) +
+                       " s is longer than output_step " + detail::formatValue(s.outputStep) +
+                       " s (set --output-step, or a smaller --dt)");
+    }
+    if (std::abs(every - std::round(every)) > 1e-9 * every) {
+      throw InputError(at + "output_step = " + detail::formatValue(s.outputStep) +
+                       " s is not a whole number of RK4 steps of " + detail::formatValue(s.step) +
+                       " s");
+    }
+  }
+}
+
 ArmFile readArmFile(const std::string& path) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) throw InputError(path + ": cannot open the file");
+  if (S_ISDIR(info.st_mode)) throw InputError(path + ": is a directory, not a YAML arm file");
+  if (!S_ISREG(info.st_mode) && !S_ISFIFO(info.st_mode) && !S_ISCHR(info.st_mode))
+    throw InputError(path + ": is not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file");
+  std::string text;
+  char buffer[65536];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    text.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > FileLimits::maxFileBytes) {
+      throw InputError(path + ": larger than " + std::to_string(FileLimits::maxFileBytes) +
+                       " bytes; not an arm file");
+    }
+  }
+  if (in.bad()) throw InputError(path + ": cannot read the file");
+  return readArmText(text, path);
+}
+
+ArmFile readArmText(const std::string& text, const std::string& path) {
+  using L = FileLimits;
   const Reader r(path);
-  YAML::Node root;
+  if (const Location bad = firstInvalidUtf8(text); bad.line > 0) {
+    throw InputError(path + ":" + std::to_string(bad.line) + ":" + std::to_string(bad.column) +
+                     ": the file is not UTF-8 text (YAML requires it)");
+  }
+  std::vector<YAML::Node> documents;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw InputError(path + ": cannot open the file");
+    documents = YAML::LoadAll(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
                      std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw InputError(path + ": malformed YAML: " + e.what());
   }
+  if (documents.size() > 1) {
+    r.fail(documents[1], "", "a second YAML document; an arm file holds exactly one");
+  }
+  if (documents.empty() || documents[0].IsNull()) {
+    throw InputError(path +
+                     ":1:1: the file is empty (expected a mapping with at least 'links:')");
+  }
+  const YAML::Node root = documents[0];
   ArmFile file;
   file.path = path;
+  file.rootLocation = {root.Mark().line + 1, root.Mark().column + 1};
   r.checkKeys(root, "",
               {"name", "description", "links", "payload", "boundary_conditions", "gravity",
                "scenarios", "default_scenario"});
   if (root["name"]) file.name = r.text(root["name"], "name");
+  if (root["description"]) file.description = r.text(root["description"], "description");
   const YAML::Node links = r.require(root, "", "links");
   if (!links.IsSequence() || links.size() == 0)
     r.fail(links, "links", "expected a non-empty list of links");
+  if (links.size() > static_cast<std::size_t>(L::maxLinks)) {
+    r.fail(links, "links",
+           "at most " + std::to_string(L::maxLinks) + " links (the closed form's table grows "
+           "combinatorially with the links; README: limits of arm files), got " +
+               std::to_string(links.size()));
+  }
+  int coordinates = 0;
   for (std::size_t i = 0; i < links.size(); ++i) {
     const std::string p = "links[" + std::to_string(i) + "]";
     const YAML::Node l = links[i];
     r.checkKeys(l, p, {"length", "density", "rigidity", "modes", "hub_mass", "hub_inertia"});
+    file.linkLocations.push_back({l.Mark().line + 1, l.Mark().column + 1});
     LinkParameters link;
-    link.length = r.positive(r.require(l, p, "length"), p + ".length");
-    link.density = r.positive(r.require(l, p, "density"), p + ".density");
-    link.rigidity = r.positive(r.require(l, p, "rigidity"), p + ".rigidity");
-    link.modes = r.count(r.require(l, p, "modes"), p + ".modes");
-    link.hubMass = r.optionalNumber(l, p, "hub_mass", 0.0);
-    link.hubInertia = r.optionalNumber(l, p, "hub_inertia", 0.0);
+    link.length = r.ranged(r.require(l, p, "length"), p + ".length", L::minLength, L::maxLength);
+    link.density =
+        r.ranged(r.require(l, p, "density"), p + ".density", L::minDensity, L::maxDensity);
+    link.rigidity =
+        r.ranged(r.require(l, p, "rigidity"), p + ".rigidity", L::minRigidity, L::maxRigidity);
+    link.modes = static_cast<int>(r.whole(r.require(l, p, "modes"), p + ".modes", 0,
+                                          L::maxModesPerLink, "modes per link"));
+    link.hubMass = r.optionalRanged(l, p, "hub_mass", 0.0, 0.0, L::maxMass);
+    link.hubInertia = r.optionalRanged(l, p, "hub_inertia", 0.0, 0.0, L::maxInertia);
+    coordinates += 1 + link.modes;
+    if (coordinates > L::maxCoordinates) {
+      r.fail(l["modes"], p + ".modes",
+             "the arm has more than " + std::to_string(L::maxCoordinates) +
+                 " coordinates n + sum m_i (README: limits of arm files)");
+    }
     file.arm.links.push_back(link);
   }
   const int n = static_cast<int>(file.arm.links.size());
   if (const YAML::Node payload = root["payload"]) {
     r.checkKeys(payload, "payload", {"mass", "inertia"});
-    file.arm.payload.mass = r.optionalNumber(payload, "payload", "mass", 0.0);
-    file.arm.payload.inertia = r.optionalNumber(payload, "payload", "inertia", 0.0);
+    file.arm.payload.mass = r.optionalRanged(payload, "payload", "mass", 0.0, 0.0, L::maxMass);
+    file.arm.payload.inertia =
+        r.optionalRanged(payload, "payload", "inertia", 0.0, 0.0, L::maxInertia);
   }
   if (const YAML::Node bc = root["boundary_conditions"]) {
     r.checkKeys(bc, "boundary_conditions", {"first_moment", "reference_angles"});
@@ -291,19 +473,26 @@ ArmFile readArmFile(const std::string& path) {
   }
   if (root["gravity"]) {
     const Eigen::VectorXd g = r.vector(root["gravity"], "gravity", 2);
+    for (int k = 0; k < 2; ++k) {
+      if (std::abs(g(k)) > L::maxGravity)
+        r.fail(root["gravity"][k], "gravity[" + std::to_string(k) + "]",
+               "expected |g| <= " + detail::formatValue(L::maxGravity) + " m/s^2");
+    }
     file.arm.gravity = {g(0), g(1)};
   }
   const int N = file.coordinates();
   if (const YAML::Node scenarios = root["scenarios"]) {
-    r.requireMap(scenarios, "scenarios");
+    r.keys(scenarios, "scenarios");
     for (const auto& kv : scenarios) {
       Scenario s;
-      s.name = kv.first.as<std::string>();
+      s.name = kv.first.Scalar();
       const std::string p = "scenarios." + s.name;
+      if (s.name.empty()) r.fail(kv.first, "scenarios", "a scenario needs a non-empty name");
       const YAML::Node node = kv.second;
       r.checkKeys(
           node, p,
           {"description", "initial", "damping", "torque", "integrator", "duration", "output_step"});
+      file.scenarioLocations[s.name] = {kv.first.Mark().line + 1, kv.first.Mark().column + 1};
       if (node["description"]) s.description = r.text(node["description"], p + ".description");
       s.q0 = Eigen::VectorXd::Zero(N);
       s.qd0 = Eigen::VectorXd::Zero(N);
@@ -325,6 +514,7 @@ ArmFile readArmFile(const std::string& path) {
       s.outputStep = r.optionalNumber(node, p, "output_step", s.outputStep, true, true);
       s.cvode.duration = s.duration;
       s.cvode.outputStep = s.outputStep;
+      checkScenarioTimes(s, r.locate(node["duration"] ? node["duration"] : kv.first) + ": " + p);
       file.scenarios.push_back(s);
     }
   }
@@ -341,7 +531,7 @@ ArmFile readArmFile(const std::string& path) {
   try {
     file.arm.validate();
   } catch (const Error& e) {
-    throw InputError(path + ": " + e.what());
+    throw InputError(file.located(e.what()));
   }
   return file;
 }

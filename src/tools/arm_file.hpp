@@ -20,6 +20,30 @@ class InputError : public Error {
   using Error::Error;
 };
 
+/// Bounds on what an arm file may ask for (README "Limits of arm files"): each keeps one run
+/// within seconds of setup and a bounded amount of memory and disk.
+struct FileLimits {
+  static constexpr std::size_t maxFileBytes = 1 << 20;  ///< 1 MiB of YAML
+  static constexpr int maxLinks = 6;                    ///< table of 6x5: 73378 terms
+  static constexpr int maxModesPerLink = 20;   ///< orthogonality verified to 20 modes
+  static constexpr int maxCoordinates = 36;    ///< N = n + sum m_i
+  static constexpr double maxSamples = 1e7;    ///< rows of one run's output
+  static constexpr double maxSteps = 1e8;      ///< RK4 steps of one run
+  static constexpr long maxCvodeSteps = 10000000;  ///< CVODE steps per output interval
+  static constexpr double minLength = 1e-4, maxLength = 1e3;       ///< [m]
+  static constexpr double minDensity = 1e-6, maxDensity = 1e6;     ///< [kg/m]
+  static constexpr double minRigidity = 1e-6, maxRigidity = 1e12;  ///< [N m^2]
+  static constexpr double maxMass = 1e6;                           ///< [kg], hubs and payload
+  static constexpr double maxInertia = 1e6;                        ///< [kg m^2]
+  static constexpr double maxGravity = 1e3;                        ///< [m/s^2]
+  static constexpr double minAbsoluteTolerance = 1e-30, minRelativeTolerance = 1e-15;
+};
+
+/// A place in the file (1-based); line 0: no place.
+struct Location {
+  int line = 0, column = 0;
+};
+
 /// One named simulation of an arm file.
 struct Scenario {
   std::string name;
@@ -36,7 +60,7 @@ struct Scenario {
 
 struct ArmFile {
   std::string path;
-  std::string name;
+  std::string name, description;
   ArmParameters arm;
   std::vector<Scenario> scenarios;
   std::string defaultScenario;
@@ -48,9 +72,23 @@ struct ArmFile {
   }
   /// The named scenario, or the default one for an empty name; throws InputError.
   const Scenario& scenario(const std::string& name) const;
+
+  /// Where links[i] starts, and the file's first key (for errors found while building the arm).
+  std::vector<Location> linkLocations;
+  Location rootLocation{1, 1};
+  std::map<std::string, Location> scenarioLocations;
+  /// "FILE:LINE:COL: message", at the link the message names ("links[i]...") or the file's start.
+  std::string located(const std::string& message) const;
 };
 
 /// Parses and validates `path`; throws InputError with file:line:column: key: message.
 ArmFile readArmFile(const std::string& path);
+/// The same for YAML text already in memory (`path` names it in messages).
+ArmFile readArmText(const std::string& text, const std::string& path);
+
+/// Checks a scenario's times after command-line overrides: output_step <= duration and a
+/// whole number of output steps in the duration (both integrators), bounded sample and step
+/// counts; `where` prefixes the message (e.g. "FILE:LINE:COL: scenarios.fig9").
+void checkScenarioTimes(const Scenario& s, const std::string& where);
 
 }  // namespace flexlink::tools

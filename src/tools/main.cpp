@@ -2,10 +2,15 @@
 //   flexlink modes ARM.yaml [--format table|json|csv] [--plot FILE] [--samples N]
 //                 [--arm-at DEG,.. | --arm-sweep J:FROM:TO:COUNT]
 //   flexlink simulate ARM.yaml [--scenario NAME] [-o OUT.csv] [--plot FILE]
-//            [--integrator rk4|cvode] [--dt S] [--duration S] [--rtol R --atol A]
+//            [--integrator rk4|cvode] [--dt S] [--duration S] [--output-step S]
+//            [--rtol R --atol A]
 //   flexlink eval ARM.yaml --q V --qd V [--format json|table] [--scenario NAME]
 // Exit codes: 0 success, 2 bad usage or bad input file, 1 failure during a run.
+#include <sys/statvfs.h>
+
+#include <charconv>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
@@ -34,11 +39,13 @@ Usage:
   flexlink modes ARM.yaml [--format table|json|csv] [--plot FILE] [--samples N]
                  [--arm-at DEG,.. | --arm-sweep J:FROM:TO:COUNT]
   flexlink simulate ARM.yaml [--scenario NAME] [-o OUT.csv] [--plot FILE]
-                    [--integrator rk4|cvode] [--dt S] [--duration S] [--rtol R --atol A]
+                    [--integrator rk4|cvode] [--dt S] [--duration S] [--output-step S]
+                    [--rtol R --atol A]
   flexlink eval ARM.yaml --q V --qd V [--format json|table] [--scenario NAME]
   flexlink --help | --version | COMMAND --help
 
-Exit codes: 0 success, 2 bad usage or bad input file, 1 failure during a run.
+Exit codes: 0 success, 2 bad usage or bad input file, 1 failure during a run,
+130 / 143 interrupted by SIGINT / SIGTERM (a simulation keeps the samples so far).
 )";
 
 constexpr const char* kModesHelp =
@@ -63,12 +70,16 @@ Runs a scenario of the arm file and writes the CSV
   t,theta1..thetan,delta1_1..deltan_mn,dtheta1..,ddelta1_1..,tip_x,tip_y,energy
 (SI units, full double precision); prints a summary on stderr.
   --scenario NAME        scenario of the file (default: the file's default_scenario)
-  -o, --output FILE      CSV file (default: stdout)
+  -o, --output FILE      CSV file (default and "-": stdout); an existing file is replaced
+                         atomically keeping its mode, a FIFO or device written in place,
+                         the input file refused
   --plot FILE            draw deflections, joint angles and tip path (.png or .svg)
   --integrator rk4|cvode override the scenario's integrator
   --dt S                 RK4 step [s]
   --duration S           simulated time [s]
+  --output-step S        sample spacing [s] (a multiple of the RK4 step)
   --rtol R, --atol A     CVODE tolerances
+SIGINT / SIGTERM stop the run: the samples so far are written, exit 130 / 143.
 )";
 
 constexpr const char* kEvalHelp =
@@ -89,8 +100,8 @@ Arguments parse(int argc, char** argv) {
   const std::map<std::string, std::set<std::string>> allowed = {
       {"modes", {"--format", "--plot", "--samples", "--arm-at", "--arm-sweep"}},
       {"simulate",
-       {"--scenario", "--output", "--plot", "--integrator", "--dt", "--duration", "--rtol",
-        "--atol"}},
+       {"--scenario", "--output", "--plot", "--integrator", "--dt", "--duration", "--output-step",
+        "--rtol", "--atol"}},
       {"eval", {"--q", "--qd", "--format", "--scenario"}}};
   if (argc < 2) throw InputError(std::string("missing command\n\n") + kUsage);
   a.command = argv[1];
@@ -109,6 +120,8 @@ Arguments parse(int argc, char** argv) {
         throw InputError("flexlink " + a.command + ": unknown option " + arg);
       if (i + 1 >= argc)
         throw InputError("flexlink " + a.command + ": option " + arg + " needs a value");
+      if (a.options.count(arg))
+        throw InputError("flexlink " + a.command + ": option " + arg + " given twice");
       a.options[arg] = argv[++i];
     } else if (a.file.empty()) {
       a.file = arg;
@@ -162,15 +175,103 @@ Eigen::VectorXd vectorOption(const Arguments& a, const std::string& name, int si
   return Eigen::Map<Eigen::VectorXd>(values.data(), size);
 }
 
+/// The arm of a file, refused (exit 2, located) if its setup fails or it is numerically
+/// ill-conditioned (conditioning.hpp).
 DynamicArm buildArm(const ArmFile& file, const Damping& damping) {
   ArmParameters p = file.arm;
   p.damping = damping;
   try {
-    return DynamicArm(p);
-  } catch (const InvalidParameter& e) {
-    throw InputError(file.path + ": " + e.what());
+    DynamicArm arm(p);
+    requireWellConditioned(arm);
+    return arm;
+  } catch (const Error& e) {
+    throw InputError(file.located(e.what()));
   }
 }
+
+/// Shortest text that reads back as the same double.
+void appendNumber(std::string& out, double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, result.ptr);
+}
+
+/// Refuses a run whose output would not fit: estimated size against the free space.
+void checkOutputSize(const std::string& path, double rows, int columns) {
+  const double bytes = rows * columns * 24.0;
+  if (bytes > 4.0 * (1ull << 30)) {
+    throw InputError("the output would be about " + std::to_string(static_cast<long>(bytes / 1e6)) +
+                     " MB (more than 4 GiB): raise output_step or shorten the duration");
+  }
+  if (path.empty() || path == "-") return;
+  struct statvfs disk {};
+  const std::string directory = std::filesystem::path(path).parent_path().string();
+  if (::statvfs(directory.empty() ? "." : directory.c_str(), &disk) == 0 &&
+      bytes > static_cast<double>(disk.f_bavail) * static_cast<double>(disk.f_frsize)) {
+    throw InputError("-o " + path + ": the output would be about " +
+                     std::to_string(static_cast<long>(bytes / 1e6)) +
+                     " MB, more than the free space there");
+  }
+}
+
+/// Streams the samples of a run as CSV rows to `out` (and every `plotEvery`-th, with the last,
+/// to `plot`), keeping only the energy statistics in memory; stops the run on SIGINT/SIGTERM.
+/// A recorder for simulateRk4 / simulateCvode.
+class CsvRecorder {
+ public:
+  IntegratorStats stats;
+  double wallSeconds = 0.0;
+
+  CsvRecorder(std::ostream& out, std::ostream* plot, long plotEvery)
+      : out_(out), plot_(plot), plotEvery_(std::max(1L, plotEvery)) {}
+  void clear() {
+    stats = {};
+    count_ = 0;
+  }
+  void reserve(std::size_t) {}
+  template <class Q, class V, class U>
+  void record(const DynamicArm& arm, double t, const Eigen::MatrixBase<Q>& q,
+              const Eigen::MatrixBase<V>& qd, const Eigen::MatrixBase<U>&) {
+    throwIfInterrupted();
+    const Eigen::Vector2d tip = tipPosition(arm, q);
+    const double energy = totalEnergy(arm, q, qd);
+    row_.clear();
+    appendNumber(row_, t);
+    for (int i = 0; i < q.size(); ++i) appendNumber(row_ += ',', q(i));
+    for (int i = 0; i < qd.size(); ++i) appendNumber(row_ += ',', qd(i));
+    appendNumber(row_ += ',', tip(0));
+    appendNumber(row_ += ',', tip(1));
+    appendNumber(row_ += ',', energy);
+    row_ += '\n';
+    out_ << row_;
+    if (!out_) throw Error("writing the output failed (disk full?)");
+    plotPending_ = plot_ && count_ % plotEvery_ != 0;
+    if (plot_ && !plotPending_) *plot_ << row_;
+    if (count_ == 0) firstEnergy_ = energy;
+    drift_ = std::max(drift_, std::abs(energy - firstEnergy_));
+    lastTime_ = t;
+    ++count_;
+  }
+  /// Writes the last sample to the plot data if the decimation skipped it.
+  void finish() {
+    if (plotPending_) *plot_ << row_;
+    plotPending_ = false;
+  }
+  std::size_t size() const noexcept { return count_; }
+  double lastTime() const noexcept { return lastTime_; }
+  double relativeEnergyDrift() const noexcept {
+    return firstEnergy_ == 0.0 ? drift_ : drift_ / std::abs(firstEnergy_);
+  }
+
+ private:
+  std::ostream& out_;
+  std::ostream* plot_;
+  long plotEvery_;
+  std::size_t count_ = 0;
+  std::string row_;
+  bool plotPending_ = false;
+  double firstEnergy_ = 0.0, drift_ = 0.0, lastTime_ = 0.0;
+};
 
 std::string columnName(const DynamicArm& arm, int k, bool rate) {
   return (rate ? "d" : "") + coordinateName(arm, k);
@@ -271,8 +372,14 @@ int modes(const Arguments& a) {
   if (format != "table" && format != "json" && format != "csv")
     throw InputError("--format: expected table, json or csv, got '" + format + "'");
   const double samplesValue = numberOption(a, "--samples", 201);
-  if (samplesValue != std::floor(samplesValue) || samplesValue < 2)
-    throw InputError("--samples: expected a whole number >= 2");
+  if (samplesValue != std::floor(samplesValue) || samplesValue < 2 || samplesValue > 100000)
+    throw InputError("--samples: expected a whole number in 2..100000");
+  std::unique_ptr<OutputFile> plotFile;
+  if (a.options.count("--plot") && !a.options.count("--arm-at") &&
+      !a.options.count("--arm-sweep")) {
+    requirePlotExtension(a.options.at("--plot"));
+    plotFile = std::make_unique<OutputFile>(a.options.at("--plot"), std::vector{a.file}, "--plot");
+  }
   if (a.options.count("--arm-at") || a.options.count("--arm-sweep")) {
     if (a.options.count("--plot"))
       throw InputError("flexlink modes: --plot draws link mode shapes, not arm-level modes");
@@ -321,6 +428,7 @@ int modes(const Arguments& a) {
     }
   } else {
     std::printf("%s\n", file.name.empty() ? file.path.c_str() : file.name.c_str());
+    if (!file.description.empty()) std::printf("%s\n", file.description.c_str());
     for (int i = 0; i < arm.links(); ++i) {
       const TipBody& tip = arm.boundary(i);
       std::printf("\nlink %d: M_L = %.6g kg, J_L = %.6g kg m^2, MD = %.6g kg m\n", i + 1, tip.mass,
@@ -340,12 +448,12 @@ int modes(const Arguments& a) {
       }
     }
   }
-  if (a.options.count("--plot")) {
-    const std::string out = a.options.at("--plot");
+  if (plotFile) {
     const int samples = static_cast<int>(samplesValue);
-    const std::string csv = out + ".data.csv";
-    std::vector<Panel> panels;
-    writeAtomically(csv, [&](std::ostream& o) {
+    const PrivateDirectory directory;
+    const TemporaryPath csv(directory.file("modes.csv"));
+    {
+      std::ofstream o(csv.path());
       o << "xi";
       for (int i = 0; i < arm.links(); ++i) {
         for (int j = 0; j < arm.modes(i); ++j) o << ",phi" << i + 1 << j + 1;
@@ -360,7 +468,9 @@ int modes(const Arguments& a) {
         }
         o << "\n";
       }
-    });
+      if (!o.flush()) throw Error("cannot write the plot data");
+    }
+    std::vector<Panel> panels;
     int column = 2;
     for (int i = 0; i < arm.links(); ++i) {
       if (arm.modes(i) == 0) continue;
@@ -377,15 +487,10 @@ int modes(const Arguments& a) {
       }
       panels.push_back(p);
     }
-    try {
-      plotPanels(csv, panels, "Clamped-mass mode shapes", out,
-                 std::min(2, static_cast<int>(panels.size())));
-    } catch (...) {
-      std::filesystem::remove(csv);
-      throw;
-    }
-    std::filesystem::remove(csv);
-    std::cerr << "flexlink: mode shapes drawn to " << out << "\n";
+    if (panels.empty()) throw InputError("--plot: the arm has no flexible link to draw");
+    plotPanels(csv.path(), panels, "Clamped-mass mode shapes", *plotFile,
+               std::min(2, static_cast<int>(panels.size())));
+    std::cerr << "flexlink: mode shapes drawn to " << plotFile->path() << "\n";
   }
   return 0;
 }
@@ -402,56 +507,80 @@ int simulate(const Arguments& a) {
   }
   s.step = numberOption(a, "--dt", s.step);
   s.duration = numberOption(a, "--duration", s.duration);
+  s.outputStep = numberOption(a, "--output-step", s.outputStep);
   s.cvode.duration = s.duration;
+  s.cvode.outputStep = s.outputStep;
   s.cvode.relativeTolerance = numberOption(a, "--rtol", s.cvode.relativeTolerance);
   s.cvode.absoluteTolerance = numberOption(a, "--atol", s.cvode.absoluteTolerance);
-  if (a.options.count("--plot")) {
-    const std::string ext = std::filesystem::path(a.options.at("--plot")).extension().string();
-    if (ext != ".png" && ext != ".svg")
-      throw InputError("--plot: the file must end in .png or .svg");
+  if (s.cvode.relativeTolerance < FileLimits::minRelativeTolerance ||
+      s.cvode.relativeTolerance > 1.0)
+    throw InputError("--rtol: expected a number in [1e-15, 1]");
+  if (s.cvode.absoluteTolerance < FileLimits::minAbsoluteTolerance)
+    throw InputError("--atol: expected a number >= 1e-30 (CVODE's weighted norms overflow below)");
+  checkScenarioTimes(s, "flexlink simulate: scenario " + s.name);
+  const std::string output = option(a, "--output"), plotPath = option(a, "--plot");
+  if (!plotPath.empty()) {
+    requirePlotExtension(plotPath);
+    std::error_code e1, e2;
+    if (!output.empty() && output != "-" &&
+        std::filesystem::weakly_canonical(output, e1) ==
+            std::filesystem::weakly_canonical(plotPath, e2))
+      throw InputError("--plot and -o name the same file " + plotPath);
   }
   const DynamicArm arm = buildArm(file, s.damping);
   const int n = arm.links(), N = arm.coordinates();
+  const double rows = std::round(s.duration / s.outputStep) + 1;
+  checkOutputSize(output, rows, 2 * N + 4);
+  // Opened before the run: a place that cannot be written is an input error, not a lost run.
+  OutputFile csv(output.empty() ? "-" : output, {file.path}, "-o");
+  std::unique_ptr<OutputFile> plotFile;
+  std::unique_ptr<PrivateDirectory> plotDirectory;
+  std::unique_ptr<TemporaryPath> plotData;
+  std::ofstream plotStream;
+  if (!plotPath.empty()) {
+    std::vector<std::string> inputs = {file.path};
+    if (!output.empty() && output != "-") inputs.push_back(output);
+    plotFile = std::make_unique<OutputFile>(plotPath, inputs, "--plot");
+    plotDirectory = std::make_unique<PrivateDirectory>();
+    plotData = std::make_unique<TemporaryPath>(plotDirectory->file("data.csv"));
+    plotStream.open(plotData->path());
+  }
   const TorqueProfile<Eigen::Dynamic> torque =
       s.torque ? *s.torque : TorqueProfile<Eigen::Dynamic>::constant(Eigen::VectorXd::Zero(n));
-  Trajectory<DynamicArm> tr;
+  std::string header = "t";
+  for (int k = 0; k < N; ++k) header += "," + columnName(arm, k, false);
+  for (int k = 0; k < N; ++k) header += "," + columnName(arm, k, true);
+  header += ",tip_x,tip_y,energy\n";
+  csv.stream() << header;
+  if (plotFile) plotStream << header;
+  constexpr double kPlotRows = 10000;  // gnuplot needs no more to draw a run
+  CsvRecorder recorder(csv.stream(), plotFile ? &plotStream : nullptr,
+                       static_cast<long>(std::ceil(rows / kPlotRows)));
   int status = 0;
   std::string failure;
+  const auto start = std::chrono::steady_clock::now();
   try {
     if (s.integrator == Scenario::Integrator::Rk4) {
       Rk4Options o;
       o.step = s.step;
       o.duration = s.duration;
       o.outputStep = s.outputStep;
-      simulateRk4(arm, s.q0, s.qd0, torque, o, tr);
+      simulateRk4(arm, s.q0, s.qd0, torque, o, recorder);
     } else {
-      simulateCvode(arm, s.q0, s.qd0, torque, s.cvode, tr, torque.discontinuities());
+      simulateCvode(arm, s.q0, s.qd0, torque, s.cvode, recorder, torque.discontinuities());
     }
   } catch (const IntegrationError& e) {
     failure = e.what();
     status = 1;
+  } catch (const Interrupted& e) {
+    failure = e.what();
+    status = 128 + interruptSignal();
   } catch (const InvalidParameter& e) {
     throw InputError(std::string("scenario ") + s.name + ": " + e.what());
   }
-  auto writeCsv = [&](std::ostream& o) {
-    o << "t";
-    for (int k = 0; k < N; ++k) o << "," << columnName(arm, k, false);
-    for (int k = 0; k < N; ++k) o << "," << columnName(arm, k, true);
-    o << ",tip_x,tip_y,energy\n";
-    o << std::setprecision(17);
-    for (std::size_t k = 0; k < tr.size(); ++k) {
-      o << tr.time[k];
-      for (int i = 0; i < N; ++i) o << "," << tr.q[k](i);
-      for (int i = 0; i < N; ++i) o << "," << tr.qd[k](i);
-      o << "," << tr.tip[k](0) << "," << tr.tip[k](1) << "," << tr.energy[k] << "\n";
-    }
-  };
-  const std::string output = option(a, "--output");
-  if (!output.empty()) {
-    writeAtomically(output, writeCsv);
-  } else {
-    writeCsv(std::cout);
-  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  recorder.finish();
+  csv.commit();  // also after a failure or an interrupt: the samples so far
   const bool conservative =
       arm.damping().cwiseAbs().maxCoeff() == 0.0 &&
       (!s.torque || torque.kind() == TorqueProfile<Eigen::Dynamic>::Kind::Constant) &&
@@ -460,21 +589,23 @@ int simulate(const Arguments& a) {
       stderr,
       "flexlink: scenario %s, integrator %s, %ld steps, %ld RHS evaluations, wall %.3f ms, "
       "%s %.3e, %zu samples%s%s\n",
-      s.name.c_str(), s.integrator == Scenario::Integrator::Rk4 ? "rk4" : "cvode", tr.stats.steps,
-      tr.stats.rhsEvaluations, tr.wallSeconds * 1e3,
+      s.name.c_str(), s.integrator == Scenario::Integrator::Rk4 ? "rk4" : "cvode",
+      recorder.stats.steps, recorder.stats.rhsEvaluations,
+      (recorder.wallSeconds > 0 ? recorder.wallSeconds : wall) * 1e3,
       conservative ? "relative energy drift" : "relative energy change (damped or forced)",
-      tr.relativeEnergyDrift(), tr.size(), output.empty() ? "" : " written to ", output.c_str());
-  if (status != 0) {
+      recorder.relativeEnergyDrift(), recorder.size(), csv.toStdout() ? "" : " written to ",
+      csv.toStdout() ? "" : output.c_str());
+  if (status == 1) {
     std::fprintf(stderr, "flexlink: the run failed: %s (samples up to then were written)\n",
                  failure.c_str());
+  } else if (status != 0) {
+    std::fprintf(stderr,
+                 "flexlink: %s at t = %.6g s: partial run, the %zu samples so far were written\n",
+                 failure.c_str(), recorder.lastTime(), recorder.size());
+    return status;
   }
-  if (a.options.count("--plot") && tr.size() > 1) {
-    const std::string plot = a.options.at("--plot");
-    std::string csv = output;
-    if (csv.empty()) {
-      csv = plot + ".data.csv";
-      writeAtomically(csv, writeCsv);
-    }
+  if (plotFile && recorder.size() > 1) {
+    plotStream.close();
     std::vector<Panel> panels;
     for (int i = 0; i < n; ++i) {
       if (arm.modes(i) == 0) continue;
@@ -493,16 +624,10 @@ int simulate(const Arguments& a) {
     panels.push_back(joints);
     panels.push_back(
         Panel{"Tip path", "tip x [m]", "tip y [m]", 2 + 2 * N, {3 + 2 * N}, {"tip"}, false});
-    try {
-      plotPanels(csv, panels,
-                 (file.name.empty() ? std::string("flexlink") : file.name) + ": scenario " + s.name,
-                 plot, 2);
-    } catch (...) {
-      if (output.empty()) std::filesystem::remove(csv);
-      throw;
-    }
-    if (output.empty()) std::filesystem::remove(csv);
-    std::fprintf(stderr, "flexlink: plot drawn to %s\n", plot.c_str());
+    plotPanels(plotData->path(), panels,
+               (file.name.empty() ? std::string("flexlink") : file.name) + ": scenario " + s.name,
+               *plotFile, 2);
+    std::fprintf(stderr, "flexlink: plot drawn to %s\n", plotPath.c_str());
   }
   return status;
 }
@@ -519,6 +644,12 @@ int evaluate(const Arguments& a) {
     throw InputError("--format: expected json or table, got '" + format + "'");
   const Eigen::MatrixXd B = inertia(arm, q);
   const Eigen::VectorXd h = bias(arm, q, qd);
+  if (!B.allFinite() || !h.allFinite()) {
+    std::cerr << "flexlink: warning: B or h is not finite at this state\n";
+  } else if (Eigen::LLT<Eigen::MatrixXd>(B).info() != Eigen::Success) {
+    std::cerr << "flexlink: warning: B(q) is not positive definite at this state: the "
+                 "deflections are too large for the first-order model\n";
+  }
   const Eigen::Vector2d tip = tipPosition(arm, q);
   const double energy = totalEnergy(arm, q, qd);
   if (format == "json") {
@@ -546,6 +677,7 @@ int evaluate(const Arguments& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  installInterruptHandlers();
   try {
     const Arguments a = parse(argc, argv);
     if (a.command == "--help" || a.command == "-h") {
@@ -568,6 +700,9 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::cerr << "flexlink: error: " << e.what() << "\n";
     return 2;
+  } catch (const Interrupted& e) {
+    std::cerr << "flexlink: " << e.what() << "\n";
+    return 128 + interruptSignal();
   } catch (const std::exception& e) {
     std::cerr << "flexlink: failed: " << e.what() << "\n";
     return 1;

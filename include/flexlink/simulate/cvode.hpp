@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <utility>
@@ -131,24 +132,33 @@ struct CvodeProblem {
   }
 };
 
+/// CVODE's name of a return flag (the C string it allocates is freed here).
+inline std::string cvodeFlagName(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string text = name ? name : "flag " + std::to_string(flag);
+  std::free(name);
+  return text;
+}
+
 inline void checkSundials(int flag, const char* call) {
   if (flag < 0) {
     throw NumericalFailure(std::string("SUNDIALS: ") + call + " failed with " +
-                           CVodeGetReturnFlagName(flag));
+                           cvodeFlagName(flag));
   }
 }
 
 }  // namespace detail
 
 /// Integrates from (q0, qd0) with CVODE and appends samples on the uniform output grid to
-/// `out`. Input discontinuities reported by `breaks` (e.g. TorqueProfile::discontinuities())
+/// `out` (a Trajectory, or any recorder with its clear / reserve / record / stats / wallSeconds,
+/// e.g. one that streams the samples to a file; an exception from record() ends the run). Input discontinuities reported by `breaks` (e.g. TorqueProfile::discontinuities())
 /// end an integration piece, so the solver never steps across a jump in u. Throws
 /// IntegrationError (naming the CVODE flag and the time reached) on failure; samples before
 /// that time are kept in `out`.
-template <class ArmT, class Input, class DerivedQ, class DerivedV>
+template <class ArmT, class Input, class DerivedQ, class DerivedV, class Recorder>
 void simulateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
                    const Eigen::MatrixBase<DerivedV>& qd0, Input&& input,
-                   const CvodeOptions& options, Trajectory<ArmT>& out,
+                   const CvodeOptions& options, Recorder& out,
                    std::vector<double> breaks = {}) {
   using detail::checkSundials;
   arm.checkCoordinates(q0, "q0");
@@ -235,8 +245,13 @@ void simulateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
     out.stats.rhsEvaluations += problem.jacobianRhs;
     out.wallSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
-    std::string what = std::string("CVODE: ") + CVodeGetReturnFlagName(flag);
-    if (problem.nonFinite) what += " (the state became non-finite)";
+    std::string what = "CVODE: " + detail::cvodeFlagName(flag);
+    if (problem.nonFinite) {
+      what += detail::allFinite(state)
+                  ? " (CVODE tried a non-finite trial state although the last accepted state is "
+                    "finite: tolerances too tight or the problem too stiff)"
+                  : " (the state became non-finite)";
+    }
     if (!problem.lastError.empty()) what += " - " + problem.lastError;
     throw IntegrationError(what, problem.nonFinite ? problem.nonFiniteTime : t);
   };
