@@ -14,6 +14,7 @@ option(FLEXLINK_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
 option(FLEXLINK_WITH_CVODE "Provide the SUNDIALS CVODE integrator component" ON)
 option(FLEXLINK_INSTALL "Generate the install target" ${FLEXLINK_TOP_LEVEL})
 option(FLEXLINK_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(FLEXLINK_FUZZ "Build the libFuzzer target of the arm-file reader (clang)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -55,6 +55,12 @@ if(FLEXLINK_BUILD_TOOLS)
   add_executable(fuzz_replay fuzz/fuzz_arm_file.cpp fuzz/replay_main.cpp)
   target_link_libraries(fuzz_replay PRIVATE flexlink_arm_file)
   target_compile_options(fuzz_replay PRIVATE ${FLEXLINK_WARNING_FLAGS})
+  if(FLEXLINK_FUZZ)  # clang only: scripts/sanitize builds and runs it for a bounded time
+    add_executable(fuzz_arm_file fuzz/fuzz_arm_file.cpp)
+    target_link_libraries(fuzz_arm_file PRIVATE flexlink_arm_file)
+    target_compile_options(fuzz_arm_file PRIVATE -fsanitize=fuzzer)
+    target_link_options(fuzz_arm_file PRIVATE -fsanitize=fuzzer)
+  endif()
   add_test(NAME fuzz_regressions
            COMMAND fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions
                    ${PROJECT_SOURCE_DIR}/examples)

@@ -293,7 +293,7 @@ TEST_CASE("bad input: exit code 2, one message with line and key, no output touc
   expectBadInput("nonpositive", paperArmWith("length: 0.5", "length: -0.5"), "simulate",
                  {"nonpositive.yaml:5:", "links[0].length", "positive", "-0.5"});
   expectBadInput("negative", paperArmWith("hub_mass: 1.0", "hub_mass: -1"), "simulate",
-                 {"negative.yaml:5:", "links[0].hub_mass", "non-negative"});
+                 {"negative.yaml:5:", "links[0].hub_mass", "expected a number in [0, 1000000]"});
   expectBadInput("nonfinite", paperArmWith("rigidity: 1.0", "rigidity: .nan"), "simulate",
                  {"nonfinite.yaml:5:", "links[0].rigidity", "finite"});
   expectBadInput("inf", paperArmWith("payload: {mass: 0.1", "payload: {mass: .inf"), "modes",

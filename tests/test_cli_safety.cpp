@@ -5,6 +5,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,6 +14,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -30,6 +32,7 @@ struct Run {
   int status;
   std::string out, err;
   double seconds;
+  long maxResidentKb;
 };
 
 std::string slurp(const fs::path& p) {
@@ -49,10 +52,10 @@ const fs::path& scratch() {
   return dir;
 }
 
-/// Runs the CLI with `arguments` (no shell); optionally sends `signal` after `delay` seconds.
-/// `environment` entries (NAME=value) are added to the child's environment.
-Run run(const std::vector<std::string>& arguments, int signal = 0, double delay = 0.0,
-        const std::vector<std::string>& environment = {}) {
+/// Runs the CLI with `arguments` (no shell); optionally sends `signal` once `ready()` holds
+/// (polled every 10 ms, at most 120 s). `environment` entries (NAME=value) are added.
+Run run(const std::vector<std::string>& arguments, int signal = 0,
+        const std::function<bool()>& ready = {}, const std::vector<std::string>& environment = {}) {
   const fs::path out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
   std::vector<std::string> words = {FLEXLINK_CLI};
   words.insert(words.end(), arguments.begin(), arguments.end());
@@ -77,14 +80,17 @@ Run run(const std::vector<std::string>& arguments, int signal = 0, double delay 
   REQUIRE(posix_spawn(&child, FLEXLINK_CLI, &actions, nullptr, argv.data(), envp.data()) == 0);
   posix_spawn_file_actions_destroy(&actions);
   if (signal != 0) {
-    std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+    for (int k = 0; k < 12000 && !ready(); ++k)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
     ::kill(child, signal);
   }
   int raw = 0;
-  ::waitpid(child, &raw, 0);
+  struct rusage usage {};
+  ::wait4(child, &raw, 0, &usage);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -WTERMSIG(raw), slurp(out), slurp(err), seconds};
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -WTERMSIG(raw), slurp(out), slurp(err), seconds,
+          usage.ru_maxrss};
 }
 
 fs::path write(const std::string& name, const std::string& text) {
@@ -172,7 +178,7 @@ TEST_CASE("no command runs through names, scenario names or plot paths", "[cli][
   fs::remove(weird);
 }
 
-TEST_CASE("-o never destroys what it should not", "[cli][safety]") {
+TEST_CASE("outputs (-o) never destroy what they should not", "[cli][safety]") {
   const fs::path arm = write("arm.yaml", kOneLink);
   SECTION("the input itself, also through a symlink, is refused before the run") {
     const Run r = run({"simulate", arm.string(), "-o", arm.string()});
@@ -317,6 +323,28 @@ TEST_CASE("resources are bounded and checked before any work", "[cli][safety]") 
   const Run atol = run({"simulate", arm.string(), "--integrator", "cvode", "--atol", "1e-308"});
   CHECK(atol.status == 2);
   CHECK(contains(atol.err, "--atol"));
+  // A CVODE failure is exit 1 with CVODE's flag name (freed: the sanitizer run checks leaks).
+  const Run tooMuch = run({"simulate", write("too_much.yaml", std::string(kOneLink) +
+                                                                  "    integrator: {type: cvode, "
+                                                                  "max_steps: 1}\n")
+                                               .string(),
+                           "-o", (scratch() / "too_much.csv").string()});
+  CHECK(tooMuch.status == 1);
+  CHECK(contains(tooMuch.err, "CV_TOO_MUCH_WORK"));
+  CHECK(slurp(scratch() / "too_much.csv").rfind("t,theta1", 0) == 0);  // samples up to then
+}
+
+TEST_CASE("a long run streams its samples: memory does not grow with the duration",
+          "[cli][safety]") {
+  const auto resident = [](const std::string& duration) {
+    const Run r = run({"simulate", kPaper, "--scenario", "fig9", "--duration", duration, "--dt",
+                       "0.002", "--output-step", "0.002", "-o", "/dev/null"});
+    REQUIRE(r.status == 0);
+    return r.maxResidentKb;
+  };
+  const long brief = resident("2"), longer = resident("400");  // 1001 vs 200001 samples
+  INFO("max resident: " << brief << " kB for 2 s, " << longer << " kB for 400 s");
+  CHECK(longer - brief < 20000);  // held in memory, 200000 samples would take > 60 MB
 }
 
 TEST_CASE("an arm that validates but is numerically singular is refused with the reason",
@@ -356,15 +384,24 @@ TEST_CASE("SIGINT and SIGTERM keep the samples so far and leave no temporaries",
                                             "--duration", "1000", "--output-step", "0.01",
                                             "-o", out.string(), "--plot",
                                             (scratch() / "interrupted.png").string()};
+  // Signalled once the run has written 100 kB into the temporary beside the output.
+  const auto started = [&] {
+    for (const auto& entry : fs::directory_iterator(scratch())) {
+      if (entry.path().filename().string().rfind(".interrupted.csv.tmp", 0) == 0 &&
+          entry.file_size() > 100000)
+        return true;
+    }
+    return false;
+  };
   for (const int signal : {SIGINT, SIGTERM}) {
-    const Run r = run(longRun, signal, 1.5, env);
+    const Run r = run(longRun, signal, started, env);
     INFO(r.err);
     CHECK(r.status == 128 + signal);
     CHECK(contains(r.err, "partial run"));
     REQUIRE(fs::exists(out));
     const std::string csv = slurp(out);
     const long rows = std::count(csv.begin(), csv.end(), '\n');
-    CHECK(rows > 2);
+    CHECK(rows > 100);
     CHECK(rows < 100001);
     CHECK(csv.back() == '\n');
     CHECK_FALSE(fs::exists(scratch() / "interrupted.png"));
@@ -374,7 +411,12 @@ TEST_CASE("SIGINT and SIGTERM keep the samples so far and leave no temporaries",
   // Interrupted while writing to standard output with a plot: nothing left in TMPDIR.
   const Run toStdout = run({"simulate", kPaper, "--duration", "1000", "--output-step", "0.01",
                             "--plot", (scratch() / "p.png").string()},
-                           SIGINT, 1.5, env);
+                           SIGINT,
+                           [&] {
+                             return fs::exists(scratch() / "stdout.txt") &&
+                                    fs::file_size(scratch() / "stdout.txt") > 100000;
+                           },
+                           env);
   CHECK(toStdout.status == 130);
   CHECK(fs::is_empty(tmp));
   CHECK(noTemporaries(scratch()));
