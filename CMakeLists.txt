@@ -25,13 +25,15 @@ find_package(Boost 1.74 REQUIRED)
 # Header-only core: beam modes, arm model, dynamics, kinematics, RK4.
 add_library(flexlink INTERFACE)
 add_library(flexlink::flexlink ALIAS flexlink)
+# The version lives in project() only: version.hpp is generated from it.
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/flexlink/version.hpp @ONLY)
 target_include_directories(flexlink INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(flexlink INTERFACE Eigen3::Eigen Boost::headers)
 target_compile_features(flexlink INTERFACE cxx_std_17)
 
-set(FLEXLINK_EXPORTED_TARGETS flexlink)
 if(FLEXLINK_WITH_CVODE)
   find_package(SUNDIALS 6.4 REQUIRED)
   # The CVODE wrapper: header-only too, but it links SUNDIALS, so it is its own component.
@@ -41,7 +43,6 @@ if(FLEXLINK_WITH_CVODE)
   target_link_libraries(flexlink_cvode INTERFACE flexlink
     SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
     SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
-  list(APPEND FLEXLINK_EXPORTED_TARGETS flexlink_cvode)
 endif()
 
 if(FLEXLINK_TOP_LEVEL)
@@ -61,15 +62,35 @@ if(FLEXLINK_BUILD_TESTS)
   add_subdirectory(examples)
 endif()
 
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND AND FLEXLINK_TOP_LEVEL)  # the API reference from the /// comments
+  configure_file(docs/Doxyfile.in ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile @ONLY)
+  add_custom_target(doc COMMAND Doxygen::doxygen ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
+                    COMMENT "Doxygen: API reference in ${CMAKE_CURRENT_BINARY_DIR}/doc/html")
+endif()
+
 if(FLEXLINK_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
 if(FLEXLINK_INSTALL)
   install(DIRECTORY include/flexlink DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(TARGETS ${FLEXLINK_EXPORTED_TARGETS} EXPORT flexlinkTargets)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/flexlink/version.hpp
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flexlink)
+  # The core and the CVODE component in separate export sets, so that a core-only
+  # find_package(flexlink) works on a machine without SUNDIALS.
+  install(TARGETS flexlink EXPORT flexlinkTargets)
   install(EXPORT flexlinkTargets NAMESPACE flexlink::
           DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/flexlink)
+  if(FLEXLINK_WITH_CVODE)
+    install(TARGETS flexlink_cvode EXPORT flexlinkCvodeTargets)
+    install(EXPORT flexlinkCvodeTargets NAMESPACE flexlink::
+            DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/flexlink)
+  endif()
+  # pkg-config for builds without CMake: the header-only core.
+  configure_file(cmake/flexlink.pc.in ${CMAKE_CURRENT_BINARY_DIR}/flexlink.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexlink.pc
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/pkgconfig)
   configure_package_config_file(cmake/flexlinkConfig.cmake.in
     ${CMAKE_CURRENT_BINARY_DIR}/flexlinkConfig.cmake
     INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/flexlink)

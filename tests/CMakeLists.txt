@@ -29,17 +29,19 @@ flexlink_add_test(test_regressor)
 flexlink_add_test(test_no_allocation)
 target_sources(test_no_allocation PRIVATE counting_allocator.cpp)
 flexlink_add_test(test_instantiation)
+target_compile_definitions(test_instantiation PRIVATE FLEXLINK_PROJECT_VERSION="${PROJECT_VERSION}")
 add_executable(test_instantiation_cxx20 test_instantiation.cpp $<TARGET_OBJECTS:flexlink_catch_main>)
 target_link_libraries(test_instantiation_cxx20 PRIVATE flexlink::flexlink Catch2::Catch2)
 target_compile_options(test_instantiation_cxx20 PRIVATE ${FLEXLINK_WARNING_FLAGS})
 set_target_properties(test_instantiation_cxx20 PROPERTIES CXX_STANDARD 20 CXX_STANDARD_REQUIRED ON)
+target_compile_definitions(test_instantiation_cxx20 PRIVATE FLEXLINK_PROJECT_VERSION="${PROJECT_VERSION}")
 catch_discover_tests(test_instantiation_cxx20 TEST_PREFIX "test_instantiation_cxx20: ")
 
 if(FLEXLINK_INSTALL AND FLEXLINK_WITH_CVODE)
   add_test(NAME find_package_consumer
-           COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-                   -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer
-                   -DGENERATOR=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package_test.cmake)
+           COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer -DGENERATOR=${CMAKE_GENERATOR}
+                   -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package_test.cmake)
 endif()
 if(FLEXLINK_BUILD_TOOLS)
   find_package(nlohmann_json 3.10 REQUIRED)
@@ -47,6 +49,8 @@ if(FLEXLINK_BUILD_TOOLS)
   target_compile_definitions(test_cli PRIVATE FLEXLINK_CLI="$<TARGET_FILE:flexlink_cli>"
                                               FLEXLINK_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
   add_dependencies(test_cli flexlink_cli)
+  flexlink_add_test(test_arm_file LIBS flexlink_arm_file)
+  target_compile_definitions(test_arm_file PRIVATE FLEXLINK_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
   flexlink_add_test(test_cli_safety LIBS flexlink_arm_file)
   target_compile_definitions(test_cli_safety PRIVATE FLEXLINK_CLI="$<TARGET_FILE:flexlink_cli>"
                                                      FLEXLINK_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")

@@ -1,21 +1,38 @@
-# Installs the built flexlink into a scratch prefix, then configures, builds and runs the
-# consumer project against it with find_package(flexlink).
+# Installs flexlink exactly as the README says (a fresh configure of the source tree with the
+# README's options, then cmake --install), then builds and runs against the installed package:
+# the CVODE consumer, a core-only consumer with SUNDIALS hidden, and a pkg-config build.
 file(REMOVE_RECURSE "${WORK}")
-execute_process(COMMAND "${CMAKE_COMMAND}" --install "${BUILD}" --prefix "${WORK}/prefix"
-                RESULT_VARIABLE rc)
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
+  if(rc)
+    string(REPLACE ";" " " shown "${ARGN}")
+    message(FATAL_ERROR "failed (${rc}): ${shown}")
+  endif()
+endfunction()
+# README: cmake -S . -B build-install -DFLEXLINK_BUILD_TESTS=OFF -DFLEXLINK_BUILD_TOOLS=OFF
+#         cmake --install build-install --prefix /your/prefix
+run("${CMAKE_COMMAND}" -S "${ROOT}" -B "${WORK}/build-install" -G "${GENERATOR}"
+    -DFLEXLINK_BUILD_TESTS=OFF -DFLEXLINK_BUILD_TOOLS=OFF)
+run("${CMAKE_COMMAND}" --install "${WORK}/build-install" --prefix "${WORK}/prefix")
+
+run("${CMAKE_COMMAND}" -S "${ROOT}/tests/consumer" -B "${WORK}/consumer" -G "${GENERATOR}"
+    "-DCMAKE_PREFIX_PATH=${WORK}/prefix" -DCMAKE_BUILD_TYPE=Release)
+run("${CMAKE_COMMAND}" --build "${WORK}/consumer")
+run("${WORK}/consumer/consumer")
+
+run("${CMAKE_COMMAND}" -S "${ROOT}/tests/consumer_core" -B "${WORK}/core" -G "${GENERATOR}"
+    "-DCMAKE_PREFIX_PATH=${WORK}/prefix" -DCMAKE_BUILD_TYPE=Release
+    -DCMAKE_DISABLE_FIND_PACKAGE_SUNDIALS=TRUE)
+run("${CMAKE_COMMAND}" --build "${WORK}/core")
+run("${WORK}/core/core_consumer")
+
+# pkg-config: the same program with the flags of the installed flexlink.pc.
+set(ENV{PKG_CONFIG_PATH} "${WORK}/prefix/share/pkgconfig")
+execute_process(COMMAND pkg-config --cflags flexlink RESULT_VARIABLE rc OUTPUT_VARIABLE cflags
+                OUTPUT_STRIP_TRAILING_WHITESPACE)
 if(rc)
-  message(FATAL_ERROR "install failed: ${rc}")
+  message(FATAL_ERROR "pkg-config --cflags flexlink failed")
 endif()
-execute_process(COMMAND "${CMAKE_COMMAND}" -S "${SOURCE}" -B "${WORK}/build" -G "${GENERATOR}"
-                "-DCMAKE_PREFIX_PATH=${WORK}/prefix" -DCMAKE_BUILD_TYPE=Release RESULT_VARIABLE rc)
-if(rc)
-  message(FATAL_ERROR "configure of the consumer failed: ${rc}")
-endif()
-execute_process(COMMAND "${CMAKE_COMMAND}" --build "${WORK}/build" RESULT_VARIABLE rc)
-if(rc)
-  message(FATAL_ERROR "build of the consumer failed: ${rc}")
-endif()
-execute_process(COMMAND "${WORK}/build/consumer" RESULT_VARIABLE rc)
-if(rc)
-  message(FATAL_ERROR "the consumer failed: ${rc}")
-endif()
+separate_arguments(cflags UNIX_COMMAND "${cflags}")
+run("${CXX}" ${cflags} -O1 "${ROOT}/tests/consumer_core/main.cpp" -o "${WORK}/pc_consumer")
+run("${WORK}/pc_consumer")

@@ -457,11 +457,21 @@ void checkLastLinkElimination(const ArmParameters& p, std::mt19937& rng) {
   }
   INFO("largest backward error of B qdd = rhs: " << worstBackward);
   CHECK(worstBackward < 3e-14);
-  // far outside the model's range B is indefinite: NaN, as with the plain factorisation
-  V q = V::Zero();
-  q.tail(N - n).setConstant(50.0);
-  const M B = inertia(arm, q);
-  if (Eigen::SelfAdjointEigenSolver<M>(B).eigenvalues().minCoeff() < 0.0) {
+  // far outside the model's range B is indefinite: NaN, as with the plain factorisation. B is
+  // affine in the deflections, B0 + s B1(d): for large s, one of +d and -d makes it indefinite.
+  if (N > n) {
+    V d = V::Zero();
+    d.tail(N - n).setRandom();
+    bool indefinite = false;
+    V q = V::Zero();
+    for (double s = 1.0; s < 1e8 && !indefinite; s *= 4.0) {
+      for (const double sign : {1.0, -1.0}) {
+        if (indefinite) break;
+        q = sign * s * d;
+        indefinite = Eigen::SelfAdjointEigenSolver<M>(inertia(arm, q)).eigenvalues().minCoeff() < 0;
+      }
+    }
+    REQUIRE(indefinite);
     CHECK(forwardDynamics(arm, q, V::Zero(), ArmT::JointVector::Zero().eval()).hasNaN());
   }
 }

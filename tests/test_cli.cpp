@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli_support.hpp"
 #include "support.hpp"
 
 namespace fs = std::filesystem;
@@ -18,21 +19,8 @@ struct Run {
   std::string out, err;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-const fs::path& scratch() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("flexlink_cli_test_" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
+using flexlink::test::slurp;
+const fs::path& scratch() { return flexlink::test::scratchDirectory("flexlink_cli_test_"); }
 
 Run run(const std::string& arguments) {
   const fs::path out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "arm_file.hpp"
+#include "cli_support.hpp"
 
 extern char** environ;
 
@@ -35,22 +36,8 @@ struct Run {
   long maxResidentKb;
 };
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-const fs::path& scratch() {
-  static const fs::path dir = [] {
-    fs::path d = fs::temp_directory_path() / ("flexlink_safety_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
-}
+using flexlink::test::slurp;
+const fs::path& scratch() { return flexlink::test::scratchDirectory("flexlink_safety_"); }
 
 /// Runs the CLI with `arguments` (no shell); optionally sends `signal` once `ready()` holds
 /// (polled every 10 ms, at most 120 s). `environment` entries (NAME=value) are added.
@@ -62,11 +49,12 @@ Run run(const std::vector<std::string>& arguments, int signal = 0,
   std::vector<char*> argv;
   for (auto& w : words) argv.push_back(w.data());
   argv.push_back(nullptr);
-  std::vector<std::string> env(environ, environ + [] {
-    int k = 0;
-    while (environ[k]) ++k;
-    return k;
-  }());
+  std::vector<std::string> env(
+      environ, environ + [] {
+        int k = 0;
+        while (environ[k]) ++k;
+        return k;
+      }());
   env.insert(env.end(), environment.begin(), environment.end());
   std::vector<char*> envp;
   for (auto& e : env) envp.push_back(e.data());
@@ -126,14 +114,25 @@ bool noTemporaries(const fs::path& dir) {
   return true;
 }
 
-/// Exit 2, one message that starts with FILE:LINE:COL and names `parts`, within `seconds`.
+/// Exit 2, one message that starts with FILE:LINE:COL and names `parts`, within `seconds`;
+/// for `simulate`, an existing -o file and a new --plot file are left as they were.
 void expectLocatedError(const std::string& name, const std::string& yaml,
                         const std::vector<std::string>& parts,
                         const std::vector<std::string>& extra = {"modes"}, double seconds = 10) {
   const fs::path file = write(name + ".yaml", yaml);
   std::vector<std::string> args = {extra.front(), file.string()};
   args.insert(args.end(), extra.begin() + 1, extra.end());
+  const fs::path output = write(name + ".csv", "previous contents\n");
+  const fs::path plot = scratch() / (name + ".png");
+  if (extra.front() == "simulate") {
+    for (const std::string& a :
+         {std::string("-o"), output.string(), std::string("--plot"), plot.string()})
+      args.push_back(a);
+  }
   const Run r = run(args);
+  CHECK(slurp(output) == "previous contents\n");
+  CHECK_FALSE(fs::exists(plot));
+  CHECK(noTemporaries(scratch()));
   INFO(name << ": " << r.err);
   CHECK(r.status == 2);
   CHECK(r.err.rfind("flexlink: error: " + file.string() + ":", 0) == 0);
@@ -148,14 +147,15 @@ void expectLocatedError(const std::string& name, const std::string& yaml,
 
 TEST_CASE("no command runs through names, scenario names or plot paths", "[cli][safety]") {
   const fs::path marker = scratch() / "pwned";
-  const std::string payload = "x'\nsystem('touch " + marker.string() + "')\n#`touch " +
-                              marker.string() + "`";
+  const std::string payload =
+      "x'\nsystem('touch " + marker.string() + "')\n#`touch " + marker.string() + "`";
   std::string yaml = kOneLink;
-  yaml.replace(yaml.find("name: one link"), 14, "name: \"" + [&] {
-    std::string escaped;
-    for (char c : payload) escaped += c == '\n' ? std::string("\\n") : std::string(1, c);
-    return escaped;
-  }() + "\"");
+  yaml.replace(
+      yaml.find("name: one link"), 14, "name: \"" + [&] {
+        std::string escaped;
+        for (char c : payload) escaped += c == '\n' ? std::string("\\n") : std::string(1, c);
+        return escaped;
+      }() + "\"");
   yaml.replace(yaml.find("short:"), 6, "\"s'\\nsystem('touch " + marker.string() + "')\":");
   const fs::path arm = write("hostile.yaml", yaml);
   const Run modes = run({"modes", arm.string(), "--plot", (scratch() / "modes.png").string()});
@@ -188,8 +188,8 @@ TEST_CASE("outputs (-o) never destroy what they should not", "[cli][safety]") {
     const Run l = run({"simulate", arm.string(), "-o", (scratch() / "link-to-input.csv").string()});
     CHECK(l.status == 2);
     CHECK(slurp(arm) == kOneLink);
-    const Run p = run({"simulate", arm.string(), "--plot", arm.string() + ".png", "-o",
-                       arm.string() + ".png"});
+    const Run p = run(
+        {"simulate", arm.string(), "--plot", arm.string() + ".png", "-o", arm.string() + ".png"});
     CHECK(p.status == 2);
   }
   SECTION("a symlink stays a symlink; the file it points to is replaced") {
@@ -255,6 +255,8 @@ TEST_CASE("bad input is exit 2 with FILE:LINE:COL", "[cli][safety]") {
   expectLocatedError("not_utf8", "name: caf\xe9\nlinks: []\n", {":1:10:", "UTF-8"},
                      {"modes", "--format", "json"});
   expectLocatedError("empty", "", {":1:1:", "empty"});
+  // yaml-cpp's LoadAll never returns on a lone ',' (found by the fuzzer): bounded here.
+  expectLocatedError("lone_comma", ",", {":1:1:", "malformed YAML"}, {"modes"}, 5);
   expectLocatedError("comments_only", "# nothing\n", {":1:1:", "empty"});
   const Run dir = run({"modes", scratch().string()});
   CHECK(dir.status == 2);
@@ -265,20 +267,23 @@ TEST_CASE("bad input is exit 2 with FILE:LINE:COL", "[cli][safety]") {
 
 TEST_CASE("nonsense that used to pass silently is refused", "[cli][safety]") {
   const std::string link = "links:\n  - {length: 0.5, density: 0.2, rigidity: 1, modes: 1}\n";
-  expectLocatedError("duplicate_key",
-                     "links:\n  - {length: 0.5, length: 0.7, density: 0.2, rigidity: 1, modes: 1}\n",
-                     {":2:", "links[0].length", "duplicate key"});
+  expectLocatedError(
+      "duplicate_key",
+      "links:\n  - {length: 0.5, length: 0.7, density: 0.2, rigidity: 1, modes: 1}\n",
+      {":2:", "links[0].length", "duplicate key"});
   expectLocatedError("duplicate_scenario",
                      link + "scenarios:\n  a: {duration: 1}\n  a: {duration: 2}\n",
                      {":5:", "scenarios.a", "duplicate key"});
-  expectLocatedError("two_documents", link + "---\n" + link, {":4:", "second YAML document"});
+  expectLocatedError("two_documents", link + "---\n" + link, {":3:", "second YAML document"});
   expectLocatedError("cvode_output_step_above_duration",
-                     link + "scenarios:\n  a: {integrator: {type: cvode}, duration: 0.5, "
-                            "output_step: 1.0}\n",
+                     link +
+                         "scenarios:\n  a: {integrator: {type: cvode}, duration: 0.5, "
+                         "output_step: 1.0}\n",
                      {"scenarios.a", "longer than the duration"}, {"simulate"});
   expectLocatedError("cvode_uneven_output_step",
-                     link + "scenarios:\n  a: {integrator: {type: cvode}, duration: 1.0, "
-                            "output_step: 0.3}\n",
+                     link +
+                         "scenarios:\n  a: {integrator: {type: cvode}, duration: 1.0, "
+                         "output_step: 0.3}\n",
                      {"scenarios.a", "does not divide"}, {"simulate"});
   // A top-level description is documented free text, shown by `modes`.
   const fs::path described = write("described.yaml", "description: a test arm\n" + link);
@@ -303,8 +308,8 @@ TEST_CASE("resources are bounded and checked before any work", "[cli][safety]") 
   CHECK(longRun.status == 2);
   CHECK(contains(longRun.err, "limit"));
   CHECK(longRun.seconds < 5);
-  const Run samples = run({"modes", arm.string(), "--plot", (scratch() / "s.png").string(),
-                           "--samples", "1e8"});
+  const Run samples =
+      run({"modes", arm.string(), "--plot", (scratch() / "s.png").string(), "--samples", "1e8"});
   CHECK(samples.status == 2);
   CHECK_FALSE(fs::exists(scratch() / "s.png"));
   const Run steps = run({"simulate", arm.string(), "--dt", "0.05"});  // > output_step 0.01
@@ -315,20 +320,21 @@ TEST_CASE("resources are bounded and checked before any work", "[cli][safety]") 
   CHECK(std::count(fixed.out.begin(), fixed.out.end(), '\n') == 12);  // header + 11 samples
   const Run twice = run({"simulate", arm.string(), "--dt", "0.01", "--dt", "0.02"});
   CHECK(twice.status == 2);
-  const Run cvodeSteps = run({"simulate", write("steps.yaml", std::string(kOneLink) +
-                                                                  "    integrator: {type: cvode, "
-                                                                  "max_steps: 5000}\n")
-                                               .string()});
+  const Run cvodeSteps =
+      run({"simulate", write("steps.yaml", std::string(kOneLink) + "    integrator: {type: cvode, "
+                                                                   "max_steps: 5000}\n")
+                           .string()});
   CHECK(cvodeSteps.status == 0);
   const Run atol = run({"simulate", arm.string(), "--integrator", "cvode", "--atol", "1e-308"});
   CHECK(atol.status == 2);
   CHECK(contains(atol.err, "--atol"));
   // A CVODE failure is exit 1 with CVODE's flag name (freed: the sanitizer run checks leaks).
-  const Run tooMuch = run({"simulate", write("too_much.yaml", std::string(kOneLink) +
-                                                                  "    integrator: {type: cvode, "
-                                                                  "max_steps: 1}\n")
-                                               .string(),
-                           "-o", (scratch() / "too_much.csv").string()});
+  const Run tooMuch =
+      run({"simulate",
+           write("too_much.yaml", std::string(kOneLink) + "    integrator: {type: cvode, "
+                                                          "max_steps: 1}\n")
+               .string(),
+           "-o", (scratch() / "too_much.csv").string()});
   CHECK(tooMuch.status == 1);
   CHECK(contains(tooMuch.err, "CV_TOO_MUCH_WORK"));
   CHECK(slurp(scratch() / "too_much.csv").rfind("t,theta1", 0) == 0);  // samples up to then
@@ -344,7 +350,12 @@ TEST_CASE("a long run streams its samples: memory does not grow with the duratio
   };
   const long brief = resident("2"), longer = resident("400");  // 1001 vs 200001 samples
   INFO("max resident: " << brief << " kB for 2 s, " << longer << " kB for 400 s");
+#ifdef __SANITIZE_ADDRESS__
+  // AddressSanitizer's quarantine keeps freed blocks (256 MB by default): no bound to check.
+  WARN("AddressSanitizer build: resident size not compared");
+#else
   CHECK(longer - brief < 20000);  // held in memory, 200000 samples would take > 60 MB
+#endif
 }
 
 TEST_CASE("an arm that validates but is numerically singular is refused with the reason",
@@ -358,6 +369,13 @@ TEST_CASE("an arm that validates but is numerically singular is refused with the
   expectLocatedError("singular", singular, {"numerically"});
   expectLocatedError("singular_eval", singular, {"numerically"},
                      {"eval", "--q", "0,0,0,0", "--qd", "0,0,0,0"});
+  expectLocatedError("singular_simulate", singular + "scenarios:\n  a: {duration: 0.1}\n",
+                     {"numerically"}, {"simulate"});
+  // Shapes of a tiny light link bounded by a huge tip inertia: 20 modes no longer orthogonal.
+  expectLocatedError("not_orthogonal",
+                     "links:\n  - {length: 0.001, density: 0.001, rigidity: 1, modes: 20}\n"
+                     "payload: {inertia: 1000}\n",
+                     {"numerically"});
 }
 
 TEST_CASE("every scenario of every shipped example runs", "[cli][examples]") {
@@ -365,8 +383,8 @@ TEST_CASE("every scenario of every shipped example runs", "[cli][examples]") {
     if (entry.path().extension() != ".yaml") continue;
     const flexlink::tools::ArmFile file = flexlink::tools::readArmFile(entry.path().string());
     for (const auto& scenario : file.scenarios) {
-      const Run r = run({"simulate", entry.path().string(), "--scenario", scenario.name, "-o",
-                         "/dev/null"});
+      const Run r =
+          run({"simulate", entry.path().string(), "--scenario", scenario.name, "-o", "/dev/null"});
       INFO(entry.path().filename().string() << " " << scenario.name << ": " << r.err);
       CHECK(r.status == 0);
     }
@@ -380,10 +398,10 @@ TEST_CASE("SIGINT and SIGTERM keep the samples so far and leave no temporaries",
   const std::vector<std::string> env = {"TMPDIR=" + tmp.string()};
   const fs::path out = scratch() / "interrupted.csv";
   // 1000 s of the paper's arm: tens of seconds of work, stopped after about one.
-  const std::vector<std::string> longRun = {"simulate", kPaper, "--scenario", "fig9",
-                                            "--duration", "1000", "--output-step", "0.01",
-                                            "-o", out.string(), "--plot",
-                                            (scratch() / "interrupted.png").string()};
+  const std::vector<std::string> longRun = {
+      "simulate",   kPaper,       "--scenario",    "fig9",
+      "--duration", "1000",       "--output-step", "0.01",
+      "-o",         out.string(), "--plot",        (scratch() / "interrupted.png").string()};
   // Signalled once the run has written 100 kB into the temporary beside the output.
   const auto started = [&] {
     for (const auto& entry : fs::directory_iterator(scratch())) {
@@ -409,14 +427,15 @@ TEST_CASE("SIGINT and SIGTERM keep the samples so far and leave no temporaries",
     CHECK(noTemporaries(scratch()));
   }
   // Interrupted while writing to standard output with a plot: nothing left in TMPDIR.
-  const Run toStdout = run({"simulate", kPaper, "--duration", "1000", "--output-step", "0.01",
-                            "--plot", (scratch() / "p.png").string()},
-                           SIGINT,
-                           [&] {
-                             return fs::exists(scratch() / "stdout.txt") &&
-                                    fs::file_size(scratch() / "stdout.txt") > 100000;
-                           },
-                           env);
+  const Run toStdout = run(
+      {"simulate", kPaper, "--duration", "1000", "--output-step", "0.01", "--plot",
+       (scratch() / "p.png").string()},
+      SIGINT,
+      [&] {
+        return fs::exists(scratch() / "stdout.txt") &&
+               fs::file_size(scratch() / "stdout.txt") > 100000;
+      },
+      env);
   CHECK(toStdout.status == 130);
   CHECK(fs::is_empty(tmp));
   CHECK(noTemporaries(scratch()));

@@ -54,5 +54,5 @@ template DynamicArm::Vector bias(const DynamicArm&, const Eigen::MatrixBase<Eige
 TEST_CASE("templates instantiate under this language standard", "[build]") {
   CHECK(flexlink::Arm<3, 1, 2, 3>::Traits::coordinates == 9);
   CHECK(flexlink::ArmTraits<Eigen::Dynamic, Eigen::Dynamic>::coordinates == Eigen::Dynamic);
-  CHECK(std::string(flexlink::kVersion) == "0.1.0");
+  CHECK(std::string(flexlink::kVersion) == FLEXLINK_PROJECT_VERSION);  // CMake's project()
 }

@@ -1,8 +1,8 @@
 #include "arm_file.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <sys/stat.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <fstream>
@@ -255,15 +255,35 @@ void readIntegrator(const Reader& r, const YAML::Node& node, const std::string& 
                            : CvodeOptions::Jacobian::DifferenceQuotient;
   }
   using L = FileLimits;
-  s.cvode.relativeTolerance = r.optionalRanged(node, path, "rtol", s.cvode.relativeTolerance,
-                                               L::minRelativeTolerance, 1.0);
-  s.cvode.absoluteTolerance = r.optionalRanged(node, path, "atol", s.cvode.absoluteTolerance,
-                                               L::minAbsoluteTolerance, 1e6);
+  s.cvode.relativeTolerance =
+      r.optionalRanged(node, path, "rtol", s.cvode.relativeTolerance, L::minRelativeTolerance, 1.0);
+  s.cvode.absoluteTolerance =
+      r.optionalRanged(node, path, "atol", s.cvode.absoluteTolerance, L::minAbsoluteTolerance, 1e6);
   s.cvode.maxStep = r.optionalNumber(node, path, "max_step", 0.0);
   if (node["max_steps"])
     s.cvode.maxSteps = r.whole(node["max_steps"], path + ".max_steps", 1, L::maxCvodeSteps,
                                "CVODE steps per output interval");
 }
+
+/// Counts the events of one YAML document and records where it starts (a first pass that finds
+/// a second document without building it: YAML::LoadAll never returns on some inputs, e.g.
+/// a lone ',', which yaml-cpp 0.7 reads as endless empty documents).
+class DocumentProbe : public YAML::EventHandler {
+ public:
+  YAML::Mark start;
+  void OnDocumentStart(const YAML::Mark& mark) override { start = mark; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
 
 /// The first byte of `text` that is not valid UTF-8, as a location; line 0 if all valid.
 Location firstInvalidUtf8(const std::string& text) {
@@ -272,8 +292,11 @@ Location firstInvalidUtf8(const std::string& text) {
   const std::size_t size = text.size();
   for (std::size_t i = 0; i < size;) {
     const unsigned char c = bytes[i];
-    const int extra =
-        c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xe ? 2 : (c >> 3) == 0x1e ? 3 : -1;
+    const int extra = c < 0x80           ? 0
+                      : (c >> 5) == 0x6  ? 1
+                      : (c >> 4) == 0xe  ? 2
+                      : (c >> 3) == 0x1e ? 3
+                                         : -1;
     bool valid = extra >= 0 && i + static_cast<std::size_t>(extra) < size;
     for (int k = 1; valid && k <= extra; ++k) valid = (bytes[i + k] >> 6) == 0x2;
     if (valid && extra > 0) {
@@ -391,23 +414,30 @@ ArmFile readArmText(const std::string& text, const std::string& path) {
     throw InputError(path + ":" + std::to_string(bad.line) + ":" + std::to_string(bad.column) +
                      ": the file is not UTF-8 text (YAML requires it)");
   }
-  std::vector<YAML::Node> documents;
+  YAML::Node root;
   try {
-    documents = YAML::LoadAll(text);
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    DocumentProbe probe;
+    if (parser.HandleNextDocument(probe)) {
+      const YAML::Mark first = probe.start;
+      if (parser.HandleNextDocument(probe)) {
+        const bool stuck = probe.start.pos == first.pos;
+        throw InputError(path + ":" + std::to_string(probe.start.line + 1) + ":" +
+                         std::to_string(probe.start.column + 1) +
+                         (stuck ? ": malformed YAML: unexpected text where a document should start"
+                                : ": a second YAML document; an arm file holds exactly one"));
+      }
+    }
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
                      std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
   } catch (const YAML::Exception& e) {
     throw InputError(path + ": malformed YAML: " + e.what());
   }
-  if (documents.size() > 1) {
-    r.fail(documents[1], "", "a second YAML document; an arm file holds exactly one");
-  }
-  if (documents.empty() || documents[0].IsNull()) {
-    throw InputError(path +
-                     ":1:1: the file is empty (expected a mapping with at least 'links:')");
-  }
-  const YAML::Node root = documents[0];
+  if (root.IsNull())
+    throw InputError(path + ":1:1: the file is empty (expected a mapping with at least 'links:')");
   ArmFile file;
   file.path = path;
   file.rootLocation = {root.Mark().line + 1, root.Mark().column + 1};
@@ -421,8 +451,9 @@ ArmFile readArmText(const std::string& text, const std::string& path) {
     r.fail(links, "links", "expected a non-empty list of links");
   if (links.size() > static_cast<std::size_t>(L::maxLinks)) {
     r.fail(links, "links",
-           "at most " + std::to_string(L::maxLinks) + " links (the closed form's table grows "
-           "combinatorially with the links; README: limits of arm files), got " +
+           "at most " + std::to_string(L::maxLinks) +
+               " links (the closed form's table grows "
+               "combinatorially with the links; README: limits of arm files), got " +
                std::to_string(links.size()));
   }
   int coordinates = 0;
@@ -437,8 +468,8 @@ ArmFile readArmText(const std::string& text, const std::string& path) {
         r.ranged(r.require(l, p, "density"), p + ".density", L::minDensity, L::maxDensity);
     link.rigidity =
         r.ranged(r.require(l, p, "rigidity"), p + ".rigidity", L::minRigidity, L::maxRigidity);
-    link.modes = static_cast<int>(r.whole(r.require(l, p, "modes"), p + ".modes", 0,
-                                          L::maxModesPerLink, "modes per link"));
+    link.modes = static_cast<int>(
+        r.whole(r.require(l, p, "modes"), p + ".modes", 0, L::maxModesPerLink, "modes per link"));
     link.hubMass = r.optionalRanged(l, p, "hub_mass", 0.0, 0.0, L::maxMass);
     link.hubInertia = r.optionalRanged(l, p, "hub_inertia", 0.0, 0.0, L::maxInertia);
     coordinates += 1 + link.modes;

@@ -25,11 +25,11 @@ class InputError : public Error {
 struct FileLimits {
   static constexpr std::size_t maxFileBytes = 1 << 20;  ///< 1 MiB of YAML
   static constexpr int maxLinks = 6;                    ///< table of 6x5: 73378 terms
-  static constexpr int maxModesPerLink = 20;   ///< orthogonality verified to 20 modes
-  static constexpr int maxCoordinates = 36;    ///< N = n + sum m_i
-  static constexpr double maxSamples = 1e7;    ///< rows of one run's output
-  static constexpr double maxSteps = 1e8;      ///< RK4 steps of one run
-  static constexpr long maxCvodeSteps = 10000000;  ///< CVODE steps per output interval
+  static constexpr int maxModesPerLink = 20;            ///< orthogonality verified to 20 modes
+  static constexpr int maxCoordinates = 36;             ///< N = n + sum m_i
+  static constexpr double maxSamples = 1e7;             ///< rows of one run's output
+  static constexpr double maxSteps = 1e8;               ///< RK4 steps of one run
+  static constexpr long maxCvodeSteps = 10000000;       ///< CVODE steps per output interval
   static constexpr double minLength = 1e-4, maxLength = 1e3;       ///< [m]
   static constexpr double minDensity = 1e-6, maxDensity = 1e6;     ///< [kg/m]
   static constexpr double minRigidity = 1e-6, maxRigidity = 1e12;  ///< [N m^2]

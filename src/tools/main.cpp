@@ -578,7 +578,8 @@ int simulate(const Arguments& a) {
   } catch (const InvalidParameter& e) {
     throw InputError(std::string("scenario ") + s.name + ": " + e.what());
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   recorder.finish();
   csv.commit();  // also after a failure or an interrupt: the samples so far
   const bool conservative =

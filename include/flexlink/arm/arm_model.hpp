@@ -288,13 +288,13 @@ class Arm {
       }
       const TipBody& tip = boundary_[static_cast<std::size_t>(i)];
       try {
-        modeSets_.emplace_back(DynamicModeSet(BeamProperties{L.length, L.density, L.rigidity},
-                                              tip, modes_[static_cast<std::size_t>(i)]));
+        modeSets_.emplace_back(DynamicModeSet(BeamProperties{L.length, L.density, L.rigidity}, tip,
+                                              modes_[static_cast<std::size_t>(i)]));
       } catch (const Error& e) {  // name the link and the tip body it was bounded by
-        throw InvalidParameter("links[" + std::to_string(i) + "]: the modes of the link (tip body " +
-                               "M_L = " + detail::formatValue(tip.mass) + " kg, J_L = " +
-                               detail::formatValue(tip.inertia) + " kg m^2 from the distal " +
-                               "chain) cannot be computed: " + e.what());
+        throw InvalidParameter(
+            "links[" + std::to_string(i) + "]: the modes of the link (tip body " + "M_L = " +
+            detail::formatValue(tip.mass) + " kg, J_L = " + detail::formatValue(tip.inertia) +
+            " kg m^2 from the distal " + "chain) cannot be computed: " + e.what());
       }
     }
   }

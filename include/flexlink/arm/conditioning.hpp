@@ -6,6 +6,7 @@
 #pragma once
 
 #include <Eigen/Eigenvalues>
+#include <sstream>
 #include <string>
 
 #include "flexlink/arm/dynamics.hpp"
@@ -29,21 +30,26 @@ struct ConditioningReport {
     return maxEigenvalue > 0.0 ? minEigenvalue / maxEigenvalue : 0.0;
   }
   bool wellConditioned() const noexcept {
-    return orthogonalityError <= maxOrthogonalityError &&
-           eigenvalueRatio() >= minEigenvalueRatio;
+    return orthogonalityError <= maxOrthogonalityError && eigenvalueRatio() >= minEigenvalueRatio;
   }
   /// Why the arm is not well conditioned (empty if it is).
   std::string reason() const {
+    const auto brief = [](double value) {
+      std::ostringstream out;
+      out.precision(3);
+      out << value;
+      return out.str();
+    };
     if (!(orthogonalityError <= maxOrthogonalityError)) {
       return "links[" + std::to_string(worstLink) + "]: the mode shapes are numerically not " +
-             "orthogonal (error " + detail::formatValue(orthogonalityError) + " > " +
-             detail::formatValue(maxOrthogonalityError) +
+             "orthogonal (error " + brief(orthogonalityError) + " > " +
+             brief(maxOrthogonalityError) +
              "): fewer modes, or a tip body closer in size to the link";
     }
     if (!(eigenvalueRatio() >= minEigenvalueRatio)) {
       return "B at the reference pose is numerically singular (eigenvalues " +
-             detail::formatValue(minEigenvalue) + " to " + detail::formatValue(maxEigenvalue) +
-             ", ratio below " + detail::formatValue(minEigenvalueRatio) +
+             brief(minEigenvalue) + " to " + brief(maxEigenvalue) + ", ratio below " +
+             brief(minEigenvalueRatio) +
              "): masses and inertias differ by too many orders of magnitude";
     }
     return {};
@@ -59,8 +65,7 @@ ConditioningReport conditioning(const ArmT& arm) {
     const auto& set = arm.modeSet(i);
     if (!set) continue;
     const Eigen::MatrixXd g = set->orthogonality() / set->linkMass();
-    const double error =
-        (g - Eigen::MatrixXd::Identity(g.rows(), g.cols())).cwiseAbs().maxCoeff();
+    const double error = (g - Eigen::MatrixXd::Identity(g.rows(), g.cols())).cwiseAbs().maxCoeff();
     if (!(error <= report.orthogonalityError)) {
       report.orthogonalityError = error;
       report.worstLink = i;

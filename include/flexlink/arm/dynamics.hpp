@@ -225,7 +225,7 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
   Vector bdotQd = Vector::Zero(N);
   bool weighted = false;  // bdotQd and weight done by the dense product
   if constexpr (Traits::denseTable) {
-    if (!weighted && !inertiaRate && !momentumJacobian) {
+    if (!inertiaRate && !momentumJacobian) {
       weighted = true;
       // Bdot (upper triangle) = C betaRate; weights of qd^T B qd; gradient weights C^T w
       const typename Traits::PaddedUpperVector bdot = combineColumns(

@@ -24,12 +24,13 @@ struct NoArmSizes {};
 
 /// The generated kernel of an arm size; this primary template says there is none.
 /// A specialisation provides:
-///   terms                 number of structurally nonzero coefficients of B's upper triangle;
+///   trigSize, terms       sizes of the angle buffer and number of structurally nonzero
+///                         coefficients of B's upper triangle;
 ///   upper[t], basis[t]    the row-major upper-triangle entry and basis index of coefficient t;
-///   inertia(k, beta, B)   B(q) from coefficients k and the basis beta(q) of inertia_table.hpp;
-///   velocity(k, rate, qd, bdotQd, weight)
-///                         Bdot qd and the basis weights of qd^T B qd (w_i = d(qd^T B qd)/d
-///                         beta_i).
+///   angles(q, t)          the trigonometric part of the basis (1, cos, sin of the relative
+///                         angle sums) into t[0..trigSize);
+///   inertia(k, t, q, B)   B(q) from the coefficients k (Arm::kernelCoefficients()) and t;
+///   bias(k, t, q, qd, h)  h(q, qd) = Bdot qd - 1/2 d(qd^T B qd)/dq (eq. 26) from k and t.
 template <class Sizes>
 struct GeneratedKernel {
   static constexpr bool available = false;

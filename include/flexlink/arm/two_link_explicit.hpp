@@ -1,8 +1,8 @@
 /// \file
 /// The paper's explicit model of a two-link arm with two modes per link (Sec. VI, eqs.
 /// 32-35 and the Appendix), written coefficient by coefficient so it can be read next to the
-/// paper. Transcription garbles and printing errors are corrected as listed in the shared
-/// ERRATA (b_111, b_221, b_342, h_107, h_117, h_118, h_412, h_413). It is an independent
+/// paper. Misreadings and printing errors are corrected as listed in docs/errata.md
+/// (b_111, b_221, b_342, h_107, h_117, h_118, h_412, h_413). It is an independent
 /// check of the general template and a baseline for the benchmarks.
 #pragma once
 

@@ -44,7 +44,8 @@ struct LinkQuadrature {
 
 /// The first `count()` modes of a uniform clamped link with tip body `tip` (Sec. IV).
 ///
-/// Conventions (see shared ERRATA): phi''(0) > 0, and the boundary-weighted normalisation
+/// Conventions (docs/errata.md, "Mode shapes"): phi''(0) > 0, and the boundary-weighted
+/// normalisation
 ///   integral(rho phi_j phi_k) + [phi_j, phi_j'](l) [[M_L, MD], [MD, J_L]] [phi_k, phi_k'](l)^T
 ///   = m delta_jk   (eq. 30 with the tip terms),
 /// so that k_jk = integral(EI phi_j'' phi_k'') = omega_j^2 m delta_jk (eq. 35).

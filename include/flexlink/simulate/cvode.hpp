@@ -151,15 +151,14 @@ inline void checkSundials(int flag, const char* call) {
 
 /// Integrates from (q0, qd0) with CVODE and appends samples on the uniform output grid to
 /// `out` (a Trajectory, or any recorder with its clear / reserve / record / stats / wallSeconds,
-/// e.g. one that streams the samples to a file; an exception from record() ends the run). Input discontinuities reported by `breaks` (e.g. TorqueProfile::discontinuities())
-/// end an integration piece, so the solver never steps across a jump in u. Throws
-/// IntegrationError (naming the CVODE flag and the time reached) on failure; samples before
-/// that time are kept in `out`.
+/// e.g. one that streams the samples to a file; an exception from record() ends the run). Input
+/// discontinuities reported by `breaks` (e.g. TorqueProfile::discontinuities()) end an integration
+/// piece, so the solver never steps across a jump in u. Throws IntegrationError (naming the CVODE
+/// flag and the time reached) on failure; samples before that time are kept in `out`.
 template <class ArmT, class Input, class DerivedQ, class DerivedV, class Recorder>
 void simulateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
                    const Eigen::MatrixBase<DerivedV>& qd0, Input&& input,
-                   const CvodeOptions& options, Recorder& out,
-                   std::vector<double> breaks = {}) {
+                   const CvodeOptions& options, Recorder& out, std::vector<double> breaks = {}) {
   using detail::checkSundials;
   arm.checkCoordinates(q0, "q0");
   arm.checkCoordinates(qd0, "qd0");

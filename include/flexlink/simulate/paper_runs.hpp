@@ -17,7 +17,7 @@ struct PaperRun {
   Eigen::Matrix<double, 6, 1> q0;  ///< initial coordinates
   bool damped = false;             ///< D_i = 0.1 sqrt(K_i), i = 3..6
   bool bangBang = false;           ///< +-0.2 N m at both joints
-  double switchTime = 0.5;         ///< not given in the paper (ERRATA): a parameter
+  double switchTime = 0.5;         ///< not given in the paper (docs/errata.md): a parameter
   double stopTime = 1.0;
 
   Damping damping() const {

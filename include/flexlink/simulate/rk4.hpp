@@ -47,8 +47,8 @@ void rk4Step(const ArmT& arm, double t, double dt, typename ArmT::Vector& q,
 
 /// Integrates from (q0, qd0) over [t0, t0 + duration] with RK4 and appends samples to `out`
 /// (t, q, qd, u, tip, tip deflections, energy): a Trajectory, or any recorder with its clear /
-/// reserve / record / stats / wallSeconds (an exception from record() ends the run). Throws IntegrationError, keeping the samples
-/// so far, if the state becomes non-finite.
+/// reserve / record / stats / wallSeconds (an exception from record() ends the run). Throws
+/// IntegrationError, keeping the samples so far, if the state becomes non-finite.
 template <class ArmT, class Input, class DerivedQ, class DerivedV, class Recorder>
 void simulateRk4(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
                  const Eigen::MatrixBase<DerivedV>& qd0, Input&& input, const Rk4Options& options,
