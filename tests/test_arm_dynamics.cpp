@@ -458,16 +458,19 @@ void checkLastLinkElimination(const ArmParameters& p, std::mt19937& rng) {
   INFO("largest backward error of B qdd = rhs: " << worstBackward);
   CHECK(worstBackward < 3e-14);
   // far outside the model's range B is indefinite: NaN, as with the plain factorisation. B is
-  // affine in the deflections, B0 + s B1(d): for large s, one of +d and -d makes it indefinite.
+  // affine in the deflections, B0 + s B1(d): for large s, one of +d and -d makes it indefinite
+  // (at bent joints: with all joint angles 0 the deflection terms of the paper's arm vanish).
   if (N > n) {
     V d = V::Zero();
     d.tail(N - n).setRandom();
+    d.head(n).setConstant(1.0);
     bool indefinite = false;
     V q = V::Zero();
     for (double s = 1.0; s < 1e8 && !indefinite; s *= 4.0) {
       for (const double sign : {1.0, -1.0}) {
         if (indefinite) break;
         q = sign * s * d;
+        q.head(n) = d.head(n);
         indefinite = Eigen::SelfAdjointEigenSolver<M>(inertia(arm, q)).eigenvalues().minCoeff() < 0;
       }
     }
