@@ -1,6 +1,7 @@
 # Installs flexlink exactly as the README says (a fresh configure of the source tree with the
 # README's options, then cmake --install), then builds and runs against the installed package:
-# the CVODE consumer, a core-only consumer with SUNDIALS hidden, and a pkg-config build.
+# the CVODE consumer, a core-only consumer with SUNDIALS hidden, the arm-file reader component
+# and a pkg-config build.
 file(REMOVE_RECURSE "${WORK}")
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc)
@@ -25,6 +26,18 @@ run("${CMAKE_COMMAND}" -S "${ROOT}/tests/consumer_core" -B "${WORK}/core" -G "${
     -DCMAKE_DISABLE_FIND_PACKAGE_SUNDIALS=TRUE)
 run("${CMAKE_COMMAND}" --build "${WORK}/core")
 run("${WORK}/core/core_consumer")
+
+# README: cmake -S . -B build-install -DCMAKE_BUILD_TYPE=Release -DFLEXLINK_BUILD_TESTS=OFF
+#         cmake --build build-install --target flexlink_arm_file   (the reader without the CLI)
+#         cmake --install build-install --prefix /your/prefix
+run("${CMAKE_COMMAND}" -S "${ROOT}" -B "${WORK}/build-reader" -G "${GENERATOR}"
+    -DCMAKE_BUILD_TYPE=Release -DFLEXLINK_BUILD_TESTS=OFF)
+run("${CMAKE_COMMAND}" --build "${WORK}/build-reader" --target flexlink_arm_file)
+run("${CMAKE_COMMAND}" --install "${WORK}/build-reader" --prefix "${WORK}/prefix-reader")
+run("${CMAKE_COMMAND}" -S "${ROOT}/tests/consumer_arm_file" -B "${WORK}/reader" -G "${GENERATOR}"
+    "-DCMAKE_PREFIX_PATH=${WORK}/prefix-reader" -DCMAKE_BUILD_TYPE=Release)
+run("${CMAKE_COMMAND}" --build "${WORK}/reader")
+run("${WORK}/reader/arm_file_consumer" "${ROOT}/examples/de_luca_siciliano_1991.yaml")
 
 # pkg-config: the same program with the flags of the installed flexlink.pc.
 set(ENV{PKG_CONFIG_PATH} "${WORK}/prefix/share/pkgconfig")

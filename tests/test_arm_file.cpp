@@ -4,8 +4,8 @@
 #include <catch2/catch.hpp>
 #include <string>
 
-#include "arm_file.hpp"
 #include "flexlink/flexlink.hpp"
+#include "flexlink/io/arm_file.hpp"
 #include "flexlink/simulate/paper_runs.hpp"
 
 using namespace flexlink;

@@ -20,8 +20,8 @@
 #include <thread>
 #include <vector>
 
-#include "arm_file.hpp"
 #include "cli_support.hpp"
+#include "flexlink/io/arm_file.hpp"
 
 extern char** environ;
 

@@ -1,18 +1,27 @@
 find_package(yaml-cpp 0.7 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 
-# The YAML arm-file reader (schema in README.md), shared by the CLI, its tests and the fuzzer.
+# The YAML arm-file reader (flexlink/io/arm_file.hpp), shared by the CLI, its tests and the
+# fuzzer, and installed as the component flexlink::arm_file.
 add_library(flexlink_arm_file STATIC arm_file.cpp)
-target_include_directories(flexlink_arm_file PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_library(flexlink::arm_file ALIAS flexlink_arm_file)
+set_target_properties(flexlink_arm_file PROPERTIES EXPORT_NAME arm_file)
 target_link_libraries(flexlink_arm_file PUBLIC flexlink::flexlink flexlink::cvode yaml-cpp)
 target_compile_options(flexlink_arm_file PRIVATE ${FLEXLINK_WARNING_FLAGS})
+if(FLEXLINK_INSTALL)
+  install(TARGETS flexlink_arm_file EXPORT flexlinkArmFileTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} OPTIONAL)
+  install(EXPORT flexlinkArmFileTargets NAMESPACE flexlink::
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/flexlink)
+endif()
 
 add_executable(flexlink_cli main.cpp output.cpp)
 set_target_properties(flexlink_cli PROPERTIES OUTPUT_NAME flexlink)
 target_link_libraries(flexlink_cli PRIVATE flexlink_arm_file nlohmann_json::nlohmann_json)
 target_compile_options(flexlink_cli PRIVATE ${FLEXLINK_WARNING_FLAGS})
 if(FLEXLINK_INSTALL)
-  install(TARGETS flexlink_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  # OPTIONAL: an install after building only some targets (e.g. the reader) skips the CLI.
+  install(TARGETS flexlink_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} OPTIONAL)
 endif()
 
 # Generator of include/flexlink/arm/generated/kernels.hpp (a developer tool; not installed).

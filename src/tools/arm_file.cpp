@@ -1,4 +1,4 @@
-#include "arm_file.hpp"
+#include "flexlink/io/arm_file.hpp"
 
 #include <sys/stat.h>
 #include <yaml-cpp/eventhandler.h>
@@ -543,8 +543,6 @@ ArmFile readArmText(const std::string& text, const std::string& path) {
       if (node["integrator"]) readIntegrator(r, node["integrator"], p + ".integrator", s);
       s.duration = r.optionalNumber(node, p, "duration", s.duration, true, true);
       s.outputStep = r.optionalNumber(node, p, "output_step", s.outputStep, true, true);
-      s.cvode.duration = s.duration;
-      s.cvode.outputStep = s.outputStep;
       checkScenarioTimes(s, r.locate(node["duration"] ? node["duration"] : kv.first) + ": " + p);
       file.scenarios.push_back(s);
     }

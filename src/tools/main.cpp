@@ -20,8 +20,8 @@
 #include <set>
 #include <sstream>
 
-#include "arm_file.hpp"
 #include "flexlink/flexlink.hpp"
+#include "flexlink/io/arm_file.hpp"
 #include "flexlink/simulate/cvode.hpp"
 #include "flexlink/simulate/rk4.hpp"
 #include "output.hpp"
@@ -508,8 +508,6 @@ int simulate(const Arguments& a) {
   s.step = numberOption(a, "--dt", s.step);
   s.duration = numberOption(a, "--duration", s.duration);
   s.outputStep = numberOption(a, "--output-step", s.outputStep);
-  s.cvode.duration = s.duration;
-  s.cvode.outputStep = s.outputStep;
   s.cvode.relativeTolerance = numberOption(a, "--rtol", s.cvode.relativeTolerance);
   s.cvode.absoluteTolerance = numberOption(a, "--atol", s.cvode.absoluteTolerance);
   if (s.cvode.relativeTolerance < FileLimits::minRelativeTolerance ||
@@ -561,13 +559,9 @@ int simulate(const Arguments& a) {
   const auto start = std::chrono::steady_clock::now();
   try {
     if (s.integrator == Scenario::Integrator::Rk4) {
-      Rk4Options o;
-      o.step = s.step;
-      o.duration = s.duration;
-      o.outputStep = s.outputStep;
-      simulateRk4(arm, s.q0, s.qd0, torque, o, recorder);
+      simulateRk4(arm, s.q0, s.qd0, torque, s.rk4Options(), recorder);
     } else {
-      simulateCvode(arm, s.q0, s.qd0, torque, s.cvode, recorder, torque.discontinuities());
+      simulateCvode(arm, s.q0, s.qd0, torque, s.cvodeOptions(), recorder, torque.discontinuities());
     }
   } catch (const IntegrationError& e) {
     failure = e.what();

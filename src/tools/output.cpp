@@ -14,7 +14,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "arm_file.hpp"
+#include "flexlink/io/arm_file.hpp"
 
 extern char** environ;
 

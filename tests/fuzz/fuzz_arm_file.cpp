@@ -5,7 +5,7 @@
 #include <iostream>
 #include <string>
 
-#include "arm_file.hpp"
+#include "flexlink/io/arm_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size > flexlink::tools::FileLimits::maxFileBytes) return 0;

@@ -1,5 +1,7 @@
-// Reading a YAML arm description (schema in README.md) into validated library types. Every
-// error names the file, line, column and key path, and what was expected.
+/// \file
+/// Reading a YAML arm file (schema in README.md) into validated library types, as the CLI does.
+/// Every error names the file, line, column and key path, and what was expected. Compiled code:
+/// link the `flexlink::arm_file` component (yaml-cpp, and CVODE for the scenarios' options).
 #pragma once
 
 #include <Eigen/Core>
@@ -11,6 +13,7 @@
 #include "flexlink/arm/parameters.hpp"
 #include "flexlink/simulate/cvode.hpp"
 #include "flexlink/simulate/inputs.hpp"
+#include "flexlink/simulate/rk4.hpp"
 
 namespace flexlink::tools {
 
@@ -53,9 +56,25 @@ struct Scenario {
   std::optional<TorqueProfile<Eigen::Dynamic>> torque;  // empty: zero input
   enum class Integrator { Rk4, Cvode } integrator = Integrator::Rk4;
   double step = 1e-3;  // RK4 step
-  CvodeOptions cvode;
+  CvodeOptions cvode;  // method, Jacobian, tolerances, limits (its times: see cvodeOptions())
   double duration = 2.0;
   double outputStep = 1e-3;
+
+  /// The options of a CVODE run of this scenario: `cvode` with this duration and output step.
+  CvodeOptions cvodeOptions() const {
+    CvodeOptions o = cvode;
+    o.duration = duration;
+    o.outputStep = outputStep;
+    return o;
+  }
+  /// The options of an RK4 run of this scenario.
+  Rk4Options rk4Options() const {
+    Rk4Options o;
+    o.step = step;
+    o.duration = duration;
+    o.outputStep = outputStep;
+    return o;
+  }
 };
 
 struct ArmFile {
