@@ -184,8 +184,6 @@ class Arm {
   const Vector& dampingDiagonal() const noexcept { return dampingDiagonal_; }
   /// Q = [I_n 0]^T (eq. 25).
   const InputMatrix& inputMatrix() const noexcept { return input_; }
-  /// The constant coefficients of B (eq. 32 generalised), upper triangle.
-  const std::vector<InertiaTerm>& inertiaTerms() const noexcept { return terms_; }
   /// The same coefficients compiled for evaluation (inertia_table.hpp).
   const InertiaTable& inertiaTable() const noexcept { return table_; }
   /// Dense form (upper-triangle entry x basis) for small fixed-size arms (Traits::denseTable),
@@ -336,9 +334,9 @@ class Arm {
       }
       data.push_back(d);
     }
-    terms_ = expandInertia(data, parameters_.payload.inertia, N_);
+    // The constant coefficients of B (eq. 32 generalised), compiled into the table.
+    table_ = InertiaTable::compile(expandInertia(data, parameters_.payload.inertia, N_), n_, N_);
     firstMoment_ = expandFirstMoment(data, N_);
-    table_ = InertiaTable::compile(terms_, n_, N_);
     if constexpr (Traits::denseTable) {
       dense_.setZero();
       for (int e = 0; e < table_.entries(); ++e) {
@@ -455,7 +453,6 @@ class Arm {
   Matrix damping_;
   Vector dampingDiagonal_;
   InputMatrix input_;
-  std::vector<InertiaTerm> terms_;
   InertiaTable table_;
   typename Traits::DenseTable dense_;
   typename Traits::DenseColumns active_;
