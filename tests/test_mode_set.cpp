@@ -114,7 +114,7 @@ TEST_CASE("the paper's Section VII modal table is reproduced", "[modes][paper]")
   CHECK(printed(link1.w()(1), 0.004, 1e-3));
   CHECK(printed(link2.w()(0), 0.012, 1e-3));
   CHECK(printed(link2.w()(1), 0.016, 1e-3));
-  // Unrounded values (ERRATA), to 1e-5.
+  // Unrounded values with J_o = rho l^3 / 3 (from an independent derivation), to 1e-5.
   const double fRef[] = {0.47969, 1.79659, 2.17833, 15.91451};
   const double vRef[] = {0.006557, 0.013122, 0.033259, 0.054397};
   const double wRef[] = {0.002432, 0.004473, 0.012182, 0.015566};
@@ -127,7 +127,7 @@ TEST_CASE("the paper's Section VII modal table is reproduced", "[modes][paper]")
     CHECK(std::abs(link2.w()(j) - wRef[2 + j]) < 1e-5);
   }
   // The paper rounds J_o to 0.0083. That reproduces the table too, except phi'12e =
-  // -0.560535, which rounds to -0.561 (one unit off; ERRATA says both values reproduce it).
+  // -0.560535, which rounds to -0.561 (one unit off in the last printed digit; docs/errata.md).
   TipBody rounded = paperLink1Tip(1.0);
   rounded.inertia += 0.0083 - kJo;
   const ModeSet<2> link1Rounded(kPaperBeam, rounded);

@@ -10,7 +10,7 @@
 ///   p(x) = r_i + W_i (x + i y_i(x)) on link i.
 /// Jacobian columns of p are built symbolically and integrated against the link's moments
 /// (eq. 24), and every product is truncated to first order in the deflections, which is the
-/// model of the paper (ERRATA: "What the model is").
+/// model of the paper (docs/errata.md, "What the model is").
 #pragma once
 
 #include <Eigen/Core>
