@@ -107,7 +107,7 @@ class Reader {
     const double v = number(node, path);
     if (!(v >= low && v <= high)) {
       fail(node, path,
-           "expected a number in [" + detail::formatValue(low) + ", " + detail::formatValue(high) +
+           "expected a number in [" + formatLimit(low) + ", " + formatLimit(high) +
                "] (README: limits of arm files), got " + node.Scalar());
     }
     return v;
@@ -255,10 +255,10 @@ void readIntegrator(const Reader& r, const YAML::Node& node, const std::string& 
                            : CvodeOptions::Jacobian::DifferenceQuotient;
   }
   using L = FileLimits;
-  s.cvode.relativeTolerance =
-      r.optionalRanged(node, path, "rtol", s.cvode.relativeTolerance, L::minRelativeTolerance, 1.0);
-  s.cvode.absoluteTolerance =
-      r.optionalRanged(node, path, "atol", s.cvode.absoluteTolerance, L::minAbsoluteTolerance, 1e6);
+  s.cvode.relativeTolerance = r.optionalRanged(node, path, "rtol", s.cvode.relativeTolerance,
+                                               L::minRelativeTolerance, L::maxRelativeTolerance);
+  s.cvode.absoluteTolerance = r.optionalRanged(node, path, "atol", s.cvode.absoluteTolerance,
+                                               L::minAbsoluteTolerance, L::maxAbsoluteTolerance);
   s.cvode.maxStep = r.optionalNumber(node, path, "max_step", 0.0);
   if (node["max_steps"])
     s.cvode.maxSteps = r.whole(node["max_steps"], path + ".max_steps", 1, L::maxCvodeSteps,

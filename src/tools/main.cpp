@@ -141,9 +141,24 @@ double numberOption(const Arguments& a, const std::string& name, double fallback
     const double v = std::stod(it->second, &used);
     if (used != it->second.size() || !std::isfinite(v) || v <= 0.0) throw std::invalid_argument("");
     return v;
+  } catch (const std::out_of_range&) {
+    throw InputError("option " + name + ": '" + it->second +
+                     "' is outside the normal range of double precision");
   } catch (const std::exception&) {
     throw InputError("option " + name + ": expected a positive number, got '" + it->second + "'");
   }
+}
+
+/// numberOption within [low, high], the same limits as the arm file's key.
+double rangedOption(const Arguments& a, const std::string& name, double fallback, double low,
+                    double high) {
+  const double v = numberOption(a, name, fallback);
+  if (!(v >= low && v <= high)) {
+    throw InputError("option " + name + ": expected a number in [" + formatLimit(low) + ", " +
+                     formatLimit(high) + "] (README: limits of arm files), got '" +
+                     a.options.at(name) + "'");
+  }
+  return v;
 }
 
 std::string option(const Arguments& a, const std::string& name, const std::string& fallback = "") {
@@ -508,13 +523,12 @@ int simulate(const Arguments& a) {
   s.step = numberOption(a, "--dt", s.step);
   s.duration = numberOption(a, "--duration", s.duration);
   s.outputStep = numberOption(a, "--output-step", s.outputStep);
-  s.cvode.relativeTolerance = numberOption(a, "--rtol", s.cvode.relativeTolerance);
-  s.cvode.absoluteTolerance = numberOption(a, "--atol", s.cvode.absoluteTolerance);
-  if (s.cvode.relativeTolerance < FileLimits::minRelativeTolerance ||
-      s.cvode.relativeTolerance > 1.0)
-    throw InputError("--rtol: expected a number in [1e-15, 1]");
-  if (s.cvode.absoluteTolerance < FileLimits::minAbsoluteTolerance)
-    throw InputError("--atol: expected a number >= 1e-30 (CVODE's weighted norms overflow below)");
+  s.cvode.relativeTolerance =
+      rangedOption(a, "--rtol", s.cvode.relativeTolerance, FileLimits::minRelativeTolerance,
+                   FileLimits::maxRelativeTolerance);
+  s.cvode.absoluteTolerance =
+      rangedOption(a, "--atol", s.cvode.absoluteTolerance, FileLimits::minAbsoluteTolerance,
+                   FileLimits::maxAbsoluteTolerance);
   checkScenarioTimes(s, "flexlink simulate: scenario " + s.name);
   const std::string output = option(a, "--output"), plotPath = option(a, "--plot");
   if (!plotPath.empty()) {

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -39,8 +40,18 @@ struct FileLimits {
   static constexpr double maxMass = 1e6;                           ///< [kg], hubs and payload
   static constexpr double maxInertia = 1e6;                        ///< [kg m^2]
   static constexpr double maxGravity = 1e3;                        ///< [m/s^2]
-  static constexpr double minAbsoluteTolerance = 1e-30, minRelativeTolerance = 1e-15;
+  static constexpr double minRelativeTolerance = 1e-15, maxRelativeTolerance = 1.0;
+  /// Below 1e-30 CVODE's weighted norms overflow.
+  static constexpr double minAbsoluteTolerance = 1e-30, maxAbsoluteTolerance = 1e6;
 };
+
+/// A limit of FileLimits as text for messages (15 digits: 1e-30, not 1.0000000000000001e-30).
+inline std::string formatLimit(double value) {
+  std::ostringstream out;
+  out.precision(15);
+  out << value;
+  return out.str();
+}
 
 /// A place in the file (1-based); line 0: no place.
 struct Location {
