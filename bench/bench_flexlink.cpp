@@ -38,6 +38,15 @@ const PaperArm& paperArmTable() {
   }();
   return arm;
 }
+// The paper's arm under the nonlinear model (docs/models.md).
+const PaperArm& paperArmNonlinear() {
+  static const PaperArm arm = [] {
+    ArmParameters p = deLucaSiciliano1991Arm();
+    p.model = ArmModel::Nonlinear;
+    return PaperArm(p);
+  }();
+  return arm;
+}
 const TwoLinkExplicitModel& paperExplicit() {
   static const TwoLinkExplicitModel model(paperArm());
   return model;
@@ -165,6 +174,12 @@ void BM_ForwardDynamics_2x2(benchmark::State& s) {
     benchmark::DoNotOptimize(forwardDynamics(paperArm(), qPool()[i], qdPool()[i], u));
   });
 }
+void BM_ForwardDynamics_2x2_Nonlinear(benchmark::State& s) {
+  const Eigen::Vector2d u(0.1, -0.05);
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(forwardDynamics(paperArmNonlinear(), qPool()[i], qdPool()[i], u));
+  });
+}
 void BM_ForwardDynamics_2x2_Table(benchmark::State& s) {
   const Eigen::Vector2d u(0.1, -0.05);
   timeLoop(s, 256, [&](std::size_t i) {
@@ -232,6 +247,14 @@ void BM_RK4_PaperRun(benchmark::State& s) {
   o.outputStep = 1e-2;
   timeRuns(s, out, [&] { simulateRk4(paperArm(), run.q0, V6::Zero(), input, o, out); });
 }
+void BM_RK4_PaperRun_Nonlinear(benchmark::State& s) {
+  const PaperRun run = paperRuns()[4];
+  const auto input = run.input();
+  Trajectory<PaperArm> out;
+  Rk4Options o;
+  o.outputStep = 1e-2;
+  timeRuns(s, out, [&] { simulateRk4(paperArmNonlinear(), run.q0, V6::Zero(), input, o, out); });
+}
 void BM_CVODE_PaperRun(benchmark::State& s) {
   const PaperRun run = paperRuns()[4];
   const auto input = run.input();
@@ -296,6 +319,7 @@ BENCHMARK(BM_CholeskySolve_6x6);
 BENCHMARK(BM_EliminationSolve_6x6);
 BENCHMARK(BM_Coriolis_2x2);
 BENCHMARK(BM_ForwardDynamics_2x2);
+BENCHMARK(BM_ForwardDynamics_2x2_Nonlinear);
 BENCHMARK(BM_ForwardDynamics_2x2_Table);
 BENCHMARK(BM_ForwardDynamics_2x2_Explicit);
 BENCHMARK(BM_InverseDynamics_2x2);
@@ -323,6 +347,7 @@ BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_4x3_Dynamic")->Ar
 BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_6x5_Dynamic")->Args({6, 5});
 
 BENCHMARK(BM_RK4_PaperRun)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RK4_PaperRun_Nonlinear)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CVODE_PaperRun)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RK4_Stiff2x10)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CVODE_Stiff2x10)->Unit(benchmark::kMillisecond);

@@ -54,12 +54,15 @@ void checkArm(const ArmT& arm) {
           pointJacobian(arm, arm.links() - 1, 0.3, q, J);
           sink += J.sum();
         }) == 0);
-  RegressorMatrix<ArmT> Y(arm.coordinates(),
-                          static_cast<Eigen::Index>(regressorLayout(arm).size()));
-  CHECK(allocationsDuring([&] {
-          regressor(arm, q, qd, qd, Y);
-          sink += Y.sum();
-        }) == 0);
+  if (!arm.isNonlinear()) {  // (the regressor is the first-order model's)
+    RegressorMatrix<ArmT> Y(arm.coordinates(),
+                            static_cast<Eigen::Index>(regressorLayout(arm).size()));
+    CHECK(allocationsDuring([&] {
+            regressor(arm, q, qd, qd, Y);
+            sink += Y.sum();
+          }) == 0);
+  }
+  CHECK(allocationsDuring([&] { sink += inertiaPositiveDefinite(arm, q); }) == 0);
   // Map inputs bind without copies or allocation
   const Eigen::Map<const V> qm(q.data()), qdm(qd.data());
   CHECK(allocationsDuring([&] { sink += forwardDynamics(arm, qm, qdm, u).sum(); }) == 0);
@@ -92,6 +95,16 @@ TEST_CASE("evaluation functions allocate nothing for fixed sizes", "[realtime]")
   std::mt19937 rng(3);
   checkArm(Arm<3, 2, 1, 3>(test::randomArm(rng, {2, 1, 3})));
   checkArm(Arm<1, 4>(test::randomArm(rng, {4})));
+  // the nonlinear model, also with gravity and with one link rigid
+  ArmParameters nonlinear = deLucaSiciliano1991Arm();
+  nonlinear.model = ArmModel::Nonlinear;
+  checkArm(Arm<2, 2>(nonlinear));
+  ArmParameters vertical = test::verticalPaperArm();
+  vertical.model = ArmModel::Nonlinear;
+  checkArm(Arm<2, 2>(vertical));
+  ArmParameters mixed = test::randomArm(rng, {0, 3});
+  mixed.model = ArmModel::Nonlinear;
+  checkArm(Arm<2, 0, 3>(mixed));
   const Arm<2, 2> arm(deLucaSiciliano1991Arm());
   const TwoLinkExplicitModel paper(arm);
   const Arm<2, 2>::Vector q = Arm<2, 2>::Vector::Constant(0.05);

@@ -442,9 +442,14 @@ ArmFile readArmText(const std::string& text, const std::string& path) {
   file.path = path;
   file.rootLocation = {root.Mark().line + 1, root.Mark().column + 1};
   r.checkKeys(root, "",
-              {"name", "description", "links", "payload", "boundary_conditions", "gravity",
+              {"name", "description", "model", "links", "payload", "boundary_conditions", "gravity",
                "scenarios", "default_scenario"});
   if (root["name"]) file.name = r.text(root["name"], "name");
+  if (root["model"]) {
+    file.arm.model = r.choice(root["model"], "model", {"first_order", "nonlinear"}) == "nonlinear"
+                         ? ArmModel::Nonlinear
+                         : ArmModel::FirstOrder;
+  }
   if (root["description"]) file.description = r.text(root["description"], "description");
   const YAML::Node links = r.require(root, "", "links");
   if (!links.IsSequence() || links.size() == 0)

@@ -288,6 +288,10 @@ class CsvRecorder {
   double firstEnergy_ = 0.0, drift_ = 0.0, lastTime_ = 0.0;
 };
 
+const char* modelName(const DynamicArm& arm) {
+  return arm.isNonlinear() ? "nonlinear" : "first_order";
+}
+
 std::string columnName(const DynamicArm& arm, int k, bool rate) {
   return (rate ? "d" : "") + coordinateName(arm, k);
 }
@@ -425,7 +429,7 @@ int modes(const Arguments& a) {
       }
       links.push_back(link);
     }
-    std::cout << Json{{"links", links}}.dump(2) << "\n";
+    std::cout << Json{{"model", modelName(arm)}, {"links", links}}.dump(2) << "\n";
   } else if (format == "csv") {
     std::cout << "link,mode,beta,omega,frequency_hz,phi_tip,dphi_tip,v,w,stiffness,boundary_mass,"
                  "boundary_inertia,boundary_first_moment\n";
@@ -444,6 +448,7 @@ int modes(const Arguments& a) {
   } else {
     std::printf("%s\n", file.name.empty() ? file.path.c_str() : file.name.c_str());
     if (!file.description.empty()) std::printf("%s\n", file.description.c_str());
+    std::printf("model: %s\n", modelName(arm));
     for (int i = 0; i < arm.links(); ++i) {
       const TipBody& tip = arm.boundary(i);
       std::printf("\nlink %d: M_L = %.6g kg, J_L = %.6g kg m^2, MD = %.6g kg m\n", i + 1, tip.mass,

@@ -17,6 +17,7 @@
 #include "flexlink/arm/generated_kernel.hpp"
 #include "flexlink/arm/inertia_table.hpp"
 #include "flexlink/arm/inertia_terms.hpp"
+#include "flexlink/arm/nonlinear_terms.hpp"
 #include "flexlink/arm/parameters.hpp"
 #include "flexlink/beam/mode_set.hpp"
 #include "flexlink/core/exception.hpp"
@@ -161,6 +162,13 @@ class Arm {
   int offset(int link) const noexcept { return offsets_[static_cast<std::size_t>(link)]; }
 
   const ArmParameters& parameters() const noexcept { return parameters_; }
+  /// The equations of motion this arm evaluates (ArmParameters::model).
+  ArmModel model() const noexcept { return parameters_.model; }
+  bool isNonlinear() const noexcept { return parameters_.model == ArmModel::Nonlinear; }
+  /// Modal tensors of link i for the nonlinear model (empty for the first-order model).
+  const NonlinearLinkTerms& nonlinearTerms(int i) const noexcept {
+    return nonlinear_[static_cast<std::size_t>(i)];
+  }
   const LinkParameters& link(int i) const noexcept {
     return parameters_.links[static_cast<std::size_t>(i)];
   }
@@ -198,6 +206,9 @@ class Arm {
   /// Chooses the kernel or the table (e.g. to compare them); throws InvalidParameter if no
   /// kernel exists for these sizes or it does not hold every coefficient of this arm.
   void useGeneratedKernel(bool enable) {
+    if (enable && isNonlinear()) {
+      throw InvalidParameter("generated kernel: it evaluates the first-order model only");
+    }
     if (enable && !kernelCovers_) {
       throw InvalidParameter(
           Kernel::available ? "generated kernel: this arm has a coefficient outside its pattern"
@@ -357,6 +368,14 @@ class Arm {
     }
     buildKernelCoefficients();
     buildLastLinkBlock();
+    if (isNonlinear()) {  // B varies over the last link too, and the kernel is first-order
+      kernelEnabled_ = false;
+      eliminateLastLink_ = false;
+      for (int i = 0; i < n_; ++i) {
+        const auto& set = modeSet(i);
+        nonlinear_.push_back(nonlinearLinkTerms(link(i), offset(i), set ? &*set : nullptr));
+      }
+    }
     input_ = InputMatrix::Zero(N_, n_);
     for (int i = 0; i < n_; ++i) input_(i, i) = 1.0;
     buildDamping();
@@ -463,6 +482,7 @@ class Arm {
   typename Traits::LastLinkBlock lastBlockInverse_;
   bool eliminateLastLink_ = false;
   typename Traits::FirstMomentTable firstMoment_;
+  std::vector<NonlinearLinkTerms> nonlinear_;
 };
 
 /// Name of coordinate k of q: "theta1".."thetan", then "delta1_1".."deltan_mn" (the CLI's

@@ -2,10 +2,12 @@
 /// Equations of motion B(q) qdd + h(q, qd) + K q + D qd + g(q) = Q u (eq. 25, plus gravity.hpp's
 /// g(q) for a vertical-plane arm) over an Arm.
 ///
-/// B is evaluated from the coefficient table of inertia_terms.hpp; h from the Christoffel
-/// symbols of that B (eq. 26) written as h = Bdot qd - 1/2 d(qd^T B qd)/dq, term by term, so
-/// its cost is linear in the number of coefficients. All functions here are noexcept and
-/// allocate nothing for fixed sizes; sizes are asserted (eigen_assert) for dynamic ones.
+/// First-order model: B is evaluated from the coefficient table of inertia_terms.hpp (or the
+/// generated kernel); h from the Christoffel symbols of that B (eq. 26) written as
+/// h = Bdot qd - 1/2 d(qd^T B qd)/dq, term by term, so its cost is linear in the number of
+/// coefficients. Nonlinear model: both by the recursion of nonlinear_dynamics.hpp. All functions
+/// here are noexcept and allocate nothing for fixed sizes; sizes are asserted (eigen_assert) for
+/// dynamic ones.
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -15,6 +17,7 @@
 
 #include "flexlink/arm/arm_model.hpp"
 #include "flexlink/arm/gravity.hpp"
+#include "flexlink/arm/nonlinear_dynamics.hpp"
 #include "flexlink/core/cholesky.hpp"
 
 namespace flexlink {
@@ -151,6 +154,11 @@ template <class ArmT, class DerivedQ, class DerivedB>
 void inertia(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
              Eigen::MatrixBase<DerivedB>& B) noexcept {
   eigen_assert(q.size() == arm.coordinates());
+  if (arm.isNonlinear()) {
+    typename ArmT::Vector unused;  // not written: no bias requested
+    detail::nonlinearTerms<true, false>(arm, q, q, {}, B, unused);
+    return;
+  }
   if constexpr (ArmT::Kernel::available) {
     if (arm.usesGeneratedKernel()) {
       double trig[ArmT::Kernel::trigSize];
@@ -318,54 +326,89 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
 
 }  // namespace detail
 
-/// Velocity terms of the model: `bias` = h(q, qd) (eq. 26), and optionally Bdot(q, qd) and
-/// X = d(B qd)/dq at fixed qd.
+namespace detail {
+/// h(q, qd) of the first-order model (kernel or table).
 template <class ArmT, class DerivedQ, class DerivedV>
-void velocityTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
-                   const Eigen::MatrixBase<DerivedV>& qd, typename ArmT::Vector* bias,
-                   typename ArmT::Matrix* inertiaRate,
-                   typename ArmT::Matrix* momentumJacobian) noexcept {
-  eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
+void firstOrderBias(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                    const Eigen::MatrixBase<DerivedV>& qd, typename ArmT::Vector& h) noexcept {
   if constexpr (ArmT::Kernel::available) {
-    if (arm.usesGeneratedKernel() && bias && !inertiaRate && !momentumJacobian) {
+    if (arm.usesGeneratedKernel()) {
       double trig[ArmT::Kernel::trigSize];
       ArmT::Kernel::angles(q, trig);
-      ArmT::Kernel::bias(arm.kernelCoefficients().data(), trig, q, qd, *bias);
+      ArmT::Kernel::bias(arm.kernelCoefficients().data(), trig, q, qd, h);
       return;
     }
   }
-  const detail::InertiaBasis<ArmT> basis(arm, q);
-  detail::velocityTerms(arm, basis, q, qd, bias, inertiaRate, momentumJacobian);
+  const InertiaBasis<ArmT> basis(arm, q);
+  velocityTerms(arm, basis, q, qd, &h, nullptr, nullptr);
 }
+
+/// C(q, qd) of the nonlinear model by polarisation of h, which is a quadratic form in qd:
+/// h(qd) = Gamma(qd, qd) with Gamma_ijk the Christoffel symbols of B, so
+/// C e_j = Gamma(e_j, qd) = (h(qd + e_j) - h(qd - e_j)) / 4, exactly (2N evaluations of h).
+template <class ArmT, class DerivedQ, class DerivedV>
+typename ArmT::Matrix nonlinearCoriolis(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                                        const Eigen::MatrixBase<DerivedV>& qd) noexcept {
+  const int N = arm.coordinates();
+  typename ArmT::Matrix C(N, N), unused;
+  typename ArmT::Vector v = qd, plus(N), minus(N);
+  for (int j = 0; j < N; ++j) {
+    v(j) = qd(j) + 1.0;
+    nonlinearTerms<false, true>(arm, q, v, {}, unused, plus);
+    v(j) = qd(j) - 1.0;
+    nonlinearTerms<false, true>(arm, q, v, {}, unused, minus);
+    v(j) = qd(j);
+    C.col(j) = 0.25 * (plus - minus);
+  }
+  return C;
+}
+}  // namespace detail
 
 /// h(q, qd): Coriolis and centrifugal terms by the Christoffel formula (26).
 template <class ArmT, class DerivedQ, class DerivedV>
 typename ArmT::Vector bias(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                            const Eigen::MatrixBase<DerivedV>& qd) noexcept {
+  eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
   typename ArmT::Vector h(arm.coordinates());
-  velocityTerms(arm, q, qd, &h, nullptr, nullptr);
+  if (arm.isNonlinear()) {
+    typename ArmT::Matrix unused;  // not written: no inertia requested
+    detail::nonlinearTerms<false, true>(arm, q, qd, {}, unused, h);
+  } else {
+    detail::firstOrderBias(arm, q, qd, h);
+  }
   return h;
 }
 
-/// dB/dt along qd.
-template <class ArmT, class DerivedQ, class DerivedV>
-typename ArmT::Matrix inertiaRate(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
-                                  const Eigen::MatrixBase<DerivedV>& qd) noexcept {
-  typename ArmT::Matrix Bdot(arm.coordinates(), arm.coordinates());
-  velocityTerms(arm, q, qd, nullptr, &Bdot, nullptr);
-  return Bdot;
-}
-
 /// Coriolis matrix of the Christoffel symbols, C_ij = sum_k Gamma_ijk qd_k: C qd = h and
-/// Bdot - 2 C is skew-symmetric. Computed as C = (Bdot + X - X^T) / 2 with X = d(B qd)/dq.
+/// Bdot - 2 C is skew-symmetric. First-order model: C = (Bdot + X - X^T) / 2 with
+/// X = d(B qd)/dq from the table; nonlinear model: by polarisation of h.
 template <class ArmT, class DerivedQ, class DerivedV>
 typename ArmT::Matrix coriolisMatrix(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                                      const Eigen::MatrixBase<DerivedV>& qd) noexcept {
+  eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
+  if (arm.isNonlinear()) return detail::nonlinearCoriolis(arm, q, qd);
   typename ArmT::Matrix Bdot(arm.coordinates(), arm.coordinates());
   typename ArmT::Matrix X(arm.coordinates(), arm.coordinates());
-  velocityTerms(arm, q, qd, nullptr, &Bdot, &X);
+  const detail::InertiaBasis<ArmT> basis(arm, q);
+  detail::velocityTerms(arm, basis, q, qd, nullptr, &Bdot, &X);
   typename ArmT::Matrix C = 0.5 * (Bdot + X - X.transpose());
   return C;
+}
+
+/// dB/dt along qd (nonlinear model: C + C^T).
+template <class ArmT, class DerivedQ, class DerivedV>
+typename ArmT::Matrix inertiaRate(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                                  const Eigen::MatrixBase<DerivedV>& qd) noexcept {
+  eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
+  if (arm.isNonlinear()) {
+    const typename ArmT::Matrix C = detail::nonlinearCoriolis(arm, q, qd);
+    typename ArmT::Matrix Bdot = C + C.transpose();
+    return Bdot;
+  }
+  typename ArmT::Matrix Bdot(arm.coordinates(), arm.coordinates());
+  const detail::InertiaBasis<ArmT> basis(arm, q);
+  detail::velocityTerms(arm, basis, q, qd, nullptr, &Bdot, nullptr);
+  return Bdot;
 }
 
 namespace detail {
@@ -374,6 +417,10 @@ template <class ArmT, class DerivedQ, class DerivedV>
 void inertiaAndBias(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                     const Eigen::MatrixBase<DerivedV>& qd, typename ArmT::Matrix& B,
                     typename ArmT::Vector& h) noexcept {
+  if (arm.isNonlinear()) {
+    nonlinearTerms<true, true>(arm, q, qd, {}, B, h);
+    return;
+  }
   if constexpr (ArmT::Kernel::available) {
     if (arm.usesGeneratedKernel()) {
       double trig[ArmT::Kernel::trigSize];
@@ -522,6 +569,13 @@ typename ArmT::Vector forwardDynamics(const ArmT& arm, const Eigen::MatrixBase<D
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
   typename ArmT::Matrix B(arm.coordinates(), arm.coordinates());
   typename ArmT::Vector h(arm.coordinates());
+  if (arm.isNonlinear()) {  // one recursion for B, h and gravity (as a base acceleration -g)
+    detail::nonlinearTerms<true, true>(arm, q, qd, -arm.gravity(), B, h);
+    typename ArmT::Vector rhs = -h - elasticAndDampingForces(arm, q, qd);
+    rhs.head(arm.links()) += u;
+    choleskySolveInPlace(B, rhs);  // NaN if B is singular (Jacobians of deficient rank)
+    return rhs;
+  }
   const auto generalizedForces = [&] {  // Q u - h - K q - D qd - g
     typename ArmT::Vector rhs = -h - elasticAndDampingForces(arm, q, qd);
     rhs.head(arm.links()) += u;
@@ -550,6 +604,28 @@ typename ArmT::Vector forwardDynamics(const ArmT& arm, const Eigen::MatrixBase<D
   detail::solveInertiaInPlace(arm, B, rhs);  // NaN if B is not positive definite
   return rhs;
 }
+
+/// True if B(q) is positive definite (its Cholesky factorisation succeeds); noexcept and
+/// allocation-free for fixed sizes. The first-order model's B loses definiteness once the
+/// deflections are large (docs/models.md); the nonlinear model's is definite by construction.
+template <class ArmT, class DerivedQ>
+bool inertiaPositiveDefinite(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  typename ArmT::Matrix B(arm.coordinates(), arm.coordinates());
+  inertia(arm, q, B);
+  if (!B.allFinite()) return false;
+  const Eigen::LLT<typename ArmT::Matrix> llt(B);
+  return llt.info() == Eigen::Success;
+}
+
+namespace detail {
+/// The reason appended to an integration failure at a state where B is not positive definite.
+template <class ArmT>
+const char* indefiniteInertiaReason(const ArmT& arm) noexcept {
+  return arm.isNonlinear() ? ": B(q) is singular there (a link Jacobian lost rank)"
+                           : ": deflections too large for the first-order model (try model: "
+                             "nonlinear)";
+}
+}  // namespace detail
 
 /// Inverse dynamics: the generalised forces tau = B qdd + h + K q + D qd + g (N entries). The arm
 /// follows (q, qd, qdd) under joint torques u = tau_{1..n} only if tau_{n+1..N} = 0.

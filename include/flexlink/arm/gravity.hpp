@@ -5,13 +5,15 @@
 /// its gradient g(q) = dU/dq, which joins eq. (25) as B qdd + h + K q + D qd + g(q) = Q u, and
 /// its Hessian dg/dq (the gravitational stiffness of a linearisation). Theta_k = theta_1 + ... +
 /// theta_k. All functions are noexcept and allocation-free for fixed sizes; with zero gravity
-/// they return zeros.
+/// they return zeros. The nonlinear model's potential is that of its exact positions
+/// (nonlinear_dynamics.hpp).
 #pragma once
 
 #include <Eigen/Core>
 #include <complex>
 
 #include "flexlink/arm/arm_model.hpp"
+#include "flexlink/arm/nonlinear_dynamics.hpp"
 
 namespace flexlink {
 
@@ -51,6 +53,10 @@ struct FirstMomentTerms {
 template <class ArmT, class DerivedQ>
 Eigen::Vector2d firstMoment(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
   eigen_assert(q.size() == arm.coordinates());
+  if (arm.isNonlinear()) {
+    const std::complex<double> P = detail::nonlinearFirstMoment(arm, q);
+    return {P.real(), P.imag()};
+  }
   const detail::FirstMomentTerms<ArmT> terms(arm, q);
   const std::complex<double> P = terms.suffix(0);
   return {P.real(), P.imag()};
@@ -61,6 +67,9 @@ template <class ArmT, class DerivedQ>
 double gravitationalEnergy(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
   eigen_assert(q.size() == arm.coordinates());
   if (!arm.hasGravity()) return 0.0;
+  if (arm.isNonlinear()) {
+    return -std::real(std::conj(arm.gravity()) * detail::nonlinearFirstMoment(arm, q));
+  }
   const detail::FirstMomentTerms<ArmT> terms(arm, q);
   return -std::real(std::conj(arm.gravity()) * terms.suffix(0));
 }
@@ -73,6 +82,10 @@ void generalizedGravity(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
   const int n = arm.links(), N = arm.coordinates();
   g.derived().setZero(N);
   if (!arm.hasGravity()) return;
+  if (arm.isNonlinear()) {
+    detail::nonlinearGravity(arm, q, g);
+    return;
+  }
   const std::complex<double> I(0.0, 1.0), conjG = std::conj(arm.gravity());
   const detail::FirstMomentTerms<ArmT> terms(arm, q);
   const auto& table = arm.firstMomentTable();
@@ -93,8 +106,10 @@ typename ArmT::Vector generalizedGravity(const ArmT& arm,
   return g;
 }
 
-/// Gravitational stiffness dg/dq = d^2 U / dq^2 (N x N, symmetric; zero between deflections,
-/// since U is linear in them).
+/// Gravitational stiffness dg/dq = d^2 U / dq^2 (N x N, symmetric; for the first-order model
+/// zero between deflections, since U is linear in them). Nonlinear model: fourth-order central
+/// differences of the exact g(q) with step 1e-3 (truncation and rounding both near 1e-12
+/// relative), symmetrised.
 template <class ArmT, class DerivedQ>
 typename ArmT::Matrix gravityStiffness(const ArmT& arm,
                                        const Eigen::MatrixBase<DerivedQ>& q) noexcept {
@@ -102,6 +117,24 @@ typename ArmT::Matrix gravityStiffness(const ArmT& arm,
   const int n = arm.links(), N = arm.coordinates();
   typename ArmT::Matrix H = ArmT::Matrix::Zero(N, N);
   if (!arm.hasGravity()) return H;
+  if (arm.isNonlinear()) {
+    constexpr double step = 1e-3;
+    typename ArmT::Vector x = q, g1(N), g2(N), g3(N), g4(N);
+    for (int k = 0; k < N; ++k) {
+      x(k) = q(k) + step;
+      detail::nonlinearGravity(arm, x, g1);
+      x(k) = q(k) - step;
+      detail::nonlinearGravity(arm, x, g2);
+      x(k) = q(k) + 2.0 * step;
+      detail::nonlinearGravity(arm, x, g3);
+      x(k) = q(k) - 2.0 * step;
+      detail::nonlinearGravity(arm, x, g4);
+      x(k) = q(k);
+      H.col(k) = (8.0 * (g1 - g2) - (g3 - g4)) / (12.0 * step);
+    }
+    const typename ArmT::Matrix Hs = 0.5 * (H + H.transpose());
+    return Hs;
+  }
   const std::complex<double> I(0.0, 1.0), conjG = std::conj(arm.gravity());
   const detail::FirstMomentTerms<ArmT> terms(arm, q);
   const auto& table = arm.firstMomentTable();

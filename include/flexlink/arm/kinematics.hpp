@@ -1,13 +1,18 @@
 /// \file
-/// Direct and differential kinematics of the planar flexible arm (eqs. 1-7), with the
-/// linearised end rotation E_i = I + y'_ie S. Planar vectors are complex numbers here: A_i,
-/// E_i and S = i all commute, so W_k = e^{i Theta_k} prod_{l<k} (1 + i y'_l).
+/// Direct and differential kinematics of the planar flexible arm (eqs. 1-7). First-order
+/// model: the linearised end rotation E_i = I + y'_ie S; nonlinear model: E_i = e^{i y'_ie} and
+/// the axial foreshortening u_i(x) = -1/2 integral_0^x y_i'^2 (nonlinear_dynamics.hpp). Planar
+/// vectors are complex numbers here: A_i, E_i and S = i all commute, so
+/// W_k = e^{i Theta_k} prod_{l<k} E_l.
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <complex>
 
 #include "flexlink/arm/arm_model.hpp"
+#include "flexlink/arm/nonlinear_dynamics.hpp"
 
 namespace flexlink {
 
@@ -37,8 +42,19 @@ struct ChainKinematics {
         y += arm.tipValues()(k) * q(k);
         slope += arm.tipSlopes()(k) * q(k);
       }
-      E(i) = Complex(1.0, slope);
-      r(i + 1) = r(i) + frame * Complex(arm.link(i).length, y);
+      double axial = arm.link(i).length;
+      if (arm.isNonlinear()) {
+        const NonlinearLinkTerms& L = arm.nonlinearTerms(i);
+        for (int j = 0; j < L.modes; ++j) {
+          for (int k = 0; k < L.modes; ++k) {
+            axial -= 0.5 * q(L.offset + j) * L.gtip(j, k) * q(L.offset + k);
+          }
+        }
+        E(i) = std::polar(1.0, slope);
+      } else {
+        E(i) = Complex(1.0, slope);
+      }
+      r(i + 1) = r(i) + frame * Complex(axial, y);
       frame *= E(i);
     }
     W(n) = frame;
@@ -46,6 +62,35 @@ struct ChainKinematics {
 };
 
 inline Eigen::Vector2d toVector(std::complex<double> z) noexcept { return {z.real(), z.imag()}; }
+
+/// (G(x) delta_i)_j = integral_0^x phi_j' y_i' ds for link i (nonlinear model), by 20-point
+/// Gauss-Legendre on panels as fine as the link's setup quadrature.
+template <class ArmT, class DerivedQ, class DerivedOut>
+void slopeMoments(const ArmT& arm, int link, double x, const Eigen::MatrixBase<DerivedQ>& q,
+                  Eigen::MatrixBase<DerivedOut>& out) noexcept {
+  const int m = arm.modes(link), o = arm.offset(link);
+  out.derived().setZero(m);
+  const auto& set = arm.modeSet(link);
+  if (!set || x <= 0.0) return;
+  const double l = arm.link(link).length;
+  const double sMax = set->beta()(m - 1) * l;
+  const int panels = std::max(
+      1, static_cast<int>(std::ceil(std::max(8.0, std::ceil(sMax) + 4.0) * std::min(x, l) / l)));
+  const double h = std::min(x, l) / panels;
+  for (int p = 0; p < panels; ++p) {
+    gauss20(p * h, (p + 1) * h, [&](double s, double w) {
+      double slope = 0.0;
+      for (int j = 0; j < m; ++j) slope += set->shape(j).derivative(1, s) * q(o + j);
+      for (int j = 0; j < m; ++j) out(j) += w * set->shape(j).derivative(1, s) * slope;
+    });
+  }
+}
+
+/// Position of abscissa x of link i in its own frame: x + u_i(x) + i y_i(x) (u = 0 for the
+/// first-order model).
+template <class ArmT, class DerivedQ>
+std::complex<double> linkPoint(const ArmT& arm, int link, double x,
+                               const Eigen::MatrixBase<DerivedQ>& q) noexcept;
 
 }  // namespace detail
 
@@ -66,7 +111,8 @@ Eigen::Vector2d tipPosition(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& 
   return detail::toVector(chain.r(arm.links()));
 }
 
-/// Tip orientation alpha_n + y'_ne = sum theta_i + sum y'_ie (eqs. 4, 11), linearised.
+/// Tip orientation alpha_n + y'_ne = sum theta_i + sum y'_ie (eqs. 4, 11); the first-order
+/// model's frames turn by this angle to first order, the nonlinear model's exactly.
 template <class ArmT, class DerivedQ>
 double tipOrientation(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
   double alpha = q.head(arm.links()).sum();
@@ -103,14 +149,29 @@ template <class ArmT, class DerivedQ>
 Eigen::Vector2d pointPosition(const ArmT& arm, int link, double x,
                               const Eigen::MatrixBase<DerivedQ>& q) noexcept {
   const detail::ChainKinematics<ArmT, DerivedQ> chain(arm, q);
-  const std::complex<double> p =
-      chain.r(link) + chain.W(link) * std::complex<double>(x, linkDeflection(arm, link, x, q));
+  const std::complex<double> p = chain.r(link) + chain.W(link) * detail::linkPoint(arm, link, x, q);
   return detail::toVector(p);
 }
+
+namespace detail {
+template <class ArmT, class DerivedQ>
+std::complex<double> linkPoint(const ArmT& arm, int link, double x,
+                               const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  double axial = x;
+  if (arm.isNonlinear()) {
+    typename NonlinearScratch<ArmT>::Local Gd;
+    slopeMoments(arm, link, x, q, Gd);
+    axial -= 0.5 * Gd.dot(q.segment(arm.offset(link), arm.modes(link)));
+  }
+  return {axial, linkDeflection(arm, link, x, q)};
+}
+}  // namespace detail
 
 /// Jacobian d p / d q (2 x N) of the point at abscissa x on link i (0-based):
 ///   theta_k (k <= i): S (p - r_k);  delta_kj (k < i): W_k S phi_kj,e + phi'_kj,e E_k^-1 S (p -
 ///   r_{k+1}); delta_ij: W_i S phi_ij(x).  (Derivatives of eqs. 1-3 with E_k = I + y'_ke S.)
+/// Nonlinear model: delta_kj (k < i): W_k (phi_kj,e i - (G_k(l_k) delta_k)_j) + phi'_kj,e S
+/// (p - r_{k+1}); delta_ij: W_i (phi_ij(x) i - (G_i(x) delta_i)_j).
 template <class ArmT, class DerivedQ, class DerivedJ>
 void pointJacobian(const ArmT& arm, int link, double x, const Eigen::MatrixBase<DerivedQ>& q,
                    Eigen::MatrixBase<DerivedJ>& J) noexcept {
@@ -118,8 +179,28 @@ void pointJacobian(const ArmT& arm, int link, double x, const Eigen::MatrixBase<
   const Complex I(0.0, 1.0);
   const detail::ChainKinematics<ArmT, DerivedQ> chain(arm, q);
   J.derived().setZero(2, arm.coordinates());
-  const Complex p = chain.r(link) + chain.W(link) * Complex(x, linkDeflection(arm, link, x, q));
+  const Complex p = chain.r(link) + chain.W(link) * detail::linkPoint(arm, link, x, q);
   for (int k = 0; k <= link; ++k) J.col(k) = detail::toVector(I * (p - chain.r(k)));
+  if (arm.isNonlinear()) {
+    typename detail::NonlinearScratch<ArmT>::Local Gd;
+    for (int k = 0; k < link; ++k) {
+      const NonlinearLinkTerms& L = arm.nonlinearTerms(k);
+      Gd.noalias() = L.gtip * q.segment(L.offset, L.modes);
+      for (int j = 0; j < L.modes; ++j) {
+        const Complex col =
+            chain.W(k) * Complex(-Gd(j), L.tipValue(j)) + L.tipSlope(j) * I * (p - chain.r(k + 1));
+        J.col(L.offset + j) = detail::toVector(col);
+      }
+    }
+    if (const auto& set = arm.modeSet(link)) {
+      detail::slopeMoments(arm, link, x, q, Gd);
+      for (int j = 0; j < arm.modes(link); ++j) {
+        J.col(arm.offset(link) + j) =
+            detail::toVector(chain.W(link) * Complex(-Gd(j), set->shape(j).value(x)));
+      }
+    }
+    return;
+  }
   for (int k = 0; k < link; ++k) {
     for (int j = 0; j < arm.modes(k); ++j) {
       const int c = arm.offset(k) + j;

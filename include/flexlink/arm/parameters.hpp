@@ -68,9 +68,16 @@ struct Damping {
   double value = 0.0;  ///< the factor or zeta
 };
 
+/// Which equations of motion an Arm evaluates (docs/models.md).
+enum class ArmModel {
+  FirstOrder,  ///< the paper's model: kinematics and B(q) to first order in the deflections
+  Nonlinear,   ///< exact end rotations, axial foreshortening, the full kinetic energy
+};
+
 /// Everything needed to build an arm model.
 struct ArmParameters {
   std::vector<LinkParameters> links;
+  ArmModel model = ArmModel::FirstOrder;
   Payload payload;
   BoundaryConditions boundary;
   Damping damping;

@@ -12,6 +12,10 @@
 /// beta(q) qd_a qd_b, and the Euler-Lagrange operator is injective on such quadratic forms, so
 /// the columns of Y are linearly independent: every entry of pi is identifiable.
 /// The layout is fixed by the arm's table at setup (terms that vanish for that arm are absent).
+/// First-order model only: the nonlinear model's B is a quartic in the deflections whose
+/// coefficients (nonlinear_terms.hpp) are not independent parameters of this table; it is
+/// linear in the link, hub and payload masses and inertias, but that smaller regressor is not
+/// built here, and regressorLayout throws for a nonlinear arm.
 #pragma once
 
 #include <Eigen/Core>
@@ -71,6 +75,11 @@ std::string basisName(const ArmT& arm, int index) {
 template <class ArmT>
 std::vector<RegressorParameter> regressorLayout(const ArmT& arm) {
   using Kind = RegressorParameter::Kind;
+  if (arm.isNonlinear()) {
+    throw InvalidParameter(
+        "regressor: model is nonlinear; the regressor is that of the first-order model "
+        "(its table's coefficients are the parameters)");
+  }
   std::vector<RegressorParameter> layout;
   const InertiaTable& table = arm.inertiaTable();
   for (int e = 0; e < table.entries(); ++e) {

@@ -75,7 +75,9 @@ struct CvodeProblem {
   std::string lastError;
   bool nonFinite = false;
   double nonFiniteTime = 0.0;
-  long jacobianRhs = 0;  // rhs calls made by the structured Jacobian
+  long jacobianRhs = 0;     // rhs calls made by the structured Jacobian
+  bool indefinite = false;  // an RHS call met a B(q) that is not positive definite
+  double indefiniteTime = 0.0;
 
   using Vector = typename ArmT::Vector;
 
@@ -85,6 +87,17 @@ struct CvodeProblem {
     Eigen::Map<Vector> dq(dx, N), dqd(dx + N, N);
     dq = qd;
     dqd = forwardDynamics(arm, q, qd, input(t, q, qd));
+  }
+
+  /// Non-finite accelerations at a finite state: B(q) not positive definite (recorded, and
+  /// recoverable for CVODE, which may retry a shorter step), or a non-finite input.
+  bool indefiniteAt(double t, const double* x) noexcept {
+    const int N = arm.coordinates();
+    const Eigen::Map<const Vector> q(x, N);
+    if (inertiaPositiveDefinite(arm, q)) return false;
+    if (!indefinite) indefiniteTime = t;
+    indefinite = true;
+    return true;
   }
 
   static int rhsCallback(realtype t, N_Vector y, N_Vector ydot, void* user) noexcept {
@@ -98,7 +111,11 @@ struct CvodeProblem {
         return -1;  // unrecoverable
       }
     }
-    self->rhs(t, x, N_VGetArrayPointer(ydot));
+    double* dx = N_VGetArrayPointer(ydot);
+    self->rhs(t, x, dx);
+    for (long i = 0; i < length; ++i) {
+      if (!std::isfinite(dx[i])) return self->indefiniteAt(t, x) ? 1 : -1;
+    }
     return 0;
   }
 
@@ -252,6 +269,10 @@ void simulateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
                   : " (the state became non-finite)";
     }
     if (!problem.lastError.empty()) what += " - " + problem.lastError;
+    if (problem.indefinite) {
+      throw IntegrationError("CVODE: B(q) is not positive definite", problem.indefiniteTime,
+                             std::string(detail::indefiniteInertiaReason(arm)) + " (" + what + ")");
+    }
     throw IntegrationError(what, problem.nonFinite ? problem.nonFiniteTime : t);
   };
   for (long k = 1; k <= samples; ++k) {

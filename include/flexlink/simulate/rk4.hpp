@@ -45,10 +45,32 @@ void rk4Step(const ArmT& arm, double t, double dt, typename ArmT::Vector& q,
   qd += (dt / 6.0) * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
 }
 
+namespace detail {
+/// After a step from (q, qd) ended non-finite: the offset (0, dt/2 or dt) of the first stage whose
+/// position has a B(q) that is not positive definite, replaying the stages with the input u held
+/// (the input is not called again), or -1 if every stage position has a definite B.
+template <class ArmT>
+double rk4IndefiniteStage(const ArmT& arm, double dt, const typename ArmT::Vector& q,
+                          const typename ArmT::Vector& qd, const typename ArmT::JointVector& u) {
+  using Vector = typename ArmT::Vector;
+  if (!inertiaPositiveDefinite(arm, q)) return 0.0;
+  const Vector k1 = forwardDynamics(arm, q, qd, u);
+  const Vector q2 = q + 0.5 * dt * qd, v2 = qd + 0.5 * dt * k1;
+  if (!inertiaPositiveDefinite(arm, q2)) return 0.5 * dt;
+  const Vector k2 = forwardDynamics(arm, q2, v2, u);
+  const Vector q3 = q + 0.5 * dt * v2, v3 = qd + 0.5 * dt * k2;
+  if (!inertiaPositiveDefinite(arm, q3)) return 0.5 * dt;
+  const Vector q4 = q + dt * v3;
+  if (!inertiaPositiveDefinite(arm, q4)) return dt;
+  return -1.0;
+}
+}  // namespace detail
+
 /// Integrates from (q0, qd0) over [t0, t0 + duration] with RK4 and appends samples to `out`
 /// (t, q, qd, u, tip, tip deflections, energy): a Trajectory, or any recorder with its clear /
 /// reserve / record / stats / wallSeconds (an exception from record() ends the run). Throws
-/// IntegrationError, keeping the samples so far, if the state becomes non-finite.
+/// IntegrationError, keeping the samples so far, if the state becomes non-finite (naming a B(q)
+/// that is not positive definite when that is the cause).
 template <class ArmT, class Input, class DerivedQ, class DerivedV, class Recorder>
 void simulateRk4(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
                  const Eigen::MatrixBase<DerivedV>& qd0, Input&& input, const Rk4Options& options,
@@ -72,11 +94,14 @@ void simulateRk4(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
   if (options.outputStep > 0.0) requireMultiple("output_step", options.outputStep, every);
   out.clear();
   out.reserve(static_cast<std::size_t>(steps / every + 2));
-  typename ArmT::Vector q = q0, qd = qd0;
+  typename ArmT::Vector q = q0, qd = qd0, qPrevious = q0, qdPrevious = qd0;
+  const double dt0 = options.step;
   typename ArmT::JointVector u = input(options.startTime, q, qd);
   out.record(arm, options.startTime, q, qd, u);
   for (long k = 0; k < steps; ++k) {
     const double t = options.startTime + k * options.step;
+    qPrevious = q;
+    qdPrevious = qd;
     rk4Step(arm, t, options.step, q, qd, input, u, options.holdInput);
     ++out.stats.steps;
     out.stats.rhsEvaluations += 4;
@@ -84,6 +109,11 @@ void simulateRk4(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
     if (!detail::allFinite(q) || !detail::allFinite(qd)) {
       out.wallSeconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double stage = detail::rk4IndefiniteStage(arm, dt0, qPrevious, qdPrevious, u);
+      if (stage >= 0.0) {
+        throw IntegrationError("RK4: B(q) is not positive definite", t + stage,
+                               detail::indefiniteInertiaReason(arm));
+      }
       throw IntegrationError("RK4: the state became non-finite", tNext);
     }
     if ((k + 1) % every == 0 || k + 1 == steps) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -27,11 +28,17 @@ struct IntegratorStats {
 /// the Trajectory the caller passed.
 class IntegrationError : public NumericalFailure {
  public:
-  IntegrationError(const std::string& what, double time)
-      : NumericalFailure(what + " at t = " + detail::formatValue(time) + " s"), time_(time) {}
+  /// "<what> at t = <time> s<reason>", the time with 6 significant digits.
+  IntegrationError(const std::string& what, double time, const std::string& reason = {})
+      : NumericalFailure(what + " at t = " + formatTime(time) + " s" + reason), time_(time) {}
   double time() const noexcept { return time_; }
 
  private:
+  static std::string formatTime(double t) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", t);
+    return text;
+  }
   double time_;
 };
 

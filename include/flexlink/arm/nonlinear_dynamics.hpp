@@ -1,0 +1,230 @@
+/// \file
+/// B(q) and h(q, qd) of the nonlinear model (docs/models.md) by one recursion over the links.
+///
+/// Kinematics: link i's frame turns by alpha_i = theta_1 + .. + theta_i + sum_{k<i} y_k'(l_k)
+/// (the exact end rotation), and its point at abscissa x sits at
+///   p_i(x) = r_i + e^{i alpha_i} w_i(x),  w_i(x) = x + u_i(x) + i y_i(x),
+/// with the axial foreshortening u_i(x) = -1/2 delta_i^T G_i(x) delta_i of the inextensible link
+/// (nonlinear_terms.hpp); r_{i+1} = p_i(l_i). Planar vectors are complex numbers.
+///
+/// B = sum over the bodies of J^T M J (links by their modal tensors, hubs, payload): symmetric
+/// positive semidefinite for every q by construction, definite whenever the Jacobians have full
+/// rank. h = sum over the bodies of J^T M a_0, a_0 the acceleration of the body at qdd = 0, which
+/// equals the Christoffel form (eq. 26) of this B. A base acceleration a_base added to every
+/// a_0 gives the generalised gravity forces for a_base = -g. The angular velocities are linear in
+/// qd with constant coefficients (d alpha_i/dq does not depend on q), so the hubs and the payload
+/// rotate without a bias term.
+#pragma once
+
+#include <Eigen/Core>
+#include <complex>
+
+#include "flexlink/arm/arm_model.hpp"
+
+namespace flexlink {
+namespace detail {
+
+/// Per-call scratch of the recursion, sized by the arm type (no allocation for fixed sizes).
+template <class ArmT>
+struct NonlinearScratch {
+  using Vector = typename ArmT::Vector;
+  static constexpr int Capacity = ArmT::Traits::coordinates;
+  using Local = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, Capacity, 1>;
+  using LocalMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, Capacity, Capacity>;
+};
+
+/// Evaluates B (if `B`) and h + generalised forces of a base acceleration (if `h`), for the
+/// nonlinear model. qd is read only when h is requested.
+template <bool WithInertia, bool WithBias, class ArmT, class DerivedQ, class DerivedV,
+          class DerivedB, class DerivedH>
+void nonlinearTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                    const Eigen::MatrixBase<DerivedV>& qd, std::complex<double> baseAcceleration,
+                    Eigen::MatrixBase<DerivedB>& B, Eigen::MatrixBase<DerivedH>& h) noexcept {
+  using Complex = std::complex<double>;
+  using Vector = typename ArmT::Vector;
+  using Local = typename NonlinearScratch<ArmT>::Local;
+  using LocalMatrix = typename NonlinearScratch<ArmT>::LocalMatrix;
+  const Complex I(0.0, 1.0);
+  const int n = arm.links(), N = arm.coordinates();
+  // d alpha / dq (constant coefficients), and d r_i / dq as real and imaginary parts
+  Vector a = Vector::Zero(N), Ar = Vector::Zero(N), Ai = Vector::Zero(N);
+  if constexpr (WithInertia) B.derived().setZero(N, N);
+  if constexpr (WithBias) h.derived().setZero(N);
+  double alpha = 0.0, omega = 0.0;
+  Complex acceleration = baseAcceleration;  // a_0 of r_i
+  const auto addPointMass = [&](double mass) {
+    if (mass == 0.0) return;
+    if constexpr (WithInertia) {
+      B.noalias() += mass * (Ar * Ar.transpose() + Ai * Ai.transpose());
+    }
+    if constexpr (WithBias) {
+      h.noalias() += mass * (acceleration.real() * Ar + acceleration.imag() * Ai);
+    }
+  };
+  Local d, dd, Gd, GdRate, GxD, MphiD, tipGd, Ydd;
+  LocalMatrix P, R, Y;
+  for (int i = 0; i < n; ++i) {
+    const NonlinearLinkTerms& L = arm.nonlinearTerms(i);
+    const LinkParameters& link = arm.link(i);
+    const int m = L.modes, o = L.offset;
+    a(i) += 1.0;
+    alpha += q(i);
+    if constexpr (WithBias) omega += qd(i);
+    const Complex frame = std::polar(1.0, alpha);
+    if (i > 0) addPointMass(link.hubMass);  // hub i at r_i (hub 1 sits at the fixed base)
+    if constexpr (WithInertia) B.noalias() += link.hubInertia * a * a.transpose();
+
+    d = q.segment(o, m);
+    Gd.noalias() = L.gbar * d;
+    if constexpr (WithBias) dd = qd.segment(o, m);
+    // P_kl = sum T4_{kb,ld} d_b d_d = integral(rho (G d)_k (G d)_l); R_ab = integral(rho phi_a
+    // (G d)_b); Y = integral(rho y G)
+    P.setZero(m, m);
+    R.setZero(m, m);
+    Y.setZero(m, m);
+    for (int k = 0; k < m; ++k) {
+      for (int b = 0; b < m; ++b) {
+        double r = 0.0, y = 0.0;
+        for (int c = 0; c < m; ++c) {
+          r += L.tensor3(k, b, c) * d(c);
+          y += L.tensor3(c, k, b) * d(c);
+        }
+        R(k, b) = r;
+        Y(k, b) = y;
+      }
+      for (int l = k; l < m; ++l) {
+        double p = 0.0;
+        for (int b = 0; b < m; ++b) {
+          double s = 0.0;
+          for (int c = 0; c < m; ++c) s += L.tensor4(k, b, l, c) * d(c);
+          p += s * d(b);
+        }
+        P(k, l) = P(l, k) = p;
+      }
+    }
+    // c = integral(rho w), in the link frame
+    const Complex c(L.first - 0.5 * d.dot(Gd), L.phi1.dot(d));
+    GxD.noalias() = L.gx * d;
+    MphiD.noalias() = L.mphi * d;
+    const Local Pd = P * d;  // (T4 contracted with d three times)
+
+    if constexpr (WithInertia) {
+      // integral(rho |w|^2)
+      const double second = L.second - d.dot(GxD) + d.dot(MphiD) + 0.25 * d.dot(Pd);
+      B.noalias() += L.mass * (Ar * Ar.transpose() + Ai * Ai.transpose());
+      B.noalias() += second * a * a.transpose();
+      const Complex Z = frame * I * c;
+      const Vector g = Z.real() * Ar + Z.imag() * Ai;
+      B.noalias() += a * g.transpose() + g * a.transpose();
+      for (int l = 0; l < m; ++l) {
+        const Complex W = frame * Complex(-Gd(l), L.phi1(l));  // integral(rho dw/d delta_l)
+        // integral(rho Re(conj(i w) dw/d delta_l))
+        const double v = L.phix(l) - 0.5 * (R.row(l).dot(d)) + R.col(l).dot(d);
+        const Vector column = W.real() * Ar + W.imag() * Ai + v * a;
+        B.col(o + l) += column;
+        B.row(o + l) += column.transpose();
+      }
+      B.block(o, o, m, m) += L.mphi + P;
+    }
+
+    if constexpr (WithBias) {
+      const Complex local = std::conj(frame) * acceleration;
+      GdRate.noalias() = L.gbar * dd;
+      const Complex wRate(-Gd.dot(dd), L.phi1.dot(dd));  // integral(rho dw/dt)
+      const double rateG = dd.dot(GdRate);
+      const double omega2 = omega * omega;
+      // integral(rho b), b = local - omega^2 w + 2 i omega dw/dt + d^2w/dt^2|_(qdd = 0)
+      const Complex F = L.mass * local - omega2 * c + 2.0 * omega * I * wRate - rateG;
+      // integral(rho Re(conj(i w) b))
+      Ydd.noalias() = Y * dd;  // (named: GCC 12 misreads the temporary of a dot product)
+      const double torque = std::real(std::conj(I * c) * local) +
+                            2.0 * omega * (-GxD.dot(dd) + 0.5 * Pd.dot(dd) + MphiD.dot(dd)) +
+                            dd.dot(Ydd);
+      const Complex Fb = frame * F;
+      h.noalias() += Fb.real() * Ar + Fb.imag() * Ai + torque * a;
+      // integral(rho Re(conj(dw/d delta_l) b)) for link i's own deflections
+      const Local Rdd = R * dd, RTdd = R.transpose() * dd;
+      for (int l = 0; l < m; ++l) {
+        double s = 0.0;  // sum T4_{lb,cd} d_b dd_c dd_d
+        for (int b = 0; b < m; ++b) {
+          double t = 0.0;
+          for (int cc = 0; cc < m; ++cc) {
+            double u = 0.0;
+            for (int e = 0; e < m; ++e) u += L.tensor4(l, b, cc, e) * dd(e);
+            t += u * dd(cc);
+          }
+          s += t * d(b);
+        }
+        const double f = std::real(std::conj(Complex(-Gd(l), L.phi1(l))) * local) -
+                         omega2 * (-GxD(l) + 0.5 * Pd(l) + MphiD(l)) +
+                         2.0 * omega * (RTdd(l) - Rdd(l)) + s;
+        h(o + l) += f;
+      }
+    }
+
+    // the tip of link i: r_{i+1} = r_i + e^{i alpha_i} w_i(l_i)
+    tipGd.noalias() = L.gtip * d;
+    const Complex wTip(L.length - 0.5 * d.dot(tipGd), L.tipValue.dot(d));
+    if constexpr (WithBias) {
+      const Complex wTipRate(-tipGd.dot(dd), L.tipValue.dot(dd));
+      GdRate.noalias() = L.gtip * dd;
+      const double tipRateG = dd.dot(GdRate);
+      acceleration += frame * (-omega * omega * wTip + 2.0 * omega * I * wTipRate - tipRateG);
+    }
+    const Complex turn = frame * I * wTip;
+    Ar.noalias() += turn.real() * a;
+    Ai.noalias() += turn.imag() * a;
+    for (int j = 0; j < m; ++j) {
+      const Complex W = frame * Complex(-tipGd(j), L.tipValue(j));
+      Ar(o + j) += W.real();
+      Ai(o + j) += W.imag();
+      a(o + j) += L.tipSlope(j);
+    }
+    alpha += L.tipSlope.dot(d);
+    if constexpr (WithBias) omega += L.tipSlope.dot(dd);
+  }
+  const Payload& payload = arm.parameters().payload;
+  addPointMass(payload.mass);
+  if constexpr (WithInertia) B.noalias() += payload.inertia * a * a.transpose();
+}
+
+/// Generalised forces of a base acceleration a_base (= -g for gravity) at rest: sum J^T M a_base.
+template <class ArmT, class DerivedQ, class DerivedG>
+void nonlinearGravity(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                      Eigen::MatrixBase<DerivedG>& g) noexcept {
+  const typename ArmT::Vector rest = ArmT::Vector::Zero(arm.coordinates());
+  typename ArmT::Matrix unused;  // not written: no inertia requested
+  nonlinearTerms<false, true>(arm, q, rest, -arm.gravity(), unused, g);
+}
+
+/// First moment integral(p dm) of the nonlinear arm (links, hubs 2..n, payload), base frame.
+template <class ArmT, class DerivedQ>
+std::complex<double> nonlinearFirstMoment(const ArmT& arm,
+                                          const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  using Complex = std::complex<double>;
+  Complex r(0.0, 0.0), P(0.0, 0.0);
+  double alpha = 0.0;
+  for (int i = 0; i < arm.links(); ++i) {
+    const NonlinearLinkTerms& L = arm.nonlinearTerms(i);
+    const int m = L.modes, o = L.offset;
+    alpha += q(i);
+    const Complex frame = std::polar(1.0, alpha);
+    if (i > 0) P += arm.link(i).hubMass * r;
+    double dGd = 0.0, tipDGd = 0.0;
+    for (int j = 0; j < m; ++j) {
+      for (int k = 0; k < m; ++k) {
+        dGd += q(o + j) * L.gbar(j, k) * q(o + k);
+        tipDGd += q(o + j) * L.gtip(j, k) * q(o + k);
+      }
+    }
+    const Complex c(L.first - 0.5 * dGd, L.phi1.dot(q.segment(o, m)));
+    P += L.mass * r + frame * c;
+    r += frame * Complex(L.length - 0.5 * tipDGd, L.tipValue.dot(q.segment(o, m)));
+    alpha += L.tipSlope.dot(q.segment(o, m));
+  }
+  P += arm.parameters().payload.mass * r;
+  return P;
+}
+
+}  // namespace detail
+}  // namespace flexlink

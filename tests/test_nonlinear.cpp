@@ -1,0 +1,439 @@
+// The nonlinear model (docs/models.md) against independent computations: B by brute-force
+// quadrature of J^T rho J over the link points, h against the Christoffel symbols of B by finite
+// differences, the first-order model in the small-deflection limit, positive definiteness far
+// outside it, energy conservation, the classical Southwell coefficient of a rotating cantilever,
+// and convergence of the paper's Fig. 9 manoeuvre in the number of modes.
+#include <Eigen/Eigenvalues>
+#include <boost/math/quadrature/gauss.hpp>
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <random>
+
+#include "flexlink/simulate/cvode.hpp"
+#include "flexlink/simulate/paper_runs.hpp"
+#include "flexlink/simulate/rk4.hpp"
+#include "support.hpp"
+
+using namespace flexlink;
+using test::relativeError;
+
+namespace {
+
+ArmParameters nonlinear(ArmParameters p) {
+  p.model = ArmModel::Nonlinear;
+  return p;
+}
+
+/// A random state whose link-tip deflections are up to `fraction` of each link's length.
+Eigen::VectorXd randomState(std::mt19937& rng, const DynamicArm& arm, double fraction) {
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI), unit(-1.0, 1.0);
+  Eigen::VectorXd q(arm.coordinates());
+  for (int i = 0; i < arm.links(); ++i) {
+    q(i) = angle(rng);
+    const int m = arm.modes(i), o = arm.offset(i);
+    double tip = 0.0;
+    for (int j = 0; j < m; ++j) {
+      q(o + j) = unit(rng) / (j + 1);
+      tip += std::abs(arm.tipValues()(o + j) * q(o + j));
+    }
+    if (m > 0) q.segment(o, m) *= fraction * std::abs(unit(rng)) * arm.link(i).length / tip;
+  }
+  return q;
+}
+
+/// B by brute force: sum over Gauss points of rho w J^T J with the point Jacobians of
+/// kinematics.hpp (exact slope rotation, foreshortening), plus hubs and payload.
+Eigen::MatrixXd bruteForceInertia(const DynamicArm& arm, const Eigen::VectorXd& q) {
+  using Rule = boost::math::quadrature::gauss<double, 30>;
+  const int n = arm.links(), N = arm.coordinates();
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(N, N), J(2, N);
+  Eigen::RowVectorXd angular = Eigen::RowVectorXd::Zero(N);  // d alpha_i / dq
+  for (int i = 0; i < n; ++i) {
+    const LinkParameters& L = arm.link(i);
+    angular(i) = 1.0;
+    B += L.hubInertia * angular.transpose() * angular;
+    if (i > 0) {
+      pointJacobian(arm, i, 0.0, q, J);
+      B += L.hubMass * J.transpose() * J;
+    }
+    const int panels = 24;
+    const double h = L.length / panels;
+    for (int p = 0; p < panels; ++p) {
+      for (std::size_t k = 0; k < Rule::abscissa().size(); ++k) {
+        for (int sign : {1, -1}) {
+          if (sign < 0 && Rule::abscissa()[k] == 0.0) continue;
+          const double x = (p + 0.5) * h + sign * 0.5 * h * Rule::abscissa()[k];
+          pointJacobian(arm, i, x, q, J);
+          B += L.density * 0.5 * h * Rule::weights()[k] * J.transpose() * J;
+        }
+      }
+    }
+    for (int j = 0; j < arm.modes(i); ++j)
+      angular(arm.offset(i) + j) = arm.tipSlopes()(arm.offset(i) + j);
+  }
+  pointJacobian(arm, n - 1, arm.link(n - 1).length, q, J);
+  B += arm.parameters().payload.mass * J.transpose() * J;
+  B += arm.parameters().payload.inertia * angular.transpose() * angular;
+  return B;
+}
+
+/// h = Bdot qd - 1/2 d(qd^T B qd)/dq (eq. 26) with dB/dq_k by central differences.
+Eigen::VectorXd christoffelBias(const DynamicArm& arm, const Eigen::VectorXd& q,
+                                const Eigen::VectorXd& qd) {
+  const int N = arm.coordinates();
+  Eigen::VectorXd h = Eigen::VectorXd::Zero(N);
+  const double step = 1e-5;
+  for (int k = 0; k < N; ++k) {
+    Eigen::VectorXd qp = q, qm = q;
+    qp(k) += step;
+    qm(k) -= step;
+    const Eigen::MatrixXd dB = (inertia(arm, qp) - inertia(arm, qm)) / (2 * step);
+    const Eigen::VectorXd dBqd = dB * qd;
+    h += dBqd * qd(k);
+    h(k) -= 0.5 * qd.dot(dBqd);
+  }
+  return h;
+}
+
+double slope(const std::vector<double>& x, const std::vector<double>& y) {
+  // least-squares slope of log y over log x
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double lx = std::log(x[i]), ly = std::log(y[i]);
+    sx += lx;
+    sy += ly;
+    sxx += lx * lx;
+    sxy += lx * ly;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+}  // namespace
+
+TEST_CASE("nonlinear B equals brute-force quadrature of J^T rho J", "[nonlinear]") {
+  std::mt19937 rng(11);
+  for (const std::vector<int>& modes : {std::vector<int>{2}, {1, 3}, {2, 2}, {3, 0, 2}, {4, 4}}) {
+    const DynamicArm arm(nonlinear(test::randomArm(rng, modes)));
+    for (int trial = 0; trial < 3; ++trial) {
+      const Eigen::VectorXd q = randomState(rng, arm, 0.5);
+      INFO("modes " << modes.size() << " trial " << trial);
+      CHECK(relativeError(inertia(arm, q), bruteForceInertia(arm, q)) < 1e-11);
+    }
+  }
+}
+
+TEST_CASE("nonlinear point Jacobians are the derivatives of the positions", "[nonlinear]") {
+  std::mt19937 rng(12);
+  const DynamicArm arm(nonlinear(test::randomArm(rng, {3, 2, 2})));
+  const Eigen::VectorXd q = randomState(rng, arm, 0.6);
+  for (int link = 0; link < arm.links(); ++link) {
+    const double x = 0.7 * arm.link(link).length;
+    Eigen::MatrixXd J(2, arm.coordinates()), fd(2, arm.coordinates());
+    pointJacobian(arm, link, x, q, J);
+    for (int k = 0; k < arm.coordinates(); ++k) {
+      Eigen::VectorXd qp = q, qm = q;
+      qp(k) += 1e-6;
+      qm(k) -= 1e-6;
+      fd.col(k) = (pointPosition(arm, link, x, qp) - pointPosition(arm, link, x, qm)) / 2e-6;
+    }
+    CHECK(relativeError(J, fd) < 1e-8);
+  }
+  // the tip is the end of the last link's points
+  CHECK(relativeError(tipPosition(arm, q),
+                      pointPosition(arm, arm.links() - 1, arm.link(arm.links() - 1).length, q)) <
+        1e-14);
+}
+
+TEST_CASE("nonlinear h is the Christoffel form of its B; C qd = h, Bdot - 2C skew", "[nonlinear]") {
+  std::mt19937 rng(13);
+  for (const std::vector<int>& modes : {std::vector<int>{3}, {2, 2}, {1, 2, 3}}) {
+    const DynamicArm arm(nonlinear(test::randomArm(rng, modes)));
+    for (int trial = 0; trial < 3; ++trial) {
+      const Eigen::VectorXd q = randomState(rng, arm, 0.5);
+      const Eigen::VectorXd qd =
+          test::randomCoordinates<Eigen::VectorXd>(rng, arm.links(), arm.coordinates(), 2.0);
+      const Eigen::VectorXd h = bias(arm, q, qd);
+      CHECK(relativeError(h, christoffelBias(arm, q, qd)) < 1e-7);
+      const Eigen::MatrixXd C = coriolisMatrix(arm, q, qd);
+      CHECK(relativeError(Eigen::VectorXd(C * qd), h) < 1e-12);
+      Eigen::MatrixXd Bdot = Eigen::MatrixXd::Zero(arm.coordinates(), arm.coordinates());
+      for (int k = 0; k < arm.coordinates(); ++k) {
+        Eigen::VectorXd qp = q, qm = q;
+        qp(k) += 1e-5;
+        qm(k) -= 1e-5;
+        Bdot += (inertia(arm, qp) - inertia(arm, qm)) / 2e-5 * qd(k);
+      }
+      const Eigen::MatrixXd S = Bdot - 2 * C;
+      CHECK((S + S.transpose()).cwiseAbs().maxCoeff() < 1e-7 * Bdot.cwiseAbs().maxCoeff());
+      CHECK(relativeError(inertiaRate(arm, q, qd), Bdot) < 1e-7);
+    }
+  }
+}
+
+TEST_CASE("nonlinear model meets the first-order model in the small-deflection limit",
+          "[nonlinear]") {
+  // The first-order model drops every product of two deformation quantities in T (paper
+  // Sec. II). What the nonlinear model adds is then, with the deflections and their rates
+  // scaled by s:
+  //   - O(s^2) in B over the joints (exact rotation, y^2 terms) and in the joint rows of h;
+  //   - O(s) in the rows and columns of B of the deflections: the axial foreshortening moves a
+  //     link's points, and the next hub, along the link, so dp/d delta gains -G delta, which
+  //     couples with every other velocity to first order; and O(s) in the deflection rows of h
+  //     (the same terms, and the centrifugal stiffening).
+  std::mt19937 rng(14);
+  for (const std::vector<int>& modes : {std::vector<int>{2, 2}, {3, 1}, {1, 2, 2}}) {
+    const ArmParameters p = test::randomArm(rng, modes);
+    const DynamicArm first(p), second(nonlinear(p));
+    const int n = first.links(), N = first.coordinates(), M = N - n;
+    const Eigen::VectorXd q0 = randomState(rng, first, 0.3);
+    const Eigen::VectorXd qd0 = test::randomCoordinates<Eigen::VectorXd>(rng, n, N, 1.0);
+    std::vector<double> scales, dBJoint, dBDeflection, dhJoint, dhDeflection;
+    for (double s = 1e-2; s > 1e-4; s /= 2) {  // (asymptotic: first-order terms dominate)
+      Eigen::VectorXd q = q0, qd = qd0;
+      q.tail(M) *= s;
+      qd.tail(M) *= s;
+      const Eigen::VectorXd dh = bias(second, q, qd) - bias(first, q, qd);
+      const Eigen::MatrixXd dB = inertia(second, q) - inertia(first, q);
+      scales.push_back(s);
+      dBJoint.push_back(dB.topLeftCorner(n, n).cwiseAbs().maxCoeff());
+      dBDeflection.push_back(dB.rightCols(M).cwiseAbs().maxCoeff());
+      dhJoint.push_back(dh.head(n).cwiseAbs().maxCoeff());
+      dhDeflection.push_back(dh.tail(M).cwiseAbs().maxCoeff());
+    }
+    INFO("links " << modes.size());
+    CHECK(std::abs(slope(scales, dBJoint) - 2.0) < 0.1);
+    CHECK(std::abs(slope(scales, dBDeflection) - 1.0) < 0.1);
+    CHECK(std::abs(slope(scales, dhJoint) - 2.0) < 0.1);
+    CHECK(std::abs(slope(scales, dhDeflection) - 1.0) < 0.1);
+    // and at zero deflection the models agree to rounding
+    Eigen::VectorXd q = q0;
+    q.tail(M).setZero();
+    CHECK(relativeError(inertia(second, q), inertia(first, q)) < 1e-13);
+    CHECK(relativeError(tipPosition(second, q), tipPosition(first, q)) < 1e-14);
+  }
+}
+
+TEST_CASE("nonlinear B is positive definite with deflections up to the link length",
+          "[nonlinear]") {
+  std::mt19937 rng(15);
+  int states = 0;
+  double worst = 1.0;
+  for (int links = 1; links <= 3; ++links) {
+    for (int m = 1; m <= 6; ++m) {
+      const DynamicArm arm(nonlinear(test::randomArm(rng, std::vector<int>(links, m))));
+      for (int k = 0; k < 10000 / 18 + 1; ++k, ++states) {
+        const Eigen::VectorXd q = randomState(rng, arm, 1.0);
+        const Eigen::MatrixXd B = inertia(arm, q);
+        REQUIRE(relativeError(B, Eigen::MatrixXd(B.transpose())) < 1e-15);
+        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(B, Eigen::EigenvaluesOnly);
+        worst = std::min(worst, eig.eigenvalues().minCoeff() / eig.eigenvalues().maxCoeff());
+      }
+    }
+  }
+  INFO("smallest lambda_min / lambda_max over " << states << " states: " << worst);
+  CHECK(states >= 10000);
+  CHECK(worst > 0.0);
+}
+
+TEST_CASE("nonlinear tip: inextensible links to second order in the slope", "[nonlinear]") {
+  // w(l) = l + u + i y with u = -1/2 int y'^2 and y^2 <= l int y'^2 = -2 l u (Cauchy-Schwarz),
+  // so |w(l)|^2 <= l^2 + u^2: each link reaches at most u^2 / (2 l) beyond its length.
+  std::mt19937 rng(16);
+  const DynamicArm arm(nonlinear(test::randomArm(rng, {3, 3})));
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::VectorXd q = randomState(rng, arm, 0.3);
+    double reach = 0.0;
+    for (int i = 0; i < arm.links(); ++i) {
+      const double l = arm.link(i).length;
+      const std::complex<double> w = detail::linkPoint(arm, i, l, q);
+      const double u = w.real() - l;
+      CHECK(std::norm(w) <= (l * l + u * u) * (1 + 1e-12));
+      reach += std::sqrt(l * l + u * u);
+    }
+    CHECK(tipPosition(arm, q).norm() <= reach * (1 + 1e-12));
+  }
+  // the points of a bent link: |dp/dx|^2 = (1 - y'^2/2)^2 + y'^2 = 1 + y'^4/4, so the arc length
+  // is l to second order in the slope, and exactly int sqrt(1 + y'^4/4)
+  const DynamicArm one(nonlinear(test::randomArm(rng, {4})));
+  const Eigen::VectorXd q = randomState(rng, one, 0.3);
+  double arc = 0.0, predicted = 0.0;
+  const int pieces = 4000;
+  const double l = one.link(0).length, dx = l / pieces;
+  for (int p = 0; p < pieces; ++p) {
+    arc += (pointPosition(one, 0, (p + 1) * dx, q) - pointPosition(one, 0, p * dx, q)).norm();
+    const double x = (p + 0.5) * dx;
+    const double slope =
+        (linkDeflection(one, 0, x + 1e-6, q) - linkDeflection(one, 0, x - 1e-6, q)) / 2e-6;
+    predicted += std::sqrt(1 + std::pow(slope, 4) / 4) * dx;
+  }
+  INFO("arc length " << arc << " (predicted " << predicted << ") of a link " << l << " m long");
+  CHECK(arc > l);
+  CHECK(std::abs(arc - predicted) < 1e-6 * l);
+}
+
+TEST_CASE("nonlinear gravity is the gradient of its potential", "[nonlinear]") {
+  std::mt19937 rng(17);
+  ArmParameters p = nonlinear(test::randomArm(rng, {2, 3}));
+  p.gravity = {1.5, -9.81};
+  const DynamicArm arm(p);
+  const Eigen::VectorXd q = randomState(rng, arm, 0.5);
+  const int N = arm.coordinates();
+  Eigen::VectorXd fd(N);
+  Eigen::MatrixXd H(N, N);
+  for (int k = 0; k < N; ++k) {
+    Eigen::VectorXd qp = q, qm = q;
+    qp(k) += 1e-6;
+    qm(k) -= 1e-6;
+    fd(k) = (gravitationalEnergy(arm, qp) - gravitationalEnergy(arm, qm)) / 2e-6;
+    H.col(k) = (generalizedGravity(arm, qp) - generalizedGravity(arm, qm)) / 2e-6;
+  }
+  CHECK(relativeError(generalizedGravity(arm, q), fd) < 1e-8);
+  CHECK(relativeError(gravityStiffness(arm, q), H) < 1e-7);
+  // forward dynamics includes it: at rest, B qdd = -(K q + g)
+  const Eigen::VectorXd rest = Eigen::VectorXd::Zero(N);
+  const Eigen::VectorXd qdd = forwardDynamics(arm, q, rest, Eigen::VectorXd::Zero(2));
+  const Eigen::VectorXd expected = -(arm.stiffness().cwiseProduct(q) + generalizedGravity(arm, q));
+  CHECK(relativeError(Eigen::VectorXd(inertia(arm, q) * qdd), expected) < 1e-12);
+  CHECK(inverseDynamics(arm, q, rest, qdd).cwiseAbs().maxCoeff() < 1e-10 * expected.norm());
+}
+
+TEST_CASE("nonlinear free motion conserves energy (CVODE, rtol 1e-10)", "[nonlinear]") {
+  for (bool vertical : {false, true}) {
+    ArmParameters p = nonlinear(deLucaSiciliano1991Arm(3));
+    if (vertical) p.gravity = {0.0, -9.81};
+    const DynamicArm arm(p);
+    Eigen::VectorXd q0 = Eigen::VectorXd::Zero(arm.coordinates()), qd0 = q0;
+    q0(1) = 0.8;
+    q0(2) = 0.15;  // link 1 tip about 0.15 m: far outside the first-order model
+    q0(5) = 0.1;
+    qd0(0) = 2.0;
+    qd0(1) = -3.0;
+    CvodeOptions options;
+    options.relativeTolerance = 1e-10;
+    options.absoluteTolerance = 1e-12;
+    options.duration = 1.0;
+    options.outputStep = 0.01;
+    Trajectory<DynamicArm> out;
+    simulateCvode(
+        arm, q0, qd0,
+        [&](double, const auto&, const auto&) { return Eigen::VectorXd::Zero(2).eval(); }, options,
+        out);
+    INFO("vertical " << vertical << ": drift " << out.relativeEnergyDrift());
+    CHECK(out.time.back() == Approx(1.0));
+    CHECK(out.relativeEnergyDrift() < 1e-8);
+  }
+}
+
+TEST_CASE("nonlinear rotating cantilever: the Southwell coefficient of its first mode",
+          "[nonlinear]") {
+  // A uniform cantilever spinning slowly at a constant rate Omega about its root, bending in
+  // the plane of rotation: omega_1^2 = omega_1,0^2 + (K_1 - 1) Omega^2, with the classical
+  // Southwell coefficient K_1 = 1.193 of the first mode of a uniform cantilever at zero hub
+  // radius (the tension rho Omega^2 (l^2 - x^2) / 2) and the -1 of in-plane motion. The joint
+  // is held at the constant rate (its row dropped); the deflection rows linearised about
+  // delta = 0 give the stiffness K + d h_delta / d delta.
+  ArmParameters p;
+  LinkParameters link;
+  link.length = 1.0;
+  link.density = 1.0;
+  link.rigidity = 1.0;
+  link.hubInertia = 1.0;
+  link.modes = 6;
+  p.links = {link};
+  p.model = ArmModel::Nonlinear;
+  const DynamicArm arm(p);
+  const int M = link.modes;
+  const double Omega = 0.05, omega0 = arm.modeSet(0)->omega()(0);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(1 + M), qd = q;
+  qd(0) = Omega;
+  Eigen::MatrixXd stiffness = arm.stiffness().tail(M).asDiagonal();
+  for (int k = 0; k < M; ++k) {
+    Eigen::VectorXd qp = q, qm = q;
+    qp(1 + k) += 1e-4;
+    qm(1 + k) -= 1e-4;
+    stiffness.col(k) += (bias(arm, qp, qd) - bias(arm, qm, qd)).tail(M) / 2e-4;
+  }
+  const Eigen::MatrixXd mass = inertia(arm, q).bottomRightCorner(M, M);
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(
+      0.5 * (stiffness + stiffness.transpose()), mass);
+  const double k1 = (eig.eigenvalues()(0) - omega0 * omega0) / (Omega * Omega) + 1.0;
+  INFO("Southwell coefficient " << k1);
+  CHECK(k1 == Approx(1.193).margin(1e-3));
+  // the first-order model has no such term: its deflection rows do not depend on delta here
+  ArmParameters pf = p;
+  pf.model = ArmModel::FirstOrder;
+  const DynamicArm firstOrder(pf);
+  Eigen::VectorXd qp = q;
+  qp(1) = 1e-3;
+  CHECK((bias(firstOrder, qp, qd) - bias(firstOrder, q, qd)).tail(M).cwiseAbs().maxCoeff() < 1e-12);
+}
+
+TEST_CASE("nonlinear Fig. 9 converges in the number of modes where the first-order model fails",
+          "[nonlinear][slow]") {
+  const PaperRun fig9 = paperRuns()[4];
+  for (double amplitude : {0.2, 1.0}) {
+    std::vector<Eigen::Vector3d> at1, at2;  // (theta1, tip x, tip y) at t = 1 s and 2 s
+    for (int modes : {2, 3, 4, 6, 8}) {
+      const DynamicArm arm(nonlinear(deLucaSiciliano1991Arm(modes)));
+      const auto torque = TorqueProfile<Eigen::Dynamic>::bangBang(
+          Eigen::VectorXd::Constant(2, amplitude), fig9.switchTime, fig9.stopTime);
+      CvodeOptions options;
+      options.outputStep = 0.5;
+      Trajectory<DynamicArm> out;
+      const Eigen::VectorXd zero = Eigen::VectorXd::Zero(arm.coordinates());
+      REQUIRE_NOTHROW(
+          simulateCvode(arm, zero, zero, torque, options, out, torque.discontinuities()));
+      REQUIRE(out.time.back() == Approx(2.0));
+      at1.emplace_back(out.q[2](0), out.tip[2](0), out.tip[2](1));
+      at2.emplace_back(out.q[4](0), out.tip[4](0), out.tip[4](1));
+      CHECK(out.tip.back().norm() <= 1.0);
+    }
+    INFO("amplitude " << amplitude << ": 6 -> 8 modes at 1 s " << (at1[4] - at1[3]).transpose()
+                      << ", at 2 s " << (at2[4] - at2[3]).transpose());
+    if (amplitude > 0.5) continue;  // 1.0 N m: runs to 2 s, not converged at 8 modes
+    for (const auto* at : {&at1, &at2}) {
+      const Eigen::Vector3d change = (*at)[4] - (*at)[3];
+      CHECK(std::abs(change(0)) < 1e-3);
+      CHECK(change.tail<2>().norm() < 1e-3);
+    }
+  }
+  // the first-order model with 4 modes stops, and says why
+  const DynamicArm arm(deLucaSiciliano1991Arm(4));
+  const auto torque = TorqueProfile<Eigen::Dynamic>::bangBang(Eigen::VectorXd::Constant(2, 0.2),
+                                                              fig9.switchTime, fig9.stopTime);
+  CvodeOptions options;
+  options.outputStep = 0.01;
+  Trajectory<DynamicArm> out;
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(arm.coordinates());
+  try {
+    simulateCvode(arm, zero, zero, torque, options, out, torque.discontinuities());
+    FAIL("the first-order model ran through");
+  } catch (const IntegrationError& e) {
+    const std::string what = e.what();
+    INFO(what);
+    CHECK(what.find("B(q) is not positive definite at t = ") != std::string::npos);
+    CHECK(what.find("try model: nonlinear") != std::string::npos);
+    CHECK(e.time() < 2.0);
+  }
+}
+
+TEST_CASE("nonlinear fixed-size and dynamic arms agree; the kernel is refused", "[nonlinear]") {
+  const ArmParameters p = nonlinear(deLucaSiciliano1991Arm(2));
+  Arm<2, 2> fixed(p);
+  const DynamicArm dynamic(p);
+  std::mt19937 rng(18);
+  const Eigen::VectorXd q = randomState(rng, dynamic, 0.4);
+  const Eigen::VectorXd qd =
+      test::randomCoordinates<Eigen::VectorXd>(rng, 2, dynamic.coordinates(), 1.0);
+  const Arm<2, 2>::Vector qf = q, qdf = qd;
+  const Eigen::Vector2d u(0.3, -0.1);
+  CHECK_FALSE(fixed.usesGeneratedKernel());
+  CHECK_THROWS_AS(fixed.useGeneratedKernel(true), InvalidParameter);
+  CHECK(relativeError(inertia(fixed, qf), inertia(dynamic, q)) < 1e-14);
+  CHECK(relativeError(bias(fixed, qf, qdf), bias(dynamic, q, qd)) < 1e-14);
+  CHECK(relativeError(forwardDynamics(fixed, qf, qdf, u), forwardDynamics(dynamic, q, qd, u)) <
+        1e-13);
+  CHECK(relativeError(tipJacobian(fixed, qf), tipJacobian(dynamic, q)) < 1e-14);
+  CHECK_THROWS_AS(regressorLayout(dynamic), InvalidParameter);
+}
