@@ -108,7 +108,7 @@ TEST_CASE("flexlink simulate writes the CSV contract for every figure", "[cli][p
   const std::string expected =
       "t,theta1,theta2,delta1_1,delta1_2,delta2_1,delta2_2,dtheta1,dtheta2,ddelta1_1,ddelta1_2,"
       "ddelta2_1,"
-      "ddelta2_2,tip_x,tip_y,energy";
+      "ddelta2_2,tip_x,tip_y,energy,u1,u2";
   for (const char* fig : {"fig5", "fig6", "fig7", "fig8", "fig9", "fig10"}) {
     const fs::path csv = scratch() / (std::string(fig) + ".csv");
     const Run r = run("simulate '" + kPaper + "' --scenario " + fig + " -o '" + csv.string() + "'");
@@ -257,13 +257,62 @@ TEST_CASE("a vertical arm file: gravity in eval, energy-conserving release", "[c
   double lowest = 0.0, drift = 0.0;
   for (const auto& row : rows) {
     lowest = std::min(lowest, row[1]);
-    drift = std::max(drift, std::abs(row.back() - rows.front().back()));
+    drift = std::max(drift, std::abs(row[15] - rows.front()[15]));  // energy, before u1, u2
   }
   CHECK(lowest < -1.0);  // it fell
   CHECK(drift < 1e-7);   // [J], with U_g in the energy column
   std::string text = slurp(file);
   text.replace(text.find("[0.0, -9.81]"), 12, "[-9.81]");
   expectBadInput("gravity", text, "simulate", {"gravity.yaml:", "gravity", "expected 2 numbers"});
+}
+
+TEST_CASE("model: nonlinear, joint_motion and the u columns from YAML", "[cli][nonlinear]") {
+  const std::string file = std::string(FLEXLINK_EXAMPLES) + "/nonlinear_two_link.yaml";
+  const Run modes = run("modes '" + file + "'");
+  REQUIRE(modes.status == 0);
+  CHECK(modes.out.find("model: nonlinear") != std::string::npos);
+  // five times the paper's torque: the full 2 s, the tip within reach, u columns = the input
+  const fs::path big = scratch() / "fig9_1Nm.csv";
+  const Run r = run("simulate '" + file + "' --scenario fig9_1Nm -o '" + big.string() + "'");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  std::string header;
+  const auto rows = readCsv(big, header);
+  REQUIRE(rows.size() == 201);
+  const int N = 10;
+  CHECK(header.substr(header.size() - 6) == ",u1,u2");
+  double reach = 0.0;
+  for (const auto& row : rows) reach = std::max(reach, std::hypot(row[1 + 2 * N], row[2 + 2 * N]));
+  CHECK(reach < 1.0 + 1e-3);           // (second-order inextensibility, docs/models.md)
+  CHECK(rows[10][4 + 2 * N] == 1.0);   // u1 at t = 0.1 s
+  CHECK(rows[60][5 + 2 * N] == -1.0);  // u2 at t = 0.6 s
+  CHECK(rows[150][4 + 2 * N] == 0.0);  // off after 1 s
+  // prescribed joint motion: joints where the motion puts them, torques in the u columns
+  const fs::path move = scratch() / "move.csv";
+  const Run m = run("simulate '" + file + "' --scenario move -o '" + move.string() + "'");
+  INFO(m.err);
+  REQUIRE(m.status == 0);
+  const auto path = readCsv(move, header);
+  REQUIRE(path.size() == 151);
+  CHECK(path.back()[1] == Approx(1.0).epsilon(1e-14));
+  CHECK(path.back()[2] == Approx(-0.5).epsilon(1e-14));
+  CHECK(std::abs(path[50][4 + 2 * N]) > 0.1);  // u1 mid-motion
+  // the same file under the first-order model stops on fig9 and says why
+  std::string text = slurp(file);
+  text.replace(text.find("model: nonlinear"), 16, "model: first_order");
+  const fs::path yaml = scratch() / "first_order4.yaml";
+  std::ofstream(yaml) << text;
+  const Run f = run("simulate '" + yaml.string() + "' --scenario fig9 -o '" +
+                    (scratch() / "fo.csv").string() + "'");
+  INFO(f.err);
+  CHECK(f.status == 1);
+  CHECK(f.err.find("B(q) is not positive definite at t = ") != std::string::npos);
+  CHECK(f.err.find("try model: nonlinear") != std::string::npos);
+  // joint_motion refuses a torque beside it and cvode
+  std::string both = slurp(file);
+  both.replace(both.find("    joint_motion:"), 0,
+               "    torque: {type: constant, value: [0.1, 0.1]}\n");
+  expectBadInput("both", both, "simulate", {"both.yaml:", "joint_motion", "not both"});
 }
 
 TEST_CASE("bad input: exit code 2, one message with line and key, no output touched",

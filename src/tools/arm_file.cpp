@@ -236,6 +236,22 @@ TorqueProfile<Eigen::Dynamic> readTorque(const Reader& r, const YAML::Node& node
   return P::sinusoid(a, f, phase, offset);
 }
 
+JointMotion<Eigen::Dynamic> readJointMotion(const Reader& r, const YAML::Node& node,
+                                            const std::string& path, int links) {
+  r.requireMap(node, path);
+  const std::string type =
+      r.choice(r.require(node, path, "type"), path + ".type", {"rest_to_rest", "spin_up"});
+  using M = JointMotion<Eigen::Dynamic>;
+  const bool rest = type == "rest_to_rest";
+  const char* amount = rest ? "amplitude" : "rate";
+  r.checkKeys(node, path, {"type", "start", amount, "duration"});
+  const Eigen::VectorXd start = node["start"] ? r.vector(node["start"], path + ".start", links)
+                                              : Eigen::VectorXd::Zero(links);
+  const Eigen::VectorXd a = r.vector(r.require(node, path, amount), path + "." + amount, links);
+  const double T = r.positive(r.require(node, path, "duration"), path + ".duration");
+  return rest ? M::restToRest(start, a, T) : M::spinUp(start, a, T);
+}
+
 void readIntegrator(const Reader& r, const YAML::Node& node, const std::string& path, Scenario& s) {
   r.checkKeys(node, path,
               {"type", "step", "method", "rtol", "atol", "max_step", "max_steps", "jacobian"});
@@ -525,9 +541,9 @@ ArmFile readArmText(const std::string& text, const std::string& path) {
       const std::string p = "scenarios." + s.name;
       if (s.name.empty()) r.fail(kv.first, "scenarios", "a scenario needs a non-empty name");
       const YAML::Node node = kv.second;
-      r.checkKeys(
-          node, p,
-          {"description", "initial", "damping", "torque", "integrator", "duration", "output_step"});
+      r.checkKeys(node, p,
+                  {"description", "initial", "damping", "torque", "joint_motion", "integrator",
+                   "duration", "output_step"});
       file.scenarioLocations[s.name] = {kv.first.Mark().line + 1, kv.first.Mark().column + 1};
       if (node["description"]) s.description = r.text(node["description"], p + ".description");
       s.q0 = Eigen::VectorXd::Zero(N);
@@ -546,6 +562,25 @@ ArmFile readArmText(const std::string& text, const std::string& path) {
         }
       }
       if (node["integrator"]) readIntegrator(r, node["integrator"], p + ".integrator", s);
+      if (const YAML::Node motion = node["joint_motion"]) {
+        if (node["torque"])
+          r.fail(motion, p + ".joint_motion",
+                 "a scenario has a torque or a joint_motion, not both");
+        if (s.integrator != Scenario::Integrator::Rk4)
+          r.fail(node["integrator"], p + ".integrator.type",
+                 "joint_motion scenarios integrate with rk4 (cvode: not yet)");
+        s.motion = readJointMotion(r, motion, p + ".joint_motion", n);
+        const auto start = (*s.motion)(0.0);
+        if (!node["initial"]) s.q0.head(n) = start.position;
+        for (int i = 0; i < n; ++i) {
+          if (s.q0(i) != start.position(i) || s.qd0(i) != 0.0) {
+            r.fail(node["initial"], p + ".initial",
+                   "with joint_motion the joints start where the motion starts (q[" +
+                       std::to_string(i) + "] = " + detail::formatValue(start.position(i)) +
+                       ", qd[" + std::to_string(i) + "] = 0); give only the deflections");
+          }
+        }
+      }
       s.duration = r.optionalNumber(node, p, "duration", s.duration, true, true);
       s.outputStep = r.optionalNumber(node, p, "output_step", s.outputStep, true, true);
       checkScenarioTimes(s, r.locate(node["duration"] ? node["duration"] : kv.first) + ": " + p);

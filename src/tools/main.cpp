@@ -246,7 +246,7 @@ class CsvRecorder {
   void reserve(std::size_t) {}
   template <class Q, class V, class U>
   void record(const DynamicArm& arm, double t, const Eigen::MatrixBase<Q>& q,
-              const Eigen::MatrixBase<V>& qd, const Eigen::MatrixBase<U>&) {
+              const Eigen::MatrixBase<V>& qd, const Eigen::MatrixBase<U>& u) {
     throwIfInterrupted();
     const Eigen::Vector2d tip = tipPosition(arm, q);
     const double energy = totalEnergy(arm, q, qd);
@@ -257,6 +257,7 @@ class CsvRecorder {
     appendNumber(row_ += ',', tip(0));
     appendNumber(row_ += ',', tip(1));
     appendNumber(row_ += ',', energy);
+    for (int i = 0; i < u.size(); ++i) appendNumber(row_ += ',', u(i));
     row_ += '\n';
     out_ << row_;
     if (!out_) throw Error("writing the output failed (disk full?)");
@@ -547,7 +548,7 @@ int simulate(const Arguments& a) {
   const DynamicArm arm = buildArm(file, s.damping);
   const int n = arm.links(), N = arm.coordinates();
   const double rows = std::round(s.duration / s.outputStep) + 1;
-  checkOutputSize(output, rows, 2 * N + 4);
+  checkOutputSize(output, rows, 2 * N + 4 + n);
   // Opened before the run: a place that cannot be written is an input error, not a lost run.
   OutputFile csv(output.empty() ? "-" : output, {file.path}, "-o");
   std::unique_ptr<OutputFile> plotFile;
@@ -567,7 +568,9 @@ int simulate(const Arguments& a) {
   std::string header = "t";
   for (int k = 0; k < N; ++k) header += "," + columnName(arm, k, false);
   for (int k = 0; k < N; ++k) header += "," + columnName(arm, k, true);
-  header += ",tip_x,tip_y,energy\n";
+  header += ",tip_x,tip_y,energy";
+  for (int i = 0; i < n; ++i) header += ",u" + std::to_string(i + 1);
+  header += "\n";
   csv.stream() << header;
   if (plotFile) plotStream << header;
   constexpr double kPlotRows = 10000;  // gnuplot needs no more to draw a run
@@ -577,7 +580,10 @@ int simulate(const Arguments& a) {
   std::string failure;
   const auto start = std::chrono::steady_clock::now();
   try {
-    if (s.integrator == Scenario::Integrator::Rk4) {
+    if (s.motion) {
+      simulateJointMotion(arm, *s.motion, s.q0.tail(N - n), s.qd0.tail(N - n), s.rk4Options(),
+                          recorder);
+    } else if (s.integrator == Scenario::Integrator::Rk4) {
       simulateRk4(arm, s.q0, s.qd0, torque, s.rk4Options(), recorder);
     } else {
       simulateCvode(arm, s.q0, s.qd0, torque, s.cvodeOptions(), recorder, torque.discontinuities());
@@ -596,7 +602,7 @@ int simulate(const Arguments& a) {
   recorder.finish();
   csv.commit();  // also after a failure or an interrupt: the samples so far
   const bool conservative =
-      arm.damping().cwiseAbs().maxCoeff() == 0.0 &&
+      arm.damping().cwiseAbs().maxCoeff() == 0.0 && !s.motion &&
       (!s.torque || torque.kind() == TorqueProfile<Eigen::Dynamic>::Kind::Constant) &&
       (!s.torque || torque(0.0).cwiseAbs().maxCoeff() == 0.0);
   std::fprintf(

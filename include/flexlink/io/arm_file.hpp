@@ -14,6 +14,7 @@
 #include "flexlink/arm/parameters.hpp"
 #include "flexlink/simulate/cvode.hpp"
 #include "flexlink/simulate/inputs.hpp"
+#include "flexlink/simulate/joint_motion.hpp"
 #include "flexlink/simulate/rk4.hpp"
 
 namespace flexlink::tools {
@@ -65,6 +66,8 @@ struct Scenario {
   Eigen::VectorXd q0, qd0;
   Damping damping;
   std::optional<TorqueProfile<Eigen::Dynamic>> torque;  // empty: zero input
+  /// Prescribed joint motion (`joint_motion:`): the deflections follow, the torques are output.
+  std::optional<JointMotion<Eigen::Dynamic>> motion;
   enum class Integrator { Rk4, Cvode } integrator = Integrator::Rk4;
   double step = 1e-3;  // RK4 step
   CvodeOptions cvode;  // method, Jacobian, tolerances, limits (its times: see cvodeOptions())

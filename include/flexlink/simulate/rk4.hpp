@@ -53,15 +53,19 @@ template <class ArmT>
 double rk4IndefiniteStage(const ArmT& arm, double dt, const typename ArmT::Vector& q,
                           const typename ArmT::Vector& qd, const typename ArmT::JointVector& u) {
   using Vector = typename ArmT::Vector;
-  if (!inertiaPositiveDefinite(arm, q)) return 0.0;
+  if (!allFinite(u)) return -1.0;                 // the input is the cause
+  const auto indefinite = [&](const Vector& x) {  // (a non-finite stage state: another cause)
+    return allFinite(x) && !inertiaPositiveDefinite(arm, x);
+  };
+  if (indefinite(q)) return 0.0;
   const Vector k1 = forwardDynamics(arm, q, qd, u);
   const Vector q2 = q + 0.5 * dt * qd, v2 = qd + 0.5 * dt * k1;
-  if (!inertiaPositiveDefinite(arm, q2)) return 0.5 * dt;
+  if (indefinite(q2)) return 0.5 * dt;
   const Vector k2 = forwardDynamics(arm, q2, v2, u);
   const Vector q3 = q + 0.5 * dt * v2, v3 = qd + 0.5 * dt * k2;
-  if (!inertiaPositiveDefinite(arm, q3)) return 0.5 * dt;
+  if (indefinite(q3)) return 0.5 * dt;
   const Vector q4 = q + dt * v3;
-  if (!inertiaPositiveDefinite(arm, q4)) return dt;
+  if (indefinite(q4)) return dt;
   return -1.0;
 }
 }  // namespace detail
@@ -114,7 +118,9 @@ void simulateRk4(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
         throw IntegrationError("RK4: B(q) is not positive definite", t + stage,
                                detail::indefiniteInertiaReason(arm));
       }
-      throw IntegrationError("RK4: the state became non-finite", tNext);
+      throw IntegrationError(detail::allFinite(u) ? "RK4: the state became non-finite"
+                                                  : "RK4: the input became non-finite",
+                             tNext);
     }
     if ((k + 1) % every == 0 || k + 1 == steps) {
       const typename ArmT::JointVector uNext = input(tNext, q, qd);  // applied from tNext on
