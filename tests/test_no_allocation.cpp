@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 
 #include "counting_allocator.hpp"
+#include "flexlink/arm/joint_space_dynamics.hpp"
+#include "flexlink/arm/validity.hpp"
 #include "flexlink/simulate/inputs.hpp"
 #include "flexlink/simulate/rk4.hpp"
 #include "support.hpp"
@@ -63,6 +65,14 @@ void checkArm(const ArmT& arm) {
           }) == 0);
   }
   CHECK(allocationsDuring([&] { sink += inertiaPositiveDefinite(arm, q); }) == 0);
+  CHECK(allocationsDuring([&] { sink += modelValidity(arm, q).eigenvalueRatio(); }) == 0);
+  V qdd;
+  CHECK(allocationsDuring([&] { sink += forwardDynamics(arm, q, qd, u, qdd) ? qdd.sum() : 0.0; }) ==
+        0);
+  CHECK(allocationsDuring([&] {
+          const auto id = jointSpaceInverseDynamics(arm, q, qd, u);
+          sink += id.torque.sum() + id.acceleration.sum();
+        }) == 0);
   // Map inputs bind without copies or allocation
   const Eigen::Map<const V> qm(q.data()), qdm(qd.data());
   CHECK(allocationsDuring([&] { sink += forwardDynamics(arm, qm, qdm, u).sum(); }) == 0);

@@ -437,3 +437,72 @@ TEST_CASE("nonlinear fixed-size and dynamic arms agree; the kernel is refused", 
   CHECK(relativeError(tipJacobian(fixed, qf), tipJacobian(dynamic, q)) < 1e-14);
   CHECK_THROWS_AS(regressorLayout(dynamic), InvalidParameter);
 }
+
+TEST_CASE("nonlinear statics, linearisation and arm modes", "[nonlinear]") {
+  // horizontal: at zero deflection B and K are the first-order model's, so are the arm modes
+  const DynamicArm first(deLucaSiciliano1991Arm(3)), second(nonlinear(deLucaSiciliano1991Arm(3)));
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(first.coordinates());
+  q0(1) = 0.7;
+  for (bool clamped : {true, false}) {
+    const ArmModes a = armModes(first, q0, clamped), b = armModes(second, q0, clamped);
+    CHECK(relativeError(b.frequencyHz, a.frequencyHz) < 1e-10);
+  }
+  // vertical: the arm held under gravity; the equilibrium satisfies K q + g(q) = Q u and is close
+  // to the first-order one (sag 1.2 cm on 0.5 m links: second-order terms ~1e-3); with the joints
+  // clamped its modes are stable and close to the first-order model's
+  ArmParameters p = test::verticalPaperArm(3);
+  const DynamicArm firstV(p);
+  p.model = ArmModel::Nonlinear;
+  const DynamicArm secondV(p);
+  const Eigen::Vector2d theta(0.3, -0.2);
+  const auto eq = holdingEquilibrium(secondV, theta);
+  const auto eqFirst = holdingEquilibrium(firstV, theta);
+  Eigen::VectorXd residual =
+      secondV.stiffness().cwiseProduct(eq.q) + generalizedGravity(secondV, eq.q);
+  residual.head(2) -= eq.u;
+  CHECK(residual.cwiseAbs().maxCoeff() < 1e-9 * eq.u.cwiseAbs().maxCoeff());
+  const int M = secondV.coordinates() - 2;
+  CHECK(relativeError(Eigen::VectorXd(eq.q.tail(M)), Eigen::VectorXd(eqFirst.q.tail(M))) < 2e-2);
+  CHECK(relativeError(Eigen::VectorXd(eq.q.tail(M)), Eigen::VectorXd(eqFirst.q.tail(M))) > 1e-6);
+  const auto lin = linearize(secondV, eq.q, eq.u);  // (an equilibrium: does not throw)
+  CHECK(lin.A.allFinite());
+  const ArmModes clampedSecond = armModes(secondV, eq.q, true);
+  const ArmModes clampedFirst = armModes(firstV, eqFirst.q, true);
+  CHECK(clampedSecond.frequencyHz.minCoeff() > 0.0);
+  CHECK(relativeError(clampedSecond.frequencyHz, clampedFirst.frequencyHz) < 1e-2);
+  CHECK(relativeError(clampedSecond.frequencyHz, clampedFirst.frequencyHz) > 1e-8);
+}
+
+TEST_CASE("validity check and forward dynamics status where the first-order model breaks",
+          "[nonlinear][validity]") {
+  const ArmParameters p = deLucaSiciliano1991Arm(3);
+  const DynamicArm first(p), second(nonlinear(p));
+  std::mt19937 rng(19);
+  Eigen::VectorXd q;
+  int tries = 0;
+  do {
+    q = randomState(rng, first, 1.0);
+  } while (inertiaPositiveDefinite(first, q) && ++tries < 10000);
+  REQUIRE_FALSE(inertiaPositiveDefinite(first, q));
+  const Eigen::VectorXd qd = Eigen::VectorXd::Zero(q.size());
+  const Eigen::Vector2d u(0.1, 0.1);
+  Eigen::VectorXd qdd;
+  CHECK_FALSE(forwardDynamics(first, q, qd, u, qdd));
+  CHECK(qdd.hasNaN());
+  const ModelValidity bad = modelValidity(first, q);
+  CHECK_FALSE(bad.positiveDefinite());
+  CHECK(bad.eigenvalueRatio() == 0.0);
+  CHECK(bad.maxRelativeDeflection > 0.05);
+  // the nonlinear model at the same state
+  CHECK(forwardDynamics(second, q, qd, u, qdd));
+  CHECK(qdd.allFinite());
+  const ModelValidity good = modelValidity(second, q);
+  CHECK(good.positiveDefinite());
+  CHECK(good.eigenvalueRatio() > 0.0);
+  CHECK(good.maxRelativeDeflection == bad.maxRelativeDeflection);
+  // and at rest both are valid, with the same eigenvalues
+  const Eigen::VectorXd rest = Eigen::VectorXd::Zero(q.size());
+  CHECK(modelValidity(first, rest).minEigenvalue ==
+        Approx(modelValidity(second, rest).minEigenvalue).epsilon(1e-8));
+  CHECK(modelValidity(first, rest).worstLink == 0);
+}

@@ -557,36 +557,34 @@ struct LastLinkElimination {
 };
 }  // namespace detail
 
-/// Forward dynamics qdd = B^-1 (Q u - h - K q - D qd - g), B^-1 by detail::solveInertiaInPlace
-/// (the last link's constant block eliminated, then L D L^T); all NaN if B(q) is not positive
-/// definite (e.g. deflections far outside the first-order model's range), which the integrators
-/// report as a non-finite state.
+namespace detail {
+/// qdd = B^-1 (Q u - h - K q - D qd - g) into `qdd`; false (and qdd all NaN) if B(q) is not
+/// positive definite.
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
-typename ArmT::Vector forwardDynamics(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
-                                      const Eigen::MatrixBase<DerivedV>& qd,
-                                      const Eigen::MatrixBase<DerivedU>& u) noexcept {
+EIGEN_ALWAYS_INLINE bool forwardDynamicsInto(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                                             const Eigen::MatrixBase<DerivedV>& qd,
+                                             const Eigen::MatrixBase<DerivedU>& u,
+                                             typename ArmT::Vector& qdd) noexcept {
   eigen_assert(u.size() == arm.links());
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
   typename ArmT::Matrix B(arm.coordinates(), arm.coordinates());
   typename ArmT::Vector h(arm.coordinates());
   if (arm.isNonlinear()) {  // one recursion for B, h and gravity (as a base acceleration -g)
-    detail::nonlinearTerms<true, true>(arm, q, qd, -arm.gravity(), B, h);
-    typename ArmT::Vector rhs = -h - elasticAndDampingForces(arm, q, qd);
-    rhs.head(arm.links()) += u;
-    choleskySolveInPlace(B, rhs);  // NaN if B is singular (Jacobians of deficient rank)
-    return rhs;
+    nonlinearTerms<true, true>(arm, q, qd, -arm.gravity(), B, h);
+    qdd = -h - elasticAndDampingForces(arm, q, qd);
+    qdd.head(arm.links()) += u;
+    return choleskySolveInPlace(B, qdd);  // NaN if B is singular (Jacobians of deficient rank)
   }
   const auto generalizedForces = [&] {  // Q u - h - K q - D qd - g
-    typename ArmT::Vector rhs = -h - elasticAndDampingForces(arm, q, qd);
-    rhs.head(arm.links()) += u;
+    qdd = -h - elasticAndDampingForces(arm, q, qd);
+    qdd.head(arm.links()) += u;
     if (arm.hasGravity()) {
       typename ArmT::Vector g(arm.coordinates());
       generalizedGravity(arm, q, g);
-      rhs -= g;
+      qdd -= g;
     }
-    return rhs;
   };
-  using Elimination = detail::LastLinkElimination<ArmT>;
+  using Elimination = LastLinkElimination<ArmT>;
   if constexpr (ArmT::Kernel::available && Elimination::applicable) {
     if (arm.usesGeneratedKernel() && arm.eliminatesLastLink()) {
       double trig[ArmT::Kernel::trigSize];
@@ -594,15 +592,37 @@ typename ArmT::Vector forwardDynamics(const ArmT& arm, const Eigen::MatrixBase<D
       ArmT::Kernel::inertia(arm.kernelCoefficients().data(), trig, q, B);
       const Elimination elimination(arm, B);  // B-only part first: overlaps h
       ArmT::Kernel::bias(arm.kernelCoefficients().data(), trig, q, qd, h);
-      typename ArmT::Vector rhs = generalizedForces();
-      elimination.solve(arm, rhs);
-      return rhs;
+      generalizedForces();
+      elimination.solve(arm, qdd);
+      return elimination.positiveDefinite;
     }
   }
-  detail::inertiaAndBias(arm, q, qd, B, h);
-  typename ArmT::Vector rhs = generalizedForces();
-  detail::solveInertiaInPlace(arm, B, rhs);  // NaN if B is not positive definite
-  return rhs;
+  inertiaAndBias(arm, q, qd, B, h);
+  generalizedForces();
+  return solveInertiaInPlace(arm, B, qdd);  // NaN if B is not positive definite
+}
+}  // namespace detail
+
+/// Forward dynamics qdd = B^-1 (Q u - h - K q - D qd - g), B^-1 by detail::solveInertiaInPlace
+/// (the last link's constant block eliminated, then L D L^T); all NaN if B(q) is not positive
+/// definite (e.g. deflections far outside the first-order model's range; the overload with an
+/// output argument returns that as its status), which the integrators report by name.
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
+typename ArmT::Vector forwardDynamics(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                                      const Eigen::MatrixBase<DerivedV>& qd,
+                                      const Eigen::MatrixBase<DerivedU>& u) noexcept {
+  typename ArmT::Vector qdd(arm.coordinates());
+  detail::forwardDynamicsInto(arm, q, qd, u, qdd);
+  return qdd;
+}
+
+/// Forward dynamics into `qdd`; returns false (qdd all NaN) if B(q) is not positive definite.
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
+bool forwardDynamics(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                     const Eigen::MatrixBase<DerivedV>& qd, const Eigen::MatrixBase<DerivedU>& u,
+                     typename ArmT::Vector& qdd) noexcept {
+  qdd.resize(arm.coordinates());
+  return detail::forwardDynamicsInto(arm, q, qd, u, qdd);
 }
 
 /// True if B(q) is positive definite (its Cholesky factorisation succeeds); noexcept and

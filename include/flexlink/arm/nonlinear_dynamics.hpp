@@ -17,7 +17,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <complex>
+#include <type_traits>
 
 #include "flexlink/arm/arm_model.hpp"
 
@@ -27,11 +29,53 @@ namespace detail {
 /// Per-call scratch of the recursion, sized by the arm type (no allocation for fixed sizes).
 template <class ArmT>
 struct NonlinearScratch {
+  using Traits = typename ArmT::Traits;
   using Vector = typename ArmT::Vector;
-  static constexpr int Capacity = ArmT::Traits::coordinates;
-  using Local = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, Capacity, 1>;
-  using LocalMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, Capacity, Capacity>;
+  // (at least 2: GCC 12 warns about packet loads from 1-element buffers in loops that never run)
+  static constexpr int Capacity =
+      Traits::coordinates == Eigen::Dynamic ? Eigen::Dynamic : std::max(Traits::coordinates, 2);
+  /// The mode count of every link if the type fixes one (> 0) for all (loops over it unroll).
+  static constexpr int uniformModes() {
+    if (Traits::links == Eigen::Dynamic) return Eigen::Dynamic;
+    const int m = Traits::modesOf(0);
+    for (int i = 1; i < Traits::links; ++i) {
+      if (Traits::modesOf(i) != m) return Eigen::Dynamic;
+    }
+    return m;
+  }
+  static constexpr int Modes = uniformModes() == 0 ? Eigen::Dynamic : uniformModes();
+  using Local = std::conditional_t<Modes != Eigen::Dynamic, Eigen::Matrix<double, Modes, 1>,
+                                   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, Capacity, 1>>;
+  using LocalMatrix = std::conditional_t<
+      Modes != Eigen::Dynamic, Eigen::Matrix<double, Modes, Modes>,
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, Capacity, Capacity>>;
 };
+
+/// y = A x for the small per-link matrices (m <= 20), as plain loops: Eigen's dynamic-size
+/// matrix-vector product dispatches to a general kernel whose call costs more than the work.
+template <class A, class X, class Y>
+EIGEN_ALWAYS_INLINE void smallProduct(const A& a, const X& x, Y& y, int size) noexcept {
+  constexpr int M = Y::SizeAtCompileTime;
+  const int m = M != Eigen::Dynamic ? M : size;
+  y.resize(m);
+  for (int i = 0; i < m; ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < m; ++j) sum += a(i, j) * x(j);
+    y(i) = sum;
+  }
+}
+/// y = A^T x, likewise.
+template <class A, class X, class Y>
+EIGEN_ALWAYS_INLINE void smallTransposedProduct(const A& a, const X& x, Y& y, int size) noexcept {
+  constexpr int M = Y::SizeAtCompileTime;
+  const int m = M != Eigen::Dynamic ? M : size;
+  y.resize(m);
+  for (int j = 0; j < m; ++j) {
+    double sum = 0.0;
+    for (int i = 0; i < m; ++i) sum += a(i, j) * x(i);
+    y(j) = sum;
+  }
+}
 
 /// Evaluates B (if `B`) and h + generalised forces of a base acceleration (if `h`), for the
 /// nonlinear model. qd is read only when h is requested.
@@ -50,8 +94,12 @@ void nonlinearTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
   Vector a = Vector::Zero(N), Ar = Vector::Zero(N), Ai = Vector::Zero(N);
   if constexpr (WithInertia) B.derived().setZero(N, N);
   if constexpr (WithBias) h.derived().setZero(N);
-  double alpha = 0.0, omega = 0.0;
-  Complex acceleration = baseAcceleration;  // a_0 of r_i
+  // Everything is expressed in the frame of link 1 (B and h do not depend on where the whole arm
+  // points; only the base acceleration does): one sine and cosine per link after the first.
+  double alpha = -q(0), omega = 0.0;
+  Complex acceleration =  // a_0 of r_i, in link 1's frame
+      baseAcceleration == Complex(0.0, 0.0) ? baseAcceleration
+                                            : std::polar(1.0, -q(0)) * baseAcceleration;
   const auto addPointMass = [&](double mass) {
     if (mass == 0.0) return;
     if constexpr (WithInertia) {
@@ -61,21 +109,23 @@ void nonlinearTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
       h.noalias() += mass * (acceleration.real() * Ar + acceleration.imag() * Ai);
     }
   };
-  Local d, dd, Gd, GdRate, GxD, MphiD, tipGd, Ydd;
+  Local d, dd, Gd, GdRate, GxD, MphiD, tipGd, Ydd, Pd, Rdd, RTdd;
   LocalMatrix P, R, Y;
   for (int i = 0; i < n; ++i) {
     const NonlinearLinkTerms& L = arm.nonlinearTerms(i);
     const LinkParameters& link = arm.link(i);
-    const int m = L.modes, o = L.offset;
+    constexpr int FixedModes = NonlinearScratch<ArmT>::Modes;
+    const int m = FixedModes != Eigen::Dynamic ? FixedModes : L.modes, o = L.offset;
     a(i) += 1.0;
     alpha += q(i);
     if constexpr (WithBias) omega += qd(i);
-    const Complex frame = std::polar(1.0, alpha);
-    if (i > 0) addPointMass(link.hubMass);  // hub i at r_i (hub 1 sits at the fixed base)
-    if constexpr (WithInertia) B.noalias() += link.hubInertia * a * a.transpose();
+    const Complex frame = i == 0 ? Complex(1.0, 0.0) : std::polar(1.0, alpha);
+    // hub i sits at r_i (hub 1 at the fixed base) and turns with link i: its mass joins the
+    // link's in the terms of r_i, its inertia the link's second moment
+    const double baseMass = L.mass + (i > 0 ? link.hubMass : 0.0);
 
     d = q.segment(o, m);
-    Gd.noalias() = L.gbar * d;
+    smallProduct(L.gbar, d, Gd, m);
     if constexpr (WithBias) dd = qd.segment(o, m);
     // P_kl = sum T4_{kb,ld} d_b d_d = integral(rho (G d)_k (G d)_l); R_ab = integral(rho phi_a
     // (G d)_b); Y = integral(rho y G)
@@ -104,18 +154,26 @@ void nonlinearTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
     }
     // c = integral(rho w), in the link frame
     const Complex c(L.first - 0.5 * d.dot(Gd), L.phi1.dot(d));
-    GxD.noalias() = L.gx * d;
-    MphiD.noalias() = L.mphi * d;
-    const Local Pd = P * d;  // (T4 contracted with d three times)
+    smallProduct(L.gx, d, GxD, m);
+    smallProduct(L.mphi, d, MphiD, m);
+    smallProduct(P, d, Pd, m);  // (T4 contracted with d three times)
 
     if constexpr (WithInertia) {
       // integral(rho |w|^2)
-      const double second = L.second - d.dot(GxD) + d.dot(MphiD) + 0.25 * d.dot(Pd);
-      B.noalias() += L.mass * (Ar * Ar.transpose() + Ai * Ai.transpose());
-      B.noalias() += second * a * a.transpose();
+      const double second =
+          L.second + link.hubInertia - d.dot(GxD) + d.dot(MphiD) + 0.25 * d.dot(Pd);
       const Complex Z = frame * I * c;
-      const Vector g = Z.real() * Ar + Z.imag() * Ai;
-      B.noalias() += a * g.transpose() + g * a.transpose();
+      // (m + m_h) (Ar Ar^T + Ai Ai^T) + second a a^T + a g^T + g a^T as one rank-4 U V^T
+      Eigen::Matrix<double, ArmT::Traits::coordinates, 4> U(N, 4), V(N, 4);
+      U.col(0) = Ar;
+      U.col(1) = Ai;
+      U.col(2) = a;
+      U.col(3) = Z.real() * Ar + Z.imag() * Ai;  // g
+      V.col(0) = baseMass * Ar;
+      V.col(1) = baseMass * Ai;
+      V.col(2) = U.col(3) + second * a;
+      V.col(3) = a;
+      B.noalias() += U * V.transpose();
       for (int l = 0; l < m; ++l) {
         const Complex W = frame * Complex(-Gd(l), L.phi1(l));  // integral(rho dw/d delta_l)
         // integral(rho Re(conj(i w) dw/d delta_l))
@@ -129,21 +187,22 @@ void nonlinearTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
 
     if constexpr (WithBias) {
       const Complex local = std::conj(frame) * acceleration;
-      GdRate.noalias() = L.gbar * dd;
+      smallProduct(L.gbar, dd, GdRate, m);
       const Complex wRate(-Gd.dot(dd), L.phi1.dot(dd));  // integral(rho dw/dt)
       const double rateG = dd.dot(GdRate);
       const double omega2 = omega * omega;
       // integral(rho b), b = local - omega^2 w + 2 i omega dw/dt + d^2w/dt^2|_(qdd = 0)
-      const Complex F = L.mass * local - omega2 * c + 2.0 * omega * I * wRate - rateG;
+      const Complex F = baseMass * local - omega2 * c + 2.0 * omega * I * wRate - rateG;
       // integral(rho Re(conj(i w) b))
-      Ydd.noalias() = Y * dd;  // (named: GCC 12 misreads the temporary of a dot product)
+      smallProduct(Y, dd, Ydd, m);
       const double torque = std::real(std::conj(I * c) * local) +
                             2.0 * omega * (-GxD.dot(dd) + 0.5 * Pd.dot(dd) + MphiD.dot(dd)) +
                             dd.dot(Ydd);
       const Complex Fb = frame * F;
       h.noalias() += Fb.real() * Ar + Fb.imag() * Ai + torque * a;
       // integral(rho Re(conj(dw/d delta_l) b)) for link i's own deflections
-      const Local Rdd = R * dd, RTdd = R.transpose() * dd;
+      smallProduct(R, dd, Rdd, m);
+      smallTransposedProduct(R, dd, RTdd, m);
       for (int l = 0; l < m; ++l) {
         double s = 0.0;  // sum T4_{lb,cd} d_b dd_c dd_d
         for (int b = 0; b < m; ++b) {
@@ -163,11 +222,11 @@ void nonlinearTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
     }
 
     // the tip of link i: r_{i+1} = r_i + e^{i alpha_i} w_i(l_i)
-    tipGd.noalias() = L.gtip * d;
+    smallProduct(L.gtip, d, tipGd, m);
     const Complex wTip(L.length - 0.5 * d.dot(tipGd), L.tipValue.dot(d));
     if constexpr (WithBias) {
       const Complex wTipRate(-tipGd.dot(dd), L.tipValue.dot(dd));
-      GdRate.noalias() = L.gtip * dd;
+      smallProduct(L.gtip, dd, GdRate, m);
       const double tipRateG = dd.dot(GdRate);
       acceleration += frame * (-omega * omega * wTip + 2.0 * omega * I * wTipRate - tipRateG);
     }

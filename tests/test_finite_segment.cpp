@@ -1,0 +1,111 @@
+// An independent check of the nonlinear model: the paper's arm as a finite-segment model (each
+// link a chain of rigid pieces joined by rotational springs EI / dx, Huston's finite segment
+// method), which is geometrically exact and exactly inextensible, and shares no code with the
+// modal model but the rigid-chain kinematics (links with 0 modes, for which the closed form has
+// no truncation). Pieces: a half piece clamped to the hub, K - 1 whole pieces, a half piece at the
+// tip, with the K springs at the midpoints of K equal lengths (second-order lumping).
+#include <catch2/catch.hpp>
+
+#include "flexlink/simulate/cvode.hpp"
+#include "flexlink/simulate/inputs.hpp"
+#include "support.hpp"
+
+using namespace flexlink;
+
+namespace {
+
+struct Sample {
+  double theta1;
+  Eigen::Vector2d tip;
+};
+
+std::vector<Sample> segmentRun(int K, double amplitude) {
+  const ArmParameters paper = deLucaSiciliano1991Arm(0);
+  ArmParameters p = paper;
+  p.links.clear();
+  for (int i = 0; i < 2; ++i) {
+    for (int k = 0; k <= K; ++k) {
+      LinkParameters piece = paper.links[static_cast<std::size_t>(i)];
+      const double dx = piece.length / K;
+      piece.length = (k == 0 || k == K) ? dx / 2 : dx;
+      piece.modes = 0;
+      if (k > 0) piece.hubMass = piece.hubInertia = 0.0;
+      p.links.push_back(piece);
+    }
+  }
+  const DynamicArm arm(p);
+  const int n = arm.links();
+  const double spring = paper.links[0].rigidity / (paper.links[0].length / K);
+  auto input = [&](double t, const Eigen::VectorXd& q, const Eigen::VectorXd&) {
+    Eigen::VectorXd u = -spring * q;
+    const double hub = t < 0.5 ? amplitude : (t < 1.0 ? -amplitude : 0.0);
+    u(0) = hub;
+    u(K + 1) = hub;
+    return u;
+  };
+  CvodeOptions options;
+  options.outputStep = 1.0;
+  options.maxSteps = 1000000;
+  Trajectory<DynamicArm> out;
+  simulateCvode(arm, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), input, options, out,
+                {0.5, 1.0});
+  std::vector<Sample> samples;
+  for (std::size_t k = 0; k < out.size(); ++k) samples.push_back({out.q[k](0), out.tip[k]});
+  return samples;
+}
+
+std::vector<Sample> modalRun(int modes, ArmModel model, double amplitude = 0.2) {
+  ArmParameters p = deLucaSiciliano1991Arm(modes);
+  p.model = model;
+  const DynamicArm arm(p);
+  const auto torque =
+      TorqueProfile<Eigen::Dynamic>::bangBang(Eigen::VectorXd::Constant(2, amplitude), 0.5, 1.0);
+  CvodeOptions options;
+  options.outputStep = 1.0;
+  Trajectory<DynamicArm> out;
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(arm.coordinates());
+  simulateCvode(arm, zero, zero, torque, options, out, torque.discontinuities());
+  std::vector<Sample> samples;
+  for (std::size_t k = 0; k < out.size(); ++k) samples.push_back({out.q[k](0), out.tip[k]});
+  return samples;
+}
+
+}  // namespace
+
+TEST_CASE("nonlinear model against an independent finite-segment model of Fig. 9 (0.2 N m)",
+          "[nonlinear][reference][slow]") {
+  const auto reference = segmentRun(8, 0.2);
+  const auto nonlinear = modalRun(6, ArmModel::Nonlinear);
+  const auto paper = modalRun(2, ArmModel::FirstOrder);
+  REQUIRE(reference.size() == 3);
+  REQUIRE(nonlinear.size() == 3);
+  REQUIRE(paper.size() == 3);
+  for (std::size_t k = 1; k < 3; ++k) {
+    const double tipNonlinear = (nonlinear[k].tip - reference[k].tip).norm();
+    const double tipPaper = (paper[k].tip - reference[k].tip).norm();
+    const double thetaNonlinear = std::abs(nonlinear[k].theta1 - reference[k].theta1);
+    INFO("t = " << k << " s: tip off by " << tipNonlinear * 1e3 << " mm (nonlinear, 6 modes), "
+                << tipPaper * 1e3 << " mm (first order, 2 modes); theta1 off by " << thetaNonlinear
+                << " rad (nonlinear), " << std::abs(paper[k].theta1 - reference[k].theta1)
+                << " rad (first order)");
+    CHECK(tipNonlinear < 3.5e-3);
+    CHECK(thetaNonlinear < 0.02);
+    if (k == 2) CHECK(tipPaper > 3 * tipNonlinear);  // the first-order model has drifted
+  }
+}
+
+TEST_CASE("at 1.0 N m the nonlinear model leaves the exact segment model (its limit)",
+          "[nonlinear][reference][slow]") {
+  // Fig. 9 at five times the torque: link-1 slopes of order 1. The nonlinear model's axial
+  // foreshortening u = -1/2 int y'^2 is exact to second order in the slope only, and here it is
+  // off by decimetres; a rotation-field (elastica) parametrisation would be needed. Measured
+  // (docs/models.md): segment model K = 6 and 12 agree to 6 mm at t = 1 s; the modal model with
+  // 8 modes is 0.12 m away. This test pins the limit so that a better model shows up here.
+  const auto reference = segmentRun(6, 1.0);
+  const auto nonlinear = modalRun(6, ArmModel::Nonlinear, 1.0);
+  REQUIRE(reference.size() == 3);
+  REQUIRE(nonlinear.size() == 3);
+  const double off = (nonlinear[1].tip - reference[1].tip).norm();
+  INFO("t = 1 s: tip off by " << off << " m");
+  CHECK(off > 0.05);
+}
