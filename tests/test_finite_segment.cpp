@@ -99,7 +99,7 @@ TEST_CASE("at 1.0 N m the nonlinear model leaves the exact segment model (its li
   // Fig. 9 at five times the torque: link-1 slopes of order 1. The nonlinear model's axial
   // foreshortening u = -1/2 int y'^2 is exact to second order in the slope only, and here it is
   // off by decimetres; a rotation-field (elastica) parametrisation would be needed. Measured
-  // (docs/models.md): segment model K = 6 and 12 agree to 6 mm at t = 1 s; the modal model with
+  // (docs/models.md): segment model K = 6 and 12 agree to 0.5 mm at t = 1 s; the modal model with
   // 8 modes is 0.12 m away. This test pins the limit so that a better model shows up here.
   const auto reference = segmentRun(6, 1.0);
   const auto nonlinear = modalRun(6, ArmModel::Nonlinear, 1.0);

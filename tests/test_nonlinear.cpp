@@ -305,7 +305,7 @@ TEST_CASE("nonlinear free motion conserves energy (CVODE, rtol 1e-10)", "[nonlin
     const DynamicArm arm(p);
     Eigen::VectorXd q0 = Eigen::VectorXd::Zero(arm.coordinates()), qd0 = q0;
     q0(1) = 0.8;
-    q0(2) = 0.15;  // link 1 tip about 0.15 m: far outside the first-order model
+    q0(2) = 0.15;  // delta1_1: far outside the first-order model's range
     q0(5) = 0.1;
     qd0(0) = 2.0;
     qd0(1) = -3.0;
