@@ -15,6 +15,9 @@ option(FLEXLINK_WITH_CVODE "Provide the SUNDIALS CVODE integrator component" ON)
 option(FLEXLINK_INSTALL "Generate the install target" ${FLEXLINK_TOP_LEVEL})
 option(FLEXLINK_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(FLEXLINK_FUZZ "Build the libFuzzer target of the arm-file reader (clang)" OFF)
+option(FLEXLINK_BUILD_PYTHON
+       "Build the Python package (pybind11, NumPy; on when they are found and the tools are built)"
+       ${FLEXLINK_TOP_LEVEL})
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -52,8 +55,34 @@ if(FLEXLINK_TOP_LEVEL)
   endif()
 endif()
 
-if(FLEXLINK_BUILD_TOOLS)
+if(FLEXLINK_BUILD_TOOLS OR SKBUILD)
   add_subdirectory(src/tools)
+endif()
+
+# The Python package needs the arm-file reader of src/tools, an interpreter with NumPy and
+# pybind11 (Debian: python3-dev, python3-numpy, pybind11-dev).
+if((FLEXLINK_BUILD_PYTHON AND TARGET flexlink_arm_file) OR SKBUILD)
+  find_package(Python 3.8 COMPONENTS Interpreter Development.Module NumPy)
+  find_package(pybind11 2.10 CONFIG QUIET)
+  if(Python_FOUND AND Python_NumPy_FOUND AND pybind11_FOUND)
+    set(FLEXLINK_PYTHON_BUILD_DIR ${CMAKE_CURRENT_BINARY_DIR}/python)
+    if(SKBUILD)  # pip install . (scikit-build-core): the wheel's root
+      set(FLEXLINK_PYTHON_INSTALL_DIR .)
+    elseif(NOT FLEXLINK_PYTHON_INSTALL_DIR)
+      # Debian's interpreter reads lib/python3/dist-packages; others their site-packages.
+      if(EXISTS /usr/lib/python3/dist-packages AND Python_EXECUTABLE MATCHES "^/usr/bin/")
+        set(FLEXLINK_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
+      else()
+        set(FLEXLINK_PYTHON_INSTALL_DIR
+            ${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages)
+      endif()
+    endif()
+    add_subdirectory(src/python)
+    set(FLEXLINK_HAVE_PYTHON ON)
+  else()
+    message(STATUS "flexlink: no Python package (needs Python with NumPy and pybind11 2.10; "
+                   "found Python ${Python_FOUND}, NumPy ${Python_NumPy_FOUND}, pybind11 ${pybind11_FOUND})")
+  endif()
 endif()
 
 if(FLEXLINK_BUILD_TESTS)

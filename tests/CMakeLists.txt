@@ -84,3 +84,13 @@ if(FLEXLINK_BUILD_TOOLS)
   add_test(NAME generated_kernels_up_to_date
            COMMAND bash -c "'$<TARGET_FILE:flexlink_generate_kernels>' '${CMAKE_CURRENT_BINARY_DIR}/kernels.hpp' && cmp '${CMAKE_CURRENT_BINARY_DIR}/kernels.hpp' '${PROJECT_SOURCE_DIR}/include/flexlink/arm/generated/kernels.hpp'")
 endif()
+
+# The Python package's pytest suite, against the built package and the CLI.
+if(FLEXLINK_HAVE_PYTHON)
+  add_test(NAME python
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${PROJECT_SOURCE_DIR}/tests/python)
+  set_tests_properties(python PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${FLEXLINK_PYTHON_BUILD_DIR};PYTHONDONTWRITEBYTECODE=1;FLEXLINK_CLI=$<TARGET_FILE:flexlink_cli>;FLEXLINK_EXAMPLES=${PROJECT_SOURCE_DIR}/examples"
+    TIMEOUT 900)
+endif()

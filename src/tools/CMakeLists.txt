@@ -8,6 +8,7 @@ add_library(flexlink::arm_file ALIAS flexlink_arm_file)
 set_target_properties(flexlink_arm_file PROPERTIES EXPORT_NAME arm_file)
 target_link_libraries(flexlink_arm_file PUBLIC flexlink::flexlink flexlink::cvode yaml-cpp)
 target_compile_options(flexlink_arm_file PRIVATE ${FLEXLINK_WARNING_FLAGS})
+set_target_properties(flexlink_arm_file PROPERTIES POSITION_INDEPENDENT_CODE ON)  # Python module
 if(FLEXLINK_INSTALL)
   install(TARGETS flexlink_arm_file EXPORT flexlinkArmFileTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} OPTIONAL)

@@ -122,6 +122,8 @@ class Reader {
     out << file_;
     if (at.IsDefined() && at.Mark().line >= 0)
       out << ":" << at.Mark().line + 1 << ":" << at.Mark().column + 1;
+    else if (at.IsDefined())  // only overrides make nodes without a place in the file
+      out << " (override)";
     return out.str();
   }
   std::string text(const YAML::Node& node, const std::string& path) const {
@@ -281,6 +283,82 @@ void readIntegrator(const Reader& r, const YAML::Node& node, const std::string& 
                                "CVODE steps per output interval");
 }
 
+/// A copy of `node` without places in the text (so that errors in it name the override).
+YAML::Node withoutMarks(const YAML::Node& node) {
+  if (node.IsScalar()) return YAML::Node(node.Scalar());
+  YAML::Node copy;
+  if (node.IsSequence()) {
+    copy = YAML::Node(YAML::NodeType::Sequence);
+    for (const auto& item : node) copy.push_back(withoutMarks(item));
+  } else if (node.IsMap()) {
+    copy = YAML::Node(YAML::NodeType::Map);
+    for (const auto& kv : node) copy[withoutMarks(kv.first)] = withoutMarks(kv.second);
+  }
+  return copy;  // null
+}
+
+/// Sets the value at `o.key` (mapping keys may be new; list indices must exist).
+void applyOverride(YAML::Node& root, const Override& o, const std::string& path) {
+  const std::string where = path + ": override " + o.key;
+  if (o.key.size() > 256) throw InputError(path + ": override key longer than 256 characters");
+  if (o.value.size() > 65536) throw InputError(where + ": value longer than 65536 characters");
+  YAML::Node value;
+  try {
+    const YAML::Node parsed = YAML::Load(o.value);
+    value = withoutMarks(parsed);
+  } catch (const YAML::Exception& e) {
+    throw InputError(where + ": the value is not YAML: " + e.what());
+  }
+  // Segments: names separated by '.', each followed by any number of [index].
+  YAML::Node node = root;
+  std::string done;
+  std::size_t i = 0;
+  const auto fail = [&](const std::string& why) { throw InputError(where + ": " + why); };
+  while (i < o.key.size()) {
+    if (o.key[i] == '[') {
+      const std::size_t close = o.key.find(']', i);
+      if (close == std::string::npos) fail("unclosed '['");
+      const std::string digits = o.key.substr(i + 1, close - i - 1);
+      if (digits.empty() || digits.size() > 6 ||
+          digits.find_first_not_of("0123456789") != std::string::npos)
+        fail("expected a list index in [], got '" + digits + "'");
+      const std::size_t index = std::stoul(digits);
+      if (!node.IsSequence()) fail((done.empty() ? "the file" : done) + " is not a list");
+      if (index >= node.size())
+        fail(done + " has " + std::to_string(node.size()) + " entries, no [" + digits + "]");
+      done += "[" + digits + "]";
+      i = close + 1;
+      if (i == o.key.size()) {
+        node[index] = value;
+        return;
+      }
+      YAML::Node next = node[index];
+      node.reset(next);
+      if (o.key[i] == '.') ++i;
+      continue;
+    }
+    std::size_t end = o.key.find_first_of(".[", i);
+    if (end == std::string::npos) end = o.key.size();
+    const std::string name = o.key.substr(i, end - i);
+    if (name.empty()) fail("empty key name");
+    if (!node.IsMap()) fail((done.empty() ? "the file" : done) + " is not a mapping");
+    done += (done.empty() ? "" : ".") + name;
+    i = end;
+    if (i == o.key.size()) {
+      node[name] = value;
+      return;
+    }
+    if (!node[name]) {
+      if (o.key[i] == '[') fail(done + " does not exist");
+      node[name] = YAML::Node(YAML::NodeType::Map);
+    }
+    YAML::Node next = node[name];
+    node.reset(next);
+    if (o.key[i] == '.') ++i;
+  }
+  fail("empty key");
+}
+
 /// Counts the events of one YAML document and records where it starts (a first pass that finds
 /// a second document without building it: YAML::LoadAll never returns on some inputs, e.g.
 /// a lone ',', which yaml-cpp 0.7 reads as endless empty documents).
@@ -402,7 +480,14 @@ void checkScenarioTimes(const Scenario& s, const std::string& where) {
   }
 }
 
-ArmFile readArmFile(const std::string& path) {
+Override parseOverride(const std::string& text) {
+  const std::size_t equals = text.find('=');
+  if (equals == std::string::npos || equals == 0)
+    throw InputError("override '" + text + "': expected KEY=VALUE, e.g. links[0].modes=3");
+  return {text.substr(0, equals), text.substr(equals + 1)};
+}
+
+ArmFile readArmFile(const std::string& path, const std::vector<Override>& overrides) {
   struct stat info {};
   if (::stat(path.c_str(), &info) != 0) throw InputError(path + ": cannot open the file");
   if (S_ISDIR(info.st_mode)) throw InputError(path + ": is a directory, not a YAML arm file");
@@ -420,10 +505,11 @@ ArmFile readArmFile(const std::string& path) {
     }
   }
   if (in.bad()) throw InputError(path + ": cannot read the file");
-  return readArmText(text, path);
+  return readArmText(text, path, overrides);
 }
 
-ArmFile readArmText(const std::string& text, const std::string& path) {
+ArmFile readArmText(const std::string& text, const std::string& path,
+                    const std::vector<Override>& overrides) {
   using L = FileLimits;
   const Reader r(path);
   if (const Location bad = firstInvalidUtf8(text); bad.line > 0) {
@@ -454,6 +540,7 @@ ArmFile readArmText(const std::string& text, const std::string& path) {
   }
   if (root.IsNull())
     throw InputError(path + ":1:1: the file is empty (expected a mapping with at least 'links:')");
+  for (const Override& o : overrides) applyOverride(root, o, path);
   ArmFile file;
   file.path = path;
   file.rootLocation = {root.Mark().line + 1, root.Mark().column + 1};

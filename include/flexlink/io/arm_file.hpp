@@ -114,10 +114,22 @@ struct ArmFile {
   std::string located(const std::string& message) const;
 };
 
-/// Parses and validates `path`; throws InputError with file:line:column: key: message.
-ArmFile readArmFile(const std::string& path);
+/// One change to an arm file before it is read (the CLI's --set, Python, sweeps): `key` a path
+/// of mapping keys and list indices (links[0].payload.mass, scenarios.fig9.duration), `value`
+/// YAML text (0.2, [0, 0.1], {type: rk4}). The changed file is validated as a whole; errors in
+/// a changed value are located "FILE (override KEY)".
+struct Override {
+  std::string key, value;
+};
+/// "KEY=VALUE" as an Override; throws InputError naming `text` if there is no '=' or no key.
+Override parseOverride(const std::string& text);
+
+/// Parses and validates `path` after `overrides`; throws InputError with
+/// file:line:column: key: message.
+ArmFile readArmFile(const std::string& path, const std::vector<Override>& overrides = {});
 /// The same for YAML text already in memory (`path` names it in messages).
-ArmFile readArmText(const std::string& text, const std::string& path);
+ArmFile readArmText(const std::string& text, const std::string& path,
+                    const std::vector<Override>& overrides = {});
 
 /// Checks a scenario's times after command-line overrides: output_step <= duration and a
 /// whole number of output steps in the duration (both integrators), bounded sample and step

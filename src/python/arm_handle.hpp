@@ -1,0 +1,396 @@
+// The arm behind a Python flexlink.Arm: the arm file it came from, the run-time-sized arm
+// (every function), and for the sizes listed in FixedArms the same arm as a fixed-size type,
+// which the hot paths (batched forward dynamics and bias, simulations) dispatch to.
+// Free of Python: module.cpp does the conversions.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "flexlink/flexlink.hpp"
+#include "flexlink/io/arm_file.hpp"
+#include "flexlink/simulate/cvode.hpp"
+#include "flexlink/simulate/joint_motion.hpp"
+#include "flexlink/simulate/rk4.hpp"
+
+namespace flexlink::python {
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using Controller = std::function<Eigen::VectorXd(double, const Eigen::Ref<const Eigen::VectorXd>&,
+                                                 const Eigen::Ref<const Eigen::VectorXd>&)>;
+
+/// The fixed-size types the Python arm dispatches to (one instantiation each): the sizes of the
+/// paper's arm and of the examples. Any other size runs on DynamicArm.
+using FixedArms = std::tuple<Arm<2, 2>, Arm<1, 3>>;
+
+/// What to simulate: a scenario of the arm file with optional overrides (unset: the file's).
+struct RunRequest {
+  std::string scenario;    ///< "": the default scenario (free motion from rest if none)
+  std::string integrator;  ///< "": the scenario's; "rk4" or "cvode"
+  std::optional<double> dt, duration, outputStep, rtol, atol;
+  std::optional<Eigen::VectorXd> q0, qd0;
+  std::optional<bool> holdInput;  ///< RK4: input held over each step (default true)
+  bool fixedSize = true;          ///< false: run on DynamicArm even if a fixed type exists
+  Controller controller;          ///< set: u = controller(t, q, qd) replaces the torque
+};
+
+/// Samples of a run as flat row-major arrays, and how it ended. Also the recorder of the
+/// integrators (clear / reserve / record / stats / wallSeconds).
+struct RunResult {
+  int links = 0, coordinates = 0;
+  std::vector<double> time, q, qd, u, tip, tipDeflection, energy;
+  IntegratorStats stats;
+  double wallSeconds = 0.0;
+  std::string failure;  ///< empty: the run completed
+  double failureTime = 0.0;
+  std::string integrator, scenario, fixedSize;
+  /// Called every 256 samples (e.g. to let Python raise KeyboardInterrupt); may throw.
+  std::function<void()> poll;
+
+  void clear() {
+    time.clear(), q.clear(), qd.clear(), u.clear(), tip.clear(), tipDeflection.clear();
+    energy.clear();
+    stats = {};
+  }
+  void reserve(std::size_t n) {
+    time.reserve(n), energy.reserve(n);
+    q.reserve(n * static_cast<std::size_t>(coordinates));
+    qd.reserve(n * static_cast<std::size_t>(coordinates));
+    u.reserve(n * static_cast<std::size_t>(links));
+    tipDeflection.reserve(n * static_cast<std::size_t>(links));
+    tip.reserve(2 * n);
+  }
+  template <class ArmT, class Q, class V, class U>
+  void record(const ArmT& arm, double t, const Eigen::MatrixBase<Q>& qs,
+              const Eigen::MatrixBase<V>& qds, const Eigen::MatrixBase<U>& us) {
+    if (poll && time.size() % 256 == 255) poll();
+    time.push_back(t);
+    append(q, qs);
+    append(qd, qds);
+    append(u, us);
+    append(tip, tipPosition(arm, qs));
+    append(tipDeflection, tipDeflections(arm, qs));
+    energy.push_back(totalEnergy(arm, qs, qds));
+  }
+
+ private:
+  template <class D>
+  static void append(std::vector<double>& to, const Eigen::MatrixBase<D>& v) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) to.push_back(v(i));
+  }
+};
+
+namespace detail {
+
+/// A scenario after the request's overrides, checked like the CLI's.
+inline tools::Scenario resolveScenario(const tools::ArmFile& file, int links, int coordinates,
+                                       const RunRequest& r) {
+  tools::Scenario s;
+  if (!file.scenarios.empty() || !r.scenario.empty()) {
+    s = file.scenario(r.scenario);
+  } else {  // an arm without scenarios: free motion from rest
+    s.name = "free";
+    s.q0 = Eigen::VectorXd::Zero(coordinates);
+    s.qd0 = Eigen::VectorXd::Zero(coordinates);
+  }
+  if (r.integrator == "rk4") {
+    s.integrator = tools::Scenario::Integrator::Rk4;
+  } else if (r.integrator == "cvode") {
+    s.integrator = tools::Scenario::Integrator::Cvode;
+  } else if (!r.integrator.empty()) {
+    throw InvalidParameter("integrator: expected 'rk4' or 'cvode', got '" + r.integrator + "'");
+  }
+  const bool rk4 = s.integrator == tools::Scenario::Integrator::Rk4;
+  if (r.dt && !rk4) throw InvalidParameter("dt: the RK4 step; this run integrates with cvode");
+  if ((r.rtol || r.atol) && rk4)
+    throw InvalidParameter("rtol / atol: CVODE tolerances; this run integrates with rk4");
+  if (s.motion && !rk4)
+    throw InvalidParameter("scenario " + s.name + ": joint_motion integrates with rk4");
+  if (s.motion && r.controller)
+    throw InvalidParameter("scenario " + s.name + ": a joint_motion scenario takes no controller");
+  if (r.dt) s.step = *r.dt;
+  if (r.duration) s.duration = *r.duration;
+  if (r.outputStep) s.outputStep = *r.outputStep;
+  if (r.rtol) {
+    flexlink::detail::requirePositive("rtol", *r.rtol);
+    s.cvode.relativeTolerance = *r.rtol;
+  }
+  if (r.atol) {
+    flexlink::detail::requirePositive("atol", *r.atol);
+    s.cvode.absoluteTolerance = *r.atol;
+  }
+  if (r.q0) {
+    flexlink::detail::requireSize("q0", static_cast<long>(r.q0->size()), coordinates);
+    s.q0 = *r.q0;
+  }
+  if (r.qd0) {
+    flexlink::detail::requireSize("qd0", static_cast<long>(r.qd0->size()), coordinates);
+    s.qd0 = *r.qd0;
+  }
+  for (int k = 0; k < coordinates; ++k) {
+    flexlink::detail::requireFinite("q0[" + std::to_string(k) + "]", s.q0(k));
+    flexlink::detail::requireFinite("qd0[" + std::to_string(k) + "]", s.qd0(k));
+  }
+  if (s.motion) {
+    const auto start = (*s.motion)(0.0);
+    for (int i = 0; i < links; ++i) {
+      if (s.q0(i) != start.position(i) || s.qd0(i) != 0.0)
+        throw InvalidParameter("scenario " + s.name +
+                               ": with joint_motion the joints start where the motion starts; "
+                               "give only the deflections");
+    }
+  }
+  tools::checkScenarioTimes(s, "scenario " + s.name);
+  return s;
+}
+
+/// Runs scenario `s` on `arm` into `out`; an IntegrationError ends it with out.failure set.
+template <class ArmT>
+void runScenario(const ArmT& arm, const tools::Scenario& s, const RunRequest& r, RunResult& out) {
+  const int n = arm.links(), N = arm.coordinates();
+  out.links = n;
+  out.coordinates = N;
+  out.scenario = s.name;
+  const bool rk4 = s.integrator == tools::Scenario::Integrator::Rk4;
+  out.integrator = rk4 ? "rk4" : "cvode";
+  const TorqueProfile<Eigen::Dynamic> torque =
+      s.torque ? *s.torque : TorqueProfile<Eigen::Dynamic>::constant(Eigen::VectorXd::Zero(n));
+  using JointVector = typename ArmT::JointVector;
+  Rk4Options rk4Options = s.rk4Options();
+  if (r.holdInput) rk4Options.holdInput = *r.holdInput;
+  try {
+    if (s.motion) {
+      simulateJointMotion(arm, *s.motion, s.q0.tail(N - n), s.qd0.tail(N - n), rk4Options, out);
+    } else if (r.controller) {
+      const auto input = [&](double t, const auto& q, const auto& qd) -> JointVector {
+        return r.controller(t, q, qd);
+      };
+      if (rk4)
+        simulateRk4(arm, s.q0, s.qd0, input, rk4Options, out);
+      else
+        simulateCvode(arm, s.q0, s.qd0, input, s.cvodeOptions(), out);
+    } else {
+      const auto input = [&](double t, const auto&, const auto&) -> JointVector {
+        return torque(t);
+      };
+      if (rk4)
+        simulateRk4(arm, s.q0, s.qd0, input, rk4Options, out);
+      else
+        simulateCvode(arm, s.q0, s.qd0, input, s.cvodeOptions(), out, torque.discontinuities());
+    }
+  } catch (const IntegrationError& e) {
+    out.failure = e.what();
+    out.failureTime = e.time();
+  }
+}
+
+/// Row r of a row-broadcast argument (a single row serves every r).
+inline auto row(const RowMatrix& m, Eigen::Index r) {
+  return m.row(m.rows() == 1 ? 0 : r).transpose();
+}
+
+/// Forward dynamics / bias row by row; a B(q) that is not positive definite gives a NaN row.
+template <class ArmT>
+void forwardDynamicsRows(const ArmT& arm, const RowMatrix& Q, const RowMatrix& V,
+                         const RowMatrix& U, RowMatrix& out) noexcept {
+  typename ArmT::Vector q(arm.coordinates()), qd(arm.coordinates()), qdd(arm.coordinates());
+  typename ArmT::JointVector u(arm.links());
+  for (Eigen::Index r = 0; r < out.rows(); ++r) {
+    q = row(Q, r);
+    qd = row(V, r);
+    u = row(U, r);
+    if (!forwardDynamics(arm, q, qd, u, qdd)) qdd.setConstant(std::nan(""));
+    out.row(r) = qdd.transpose();
+  }
+}
+template <class ArmT>
+void biasRows(const ArmT& arm, const RowMatrix& Q, const RowMatrix& V, RowMatrix& out) noexcept {
+  typename ArmT::Vector q(arm.coordinates()), qd(arm.coordinates());
+  for (Eigen::Index r = 0; r < out.rows(); ++r) {
+    q = row(Q, r);
+    qd = row(V, r);
+    out.row(r) = bias(arm, q, qd).transpose();
+  }
+}
+
+/// The hot paths on one fixed-size arm type.
+class FixedPath {
+ public:
+  virtual ~FixedPath() = default;
+  virtual std::string name() const = 0;
+  virtual void forwardDynamicsRows(const RowMatrix& Q, const RowMatrix& V, const RowMatrix& U,
+                                   RowMatrix& out) const noexcept = 0;
+  virtual void biasRows(const RowMatrix& Q, const RowMatrix& V, RowMatrix& out) const noexcept = 0;
+  virtual void run(const tools::Scenario& s, const RunRequest& r, RunResult& out) const = 0;
+};
+
+template <int Links, int Modes>
+class FixedArmPath final : public FixedPath {
+ public:
+  explicit FixedArmPath(const ArmParameters& p) : arm_(p) {}
+  std::string name() const override {
+    return "Arm<" + std::to_string(Links) + ", " + std::to_string(Modes) + ">";
+  }
+  void forwardDynamicsRows(const RowMatrix& Q, const RowMatrix& V, const RowMatrix& U,
+                           RowMatrix& out) const noexcept override {
+    detail::forwardDynamicsRows(arm_, Q, V, U, out);
+  }
+  void biasRows(const RowMatrix& Q, const RowMatrix& V, RowMatrix& out) const noexcept override {
+    detail::biasRows(arm_, Q, V, out);
+  }
+  void run(const tools::Scenario& s, const RunRequest& r, RunResult& out) const override {
+    runScenario(arm_, s, r, out);
+  }
+
+ private:
+  Arm<Links, Modes> arm_;
+};
+
+template <class T>
+struct FixedSizes;
+template <int Links, int Modes>
+struct FixedSizes<Arm<Links, Modes>> {
+  static std::unique_ptr<FixedPath> make(const ArmParameters& p) {
+    if (static_cast<int>(p.links.size()) != Links) return nullptr;
+    for (const auto& l : p.links)
+      if (l.modes != Modes) return nullptr;
+    return std::make_unique<FixedArmPath<Links, Modes>>(p);
+  }
+};
+
+/// The fixed-size path for the arm's sizes, if FixedArms lists them.
+template <class... Arms>
+std::unique_ptr<FixedPath> makeFixedPath(const ArmParameters& p, std::tuple<Arms...>*) {
+  std::unique_ptr<FixedPath> path;
+  ((path = path ? std::move(path) : FixedSizes<Arms>::make(p)), ...);
+  return path;
+}
+
+inline bool sameDamping(const Damping& a, const Damping& b) {
+  return a.joint == b.joint && a.structural == b.structural && a.value == b.value;
+}
+
+}  // namespace detail
+
+class ArmHandle {
+ public:
+  /// The arm of an arm file, with the damping of `scenario` (default: the file's default
+  /// scenario), refused with a located InputError if it is ill-conditioned (as the CLI does).
+  /// `overrides`: (key path, YAML value) pairs applied before the file is read.
+  static std::shared_ptr<ArmHandle> fromFile(const std::string& path, bool fixedSize,
+                                             const std::string& scenario,
+                                             const std::vector<tools::Override>& overrides) {
+    return std::make_shared<ArmHandle>(tools::readArmFile(path, overrides), fixedSize, scenario);
+  }
+  static std::shared_ptr<ArmHandle> fromText(const std::string& text, const std::string& name,
+                                             bool fixedSize, const std::string& scenario,
+                                             const std::vector<tools::Override>& overrides) {
+    return std::make_shared<ArmHandle>(tools::readArmText(text, name, overrides), fixedSize,
+                                       scenario);
+  }
+
+  ArmHandle(tools::ArmFile file, bool fixedSize, const std::string& scenario)
+      : file_(std::move(file)),
+        damping_(file_.scenarios.empty() && scenario.empty() ? Damping{}
+                                                             : file_.scenario(scenario).damping),
+        fixedSizeAllowed_(fixedSize),
+        dynamic_(build(file_, damping_)) {
+    if (fixedSize) {
+      ArmParameters p = file_.arm;
+      p.damping = damping_;
+      fixed_ = detail::makeFixedPath(p, static_cast<FixedArms*>(nullptr));
+    }
+  }
+
+  const tools::ArmFile& file() const noexcept { return file_; }
+  const DynamicArm& dynamic() const noexcept { return dynamic_; }
+  int links() const noexcept { return dynamic_.links(); }
+  int coordinates() const noexcept { return dynamic_.coordinates(); }
+  std::vector<int> modes() const {
+    std::vector<int> m;
+    for (int i = 0; i < links(); ++i) m.push_back(dynamic_.modes(i));
+    return m;
+  }
+  std::string modelName() const { return dynamic_.isNonlinear() ? "nonlinear" : "first_order"; }
+  std::vector<std::string> coordinateNames() const {
+    std::vector<std::string> names;
+    for (int k = 0; k < coordinates(); ++k) names.push_back(coordinateName(dynamic_, k));
+    return names;
+  }
+  /// The fixed-size type the hot paths use ("" if none).
+  std::string fixedSizeName() const { return fixed_ ? fixed_->name() : std::string(); }
+
+  /// The same arm with the damping of scenario `name`.
+  std::shared_ptr<ArmHandle> withScenarioDamping(const std::string& name) const {
+    return std::make_shared<ArmHandle>(file_, fixedSizeAllowed_, name);
+  }
+
+  void checkPoint(int link, double x) const {
+    if (link < 0 || link >= links())
+      throw InvalidParameter("link = " + std::to_string(link) + ": expected 0.." +
+                             std::to_string(links() - 1));
+    const double l = dynamic_.link(link).length;
+    if (!(x >= 0.0 && x <= l))
+      throw InvalidParameter("x = " + flexlink::detail::formatValue(x) +
+                             ": expected 0..l = " + flexlink::detail::formatValue(l) + " m");
+  }
+
+  void forwardDynamicsRows(const RowMatrix& Q, const RowMatrix& V, const RowMatrix& U,
+                           RowMatrix& out) const noexcept {
+    if (fixed_)
+      fixed_->forwardDynamicsRows(Q, V, U, out);
+    else
+      detail::forwardDynamicsRows(dynamic_, Q, V, U, out);
+  }
+  void biasRows(const RowMatrix& Q, const RowMatrix& V, RowMatrix& out) const noexcept {
+    if (fixed_)
+      fixed_->biasRows(Q, V, out);
+    else
+      detail::biasRows(dynamic_, Q, V, out);
+  }
+
+  /// Runs a scenario (with the scenario's damping); failures are reported in the result.
+  RunResult simulate(const RunRequest& r, std::function<void()> poll = {}) const {
+    const tools::Scenario s = detail::resolveScenario(file_, links(), coordinates(), r);
+    if (!detail::sameDamping(s.damping, damping_))
+      return withScenarioDamping(s.name)->simulate(r, std::move(poll));
+    RunResult out;
+    out.links = links();
+    out.coordinates = coordinates();
+    out.poll = std::move(poll);
+    // joint_motion runs on the dynamic arm (JointMotion has run-time sizes).
+    if (fixed_ && r.fixedSize && !s.motion) {
+      out.fixedSize = fixed_->name();
+      fixed_->run(s, r, out);
+    } else {
+      detail::runScenario(dynamic_, s, r, out);
+    }
+    return out;
+  }
+
+ private:
+  static DynamicArm build(const tools::ArmFile& file, const Damping& damping) {
+    ArmParameters p = file.arm;
+    p.damping = damping;
+    try {
+      DynamicArm arm(p);
+      requireWellConditioned(arm);
+      return arm;
+    } catch (const Error& e) {
+      throw tools::InputError(file.located(e.what()));
+    }
+  }
+
+  tools::ArmFile file_;
+  Damping damping_;
+  bool fixedSizeAllowed_;
+  DynamicArm dynamic_;
+  std::unique_ptr<detail::FixedPath> fixed_;
+};
+
+}  // namespace flexlink::python

@@ -1,0 +1,480 @@
+// The Python extension flexlink._flexlink: pybind11 bindings of the library and the arm-file
+// reader. The Python package (python/flexlink/__init__.py) re-exports these with docstrings
+// of its own and adds sweeps; names follow the C++ API in snake_case.
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "arm_handle.hpp"
+
+namespace py = pybind11;
+using namespace flexlink;
+using namespace flexlink::python;
+
+namespace {
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using ConstRows = Eigen::Ref<const RowMatrix>;
+
+/// A 1-D array of N, or a 2-D array of rows of N, as rows (copied only if not contiguous doubles).
+struct Rows {
+  RowMatrix data;
+  bool batch = false;
+};
+
+Rows asRows(const py::handle& value, long width, const char* name) {
+  py::array_t<double, py::array::c_style | py::array::forcecast> a =
+      py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  if (!a) throw DimensionMismatch(std::string(name) + ": expected an array of numbers");
+  Rows r;
+  if (a.ndim() == 1) {
+    flexlink::detail::requireSize(name, static_cast<long>(a.shape(0)), width);
+    r.data = Eigen::Map<const RowMatrix>(a.data(), 1, width);
+  } else if (a.ndim() == 2) {
+    flexlink::detail::requireSize(std::string(name) + " columns", static_cast<long>(a.shape(1)),
+                                  width);
+    r.data = Eigen::Map<const RowMatrix>(a.data(), a.shape(0), width);
+    r.batch = true;
+  } else {
+    throw DimensionMismatch(std::string(name) + ": expected a 1-D or 2-D array, got " +
+                            std::to_string(a.ndim()) + " dimensions");
+  }
+  return r;
+}
+
+Eigen::VectorXd asVector(const py::handle& value, long size, const char* name) {
+  const Rows r = asRows(value, size, name);
+  if (r.batch) throw DimensionMismatch(std::string(name) + ": expected a 1-D array");
+  return r.data.row(0).transpose();
+}
+
+/// The row count shared by the arguments (1-D arguments broadcast over the rows).
+long batchRows(std::initializer_list<const Rows*> args) {
+  long rows = 1;
+  for (const Rows* a : args) {
+    if (!a->batch) continue;
+    if (rows != 1 && a->data.rows() != rows) {
+      throw DimensionMismatch("batch arguments have " + std::to_string(rows) + " and " +
+                              std::to_string(a->data.rows()) + " rows");
+    }
+    rows = a->data.rows();
+  }
+  return rows;
+}
+
+bool anyBatch(std::initializer_list<const Rows*> args) {
+  for (const Rows* a : args)
+    if (a->batch) return true;
+  return false;
+}
+
+py::object rowsResult(RowMatrix&& m, bool batch) {
+  if (batch) return py::cast(std::move(m));
+  return py::cast(Eigen::VectorXd(m.row(0).transpose()));
+}
+
+/// f(q, qd, third) row by row into `out` (rows x width), the GIL released.
+template <class F>
+py::object rowwise(const ArmHandle& arm, const py::handle& q, const py::handle& qd,
+                   const py::handle& third, long thirdWidth, const char* thirdName, long width,
+                   F&& f) {
+  const long N = arm.coordinates();
+  const Rows Q = asRows(q, N, "q"), V = asRows(qd, N, "qd"),
+             T = asRows(third, thirdWidth, thirdName);
+  const long rows = batchRows({&Q, &V, &T});
+  RowMatrix out(rows, width);
+  {
+    py::gil_scoped_release release;
+    f(Q, V, T, rows, out);
+  }
+  return rowsResult(std::move(out), anyBatch({&Q, &V, &T}));
+}
+
+/// A Python callable u = controller(t, q, qd) as an input of the integrators. An exception in
+/// the callable is kept and the input made NaN, which ends the run; simulate re-raises it.
+struct PythonController {
+  py::function function;
+  int links;
+  std::shared_ptr<std::exception_ptr> error = std::make_shared<std::exception_ptr>();
+
+  Eigen::VectorXd operator()(double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+                             const Eigen::Ref<const Eigen::VectorXd>& qd) const noexcept {
+    const Eigen::VectorXd nan = Eigen::VectorXd::Constant(links, std::nan(""));
+    if (*error) return nan;
+    try {
+      py::gil_scoped_acquire gil;
+      py::object u = function(t, Eigen::VectorXd(q), Eigen::VectorXd(qd));
+      return asVector(u, links, "controller(t, q, qd)");
+    } catch (...) {
+      *error = std::current_exception();
+      return nan;
+    }
+  }
+};
+
+py::dict trajectoryDict(RunResult&& r) {
+  const long rows = static_cast<long>(r.time.size());
+  auto matrix = [rows](std::vector<double>& v, long width) {
+    return py::cast(RowMatrix(Eigen::Map<RowMatrix>(v.data(), rows, width)));
+  };
+  py::dict d;
+  d["t"] = py::cast(Eigen::VectorXd(Eigen::Map<Eigen::VectorXd>(r.time.data(), rows)));
+  d["q"] = matrix(r.q, r.coordinates);
+  d["qd"] = matrix(r.qd, r.coordinates);
+  d["u"] = matrix(r.u, r.links);
+  d["tip"] = matrix(r.tip, 2);
+  d["tip_deflection"] = matrix(r.tipDeflection, r.links);
+  d["energy"] = py::cast(Eigen::VectorXd(Eigen::Map<Eigen::VectorXd>(r.energy.data(), rows)));
+  d["steps"] = r.stats.steps;
+  d["rhs_evaluations"] = r.stats.rhsEvaluations;
+  d["wall_seconds"] = r.wallSeconds;
+  d["failure"] = r.failure;
+  d["failure_time"] = r.failureTime;
+  d["integrator"] = r.integrator;
+  d["scenario"] = r.scenario;
+  d["fixed_size"] = r.fixedSize;
+  return d;
+}
+
+std::vector<tools::Override> asOverrides(
+    const std::vector<std::pair<std::string, std::string>>& pairs) {
+  std::vector<tools::Override> out;
+  for (const auto& [key, value] : pairs) out.push_back({key, value});
+  return out;
+}
+
+/// The clamped-mass modes of every link, as `flexlink modes --format json` prints them.
+py::list modalTable(const ArmHandle& a) {
+  py::list links;
+  const DynamicArm& arm = a.dynamic();
+  for (int i = 0; i < arm.links(); ++i) {
+    const TipBody& tip = arm.boundary(i);
+    py::dict link;
+    link["index"] = i + 1;
+    link["boundary"] = py::dict(py::arg("mass") = tip.mass, py::arg("inertia") = tip.inertia,
+                                py::arg("first_moment") = tip.firstMoment);
+    py::list modes;
+    Eigen::MatrixXd z(0, 0);
+    if (const auto& set = arm.modeSet(i)) {
+      for (int j = 0; j < set->count(); ++j) {
+        modes.append(py::dict(py::arg("beta") = set->beta()(j), py::arg("omega") = set->omega()(j),
+                              py::arg("frequency_hz") = set->omega()(j) / (2 * M_PI),
+                              py::arg("phi_tip") = set->tipValue()(j),
+                              py::arg("dphi_tip") = set->tipSlope()(j), py::arg("v") = set->v()(j),
+                              py::arg("w") = set->w()(j),
+                              py::arg("stiffness") = set->stiffness()(j, j)));
+      }
+      z = set->z();
+    }
+    link["modes"] = modes;
+    link["z"] = z;
+    links.append(link);
+  }
+  return links;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_flexlink, m) {
+  m.doc() = "flexlink C++ core (use the package flexlink, which documents every function)";
+
+  // Exceptions: flexlink.Error is a RuntimeError; parameter and size errors also ValueErrors.
+  static py::exception<Error> error(m, "Error", PyExc_RuntimeError);
+  static py::object valueBase =
+      py::reinterpret_borrow<py::object>(py::make_tuple(error, py::handle(PyExc_ValueError)));
+  static py::exception<InvalidParameter> invalid(m, "InvalidParameter", valueBase.ptr());
+  static py::exception<DimensionMismatch> dimension(m, "DimensionMismatch", valueBase.ptr());
+  static py::exception<NumericalFailure> numerical(m, "NumericalFailure", error.ptr());
+  static py::exception<tools::InputError> input(m, "InputError", valueBase.ptr());
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const tools::InputError& e) {
+      PyErr_SetString(input.ptr(), e.what());
+    } catch (const InvalidParameter& e) {
+      PyErr_SetString(invalid.ptr(), e.what());
+    } catch (const DimensionMismatch& e) {
+      PyErr_SetString(dimension.ptr(), e.what());
+    } catch (const NumericalFailure& e) {
+      PyErr_SetString(numerical.ptr(), e.what());
+    } catch (const Error& e) {
+      PyErr_SetString(error.ptr(), e.what());
+    }
+  });
+
+  m.attr("__version__") = kVersion;
+
+  py::class_<ArmHandle, std::shared_ptr<ArmHandle>>(m, "Arm")
+      .def_property_readonly("links", &ArmHandle::links)
+      .def_property_readonly("coordinates", &ArmHandle::coordinates)
+      .def_property_readonly("modes", &ArmHandle::modes)
+      .def_property_readonly("model", &ArmHandle::modelName)
+      .def_property_readonly("name", [](const ArmHandle& a) { return a.file().name; })
+      .def_property_readonly("description", [](const ArmHandle& a) { return a.file().description; })
+      .def_property_readonly("path", [](const ArmHandle& a) { return a.file().path; })
+      .def_property_readonly("scenarios",
+                             [](const ArmHandle& a) {
+                               std::vector<std::string> names;
+                               for (const auto& s : a.file().scenarios) names.push_back(s.name);
+                               return names;
+                             })
+      .def_property_readonly("default_scenario",
+                             [](const ArmHandle& a) { return a.file().defaultScenario; })
+      .def_property_readonly("coordinate_names", &ArmHandle::coordinateNames)
+      .def_property_readonly("fixed_size", &ArmHandle::fixedSizeName)
+      .def_property_readonly("uses_generated_kernel",
+                             [](const ArmHandle& a) { return a.dynamic().usesGeneratedKernel(); })
+      .def_property_readonly("gravity_vector",
+                             [](const ArmHandle& a) {
+                               return Eigen::Vector2d(a.dynamic().gravity().real(),
+                                                      a.dynamic().gravity().imag());
+                             })
+      .def("modal_table", &modalTable)
+      .def("with_scenario_damping", &ArmHandle::withScenarioDamping, py::arg("name") = "")
+      .def("__repr__", [](const ArmHandle& a) {
+        std::string modes;
+        for (int m : a.modes()) modes += (modes.empty() ? "" : ", ") + std::to_string(m);
+        return "<flexlink.Arm '" + a.file().name + "': " + std::to_string(a.links()) +
+               " links, modes [" + modes + "], model " + a.modelName() +
+               (a.fixedSizeName().empty() ? std::string(", run-time sizes")
+                                          : ", fixed size " + a.fixedSizeName()) +
+               ">";
+      });
+
+  m.def("load_arm", [](const std::string& path, bool fixedSize, const std::string& scenario,
+                       const std::vector<std::pair<std::string, std::string>>& overrides) {
+    return ArmHandle::fromFile(path, fixedSize, scenario, asOverrides(overrides));
+  });
+  m.def("arm_from_text", [](const std::string& text, const std::string& name, bool fixedSize,
+                            const std::string& scenario,
+                            const std::vector<std::pair<std::string, std::string>>& overrides) {
+    return ArmHandle::fromText(text, name, fixedSize, scenario, asOverrides(overrides));
+  });
+
+  // Model matrices at one state.
+  m.def("inertia", [](const ArmHandle& a, const py::handle& q) {
+    return Eigen::MatrixXd(inertia(a.dynamic(), asVector(q, a.coordinates(), "q")));
+  });
+  m.def("coriolis_matrix", [](const ArmHandle& a, const py::handle& q, const py::handle& qd) {
+    return Eigen::MatrixXd(coriolisMatrix(a.dynamic(), asVector(q, a.coordinates(), "q"),
+                                          asVector(qd, a.coordinates(), "qd")));
+  });
+  m.def("inertia_rate", [](const ArmHandle& a, const py::handle& q, const py::handle& qd) {
+    return Eigen::MatrixXd(inertiaRate(a.dynamic(), asVector(q, a.coordinates(), "q"),
+                                       asVector(qd, a.coordinates(), "qd")));
+  });
+  m.def("stiffness",
+        [](const ArmHandle& a) { return Eigen::MatrixXd(a.dynamic().stiffness().asDiagonal()); });
+  m.def("damping", [](const ArmHandle& a) { return Eigen::MatrixXd(a.dynamic().damping()); });
+  m.def("input_matrix",
+        [](const ArmHandle& a) { return Eigen::MatrixXd(a.dynamic().inputMatrix()); });
+  m.def("gravity_stiffness", [](const ArmHandle& a, const py::handle& q) {
+    return Eigen::MatrixXd(gravityStiffness(a.dynamic(), asVector(q, a.coordinates(), "q")));
+  });
+  m.def("tip_jacobian", [](const ArmHandle& a, const py::handle& q) {
+    return Eigen::MatrixXd(tipJacobian(a.dynamic(), asVector(q, a.coordinates(), "q")));
+  });
+  m.def("point_position", [](const ArmHandle& a, int link, double x, const py::handle& q) {
+    a.checkPoint(link, x);
+    return Eigen::Vector2d(pointPosition(a.dynamic(), link, x, asVector(q, a.coordinates(), "q")));
+  });
+  m.def("point_jacobian", [](const ArmHandle& a, int link, double x, const py::handle& q) {
+    a.checkPoint(link, x);
+    Eigen::MatrixXd J(2, a.coordinates());
+    pointJacobian(a.dynamic(), link, x, asVector(q, a.coordinates(), "q"), J);
+    return J;
+  });
+  m.def("joint_positions", [](const ArmHandle& a, const py::handle& q) {
+    return Eigen::MatrixXd(jointPositions(a.dynamic(), asVector(q, a.coordinates(), "q")));
+  });
+  m.def("tip_velocity", [](const ArmHandle& a, const py::handle& q, const py::handle& qd) {
+    return Eigen::Vector2d(tipVelocity(a.dynamic(), asVector(q, a.coordinates(), "q"),
+                                       asVector(qd, a.coordinates(), "qd")));
+  });
+
+  // Row-wise functions of states: 1-D in, 1-D out; 2-D (rows of states) in, 2-D out.
+  m.def("bias", [](const ArmHandle& a, const py::handle& q, const py::handle& qd) {
+    const long N = a.coordinates();
+    const Rows Q = asRows(q, N, "q"), V = asRows(qd, N, "qd");
+    RowMatrix out(batchRows({&Q, &V}), N);
+    {
+      py::gil_scoped_release release;
+      a.biasRows(Q.data, V.data, out);
+    }
+    return rowsResult(std::move(out), anyBatch({&Q, &V}));
+  });
+  m.def("forward_dynamics",
+        [](const ArmHandle& a, const py::handle& q, const py::handle& qd, const py::handle& u) {
+          return rowwise(a, q, qd, u, a.links(), "u", a.coordinates(),
+                         [&](const Rows& Q, const Rows& V, const Rows& U, long, RowMatrix& out) {
+                           a.forwardDynamicsRows(Q.data, V.data, U.data, out);
+                         });
+        });
+  m.def("inverse_dynamics",
+        [](const ArmHandle& a, const py::handle& q, const py::handle& qd, const py::handle& qdd) {
+          return rowwise(
+              a, q, qd, qdd, a.coordinates(), "qdd", a.coordinates(),
+              [&](const Rows& Q, const Rows& V, const Rows& A, long rows, RowMatrix& out) {
+                for (long r = 0; r < rows; ++r) {
+                  out.row(r) = inverseDynamics(a.dynamic(), Q.data.row(Q.batch ? r : 0).transpose(),
+                                               V.data.row(V.batch ? r : 0).transpose(),
+                                               A.data.row(A.batch ? r : 0).transpose())
+                                   .transpose();
+                }
+              });
+        });
+  m.def("joint_space_inverse_dynamics", [](const ArmHandle& a, const py::handle& q,
+                                           const py::handle& qd, const py::handle& thetaDDot) {
+    const Eigen::VectorXd qv = asVector(q, a.coordinates(), "q"),
+                          v = asVector(qd, a.coordinates(), "qd"),
+                          t = asVector(thetaDDot, a.links(), "theta_ddot");
+    const auto r = jointSpaceInverseDynamics(a.dynamic(), qv, v, t);
+    if (!r.positiveDefinite) {
+      throw NumericalFailure(std::string("joint_space_inverse_dynamics: the deflection block of "
+                                         "B(q) is not positive definite: ") +
+                             flexlink::detail::indefiniteInertiaReason(a.dynamic()));
+    }
+    return py::make_tuple(Eigen::VectorXd(r.torque), Eigen::VectorXd(r.acceleration));
+  });
+  m.def("generalized_gravity", [](const ArmHandle& a, const py::handle& q) {
+    const long N = a.coordinates();
+    const Rows Q = asRows(q, N, "q");
+    RowMatrix out(Q.data.rows(), N);
+    for (long r = 0; r < Q.data.rows(); ++r)
+      out.row(r) = generalizedGravity(a.dynamic(), Q.data.row(r).transpose()).transpose();
+    return rowsResult(std::move(out), Q.batch);
+  });
+  m.def("tip_position", [](const ArmHandle& a, const py::handle& q) {
+    const Rows Q = asRows(q, a.coordinates(), "q");
+    RowMatrix out(Q.data.rows(), 2);
+    for (long r = 0; r < Q.data.rows(); ++r)
+      out.row(r) = tipPosition(a.dynamic(), Q.data.row(r).transpose()).transpose();
+    return rowsResult(std::move(out), Q.batch);
+  });
+  m.def("tip_deflections", [](const ArmHandle& a, const py::handle& q) {
+    const Rows Q = asRows(q, a.coordinates(), "q");
+    RowMatrix out(Q.data.rows(), a.links());
+    for (long r = 0; r < Q.data.rows(); ++r)
+      out.row(r) = tipDeflections(a.dynamic(), Q.data.row(r).transpose()).transpose();
+    return rowsResult(std::move(out), Q.batch);
+  });
+  auto energy = [&m](const char* name, auto f) {
+    m.def(name, [f](const ArmHandle& a, const py::handle& q, const py::handle& qd) -> py::object {
+      const long N = a.coordinates();
+      const Rows Q = asRows(q, N, "q"), V = asRows(qd, N, "qd");
+      const long rows = batchRows({&Q, &V});
+      Eigen::VectorXd out(rows);
+      for (long r = 0; r < rows; ++r)
+        out(r) = f(a.dynamic(), Q.data.row(Q.batch ? r : 0).transpose(),
+                   V.data.row(V.batch ? r : 0).transpose());
+      if (anyBatch({&Q, &V})) return py::cast(out);
+      return py::float_(out(0));
+    });
+  };
+  energy("kinetic_energy", [](const DynamicArm& arm, const Eigen::VectorXd& q,
+                              const Eigen::VectorXd& qd) { return kineticEnergy(arm, q, qd); });
+  energy("total_energy", [](const DynamicArm& arm, const Eigen::VectorXd& q,
+                            const Eigen::VectorXd& qd) { return totalEnergy(arm, q, qd); });
+  m.def("elastic_energy", [](const ArmHandle& a, const py::handle& q) {
+    return elasticEnergy(a.dynamic(), asVector(q, a.coordinates(), "q"));
+  });
+  m.def("gravitational_energy", [](const ArmHandle& a, const py::handle& q) {
+    return gravitationalEnergy(a.dynamic(), asVector(q, a.coordinates(), "q"));
+  });
+
+  // Equilibria, linearisation, arm-level modes, validity.
+  m.def("holding_equilibrium", [](const ArmHandle& a, const py::handle& theta) {
+    const auto eq = holdingEquilibrium(a.dynamic(), asVector(theta, a.links(), "theta"));
+    return py::make_tuple(Eigen::VectorXd(eq.q), Eigen::VectorXd(eq.u));
+  });
+  m.def("static_equilibrium", [](const ArmHandle& a, const py::handle& u, const py::handle& start) {
+    const auto eq = staticEquilibrium(a.dynamic(), asVector(u, a.links(), "u"),
+                                      asVector(start, a.coordinates(), "start"));
+    return py::make_tuple(Eigen::VectorXd(eq.q), Eigen::VectorXd(eq.u));
+  });
+  m.def("linearize", [](const ArmHandle& a, const py::handle& q0, const py::handle& u0) {
+    const auto lin =
+        linearize(a.dynamic(), asVector(q0, a.coordinates(), "q0"), asVector(u0, a.links(), "u0"));
+    return py::make_tuple(Eigen::MatrixXd(lin.A), Eigen::MatrixXd(lin.Bu));
+  });
+  m.def("arm_modes", [](const ArmHandle& a, const py::handle& q0, bool jointsClamped) {
+    const ArmModes modes =
+        armModes(a.dynamic(), asVector(q0, a.coordinates(), "q0"), jointsClamped);
+    return py::make_tuple(modes.frequencyHz, modes.shapes);
+  });
+  m.def("model_validity", [](const ArmHandle& a, const py::handle& q) {
+    const ModelValidity v = modelValidity(a.dynamic(), asVector(q, a.coordinates(), "q"));
+    py::dict d;
+    d["positive_definite"] = v.positiveDefinite();
+    d["min_eigenvalue"] = v.minEigenvalue;
+    d["max_eigenvalue"] = v.maxEigenvalue;
+    d["eigenvalue_ratio"] = v.eigenvalueRatio();
+    d["max_relative_deflection"] = v.maxRelativeDeflection;
+    d["worst_link"] = v.worstLink;
+    return d;
+  });
+
+  // The regressor Y(q, qd, qdd) pi = B qdd + h + K q + D qd (first-order model).
+  m.def("regressor", [](const ArmHandle& a, const py::handle& q, const py::handle& qd,
+                        const py::handle& qdd) {
+    const long N = a.coordinates();
+    const auto layout = regressorLayout(a.dynamic());
+    Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(N, static_cast<long>(layout.size()));
+    regressor(a.dynamic(), asVector(q, N, "q"), asVector(qd, N, "qd"), asVector(qdd, N, "qdd"), Y);
+    return Y;
+  });
+  m.def("regressor_parameters",
+        [](const ArmHandle& a) { return Eigen::VectorXd(regressorParameters(a.dynamic())); });
+  m.def("regressor_names", [](const ArmHandle& a) {
+    std::vector<std::string> names;
+    for (const auto& p : regressorLayout(a.dynamic())) names.push_back(p.description);
+    return names;
+  });
+
+  // Simulation.
+  m.def(
+      "simulate",
+      [](const ArmHandle& a, const RunRequest& request, const py::object& controller) {
+        RunRequest r = request;
+        std::unique_ptr<PythonController> callback;
+        if (!controller.is_none()) {
+          callback = std::make_unique<PythonController>(
+              PythonController{py::reinterpret_borrow<py::function>(controller), a.links()});
+          r.controller = [c = callback.get()](double t, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                              const Eigen::Ref<const Eigen::VectorXd>& qd) {
+            return (*c)(t, q, qd);
+          };
+        }
+        RunResult result;
+        {
+          py::gil_scoped_release release;
+          result = a.simulate(r, [] {  // lets Ctrl-C stop a long run
+            py::gil_scoped_acquire gil;
+            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+          });
+        }
+        if (callback && *callback->error) std::rethrow_exception(*callback->error);
+        return trajectoryDict(std::move(result));
+      },
+      py::arg("arm"), py::arg("request"), py::arg("controller") = py::none());
+
+  py::class_<RunRequest>(m, "RunRequest")
+      .def(py::init<>())
+      .def_readwrite("scenario", &RunRequest::scenario)
+      .def_readwrite("integrator", &RunRequest::integrator)
+      .def_readwrite("dt", &RunRequest::dt)
+      .def_readwrite("duration", &RunRequest::duration)
+      .def_readwrite("output_step", &RunRequest::outputStep)
+      .def_readwrite("rtol", &RunRequest::rtol)
+      .def_readwrite("atol", &RunRequest::atol)
+      .def_readwrite("q0", &RunRequest::q0)
+      .def_readwrite("qd0", &RunRequest::qd0)
+      .def_readwrite("hold_input", &RunRequest::holdInput)
+      .def_readwrite("fixed_size", &RunRequest::fixedSize);
+}
