@@ -56,7 +56,7 @@ __all__ = [
     "point_jacobian", "joint_positions",
     "holding_equilibrium", "static_equilibrium", "linearize", "arm_modes", "model_validity",
     "regressor", "regressor_parameters", "regressor_names",
-    "simulate", "sweep",
+    "simulate", "sweep", "SweepTable",
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -404,3 +404,4 @@ def simulate(arm: Arm, scenario: str = "", *, integrator: Optional[str] = None,
 
 
 
+from .sweep import SweepTable, sweep  # noqa: E402  (after simulate: it runs cases in C++)

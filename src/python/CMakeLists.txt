@@ -5,7 +5,7 @@ pybind11_add_module(flexlink_python module.cpp)
 set_target_properties(flexlink_python PROPERTIES
   OUTPUT_NAME _flexlink
   LIBRARY_OUTPUT_DIRECTORY ${FLEXLINK_PYTHON_BUILD_DIR}/flexlink)
-target_link_libraries(flexlink_python PRIVATE flexlink_arm_file)
+target_link_libraries(flexlink_python PRIVATE flexlink_runner)
 target_compile_options(flexlink_python PRIVATE ${FLEXLINK_WARNING_FLAGS})
 
 file(GLOB FLEXLINK_PYTHON_SOURCES CONFIGURE_DEPENDS

@@ -11,11 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "arm_handle.hpp"
+#include "loaded_arm.hpp"
+#include "sweep.hpp"
 
 namespace py = pybind11;
 using namespace flexlink;
-using namespace flexlink::python;
+using namespace flexlink::tools;
 
 namespace {
 
@@ -81,7 +82,7 @@ py::object rowsResult(RowMatrix&& m, bool batch) {
 
 /// f(q, qd, third) row by row into `out` (rows x width), the GIL released.
 template <class F>
-py::object rowwise(const ArmHandle& arm, const py::handle& q, const py::handle& qd,
+py::object rowwise(const LoadedArm& arm, const py::handle& q, const py::handle& qd,
                    const py::handle& third, long thirdWidth, const char* thirdName, long width,
                    F&& f) {
   const long N = arm.coordinates();
@@ -150,7 +151,7 @@ std::vector<tools::Override> asOverrides(
 }
 
 /// The clamped-mass modes of every link, as `flexlink modes --format json` prints them.
-py::list modalTable(const ArmHandle& a) {
+py::list modalTable(const LoadedArm& a) {
   py::list links;
   const DynamicArm& arm = a.dynamic();
   for (int i = 0; i < arm.links(); ++i) {
@@ -210,34 +211,34 @@ PYBIND11_MODULE(_flexlink, m) {
 
   m.attr("__version__") = kVersion;
 
-  py::class_<ArmHandle, std::shared_ptr<ArmHandle>>(m, "Arm")
-      .def_property_readonly("links", &ArmHandle::links)
-      .def_property_readonly("coordinates", &ArmHandle::coordinates)
-      .def_property_readonly("modes", &ArmHandle::modes)
-      .def_property_readonly("model", &ArmHandle::modelName)
-      .def_property_readonly("name", [](const ArmHandle& a) { return a.file().name; })
-      .def_property_readonly("description", [](const ArmHandle& a) { return a.file().description; })
-      .def_property_readonly("path", [](const ArmHandle& a) { return a.file().path; })
+  py::class_<LoadedArm, std::shared_ptr<LoadedArm>>(m, "Arm")
+      .def_property_readonly("links", &LoadedArm::links)
+      .def_property_readonly("coordinates", &LoadedArm::coordinates)
+      .def_property_readonly("modes", &LoadedArm::modes)
+      .def_property_readonly("model", &LoadedArm::modelName)
+      .def_property_readonly("name", [](const LoadedArm& a) { return a.file().name; })
+      .def_property_readonly("description", [](const LoadedArm& a) { return a.file().description; })
+      .def_property_readonly("path", [](const LoadedArm& a) { return a.file().path; })
       .def_property_readonly("scenarios",
-                             [](const ArmHandle& a) {
+                             [](const LoadedArm& a) {
                                std::vector<std::string> names;
                                for (const auto& s : a.file().scenarios) names.push_back(s.name);
                                return names;
                              })
       .def_property_readonly("default_scenario",
-                             [](const ArmHandle& a) { return a.file().defaultScenario; })
-      .def_property_readonly("coordinate_names", &ArmHandle::coordinateNames)
-      .def_property_readonly("fixed_size", &ArmHandle::fixedSizeName)
+                             [](const LoadedArm& a) { return a.file().defaultScenario; })
+      .def_property_readonly("coordinate_names", &LoadedArm::coordinateNames)
+      .def_property_readonly("fixed_size", &LoadedArm::fixedSizeName)
       .def_property_readonly("uses_generated_kernel",
-                             [](const ArmHandle& a) { return a.dynamic().usesGeneratedKernel(); })
+                             [](const LoadedArm& a) { return a.dynamic().usesGeneratedKernel(); })
       .def_property_readonly("gravity_vector",
-                             [](const ArmHandle& a) {
+                             [](const LoadedArm& a) {
                                return Eigen::Vector2d(a.dynamic().gravity().real(),
                                                       a.dynamic().gravity().imag());
                              })
       .def("modal_table", &modalTable)
-      .def("with_scenario_damping", &ArmHandle::withScenarioDamping, py::arg("name") = "")
-      .def("__repr__", [](const ArmHandle& a) {
+      .def("with_scenario_damping", &LoadedArm::withScenarioDamping, py::arg("name") = "")
+      .def("__repr__", [](const LoadedArm& a) {
         std::string modes;
         for (int m : a.modes()) modes += (modes.empty() ? "" : ", ") + std::to_string(m);
         return "<flexlink.Arm '" + a.file().name + "': " + std::to_string(a.links()) +
@@ -249,57 +250,57 @@ PYBIND11_MODULE(_flexlink, m) {
 
   m.def("load_arm", [](const std::string& path, bool fixedSize, const std::string& scenario,
                        const std::vector<std::pair<std::string, std::string>>& overrides) {
-    return ArmHandle::fromFile(path, fixedSize, scenario, asOverrides(overrides));
+    return LoadedArm::fromFile(path, fixedSize, scenario, asOverrides(overrides));
   });
   m.def("arm_from_text", [](const std::string& text, const std::string& name, bool fixedSize,
                             const std::string& scenario,
                             const std::vector<std::pair<std::string, std::string>>& overrides) {
-    return ArmHandle::fromText(text, name, fixedSize, scenario, asOverrides(overrides));
+    return LoadedArm::fromText(text, name, fixedSize, scenario, asOverrides(overrides));
   });
 
   // Model matrices at one state.
-  m.def("inertia", [](const ArmHandle& a, const py::handle& q) {
+  m.def("inertia", [](const LoadedArm& a, const py::handle& q) {
     return Eigen::MatrixXd(inertia(a.dynamic(), asVector(q, a.coordinates(), "q")));
   });
-  m.def("coriolis_matrix", [](const ArmHandle& a, const py::handle& q, const py::handle& qd) {
+  m.def("coriolis_matrix", [](const LoadedArm& a, const py::handle& q, const py::handle& qd) {
     return Eigen::MatrixXd(coriolisMatrix(a.dynamic(), asVector(q, a.coordinates(), "q"),
                                           asVector(qd, a.coordinates(), "qd")));
   });
-  m.def("inertia_rate", [](const ArmHandle& a, const py::handle& q, const py::handle& qd) {
+  m.def("inertia_rate", [](const LoadedArm& a, const py::handle& q, const py::handle& qd) {
     return Eigen::MatrixXd(inertiaRate(a.dynamic(), asVector(q, a.coordinates(), "q"),
                                        asVector(qd, a.coordinates(), "qd")));
   });
   m.def("stiffness",
-        [](const ArmHandle& a) { return Eigen::MatrixXd(a.dynamic().stiffness().asDiagonal()); });
-  m.def("damping", [](const ArmHandle& a) { return Eigen::MatrixXd(a.dynamic().damping()); });
+        [](const LoadedArm& a) { return Eigen::MatrixXd(a.dynamic().stiffness().asDiagonal()); });
+  m.def("damping", [](const LoadedArm& a) { return Eigen::MatrixXd(a.dynamic().damping()); });
   m.def("input_matrix",
-        [](const ArmHandle& a) { return Eigen::MatrixXd(a.dynamic().inputMatrix()); });
-  m.def("gravity_stiffness", [](const ArmHandle& a, const py::handle& q) {
+        [](const LoadedArm& a) { return Eigen::MatrixXd(a.dynamic().inputMatrix()); });
+  m.def("gravity_stiffness", [](const LoadedArm& a, const py::handle& q) {
     return Eigen::MatrixXd(gravityStiffness(a.dynamic(), asVector(q, a.coordinates(), "q")));
   });
-  m.def("tip_jacobian", [](const ArmHandle& a, const py::handle& q) {
+  m.def("tip_jacobian", [](const LoadedArm& a, const py::handle& q) {
     return Eigen::MatrixXd(tipJacobian(a.dynamic(), asVector(q, a.coordinates(), "q")));
   });
-  m.def("point_position", [](const ArmHandle& a, int link, double x, const py::handle& q) {
+  m.def("point_position", [](const LoadedArm& a, int link, double x, const py::handle& q) {
     a.checkPoint(link, x);
     return Eigen::Vector2d(pointPosition(a.dynamic(), link, x, asVector(q, a.coordinates(), "q")));
   });
-  m.def("point_jacobian", [](const ArmHandle& a, int link, double x, const py::handle& q) {
+  m.def("point_jacobian", [](const LoadedArm& a, int link, double x, const py::handle& q) {
     a.checkPoint(link, x);
     Eigen::MatrixXd J(2, a.coordinates());
     pointJacobian(a.dynamic(), link, x, asVector(q, a.coordinates(), "q"), J);
     return J;
   });
-  m.def("joint_positions", [](const ArmHandle& a, const py::handle& q) {
+  m.def("joint_positions", [](const LoadedArm& a, const py::handle& q) {
     return Eigen::MatrixXd(jointPositions(a.dynamic(), asVector(q, a.coordinates(), "q")));
   });
-  m.def("tip_velocity", [](const ArmHandle& a, const py::handle& q, const py::handle& qd) {
+  m.def("tip_velocity", [](const LoadedArm& a, const py::handle& q, const py::handle& qd) {
     return Eigen::Vector2d(tipVelocity(a.dynamic(), asVector(q, a.coordinates(), "q"),
                                        asVector(qd, a.coordinates(), "qd")));
   });
 
   // Row-wise functions of states: 1-D in, 1-D out; 2-D (rows of states) in, 2-D out.
-  m.def("bias", [](const ArmHandle& a, const py::handle& q, const py::handle& qd) {
+  m.def("bias", [](const LoadedArm& a, const py::handle& q, const py::handle& qd) {
     const long N = a.coordinates();
     const Rows Q = asRows(q, N, "q"), V = asRows(qd, N, "qd");
     RowMatrix out(batchRows({&Q, &V}), N);
@@ -310,14 +311,14 @@ PYBIND11_MODULE(_flexlink, m) {
     return rowsResult(std::move(out), anyBatch({&Q, &V}));
   });
   m.def("forward_dynamics",
-        [](const ArmHandle& a, const py::handle& q, const py::handle& qd, const py::handle& u) {
+        [](const LoadedArm& a, const py::handle& q, const py::handle& qd, const py::handle& u) {
           return rowwise(a, q, qd, u, a.links(), "u", a.coordinates(),
                          [&](const Rows& Q, const Rows& V, const Rows& U, long, RowMatrix& out) {
                            a.forwardDynamicsRows(Q.data, V.data, U.data, out);
                          });
         });
   m.def("inverse_dynamics",
-        [](const ArmHandle& a, const py::handle& q, const py::handle& qd, const py::handle& qdd) {
+        [](const LoadedArm& a, const py::handle& q, const py::handle& qd, const py::handle& qdd) {
           return rowwise(
               a, q, qd, qdd, a.coordinates(), "qdd", a.coordinates(),
               [&](const Rows& Q, const Rows& V, const Rows& A, long rows, RowMatrix& out) {
@@ -329,7 +330,7 @@ PYBIND11_MODULE(_flexlink, m) {
                 }
               });
         });
-  m.def("joint_space_inverse_dynamics", [](const ArmHandle& a, const py::handle& q,
+  m.def("joint_space_inverse_dynamics", [](const LoadedArm& a, const py::handle& q,
                                            const py::handle& qd, const py::handle& thetaDDot) {
     const Eigen::VectorXd qv = asVector(q, a.coordinates(), "q"),
                           v = asVector(qd, a.coordinates(), "qd"),
@@ -342,7 +343,7 @@ PYBIND11_MODULE(_flexlink, m) {
     }
     return py::make_tuple(Eigen::VectorXd(r.torque), Eigen::VectorXd(r.acceleration));
   });
-  m.def("generalized_gravity", [](const ArmHandle& a, const py::handle& q) {
+  m.def("generalized_gravity", [](const LoadedArm& a, const py::handle& q) {
     const long N = a.coordinates();
     const Rows Q = asRows(q, N, "q");
     RowMatrix out(Q.data.rows(), N);
@@ -350,14 +351,14 @@ PYBIND11_MODULE(_flexlink, m) {
       out.row(r) = generalizedGravity(a.dynamic(), Q.data.row(r).transpose()).transpose();
     return rowsResult(std::move(out), Q.batch);
   });
-  m.def("tip_position", [](const ArmHandle& a, const py::handle& q) {
+  m.def("tip_position", [](const LoadedArm& a, const py::handle& q) {
     const Rows Q = asRows(q, a.coordinates(), "q");
     RowMatrix out(Q.data.rows(), 2);
     for (long r = 0; r < Q.data.rows(); ++r)
       out.row(r) = tipPosition(a.dynamic(), Q.data.row(r).transpose()).transpose();
     return rowsResult(std::move(out), Q.batch);
   });
-  m.def("tip_deflections", [](const ArmHandle& a, const py::handle& q) {
+  m.def("tip_deflections", [](const LoadedArm& a, const py::handle& q) {
     const Rows Q = asRows(q, a.coordinates(), "q");
     RowMatrix out(Q.data.rows(), a.links());
     for (long r = 0; r < Q.data.rows(); ++r)
@@ -365,7 +366,7 @@ PYBIND11_MODULE(_flexlink, m) {
     return rowsResult(std::move(out), Q.batch);
   });
   auto energy = [&m](const char* name, auto f) {
-    m.def(name, [f](const ArmHandle& a, const py::handle& q, const py::handle& qd) -> py::object {
+    m.def(name, [f](const LoadedArm& a, const py::handle& q, const py::handle& qd) -> py::object {
       const long N = a.coordinates();
       const Rows Q = asRows(q, N, "q"), V = asRows(qd, N, "qd");
       const long rows = batchRows({&Q, &V});
@@ -381,34 +382,34 @@ PYBIND11_MODULE(_flexlink, m) {
                               const Eigen::VectorXd& qd) { return kineticEnergy(arm, q, qd); });
   energy("total_energy", [](const DynamicArm& arm, const Eigen::VectorXd& q,
                             const Eigen::VectorXd& qd) { return totalEnergy(arm, q, qd); });
-  m.def("elastic_energy", [](const ArmHandle& a, const py::handle& q) {
+  m.def("elastic_energy", [](const LoadedArm& a, const py::handle& q) {
     return elasticEnergy(a.dynamic(), asVector(q, a.coordinates(), "q"));
   });
-  m.def("gravitational_energy", [](const ArmHandle& a, const py::handle& q) {
+  m.def("gravitational_energy", [](const LoadedArm& a, const py::handle& q) {
     return gravitationalEnergy(a.dynamic(), asVector(q, a.coordinates(), "q"));
   });
 
   // Equilibria, linearisation, arm-level modes, validity.
-  m.def("holding_equilibrium", [](const ArmHandle& a, const py::handle& theta) {
+  m.def("holding_equilibrium", [](const LoadedArm& a, const py::handle& theta) {
     const auto eq = holdingEquilibrium(a.dynamic(), asVector(theta, a.links(), "theta"));
     return py::make_tuple(Eigen::VectorXd(eq.q), Eigen::VectorXd(eq.u));
   });
-  m.def("static_equilibrium", [](const ArmHandle& a, const py::handle& u, const py::handle& start) {
+  m.def("static_equilibrium", [](const LoadedArm& a, const py::handle& u, const py::handle& start) {
     const auto eq = staticEquilibrium(a.dynamic(), asVector(u, a.links(), "u"),
                                       asVector(start, a.coordinates(), "start"));
     return py::make_tuple(Eigen::VectorXd(eq.q), Eigen::VectorXd(eq.u));
   });
-  m.def("linearize", [](const ArmHandle& a, const py::handle& q0, const py::handle& u0) {
+  m.def("linearize", [](const LoadedArm& a, const py::handle& q0, const py::handle& u0) {
     const auto lin =
         linearize(a.dynamic(), asVector(q0, a.coordinates(), "q0"), asVector(u0, a.links(), "u0"));
     return py::make_tuple(Eigen::MatrixXd(lin.A), Eigen::MatrixXd(lin.Bu));
   });
-  m.def("arm_modes", [](const ArmHandle& a, const py::handle& q0, bool jointsClamped) {
+  m.def("arm_modes", [](const LoadedArm& a, const py::handle& q0, bool jointsClamped) {
     const ArmModes modes =
         armModes(a.dynamic(), asVector(q0, a.coordinates(), "q0"), jointsClamped);
     return py::make_tuple(modes.frequencyHz, modes.shapes);
   });
-  m.def("model_validity", [](const ArmHandle& a, const py::handle& q) {
+  m.def("model_validity", [](const LoadedArm& a, const py::handle& q) {
     const ModelValidity v = modelValidity(a.dynamic(), asVector(q, a.coordinates(), "q"));
     py::dict d;
     d["positive_definite"] = v.positiveDefinite();
@@ -421,7 +422,7 @@ PYBIND11_MODULE(_flexlink, m) {
   });
 
   // The regressor Y(q, qd, qdd) pi = B qdd + h + K q + D qd (first-order model).
-  m.def("regressor", [](const ArmHandle& a, const py::handle& q, const py::handle& qd,
+  m.def("regressor", [](const LoadedArm& a, const py::handle& q, const py::handle& qd,
                         const py::handle& qdd) {
     const long N = a.coordinates();
     const auto layout = regressorLayout(a.dynamic());
@@ -430,8 +431,8 @@ PYBIND11_MODULE(_flexlink, m) {
     return Y;
   });
   m.def("regressor_parameters",
-        [](const ArmHandle& a) { return Eigen::VectorXd(regressorParameters(a.dynamic())); });
-  m.def("regressor_names", [](const ArmHandle& a) {
+        [](const LoadedArm& a) { return Eigen::VectorXd(regressorParameters(a.dynamic())); });
+  m.def("regressor_names", [](const LoadedArm& a) {
     std::vector<std::string> names;
     for (const auto& p : regressorLayout(a.dynamic())) names.push_back(p.description);
     return names;
@@ -440,7 +441,7 @@ PYBIND11_MODULE(_flexlink, m) {
   // Simulation.
   m.def(
       "simulate",
-      [](const ArmHandle& a, const RunRequest& request, const py::object& controller) {
+      [](const LoadedArm& a, const RunRequest& request, const py::object& controller) {
         RunRequest r = request;
         std::unique_ptr<PythonController> callback;
         if (!controller.is_none()) {
@@ -463,6 +464,51 @@ PYBIND11_MODULE(_flexlink, m) {
         return trajectoryDict(std::move(result));
       },
       py::arg("arm"), py::arg("request"), py::arg("controller") = py::none());
+
+  // Sweeps (sweep.hpp): the spec, and one case at a time (a worker's unit of work).
+  py::class_<SweepSpec>(m, "SweepSpec")
+      .def_property_readonly("cases", &SweepSpec::cases)
+      .def_readonly("keys", &SweepSpec::keys)
+      .def_readonly("outputs", &SweepSpec::outputs)
+      .def_readonly("scenario", &SweepSpec::scenario)
+      .def("overrides",
+           [](const SweepSpec& s, std::size_t index) {
+             if (index >= s.cases()) throw InvalidParameter("case index out of range");
+             std::vector<std::pair<std::string, std::string>> out;
+             for (const auto& o : s.overrides(index)) out.emplace_back(o.key, o.value);
+             return out;
+           })
+      .def("columns", &sweepColumns)
+      .def("csv_header", &sweepCsvHeader);
+  m.def("read_sweep_text", &readSweepText, py::arg("text"), py::arg("path"));
+  m.def("shard_range", &shardRange);
+  m.def(
+      "sweep_cases",
+      [](const std::string& armText, const std::string& armPath, const SweepSpec& spec,
+         const std::vector<std::size_t>& indices, int links) {
+        for (std::size_t i : indices)
+          if (i >= spec.cases()) throw InvalidParameter("case index out of range");
+        std::vector<SweepRow> rows;
+        {
+          py::gil_scoped_release release;
+          for (std::size_t i : indices)
+            rows.push_back(runSweepCase(armText, armPath, spec, i, links));
+        }
+        py::list out;
+        for (const SweepRow& r : rows) {
+          py::dict d;
+          d["index"] = r.index;
+          d["values"] = r.values;
+          d["status"] = r.status;
+          d["message"] = r.message;
+          d["results"] = r.results;
+          d["csv"] = sweepCsvRow(r);
+          out.append(d);
+        }
+        return out;
+      },
+      py::arg("arm_text"), py::arg("arm_path"), py::arg("spec"), py::arg("indices"),
+      py::arg("links"));
 
   py::class_<RunRequest>(m, "RunRequest")
       .def(py::init<>())

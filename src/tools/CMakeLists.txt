@@ -16,9 +16,19 @@ if(FLEXLINK_INSTALL)
           DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/flexlink)
 endif()
 
+# Scenario runs on the fixed-size types (loaded_arm.hpp) and sweeps (sweep.hpp), shared by the CLI
+# and the Python package; internal, not installed.
+add_library(flexlink_runner STATIC sweep.cpp)
+target_include_directories(flexlink_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(flexlink_runner PUBLIC flexlink_arm_file)
+target_compile_options(flexlink_runner PRIVATE ${FLEXLINK_WARNING_FLAGS})
+set_target_properties(flexlink_runner PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+find_package(Threads REQUIRED)
 add_executable(flexlink_cli main.cpp output.cpp)
 set_target_properties(flexlink_cli PROPERTIES OUTPUT_NAME flexlink)
-target_link_libraries(flexlink_cli PRIVATE flexlink_arm_file nlohmann_json::nlohmann_json)
+target_link_libraries(flexlink_cli PRIVATE flexlink_runner nlohmann_json::nlohmann_json
+                                           Threads::Threads)
 target_compile_options(flexlink_cli PRIVATE ${FLEXLINK_WARNING_FLAGS})
 if(FLEXLINK_INSTALL)
   # OPTIONAL: an install after building only some targets (e.g. the reader) skips the CLI.

@@ -5,9 +5,11 @@
 //            [--integrator rk4|cvode] [--dt S] [--duration S] [--output-step S]
 //            [--rtol R --atol A]
 //   flexlink eval ARM.yaml --q V --qd V [--format json|table] [--scenario NAME]
+//   flexlink sweep ARM.yaml SWEEP.yaml [-o RESULTS.csv] [--jobs K] [--shard I/N]
 // Exit codes: 0 success, 2 bad usage or bad input file, 1 failure during a run.
 #include <sys/statvfs.h>
 
+#include <atomic>
 #include <charconv>
 #include <chrono>
 #include <csignal>
@@ -17,14 +19,17 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "flexlink/flexlink.hpp"
 #include "flexlink/io/arm_file.hpp"
 #include "flexlink/simulate/cvode.hpp"
 #include "flexlink/simulate/rk4.hpp"
 #include "output.hpp"
+#include "sweep.hpp"
 
 using namespace flexlink;
 using namespace flexlink::tools;
@@ -42,6 +47,7 @@ Usage:
                     [--integrator rk4|cvode] [--dt S] [--duration S] [--output-step S]
                     [--rtol R --atol A]
   flexlink eval ARM.yaml --q V --qd V [--format json|table] [--scenario NAME]
+  flexlink sweep ARM.yaml SWEEP.yaml [-o RESULTS.csv] [--jobs K] [--shard I/N]
   flexlink --help | --version | COMMAND --help
 
 Exit codes: 0 success, 2 bad usage or bad input file, 1 failure during a run,
@@ -89,8 +95,24 @@ Evaluates the model at one state (V: N comma-separated numbers, N = n + sum m_i)
 B, h, K (its diagonal), D, the tip position and the energy. D is the scenario's damping.
 )";
 
+constexpr const char* kSweepHelp =
+    R"(flexlink sweep ARM.yaml SWEEP.yaml [-o RESULTS.csv] [--jobs K] [--shard I/N]
+
+Runs every case of a sweep (README "Sweeps": a grid or list of key-path overrides of the arm
+file and the outputs wanted) and writes one CSV row per case:
+  index,<keys>,status,<outputs>,message
+status: ok, failed (the run stopped: its outputs up to then, the reason in message) or
+invalid (the case's arm or scenario was refused, the reason in message).
+  -o, --output FILE  CSV file (default and "-": stdout), replaced atomically
+  --jobs K           cases run in parallel (default: the number of cores)
+  --shard I/N        only the I-th (0-based) of N contiguous slices of the cases; shard 0
+                     writes the header, so the shards' files concatenated in order are the
+                     whole table (for a job array of a cluster scheduler)
+SIGINT / SIGTERM stop the sweep: the rows finished in order are written, exit 130 / 143.
+)";
+
 struct Arguments {
-  std::string command, file;
+  std::string command, file, second;
   std::map<std::string, std::string> options;
   bool help = false;
 };
@@ -102,7 +124,8 @@ Arguments parse(int argc, char** argv) {
       {"simulate",
        {"--scenario", "--output", "--plot", "--integrator", "--dt", "--duration", "--output-step",
         "--rtol", "--atol"}},
-      {"eval", {"--q", "--qd", "--format", "--scenario"}}};
+      {"eval", {"--q", "--qd", "--format", "--scenario"}},
+      {"sweep", {"--output", "--jobs", "--shard"}}};
   if (argc < 2) throw InputError(std::string("missing command\n\n") + kUsage);
   a.command = argv[1];
   if (a.command == "--help" || a.command == "-h" || a.command == "--version") return a;
@@ -125,11 +148,15 @@ Arguments parse(int argc, char** argv) {
       a.options[arg] = argv[++i];
     } else if (a.file.empty()) {
       a.file = arg;
+    } else if (a.command == "sweep" && a.second.empty()) {
+      a.second = arg;
     } else {
       throw InputError("flexlink " + a.command + ": unexpected argument '" + arg + "'");
     }
   }
   if (!a.help && a.file.empty()) throw InputError("flexlink " + a.command + ": missing ARM.yaml");
+  if (!a.help && a.command == "sweep" && a.second.empty())
+    throw InputError("flexlink sweep: missing SWEEP.yaml");
   return a;
 }
 
@@ -694,6 +721,85 @@ int evaluate(const Arguments& a) {
   return 0;
 }
 
+/// The text of a file the user named, bounded like an arm file.
+std::string readBoundedText(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) throw InputError(path + ": is a directory");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file");
+  std::string text;
+  char buffer[65536];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    text.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > FileLimits::maxFileBytes)
+      throw InputError(path + ": larger than " + std::to_string(FileLimits::maxFileBytes) +
+                       " bytes");
+  }
+  return text;
+}
+
+int sweep(const Arguments& a) {
+  const std::string armText = readBoundedText(a.file);
+  const ArmFile base = readArmText(armText, a.file);  // the unchanged file must be valid
+  const SweepSpec spec = readSweepFile(a.second);
+  if (!spec.scenario.empty()) base.scenario(spec.scenario);  // a scenario the file has
+  const int links = static_cast<int>(base.arm.links.size());
+  std::size_t shard = 0, shards = 1;
+  if (a.options.count("--shard")) {
+    const std::string text = a.options.at("--shard");
+    const std::size_t slash = text.find('/');
+    bool ok = slash != std::string::npos && slash > 0 && slash + 1 < text.size() &&
+              text.find_first_not_of("0123456789/") == std::string::npos &&
+              slash == text.rfind('/') && slash <= 6 && text.size() - slash <= 7;
+    if (ok) {
+      shard = std::stoul(text.substr(0, slash));
+      shards = std::stoul(text.substr(slash + 1));
+      ok = shards >= 1 && shard < shards;
+    }
+    if (!ok) throw InputError("--shard: expected I/N with 0 <= I < N, got '" + text + "'");
+  }
+  const long jobs = static_cast<long>(
+      rangedOption(a, "--jobs", std::max(1u, std::thread::hardware_concurrency()), 1, 256));
+  if (a.options.count("--jobs") && jobs != std::floor(numberOption(a, "--jobs", 1)))
+    throw InputError("--jobs: expected a whole number");
+  const std::string output = option(a, "--output");
+  OutputFile csv(output.empty() ? "-" : output, {a.file, a.second}, "-o");
+  const auto [first, last] = shardRange(spec.cases(), shard, shards);
+  std::vector<std::optional<SweepRow>> rows(last - first);
+  std::atomic<std::size_t> next{first};
+  const auto start = std::chrono::steady_clock::now();
+  const auto work = [&] {
+    for (std::size_t i = next++; i < last && !interrupted(); i = next++)
+      rows[i - first] = runSweepCase(armText, a.file, spec, i, links);
+  };
+  std::vector<std::thread> threads;
+  for (long k = 1; k < std::min<long>(jobs, static_cast<long>(last - first)); ++k)
+    threads.emplace_back(work);
+  work();
+  for (auto& t : threads) t.join();
+  if (shard == 0) csv.stream() << sweepCsvHeader(spec, links);
+  std::size_t written = 0, ok = 0, failed = 0, invalid = 0;
+  for (const auto& row : rows) {
+    if (!row) break;  // interrupted: the rows finished in order
+    csv.stream() << sweepCsvRow(*row);
+    ++written;
+    ok += row->status == "ok";
+    failed += row->status == "failed";
+    invalid += row->status == "invalid";
+  }
+  csv.commit();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::fprintf(stderr,
+               "flexlink: sweep %s: cases %zu..%zu of %zu (shard %zu/%zu), %zu rows (%zu ok, %zu "
+               "failed, %zu invalid), %ld jobs, wall %.3f s%s%s\n",
+               a.second.c_str(), first, last == first ? first : last - 1, spec.cases(), shard,
+               shards, written, ok, failed, invalid, jobs, wall,
+               csv.toStdout() ? "" : ", written to ", csv.toStdout() ? "" : output.c_str());
+  if (interrupted()) return 128 + interruptSignal();
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -711,11 +817,13 @@ int main(int argc, char** argv) {
     if (a.help) {
       std::cout << (a.command == "modes"      ? kModesHelp
                     : a.command == "simulate" ? kSimulateHelp
+                    : a.command == "sweep"    ? kSweepHelp
                                               : kEvalHelp);
       return 0;
     }
     if (a.command == "modes") return modes(a);
     if (a.command == "simulate") return simulate(a);
+    if (a.command == "sweep") return sweep(a);
     return evaluate(a);
   } catch (const InputError& e) {
     std::cerr << "flexlink: error: " << e.what() << "\n";

@@ -1,7 +1,7 @@
-// The arm behind a Python flexlink.Arm: the arm file it came from, the run-time-sized arm
-// (every function), and for the sizes listed in FixedArms the same arm as a fixed-size type,
-// which the hot paths (batched forward dynamics and bias, simulations) dispatch to.
-// Free of Python: module.cpp does the conversions.
+// An arm read from a file, ready to run: the file, the run-time-sized arm (every function), and
+// for the sizes listed in FixedArms the same arm as a fixed-size type, which the hot paths
+// (batched forward dynamics and bias, scenario runs) dispatch to. Used by the Python module and
+// the sweeps; free of Python.
 #pragma once
 
 #include <Eigen/Core>
@@ -18,7 +18,7 @@
 #include "flexlink/simulate/joint_motion.hpp"
 #include "flexlink/simulate/rk4.hpp"
 
-namespace flexlink::python {
+namespace flexlink::tools {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using Controller = std::function<Eigen::VectorXd(double, const Eigen::Ref<const Eigen::VectorXd>&,
@@ -85,12 +85,62 @@ struct RunResult {
   }
 };
 
+/// What a sweep keeps of a run (README "Sweeps"): the peak and settling of the link tip
+/// deflections, the final state, the energy change; a recorder of the integrators that stores
+/// no samples (the settling time from a staircase of later maxima).
+struct RunSummary {
+  IntegratorStats stats;
+  double wallSeconds = 0.0;
+  std::string failure;
+  double failureTime = 0.0;
+  std::string integrator;
+  static constexpr double settleBand = 0.05;  ///< of the peak tip deflection
+
+  std::size_t samples = 0;
+  double peakTipDeflection = 0.0;  ///< max over samples and links of |y_i(l_i)| [m]
+  double endTime = 0.0;
+  Eigen::VectorXd finalQ, finalQd;
+  Eigen::Vector2d finalTip = Eigen::Vector2d::Zero();
+  double firstEnergy = 0.0, energyChange = 0.0;  ///< max |E - E(0)| [J]
+
+  void clear() { *this = RunSummary(); }
+  void reserve(std::size_t) {}
+  template <class ArmT, class Q, class V, class U>
+  void record(const ArmT& arm, double t, const Eigen::MatrixBase<Q>& q,
+              const Eigen::MatrixBase<V>& qd, const Eigen::MatrixBase<U>&) {
+    const double y = tipDeflections(arm, q).cwiseAbs().maxCoeff();
+    const double e = totalEnergy(arm, q, qd);
+    if (samples == 0) firstEnergy = e;
+    energyChange = std::max(energyChange, std::abs(e - firstEnergy));
+    peakTipDeflection = std::max(peakTipDeflection, y);
+    while (!staircase_.empty() && staircase_.back().second <= y) staircase_.pop_back();
+    staircase_.emplace_back(t, y);
+    finalQ = q;
+    finalQd = qd;
+    finalTip = tipPosition(arm, q);
+    endTime = t;
+    ++samples;
+  }
+  /// The time after which every tip deflection stays within settleBand x the peak (the first
+  /// sample's time if the arm never deflects; the last one's if it has not settled by then).
+  double settlingTime() const {
+    double last = staircase_.empty() ? 0.0 : staircase_.front().first;
+    for (const auto& [t, y] : staircase_)
+      if (y > settleBand * peakTipDeflection) last = t;
+    return last;
+  }
+
+ private:
+  /// Samples whose deflection exceeds every later one's, in time order (decreasing y).
+  std::vector<std::pair<double, double>> staircase_;
+};
+
 namespace detail {
 
 /// A scenario after the request's overrides, checked like the CLI's.
-inline tools::Scenario resolveScenario(const tools::ArmFile& file, int links, int coordinates,
-                                       const RunRequest& r) {
-  tools::Scenario s;
+inline Scenario resolveScenario(const ArmFile& file, int links, int coordinates,
+                                const RunRequest& r) {
+  Scenario s;
   if (!file.scenarios.empty() || !r.scenario.empty()) {
     s = file.scenario(r.scenario);
   } else {  // an arm without scenarios: free motion from rest
@@ -99,13 +149,13 @@ inline tools::Scenario resolveScenario(const tools::ArmFile& file, int links, in
     s.qd0 = Eigen::VectorXd::Zero(coordinates);
   }
   if (r.integrator == "rk4") {
-    s.integrator = tools::Scenario::Integrator::Rk4;
+    s.integrator = Scenario::Integrator::Rk4;
   } else if (r.integrator == "cvode") {
-    s.integrator = tools::Scenario::Integrator::Cvode;
+    s.integrator = Scenario::Integrator::Cvode;
   } else if (!r.integrator.empty()) {
     throw InvalidParameter("integrator: expected 'rk4' or 'cvode', got '" + r.integrator + "'");
   }
-  const bool rk4 = s.integrator == tools::Scenario::Integrator::Rk4;
+  const bool rk4 = s.integrator == Scenario::Integrator::Rk4;
   if (r.dt && !rk4) throw InvalidParameter("dt: the RK4 step; this run integrates with cvode");
   if ((r.rtol || r.atol) && rk4)
     throw InvalidParameter("rtol / atol: CVODE tolerances; this run integrates with rk4");
@@ -145,18 +195,16 @@ inline tools::Scenario resolveScenario(const tools::ArmFile& file, int links, in
                                "give only the deflections");
     }
   }
-  tools::checkScenarioTimes(s, "scenario " + s.name);
+  checkScenarioTimes(s, "scenario " + s.name);
   return s;
 }
 
-/// Runs scenario `s` on `arm` into `out`; an IntegrationError ends it with out.failure set.
-template <class ArmT>
-void runScenario(const ArmT& arm, const tools::Scenario& s, const RunRequest& r, RunResult& out) {
+/// Runs scenario `s` on `arm` into `out` (RunResult or RunSummary); an IntegrationError ends it
+/// with out.failure set.
+template <class ArmT, class Recorder>
+void runScenario(const ArmT& arm, const Scenario& s, const RunRequest& r, Recorder& out) {
   const int n = arm.links(), N = arm.coordinates();
-  out.links = n;
-  out.coordinates = N;
-  out.scenario = s.name;
-  const bool rk4 = s.integrator == tools::Scenario::Integrator::Rk4;
+  const bool rk4 = s.integrator == Scenario::Integrator::Rk4;
   out.integrator = rk4 ? "rk4" : "cvode";
   const TorqueProfile<Eigen::Dynamic> torque =
       s.torque ? *s.torque : TorqueProfile<Eigen::Dynamic>::constant(Eigen::VectorXd::Zero(n));
@@ -226,7 +274,8 @@ class FixedPath {
   virtual void forwardDynamicsRows(const RowMatrix& Q, const RowMatrix& V, const RowMatrix& U,
                                    RowMatrix& out) const noexcept = 0;
   virtual void biasRows(const RowMatrix& Q, const RowMatrix& V, RowMatrix& out) const noexcept = 0;
-  virtual void run(const tools::Scenario& s, const RunRequest& r, RunResult& out) const = 0;
+  virtual void run(const Scenario& s, const RunRequest& r, RunResult& out) const = 0;
+  virtual void run(const Scenario& s, const RunRequest& r, RunSummary& out) const = 0;
 };
 
 template <int Links, int Modes>
@@ -243,7 +292,10 @@ class FixedArmPath final : public FixedPath {
   void biasRows(const RowMatrix& Q, const RowMatrix& V, RowMatrix& out) const noexcept override {
     detail::biasRows(arm_, Q, V, out);
   }
-  void run(const tools::Scenario& s, const RunRequest& r, RunResult& out) const override {
+  void run(const Scenario& s, const RunRequest& r, RunResult& out) const override {
+    runScenario(arm_, s, r, out);
+  }
+  void run(const Scenario& s, const RunRequest& r, RunSummary& out) const override {
     runScenario(arm_, s, r, out);
   }
 
@@ -277,24 +329,23 @@ inline bool sameDamping(const Damping& a, const Damping& b) {
 
 }  // namespace detail
 
-class ArmHandle {
+class LoadedArm {
  public:
   /// The arm of an arm file, with the damping of `scenario` (default: the file's default
   /// scenario), refused with a located InputError if it is ill-conditioned (as the CLI does).
   /// `overrides`: (key path, YAML value) pairs applied before the file is read.
-  static std::shared_ptr<ArmHandle> fromFile(const std::string& path, bool fixedSize,
+  static std::shared_ptr<LoadedArm> fromFile(const std::string& path, bool fixedSize,
                                              const std::string& scenario,
-                                             const std::vector<tools::Override>& overrides) {
-    return std::make_shared<ArmHandle>(tools::readArmFile(path, overrides), fixedSize, scenario);
+                                             const std::vector<Override>& overrides) {
+    return std::make_shared<LoadedArm>(readArmFile(path, overrides), fixedSize, scenario);
   }
-  static std::shared_ptr<ArmHandle> fromText(const std::string& text, const std::string& name,
+  static std::shared_ptr<LoadedArm> fromText(const std::string& text, const std::string& name,
                                              bool fixedSize, const std::string& scenario,
-                                             const std::vector<tools::Override>& overrides) {
-    return std::make_shared<ArmHandle>(tools::readArmText(text, name, overrides), fixedSize,
-                                       scenario);
+                                             const std::vector<Override>& overrides) {
+    return std::make_shared<LoadedArm>(readArmText(text, name, overrides), fixedSize, scenario);
   }
 
-  ArmHandle(tools::ArmFile file, bool fixedSize, const std::string& scenario)
+  LoadedArm(ArmFile file, bool fixedSize, const std::string& scenario)
       : file_(std::move(file)),
         damping_(file_.scenarios.empty() && scenario.empty() ? Damping{}
                                                              : file_.scenario(scenario).damping),
@@ -307,7 +358,7 @@ class ArmHandle {
     }
   }
 
-  const tools::ArmFile& file() const noexcept { return file_; }
+  const ArmFile& file() const noexcept { return file_; }
   const DynamicArm& dynamic() const noexcept { return dynamic_; }
   int links() const noexcept { return dynamic_.links(); }
   int coordinates() const noexcept { return dynamic_.coordinates(); }
@@ -326,8 +377,8 @@ class ArmHandle {
   std::string fixedSizeName() const { return fixed_ ? fixed_->name() : std::string(); }
 
   /// The same arm with the damping of scenario `name`.
-  std::shared_ptr<ArmHandle> withScenarioDamping(const std::string& name) const {
-    return std::make_shared<ArmHandle>(file_, fixedSizeAllowed_, name);
+  std::shared_ptr<LoadedArm> withScenarioDamping(const std::string& name) const {
+    return std::make_shared<LoadedArm>(file_, fixedSizeAllowed_, name);
   }
 
   void checkPoint(int link, double x) const {
@@ -356,12 +407,13 @@ class ArmHandle {
 
   /// Runs a scenario (with the scenario's damping); failures are reported in the result.
   RunResult simulate(const RunRequest& r, std::function<void()> poll = {}) const {
-    const tools::Scenario s = detail::resolveScenario(file_, links(), coordinates(), r);
+    const Scenario s = detail::resolveScenario(file_, links(), coordinates(), r);
     if (!detail::sameDamping(s.damping, damping_))
       return withScenarioDamping(s.name)->simulate(r, std::move(poll));
     RunResult out;
     out.links = links();
     out.coordinates = coordinates();
+    out.scenario = s.name;
     out.poll = std::move(poll);
     // joint_motion runs on the dynamic arm (JointMotion has run-time sizes).
     if (fixed_ && r.fixedSize && !s.motion) {
@@ -372,9 +424,20 @@ class ArmHandle {
     }
     return out;
   }
+  /// The same run keeping only its summary (for sweeps).
+  RunSummary summarize(const RunRequest& r) const {
+    const Scenario s = detail::resolveScenario(file_, links(), coordinates(), r);
+    if (!detail::sameDamping(s.damping, damping_)) return withScenarioDamping(s.name)->summarize(r);
+    RunSummary out;
+    if (fixed_ && r.fixedSize && !s.motion)
+      fixed_->run(s, r, out);
+    else
+      detail::runScenario(dynamic_, s, r, out);
+    return out;
+  }
 
  private:
-  static DynamicArm build(const tools::ArmFile& file, const Damping& damping) {
+  static DynamicArm build(const ArmFile& file, const Damping& damping) {
     ArmParameters p = file.arm;
     p.damping = damping;
     try {
@@ -382,15 +445,15 @@ class ArmHandle {
       requireWellConditioned(arm);
       return arm;
     } catch (const Error& e) {
-      throw tools::InputError(file.located(e.what()));
+      throw InputError(file.located(e.what()));
     }
   }
 
-  tools::ArmFile file_;
+  ArmFile file_;
   Damping damping_;
   bool fixedSizeAllowed_;
   DynamicArm dynamic_;
   std::unique_ptr<detail::FixedPath> fixed_;
 };
 
-}  // namespace flexlink::python
+}  // namespace flexlink::tools
