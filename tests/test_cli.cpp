@@ -1,4 +1,5 @@
 // End-to-end tests of the flexlink executable: modal table, simulations, eval, bad input.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -108,7 +109,7 @@ TEST_CASE("flexlink simulate writes the CSV contract for every figure", "[cli][p
   const std::string expected =
       "t,theta1,theta2,delta1_1,delta1_2,delta2_1,delta2_2,dtheta1,dtheta2,ddelta1_1,ddelta1_2,"
       "ddelta2_1,"
-      "ddelta2_2,tip_x,tip_y,energy,u1,u2";
+      "ddelta2_2,tip_x,tip_y,energy,u1,u2,tip_deflection1,tip_deflection2";
   for (const char* fig : {"fig5", "fig6", "fig7", "fig8", "fig9", "fig10"}) {
     const fs::path csv = scratch() / (std::string(fig) + ".csv");
     const Run r = run("simulate '" + kPaper + "' --scenario " + fig + " -o '" + csv.string() + "'");
@@ -205,14 +206,15 @@ TEST_CASE("flexlink eval matches the library's B and h", "[cli]") {
 
 TEST_CASE("flexlink modes --arm-sweep and --arm-at report the library's arm-level modes",
           "[cli][linearization]") {
-  const Run r = run("modes '" + kPaper + "' --arm-sweep 2:-90:90:7 --format json");
+  const Run r = run("modes '" + kPaper + "' --arm-sweep 2:-90deg:90deg:7 --format json");
   REQUIRE(r.status == 0);
   const auto j = nlohmann::json::parse(r.out);
   REQUIRE(j["configurations"].size() == 7);
   const flexlink::Arm<2, 2> arm(flexlink::deLucaSiciliano1991Arm());
   for (const auto& row : j["configurations"]) {
     Eigen::Matrix<double, 6, 1> q = Eigen::Matrix<double, 6, 1>::Zero();
-    q(1) = row["theta_deg"][1].get<double>() * M_PI / 180.0;
+    q(1) = row["theta"][1].get<double>();
+    CHECK(row["theta_deg"][1].get<double>() == Approx(q(1) * 180.0 / M_PI));
     const auto clamped = flexlink::armModes(arm, q, true), free = flexlink::armModes(arm, q, false);
     for (int k = 0; k < 4; ++k)
       CHECK(row["clamped_hz"][k].get<double>() == Approx(clamped.frequencyHz(k)).epsilon(1e-12));
@@ -223,12 +225,12 @@ TEST_CASE("flexlink modes --arm-sweep and --arm-at report the library's arm-leve
   const auto& c = j["configurations"];
   CHECK(c[0]["clamped_hz"][0].get<double>() > c[3]["clamped_hz"][0].get<double>() + 0.03);
   CHECK(c[0]["clamped_hz"][0].get<double>() == Approx(c[6]["clamped_hz"][0].get<double>()));
-  const Run table = run("modes '" + kPaper + "' --arm-at 0,90");
+  const Run table = run("modes '" + kPaper + "' --arm-at 0,90deg");
   CHECK(table.status == 0);
   CHECK(table.out.find("joints clamped") != std::string::npos);
   CHECK(table.out.find("0.4780") != std::string::npos);
-  const Run csv = run("modes '" + kPaper + "' --arm-at 0,90 --format csv");
-  CHECK(csv.out.rfind("theta1_deg,theta2_deg,clamped1_hz", 0) == 0);
+  const Run csv = run("modes '" + kPaper + "' --arm-at 0,1.5707963267948966 --format csv");
+  CHECK(csv.out.rfind("theta1,theta2,clamped1_hz", 0) == 0);
   for (const char* bad : {"--arm-sweep 3:0:90:2", "--arm-sweep 2:0:90", "--arm-at 1,2,3",
                           "--arm-sweep 2:0:90:1.5", "--arm-at 0,0 --arm-sweep 1:0:1:2"}) {
     const Run e = run("modes '" + kPaper + "' " + bad);
@@ -280,7 +282,7 @@ TEST_CASE("model: nonlinear, joint_motion and the u columns from YAML", "[cli][n
   const auto rows = readCsv(big, header);
   REQUIRE(rows.size() == 201);
   const int N = 10;
-  CHECK(header.substr(header.size() - 6) == ",u1,u2");
+  CHECK(header.find(",energy,u1,u2,tip_deflection1,tip_deflection2") != std::string::npos);
   double reach = 0.0;
   for (const auto& row : rows) reach = std::max(reach, std::hypot(row[1 + 2 * N], row[2 + 2 * N]));
   CHECK(reach < 1.0 + 1e-3);           // (second-order inextensibility, docs/models.md)
@@ -386,4 +388,112 @@ TEST_CASE("help, version and usage errors", "[cli]") {
   CHECK(r.status == 1);
   CHECK(r.err.find("non-finite") != std::string::npos);
   CHECK(fs::exists(csv));
+}
+
+TEST_CASE("flexlink simulate options for experiments: --set, --q0, --format json, --opt=value",
+          "[cli]") {
+  const fs::path a = scratch() / "opt_a.csv", b = scratch() / "opt_b.csv";
+  // --opt=value is --opt value
+  REQUIRE(run("simulate '" + kPaper + "' --scenario fig9 --duration 0.2 -o '" + a.string() + "'")
+              .status == 0);
+  REQUIRE(
+      run("simulate '" + kPaper + "' --scenario=fig9 --duration=0.2 --output='" + b.string() + "'")
+          .status == 0);
+  CHECK(slurp(a) == slurp(b));
+  // --set: the file's own value changes nothing, another value changes the run
+  REQUIRE(run("simulate '" + kPaper +
+              "' --scenario fig9 --duration 0.2 --set payload.mass=0.1 -o '" + b.string() + "'")
+              .status == 0);
+  CHECK(slurp(a) == slurp(b));
+  const Run heavy = run("simulate '" + kPaper +
+                        "' --scenario fig9 --duration 0.2 --set payload.mass=0.3 "
+                        "--set 'scenarios.fig9.torque.amplitude=[0.1, 0.1]' -o '" +
+                        b.string() + "'");
+  REQUIRE(heavy.status == 0);
+  std::string header;
+  const auto rows = readCsv(b, header);
+  CHECK(rows[1][16] == 0.1);  // u1 from the overridden amplitude
+  CHECK(slurp(a) != slurp(b));
+  std::ofstream(b) << "previous contents\n";
+  const Run bad = run("simulate '" + kPaper + "' --set links[0].modes=0.5 -o '" + b.string() + "'");
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("(override): links[0].modes: expected a whole number") != std::string::npos);
+  CHECK(slurp(b) == "previous contents\n");
+  CHECK(run("simulate '" + kPaper + "' --set nokey").status == 2);
+  // --q0 / --qd0: the first sample is the given state
+  const Run q0 =
+      run("simulate '" + kPaper +
+          "' --scenario fig5 --duration 0.01 --q0 0,0.5,0,0,0.01,0 --qd0 0.1,0,0,0,0,0 -o '" +
+          b.string() + "'");
+  REQUIRE(q0.status == 0);
+  const auto start = readCsv(b, header);
+  CHECK(start[0][2] == 0.5);
+  CHECK(start[0][5] == 0.01);
+  CHECK(start[0][7] == 0.1);
+  const Run short_q0 = run("simulate '" + kPaper + "' --q0 0,0 -o '" + b.string() + "'");
+  CHECK(short_q0.status == 2);
+  CHECK(short_q0.err.find("--q0: expected 6 comma-separated numbers") != std::string::npos);
+  // --format json holds the same numbers as the CSV
+  const Run json = run("simulate '" + kPaper + "' --scenario fig9 --duration 0.2 --format json");
+  REQUIRE(json.status == 0);
+  const auto j = nlohmann::json::parse(json.out);
+  CHECK(j["scenario"] == "fig9");
+  CHECK(j["model"] == "first_order");
+  REQUIRE(j["columns"].size() == 20);
+  CHECK(j["columns"][19] == "tip_deflection2");
+  const auto csvRows = readCsv(a, header);
+  REQUIRE(j["data"].size() == csvRows.size());
+  for (std::size_t k = 0; k < csvRows.size(); k += 50)
+    for (std::size_t c = 0; c < 20; ++c) CHECK(j["data"][k][c].get<double>() == csvRows[k][c]);
+  CHECK(run("simulate '" + kPaper + "' --format xml").status == 2);
+}
+
+TEST_CASE("flexlink simulate refuses options that do not apply; runs a file without scenarios",
+          "[cli]") {
+  const Run rtol = run("simulate '" + kPaper + "' --scenario fig9 --rtol 1e-6");
+  CHECK(rtol.status == 2);
+  CHECK(rtol.err.find("rtol / atol: CVODE tolerances; this run integrates with rk4") !=
+        std::string::npos);
+  const Run dt = run("simulate '" + kPaper + "' --scenario fig9 --integrator cvode --dt 1e-3");
+  CHECK(dt.status == 2);
+  CHECK(dt.err.find("dt: the RK4 step; this run integrates with cvode") != std::string::npos);
+  const Run twice = run("simulate '" + kPaper + "' --scenario fig9 --scenario fig5");
+  CHECK(twice.status == 2);
+  CHECK(twice.err.find("option --scenario given twice") != std::string::npos);
+  const fs::path bare = scratch() / "bare.yaml";
+  std::ofstream(bare) << "links:\n  - {length: 1.0, density: 0.5, rigidity: 5.0, modes: 3, "
+                         "hub_inertia: 0.2}\n";
+  const Run free = run("simulate '" + bare.string() + "' --q0 0,0.01,0,0 --duration 0.05");
+  INFO(free.err);
+  REQUIRE(free.status == 0);
+  CHECK(free.err.find("scenario free, integrator rk4 on Arm<1, 3>") != std::string::npos);
+  CHECK(std::count(free.out.begin(), free.out.end(), '\n') == 52);  // header + 51 samples
+}
+
+TEST_CASE("flexlink sweep writes one row per case; shards concatenate to the table", "[cli]") {
+  const std::string sweepFile = std::string(FLEXLINK_EXAMPLES) + "/sweeps/fig9_payload_torque.yaml";
+  const fs::path all = scratch() / "sweep_all.csv";
+  const Run r =
+      run("sweep '" + kPaper + "' '" + sweepFile + "' -o '" + all.string() + "' --jobs 2");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(r.err.find("16 rows") != std::string::npos);
+  const std::string table = slurp(all);
+  CHECK(std::count(table.begin(), table.end(), '\n') == 17);
+  CHECK(table.rfind("index,payload.mass,scenarios.fig9.torque.amplitude,status,", 0) == 0);
+  CHECK(table.find(",failed,") != std::string::npos);  // first-order failures are rows
+  std::string joined;
+  for (int i = 0; i < 3; ++i) {
+    const fs::path part = scratch() / ("sweep_" + std::to_string(i) + ".csv");
+    REQUIRE(run("sweep '" + kPaper + "' '" + sweepFile + "' --jobs 1 --shard " + std::to_string(i) +
+                "/3 -o '" + part.string() + "'")
+                .status == 0);
+    joined += slurp(part);
+  }
+  CHECK(joined == table);
+  for (const char* bad : {"--shard 3/3", "--shard 1", "--shard a/b", "--jobs 0"}) {
+    const Run e = run("sweep '" + kPaper + "' '" + sweepFile + "' " + bad);
+    CHECK(e.status == 2);
+  }
+  CHECK(run("sweep '" + kPaper + "'").status == 2);  // no sweep file
 }

@@ -70,15 +70,16 @@ def _text_of(source: Any, kind: str) -> Tuple[str, str]:
         return f.read(), path
 
 
-def _run_chunk(arm_text: str, arm_path: str, spec_text: str, spec_path: str,
+def _run_chunk(arm_text: str, arm_path: str, spec_text: str, spec_path: str, base: list,
                indices: Sequence[int], links: int) -> list:
     """A worker's task: the rows of `indices` (the spec is re-read: plain text travels)."""
-    spec = _core.read_sweep_text(spec_text, spec_path)
+    spec = _core.read_sweep_text(spec_text, spec_path, base)
     return _core.sweep_cases(arm_text, arm_path, spec, list(indices), links)
 
 
 def sweep(arm: Any, spec: Any, *, scheduler: str = "local", workers: Optional[int] = None,
           client: Any = None, shard: Optional[Tuple[int, int]] = None,
+          overrides: Optional[Mapping[str, Any]] = None,
           chunk_size: Optional[int] = None) -> SweepTable:
     """Runs every case of a sweep and gathers one row per case.
 
@@ -91,13 +92,16 @@ def sweep(arm: Any, spec: Any, *, scheduler: str = "local", workers: Optional[in
                scheduler address ("tcp://host:8786") of a running cluster.
     client:    an existing dask.distributed Client (overrides scheduler).
     shard:     (i, n): only the i-th of n contiguous slices, as `flexlink sweep --shard i/n`.
+    overrides: {key path: value} applied to every case first (the CLI's --set).
     A case that fails is a row with status "failed" or "invalid" and its message, never an
     exception of the sweep.
     """
+    from . import _override_pairs
     arm_text, arm_path = _text_of(arm, "arm")
     spec_text, spec_path = _text_of(spec, "sweep")
-    parsed = _core.read_sweep_text(spec_text, spec_path)
-    base = _core.arm_from_text(arm_text, arm_path, False, "", [])
+    pairs = _override_pairs(overrides)
+    parsed = _core.read_sweep_text(spec_text, spec_path, pairs)
+    base = _core.arm_from_text(arm_text, arm_path, False, "", pairs)
     if parsed.scenario and parsed.scenario not in base.scenarios:
         base.with_scenario_damping(parsed.scenario)  # raises the CLI's "unknown scenario"
     links = base.links
@@ -109,10 +113,10 @@ def sweep(arm: Any, spec: Any, *, scheduler: str = "local", workers: Optional[in
     indices = list(range(first, last))
 
     if client is None and scheduler == "serial":
-        rows = _run_chunk(arm_text, arm_path, spec_text, spec_path, indices, links)
+        rows = _run_chunk(arm_text, arm_path, spec_text, spec_path, pairs, indices, links)
     else:
         rows = _run_on_dask(client, scheduler, workers, chunk_size,
-                            (arm_text, arm_path, spec_text, spec_path), indices, links)
+                            (arm_text, arm_path, spec_text, spec_path, pairs), indices, links)
 
     result_columns = list(parsed.columns(links))
     keys = list(parsed.keys)

@@ -480,7 +480,16 @@ PYBIND11_MODULE(_flexlink, m) {
            })
       .def("columns", &sweepColumns)
       .def("csv_header", &sweepCsvHeader);
-  m.def("read_sweep_text", &readSweepText, py::arg("text"), py::arg("path"));
+  m.def(
+      "read_sweep_text",
+      [](const std::string& text, const std::string& path,
+         const std::vector<std::pair<std::string, std::string>>& base) {
+        SweepSpec spec = readSweepText(text, path);
+        spec.base = asOverrides(base);
+        return spec;
+      },
+      py::arg("text"), py::arg("path"),
+      py::arg("base") = std::vector<std::pair<std::string, std::string>>{});
   m.def("shard_range", &shardRange);
   m.def(
       "sweep_cases",

@@ -39,25 +39,42 @@ struct RunRequest {
   Controller controller;          ///< set: u = controller(t, q, qd) replaces the torque
 };
 
-/// Samples of a run as flat row-major arrays, and how it ended. Also the recorder of the
-/// integrators (clear / reserve / record / stats / wallSeconds).
-struct RunResult {
-  int links = 0, coordinates = 0;
-  std::vector<double> time, q, qd, u, tip, tipDeflection, energy;
+/// One output sample, computed on the arm type that ran (fixed or run-time sizes).
+struct Sample {
+  double t;
+  Eigen::Ref<const Eigen::VectorXd> q, qd, u;
+  Eigen::Ref<const Eigen::VectorXd> tipDeflection;  ///< y_i(l_i) of every link [m]
+  Eigen::Vector2d tip;                              ///< tip position [m]
+  double energy;                                    ///< total energy [J]
+};
+
+/// Where a run's samples go (RunResult, RunSummary, the CLI's writers), and how the run ended.
+class SampleSink {
+ public:
+  virtual ~SampleSink() = default;
+  /// Before the first sample: about how many will come.
+  virtual void begin(std::size_t expectedSamples) { (void)expectedSamples; }
+  /// May throw to end the run (e.g. an interrupt).
+  virtual void sample(const Sample& s) = 0;
+
   IntegratorStats stats;
   double wallSeconds = 0.0;
   std::string failure;  ///< empty: the run completed
   double failureTime = 0.0;
   std::string integrator, scenario, fixedSize;
+};
+
+/// Samples of a run as flat row-major arrays (the Python trajectory).
+class RunResult : public SampleSink {
+ public:
+  int links = 0, coordinates = 0;
+  std::vector<double> time, q, qd, u, tip, tipDeflection, energy;
   /// Called every 256 samples (e.g. to let Python raise KeyboardInterrupt); may throw.
   std::function<void()> poll;
 
-  void clear() {
+  void begin(std::size_t n) override {
     time.clear(), q.clear(), qd.clear(), u.clear(), tip.clear(), tipDeflection.clear();
     energy.clear();
-    stats = {};
-  }
-  void reserve(std::size_t n) {
     time.reserve(n), energy.reserve(n);
     q.reserve(n * static_cast<std::size_t>(coordinates));
     qd.reserve(n * static_cast<std::size_t>(coordinates));
@@ -65,17 +82,15 @@ struct RunResult {
     tipDeflection.reserve(n * static_cast<std::size_t>(links));
     tip.reserve(2 * n);
   }
-  template <class ArmT, class Q, class V, class U>
-  void record(const ArmT& arm, double t, const Eigen::MatrixBase<Q>& qs,
-              const Eigen::MatrixBase<V>& qds, const Eigen::MatrixBase<U>& us) {
+  void sample(const Sample& s) override {
     if (poll && time.size() % 256 == 255) poll();
-    time.push_back(t);
-    append(q, qs);
-    append(qd, qds);
-    append(u, us);
-    append(tip, tipPosition(arm, qs));
-    append(tipDeflection, tipDeflections(arm, qs));
-    energy.push_back(totalEnergy(arm, qs, qds));
+    time.push_back(s.t);
+    append(q, s.q);
+    append(qd, s.qd);
+    append(u, s.u);
+    append(tip, s.tip);
+    append(tipDeflection, s.tipDeflection);
+    energy.push_back(s.energy);
   }
 
  private:
@@ -86,14 +101,10 @@ struct RunResult {
 };
 
 /// What a sweep keeps of a run (README "Sweeps"): the peak and settling of the link tip
-/// deflections, the final state, the energy change; a recorder of the integrators that stores
-/// no samples (the settling time from a staircase of later maxima).
-struct RunSummary {
-  IntegratorStats stats;
-  double wallSeconds = 0.0;
-  std::string failure;
-  double failureTime = 0.0;
-  std::string integrator;
+/// deflections, the final state, the energy change; no samples (the settling time from a
+/// staircase of later maxima).
+class RunSummary : public SampleSink {
+ public:
   static constexpr double settleBand = 0.05;  ///< of the peak tip deflection
 
   std::size_t samples = 0;
@@ -103,22 +114,17 @@ struct RunSummary {
   Eigen::Vector2d finalTip = Eigen::Vector2d::Zero();
   double firstEnergy = 0.0, energyChange = 0.0;  ///< max |E - E(0)| [J]
 
-  void clear() { *this = RunSummary(); }
-  void reserve(std::size_t) {}
-  template <class ArmT, class Q, class V, class U>
-  void record(const ArmT& arm, double t, const Eigen::MatrixBase<Q>& q,
-              const Eigen::MatrixBase<V>& qd, const Eigen::MatrixBase<U>&) {
-    const double y = tipDeflections(arm, q).cwiseAbs().maxCoeff();
-    const double e = totalEnergy(arm, q, qd);
-    if (samples == 0) firstEnergy = e;
-    energyChange = std::max(energyChange, std::abs(e - firstEnergy));
+  void sample(const Sample& s) override {
+    const double y = s.tipDeflection.size() ? s.tipDeflection.cwiseAbs().maxCoeff() : 0.0;
+    if (samples == 0) firstEnergy = s.energy;
+    energyChange = std::max(energyChange, std::abs(s.energy - firstEnergy));
     peakTipDeflection = std::max(peakTipDeflection, y);
     while (!staircase_.empty() && staircase_.back().second <= y) staircase_.pop_back();
-    staircase_.emplace_back(t, y);
-    finalQ = q;
-    finalQd = qd;
-    finalTip = tipPosition(arm, q);
-    endTime = t;
+    staircase_.emplace_back(s.t, y);
+    finalQ = s.q;
+    finalQd = s.qd;
+    finalTip = s.tip;
+    endTime = s.t;
     ++samples;
   }
   /// The time after which every tip deflection stays within settleBand x the peak (the first
@@ -135,7 +141,7 @@ struct RunSummary {
   std::vector<std::pair<double, double>> staircase_;
 };
 
-namespace detail {
+namespace runner {
 
 /// A scenario after the request's overrides, checked like the CLI's.
 inline Scenario resolveScenario(const ArmFile& file, int links, int coordinates,
@@ -199,13 +205,37 @@ inline Scenario resolveScenario(const ArmFile& file, int links, int coordinates,
   return s;
 }
 
-/// Runs scenario `s` on `arm` into `out` (RunResult or RunSummary); an IntegrationError ends it
-/// with out.failure set.
-template <class ArmT, class Recorder>
-void runScenario(const ArmT& arm, const Scenario& s, const RunRequest& r, Recorder& out) {
+/// The integrators' recorder (clear / reserve / record / stats / wallSeconds) over a SampleSink:
+/// each sample's tip, deflections and energy computed on the arm type that runs.
+template <class ArmT>
+class SinkRecorder {
+ public:
+  explicit SinkRecorder(SampleSink& sink)
+      : stats(sink.stats), wallSeconds(sink.wallSeconds), sink_(sink) {}
+  IntegratorStats& stats;
+  double& wallSeconds;
+  void clear() { stats = {}; }
+  void reserve(std::size_t n) { sink_.begin(n); }
+  template <class Q, class V, class U>
+  void record(const ArmT& arm, double t, const Eigen::MatrixBase<Q>& q,
+              const Eigen::MatrixBase<V>& qd, const Eigen::MatrixBase<U>& u) {
+    const typename ArmT::Vector qs = q, qds = qd;
+    const typename ArmT::JointVector us = u, y = tipDeflections(arm, qs);
+    sink_.sample({t, qs, qds, us, y, tipPosition(arm, qs), totalEnergy(arm, qs, qds)});
+  }
+
+ private:
+  SampleSink& sink_;
+};
+
+/// Runs scenario `s` on `arm` into `sink`; an IntegrationError ends it with sink.failure set.
+template <class ArmT>
+void runScenario(const ArmT& arm, const Scenario& s, const RunRequest& r, SampleSink& sink) {
+  SinkRecorder<ArmT> out(sink);
   const int n = arm.links(), N = arm.coordinates();
   const bool rk4 = s.integrator == Scenario::Integrator::Rk4;
-  out.integrator = rk4 ? "rk4" : "cvode";
+  sink.integrator = rk4 ? "rk4" : "cvode";
+  sink.scenario = s.name;
   const TorqueProfile<Eigen::Dynamic> torque =
       s.torque ? *s.torque : TorqueProfile<Eigen::Dynamic>::constant(Eigen::VectorXd::Zero(n));
   using JointVector = typename ArmT::JointVector;
@@ -232,8 +262,8 @@ void runScenario(const ArmT& arm, const Scenario& s, const RunRequest& r, Record
         simulateCvode(arm, s.q0, s.qd0, input, s.cvodeOptions(), out, torque.discontinuities());
     }
   } catch (const IntegrationError& e) {
-    out.failure = e.what();
-    out.failureTime = e.time();
+    sink.failure = e.what();
+    sink.failureTime = e.time();
   }
 }
 
@@ -274,8 +304,7 @@ class FixedPath {
   virtual void forwardDynamicsRows(const RowMatrix& Q, const RowMatrix& V, const RowMatrix& U,
                                    RowMatrix& out) const noexcept = 0;
   virtual void biasRows(const RowMatrix& Q, const RowMatrix& V, RowMatrix& out) const noexcept = 0;
-  virtual void run(const Scenario& s, const RunRequest& r, RunResult& out) const = 0;
-  virtual void run(const Scenario& s, const RunRequest& r, RunSummary& out) const = 0;
+  virtual void run(const Scenario& s, const RunRequest& r, SampleSink& out) const = 0;
 };
 
 template <int Links, int Modes>
@@ -287,15 +316,12 @@ class FixedArmPath final : public FixedPath {
   }
   void forwardDynamicsRows(const RowMatrix& Q, const RowMatrix& V, const RowMatrix& U,
                            RowMatrix& out) const noexcept override {
-    detail::forwardDynamicsRows(arm_, Q, V, U, out);
+    runner::forwardDynamicsRows(arm_, Q, V, U, out);
   }
   void biasRows(const RowMatrix& Q, const RowMatrix& V, RowMatrix& out) const noexcept override {
-    detail::biasRows(arm_, Q, V, out);
+    runner::biasRows(arm_, Q, V, out);
   }
-  void run(const Scenario& s, const RunRequest& r, RunResult& out) const override {
-    runScenario(arm_, s, r, out);
-  }
-  void run(const Scenario& s, const RunRequest& r, RunSummary& out) const override {
+  void run(const Scenario& s, const RunRequest& r, SampleSink& out) const override {
     runScenario(arm_, s, r, out);
   }
 
@@ -327,7 +353,7 @@ inline bool sameDamping(const Damping& a, const Damping& b) {
   return a.joint == b.joint && a.structural == b.structural && a.value == b.value;
 }
 
-}  // namespace detail
+}  // namespace runner
 
 class LoadedArm {
  public:
@@ -354,7 +380,7 @@ class LoadedArm {
     if (fixedSize) {
       ArmParameters p = file_.arm;
       p.damping = damping_;
-      fixed_ = detail::makeFixedPath(p, static_cast<FixedArms*>(nullptr));
+      fixed_ = runner::makeFixedPath(p, static_cast<FixedArms*>(nullptr));
     }
   }
 
@@ -396,43 +422,44 @@ class LoadedArm {
     if (fixed_)
       fixed_->forwardDynamicsRows(Q, V, U, out);
     else
-      detail::forwardDynamicsRows(dynamic_, Q, V, U, out);
+      runner::forwardDynamicsRows(dynamic_, Q, V, U, out);
   }
   void biasRows(const RowMatrix& Q, const RowMatrix& V, RowMatrix& out) const noexcept {
     if (fixed_)
       fixed_->biasRows(Q, V, out);
     else
-      detail::biasRows(dynamic_, Q, V, out);
+      runner::biasRows(dynamic_, Q, V, out);
   }
 
-  /// Runs a scenario (with the scenario's damping); failures are reported in the result.
+  /// Runs a scenario (with the scenario's damping) into `sink`; a failure of the run is reported
+  /// in sink.failure, a bad request thrown (InvalidParameter, InputError).
+  void run(const RunRequest& r, SampleSink& sink) const {
+    const Scenario s = runner::resolveScenario(file_, links(), coordinates(), r);
+    if (!runner::sameDamping(s.damping, damping_)) {
+      withScenarioDamping(s.name)->run(r, sink);
+      return;
+    }
+    // joint_motion runs on the dynamic arm (JointMotion has run-time sizes).
+    if (fixed_ && r.fixedSize && !s.motion) {
+      sink.fixedSize = fixed_->name();
+      fixed_->run(s, r, sink);
+    } else {
+      runner::runScenario(dynamic_, s, r, sink);
+    }
+  }
+  /// The run's samples as arrays.
   RunResult simulate(const RunRequest& r, std::function<void()> poll = {}) const {
-    const Scenario s = detail::resolveScenario(file_, links(), coordinates(), r);
-    if (!detail::sameDamping(s.damping, damping_))
-      return withScenarioDamping(s.name)->simulate(r, std::move(poll));
     RunResult out;
     out.links = links();
     out.coordinates = coordinates();
-    out.scenario = s.name;
     out.poll = std::move(poll);
-    // joint_motion runs on the dynamic arm (JointMotion has run-time sizes).
-    if (fixed_ && r.fixedSize && !s.motion) {
-      out.fixedSize = fixed_->name();
-      fixed_->run(s, r, out);
-    } else {
-      detail::runScenario(dynamic_, s, r, out);
-    }
+    run(r, out);
     return out;
   }
-  /// The same run keeping only its summary (for sweeps).
+  /// The run's summary (for sweeps).
   RunSummary summarize(const RunRequest& r) const {
-    const Scenario s = detail::resolveScenario(file_, links(), coordinates(), r);
-    if (!detail::sameDamping(s.damping, damping_)) return withScenarioDamping(s.name)->summarize(r);
     RunSummary out;
-    if (fixed_ && r.fixedSize && !s.motion)
-      fixed_->run(s, r, out);
-    else
-      detail::runScenario(dynamic_, s, r, out);
+    run(r, out);
     return out;
   }
 
@@ -453,7 +480,7 @@ class LoadedArm {
   Damping damping_;
   bool fixedSizeAllowed_;
   DynamicArm dynamic_;
-  std::unique_ptr<detail::FixedPath> fixed_;
+  std::unique_ptr<runner::FixedPath> fixed_;
 };
 
 }  // namespace flexlink::tools

@@ -1,6 +1,6 @@
 // flexlink: command-line simulator of planar flexible arms described in YAML.
 //   flexlink modes ARM.yaml [--format table|json|csv] [--plot FILE] [--samples N]
-//                 [--arm-at DEG,.. | --arm-sweep J:FROM:TO:COUNT]
+//                 [--arm-at RAD,.. | --arm-sweep J:FROM:TO:COUNT]
 //   flexlink simulate ARM.yaml [--scenario NAME] [-o OUT.csv] [--plot FILE]
 //            [--integrator rk4|cvode] [--dt S] [--duration S] [--output-step S]
 //            [--rtol R --atol A]
@@ -28,6 +28,7 @@
 #include "flexlink/io/arm_file.hpp"
 #include "flexlink/simulate/cvode.hpp"
 #include "flexlink/simulate/rk4.hpp"
+#include "loaded_arm.hpp"
 #include "output.hpp"
 #include "sweep.hpp"
 
@@ -42,7 +43,7 @@ constexpr const char* kUsage =
 
 Usage:
   flexlink modes ARM.yaml [--format table|json|csv] [--plot FILE] [--samples N]
-                 [--arm-at DEG,.. | --arm-sweep J:FROM:TO:COUNT]
+                 [--arm-at RAD,.. | --arm-sweep J:FROM:TO:COUNT]
   flexlink simulate ARM.yaml [--scenario NAME] [-o OUT.csv] [--plot FILE]
                     [--integrator rk4|cvode] [--dt S] [--duration S] [--output-step S]
                     [--rtol R --atol A]
@@ -56,7 +57,7 @@ Exit codes: 0 success, 2 bad usage or bad input file, 1 failure during a run,
 
 constexpr const char* kModesHelp =
     R"(flexlink modes ARM.yaml [--format table|json|csv] [--plot FILE] [--samples N]
-               [--arm-at DEG,.. | --arm-sweep J:FROM:TO:COUNT]
+               [--arm-at RAD,.. | --arm-sweep J:FROM:TO:COUNT]
 
 Clamped-mass modes of every link (paper Sec. IV): beta, omega, frequency, phi(l), phi'(l),
 v, w, stiffness, and the boundary values M_L, J_L, MD each link's modes were computed with.
@@ -66,8 +67,9 @@ v, w, stiffness, and the boundary values M_L, J_L, MD each link's modes were com
 Arm-level modes instead (the whole linearised arm at a configuration, Sec. VI): natural
 frequencies of (K + dg/dq, B(q0)) with the joints clamped and with the joints free, at the
 static equilibrium holding the joint angles (zero deflections without gravity).
-  --arm-at DEG,..              joint angles theta_1..theta_n in degrees
-  --arm-sweep J:FROM:TO:COUNT  sweep theta_J from FROM to TO degrees in COUNT steps (others 0)
+  --arm-at RAD,..              joint angles theta_1..theta_n [rad] (e.g. 0,1.5708 or 0,90deg)
+  --arm-sweep J:FROM:TO:COUNT  sweep theta_J from FROM to TO [rad] in COUNT steps (others 0)
+Angles are in radians, as in arm files; a number ending in "deg" is in degrees.
 )";
 
 constexpr const char* kSimulateHelp = R"(flexlink simulate ARM.yaml [options]
@@ -113,6 +115,7 @@ SIGINT / SIGTERM stop the sweep: the rows finished in order are written, exit 13
 
 struct Arguments {
   std::string command, file, second;
+  std::vector<Override> overrides;  // --set KEY=VALUE, in order
   std::map<std::string, std::string> options;
   bool help = false;
 };
@@ -120,12 +123,12 @@ struct Arguments {
 Arguments parse(int argc, char** argv) {
   Arguments a;
   const std::map<std::string, std::set<std::string>> allowed = {
-      {"modes", {"--format", "--plot", "--samples", "--arm-at", "--arm-sweep"}},
+      {"modes", {"--format", "--plot", "--samples", "--arm-at", "--arm-sweep", "--set"}},
       {"simulate",
        {"--scenario", "--output", "--plot", "--integrator", "--dt", "--duration", "--output-step",
-        "--rtol", "--atol"}},
-      {"eval", {"--q", "--qd", "--format", "--scenario"}},
-      {"sweep", {"--output", "--jobs", "--shard"}}};
+        "--rtol", "--atol", "--q0", "--qd0", "--format", "--set"}},
+      {"eval", {"--q", "--qd", "--format", "--scenario", "--set"}},
+      {"sweep", {"--output", "--jobs", "--shard", "--set"}}};
   if (argc < 2) throw InputError(std::string("missing command\n\n") + kUsage);
   a.command = argv[1];
   if (a.command == "--help" || a.command == "-h" || a.command == "--version") return a;
@@ -139,13 +142,25 @@ Arguments parse(int argc, char** argv) {
     }
     if (arg == "-o") arg = "--output";
     if (arg.rfind("--", 0) == 0) {
+      std::optional<std::string> value;  // --opt=value or --opt value
+      if (const std::size_t equals = arg.find('='); equals != std::string::npos) {
+        value = arg.substr(equals + 1);
+        arg = arg.substr(0, equals);
+      }
       if (!allowed.at(a.command).count(arg))
         throw InputError("flexlink " + a.command + ": unknown option " + arg);
-      if (i + 1 >= argc)
-        throw InputError("flexlink " + a.command + ": option " + arg + " needs a value");
+      if (!value) {
+        if (i + 1 >= argc)
+          throw InputError("flexlink " + a.command + ": option " + arg + " needs a value");
+        value = argv[++i];
+      }
+      if (arg == "--set") {  // repeatable
+        a.overrides.push_back(parseOverride(*value));
+        continue;
+      }
       if (a.options.count(arg))
         throw InputError("flexlink " + a.command + ": option " + arg + " given twice");
-      a.options[arg] = argv[++i];
+      a.options[arg] = *value;
     } else if (a.file.empty()) {
       a.file = arg;
     } else if (a.command == "sweep" && a.second.empty()) {
@@ -193,8 +208,10 @@ std::string option(const Arguments& a, const std::string& name, const std::strin
   return it == a.options.end() ? fallback : it->second;
 }
 
+/// `separator`-separated finite numbers; with `angles`, an item ending in "deg" is in degrees
+/// (returned in radians).
 Eigen::VectorXd vectorOption(const Arguments& a, const std::string& name, int size,
-                             char separator = ',') {
+                             char separator = ',', bool angles = false) {
   const auto it = a.options.find(name);
   if (it == a.options.end()) throw InputError("flexlink " + a.command + ": missing " + name);
   std::vector<double> values;
@@ -203,8 +220,11 @@ Eigen::VectorXd vectorOption(const Arguments& a, const std::string& name, int si
   while (std::getline(in, item, separator)) {
     try {
       std::size_t used = 0;
-      values.push_back(std::stod(item, &used));
-      if (used != item.size() || !std::isfinite(values.back())) throw std::invalid_argument("");
+      const bool degrees =
+          angles && item.size() > 3 && item.compare(item.size() - 3, 3, "deg") == 0;
+      const std::string number = degrees ? item.substr(0, item.size() - 3) : item;
+      values.push_back(std::stod(number, &used) * (degrees ? M_PI / 180.0 : 1.0));
+      if (used != number.size() || !std::isfinite(values.back())) throw std::invalid_argument("");
     } catch (const std::exception&) {
       throw InputError("option " + name + ": '" + item + "' is not a finite number");
     }
@@ -256,48 +276,42 @@ void checkOutputSize(const std::string& path, double rows, int columns) {
   }
 }
 
-/// Streams the samples of a run as CSV rows to `out` (and every `plotEvery`-th, with the last,
-/// to `plot`), keeping only the energy statistics in memory; stops the run on SIGINT/SIGTERM.
-/// A recorder for simulateRk4 / simulateCvode.
-class CsvRecorder {
+/// Streams the samples of a run to `out` as CSV rows or as the rows of a JSON document (and every
+/// `plotEvery`-th, with the last, as CSV to `plot`), keeping only the energy statistics in
+/// memory; stops the run on SIGINT/SIGTERM; a progress line on stderr every 5 s of a long run.
+class SampleWriter : public SampleSink {
  public:
-  IntegratorStats stats;
-  double wallSeconds = 0.0;
-
-  CsvRecorder(std::ostream& out, std::ostream* plot, long plotEvery)
-      : out_(out), plot_(plot), plotEvery_(std::max(1L, plotEvery)) {}
-  void clear() {
-    stats = {};
-    count_ = 0;
-  }
-  void reserve(std::size_t) {}
-  template <class Q, class V, class U>
-  void record(const DynamicArm& arm, double t, const Eigen::MatrixBase<Q>& q,
-              const Eigen::MatrixBase<V>& qd, const Eigen::MatrixBase<U>& u) {
+  SampleWriter(std::ostream& out, bool json, std::ostream* plot, long plotEvery, double endTime)
+      : out_(out), json_(json), plot_(plot), plotEvery_(std::max(1L, plotEvery)), end_(endTime) {}
+  void sample(const Sample& s) override {
     throwIfInterrupted();
-    const Eigen::Vector2d tip = tipPosition(arm, q);
-    const double energy = totalEnergy(arm, q, qd);
     row_.clear();
-    appendNumber(row_, t);
-    for (int i = 0; i < q.size(); ++i) appendNumber(row_ += ',', q(i));
-    for (int i = 0; i < qd.size(); ++i) appendNumber(row_ += ',', qd(i));
-    appendNumber(row_ += ',', tip(0));
-    appendNumber(row_ += ',', tip(1));
-    appendNumber(row_ += ',', energy);
-    for (int i = 0; i < u.size(); ++i) appendNumber(row_ += ',', u(i));
-    row_ += '\n';
-    out_ << row_;
+    appendNumber(row_, s.t);
+    for (Eigen::Index i = 0; i < s.q.size(); ++i) appendNumber(row_ += ',', s.q(i));
+    for (Eigen::Index i = 0; i < s.qd.size(); ++i) appendNumber(row_ += ',', s.qd(i));
+    appendNumber(row_ += ',', s.tip(0));
+    appendNumber(row_ += ',', s.tip(1));
+    appendNumber(row_ += ',', s.energy);
+    for (Eigen::Index i = 0; i < s.u.size(); ++i) appendNumber(row_ += ',', s.u(i));
+    for (Eigen::Index i = 0; i < s.tipDeflection.size(); ++i)
+      appendNumber(row_ += ',', s.tipDeflection(i));
+    if (json_) {
+      out_ << (count_ ? ",\n  [" : "\n  [") << row_ << ']';
+    } else {
+      out_ << row_ << '\n';
+    }
     if (!out_) throw Error("writing the output failed (disk full?)");
     plotPending_ = plot_ && count_ % plotEvery_ != 0;
-    if (plot_ && !plotPending_) *plot_ << row_;
-    if (count_ == 0) firstEnergy_ = energy;
-    drift_ = std::max(drift_, std::abs(energy - firstEnergy_));
-    lastTime_ = t;
+    if (plot_ && !plotPending_) *plot_ << row_ << '\n';
+    if (count_ == 0) firstEnergy_ = s.energy;
+    drift_ = std::max(drift_, std::abs(s.energy - firstEnergy_));
+    lastTime_ = s.t;
     ++count_;
+    if (count_ % 1024 == 0) progress();
   }
   /// Writes the last sample to the plot data if the decimation skipped it.
   void finish() {
-    if (plotPending_) *plot_ << row_;
+    if (plotPending_) *plot_ << row_ << '\n';
     plotPending_ = false;
   }
   std::size_t size() const noexcept { return count_; }
@@ -307,13 +321,26 @@ class CsvRecorder {
   }
 
  private:
+  void progress() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - lastProgress_ < std::chrono::seconds(5)) return;
+    lastProgress_ = now;
+    std::fprintf(stderr, "flexlink: t = %.6g of %.6g s (%.0f%%), %zu samples, %.1f s wall\n",
+                 lastTime_, end_, end_ > 0 ? 100.0 * lastTime_ / end_ : 100.0, count_,
+                 std::chrono::duration<double>(now - start_).count());
+  }
+
   std::ostream& out_;
+  bool json_;
   std::ostream* plot_;
   long plotEvery_;
+  double end_;
   std::size_t count_ = 0;
   std::string row_;
   bool plotPending_ = false;
   double firstEnergy_ = 0.0, drift_ = 0.0, lastTime_ = 0.0;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point lastProgress_ = start_;
 };
 
 const char* modelName(const DynamicArm& arm) {
@@ -337,7 +364,7 @@ Json vectorJson(const Eigen::VectorXd& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
 }
 
-/// Arm-level modes at the configurations of --arm-at or --arm-sweep (degrees).
+/// Arm-level modes at the configurations of --arm-at or --arm-sweep (radians, or "deg").
 int armModesReport(const Arguments& a, const ArmFile& file, const DynamicArm& arm,
                    const std::string& format) {
   const int n = arm.links();
@@ -345,9 +372,9 @@ int armModesReport(const Arguments& a, const ArmFile& file, const DynamicArm& ar
   if (a.options.count("--arm-at") && a.options.count("--arm-sweep"))
     throw InputError("flexlink modes: give --arm-at or --arm-sweep, not both");
   if (a.options.count("--arm-at")) {
-    configurations.push_back(vectorOption(a, "--arm-at", n));
+    configurations.push_back(vectorOption(a, "--arm-at", n, ',', true));
   } else {
-    const Eigen::VectorXd sweep = vectorOption(a, "--arm-sweep", 4, ':');
+    const Eigen::VectorXd sweep = vectorOption(a, "--arm-sweep", 4, ':', true);
     const int joint = static_cast<int>(sweep(0)), count = static_cast<int>(sweep(3));
     if (sweep(0) != joint || joint < 1 || joint > n)
       throw InputError("--arm-sweep: joint must be a whole number in 1.." + std::to_string(n));
@@ -361,11 +388,11 @@ int armModesReport(const Arguments& a, const ArmFile& file, const DynamicArm& ar
   }
   Json rows = Json::array();
   std::vector<std::string> lines;
-  for (const Eigen::VectorXd& degrees : configurations) {
-    const Eigen::VectorXd theta = degrees * (M_PI / 180.0);
+  for (const Eigen::VectorXd& theta : configurations) {
     const auto eq = holdingEquilibrium(arm, theta);
     const ArmModes clamped = armModes(arm, eq.q, true), free = armModes(arm, eq.q, false);
-    rows.push_back({{"theta_deg", vectorJson(degrees)},
+    rows.push_back({{"theta", vectorJson(theta)},
+                    {"theta_deg", vectorJson(theta * (180.0 / M_PI))},
                     {"holding_torque", vectorJson(eq.u)},
                     {"clamped_hz", vectorJson(clamped.frequencyHz)},
                     {"free_hz", vectorJson(free.frequencyHz)}});
@@ -377,13 +404,13 @@ int armModesReport(const Arguments& a, const ArmFile& file, const DynamicArm& ar
   const int clampedCount = arm.coordinates() - n, freeCount = arm.coordinates();
   if (format == "csv") {
     std::cout << std::setprecision(12);
-    for (int i = 0; i < n; ++i) std::cout << (i ? "," : "") << "theta" << i + 1 << "_deg";
+    for (int i = 0; i < n; ++i) std::cout << (i ? "," : "") << "theta" << i + 1;
     for (int k = 0; k < clampedCount; ++k) std::cout << ",clamped" << k + 1 << "_hz";
     for (int k = 0; k < freeCount; ++k) std::cout << ",free" << k + 1 << "_hz";
     std::cout << "\n";
     for (const Json& row : rows) {
       bool first = true;
-      for (const auto& key : {"theta_deg", "clamped_hz", "free_hz"}) {
+      for (const auto& key : {"theta", "clamped_hz", "free_hz"}) {
         for (double v : row[key]) {
           std::cout << (first ? "" : ",") << v;
           first = false;
@@ -398,11 +425,11 @@ int armModesReport(const Arguments& a, const ArmFile& file, const DynamicArm& ar
               arm.hasGravity() ? " at the gravity-loaded equilibrium" : "");
   std::printf("  (negative: unstable, -sqrt(-w^2)/2pi; joints free: torques held)\n\n");
   std::string header;
-  for (int i = 0; i < n; ++i) header += "  theta" + std::to_string(i + 1) + "[deg]";
+  for (int i = 0; i < n; ++i) header += "  theta" + std::to_string(i + 1) + "[rad]";
   std::printf("%s  | joints clamped%*s| joints free\n", header.c_str(),
               std::max(0, 10 * clampedCount - 14), "");
   for (const Json& row : rows) {
-    for (double v : row["theta_deg"]) std::printf("  %11.2f", v);
+    for (double v : row["theta"]) std::printf("  %11.4f", v);
     std::printf("  |");
     for (double v : row["clamped_hz"]) std::printf(" %9.4f", v);
     std::printf(" |");
@@ -413,7 +440,7 @@ int armModesReport(const Arguments& a, const ArmFile& file, const DynamicArm& ar
 }
 
 int modes(const Arguments& a) {
-  const ArmFile file = readArmFile(a.file);
+  const ArmFile file = readArmFile(a.file, a.overrides);
   const DynamicArm arm = buildArm(file, {});
   const std::string format = option(a, "--format", "table");
   if (format != "table" && format != "json" && format != "csv")
@@ -544,25 +571,35 @@ int modes(const Arguments& a) {
 }
 
 int simulate(const Arguments& a) {
-  const ArmFile file = readArmFile(a.file);
-  if (file.scenarios.empty()) throw InputError(file.path + ": the file defines no scenarios");
-  Scenario s = file.scenario(option(a, "--scenario"));
+  const ArmFile file = readArmFile(a.file, a.overrides);
+  const int n = static_cast<int>(file.arm.links.size()), N = file.coordinates();
+  RunRequest request;
+  request.scenario = option(a, "--scenario");
   if (a.options.count("--integrator")) {
-    const std::string i = a.options.at("--integrator");
-    if (i != "rk4" && i != "cvode")
-      throw InputError("--integrator: expected rk4 or cvode, got '" + i + "'");
-    s.integrator = i == "rk4" ? Scenario::Integrator::Rk4 : Scenario::Integrator::Cvode;
+    request.integrator = a.options.at("--integrator");
+    if (request.integrator != "rk4" && request.integrator != "cvode")
+      throw InputError("--integrator: expected rk4 or cvode, got '" + request.integrator + "'");
   }
-  s.step = numberOption(a, "--dt", s.step);
-  s.duration = numberOption(a, "--duration", s.duration);
-  s.outputStep = numberOption(a, "--output-step", s.outputStep);
-  s.cvode.relativeTolerance =
-      rangedOption(a, "--rtol", s.cvode.relativeTolerance, FileLimits::minRelativeTolerance,
-                   FileLimits::maxRelativeTolerance);
-  s.cvode.absoluteTolerance =
-      rangedOption(a, "--atol", s.cvode.absoluteTolerance, FileLimits::minAbsoluteTolerance,
-                   FileLimits::maxAbsoluteTolerance);
-  checkScenarioTimes(s, "flexlink simulate: scenario " + s.name);
+  if (a.options.count("--dt")) request.dt = numberOption(a, "--dt", 0.0);
+  if (a.options.count("--duration")) request.duration = numberOption(a, "--duration", 0.0);
+  if (a.options.count("--output-step")) request.outputStep = numberOption(a, "--output-step", 0.0);
+  if (a.options.count("--rtol"))
+    request.rtol = rangedOption(a, "--rtol", 0.0, FileLimits::minRelativeTolerance,
+                                FileLimits::maxRelativeTolerance);
+  if (a.options.count("--atol"))
+    request.atol = rangedOption(a, "--atol", 0.0, FileLimits::minAbsoluteTolerance,
+                                FileLimits::maxAbsoluteTolerance);
+  if (a.options.count("--q0")) request.q0 = vectorOption(a, "--q0", N);
+  if (a.options.count("--qd0")) request.qd0 = vectorOption(a, "--qd0", N);
+  const std::string format = option(a, "--format", "csv");
+  if (format != "csv" && format != "json")
+    throw InputError("--format: expected csv or json, got '" + format + "'");
+  Scenario s;
+  try {  // the scenario after the options, checked as a run will check it
+    s = runner::resolveScenario(file, n, N, request);
+  } catch (const InvalidParameter& e) {
+    throw InputError(std::string("flexlink simulate: ") + e.what());
+  }
   const std::string output = option(a, "--output"), plotPath = option(a, "--plot");
   if (!plotPath.empty()) {
     requirePlotExtension(plotPath);
@@ -572,10 +609,10 @@ int simulate(const Arguments& a) {
             std::filesystem::weakly_canonical(plotPath, e2))
       throw InputError("--plot and -o name the same file " + plotPath);
   }
-  const DynamicArm arm = buildArm(file, s.damping);
-  const int n = arm.links(), N = arm.coordinates();
+  const LoadedArm loaded(file, true, s.name == "free" && file.scenarios.empty() ? "" : s.name);
+  const DynamicArm& arm = loaded.dynamic();
   const double rows = std::round(s.duration / s.outputStep) + 1;
-  checkOutputSize(output, rows, 2 * N + 4 + n);
+  checkOutputSize(output, rows, 2 * N + 4 + 2 * n);
   // Opened before the run: a place that cannot be written is an input error, not a lost run.
   OutputFile csv(output.empty() ? "-" : output, {file.path}, "-o");
   std::unique_ptr<OutputFile> plotFile;
@@ -590,34 +627,37 @@ int simulate(const Arguments& a) {
     plotData = std::make_unique<TemporaryPath>(plotDirectory->file("data.csv"));
     plotStream.open(plotData->path());
   }
-  const TorqueProfile<Eigen::Dynamic> torque =
-      s.torque ? *s.torque : TorqueProfile<Eigen::Dynamic>::constant(Eigen::VectorXd::Zero(n));
-  std::string header = "t";
-  for (int k = 0; k < N; ++k) header += "," + columnName(arm, k, false);
-  for (int k = 0; k < N; ++k) header += "," + columnName(arm, k, true);
-  header += ",tip_x,tip_y,energy";
-  for (int i = 0; i < n; ++i) header += ",u" + std::to_string(i + 1);
+  std::vector<std::string> columns = {"t"};
+  for (int k = 0; k < N; ++k) columns.push_back(columnName(arm, k, false));
+  for (int k = 0; k < N; ++k) columns.push_back(columnName(arm, k, true));
+  columns.insert(columns.end(), {"tip_x", "tip_y", "energy"});
+  for (int i = 0; i < n; ++i) columns.push_back("u" + std::to_string(i + 1));
+  for (int i = 0; i < n; ++i) columns.push_back("tip_deflection" + std::to_string(i + 1));
+  std::string header;
+  for (const auto& c : columns) header += (header.empty() ? "" : ",") + c;
   header += "\n";
-  csv.stream() << header;
+  if (format == "json") {
+    const Json meta = {
+        {"arm", file.name}, {"scenario", s.name}, {"model", modelName(arm)}, {"columns", columns}};
+    const std::string text = meta.dump();
+    csv.stream() << text.substr(0, text.size() - 1) << ",\"data\": [";
+  } else {
+    csv.stream() << header;
+  }
   if (plotFile) plotStream << header;
   constexpr double kPlotRows = 10000;  // gnuplot needs no more to draw a run
-  CsvRecorder recorder(csv.stream(), plotFile ? &plotStream : nullptr,
-                       static_cast<long>(std::ceil(rows / kPlotRows)));
+  SampleWriter recorder(csv.stream(), format == "json", plotFile ? &plotStream : nullptr,
+                        static_cast<long>(std::ceil(rows / kPlotRows)),
+                        s.cvode.startTime + s.duration);
   int status = 0;
   std::string failure;
   const auto start = std::chrono::steady_clock::now();
   try {
-    if (s.motion) {
-      simulateJointMotion(arm, *s.motion, s.q0.tail(N - n), s.qd0.tail(N - n), s.rk4Options(),
-                          recorder);
-    } else if (s.integrator == Scenario::Integrator::Rk4) {
-      simulateRk4(arm, s.q0, s.qd0, torque, s.rk4Options(), recorder);
-    } else {
-      simulateCvode(arm, s.q0, s.qd0, torque, s.cvodeOptions(), recorder, torque.discontinuities());
+    loaded.run(request, recorder);
+    if (!recorder.failure.empty()) {
+      failure = recorder.failure;
+      status = 1;
     }
-  } catch (const IntegrationError& e) {
-    failure = e.what();
-    status = 1;
   } catch (const Interrupted& e) {
     failure = e.what();
     status = 128 + interruptSignal();
@@ -627,17 +667,18 @@ int simulate(const Arguments& a) {
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   recorder.finish();
+  if (format == "json") csv.stream() << "\n]}\n";
   csv.commit();  // also after a failure or an interrupt: the samples so far
   const bool conservative =
       arm.damping().cwiseAbs().maxCoeff() == 0.0 && !s.motion &&
-      (!s.torque || torque.kind() == TorqueProfile<Eigen::Dynamic>::Kind::Constant) &&
-      (!s.torque || torque(0.0).cwiseAbs().maxCoeff() == 0.0);
+      (!s.torque || (s.torque->kind() == TorqueProfile<Eigen::Dynamic>::Kind::Constant &&
+                     (*s.torque)(0.0).cwiseAbs().maxCoeff() == 0.0));
   std::fprintf(
       stderr,
-      "flexlink: scenario %s, integrator %s, %ld steps, %ld RHS evaluations, wall %.3f ms, "
+      "flexlink: scenario %s, integrator %s%s%s, %ld steps, %ld RHS evaluations, wall %.3f ms, "
       "%s %.3e, %zu samples%s%s\n",
-      s.name.c_str(), s.integrator == Scenario::Integrator::Rk4 ? "rk4" : "cvode",
-      recorder.stats.steps, recorder.stats.rhsEvaluations,
+      s.name.c_str(), recorder.integrator.c_str(), recorder.fixedSize.empty() ? "" : " on ",
+      recorder.fixedSize.c_str(), recorder.stats.steps, recorder.stats.rhsEvaluations,
       (recorder.wallSeconds > 0 ? recorder.wallSeconds : wall) * 1e3,
       conservative ? "relative energy drift" : "relative energy change (damped or forced)",
       recorder.relativeEnergyDrift(), recorder.size(), csv.toStdout() ? "" : " written to ",
@@ -680,7 +721,7 @@ int simulate(const Arguments& a) {
 }
 
 int evaluate(const Arguments& a) {
-  const ArmFile file = readArmFile(a.file);
+  const ArmFile file = readArmFile(a.file, a.overrides);
   Damping damping;
   if (!file.scenarios.empty()) damping = file.scenario(option(a, "--scenario")).damping;
   const DynamicArm arm = buildArm(file, damping);
@@ -740,8 +781,9 @@ std::string readBoundedText(const std::string& path) {
 
 int sweep(const Arguments& a) {
   const std::string armText = readBoundedText(a.file);
-  const ArmFile base = readArmText(armText, a.file);  // the unchanged file must be valid
-  const SweepSpec spec = readSweepFile(a.second);
+  const ArmFile base = readArmText(armText, a.file, a.overrides);  // valid before any case
+  SweepSpec spec = readSweepFile(a.second);
+  spec.base = a.overrides;
   if (!spec.scenario.empty()) base.scenario(spec.scenario);  // a scenario the file has
   const int links = static_cast<int>(base.arm.links.size());
   std::size_t shard = 0, shards = 1;

@@ -94,7 +94,9 @@ std::size_t SweepSpec::cases() const {
 std::vector<Override> SweepSpec::overrides(std::size_t index) const {
   std::size_t gridPoints = 1;
   for (const auto& v : gridValues) gridPoints *= v.size();
-  std::vector<Override> out = runs.at(index / gridPoints);
+  std::vector<Override> out = base;
+  const auto& run = runs.at(index / gridPoints);
+  out.insert(out.end(), run.begin(), run.end());
   std::size_t rest = index % gridPoints;
   // the last grid key varies fastest
   std::vector<Override> grid(gridKeys.size());
@@ -281,7 +283,7 @@ SweepRow runSweepCase(const std::string& armText, const std::string& armPath, co
     RunRequest request;
     request.scenario = spec.scenario;
     const Scenario scenario =
-        detail::resolveScenario(arm.file(), links, arm.coordinates(), request);
+        runner::resolveScenario(arm.file(), links, arm.coordinates(), request);
     RunSummary summary;
     double wall = 0.0;
     if (spec.simulates()) {

@@ -33,6 +33,7 @@ struct SweepSpec {
   std::vector<std::vector<std::string>> gridValues;  ///< per grid key: values as YAML text
   std::vector<std::vector<Override>> runs;           ///< explicit cases (one empty if none)
   std::vector<std::string> gridKeys, outputs;
+  std::vector<Override> base;  ///< applied to every case first (the CLI's --set)
   std::size_t cases() const;
   /// The overrides of case `index` (0 <= index < cases()).
   std::vector<Override> overrides(std::size_t index) const;

@@ -26,9 +26,10 @@ def test_rk4_run_matches_the_cli(tmp_path, paper_arm, scenario):
         N, n = paper_arm.coordinates, paper_arm.links
         assert header[1:1 + N] == paper_arm.coordinate_names
         close(run.t, data[:, 0], 1e-15)
-        # the CLI runs on run-time sizes: the same operations, the same numbers; the fixed-size
-        # type (generated kernel) sums in another order: 7e-12 relative in qd after 2000 steps
-        tol = 1e-10 if fixed else 1e-15
+        # the CLI runs on the same fixed-size type: the same operations, the same numbers; the
+        # run-time-sized arm (coefficient table) sums in another order: 7e-12 relative in qd
+        # after 2000 steps
+        tol = 1e-15 if fixed else 1e-10
         close(run.q, data[:, 1:1 + N], tol)
         close(run.qd, data[:, 1 + N:1 + 2 * N], tol)
         close(run.tip, data[:, 1 + 2 * N:3 + 2 * N], tol)
