@@ -63,7 +63,9 @@ endif()
 # pybind11 (Debian: python3-dev, python3-numpy, pybind11-dev).
 if((FLEXLINK_BUILD_PYTHON AND TARGET flexlink_arm_file) OR SKBUILD)
   find_package(Python 3.8 COMPONENTS Interpreter Development.Module NumPy)
-  find_package(pybind11 2.10 CONFIG QUIET)
+  if(Python_FOUND AND Python_NumPy_FOUND)  # (pybind11's config fails hard without a Python)
+    find_package(pybind11 2.10 CONFIG QUIET)
+  endif()
   if(Python_FOUND AND Python_NumPy_FOUND AND pybind11_FOUND)
     set(FLEXLINK_PYTHON_BUILD_DIR ${CMAKE_CURRENT_BINARY_DIR}/python)
     if(SKBUILD)  # pip install . (scikit-build-core): the wheel's root

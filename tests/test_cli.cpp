@@ -477,10 +477,10 @@ TEST_CASE("flexlink sweep writes one row per case; shards concatenate to the tab
       run("sweep '" + kPaper + "' '" + sweepFile + "' -o '" + all.string() + "' --jobs 2");
   INFO(r.err);
   REQUIRE(r.status == 0);
-  CHECK(r.err.find("16 rows") != std::string::npos);
+  CHECK(r.err.find("32 rows") != std::string::npos);
   const std::string table = slurp(all);
-  CHECK(std::count(table.begin(), table.end(), '\n') == 17);
-  CHECK(table.rfind("index,payload.mass,scenarios.fig9.torque.amplitude,status,", 0) == 0);
+  CHECK(std::count(table.begin(), table.end(), '\n') == 33);
+  CHECK(table.rfind("index,model,payload.mass,scenarios.fig9.torque.amplitude,status,", 0) == 0);
   CHECK(table.find(",failed,") != std::string::npos);  // first-order failures are rows
   std::string joined;
   for (int i = 0; i < 3; ++i) {

@@ -23,6 +23,6 @@ add_custom_target(flexlink_python_sources ALL DEPENDS ${FLEXLINK_PYTHON_COPIES})
 add_dependencies(flexlink_python flexlink_python_sources)
 
 if(FLEXLINK_INSTALL OR SKBUILD)
-  install(TARGETS flexlink_python LIBRARY DESTINATION ${FLEXLINK_PYTHON_INSTALL_DIR}/flexlink)
+  install(TARGETS flexlink_python LIBRARY DESTINATION ${FLEXLINK_PYTHON_INSTALL_DIR}/flexlink OPTIONAL)
   install(FILES ${FLEXLINK_PYTHON_SOURCES} DESTINATION ${FLEXLINK_PYTHON_INSTALL_DIR}/flexlink)
 endif()

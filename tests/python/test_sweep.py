@@ -130,5 +130,7 @@ def test_invalid_cases_and_bad_sweep_files(tmp_path):
 def test_example_sweep_file(tmp_path):
     table = flexlink.sweep(PAPER, EXAMPLES / "sweeps" / "fig9_payload_torque.yaml",
                            scheduler="serial")
-    assert len(table) == 16
-    assert "failed" in set(table.column("status")) and "ok" in set(table.column("status"))
+    assert len(table) == 32
+    status, model = table.column("status"), table.column("model")
+    assert "failed" in set(status[model == "first_order"])
+    assert set(status[model == "nonlinear"]) == {"ok"}
