@@ -7,3 +7,15 @@ foreach(example pd_controller identification linearization_table gravity_hold)
     add_test(NAME example_${example} COMMAND example_${example})
   endif()
 endforeach()
+
+# The Python examples (matplotlib): each draws its figures into python-output/ and asserts its
+# headline numbers.
+if(FLEXLINK_BUILD_TESTS AND FLEXLINK_HAVE_PYTHON)
+  foreach(example paper_arm payload_sweep pd_controller)
+    add_test(NAME example_python_${example}
+             COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/${example}.py
+                     ${CMAKE_CURRENT_BINARY_DIR}/python-output)
+    set_tests_properties(example_python_${example} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${FLEXLINK_PYTHON_BUILD_DIR};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
+  endforeach()
+endif()

@@ -53,7 +53,7 @@ __all__ = [
     "forward_dynamics", "inverse_dynamics", "joint_space_inverse_dynamics",
     "kinetic_energy", "elastic_energy", "gravitational_energy", "total_energy",
     "tip_position", "tip_velocity", "tip_jacobian", "tip_deflections", "point_position",
-    "point_jacobian", "joint_positions",
+    "point_jacobian", "joint_positions", "link_deflection", "mode_shapes",
     "holding_equilibrium", "static_equilibrium", "linearize", "arm_modes", "model_validity",
     "regressor", "regressor_parameters", "regressor_names",
     "simulate", "sweep", "SweepTable",
@@ -246,6 +246,25 @@ def point_position(arm: Arm, link: int, x: float, q) -> np.ndarray:
 def point_jacobian(arm: Arm, link: int, x: float, q) -> np.ndarray:
     """d point_position / dq, (2, N)."""
     return _core.point_jacobian(arm, link, x, q)
+
+
+def link_deflection(arm: Arm, link: int, x, q) -> np.ndarray:
+    """y_i(x) = sum_j phi_ij(x) delta_ij, the transverse deflection of link `link` (0-based) at
+    distance x [m] from its hub (x: a number or an array), in the link's frame [m] (eq. 12)."""
+    return _core.link_deflection(arm, link, x, q)
+
+
+def mode_shapes(arm: Arm, link: int, x) -> np.ndarray:
+    """phi_ij(x) of link `link` (0-based) at the points x [m]: an array (len(x), m_i), the
+    clamped-mass mode shapes normalised as in the paper (eq. 30)."""
+    x = np.atleast_1d(np.asarray(x, dtype=float))
+    first = arm.links + sum(arm.modes[:link])
+    shapes = np.empty((x.size, arm.modes[link]))
+    for j in range(arm.modes[link]):
+        q = np.zeros(arm.coordinates)
+        q[first + j] = 1.0
+        shapes[:, j] = link_deflection(arm, link, x, q)
+    return shapes
 
 
 def joint_positions(arm: Arm, q) -> np.ndarray:

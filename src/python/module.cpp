@@ -7,10 +7,12 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "flexlink/simulate/paper_runs.hpp"
 #include "loaded_arm.hpp"
 #include "sweep.hpp"
 
@@ -23,24 +25,26 @@ namespace {
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using ConstRows = Eigen::Ref<const RowMatrix>;
 
-/// A 1-D array of N, or a 2-D array of rows of N, as rows (copied only if not contiguous doubles).
+/// A 1-D array of N, or a 2-D array of rows of N, as rows: the numpy buffer itself when it holds
+/// C-contiguous doubles, else a converted copy (kept alive by `array`).
 struct Rows {
-  RowMatrix data;
+  py::array_t<double, py::array::c_style | py::array::forcecast> array;
+  Eigen::Map<const RowMatrix> data{nullptr, 0, 0};
   bool batch = false;
 };
 
 Rows asRows(const py::handle& value, long width, const char* name) {
-  py::array_t<double, py::array::c_style | py::array::forcecast> a =
-      py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
-  if (!a) throw DimensionMismatch(std::string(name) + ": expected an array of numbers");
   Rows r;
+  r.array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  if (!r.array) throw DimensionMismatch(std::string(name) + ": expected an array of numbers");
+  const auto& a = r.array;
   if (a.ndim() == 1) {
     flexlink::detail::requireSize(name, static_cast<long>(a.shape(0)), width);
-    r.data = Eigen::Map<const RowMatrix>(a.data(), 1, width);
+    new (&r.data) Eigen::Map<const RowMatrix>(a.data(), 1, width);  // Eigen's way to rebind
   } else if (a.ndim() == 2) {
     flexlink::detail::requireSize(std::string(name) + " columns", static_cast<long>(a.shape(1)),
                                   width);
-    r.data = Eigen::Map<const RowMatrix>(a.data(), a.shape(0), width);
+    new (&r.data) Eigen::Map<const RowMatrix>(a.data(), a.shape(0), width);
     r.batch = true;
   } else {
     throw DimensionMismatch(std::string(name) + ": expected a 1-D or 2-D array, got " +
@@ -291,6 +295,19 @@ PYBIND11_MODULE(_flexlink, m) {
     pointJacobian(a.dynamic(), link, x, asVector(q, a.coordinates(), "q"), J);
     return J;
   });
+  m.def("link_deflection",
+        [](const LoadedArm& a, int link, const py::handle& x, const py::handle& q) {
+          const Eigen::VectorXd qv = asVector(q, a.coordinates(), "q");
+          const py::array_t<double, py::array::c_style | py::array::forcecast> xs =
+              py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(x);
+          if (!xs) throw DimensionMismatch("x: expected a number or an array of numbers");
+          py::array_t<double> out(std::vector<py::ssize_t>(xs.shape(), xs.shape() + xs.ndim()));
+          for (py::ssize_t k = 0; k < xs.size(); ++k) {
+            a.checkPoint(link, xs.data()[k]);
+            out.mutable_data()[k] = linkDeflection(a.dynamic(), link, xs.data()[k], qv);
+          }
+          return out;
+        });
   m.def("joint_positions", [](const LoadedArm& a, const py::handle& q) {
     return Eigen::MatrixXd(jointPositions(a.dynamic(), asVector(q, a.coordinates(), "q")));
   });
@@ -518,6 +535,39 @@ PYBIND11_MODULE(_flexlink, m) {
       },
       py::arg("arm_text"), py::arg("arm_path"), py::arg("spec"), py::arg("indices"),
       py::arg("links"));
+
+  // Reference timings for bench/python_bench.py: the C++ work without Python around it, in the
+  // same process as the Python calls they are compared with (best of `repeats`, seconds).
+  m.def("_time_forward_dynamics_loop", [](const LoadedArm& a, const RowsIn& Q, const RowsIn& V,
+                                          const RowsIn& U, int repeats) {
+    RowMatrix out(Q.rows(), a.coordinates());
+    py::gil_scoped_release release;
+    double best = 1e300;
+    for (int k = 0; k < repeats; ++k) {
+      const auto start = std::chrono::steady_clock::now();
+      a.forwardDynamicsRows(Q, V, U, out);
+      best = std::min(
+          best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    return best;
+  });
+  m.def("_time_library_paper_run", [](int repeats) {  // = bench/ BM_RK4_PaperRun
+    const Arm<2, 2> arm(deLucaSiciliano1991Arm());
+    const PaperRun run = paperRuns()[4];  // fig9
+    const auto input = run.input();
+    Trajectory<Arm<2, 2>> out;
+    Rk4Options o;
+    o.outputStep = 1e-2;
+    py::gil_scoped_release release;
+    double best = 1e300;
+    for (int k = 0; k < repeats; ++k) {
+      const auto start = std::chrono::steady_clock::now();
+      simulateRk4(arm, run.q0, Eigen::Matrix<double, 6, 1>::Zero(), input, o, out);
+      best = std::min(
+          best, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    return best;
+  });
 
   py::class_<RunRequest>(m, "RunRequest")
       .def(py::init<>())

@@ -21,6 +21,9 @@
 namespace flexlink::tools {
 
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+/// Rows of states in (e.g. a numpy array, not copied) and out.
+using RowsIn = Eigen::Ref<const RowMatrix>;
+using RowsOut = Eigen::Ref<RowMatrix>;
 using Controller = std::function<Eigen::VectorXd(double, const Eigen::Ref<const Eigen::VectorXd>&,
                                                  const Eigen::Ref<const Eigen::VectorXd>&)>;
 
@@ -268,14 +271,14 @@ void runScenario(const ArmT& arm, const Scenario& s, const RunRequest& r, Sample
 }
 
 /// Row r of a row-broadcast argument (a single row serves every r).
-inline auto row(const RowMatrix& m, Eigen::Index r) {
+inline auto row(const RowsIn& m, Eigen::Index r) {
   return m.row(m.rows() == 1 ? 0 : r).transpose();
 }
 
 /// Forward dynamics / bias row by row; a B(q) that is not positive definite gives a NaN row.
 template <class ArmT>
-void forwardDynamicsRows(const ArmT& arm, const RowMatrix& Q, const RowMatrix& V,
-                         const RowMatrix& U, RowMatrix& out) noexcept {
+void forwardDynamicsRows(const ArmT& arm, const RowsIn& Q, const RowsIn& V, const RowsIn& U,
+                         RowsOut out) noexcept {
   typename ArmT::Vector q(arm.coordinates()), qd(arm.coordinates()), qdd(arm.coordinates());
   typename ArmT::JointVector u(arm.links());
   for (Eigen::Index r = 0; r < out.rows(); ++r) {
@@ -287,7 +290,7 @@ void forwardDynamicsRows(const ArmT& arm, const RowMatrix& Q, const RowMatrix& V
   }
 }
 template <class ArmT>
-void biasRows(const ArmT& arm, const RowMatrix& Q, const RowMatrix& V, RowMatrix& out) noexcept {
+void biasRows(const ArmT& arm, const RowsIn& Q, const RowsIn& V, RowsOut out) noexcept {
   typename ArmT::Vector q(arm.coordinates()), qd(arm.coordinates());
   for (Eigen::Index r = 0; r < out.rows(); ++r) {
     q = row(Q, r);
@@ -301,9 +304,9 @@ class FixedPath {
  public:
   virtual ~FixedPath() = default;
   virtual std::string name() const = 0;
-  virtual void forwardDynamicsRows(const RowMatrix& Q, const RowMatrix& V, const RowMatrix& U,
-                                   RowMatrix& out) const noexcept = 0;
-  virtual void biasRows(const RowMatrix& Q, const RowMatrix& V, RowMatrix& out) const noexcept = 0;
+  virtual void forwardDynamicsRows(const RowsIn& Q, const RowsIn& V, const RowsIn& U,
+                                   RowsOut out) const noexcept = 0;
+  virtual void biasRows(const RowsIn& Q, const RowsIn& V, RowsOut out) const noexcept = 0;
   virtual void run(const Scenario& s, const RunRequest& r, SampleSink& out) const = 0;
 };
 
@@ -314,11 +317,11 @@ class FixedArmPath final : public FixedPath {
   std::string name() const override {
     return "Arm<" + std::to_string(Links) + ", " + std::to_string(Modes) + ">";
   }
-  void forwardDynamicsRows(const RowMatrix& Q, const RowMatrix& V, const RowMatrix& U,
-                           RowMatrix& out) const noexcept override {
+  void forwardDynamicsRows(const RowsIn& Q, const RowsIn& V, const RowsIn& U,
+                           RowsOut out) const noexcept override {
     runner::forwardDynamicsRows(arm_, Q, V, U, out);
   }
-  void biasRows(const RowMatrix& Q, const RowMatrix& V, RowMatrix& out) const noexcept override {
+  void biasRows(const RowsIn& Q, const RowsIn& V, RowsOut out) const noexcept override {
     runner::biasRows(arm_, Q, V, out);
   }
   void run(const Scenario& s, const RunRequest& r, SampleSink& out) const override {
@@ -417,14 +420,14 @@ class LoadedArm {
                              ": expected 0..l = " + flexlink::detail::formatValue(l) + " m");
   }
 
-  void forwardDynamicsRows(const RowMatrix& Q, const RowMatrix& V, const RowMatrix& U,
-                           RowMatrix& out) const noexcept {
+  void forwardDynamicsRows(const RowsIn& Q, const RowsIn& V, const RowsIn& U,
+                           RowsOut out) const noexcept {
     if (fixed_)
       fixed_->forwardDynamicsRows(Q, V, U, out);
     else
       runner::forwardDynamicsRows(dynamic_, Q, V, U, out);
   }
-  void biasRows(const RowMatrix& Q, const RowMatrix& V, RowMatrix& out) const noexcept {
+  void biasRows(const RowsIn& Q, const RowsIn& V, RowsOut out) const noexcept {
     if (fixed_)
       fixed_->biasRows(Q, V, out);
     else

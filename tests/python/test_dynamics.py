@@ -228,3 +228,22 @@ def test_argument_errors(paper_arm):
         flexlink.forward_dynamics(paper_arm, np.zeros(6), np.zeros(6), np.zeros(3))
     with pytest.raises(ValueError, match="expected an array of numbers"):
         flexlink.inertia(paper_arm, "not numbers")
+
+
+def test_mode_shapes_are_the_modal_table(paper_arm):
+    table = paper_arm.modal_table()
+    length = 0.5
+    for link in range(2):
+        x = np.linspace(0.0, length, 11)
+        phi = flexlink.mode_shapes(paper_arm, link, x)
+        assert phi.shape == (11, 2)
+        close(phi[0], np.zeros(2), 1e-15)  # clamped at the hub
+        close(phi[-1], [m["phi_tip"] for m in table[link]["modes"]], 1e-12)
+        # the slope at the tip against a one-sided difference
+        h = 1e-6
+        slope = (flexlink.mode_shapes(paper_arm, link, [length])[0]
+                 - flexlink.mode_shapes(paper_arm, link, [length - h])[0]) / h
+        close(slope, [m["dphi_tip"] for m in table[link]["modes"]], 1e-5)
+    q = np.array([0.0, 0.0, 0.01, -0.002, 0.003, 0.001])
+    close(flexlink.link_deflection(paper_arm, 1, 0.5, q), flexlink.tip_deflections(paper_arm, q)[1],
+          1e-15)
