@@ -184,12 +184,111 @@ Damping readDamping(const Reader& r, const YAML::Node& node, const std::string& 
   return d;
 }
 
+using TorqueInterpolation = TorqueProfile<Eigen::Dynamic>::Interpolation;
+
+TorqueInterpolation readInterpolation(const Reader& r, const YAML::Node& node,
+                                      const std::string& path) {
+  if (!node["interpolation"]) return TorqueInterpolation::Hold;
+  return r.choice(node["interpolation"], path + ".interpolation", {"hold", "linear"}) == "linear"
+             ? TorqueInterpolation::Linear
+             : TorqueInterpolation::Hold;
+}
+
+/// At most 32 characters of a cell for a message.
+std::string shortened(const std::string& text) {
+  return text.size() <= 32 ? text : text.substr(0, 32) + "...";
+}
+
+/// Torque samples from a CSV file: an optional header row, then rows t,u1..un (t strictly
+/// increasing). `armPath` locates a relative file name; errors name the CSV's line and column.
+TorqueProfile<Eigen::Dynamic> readTorqueCsv(const Reader& r, const YAML::Node& fileNode,
+                                            const std::string& path, const std::string& armPath,
+                                            int links, TorqueInterpolation interpolation) {
+  constexpr std::size_t kMaxBytes = 16u << 20, kMaxRows = 1000000;
+  std::string name = r.text(fileNode, path);
+  if (name.empty()) r.fail(fileNode, path, "expected the name of a CSV file");
+  if (name.front() != '/' && !armPath.empty() && armPath.front() != '<') {
+    const std::size_t slash = armPath.rfind('/');
+    if (slash != std::string::npos) name = armPath.substr(0, slash + 1) + name;
+  }
+  struct stat info {};
+  if (::stat(name.c_str(), &info) != 0) r.fail(fileNode, path, "cannot open " + name);
+  if (!S_ISREG(info.st_mode)) r.fail(fileNode, path, name + " is not a regular file");
+  if (static_cast<std::size_t>(info.st_size) > kMaxBytes)
+    r.fail(fileNode, path, name + " is larger than 16 MiB");
+  std::ifstream in(name, std::ios::binary);
+  if (!in) r.fail(fileNode, path, "cannot open " + name);
+  std::vector<double> times;
+  std::vector<Eigen::VectorXd> values;
+  std::string line;
+  int lineNumber = 0;
+  const auto bad = [&](std::size_t column, const std::string& why) {
+    throw InputError(name + ":" + std::to_string(lineNumber) + ":" + std::to_string(column + 1) +
+                     ": " + why + " (" + r.locate(fileNode) + ": " + path + ")");
+  };
+  while (std::getline(in, line)) {
+    ++lineNumber;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    std::vector<std::pair<std::size_t, std::string>> cells;  // (column, text)
+    std::size_t start = 0;
+    while (true) {
+      const std::size_t comma = line.find(',', start);
+      cells.emplace_back(start, line.substr(start, comma - start));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    std::vector<double> row;
+    bool numeric = true;
+    for (const auto& [column, text] : cells) {
+      std::size_t used = 0;
+      double v = 0.0;
+      try {
+        v = std::stod(text, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || text.find_first_not_of(" \t", used) != std::string::npos) {
+        if (times.empty() && values.empty() && lineNumber == 1) {
+          numeric = false;  // a header row
+          break;
+        }
+        bad(column, "expected a number, got '" + shortened(text) + "'");
+      }
+      if (!std::isfinite(v)) bad(column, "expected a finite number, got '" + shortened(text) + "'");
+      row.push_back(v);
+    }
+    if (!numeric) {
+      if (cells.size() != static_cast<std::size_t>(links) + 1)
+        bad(0, "the header has " + std::to_string(cells.size()) + " columns, expected t and " +
+                   std::to_string(links) + " torques");
+      continue;
+    }
+    if (row.size() != static_cast<std::size_t>(links) + 1)
+      bad(0, "expected " + std::to_string(links + 1) + " numbers (t, u1..u" +
+                 std::to_string(links) + "), got " + std::to_string(row.size()));
+    if (!times.empty() && !(row[0] > times.back()))
+      bad(cells[0].first, "times must increase strictly");
+    if (times.size() == kMaxRows) bad(0, "more than 1000000 rows");
+    times.push_back(row[0]);
+    values.push_back(Eigen::Map<const Eigen::VectorXd>(row.data() + 1, links));
+  }
+  if (times.empty()) r.fail(fileNode, path, name + " holds no torque rows");
+  return TorqueProfile<Eigen::Dynamic>::table(times, values, interpolation);
+}
+
 TorqueProfile<Eigen::Dynamic> readTorque(const Reader& r, const YAML::Node& node,
-                                         const std::string& path, int links) {
+                                         const std::string& path, int links,
+                                         const std::string& armPath) {
   r.requireMap(node, path);
   const std::string type = r.choice(r.require(node, path, "type"), path + ".type",
-                                    {"zero", "constant", "table", "bang_bang", "sinusoid"});
+                                    {"zero", "constant", "table", "csv", "bang_bang", "sinusoid"});
   using P = TorqueProfile<Eigen::Dynamic>;
+  if (type == "csv") {
+    r.checkKeys(node, path, {"type", "file", "interpolation"});
+    return readTorqueCsv(r, r.require(node, path, "file"), path + ".file", armPath, links,
+                         readInterpolation(r, node, path));
+  }
   if (type == "zero") {
     r.checkKeys(node, path, {"type"});
     return P::constant(Eigen::VectorXd::Zero(links));
@@ -199,7 +298,7 @@ TorqueProfile<Eigen::Dynamic> readTorque(const Reader& r, const YAML::Node& node
     return P::constant(r.vector(r.require(node, path, "value"), path + ".value", links));
   }
   if (type == "table") {
-    r.checkKeys(node, path, {"type", "times", "values"});
+    r.checkKeys(node, path, {"type", "times", "values", "interpolation"});
     const YAML::Node times = r.require(node, path, "times"),
                      values = r.require(node, path, "values");
     if (!times.IsSequence() || times.size() == 0)
@@ -216,7 +315,7 @@ TorqueProfile<Eigen::Dynamic> readTorque(const Reader& r, const YAML::Node& node
       if (k > 0 && !(t[k] > t[k - 1])) r.fail(times[k], tp, "times must increase strictly");
       v.push_back(r.vector(values[k], path + ".values[" + std::to_string(k) + "]", links));
     }
-    return P::table(t, v);
+    return P::table(t, v, readInterpolation(r, node, path));
   }
   if (type == "bang_bang") {
     r.checkKeys(node, path, {"type", "amplitude", "switch_time", "stop_time"});
@@ -629,8 +728,8 @@ ArmFile readArmText(const std::string& text, const std::string& path,
       if (s.name.empty()) r.fail(kv.first, "scenarios", "a scenario needs a non-empty name");
       const YAML::Node node = kv.second;
       r.checkKeys(node, p,
-                  {"description", "initial", "damping", "torque", "joint_motion", "integrator",
-                   "duration", "output_step"});
+                  {"description", "initial", "damping", "torque", "controller", "joint_motion",
+                   "integrator", "duration", "output_step"});
       file.scenarioLocations[s.name] = {kv.first.Mark().line + 1, kv.first.Mark().column + 1};
       if (node["description"]) s.description = r.text(node["description"], p + ".description");
       s.q0 = Eigen::VectorXd::Zero(N);
@@ -643,7 +742,7 @@ ArmFile readArmText(const std::string& text, const std::string& path,
       if (node["damping"]) s.damping = readDamping(r, node["damping"], p + ".damping", n);
       if (node["torque"]) {
         try {
-          s.torque = readTorque(r, node["torque"], p + ".torque", n);
+          s.torque = readTorque(r, node["torque"], p + ".torque", n, path);
         } catch (const InvalidParameter& e) {
           r.fail(node["torque"], p + ".torque", e.what());
         }
@@ -667,6 +766,26 @@ ArmFile readArmText(const std::string& text, const std::string& path,
                        ", qd[" + std::to_string(i) + "] = 0); give only the deflections");
           }
         }
+      }
+      if (const YAML::Node c = node["controller"]) {
+        const std::string cp = p + ".controller";
+        if (node["torque"] || node["joint_motion"])
+          r.fail(c, cp, "a scenario has one of torque, controller and joint_motion");
+        r.requireMap(c, cp);
+        r.checkKeys(c, cp, {"type", "target", "kp", "kd"});
+        ControllerBlock block;
+        block.kind =
+            r.choice(r.require(c, cp, "type"), cp + ".type", {"pd", "computed_torque"}) == "pd"
+                ? ControllerBlock::Kind::Pd
+                : ControllerBlock::Kind::ComputedTorque;
+        block.target = r.vector(r.require(c, cp, "target"), cp + ".target", n);
+        block.kp = r.vector(r.require(c, cp, "kp"), cp + ".kp", n);
+        block.kd = r.vector(r.require(c, cp, "kd"), cp + ".kd", n);
+        for (int i = 0; i < n; ++i) {
+          if (block.kp(i) < 0.0) r.fail(c["kp"][i], cp + ".kp", "expected gains >= 0");
+          if (block.kd(i) < 0.0) r.fail(c["kd"][i], cp + ".kd", "expected gains >= 0");
+        }
+        s.controller = block;
       }
       s.duration = r.optionalNumber(node, p, "duration", s.duration, true, true);
       s.outputStep = r.optionalNumber(node, p, "output_step", s.outputStep, true, true);

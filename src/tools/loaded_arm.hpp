@@ -255,6 +255,20 @@ void runScenario(const ArmT& arm, const Scenario& s, const RunRequest& r, Sample
         simulateRk4(arm, s.q0, s.qd0, input, rk4Options, out);
       else
         simulateCvode(arm, s.q0, s.qd0, input, s.cvodeOptions(), out);
+    } else if (s.controller) {
+      const ControllerBlock& c = *s.controller;
+      const JointVector target = c.target, kp = c.kp, kd = c.kd;
+      const bool pd = c.kind == ControllerBlock::Kind::Pd;
+      const auto input = [&](double, const auto& q, const auto& qd) -> JointVector {
+        const JointVector law = kp.cwiseProduct(target - q.head(n)) - kd.cwiseProduct(qd.head(n));
+        return pd ? law : JointVector(jointSpaceInverseDynamics(arm, q, qd, law).torque);
+      };
+      Rk4Options continuous = rk4Options;  // a continuous-time law: every stage, unless asked
+      continuous.holdInput = r.holdInput.value_or(false);
+      if (rk4)
+        simulateRk4(arm, s.q0, s.qd0, input, continuous, out);
+      else
+        simulateCvode(arm, s.q0, s.qd0, input, s.cvodeOptions(), out);
     } else {
       const auto input = [&](double t, const auto&, const auto&) -> JointVector {
         return torque(t);

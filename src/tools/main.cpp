@@ -670,7 +670,7 @@ int simulate(const Arguments& a) {
   if (format == "json") csv.stream() << "\n]}\n";
   csv.commit();  // also after a failure or an interrupt: the samples so far
   const bool conservative =
-      arm.damping().cwiseAbs().maxCoeff() == 0.0 && !s.motion &&
+      arm.damping().cwiseAbs().maxCoeff() == 0.0 && !s.motion && !s.controller &&
       (!s.torque || (s.torque->kind() == TorqueProfile<Eigen::Dynamic>::Kind::Constant &&
                      (*s.torque)(0.0).cwiseAbs().maxCoeff() == 0.0));
   std::fprintf(

@@ -59,6 +59,16 @@ struct Location {
   int line = 0, column = 0;
 };
 
+/// A scenario's feedback law (`controller:`) regulating the joints to `target` [rad]:
+/// PD: u = kp (target - theta) - kd theta';
+/// computed torque: the torques (jointSpaceInverseDynamics) that give the joint accelerations
+/// theta'' = kp (target - theta) - kd theta' with the deflections free (gains in 1/s^2, 1/s).
+/// A continuous-time law: RK4 evaluates it at every stage.
+struct ControllerBlock {
+  enum class Kind { Pd, ComputedTorque } kind = Kind::Pd;
+  Eigen::VectorXd target, kp, kd;
+};
+
 /// One named simulation of an arm file.
 struct Scenario {
   std::string name;
@@ -66,6 +76,7 @@ struct Scenario {
   Eigen::VectorXd q0, qd0;
   Damping damping;
   std::optional<TorqueProfile<Eigen::Dynamic>> torque;  // empty: zero input
+  std::optional<ControllerBlock> controller;            // a feedback law instead of torque
   /// Prescribed joint motion (`joint_motion:`): the deflections follow, the torques are output.
   std::optional<JointMotion<Eigen::Dynamic>> motion;
   enum class Integrator { Rk4, Cvode } integrator = Integrator::Rk4;

@@ -20,6 +20,8 @@ class TorqueProfile {
  public:
   using JointVector = Eigen::Matrix<double, Links, 1>;
   enum class Kind { Constant, Table, BangBang, Sinusoid };
+  /// Between the times of a table: the last value held, or linear interpolation.
+  enum class Interpolation { Hold, Linear };
 
   /// u(t) = value.
   static TorqueProfile constant(const JointVector& value) {
@@ -27,10 +29,12 @@ class TorqueProfile {
     p.checkFinite(value, "torque.value");
     return p;
   }
-  /// Piecewise constant: u = values[k] on [times[k], times[k+1]), values.back() after; zero
-  /// before times[0]. Times strictly increasing.
+  /// A table of samples, times strictly increasing: zero before times[0], values.back() after
+  /// the last time; in between u = values[k] on [times[k], times[k+1]) (Hold, zero-order hold)
+  /// or the straight line from values[k] to values[k+1] (Linear).
   static TorqueProfile table(const std::vector<double>& times,
-                             const std::vector<JointVector>& values) {
+                             const std::vector<JointVector>& values,
+                             Interpolation interpolation = Interpolation::Hold) {
     if (times.empty() || times.size() != values.size()) {
       throw InvalidParameter("torque.table: need as many times as values, got " +
                              std::to_string(times.size()) + " times and " +
@@ -49,6 +53,7 @@ class TorqueProfile {
       p.checkFinite(values[k], "torque.table.values[" + std::to_string(k) + "]");
     p.times_ = times;
     p.values_ = values;
+    p.interpolation_ = interpolation;
     return p;
   }
   /// Bang-bang: +amplitude on [0, switchTime), -amplitude on [switchTime, stopTime), then 0
@@ -80,6 +85,7 @@ class TorqueProfile {
   }
 
   Kind kind() const noexcept { return kind_; }
+  Interpolation interpolation() const noexcept { return interpolation_; }
   int size() const noexcept { return static_cast<int>(value_.size()); }
 
   /// u(t); noexcept and allocation-free for fixed sizes.
@@ -90,7 +96,10 @@ class TorqueProfile {
       case Kind::Table: {
         if (t < times_.front()) return JointVector::Zero(value_.size());
         const auto it = std::upper_bound(times_.begin(), times_.end(), t);
-        return values_[static_cast<std::size_t>(it - times_.begin() - 1)];
+        const auto k = static_cast<std::size_t>(it - times_.begin() - 1);
+        if (interpolation_ == Interpolation::Hold || k + 1 == times_.size()) return values_[k];
+        const double s = (t - times_[k]) / (times_[k + 1] - times_[k]);
+        return values_[k] + s * (values_[k + 1] - values_[k]);
       }
       case Kind::BangBang:
         if (t < 0.0 || t >= stopTime_) return JointVector::Zero(value_.size());
@@ -105,7 +114,7 @@ class TorqueProfile {
   JointVector operator()(double t, const Q&, const V&) const noexcept {
     return (*this)(t);
   }
-  /// Times where u jumps (for integrators that should not step over them).
+  /// Times where u jumps or kinks (for integrators that should not step over them).
   std::vector<double> discontinuities() const {
     if (kind_ == Kind::Table) return times_;
     if (kind_ == Kind::BangBang) return {0.0, switchTime_, stopTime_};
@@ -121,6 +130,7 @@ class TorqueProfile {
   }
 
   Kind kind_;
+  Interpolation interpolation_ = Interpolation::Hold;
   JointVector value_;
   JointVector offset_;
   std::vector<double> times_;
