@@ -1,5 +1,5 @@
 // An arm read from a file, ready to run: the file, the run-time-sized arm (every function), and
-// for the sizes listed in FixedArms the same arm as a fixed-size type, which the hot paths
+// for the sizes with a generated kernel the same arm as a fixed-size type, which the hot paths
 // (batched forward dynamics and bias, scenario runs) dispatch to. Used by the Python module and
 // the sweeps; free of Python.
 #pragma once
@@ -26,10 +26,6 @@ using RowsIn = Eigen::Ref<const RowMatrix>;
 using RowsOut = Eigen::Ref<RowMatrix>;
 using Controller = std::function<Eigen::VectorXd(double, const Eigen::Ref<const Eigen::VectorXd>&,
                                                  const Eigen::Ref<const Eigen::VectorXd>&)>;
-
-/// The fixed-size types the Python arm dispatches to (one instantiation each): the sizes of the
-/// paper's arm and of the examples. Any other size runs on DynamicArm.
-using FixedArms = std::tuple<Arm<2, 2>, Arm<1, 3>>;
 
 /// What to simulate: a scenario of the arm file with optional overrides (unset: the file's).
 struct RunRequest {
@@ -246,7 +242,11 @@ void runScenario(const ArmT& arm, const Scenario& s, const RunRequest& r, Sample
   if (r.holdInput) rk4Options.holdInput = *r.holdInput;
   try {
     if (s.motion) {
-      simulateJointMotion(arm, *s.motion, s.q0.tail(N - n), s.qd0.tail(N - n), rk4Options, out);
+      // JointMotion has run-time sizes: prescribed joint motion runs on DynamicArm only
+      if constexpr (ArmT::Traits::links == Eigen::Dynamic)
+        simulateJointMotion(arm, *s.motion, s.q0.tail(N - n), s.qd0.tail(N - n), rk4Options, out);
+      else
+        throw InvalidParameter("joint_motion runs on run-time sizes");
     } else if (r.controller) {
       const auto input = [&](double t, const auto& q, const auto& qd) -> JointVector {
         return r.controller(t, q, qd);
@@ -324,47 +324,9 @@ class FixedPath {
   virtual void run(const Scenario& s, const RunRequest& r, SampleSink& out) const = 0;
 };
 
-template <int Links, int Modes>
-class FixedArmPath final : public FixedPath {
- public:
-  explicit FixedArmPath(const ArmParameters& p) : arm_(p) {}
-  std::string name() const override {
-    return "Arm<" + std::to_string(Links) + ", " + std::to_string(Modes) + ">";
-  }
-  void forwardDynamicsRows(const RowsIn& Q, const RowsIn& V, const RowsIn& U,
-                           RowsOut out) const noexcept override {
-    runner::forwardDynamicsRows(arm_, Q, V, U, out);
-  }
-  void biasRows(const RowsIn& Q, const RowsIn& V, RowsOut out) const noexcept override {
-    runner::biasRows(arm_, Q, V, out);
-  }
-  void run(const Scenario& s, const RunRequest& r, SampleSink& out) const override {
-    runScenario(arm_, s, r, out);
-  }
-
- private:
-  Arm<Links, Modes> arm_;
-};
-
-template <class T>
-struct FixedSizes;
-template <int Links, int Modes>
-struct FixedSizes<Arm<Links, Modes>> {
-  static std::unique_ptr<FixedPath> make(const ArmParameters& p) {
-    if (static_cast<int>(p.links.size()) != Links) return nullptr;
-    for (const auto& l : p.links)
-      if (l.modes != Modes) return nullptr;
-    return std::make_unique<FixedArmPath<Links, Modes>>(p);
-  }
-};
-
-/// The fixed-size path for the arm's sizes, if FixedArms lists them.
-template <class... Arms>
-std::unique_ptr<FixedPath> makeFixedPath(const ArmParameters& p, std::tuple<Arms...>*) {
-  std::unique_ptr<FixedPath> path;
-  ((path = path ? std::move(path) : FixedSizes<Arms>::make(p)), ...);
-  return path;
-}
+/// The fixed-size path for the arm's sizes, or null if none is compiled for them (the list is in
+/// loaded_arm.cpp: every size with a generated kernel, 1x1..1x5, 2x1..2x5, 3x1..3x3).
+std::unique_ptr<FixedPath> makeFixedPath(const ArmParameters& p);
 
 inline bool sameDamping(const Damping& a, const Damping& b) {
   return a.joint == b.joint && a.structural == b.structural && a.value == b.value;
@@ -397,7 +359,7 @@ class LoadedArm {
     if (fixedSize) {
       ArmParameters p = file_.arm;
       p.damping = damping_;
-      fixed_ = runner::makeFixedPath(p, static_cast<FixedArms*>(nullptr));
+      fixed_ = runner::makeFixedPath(p);
     }
   }
 

@@ -23,9 +23,12 @@ def test_paper_arm_properties(paper_arm):
 def test_nonlinear_and_run_time_sizes(nonlinear_arm):
     assert nonlinear_arm.model == "nonlinear"
     assert nonlinear_arm.modes == [4, 4]
-    assert nonlinear_arm.fixed_size == ""  # no compiled type for 2 x 4: run-time sizes
+    assert nonlinear_arm.fixed_size == "Arm<2, 4>"  # every size with a generated kernel
     three = flexlink.load_arm(THREE_LINK)
-    assert three.links == 3 and three.fixed_size == ""
+    assert three.links == 3 and three.fixed_size == "Arm<3, 3>"
+    link = {"length": 0.5, "density": 0.2, "rigidity": 1.0, "hub_mass": 1.0, "hub_inertia": 0.1}
+    mixed = flexlink.arm_from_dict({"links": [dict(link, modes=2), dict(link, modes=3)]})
+    assert mixed.modes == [2, 3] and mixed.fixed_size == ""  # run-time sizes
     assert flexlink.load_arm(PAPER, fixed_size=False).fixed_size == ""
 
 
