@@ -491,7 +491,7 @@ TEST_CASE("flexlink sweep writes one row per case; shards concatenate to the tab
     joined += slurp(part);
   }
   CHECK(joined == table);
-  for (const char* bad : {"--shard 3/3", "--shard 1", "--shard a/b", "--jobs 0"}) {
+  for (const char* bad : {"--shard 3/3", "--shard 1", "--shard a/b", "--jobs 0", "--jobs 1.5"}) {
     const Run e = run("sweep '" + kPaper + "' '" + sweepFile + "' " + bad);
     CHECK(e.status == 2);
   }

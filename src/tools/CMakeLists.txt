@@ -18,7 +18,8 @@ endif()
 
 # Scenario runs on the fixed-size types (loaded_arm.hpp) and sweeps (sweep.hpp), shared by the CLI
 # and the Python package; internal, not installed.
-add_library(flexlink_runner STATIC sweep.cpp loaded_arm.cpp)
+add_library(flexlink_runner STATIC sweep.cpp loaded_arm.cpp fixed_arms_1.cpp fixed_arms_2.cpp
+                                   fixed_arms_3.cpp)
 target_include_directories(flexlink_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flexlink_runner PUBLIC flexlink_arm_file)
 target_compile_options(flexlink_runner PRIVATE ${FLEXLINK_WARNING_FLAGS})

@@ -247,36 +247,27 @@ void runScenario(const ArmT& arm, const Scenario& s, const RunRequest& r, Sample
         simulateJointMotion(arm, *s.motion, s.q0.tail(N - n), s.qd0.tail(N - n), rk4Options, out);
       else
         throw InvalidParameter("joint_motion runs on run-time sizes");
-    } else if (r.controller) {
+    } else {
+      // One input type for every kind (each integrator is instantiated once per arm type): a
+      // Python controller, the scenario's controller block, or its torque profile.
+      const ControllerBlock* block = s.controller ? &*s.controller : nullptr;
+      JointVector target, kp, kd;
+      if (block) target = block->target, kp = block->kp, kd = block->kd;
+      const bool pd = block && block->kind == ControllerBlock::Kind::Pd;
       const auto input = [&](double t, const auto& q, const auto& qd) -> JointVector {
-        return r.controller(t, q, qd);
-      };
-      if (rk4)
-        simulateRk4(arm, s.q0, s.qd0, input, rk4Options, out);
-      else
-        simulateCvode(arm, s.q0, s.qd0, input, s.cvodeOptions(), out);
-    } else if (s.controller) {
-      const ControllerBlock& c = *s.controller;
-      const JointVector target = c.target, kp = c.kp, kd = c.kd;
-      const bool pd = c.kind == ControllerBlock::Kind::Pd;
-      const auto input = [&](double, const auto& q, const auto& qd) -> JointVector {
+        if (r.controller) return r.controller(t, q, qd);
+        if (!block) return torque(t);
         const JointVector law = kp.cwiseProduct(target - q.head(n)) - kd.cwiseProduct(qd.head(n));
         return pd ? law : JointVector(jointSpaceInverseDynamics(arm, q, qd, law).torque);
       };
-      Rk4Options continuous = rk4Options;  // a continuous-time law: every stage, unless asked
-      continuous.holdInput = r.holdInput.value_or(false);
-      if (rk4)
-        simulateRk4(arm, s.q0, s.qd0, input, continuous, out);
-      else
-        simulateCvode(arm, s.q0, s.qd0, input, s.cvodeOptions(), out);
-    } else {
-      const auto input = [&](double t, const auto&, const auto&) -> JointVector {
-        return torque(t);
-      };
+      // a controller block is a continuous-time law: every RK4 stage, unless asked otherwise
+      if (block && !r.controller) rk4Options.holdInput = r.holdInput.value_or(false);
+      const bool profile = !r.controller && !block;
       if (rk4)
         simulateRk4(arm, s.q0, s.qd0, input, rk4Options, out);
       else
-        simulateCvode(arm, s.q0, s.qd0, input, s.cvodeOptions(), out, torque.discontinuities());
+        simulateCvode(arm, s.q0, s.qd0, input, s.cvodeOptions(), out,
+                      profile ? torque.discontinuities() : std::vector<double>{});
     }
   } catch (const IntegrationError& e) {
     sink.failure = e.what();

@@ -800,10 +800,11 @@ int sweep(const Arguments& a) {
     }
     if (!ok) throw InputError("--shard: expected I/N with 0 <= I < N, got '" + text + "'");
   }
-  const long jobs = static_cast<long>(
-      rangedOption(a, "--jobs", std::max(1u, std::thread::hardware_concurrency()), 1, 256));
-  if (a.options.count("--jobs") && jobs != std::floor(numberOption(a, "--jobs", 1)))
-    throw InputError("--jobs: expected a whole number");
+  const double jobsValue =
+      rangedOption(a, "--jobs", std::max(1u, std::thread::hardware_concurrency()), 1, 256);
+  if (jobsValue != std::floor(jobsValue))
+    throw InputError("--jobs: expected a whole number, got '" + a.options.at("--jobs") + "'");
+  const long jobs = static_cast<long>(jobsValue);
   const std::string output = option(a, "--output");
   OutputFile csv(output.empty() ? "-" : output, {a.file, a.second}, "-o");
   const auto [first, last] = shardRange(spec.cases(), shard, shards);
