@@ -586,10 +586,10 @@ Override parseOverride(const std::string& text) {
   return {text.substr(0, equals), text.substr(equals + 1)};
 }
 
-ArmFile readArmFile(const std::string& path, const std::vector<Override>& overrides) {
+std::string readBoundedFile(const std::string& path, const std::string& what) {
   struct stat info {};
   if (::stat(path.c_str(), &info) != 0) throw InputError(path + ": cannot open the file");
-  if (S_ISDIR(info.st_mode)) throw InputError(path + ": is a directory, not a YAML arm file");
+  if (S_ISDIR(info.st_mode)) throw InputError(path + ": is a directory, not " + what);
   if (!S_ISREG(info.st_mode) && !S_ISFIFO(info.st_mode) && !S_ISCHR(info.st_mode))
     throw InputError(path + ": is not a regular file");
   std::ifstream in(path, std::ios::binary);
@@ -600,11 +600,15 @@ ArmFile readArmFile(const std::string& path, const std::vector<Override>& overri
     text.append(buffer, static_cast<std::size_t>(in.gcount()));
     if (text.size() > FileLimits::maxFileBytes) {
       throw InputError(path + ": larger than " + std::to_string(FileLimits::maxFileBytes) +
-                       " bytes; not an arm file");
+                       " bytes; not " + what);
     }
   }
   if (in.bad()) throw InputError(path + ": cannot read the file");
-  return readArmText(text, path, overrides);
+  return text;
+}
+
+ArmFile readArmFile(const std::string& path, const std::vector<Override>& overrides) {
+  return readArmText(readBoundedFile(path, "a YAML arm file"), path, overrides);
 }
 
 ArmFile readArmText(const std::string& text, const std::string& path,

@@ -433,7 +433,8 @@ class LoadedArm {
     return out;
   }
 
- private:
+  /// The run-time-sized arm of a file with `damping`, refused (InputError, located) if its setup
+  /// fails or it is numerically ill-conditioned (conditioning.hpp).
   static DynamicArm build(const ArmFile& file, const Damping& damping) {
     ArmParameters p = file.arm;
     p.damping = damping;
@@ -446,6 +447,7 @@ class LoadedArm {
     }
   }
 
+ private:
   ArmFile file_;
   Damping damping_;
   bool fixedSizeAllowed_;

@@ -237,20 +237,6 @@ Eigen::VectorXd vectorOption(const Arguments& a, const std::string& name, int si
   return Eigen::Map<Eigen::VectorXd>(values.data(), size);
 }
 
-/// The arm of a file, refused (exit 2, located) if its setup fails or it is numerically
-/// ill-conditioned (conditioning.hpp).
-DynamicArm buildArm(const ArmFile& file, const Damping& damping) {
-  ArmParameters p = file.arm;
-  p.damping = damping;
-  try {
-    DynamicArm arm(p);
-    requireWellConditioned(arm);
-    return arm;
-  } catch (const Error& e) {
-    throw InputError(file.located(e.what()));
-  }
-}
-
 /// Shortest text that reads back as the same double.
 void appendNumber(std::string& out, double value) {
   char buffer[32];
@@ -441,7 +427,7 @@ int armModesReport(const Arguments& a, const ArmFile& file, const DynamicArm& ar
 
 int modes(const Arguments& a) {
   const ArmFile file = readArmFile(a.file, a.overrides);
-  const DynamicArm arm = buildArm(file, {});
+  const DynamicArm arm = LoadedArm::build(file, {});
   const std::string format = option(a, "--format", "table");
   if (format != "table" && format != "json" && format != "csv")
     throw InputError("--format: expected table, json or csv, got '" + format + "'");
@@ -724,7 +710,7 @@ int evaluate(const Arguments& a) {
   const ArmFile file = readArmFile(a.file, a.overrides);
   Damping damping;
   if (!file.scenarios.empty()) damping = file.scenario(option(a, "--scenario")).damping;
-  const DynamicArm arm = buildArm(file, damping);
+  const DynamicArm arm = LoadedArm::build(file, damping);
   const Eigen::VectorXd q = vectorOption(a, "--q", arm.coordinates());
   const Eigen::VectorXd qd = vectorOption(a, "--qd", arm.coordinates());
   const std::string format = option(a, "--format", "json");
@@ -762,25 +748,8 @@ int evaluate(const Arguments& a) {
   return 0;
 }
 
-/// The text of a file the user named, bounded like an arm file.
-std::string readBoundedText(const std::string& path) {
-  std::error_code error;
-  if (std::filesystem::is_directory(path, error)) throw InputError(path + ": is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the file");
-  std::string text;
-  char buffer[65536];
-  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-    text.append(buffer, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > FileLimits::maxFileBytes)
-      throw InputError(path + ": larger than " + std::to_string(FileLimits::maxFileBytes) +
-                       " bytes");
-  }
-  return text;
-}
-
 int sweep(const Arguments& a) {
-  const std::string armText = readBoundedText(a.file);
+  const std::string armText = readBoundedFile(a.file, "a YAML arm file");
   const ArmFile base = readArmText(armText, a.file, a.overrides);  // valid before any case
   SweepSpec spec = readSweepFile(a.second);
   spec.base = a.overrides;

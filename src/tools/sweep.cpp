@@ -116,17 +116,7 @@ bool SweepSpec::simulates() const {
 }
 
 SweepSpec readSweepFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the sweep file");
-  std::string text;
-  char buffer[65536];
-  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
-    text.append(buffer, static_cast<std::size_t>(in.gcount()));
-    if (text.size() > FileLimits::maxFileBytes)
-      throw InputError(path + ": larger than " + std::to_string(FileLimits::maxFileBytes) +
-                       " bytes; not a sweep file");
-  }
-  return readSweepText(text, path);
+  return readSweepText(readBoundedFile(path, "a sweep file"), path);
 }
 
 SweepSpec readSweepText(const std::string& text, const std::string& path) {

@@ -135,6 +135,11 @@ struct Override {
 /// "KEY=VALUE" as an Override; throws InputError naming `text` if there is no '=' or no key.
 Override parseOverride(const std::string& text);
 
+/// The text of a file the user named (`what` names its kind in messages, e.g. "a sweep file"):
+/// a regular file, FIFO or character device of at most FileLimits::maxFileBytes; InputError
+/// otherwise.
+std::string readBoundedFile(const std::string& path, const std::string& what);
+
 /// Parses and validates `path` after `overrides`; throws InputError with
 /// file:line:column: key: message.
 ArmFile readArmFile(const std::string& path, const std::vector<Override>& overrides = {});
