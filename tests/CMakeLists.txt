@@ -29,6 +29,7 @@ if(FLEXLINK_WITH_CVODE)
 endif()
 flexlink_add_test(test_regressor)
 flexlink_add_test(test_joint_motion)
+flexlink_add_test(test_derivatives)
 flexlink_add_test(test_no_allocation)
 target_sources(test_no_allocation PRIVATE counting_allocator.cpp)
 flexlink_add_test(test_instantiation)
@@ -73,10 +74,13 @@ if(FLEXLINK_BUILD_TOOLS)
                    ${PROJECT_SOURCE_DIR}/examples)
 endif()
 
-# The README's first command, end to end (Release build of the CLI in its own tree).
-add_test(NAME scripts_demo
-         COMMAND bash -c "FLEXLINK_DEMO_BUILD='${CMAKE_CURRENT_BINARY_DIR}/demo-build' FLEXLINK_DEMO_OUT='${CMAKE_CURRENT_BINARY_DIR}/demo-output' '${PROJECT_SOURCE_DIR}/scripts/demo' > '${CMAKE_CURRENT_BINARY_DIR}/demo.log' 2>&1 && grep -q 'Outputs are in ${CMAKE_CURRENT_BINARY_DIR}/demo-output' '${CMAKE_CURRENT_BINARY_DIR}/demo.log' && for f in fig5 fig6 fig7 fig8 fig9 fig10; do test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/'$f.csv && test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/'$f.png || exit 1; done && test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/modes.png'")
-set_tests_properties(scripts_demo PROPERTIES TIMEOUT 1200 LABELS demo)
+if(FLEXLINK_BUILD_TOOLS)
+  # The README's first command on the suite's own CLI (the demo's Release build of the same
+  # target is skipped: it would rebuild the fixed-size runner, minutes on two cores).
+  add_test(NAME scripts_demo
+           COMMAND bash -c "FLEXLINK_DEMO_CLI='$<TARGET_FILE:flexlink_cli>' FLEXLINK_DEMO_OUT='${CMAKE_CURRENT_BINARY_DIR}/demo-output' '${PROJECT_SOURCE_DIR}/scripts/demo' > '${CMAKE_CURRENT_BINARY_DIR}/demo.log' 2>&1 && grep -q 'Outputs are in ${CMAKE_CURRENT_BINARY_DIR}/demo-output' '${CMAKE_CURRENT_BINARY_DIR}/demo.log' && for f in fig5 fig6 fig7 fig8 fig9 fig10; do test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/'$f.csv && test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/'$f.png || exit 1; done && test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/modes.png'")
+  set_tests_properties(scripts_demo PROPERTIES TIMEOUT 1200 LABELS demo)
+endif()
 flexlink_add_test(test_linearization)
 flexlink_add_test(test_generated_kernels)
 if(FLEXLINK_BUILD_TOOLS)

@@ -8,6 +8,7 @@
 #include "flexlink/arm/validity.hpp"
 #include "flexlink/simulate/inputs.hpp"
 #include "flexlink/simulate/rk4.hpp"
+#include "flexlink/simulate/rk4_linearization.hpp"
 #include "support.hpp"
 
 using namespace flexlink;
@@ -72,6 +73,21 @@ void checkArm(const ArmT& arm) {
   CHECK(allocationsDuring([&] {
           const auto id = jointSpaceInverseDynamics(arm, q, qd, u);
           sink += id.torque.sum() + id.acceleration.sum();
+        }) == 0);
+  typename ArmT::Matrix dTauDq, dTauDqd;
+  CHECK(allocationsDuring([&] {
+          inverseDynamicsDerivatives(arm, q, qd, qd, dTauDq, dTauDqd);
+          sink += dTauDq.sum() + dTauDqd.sum();
+        }) == 0);
+  ForwardDynamicsDerivatives<ArmT> derivatives;
+  CHECK(allocationsDuring([&] {
+          sink += forwardDynamicsDerivatives(arm, q, qd, u, derivatives)
+                      ? derivatives.dqddDq.sum() + derivatives.dqddDu.sum()
+                      : 0.0;
+        }) == 0);
+  Rk4Linearization<ArmT> step;
+  CHECK(allocationsDuring([&] {
+          sink += rk4Linearization(arm, 1e-3, q, qd, u, step) ? step.A.sum() + step.Bu.sum() : 0.0;
         }) == 0);
   // Map inputs bind without copies or allocation
   const Eigen::Map<const V> qm(q.data()), qdm(qd.data());

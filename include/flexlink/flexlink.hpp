@@ -5,6 +5,7 @@
 
 #include "flexlink/arm/arm_model.hpp"
 #include "flexlink/arm/conditioning.hpp"
+#include "flexlink/arm/derivatives.hpp"
 #include "flexlink/arm/dynamics.hpp"
 #include "flexlink/arm/gravity.hpp"
 #include "flexlink/arm/joint_space_dynamics.hpp"

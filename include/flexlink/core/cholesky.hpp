@@ -46,7 +46,8 @@ EIGEN_ALWAYS_INLINE bool spdInverseByCofactors(
   return true;
 }
 
-/// Overwrites b with A^-1 b; A is used as scratch (only its lower triangle is read).
+/// Overwrites b (a vector, or a matrix of right-hand sides) with A^-1 b; A is used as scratch
+/// (only its lower triangle is read).
 /// Returns false, and fills b with NaN, if A is not numerically positive definite.
 template <class DerivedA, class DerivedB>
 bool choleskySolveInPlace(Eigen::MatrixBase<DerivedA>& A, Eigen::MatrixBase<DerivedB>& b) noexcept {
@@ -57,7 +58,7 @@ bool choleskySolveInPlace(Eigen::MatrixBase<DerivedA>& A, Eigen::MatrixBase<Deri
   };
   if constexpr (N == 1) {
     if (!(A(0, 0) > 0.0)) return fail();
-    b(0) /= A(0, 0);
+    b.row(0) /= A(0, 0);
     return true;
   } else if constexpr (N == 2 || N == 3) {
     Eigen::Matrix<double, N, N> inverse;
@@ -83,12 +84,15 @@ bool choleskySolveInPlace(Eigen::MatrixBase<DerivedA>& A, Eigen::MatrixBase<Deri
         A(i, j) = s * inverseDiagonal[j];
       }
     }
-    for (int i = 0; i < N; ++i) {  // L y = b
-      for (int k = 0; k < i; ++k) b(i) -= A(i, k) * b(k);
-    }
-    for (int i = 0; i < N; ++i) b(i) *= inverseDiagonal[i];
-    for (int i = N - 1; i >= 0; --i) {  // L^T x = D^-1 y
-      for (int k = i + 1; k < N; ++k) b(i) -= A(k, i) * b(k);
+    for (int c = 0; c < b.cols(); ++c) {  // (one column for a vector b)
+      auto x = b.col(c);
+      for (int i = 0; i < N; ++i) {  // L y = b
+        for (int k = 0; k < i; ++k) x(i) -= A(i, k) * x(k);
+      }
+      for (int i = 0; i < N; ++i) x(i) *= inverseDiagonal[i];
+      for (int i = N - 1; i >= 0; --i) {  // L^T x = D^-1 y
+        for (int k = i + 1; k < N; ++k) x(i) -= A(k, i) * x(k);
+      }
     }
     return true;
   } else {

@@ -1,0 +1,245 @@
+/// \file
+/// Partial derivatives of inverse and forward dynamics at any state, for MPC, iLQR and
+/// extended Kalman filters (the Jacobians of tau = B qdd + h + K q + D qd + g and of qdd).
+///
+/// Inverse dynamics (both models):
+///   d tau / d qdd = B(q),
+///   d tau / d qd  = 2 C(q, qd) + D, since h = Gamma(qd, qd) is quadratic in qd with the
+///                   Christoffel symbols Gamma_ijk symmetric in j, k (C_ij = Gamma_ijk qd_k),
+///   d tau / d q   = d(B a)/dq + d h/dq + K + dg/dq at a = qdd.
+/// First-order model, d tau / d q in closed form from the coefficient table: B is a sum of
+/// coefficients times basis functions beta = trig_i(phi_p) d_j (inertia_table.hpp), so with
+/// h_i = (d_v B qd)_i - 1/2 d_i(qd^T B qd), d_v = qd . d/dq,
+///   d h_i / d q_l = sum_j (d_l d_v B_ij) qd_j - 1/2 d_l d_i (qd^T B qd),
+/// and every term needs only the gradient and the Hessian of its beta (d^2 trig / d phi^2 =
+/// -trig, beta is linear in the deflections): one pass over the table. Nonlinear model: d tau/dq
+/// by sixth-order central differences of its exact recursion (step 2e-3: truncation below
+/// 1e-14, rounding near 1e-12 relative), d tau / d qd exactly as above.
+/// Forward dynamics (Pinocchio's computeABADerivatives does the same for rigid chains):
+///   d qdd / d q = -B^-1 d tau/dq,  d qdd / d qd = -B^-1 d tau/dqd,  d qdd / d u = B^-1 Q.
+/// noexcept; no allocation for fixed sizes.
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <limits>
+
+#include "flexlink/arm/dynamics.hpp"
+#include "flexlink/arm/gravity.hpp"
+
+namespace flexlink {
+
+namespace detail {
+
+/// d tau / d q without K and dg/dq, and the Coriolis parts Bdot + X - X^T of d tau / d qd
+/// (X = d(B qd)/dq), of the first-order model in one pass over the coefficient table.
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
+void firstOrderDynamicsDerivatives(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                                   const Eigen::MatrixBase<DerivedV>& qd,
+                                   const Eigen::MatrixBase<DerivedA>& qdd,
+                                   typename ArmT::Matrix& dTauDq,
+                                   typename ArmT::Matrix& dTauDqd) noexcept {
+  using Traits = typename ArmT::Traits;
+  using Matrix = typename ArmT::Matrix;
+  // Columns 0..n of the angle parts: d/d theta_k as difference arrays over the joints (a term
+  // of pair p adds the same value to every theta_k, k in [u_p, v_p)).
+  using AngleColumns = Eigen::Matrix<double, Traits::coordinates, Traits::joints>;
+  const InertiaTable& table = arm.inertiaTable();
+  const CallSizes<ArmT> size(arm);
+  const int n = size.n, N = size.N, T = size.T;
+  const InertiaBasis<ArmT> basis(arm, q);
+  typename Traits::ThetaVector rate(n + 1);  // rate(k) = theta_1' + .. + theta_k'
+  rate(0) = 0.0;
+  for (int k = 1; k <= n; ++k) rate(k) = rate(k - 1) + qd(k - 1);
+  AngleColumns angleTau = AngleColumns::Zero(N, n + 1), angleX = AngleColumns::Zero(N, n + 1);
+  Matrix Bdot = Matrix::Zero(N, N), Xq = Matrix::Zero(N, N);
+  dTauDq.setZero(N, N);
+  typename Traits::BasisVector weight = Traits::BasisVector::Zero(table.basisSize);
+  const int* index = table.basisIndex.data();
+  const double* coefficient = table.coefficient.data();
+  for (int e = 0; e < table.entries(); ++e) {
+    const int a = table.entryRow[static_cast<std::size_t>(e)],
+              b = table.entryCol[static_cast<std::size_t>(e)];
+    const bool offDiagonal = a != b;
+    const double w = (offDiagonal ? 2.0 : 1.0) * qd(a) * qd(b);  // weight of B_ab in qd^T B qd
+    const int begin = table.entryStart[static_cast<std::size_t>(e)],
+              end = table.entryStart[static_cast<std::size_t>(e) + 1];
+    double bdot = 0.0;
+    for (int t = begin; t < end; ++t) {
+      const double c = coefficient[t];
+      weight(index[t]) += c * w;
+      const int i = index[t] % T, j = index[t] / T;
+      const double dj = j > 0 ? q(n + j - 1) : 1.0, vj = j > 0 ? qd(n + j - 1) : 0.0;
+      const double trig = basis.trig(i);
+      double slopeRate = 0.0;  // (Hessian of beta x qd) by delta_j
+      // gradient and (Hessian x qd) of beta = trig_i d_j by theta_k, k in [u, v), and delta_j
+      if (i > 0) {
+        const int p = (i - 1) / 2, u = table.pairU[static_cast<std::size_t>(p)],
+                  v = table.pairV[static_cast<std::size_t>(p)];
+        const double slope = basis.trigSlope(i), phiRate = rate(v) - rate(u);
+        const double g = c * slope * dj, s = c * (slope * vj - trig * dj * phiRate);
+        const double rowA = qdd(b) * g + qd(b) * s, xA = qd(b) * g;
+        angleTau(a, u) += rowA;
+        angleTau(a, v) -= rowA;
+        angleX(a, u) += xA;
+        angleX(a, v) -= xA;
+        if (offDiagonal) {
+          const double rowB = qdd(a) * g + qd(a) * s, xB = qd(a) * g;
+          angleTau(b, u) += rowB;
+          angleTau(b, v) -= rowB;
+          angleX(b, u) += xB;
+          angleX(b, v) -= xB;
+        }
+        bdot += g * phiRate;
+        slopeRate = slope * phiRate;
+      }
+      if (j > 0) {
+        const int col = n + j - 1;
+        const double g = c * trig, s = c * slopeRate;
+        dTauDq(a, col) += qdd(b) * g + qd(b) * s;
+        Xq(a, col) += qd(b) * g;
+        if (offDiagonal) {
+          dTauDq(b, col) += qdd(a) * g + qd(a) * s;
+          Xq(b, col) += qd(a) * g;
+        }
+        bdot += g * vj;
+      }
+    }
+    Bdot(a, b) += bdot;
+    if (offDiagonal) Bdot(b, a) += bdot;
+  }
+  for (int r = 0; r < N; ++r) {
+    double runningTau = 0.0, runningX = 0.0;
+    for (int k = 0; k < n; ++k) {
+      runningTau += angleTau(r, k);
+      runningX += angleX(r, k);
+      dTauDq(r, k) = runningTau;
+      Xq(r, k) = runningX;
+    }
+  }
+  // - 1/2 Hessian of qd^T B qd = - 1/2 sum over the basis of weight * Hessian(beta)
+  for (int p = 0; p < size.pairs; ++p) {
+    const int u = table.pairU[static_cast<std::size_t>(p)],
+              v = table.pairV[static_cast<std::size_t>(p)];
+    double angleAngle = 0.0;  // d^2 / d theta_k d theta_l, k, l in [u, v)
+    for (int j = 0; j < size.slots; ++j) {
+      double angleDeflection = 0.0;  // d^2 / d theta_k d delta_j
+      for (int i = 1 + 2 * p; i <= 2 + 2 * p; ++i) {
+        const double g = weight(j * T + i);
+        angleAngle -= g * basis.trig(i) * (j > 0 ? q(n + j - 1) : 1.0);
+        angleDeflection += g * basis.trigSlope(i);
+      }
+      if (j > 0) {
+        for (int k = u; k < v; ++k) {
+          dTauDq(k, n + j - 1) -= 0.5 * angleDeflection;
+          dTauDq(n + j - 1, k) -= 0.5 * angleDeflection;
+        }
+      }
+    }
+    for (int k = u; k < v; ++k) {
+      for (int l = u; l < v; ++l) dTauDq(k, l) -= 0.5 * angleAngle;
+    }
+  }
+  dTauDqd = Bdot + Xq - Xq.transpose();
+}
+
+/// tau(q) - K q at fixed (qd, qdd) of the nonlinear model: B qdd + h + g from one recursion.
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
+void nonlinearTauWithoutStiffness(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                                  const Eigen::MatrixBase<DerivedV>& qd,
+                                  const Eigen::MatrixBase<DerivedA>& qdd,
+                                  typename ArmT::Vector& tau) noexcept {
+  typename ArmT::Matrix B(arm.coordinates(), arm.coordinates());
+  nonlinearTerms<true, true>(arm, q, qd, -arm.gravity(), B, tau);
+  tau.noalias() += B * qdd;
+}
+
+}  // namespace detail
+
+/// d tau / d q and d tau / d qd of inverse dynamics at (q, qd, qdd) (d tau / d qdd is B(q)).
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
+void inverseDynamicsDerivatives(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                                const Eigen::MatrixBase<DerivedV>& qd,
+                                const Eigen::MatrixBase<DerivedA>& qdd,
+                                typename ArmT::Matrix& dTauDq,
+                                typename ArmT::Matrix& dTauDqd) noexcept {
+  using Vector = typename ArmT::Vector;
+  const int N = arm.coordinates();
+  eigen_assert(q.size() == N && qd.size() == N && qdd.size() == N);
+  if (arm.isNonlinear()) {
+    constexpr double step = 2e-3;
+    Vector x = q, f1(N), f2(N), f3(N), g1(N), g2(N), g3(N);
+    dTauDq.resize(N, N);
+    for (int k = 0; k < N; ++k) {
+      x(k) = q(k) + step;
+      detail::nonlinearTauWithoutStiffness(arm, x, qd, qdd, f1);
+      x(k) = q(k) + 2.0 * step;
+      detail::nonlinearTauWithoutStiffness(arm, x, qd, qdd, f2);
+      x(k) = q(k) + 3.0 * step;
+      detail::nonlinearTauWithoutStiffness(arm, x, qd, qdd, f3);
+      x(k) = q(k) - step;
+      detail::nonlinearTauWithoutStiffness(arm, x, qd, qdd, g1);
+      x(k) = q(k) - 2.0 * step;
+      detail::nonlinearTauWithoutStiffness(arm, x, qd, qdd, g2);
+      x(k) = q(k) - 3.0 * step;
+      detail::nonlinearTauWithoutStiffness(arm, x, qd, qdd, g3);
+      x(k) = q(k);
+      dTauDq.col(k) = (45.0 * (f1 - g1) - 9.0 * (f2 - g2) + (f3 - g3)) / (60.0 * step);
+    }
+    dTauDqd = 2.0 * detail::nonlinearCoriolis(arm, q, qd);
+  } else {
+    detail::firstOrderDynamicsDerivatives(arm, q, qd, qdd, dTauDq, dTauDqd);
+    if (arm.hasGravity()) dTauDq += gravityStiffness(arm, q);
+  }
+  dTauDq.diagonal() += arm.stiffness();
+  dTauDqd.diagonal() += arm.dampingDiagonal();
+}
+
+/// Forward dynamics and its derivatives at (q, qd, u).
+template <class ArmT>
+struct ForwardDynamicsDerivatives {
+  typename ArmT::Vector qdd;          ///< B^-1 (Q u - h - K q - D qd - g)
+  typename ArmT::Matrix dqddDq;       ///< d qdd / d q
+  typename ArmT::Matrix dqddDqd;      ///< d qdd / d qd
+  typename ArmT::InputMatrix dqddDu;  ///< d qdd / d u = B^-1 Q
+};
+
+/// Fills `out`; returns false (everything NaN) if B(q) is not positive definite.
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
+bool forwardDynamicsDerivatives(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                                const Eigen::MatrixBase<DerivedV>& qd,
+                                const Eigen::MatrixBase<DerivedU>& u,
+                                ForwardDynamicsDerivatives<ArmT>& out) noexcept {
+  const int n = arm.links(), N = arm.coordinates();
+  eigen_assert(q.size() == N && qd.size() == N && u.size() == n);
+  out.dqddDq.resize(N, N);
+  out.dqddDqd.resize(N, N);
+  out.dqddDu.resize(N, n);
+  const auto fail = [&] {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    out.qdd.setConstant(N, nan);
+    out.dqddDq.setConstant(nan);
+    out.dqddDqd.setConstant(nan);
+    out.dqddDu.setConstant(nan);
+    return false;
+  };
+  if (!forwardDynamics(arm, q, qd, u, out.qdd)) return fail();
+  using Traits = typename ArmT::Traits;
+  constexpr int NC = Traits::coordinates;
+  // [d tau/dq, d tau/dqd, Q], solved with B in one factorisation
+  Eigen::Matrix<double, NC, NC == Eigen::Dynamic ? Eigen::Dynamic : 2 * NC + Traits::links> rhs(
+      N, 2 * N + n);
+  typename ArmT::Matrix B(N, N), dTauDq(N, N), dTauDqd(N, N);
+  inertia(arm, q, B);
+  inverseDynamicsDerivatives(arm, q, qd, out.qdd, dTauDq, dTauDqd);
+  rhs.leftCols(N) = -dTauDq;
+  rhs.middleCols(N, N) = -dTauDqd;
+  rhs.rightCols(n) = arm.inputMatrix();
+  if (!choleskySolveInPlace(B, rhs)) return fail();
+  out.dqddDq = rhs.leftCols(N);
+  out.dqddDqd = rhs.middleCols(N, N);
+  out.dqddDu = rhs.rightCols(n);
+  return true;
+}
+
+}  // namespace flexlink

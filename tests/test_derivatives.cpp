@@ -1,0 +1,201 @@
+// Derivatives of inverse and forward dynamics at any state and the linearised RK4 step, against
+// sixth-order central differences of the functions themselves (random arms of 1-3 links and
+// 1-4 modes, both models, with gravity and damping).
+#include <catch2/catch.hpp>
+
+#include "flexlink/arm/derivatives.hpp"
+#include "flexlink/simulate/rk4.hpp"
+#include "flexlink/simulate/rk4_linearization.hpp"
+#include "support.hpp"
+
+using namespace flexlink;
+
+namespace {
+
+// Sixth order: at 1e-4 the fourth-order difference still has truncation errors near 1e-6 of the
+// largest entry on stiff 4-mode links (their high modes couple strongly with the angles).
+constexpr double kStep = 1e-4;
+
+/// d f / d x_k by the sixth-order central difference (f returns a vector).
+template <class Vector, class F>
+Eigen::MatrixXd numericJacobian(const Vector& x, F&& f) {
+  const Eigen::VectorXd f0 = f(x);
+  Eigen::MatrixXd J(f0.size(), x.size());
+  for (int k = 0; k < x.size(); ++k) {
+    const auto difference = [&](double h) {
+      Vector p = x, m = x;
+      p(k) += h;
+      m(k) -= h;
+      return Eigen::VectorXd(f(p) - f(m));
+    };
+    J.col(k) = (45.0 * difference(kStep) - 9.0 * difference(2 * kStep) + difference(3 * kStep)) /
+               (60.0 * kStep);
+  }
+  return J;
+}
+
+ArmParameters randomDampedArm(std::mt19937& rng, const std::vector<int>& modes, ArmModel model,
+                              bool gravity) {
+  ArmParameters p = test::randomArm(rng, modes);
+  p.model = model;
+  p.damping =
+      Damping{std::vector<double>(modes.size(), 0.03), Damping::Structural::SqrtStiffness, 0.05};
+  if (gravity) p.gravity = {0.0, -9.81};
+  return p;
+}
+
+/// Checks every derivative of `arm` at one random state against differences.
+template <class ArmT>
+void checkDerivatives(const ArmT& arm, std::mt19937& rng, double deflection) {
+  using Vector = typename ArmT::Vector;
+  using Joint = typename ArmT::JointVector;
+  const int n = arm.links(), N = arm.coordinates();
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const Vector q = test::randomCoordinates<Vector>(rng, n, N, deflection);
+  Vector qd(N), qdd(N);
+  Joint u(n);
+  for (int k = 0; k < N; ++k) {
+    qd(k) = (k < n ? 2.0 : 20.0 * deflection) * unit(rng);
+    qdd(k) = (k < n ? 5.0 : 50.0 * deflection) * unit(rng);
+  }
+  for (int k = 0; k < n; ++k) u(k) = 0.5 * unit(rng);
+  INFO("links " << n << ", coordinates " << N << ", q = " << q.transpose());
+
+  typename ArmT::Matrix dTauDq, dTauDqd;
+  inverseDynamicsDerivatives(arm, q, qd, qdd, dTauDq, dTauDqd);
+  const Eigen::MatrixXd numericDq =
+      numericJacobian(q, [&](const Vector& x) { return inverseDynamics(arm, x, qd, qdd); });
+  const Eigen::MatrixXd numericDqd =
+      numericJacobian(qd, [&](const Vector& x) { return inverseDynamics(arm, q, x, qdd); });
+  CHECK(test::relativeError(Eigen::MatrixXd(dTauDq), numericDq) < 1e-7);
+  CHECK(test::relativeError(Eigen::MatrixXd(dTauDqd), numericDqd) < 1e-7);
+
+  ForwardDynamicsDerivatives<ArmT> fd;
+  REQUIRE(forwardDynamicsDerivatives(arm, q, qd, u, fd));
+  CHECK(test::relativeError(fd.qdd, forwardDynamics(arm, q, qd, u)) < 1e-13);
+  const Eigen::MatrixXd numericFq =
+      numericJacobian(q, [&](const Vector& x) { return forwardDynamics(arm, x, qd, u); });
+  const Eigen::MatrixXd numericFqd =
+      numericJacobian(qd, [&](const Vector& x) { return forwardDynamics(arm, q, x, u); });
+  const Eigen::MatrixXd numericFu =
+      numericJacobian(u, [&](const Joint& x) { return forwardDynamics(arm, q, qd, x); });
+  CHECK(test::relativeError(Eigen::MatrixXd(fd.dqddDq), numericFq) < 1e-7);
+  CHECK(test::relativeError(Eigen::MatrixXd(fd.dqddDqd), numericFqd) < 1e-7);
+  CHECK(test::relativeError(Eigen::MatrixXd(fd.dqddDu), numericFu) < 1e-7);
+}
+
+}  // namespace
+
+TEST_CASE("inverse and forward dynamics derivatives equal central differences", "[derivatives]") {
+  std::mt19937 rng(1717);
+  for (ArmModel model : {ArmModel::FirstOrder, ArmModel::Nonlinear}) {
+    for (int links = 1; links <= 3; ++links) {
+      for (int modes = 1; modes <= 4; ++modes) {
+        for (bool gravity : {false, true}) {
+          const DynamicArm arm(
+              randomDampedArm(rng, std::vector<int>(links, modes), model, gravity));
+          INFO((model == ArmModel::Nonlinear ? "nonlinear" : "first order")
+               << ", " << modes << " modes, gravity " << gravity);
+          // the nonlinear model at deflections where the first-order one no longer applies
+          checkDerivatives(arm, rng, model == ArmModel::Nonlinear ? 0.2 : 0.02);
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("fixed-size derivatives equal the run-time sizes (generated-kernel arm included)",
+          "[derivatives]") {
+  std::mt19937 rng(29);
+  for (ArmModel model : {ArmModel::FirstOrder, ArmModel::Nonlinear}) {
+    ArmParameters p = deLucaSiciliano1991Arm();
+    p.model = model;
+    p.damping = Damping{{0.01, 0.02}, Damping::Structural::SqrtStiffness, 0.1};
+    const Arm<2, 2> fixed(p);
+    const DynamicArm dynamic(p);
+    checkDerivatives(fixed, rng, 0.05);
+    using V = Arm<2, 2>::Vector;
+    const V q = test::randomCoordinates<V>(rng, 2, 6, 0.05);
+    const V qd = V::Constant(0.7);
+    const Eigen::Vector2d u(0.2, -0.1);
+    ForwardDynamicsDerivatives<Arm<2, 2>> a;
+    ForwardDynamicsDerivatives<DynamicArm> b;
+    REQUIRE(forwardDynamicsDerivatives(fixed, q, qd, u, a));
+    REQUIRE(forwardDynamicsDerivatives(dynamic, Eigen::VectorXd(q), Eigen::VectorXd(qd),
+                                       Eigen::VectorXd(u), b));
+    CHECK(test::relativeError(Eigen::MatrixXd(a.dqddDq), b.dqddDq) < 1e-11);
+    CHECK(test::relativeError(Eigen::MatrixXd(a.dqddDqd), b.dqddDqd) < 1e-11);
+    CHECK(test::relativeError(Eigen::MatrixXd(a.dqddDu), b.dqddDu) < 1e-11);
+  }
+}
+
+TEST_CASE("at an equilibrium the derivatives reduce to the linearisation", "[derivatives]") {
+  ArmParameters p = deLucaSiciliano1991Arm(3);
+  p.damping = Damping{{0.01, 0.02}, Damping::Structural::SqrtStiffness, 0.1};
+  const Arm<2, 3> arm(p);
+  using V = Arm<2, 3>::Vector;
+  V q0 = V::Zero();
+  q0(0) = 0.4;
+  q0(1) = -1.2;
+  const auto lin = linearize(arm, q0);
+  ForwardDynamicsDerivatives<Arm<2, 3>> d;
+  REQUIRE(forwardDynamicsDerivatives(arm, q0, V::Zero(), Eigen::Vector2d::Zero(), d));
+  CHECK(test::relativeError(d.dqddDq, Eigen::MatrixXd(lin.A.bottomLeftCorner(8, 8))) < 1e-12);
+  CHECK(test::relativeError(d.dqddDqd, Eigen::MatrixXd(lin.A.bottomRightCorner(8, 8))) < 1e-12);
+  CHECK(test::relativeError(d.dqddDu, Eigen::MatrixXd(lin.Bu.bottomRows(8))) < 1e-12);
+}
+
+TEST_CASE("forward dynamics derivatives report an indefinite B", "[derivatives]") {
+  const Arm<2, 2> arm(deLucaSiciliano1991Arm());
+  // B is affine in the deflections: scaled far enough, one of +d and -d makes it indefinite
+  // (at a bent elbow: with both joint angles 0 the deflection terms of the paper's arm vanish)
+  using V = Arm<2, 2>::Vector;
+  V direction;
+  direction << 0, 0, 1.0, -0.4, 0.7, 0.2;
+  V q = direction;
+  for (double s = 1.0; s < 1e8 && inertiaPositiveDefinite(arm, q); s *= 2.0) {
+    q = s * direction;
+    if (inertiaPositiveDefinite(arm, q)) q = -s * direction;
+    q.head(2).setConstant(1.0);
+  }
+  REQUIRE_FALSE(inertiaPositiveDefinite(arm, q));
+  ForwardDynamicsDerivatives<Arm<2, 2>> d;
+  CHECK_FALSE(forwardDynamicsDerivatives(arm, q, q, Eigen::Vector2d::Zero(), d));
+  CHECK(d.dqddDq.hasNaN());
+}
+
+TEST_CASE("the linearised RK4 step equals differences of rk4Step, both models", "[derivatives]") {
+  std::mt19937 rng(5);
+  for (ArmModel model : {ArmModel::FirstOrder, ArmModel::Nonlinear}) {
+    for (int links = 1; links <= 3; ++links) {
+      const DynamicArm arm(randomDampedArm(rng, std::vector<int>(links, 2), model, links == 2));
+      const int n = links, N = arm.coordinates();
+      Eigen::VectorXd x(2 * N), u = Eigen::VectorXd::Constant(n, 0.3);
+      x.head(N) = test::randomCoordinates<Eigen::VectorXd>(rng, n, N, 0.05);
+      x.tail(N) = Eigen::VectorXd::Constant(N, 0.5);
+      const double dt = 2e-3;
+      const auto step = [&](const Eigen::VectorXd& state, const Eigen::VectorXd& input) {
+        Eigen::VectorXd q = state.head(N), qd = state.tail(N), held = input;
+        auto constant = [&](double, const Eigen::VectorXd&, const Eigen::VectorXd&) {
+          return input;
+        };
+        rk4Step(arm, 0.0, dt, q, qd, constant, held, true);
+        Eigen::VectorXd next(2 * N);
+        next << q, qd;
+        return next;
+      };
+      Rk4Linearization<DynamicArm> lin;
+      REQUIRE(rk4Linearization(arm, dt, x.head(N), x.tail(N), u, lin));
+      Eigen::VectorXd next(2 * N);
+      next << lin.q, lin.qd;
+      INFO("links " << links);
+      CHECK(test::relativeError(next, step(x, u)) < 1e-15);
+      const Eigen::MatrixXd A =
+          numericJacobian(x, [&](const Eigen::VectorXd& s) { return step(s, u); });
+      const Eigen::MatrixXd Bu =
+          numericJacobian(u, [&](const Eigen::VectorXd& v) { return step(x, v); });
+      CHECK(test::relativeError(lin.A, A) < 1e-7);
+      CHECK(test::relativeError(lin.Bu, Bu) < 1e-7);
+    }
+  }
+}
