@@ -11,7 +11,7 @@ endforeach()
 # The Python examples (matplotlib): each draws its figures into python-output/ and asserts its
 # headline numbers.
 if(FLEXLINK_BUILD_TESTS AND FLEXLINK_HAVE_PYTHON)
-  foreach(example paper_arm payload_sweep pd_controller)
+  foreach(example paper_arm payload_sweep pd_controller ekf_deflections lqr_vibration)
     add_test(NAME example_python_${example}
              COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/${example}.py
                      ${CMAKE_CURRENT_BINARY_DIR}/python-output)

@@ -55,6 +55,7 @@ __all__ = [
     "tip_position", "tip_velocity", "tip_jacobian", "tip_deflections", "point_position",
     "point_jacobian", "joint_positions", "link_deflection", "mode_shapes",
     "holding_equilibrium", "static_equilibrium", "linearize", "arm_modes", "model_validity",
+    "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "rk4_linearization",
     "regressor", "regressor_parameters", "regressor_names",
     "simulate", "sweep", "SweepTable",
 ]
@@ -293,6 +294,27 @@ def linearize(arm: Arm, q0, u0=None):
     if u0 is None:
         u0 = np.zeros(arm.links)
     return _core.linearize(arm, q0, u0)
+
+
+def inverse_dynamics_derivatives(arm: Arm, q, qd, qdd):
+    """(dtau/dq, dtau/dqd, dtau/dqdd = B) of tau = B qdd + h + K q + D qd + g at any state
+    (N x N each). First-order model in closed form; nonlinear model dtau/dq by sixth-order
+    differences of its exact recursion (about 1e-12 relative), dtau/dqd = 2 C + D."""
+    return _core.inverse_dynamics_derivatives(arm, q, qd, qdd)
+
+
+def forward_dynamics_derivatives(arm: Arm, q, qd, u):
+    """(qdd, dqdd/dq, dqdd/dqd, dqdd/du) at any state: dqdd/dq = -B^-1 dtau/dq,
+    dqdd/dqd = -B^-1 dtau/dqd, dqdd/du = B^-1 Q. Raises NumericalFailure if B(q) is not
+    positive definite."""
+    return _core.forward_dynamics_derivatives(arm, q, qd, u)
+
+
+def rk4_linearization(arm: Arm, dt: float, q, qd, u):
+    """(q_next, qd_next, A_d, B_d): one RK4 step of length dt [s] with u held (as
+    simulate(..., integrator="rk4")) and its exact Jacobians in x = (q, qd): x_next ~
+    A_d x + B_d u near the step, for MPC, iLQR and extended Kalman filters."""
+    return _core.rk4_linearization(arm, dt, q, qd, u)
 
 
 def arm_modes(arm: Arm, q0, joints_clamped: bool = True):

@@ -8,11 +8,14 @@
 #include <pybind11/stl.h>
 
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "flexlink/arm/derivatives.hpp"
 #include "flexlink/simulate/paper_runs.hpp"
+#include "flexlink/simulate/rk4_linearization.hpp"
 #include "loaded_arm.hpp"
 #include "sweep.hpp"
 
@@ -420,6 +423,43 @@ PYBIND11_MODULE(_flexlink, m) {
     const auto lin =
         linearize(a.dynamic(), asVector(q0, a.coordinates(), "q0"), asVector(u0, a.links(), "u0"));
     return py::make_tuple(Eigen::MatrixXd(lin.A), Eigen::MatrixXd(lin.Bu));
+  });
+  m.def("inverse_dynamics_derivatives",
+        [](const LoadedArm& a, const py::handle& q, const py::handle& qd, const py::handle& qdd) {
+          const Eigen::VectorXd qv = asVector(q, a.coordinates(), "q"),
+                                v = asVector(qd, a.coordinates(), "qd"),
+                                acc = asVector(qdd, a.coordinates(), "qdd");
+          Eigen::MatrixXd dq, dqd;
+          inverseDynamicsDerivatives(a.dynamic(), qv, v, acc, dq, dqd);
+          return py::make_tuple(dq, dqd, Eigen::MatrixXd(inertia(a.dynamic(), qv)));
+        });
+  m.def("forward_dynamics_derivatives",
+        [](const LoadedArm& a, const py::handle& q, const py::handle& qd, const py::handle& u) {
+          ForwardDynamicsDerivatives<DynamicArm> d;
+          if (!forwardDynamicsDerivatives(a.dynamic(), asVector(q, a.coordinates(), "q"),
+                                          asVector(qd, a.coordinates(), "qd"),
+                                          asVector(u, a.links(), "u"), d)) {
+            throw NumericalFailure(std::string("forward_dynamics_derivatives: B(q) is not positive "
+                                               "definite") +
+                                   flexlink::detail::indefiniteInertiaReason(a.dynamic()));
+          }
+          return py::make_tuple(Eigen::VectorXd(d.qdd), Eigen::MatrixXd(d.dqddDq),
+                                Eigen::MatrixXd(d.dqddDqd), Eigen::MatrixXd(d.dqddDu));
+        });
+  m.def("rk4_linearization", [](const LoadedArm& a, double dt, const py::handle& q,
+                                const py::handle& qd, const py::handle& u) {
+    if (!(dt > 0.0) || !std::isfinite(dt)) {
+      throw InvalidParameter("dt = " + flexlink::detail::formatValue(dt) + " must be positive");
+    }
+    Rk4Linearization<DynamicArm> lin;
+    if (!rk4Linearization(a.dynamic(), dt, asVector(q, a.coordinates(), "q"),
+                          asVector(qd, a.coordinates(), "qd"), asVector(u, a.links(), "u"), lin)) {
+      throw NumericalFailure(std::string("rk4_linearization: B(q) is not positive definite at a "
+                                         "stage of the step") +
+                             flexlink::detail::indefiniteInertiaReason(a.dynamic()));
+    }
+    return py::make_tuple(Eigen::VectorXd(lin.q), Eigen::VectorXd(lin.qd), Eigen::MatrixXd(lin.A),
+                          Eigen::MatrixXd(lin.Bu));
   });
   m.def("arm_modes", [](const LoadedArm& a, const py::handle& q0, bool jointsClamped) {
     const ArmModes modes =

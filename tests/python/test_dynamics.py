@@ -247,3 +247,45 @@ def test_mode_shapes_are_the_modal_table(paper_arm):
     q = np.array([0.0, 0.0, 0.01, -0.002, 0.003, 0.001])
     close(flexlink.link_deflection(paper_arm, 1, 0.5, q), flexlink.tip_deflections(paper_arm, q)[1],
           1e-15)
+
+
+def test_derivatives_against_differences_and_the_rk4_step(arm):
+    q, qd, _ = random_states(arm, 1, seed=17)
+    q, qd = q[0], qd[0]
+    u = np.full(arm.links, 0.1)
+    qdd, dq, dqd, du = flexlink.forward_dynamics_derivatives(arm, q, qd, u)
+    # (forward_dynamics runs on the fixed-size type, the derivatives on run-time sizes)
+    close(qdd, flexlink.forward_dynamics(arm, q, qd, u), 1e-10)
+    h = 1e-5
+
+    def central(f, x):
+        return np.column_stack([(f(x + h * e) - f(x - h * e)) / (2 * h)
+                                for e in np.eye(x.size)])
+    scale = lambda m: np.max(np.abs(m))  # noqa: E731
+    for analytic, numeric in (
+            (dq, central(lambda x: flexlink.forward_dynamics(arm, x, qd, u), q)),
+            (dqd, central(lambda x: flexlink.forward_dynamics(arm, q, x, u), qd)),
+            (du, central(lambda x: flexlink.forward_dynamics(arm, q, qd, x), u))):
+        assert np.max(np.abs(analytic - numeric)) < 1e-6 * scale(numeric)
+    dtau_dq, dtau_dqd, B = flexlink.inverse_dynamics_derivatives(arm, q, qd, qdd)
+    close(B, flexlink.inertia(arm, q), 1e-15)
+    close(-np.linalg.solve(B, dtau_dq), dq, 1e-9)
+    close(-np.linalg.solve(B, dtau_dqd), dqd, 1e-9)
+    # the step equals the integrator's; A_d against differences of the step
+    dt = 1e-3
+    qn, qdn, A, Bu = flexlink.rk4_linearization(arm, dt, q, qd, u)
+    run = flexlink.simulate(arm, integrator="rk4", q0=q, qd0=qd, dt=dt, duration=dt, output_step=dt,
+                            controller=lambda t, x, v: u, hold_input=True)
+    close(np.concatenate([qn, qdn]), np.concatenate([run.q[-1], run.qd[-1]]), 1e-10)
+    N = arm.coordinates
+
+    def step(x):
+        a, b, _, _ = flexlink.rk4_linearization(arm, dt, x[:N], x[N:], u)
+        return np.concatenate([a, b])
+    numeric = central(step, np.concatenate([q, qd]))
+    assert np.max(np.abs(A - numeric)) < 1e-6 * scale(numeric)
+    assert Bu.shape == (2 * N, arm.links)
+    with pytest.raises(flexlink.InvalidParameter, match="dt = -1"):
+        flexlink.rk4_linearization(arm, -1.0, q, qd, u)
+    with pytest.raises(flexlink.DimensionMismatch, match="qd has size"):
+        flexlink.forward_dynamics_derivatives(arm, q, qd[:-1], u)
