@@ -43,7 +43,17 @@ void forwardDerivatives(benchmark::State& s, ArmModel model) {
     benchmark::DoNotOptimize(d.dqddDq.data());
   });
 }
+// with the workspace (dense per-basis blocks), as a controller would call it
 void BM_ForwardDynamicsDerivatives_2x2(benchmark::State& s) {
+  DerivativesData<PaperArm> data = createDerivativesData(arm(ArmModel::FirstOrder));
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(forwardDynamicsDerivatives(arm(ArmModel::FirstOrder), data, qPool()[i],
+                                                        qdPool()[i], kTorque));
+    benchmark::DoNotOptimize(data.dqddDq.data());
+  });
+}
+// without it: one pass over the sparse coefficient table
+void BM_ForwardDynamicsDerivatives_2x2_Table(benchmark::State& s) {
   forwardDerivatives(s, ArmModel::FirstOrder);
 }
 void BM_ForwardDynamicsDerivatives_2x2_Nonlinear(benchmark::State& s) {
@@ -84,11 +94,20 @@ void BM_InverseDynamicsDerivatives_2x2(benchmark::State& s) {
     benchmark::DoNotOptimize(dqd.data());
   });
 }
+void BM_InverseDynamicsDerivatives_2x2_Workspace(benchmark::State& s) {
+  DerivativesData<PaperArm> data = createDerivativesData(arm(ArmModel::FirstOrder));
+  timeLoop(s, 256, [&](std::size_t i) {
+    inverseDynamicsDerivatives(arm(ArmModel::FirstOrder), data, qPool()[i], qdPool()[i],
+                               qdPool()[i]);
+    benchmark::DoNotOptimize(data.dtauDq.data());
+  });
+}
 void BM_Rk4Linearization_2x2(benchmark::State& s) {
   Rk4Linearization<PaperArm> lin;
+  DerivativesData<PaperArm> data = createDerivativesData(arm(ArmModel::FirstOrder));
   timeLoop(s, 256, [&](std::size_t i) {
-    benchmark::DoNotOptimize(
-        rk4Linearization(arm(ArmModel::FirstOrder), 1e-3, qPool()[i], qdPool()[i], kTorque, lin));
+    benchmark::DoNotOptimize(rk4Linearization(arm(ArmModel::FirstOrder), data, 1e-3, qPool()[i],
+                                              qdPool()[i], kTorque, lin));
     benchmark::DoNotOptimize(lin.A.data());
   });
 }
@@ -96,7 +115,9 @@ void BM_Rk4Linearization_2x2(benchmark::State& s) {
 }  // namespace
 
 BENCHMARK(BM_ForwardDynamicsDerivatives_2x2);
+BENCHMARK(BM_ForwardDynamicsDerivatives_2x2_Table);
 BENCHMARK(BM_ForwardDynamicsDerivatives_2x2_FiniteDifference);
 BENCHMARK(BM_ForwardDynamicsDerivatives_2x2_Nonlinear);
 BENCHMARK(BM_InverseDynamicsDerivatives_2x2);
+BENCHMARK(BM_InverseDynamicsDerivatives_2x2_Workspace);
 BENCHMARK(BM_Rk4Linearization_2x2);

@@ -82,6 +82,21 @@ void checkDerivatives(const ArmT& arm, std::mt19937& rng, double deflection) {
   CHECK(test::relativeError(Eigen::MatrixXd(fd.dqddDq), numericFq) < 1e-7);
   CHECK(test::relativeError(Eigen::MatrixXd(fd.dqddDqd), numericFqd) < 1e-7);
   CHECK(test::relativeError(Eigen::MatrixXd(fd.dqddDu), numericFu) < 1e-7);
+
+  // the workspace's dense path gives the same numbers as the pass over the sparse table
+  DerivativesData<ArmT> data = createDerivativesData(arm);
+  REQUIRE(forwardDynamicsDerivatives(arm, data, q, qd, u));
+  inverseDynamicsDerivatives(arm, q, qd, fd.qdd, dTauDq, dTauDqd);
+  CHECK(test::relativeError(data.dtauDq, dTauDq) < 1e-12);
+  CHECK(test::relativeError(data.dtauDqd, dTauDqd) < 1e-12);
+  CHECK(test::relativeError(data.dqddDq, fd.dqddDq) < 1e-12);
+  CHECK(test::relativeError(data.dqddDqd, fd.dqddDqd) < 1e-12);
+  CHECK(test::relativeError(data.dqddDu, fd.dqddDu) < 1e-12);
+  Rk4Linearization<ArmT> a, b;  // (a short step: random stiff links make 1 ms unstable)
+  REQUIRE(rk4Linearization(arm, 1e-5, q, qd, u, a));
+  REQUIRE(rk4Linearization(arm, data, 1e-5, q, qd, u, b));
+  CHECK(test::relativeError(b.A, a.A) < 1e-12);
+  CHECK(test::relativeError(b.Bu, a.Bu) < 1e-12);
 }
 
 }  // namespace
@@ -162,6 +177,9 @@ TEST_CASE("forward dynamics derivatives report an indefinite B", "[derivatives]"
   ForwardDynamicsDerivatives<Arm<2, 2>> d;
   CHECK_FALSE(forwardDynamicsDerivatives(arm, q, q, Eigen::Vector2d::Zero(), d));
   CHECK(d.dqddDq.hasNaN());
+  DerivativesData<Arm<2, 2>> data(arm);
+  CHECK_FALSE(forwardDynamicsDerivatives(arm, data, q, q, Eigen::Vector2d::Zero()));
+  CHECK(data.dqddDu.hasNaN());
 }
 
 TEST_CASE("the linearised RK4 step equals differences of rk4Step, both models", "[derivatives]") {

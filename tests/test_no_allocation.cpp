@@ -85,7 +85,14 @@ void checkArm(const ArmT& arm) {
                       ? derivatives.dqddDq.sum() + derivatives.dqddDu.sum()
                       : 0.0;
         }) == 0);
+  DerivativesData<ArmT> data = createDerivativesData(arm);  // (allocates: setup)
+  CHECK(allocationsDuring([&] {
+          sink += forwardDynamicsDerivatives(arm, data, q, qd, u) ? data.dqddDq.sum() : 0.0;
+        }) == 0);
   Rk4Linearization<ArmT> step;
+  CHECK(allocationsDuring([&] {
+          sink += rk4Linearization(arm, data, 1e-3, q, qd, u, step) ? step.A.sum() : 0.0;
+        }) == 0);
   CHECK(allocationsDuring([&] {
           sink += rk4Linearization(arm, 1e-3, q, qd, u, step) ? step.A.sum() + step.Bu.sum() : 0.0;
         }) == 0);

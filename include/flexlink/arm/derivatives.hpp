@@ -23,6 +23,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <limits>
+#include <utility>
 
 #include "flexlink/arm/dynamics.hpp"
 #include "flexlink/arm/gravity.hpp"
@@ -195,6 +196,175 @@ void inverseDynamicsDerivatives(const ArmT& arm, const Eigen::MatrixBase<Derived
   dTauDqd.diagonal() += arm.dampingDiagonal();
 }
 
+/// Workspace of the derivatives (Pinocchio's Data, crocoddyl's createData): the first-order
+/// model's coefficients as one dense block per basis function, C_beta (B = sum_beta beta(q)
+/// C_beta), stacked into an (N * basis) x N matrix built at setup, and the results of the last
+/// call. With it the derivatives are dense column operations: Y(x) = [C_beta x] for x = qdd and
+/// qd (one product each), d(B qdd)/dq = Y(qdd) dbeta/dq, and so on; without it (the overloads
+/// above) one pass over the sparse table. Nonlinear arms use the same path as without it.
+template <class ArmT>
+struct DerivativesData {
+  using Traits = typename ArmT::Traits;
+  static constexpr int NC = Traits::coordinates;
+  static constexpr int Basis = Traits::BasisVector::RowsAtCompileTime;
+  static constexpr int Stacked =
+      NC == Eigen::Dynamic || Basis == Eigen::Dynamic ? Eigen::Dynamic : NC * Basis;
+  using StackedMatrix = Eigen::Matrix<double, Stacked, NC>;
+  using Columns = Eigen::Matrix<double, NC, Basis>;
+
+  explicit DerivativesData(const ArmT& arm) {
+    const int N = arm.coordinates();
+    qdd.setZero(N);
+    dtauDq.setZero(N, N);
+    dtauDqd.setZero(N, N);
+    dqddDq.setZero(N, N);
+    dqddDqd.setZero(N, N);
+    dqddDu.setZero(N, arm.links());
+    if (arm.isNonlinear()) return;
+    const InertiaTable& table = arm.inertiaTable();
+    stacked.setZero(static_cast<Eigen::Index>(N) * table.basisSize, N);
+    for (int e = 0; e < table.entries(); ++e) {
+      const int a = table.entryRow[static_cast<std::size_t>(e)],
+                b = table.entryCol[static_cast<std::size_t>(e)];
+      for (int t = table.entryStart[static_cast<std::size_t>(e)];
+           t < table.entryStart[static_cast<std::size_t>(e) + 1]; ++t) {
+        const int row = table.basisIndex[static_cast<std::size_t>(t)] * N;
+        stacked(row + a, b) += table.coefficient[static_cast<std::size_t>(t)];
+        if (a != b) stacked(row + b, a) += table.coefficient[static_cast<std::size_t>(t)];
+      }
+    }
+    Ya.setZero(N, table.basisSize);
+    Yv.setZero(N, table.basisSize);
+  }
+
+  // results of the last call
+  typename ArmT::Vector qdd;              ///< forward dynamics
+  typename ArmT::Matrix dtauDq, dtauDqd;  ///< of inverse dynamics
+  typename ArmT::Matrix dqddDq, dqddDqd;  ///< of forward dynamics
+  typename ArmT::InputMatrix dqddDu;      ///< B^-1 Q
+  // setup and scratch
+  StackedMatrix stacked;  ///< C_beta in rows [beta N, beta N + N)
+  Columns Ya, Yv;         ///< C_beta qdd and C_beta qd, one column per basis function
+};
+
+/// The workspace of `arm`'s derivatives.
+template <class ArmT>
+DerivativesData<ArmT> createDerivativesData(const ArmT& arm) {
+  return DerivativesData<ArmT>(arm);
+}
+
+namespace detail {
+/// firstOrderDynamicsDerivatives with the dense blocks of `data` (same results to rounding).
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
+void firstOrderDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
+                                   const Eigen::MatrixBase<DerivedQ>& q,
+                                   const Eigen::MatrixBase<DerivedV>& qd,
+                                   const Eigen::MatrixBase<DerivedA>& qdd) noexcept {
+  using Traits = typename ArmT::Traits;
+  using Matrix = typename ArmT::Matrix;
+  using Vector = typename ArmT::Vector;
+  using AngleColumns = Eigen::Matrix<double, Traits::coordinates, Traits::joints>;
+  const InertiaTable& table = arm.inertiaTable();
+  const CallSizes<ArmT> size(arm);
+  const int n = size.n, N = size.N, T = size.T;
+  const InertiaBasis<ArmT> basis(arm, q);
+  typename Traits::ThetaVector rate(n + 1);
+  rate(0) = 0.0;
+  for (int k = 1; k <= n; ++k) rate(k) = rate(k - 1) + qd(k - 1);
+  // Y(x) = [C_beta x]: the stacked product, read as an N x basis matrix
+  {
+    using Flat = Eigen::Matrix<double, DerivativesData<ArmT>::Stacked, 1>;
+    Eigen::Map<Flat> ya(data.Ya.data(), data.stacked.rows()),
+        yv(data.Yv.data(), data.stacked.rows());
+    ya.noalias() = data.stacked * qdd;
+    yv.noalias() = data.stacked * qd;
+  }
+  Matrix& dTauDq = data.dtauDq;
+  AngleColumns angleTau = AngleColumns::Zero(N, n + 1), angleX = AngleColumns::Zero(N, n + 1);
+  Matrix X = Matrix::Zero(N, N), Bdot = Matrix::Zero(N, N);
+  dTauDq.setZero(N, N);
+  for (int j = 0; j < size.slots; ++j) {
+    const double dj = j > 0 ? q(n + j - 1) : 1.0, vj = j > 0 ? qd(n + j - 1) : 0.0;
+    for (int i = 0; i < T; ++i) {
+      const int beta = j * T + i;
+      const auto ya = data.Ya.col(beta);
+      const auto yv = data.Yv.col(beta);
+      const auto block = data.stacked.template middleRows<Traits::coordinates>(beta * N, N);
+      const double trig = basis.trig(i);
+      double betaRate = trig * vj;
+      if (i > 0) {  // d/d theta_k, k in [u, v): gradient slope d_j, (Hessian qd) as below
+        const int p = (i - 1) / 2, u = table.pairU[static_cast<std::size_t>(p)],
+                  v = table.pairV[static_cast<std::size_t>(p)];
+        const double slope = basis.trigSlope(i), phiRate = rate(v) - rate(u);
+        const Vector column = (slope * dj) * ya + (slope * vj - trig * dj * phiRate) * yv;
+        const Vector xColumn = (slope * dj) * yv;
+        angleTau.col(u) += column;
+        angleTau.col(v) -= column;
+        angleX.col(u) += xColumn;
+        angleX.col(v) -= xColumn;
+        betaRate += slope * dj * phiRate;
+        if (j > 0) dTauDq.col(n + j - 1).noalias() += (slope * phiRate) * yv;
+      }
+      if (j > 0) {  // d/d delta_j: gradient trig_i
+        dTauDq.col(n + j - 1).noalias() += trig * ya;
+        X.col(n + j - 1).noalias() += trig * yv;
+      }
+      Bdot.noalias() += betaRate * block;
+    }
+  }
+  for (int k = 0; k < n; ++k) {
+    const Vector prefixTau = angleTau.leftCols(k + 1).rowwise().sum();
+    const Vector prefixX = angleX.leftCols(k + 1).rowwise().sum();
+    dTauDq.col(k) = prefixTau;
+    X.col(k) = prefixX;
+  }
+  // - 1/2 Hessian of qd^T B qd, weights w_beta = qd^T C_beta qd
+  typename Traits::BasisVector weight(table.basisSize);
+  weight.noalias() = data.Yv.transpose() * qd;
+  for (int p = 0; p < size.pairs; ++p) {
+    const int u = table.pairU[static_cast<std::size_t>(p)],
+              v = table.pairV[static_cast<std::size_t>(p)];
+    double angleAngle = 0.0;
+    for (int j = 0; j < size.slots; ++j) {
+      double angleDeflection = 0.0;
+      for (int i = 1 + 2 * p; i <= 2 + 2 * p; ++i) {
+        const double g = weight(j * T + i);
+        angleAngle -= g * basis.trig(i) * (j > 0 ? q(n + j - 1) : 1.0);
+        angleDeflection += g * basis.trigSlope(i);
+      }
+      if (j > 0) {
+        for (int k = u; k < v; ++k) {
+          dTauDq(k, n + j - 1) -= 0.5 * angleDeflection;
+          dTauDq(n + j - 1, k) -= 0.5 * angleDeflection;
+        }
+      }
+    }
+    for (int k = u; k < v; ++k) {
+      for (int l = u; l < v; ++l) dTauDq(k, l) -= 0.5 * angleAngle;
+    }
+  }
+  data.dtauDqd = Bdot + X - X.transpose();
+}
+}  // namespace detail
+
+/// d tau / d q and d tau / d qd into data.dtauDq, data.dtauDqd.
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
+void inverseDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
+                                const Eigen::MatrixBase<DerivedQ>& q,
+                                const Eigen::MatrixBase<DerivedV>& qd,
+                                const Eigen::MatrixBase<DerivedA>& qdd) noexcept {
+  eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates() &&
+               qdd.size() == arm.coordinates());
+  if (arm.isNonlinear()) {
+    inverseDynamicsDerivatives(arm, q, qd, qdd, data.dtauDq, data.dtauDqd);
+    return;
+  }
+  detail::firstOrderDynamicsDerivatives(arm, data, q, qd, qdd);
+  if (arm.hasGravity()) data.dtauDq += gravityStiffness(arm, q);
+  data.dtauDq.diagonal() += arm.stiffness();
+  data.dtauDqd.diagonal() += arm.dampingDiagonal();
+}
+
 /// Forward dynamics and its derivatives at (q, qd, u).
 template <class ArmT>
 struct ForwardDynamicsDerivatives {
@@ -204,42 +374,81 @@ struct ForwardDynamicsDerivatives {
   typename ArmT::InputMatrix dqddDu;  ///< d qdd / d u = B^-1 Q
 };
 
+namespace detail {
+/// qdd and its derivatives from the derivatives of inverse dynamics (`tauDerivatives(qdd)`
+/// fills d tau/dq, d tau/dqd): one factorisation of B for all right-hand sides.
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedU, class TauDerivatives>
+bool forwardDerivativesFrom(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                            const Eigen::MatrixBase<DerivedV>& qd,
+                            const Eigen::MatrixBase<DerivedU>& u, typename ArmT::Vector& qdd,
+                            typename ArmT::Matrix& dqddDq, typename ArmT::Matrix& dqddDqd,
+                            typename ArmT::InputMatrix& dqddDu,
+                            TauDerivatives&& tauDerivatives) noexcept {
+  using Traits = typename ArmT::Traits;
+  constexpr int NC = Traits::coordinates;
+  const int n = arm.links(), N = arm.coordinates();
+  eigen_assert(q.size() == N && qd.size() == N && u.size() == n);
+  dqddDq.resize(N, N);
+  dqddDqd.resize(N, N);
+  dqddDu.resize(N, n);
+  const auto fail = [&] {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    qdd.setConstant(N, nan);
+    dqddDq.setConstant(nan);
+    dqddDqd.setConstant(nan);
+    dqddDu.setConstant(nan);
+    return false;
+  };
+  if (!forwardDynamics(arm, q, qd, u, qdd)) return fail();
+  // [-d tau/dq, -d tau/dqd, Q]^T, solved with B (transposed: vectorised across the columns)
+  constexpr int Columns = NC == Eigen::Dynamic ? Eigen::Dynamic : 2 * NC + Traits::links;
+  Eigen::Matrix<double, Columns, NC> rhs(2 * N + n, N);
+  typename ArmT::Matrix B(N, N);
+  inertia(arm, q, B);
+  const auto [dTauDq, dTauDqd] = tauDerivatives(qdd);
+  rhs.topRows(N) = -dTauDq.transpose();
+  rhs.middleRows(N, N) = -dTauDqd.transpose();
+  rhs.bottomRows(n) = arm.inputMatrix().transpose();
+  if (!choleskySolveTransposedInPlace(B, rhs)) return fail();
+  dqddDq = rhs.topRows(N).transpose();
+  dqddDqd = rhs.middleRows(N, N).transpose();
+  dqddDu = rhs.bottomRows(n).transpose();
+  return true;
+}
+}  // namespace detail
+
 /// Fills `out`; returns false (everything NaN) if B(q) is not positive definite.
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
 bool forwardDynamicsDerivatives(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                                 const Eigen::MatrixBase<DerivedV>& qd,
                                 const Eigen::MatrixBase<DerivedU>& u,
                                 ForwardDynamicsDerivatives<ArmT>& out) noexcept {
-  const int n = arm.links(), N = arm.coordinates();
-  eigen_assert(q.size() == N && qd.size() == N && u.size() == n);
-  out.dqddDq.resize(N, N);
-  out.dqddDqd.resize(N, N);
-  out.dqddDu.resize(N, n);
-  const auto fail = [&] {
-    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-    out.qdd.setConstant(N, nan);
-    out.dqddDq.setConstant(nan);
-    out.dqddDqd.setConstant(nan);
-    out.dqddDu.setConstant(nan);
-    return false;
-  };
-  if (!forwardDynamics(arm, q, qd, u, out.qdd)) return fail();
-  using Traits = typename ArmT::Traits;
-  constexpr int NC = Traits::coordinates;
-  // [d tau/dq, d tau/dqd, Q], solved with B in one factorisation
-  Eigen::Matrix<double, NC, NC == Eigen::Dynamic ? Eigen::Dynamic : 2 * NC + Traits::links> rhs(
-      N, 2 * N + n);
-  typename ArmT::Matrix B(N, N), dTauDq(N, N), dTauDqd(N, N);
-  inertia(arm, q, B);
-  inverseDynamicsDerivatives(arm, q, qd, out.qdd, dTauDq, dTauDqd);
-  rhs.leftCols(N) = -dTauDq;
-  rhs.middleCols(N, N) = -dTauDqd;
-  rhs.rightCols(n) = arm.inputMatrix();
-  if (!choleskySolveInPlace(B, rhs)) return fail();
-  out.dqddDq = rhs.leftCols(N);
-  out.dqddDqd = rhs.middleCols(N, N);
-  out.dqddDu = rhs.rightCols(n);
-  return true;
+  typename ArmT::Matrix dTauDq(arm.coordinates(), arm.coordinates()),
+      dTauDqd(arm.coordinates(), arm.coordinates());
+  return detail::forwardDerivativesFrom(
+      arm, q, qd, u, out.qdd, out.dqddDq, out.dqddDqd, out.dqddDu,
+      [&](const typename ArmT::Vector& qdd) {
+        inverseDynamicsDerivatives(arm, q, qd, qdd, dTauDq, dTauDqd);
+        return std::pair<const typename ArmT::Matrix&, const typename ArmT::Matrix&>(dTauDq,
+                                                                                     dTauDqd);
+      });
+}
+
+/// Forward dynamics and its derivatives into data.qdd, data.dqddDq, data.dqddDqd and
+/// data.dqddDu (and the inverse dynamics derivatives into data.dtauDq, data.dtauDqd); false
+/// (everything NaN) if B(q) is not positive definite.
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
+bool forwardDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
+                                const Eigen::MatrixBase<DerivedQ>& q,
+                                const Eigen::MatrixBase<DerivedV>& qd,
+                                const Eigen::MatrixBase<DerivedU>& u) noexcept {
+  return detail::forwardDerivativesFrom(
+      arm, q, qd, u, data.qdd, data.dqddDq, data.dqddDqd, data.dqddDu,
+      [&](const typename ArmT::Vector& qdd) {
+        inverseDynamicsDerivatives(arm, data, q, qd, qdd);
+        return std::pair<const typename ArmT::Matrix&, const typename ArmT::Matrix&>(data.dtauDq,
+                                                                                     data.dtauDqd);
+      });
 }
 
 }  // namespace flexlink

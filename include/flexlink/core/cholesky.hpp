@@ -2,7 +2,8 @@
 /// Solves A x = b for a symmetric positive definite A by Cholesky factorisation, the inner
 /// step of forward dynamics (qdd = B^-1 (...)). Sizes 1-3 use cofactors (one division),
 /// other small fixed sizes a fully unrolled in-place L D L^T factorisation (no pivoting), the
-/// rest Eigen::LLT.
+/// rest Eigen::LLT. choleskySolveTransposedInPlace takes many right-hand sides as the rows of a
+/// matrix (derivatives.hpp).
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -46,6 +47,32 @@ EIGEN_ALWAYS_INLINE bool spdInverseByCofactors(
   return true;
 }
 
+namespace detail {
+/// A = L D L^T in place for a small fixed-size A (unit L in the strict lower triangle, only the
+/// lower triangle read): one division per column and no square roots on the serial path.
+/// False if A is not numerically positive definite.
+template <class DerivedA, int N = DerivedA::RowsAtCompileTime>
+bool ldltInPlace(Eigen::MatrixBase<DerivedA>& A, double (&inverseDiagonal)[N]) noexcept {
+  double diagonal[N], scaled[N];
+  for (int j = 0; j < N; ++j) {
+    double d = A(j, j);
+    for (int k = 0; k < j; ++k) {
+      scaled[k] = A(j, k) * diagonal[k];  // L_jk d_k
+      d -= A(j, k) * scaled[k];
+    }
+    if (!(d > 0.0)) return false;
+    diagonal[j] = d;
+    inverseDiagonal[j] = 1.0 / d;
+    for (int i = j + 1; i < N; ++i) {
+      double s = A(i, j);
+      for (int k = 0; k < j; ++k) s -= A(i, k) * scaled[k];
+      A(i, j) = s * inverseDiagonal[j];
+    }
+  }
+  return true;
+}
+}  // namespace detail
+
 /// Overwrites b (a vector, or a matrix of right-hand sides) with A^-1 b; A is used as scratch
 /// (only its lower triangle is read).
 /// Returns false, and fills b with NaN, if A is not numerically positive definite.
@@ -66,24 +93,8 @@ bool choleskySolveInPlace(Eigen::MatrixBase<DerivedA>& A, Eigen::MatrixBase<Deri
     b = (inverse * b).eval();
     return true;
   } else if constexpr (N != Eigen::Dynamic && N <= 12) {
-    // A = L D L^T (unit L in the strict lower triangle): one division per column and no
-    // square roots on the serial path.
-    double diagonal[N], inverseDiagonal[N], scaled[N];
-    for (int j = 0; j < N; ++j) {
-      double d = A(j, j);
-      for (int k = 0; k < j; ++k) {
-        scaled[k] = A(j, k) * diagonal[k];  // L_jk d_k
-        d -= A(j, k) * scaled[k];
-      }
-      if (!(d > 0.0)) return fail();
-      diagonal[j] = d;
-      inverseDiagonal[j] = 1.0 / d;
-      for (int i = j + 1; i < N; ++i) {
-        double s = A(i, j);
-        for (int k = 0; k < j; ++k) s -= A(i, k) * scaled[k];
-        A(i, j) = s * inverseDiagonal[j];
-      }
-    }
+    double inverseDiagonal[N];
+    if (!detail::ldltInPlace(A, inverseDiagonal)) return fail();
     for (int c = 0; c < b.cols(); ++c) {  // (one column for a vector b)
       auto x = b.col(c);
       for (int i = 0; i < N; ++i) {  // L y = b
@@ -100,6 +111,36 @@ bool choleskySolveInPlace(Eigen::MatrixBase<DerivedA>& A, Eigen::MatrixBase<Deri
     if (llt.info() != Eigen::Success) return fail();
     llt.solveInPlace(b);
     return true;
+  }
+}
+
+/// Solves A X = R for many right-hand sides given as the columns of Rt = R^T (k x N), which is
+/// overwritten with X^T: the substitutions then run over contiguous columns of Rt (vectorised
+/// across the right-hand sides). False, and NaN, if A is not numerically positive definite.
+template <class DerivedA, class DerivedRt>
+bool choleskySolveTransposedInPlace(Eigen::MatrixBase<DerivedA>& A,
+                                    Eigen::MatrixBase<DerivedRt>& Rt) noexcept {
+  constexpr int N = DerivedA::RowsAtCompileTime;
+  if constexpr (N != Eigen::Dynamic && N > 3 && N <= 12) {
+    double inverseDiagonal[N];
+    if (!detail::ldltInPlace(A, inverseDiagonal)) {
+      Rt.setConstant(std::numeric_limits<double>::quiet_NaN());
+      return false;
+    }
+    for (int i = 0; i < N; ++i) {  // L Y = R
+      for (int k = 0; k < i; ++k) Rt.col(i) -= A(i, k) * Rt.col(k);
+    }
+    for (int i = 0; i < N; ++i) Rt.col(i) *= inverseDiagonal[i];
+    for (int i = N - 1; i >= 0; --i) {  // L^T X = D^-1 Y
+      for (int k = i + 1; k < N; ++k) Rt.col(i) -= A(k, i) * Rt.col(k);
+    }
+    return true;
+  } else {
+    Eigen::Matrix<double, DerivedRt::ColsAtCompileTime, DerivedRt::RowsAtCompileTime> R =
+        Rt.transpose();
+    const bool ok = choleskySolveInPlace(A, R);
+    Rt = R.transpose();
+    return ok;
   }
 }
 

@@ -24,22 +24,21 @@ struct Rk4Linearization {
   typename Linearization<ArmT>::InputMatrix Bu;  ///< d Phi / d u (2N x n)
 };
 
-/// Linearises the RK4 step of length dt from (q, qd) under the held input u; false (and NaN) if
-/// B is not positive definite at a stage.
-template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
-bool rk4Linearization(const ArmT& arm, double dt, const Eigen::MatrixBase<DerivedQ>& q,
-                      const Eigen::MatrixBase<DerivedV>& qd, const Eigen::MatrixBase<DerivedU>& u,
-                      Rk4Linearization<ArmT>& out) noexcept {
+namespace detail {
+/// The chain rule through the stages; `evaluate(q, qd)` fills `d` (qdd and its derivatives).
+template <class ArmT, class DerivedQ, class DerivedV, class Derivatives, class Evaluate>
+bool rk4LinearizationWith(const ArmT& arm, double dt, const Eigen::MatrixBase<DerivedQ>& q,
+                          const Eigen::MatrixBase<DerivedV>& qd, Derivatives& d,
+                          Evaluate&& evaluate, Rk4Linearization<ArmT>& out) noexcept {
   using Vector = typename ArmT::Vector;
   using StateMatrix = typename Linearization<ArmT>::StateMatrix;
   using InputMatrix = typename Linearization<ArmT>::InputMatrix;
   const int n = arm.links(), N = arm.coordinates();
-  ForwardDynamicsDerivatives<ArmT> d;
   bool ok = true;
   // J = F (Jx), Ju = F (Jux) + [0; dqdd/du] for F = [[0, I], [dqdd/dq, dqdd/dqd]]
   const auto stage = [&](const Vector& qs, const Vector& vs, const StateMatrix& Jx,
                          const InputMatrix& Jux, StateMatrix& J, InputMatrix& Ju, Vector& acc) {
-    ok = forwardDynamicsDerivatives(arm, qs, vs, u, d) && ok;
+    ok = evaluate(qs, vs) && ok;
     acc = d.qdd;
     J.resize(2 * N, 2 * N);
     Ju.resize(2 * N, n);
@@ -73,6 +72,35 @@ bool rk4Linearization(const ArmT& arm, double dt, const Eigen::MatrixBase<Derive
   out.A = identity + (dt / 6.0) * (J1 + 2.0 * J2 + 2.0 * J3 + J4);
   out.Bu = (dt / 6.0) * (U1 + 2.0 * U2 + 2.0 * U3 + U4);
   return ok;
+}
+}  // namespace detail
+
+/// Linearises the RK4 step of length dt from (q, qd) under the held input u; false (and NaN) if
+/// B is not positive definite at a stage.
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
+bool rk4Linearization(const ArmT& arm, double dt, const Eigen::MatrixBase<DerivedQ>& q,
+                      const Eigen::MatrixBase<DerivedV>& qd, const Eigen::MatrixBase<DerivedU>& u,
+                      Rk4Linearization<ArmT>& out) noexcept {
+  ForwardDynamicsDerivatives<ArmT> d;
+  return detail::rk4LinearizationWith(
+      arm, dt, q, qd, d,
+      [&](const typename ArmT::Vector& qs, const typename ArmT::Vector& vs) {
+        return forwardDynamicsDerivatives(arm, qs, vs, u, d);
+      },
+      out);
+}
+
+/// The same with the workspace of derivatives.hpp (its dense path for the first-order model).
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
+bool rk4Linearization(const ArmT& arm, DerivativesData<ArmT>& data, double dt,
+                      const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
+                      const Eigen::MatrixBase<DerivedU>& u, Rk4Linearization<ArmT>& out) noexcept {
+  return detail::rk4LinearizationWith(
+      arm, dt, q, qd, data,
+      [&](const typename ArmT::Vector& qs, const typename ArmT::Vector& vs) {
+        return forwardDynamicsDerivatives(arm, data, qs, vs, u);
+      },
+      out);
 }
 
 }  // namespace flexlink
