@@ -35,6 +35,15 @@ const std::vector<V6>& qdPool() {
 }
 const Eigen::Vector2d kTorque(0.1, -0.05);
 
+// BM_ForwardDynamics_2x2 compiled in this unit: the same call can time differently in another
+// translation unit (inlining, layout), so the ratios are taken against both.
+void BM_ForwardDynamics_2x2_ThisUnit(benchmark::State& s) {
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(
+        forwardDynamics(arm(ArmModel::FirstOrder), qPool()[i], qdPool()[i], kTorque));
+  });
+}
+
 void forwardDerivatives(benchmark::State& s, ArmModel model) {
   ForwardDynamicsDerivatives<PaperArm> d;
   timeLoop(s, 256, [&](std::size_t i) {
@@ -114,6 +123,7 @@ void BM_Rk4Linearization_2x2(benchmark::State& s) {
 
 }  // namespace
 
+BENCHMARK(BM_ForwardDynamics_2x2_ThisUnit);
 BENCHMARK(BM_ForwardDynamicsDerivatives_2x2);
 BENCHMARK(BM_ForwardDynamicsDerivatives_2x2_Table);
 BENCHMARK(BM_ForwardDynamicsDerivatives_2x2_FiniteDifference);

@@ -3,6 +3,7 @@
 // only when find_package(pinocchio) succeeds; Pinocchio is never a dependency of flexlink.
 #include <benchmark/benchmark.h>
 
+#include <pinocchio/algorithm/aba-derivatives.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
@@ -61,8 +62,23 @@ void BM_Pinocchio_NLE_Planar6(benchmark::State& s) {
   });
 }
 
+// All three derivatives of forward dynamics (d qdd/dq, d qdd/dv, d qdd/dtau = M^-1), the peer
+// of BM_ForwardDynamicsDerivatives_2x2 (also N = 6).
+void BM_Pinocchio_ABADerivatives_Planar6(benchmark::State& s) {
+  static const Planar6 chain;
+  pinocchio::Data data(chain.model);
+  const auto q = flexlink::bench::randomStates<Eigen::VectorXd>(6, 6, 0.0, 1.0, 1);
+  const auto v = flexlink::bench::randomStates<Eigen::VectorXd>(6, 6, 0.0, 1.0, 2);
+  const Eigen::VectorXd tau = Eigen::VectorXd::Constant(6, 0.05);
+  flexlink::bench::timeLoop(s, q.size(), [&](std::size_t i) {
+    pinocchio::computeABADerivatives(chain.model, data, q[i], v[i], tau);
+    benchmark::DoNotOptimize(data.ddq_dq.data());
+  });
+}
+
 }  // namespace
 
 BENCHMARK(BM_Pinocchio_ABA_Planar6);
+BENCHMARK(BM_Pinocchio_ABADerivatives_Planar6);
 BENCHMARK(BM_Pinocchio_CRBA_Planar6);
 BENCHMARK(BM_Pinocchio_NLE_Planar6);

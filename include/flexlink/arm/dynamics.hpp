@@ -215,13 +215,11 @@ void basisRate(const ArmT& arm, const InertiaBasis<ArmT>& basis,
 }
 
 /// Velocity terms from one pass over the table with a precomputed basis:
-/// `bias` = h(q, qd) = Bdot qd - 1/2 d(qd^T B qd)/dq (eq. 26), and optionally Bdot and
-/// X = d(B qd)/dq at fixed qd.
+/// `bias` = h(q, qd) = Bdot qd - 1/2 d(qd^T B qd)/dq (eq. 26) and/or `inertiaRate` = Bdot.
 template <class ArmT, class DerivedQ, class DerivedV>
 void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
                    const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
-                   typename ArmT::Vector* bias, typename ArmT::Matrix* inertiaRate,
-                   typename ArmT::Matrix* momentumJacobian) noexcept {
+                   typename ArmT::Vector* bias, typename ArmT::Matrix* inertiaRate) noexcept {
   using Traits = typename ArmT::Traits;
   using Vector = typename ArmT::Vector;
   const InertiaTable& table = arm.inertiaTable();
@@ -233,7 +231,7 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
   Vector bdotQd = Vector::Zero(N);
   bool weighted = false;  // bdotQd and weight done by the dense product
   if constexpr (Traits::denseTable) {
-    if (!inertiaRate && !momentumJacobian) {
+    if (!inertiaRate) {
       weighted = true;
       // Bdot (upper triangle) = C betaRate; weights of qd^T B qd; gradient weights C^T w
       const typename Traits::PaddedUpperVector bdot = combineColumns(
@@ -254,7 +252,6 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
   }
   const bool sparsePass = !weighted;
   if (inertiaRate) inertiaRate->setZero(N, N);
-  if (momentumJacobian) momentumJacobian->setZero(N, N);
   const int* index = table.basisIndex.data();
   const double* coefficient = table.coefficient.data();
   for (int e = 0; sparsePass && e < table.entries(); ++e) {
@@ -273,25 +270,6 @@ void velocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
     if (inertiaRate) {
       (*inertiaRate)(a, b) += bdot;
       if (a != b) (*inertiaRate)(b, a) += bdot;
-    }
-    if (momentumJacobian) {  // X(r, k) = d (B qd)_r / d q_k
-      for (int t = begin; t < end; ++t) {
-        const int i = index[t] % T, j = index[t] / T;
-        if (i > 0) {
-          const int p = (i - 1) / 2;
-          const double d = coefficient[t] * basis.trigSlope(i) * (j > 0 ? q(n + j - 1) : 1.0);
-          for (int k = table.pairU[static_cast<std::size_t>(p)];
-               k < table.pairV[static_cast<std::size_t>(p)]; ++k) {
-            (*momentumJacobian)(a, k) += qd(b) * d;
-            if (a != b) (*momentumJacobian)(b, k) += qd(a) * d;
-          }
-        }
-        if (j > 0) {
-          const double d = coefficient[t] * basis.trig(i);
-          (*momentumJacobian)(a, n + j - 1) += qd(b) * d;
-          if (a != b) (*momentumJacobian)(b, n + j - 1) += qd(a) * d;
-        }
-      }
     }
   }
   if (!bias) return;
@@ -340,7 +318,7 @@ void firstOrderBias(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
     }
   }
   const InertiaBasis<ArmT> basis(arm, q);
-  velocityTerms(arm, basis, q, qd, &h, nullptr, nullptr);
+  velocityTerms(arm, basis, q, qd, &h, nullptr);
 }
 
 /// C(q, qd) of the nonlinear model by polarisation of h, which is a quadratic form in qd:
@@ -379,19 +357,81 @@ typename ArmT::Vector bias(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q
   return h;
 }
 
+namespace detail {
+/// Rows: the basis functions beta of inertia_table.hpp; columns 0..N-1: d beta / d q_l,
+/// column N: d beta / dt along qd. Row-major, so a term's row is one contiguous load.
+template <class ArmT>
+using BasisJacobian =
+    Eigen::Matrix<double, ArmT::Traits::BasisVector::RowsAtCompileTime,
+                  ArmT::Traits::coordinates == Eigen::Dynamic ? Eigen::Dynamic
+                                                              : ArmT::Traits::coordinates + 1,
+                  Eigen::RowMajor>;
+
+template <class ArmT, class DerivedQ, class DerivedV>
+void basisJacobian(const ArmT& arm, const InertiaBasis<ArmT>& basis,
+                   const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
+                   BasisJacobian<ArmT>& G) noexcept {
+  const InertiaTable& table = arm.inertiaTable();
+  const CallSizes<ArmT> size(arm);
+  const int n = size.n, N = size.N, T = size.T;
+  G.setZero(table.basisSize, N + 1);
+  for (int j = 0; j < size.slots; ++j) {
+    const double dj = j > 0 ? q(n + j - 1) : 1.0;
+    for (int i = 0; i < T; ++i) {
+      const int beta = j * T + i;
+      if (i > 0) {  // d/d theta_k = trig_i' d_j for k in [u, v) of the pair
+        const int p = (i - 1) / 2;
+        for (int k = table.pairU[static_cast<std::size_t>(p)];
+             k < table.pairV[static_cast<std::size_t>(p)]; ++k) {
+          G(beta, k) = basis.trigSlope(i) * dj;
+        }
+      }
+      if (j > 0) G(beta, n + j - 1) = basis.trig(i);
+      G(beta, N) = G.row(beta).head(N).dot(qd);
+    }
+  }
+}
+}  // namespace detail
+
 /// Coriolis matrix of the Christoffel symbols, C_ij = sum_k Gamma_ijk qd_k: C qd = h and
 /// Bdot - 2 C is skew-symmetric. First-order model: C = (Bdot + X - X^T) / 2 with
-/// X = d(B qd)/dq from the table; nonlinear model: by polarisation of h.
+/// X = d(B qd)/dq, from one pass over the table: each entry of B gathers its terms' rows of
+/// d beta / d(q, t) (detail::basisJacobian), so d B_ab / dq_l and Bdot_ab come out together.
+/// Nonlinear model: by polarisation of h.
 template <class ArmT, class DerivedQ, class DerivedV>
 typename ArmT::Matrix coriolisMatrix(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                                      const Eigen::MatrixBase<DerivedV>& qd) noexcept {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
   if (arm.isNonlinear()) return detail::nonlinearCoriolis(arm, q, qd);
-  typename ArmT::Matrix Bdot(arm.coordinates(), arm.coordinates());
-  typename ArmT::Matrix X(arm.coordinates(), arm.coordinates());
+  using Row =
+      Eigen::Matrix<double, 1,
+                    ArmT::Traits::coordinates == Eigen::Dynamic ? Eigen::Dynamic
+                                                                : ArmT::Traits::coordinates + 1>;
+  const int N = arm.coordinates();
+  const InertiaTable& table = arm.inertiaTable();
   const detail::InertiaBasis<ArmT> basis(arm, q);
-  detail::velocityTerms(arm, basis, q, qd, nullptr, &Bdot, &X);
-  typename ArmT::Matrix C = 0.5 * (Bdot + X - X.transpose());
+  detail::BasisJacobian<ArmT> G;
+  detail::basisJacobian(arm, basis, q, qd, G);
+  typename ArmT::Matrix X = ArmT::Matrix::Zero(N, N), C = ArmT::Matrix::Zero(N, N);
+  const int* index = table.basisIndex.data();
+  const double* coefficient = table.coefficient.data();
+  for (int e = 0; e < table.entries(); ++e) {
+    const int a = table.entryRow[static_cast<std::size_t>(e)],
+              b = table.entryCol[static_cast<std::size_t>(e)];
+    Row dB = Row::Zero(N + 1);  // d B_ab / dq_l, l < N, and Bdot_ab
+    for (int t = table.entryStart[static_cast<std::size_t>(e)];
+         t < table.entryStart[static_cast<std::size_t>(e) + 1]; ++t) {
+      dB.noalias() += coefficient[t] * G.row(index[t]);
+    }
+    X.row(a).noalias() += qd(b) * dB.head(N);
+    C(a, b) = dB(N);
+    if (a != b) {
+      X.row(b).noalias() += qd(a) * dB.head(N);
+      C(b, a) = dB(N);
+    }
+  }
+  C += X - X.transpose();
+  C *= 0.5;
   return C;
 }
 
@@ -407,7 +447,7 @@ typename ArmT::Matrix inertiaRate(const ArmT& arm, const Eigen::MatrixBase<Deriv
   }
   typename ArmT::Matrix Bdot(arm.coordinates(), arm.coordinates());
   const detail::InertiaBasis<ArmT> basis(arm, q);
-  detail::velocityTerms(arm, basis, q, qd, nullptr, &Bdot, nullptr);
+  detail::velocityTerms(arm, basis, q, qd, nullptr, &Bdot);
   return Bdot;
 }
 
@@ -432,7 +472,7 @@ void inertiaAndBias(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
   }
   const InertiaBasis<ArmT> basis(arm, q);
   assembleInertia(arm, basis, B);
-  velocityTerms(arm, basis, q, qd, &h, nullptr, nullptr);
+  velocityTerms(arm, basis, q, qd, &h, nullptr);
 }
 }  // namespace detail
 

@@ -167,62 +167,78 @@ std::complex<double> linkPoint(const ArmT& arm, int link, double x,
 }
 }  // namespace detail
 
-/// Jacobian d p / d q (2 x N) of the point at abscissa x on link i (0-based):
+namespace detail {
+/// The columns of d p / d q (2 x N) for a point p on link i (0-based), given its own-link terms
+/// own(j) = d w_i / d delta_ij in link i's frame (w_i: the point in that frame):
 ///   theta_k (k <= i): S (p - r_k);  delta_kj (k < i): W_k S phi_kj,e + phi'_kj,e E_k^-1 S (p -
-///   r_{k+1}); delta_ij: W_i S phi_ij(x).  (Derivatives of eqs. 1-3 with E_k = I + y'_ke S.)
+///   r_{k+1}); delta_ij: W_i own(j).  (Derivatives of eqs. 1-3 with E_k = I + y'_ke S.)
 /// Nonlinear model: delta_kj (k < i): W_k (phi_kj,e i - (G_k(l_k) delta_k)_j) + phi'_kj,e S
-/// (p - r_{k+1}); delta_ij: W_i (phi_ij(x) i - (G_i(x) delta_i)_j).
+/// (p - r_{k+1}).
+template <class ArmT, class Chain, class DerivedQ, class DerivedJ, class Own>
+void chainJacobian(const ArmT& arm, const Chain& chain, int link, std::complex<double> p,
+                   const Eigen::MatrixBase<DerivedQ>& q, Eigen::MatrixBase<DerivedJ>& J,
+                   Own&& own) noexcept {
+  using Complex = std::complex<double>;
+  const Complex I(0.0, 1.0);
+  J.derived().setZero(2, arm.coordinates());
+  for (int k = 0; k <= link; ++k) J.col(k) = toVector(I * (p - chain.r(k)));
+  for (int k = 0; k < link; ++k) {
+    if (arm.isNonlinear()) {
+      const NonlinearLinkTerms& L = arm.nonlinearTerms(k);
+      for (int j = 0; j < L.modes; ++j) {
+        double gd = 0.0;  // (G_k(l_k) delta_k)_j
+        for (int c = 0; c < L.modes; ++c) gd += L.gtip(j, c) * q(L.offset + c);
+        const Complex col =
+            chain.W(k) * Complex(-gd, L.tipValue(j)) + L.tipSlope(j) * I * (p - chain.r(k + 1));
+        J.col(L.offset + j) = toVector(col);
+      }
+    } else {
+      const Complex turn = I / chain.E(k) * (p - chain.r(k + 1)), offsetFrame = I * chain.W(k);
+      for (int j = 0; j < arm.modes(k); ++j) {
+        const int c = arm.offset(k) + j;
+        J.col(c) = toVector(offsetFrame * arm.tipValues()(c) + arm.tipSlopes()(c) * turn);
+      }
+    }
+  }
+  for (int j = 0; j < arm.modes(link); ++j) {
+    J.col(arm.offset(link) + j) = toVector(chain.W(link) * own(j));
+  }
+}
+}  // namespace detail
+
+/// Jacobian d p / d q (2 x N) of the point at abscissa x on link i (0-based); see
+/// detail::chainJacobian for the columns.
 template <class ArmT, class DerivedQ, class DerivedJ>
 void pointJacobian(const ArmT& arm, int link, double x, const Eigen::MatrixBase<DerivedQ>& q,
                    Eigen::MatrixBase<DerivedJ>& J) noexcept {
   using Complex = std::complex<double>;
-  const Complex I(0.0, 1.0);
   const detail::ChainKinematics<ArmT, DerivedQ> chain(arm, q);
-  J.derived().setZero(2, arm.coordinates());
   const Complex p = chain.r(link) + chain.W(link) * detail::linkPoint(arm, link, x, q);
-  for (int k = 0; k <= link; ++k) J.col(k) = detail::toVector(I * (p - chain.r(k)));
-  if (arm.isNonlinear()) {
-    typename detail::NonlinearScratch<ArmT>::Local Gd;
-    for (int k = 0; k < link; ++k) {
-      const NonlinearLinkTerms& L = arm.nonlinearTerms(k);
-      Gd.noalias() = L.gtip * q.segment(L.offset, L.modes);
-      for (int j = 0; j < L.modes; ++j) {
-        const Complex col =
-            chain.W(k) * Complex(-Gd(j), L.tipValue(j)) + L.tipSlope(j) * I * (p - chain.r(k + 1));
-        J.col(L.offset + j) = detail::toVector(col);
-      }
-    }
-    if (const auto& set = arm.modeSet(link)) {
-      detail::slopeMoments(arm, link, x, q, Gd);
-      for (int j = 0; j < arm.modes(link); ++j) {
-        J.col(arm.offset(link) + j) =
-            detail::toVector(chain.W(link) * Complex(-Gd(j), set->shape(j).value(x)));
-      }
-    }
-    return;
-  }
-  for (int k = 0; k < link; ++k) {
-    for (int j = 0; j < arm.modes(k); ++j) {
-      const int c = arm.offset(k) + j;
-      const Complex col = I * chain.W(k) * arm.tipValues()(c) +
-                          arm.tipSlopes()(c) * I / chain.E(k) * (p - chain.r(k + 1));
-      J.col(c) = detail::toVector(col);
-    }
-  }
-  if (const auto& set = arm.modeSet(link)) {
-    for (int j = 0; j < arm.modes(link); ++j) {
-      J.col(arm.offset(link) + j) = detail::toVector(I * chain.W(link) * set->shape(j).value(x));
-    }
-  }
+  typename detail::NonlinearScratch<ArmT>::Local Gd;  // (G_i(x) delta_i), nonlinear model
+  Gd.setZero(arm.modes(link));
+  if (arm.isNonlinear()) detail::slopeMoments(arm, link, x, q, Gd);
+  const auto& set = arm.modeSet(link);
+  detail::chainJacobian(arm, chain, link, p, q, J,
+                        [&](int j) { return Complex(-Gd(j), set->shape(j).value(x)); });
 }
 
-/// Tip Jacobian d r_{n+1} / d q (2 x N), the point x = l_n of the last link.
+/// Tip Jacobian d r_{n+1} / d q (2 x N), the point x = l_n of the last link, from the tip
+/// values of setup (no mode shape is evaluated).
 template <class ArmT, class DerivedQ>
 typename ArmT::Traits::TipJacobian tipJacobian(const ArmT& arm,
                                                const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  using Complex = std::complex<double>;
   typename ArmT::Traits::TipJacobian J(2, arm.coordinates());
-  const int last = arm.links() - 1;
-  pointJacobian(arm, last, arm.link(last).length, q, J);
+  const detail::ChainKinematics<ArmT, DerivedQ> chain(arm, q);
+  const int last = arm.links() - 1, o = arm.offset(last);
+  detail::chainJacobian(arm, chain, last, chain.r(last + 1), q, J, [&](int j) {
+    double gd = 0.0;  // (G_n(l_n) delta_n)_j of the nonlinear model
+    if (arm.isNonlinear()) {
+      const NonlinearLinkTerms& L = arm.nonlinearTerms(last);
+      for (int c = 0; c < L.modes; ++c) gd += L.gtip(j, c) * q(o + c);
+    }
+    return Complex(-gd, arm.tipValues()(o + j));
+  });
   return J;
 }
 
