@@ -1,5 +1,5 @@
 find_package(benchmark REQUIRED)
-add_executable(flexlink_bench bench_flexlink.cpp bench_derivatives.cpp
+add_executable(flexlink_bench bench_flexlink.cpp bench_derivatives.cpp bench_setup.cpp
                               ${PROJECT_SOURCE_DIR}/tests/counting_allocator.cpp)
 target_link_libraries(flexlink_bench PRIVATE flexlink::flexlink flexlink::cvode benchmark::benchmark_main)
 target_compile_options(flexlink_bench PRIVATE ${FLEXLINK_WARNING_FLAGS})
