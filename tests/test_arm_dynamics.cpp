@@ -471,7 +471,10 @@ void checkLastLinkElimination(const ArmParameters& p, std::mt19937& rng) {
         if (indefinite) break;
         q = sign * s * d;
         q.head(n) = d.head(n);
-        indefinite = Eigen::SelfAdjointEigenSolver<M>(inertia(arm, q)).eigenvalues().minCoeff() < 0;
+        indefinite =
+            Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Eigen::MatrixXd(inertia(arm, q)))
+                .eigenvalues()
+                .minCoeff() < 0;
       }
     }
     REQUIRE(indefinite);

@@ -59,7 +59,9 @@ TEMPLATE_TEST_CASE("generated kernels equal the coefficient table", "[kernel]", 
       worstB = std::max(worstB, relativeError(inertia(kernel, q), inertia(table, q)));
       worstH = std::max(worstH, relativeError(bias(kernel, q, qd), bias(table, q, qd)));
       // qdd through B^-1: the difference is bounded by cond(B) times the rounding of B and h
-      const Eigen::SelfAdjointEigenSolver<typename ArmT::Matrix> eigen(inertia(table, q));
+      // (run-time sizes: one eigensolver instantiation for all 13 arm types, compile time)
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(
+          Eigen::MatrixXd(inertia(table, q)));
       const double condition = eigen.eigenvalues().maxCoeff() / eigen.eigenvalues().minCoeff();
       worstF = std::max(worstF, relativeError(forwardDynamics(kernel, q, qd, u),
                                               forwardDynamics(table, q, qd, u)) /
