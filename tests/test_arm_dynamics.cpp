@@ -159,7 +159,8 @@ TEST_CASE("B is symmetric positive definite; Bdot - 2C is skew-symmetric; C qd =
       const double skew = (S + S.transpose()).cwiseAbs().maxCoeff();
       worstSkew = std::max(worstSkew, skew);
       CHECK(skew < 1e-10);
-      CHECK(std::abs(qd.dot(S * qd)) < 1e-10);
+      const Eigen::VectorXd Sqd = S * qd;  // (named: GCC 12 misreads the temporary)
+      CHECK(std::abs(qd.dot(Sqd)) < 1e-10);
       const Eigen::VectorXd h = bias(arm, q, qd), Cqd = C * qd;
       CHECK(relativeError(Cqd, h) < 1e-12);
       const double dt = 1e-6;
