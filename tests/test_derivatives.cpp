@@ -144,6 +144,23 @@ TEST_CASE("fixed-size derivatives equal the run-time sizes (generated-kernel arm
   }
 }
 
+TEST_CASE("the workspace keeps its tables on the heap", "[derivatives]") {
+  // (inline, the stacked blocks of a fixed 3x3 arm would be 80 KB, of a 3x5 arm 290 KB)
+  STATIC_REQUIRE(sizeof(DerivativesData<Arm<3, 3>>) < 8 * 1024);
+  STATIC_REQUIRE(sizeof(DerivativesData<Arm<3, 5>>) < 16 * 1024);
+  const Arm<2, 2> arm(deLucaSiciliano1991Arm());
+  const DerivativesData<Arm<2, 2>> data(arm);
+  CHECK(data.stacked.rows() == 6 * arm.inertiaTable().basisSize);
+  // the stacked blocks sum back to B: sum_beta beta(q) C_beta
+  const Arm<2, 2>::Vector q = Arm<2, 2>::Vector::Constant(0.05);
+  const detail::InertiaBasis<Arm<2, 2>> basis(arm, q);
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(6, 6);
+  for (int beta = 0; beta < arm.inertiaTable().basisSize; ++beta) {
+    B += basis.beta(beta) * data.stacked.middleRows(6 * beta, 6);
+  }
+  CHECK(test::relativeError(B, Eigen::MatrixXd(inertia(arm, q))) < 1e-14);
+}
+
 TEST_CASE("at an equilibrium the derivatives reduce to the linearisation", "[derivatives]") {
   ArmParameters p = deLucaSiciliano1991Arm(3);
   p.damping = Damping{{0.01, 0.02}, Damping::Structural::SqrtStiffness, 0.1};

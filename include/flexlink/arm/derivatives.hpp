@@ -209,6 +209,8 @@ struct DerivativesData {
   static constexpr int Basis = Traits::BasisVector::RowsAtCompileTime;
   static constexpr int Stacked =
       NC == Eigen::Dynamic || Basis == Eigen::Dynamic ? Eigen::Dynamic : NC * Basis;
+  /// The types the algorithm views the heap storage as (fixed sizes when the arm's are fixed;
+  /// the storage itself is on the heap: 290 KB for a 3x5 arm).
   using StackedMatrix = Eigen::Matrix<double, Stacked, NC>;
   using Columns = Eigen::Matrix<double, NC, Basis>;
 
@@ -242,9 +244,9 @@ struct DerivativesData {
   typename ArmT::Matrix dtauDq, dtauDqd;  ///< of inverse dynamics
   typename ArmT::Matrix dqddDq, dqddDqd;  ///< of forward dynamics
   typename ArmT::InputMatrix dqddDu;      ///< B^-1 Q
-  // setup and scratch
-  StackedMatrix stacked;  ///< C_beta in rows [beta N, beta N + N)
-  Columns Ya, Yv;         ///< C_beta qdd and C_beta qd, one column per basis function
+  // setup and scratch, on the heap (allocated here only)
+  Eigen::MatrixXd stacked;  ///< C_beta in rows [beta N, beta N + N)
+  Eigen::MatrixXd Ya, Yv;   ///< C_beta qdd and C_beta qd, one column per basis function
 };
 
 /// The workspace of `arm`'s derivatives.
@@ -272,12 +274,16 @@ void firstOrderDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
   rate(0) = 0.0;
   for (int k = 1; k <= n; ++k) rate(k) = rate(k - 1) + qd(k - 1);
   // Y(x) = [C_beta x]: the stacked product, read as an N x basis matrix
+  using Data = DerivativesData<ArmT>;
+  const Eigen::Index rows = data.stacked.rows();
+  const Eigen::Map<const typename Data::StackedMatrix> stacked(data.stacked.data(), rows, N);
+  const Eigen::Map<typename Data::Columns> Ya(data.Ya.data(), N, table.basisSize),
+      Yv(data.Yv.data(), N, table.basisSize);
   {
-    using Flat = Eigen::Matrix<double, DerivativesData<ArmT>::Stacked, 1>;
-    Eigen::Map<Flat> ya(data.Ya.data(), data.stacked.rows()),
-        yv(data.Yv.data(), data.stacked.rows());
-    ya.noalias() = data.stacked * qdd;
-    yv.noalias() = data.stacked * qd;
+    using Flat = Eigen::Matrix<double, Data::Stacked, 1>;
+    Eigen::Map<Flat> ya(data.Ya.data(), rows), yv(data.Yv.data(), rows);
+    ya.noalias() = stacked * qdd;
+    yv.noalias() = stacked * qd;
   }
   Matrix& dTauDq = data.dtauDq;
   AngleColumns angleTau = AngleColumns::Zero(N, n + 1), angleX = AngleColumns::Zero(N, n + 1);
@@ -287,9 +293,9 @@ void firstOrderDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
     const double dj = j > 0 ? q(n + j - 1) : 1.0, vj = j > 0 ? qd(n + j - 1) : 0.0;
     for (int i = 0; i < T; ++i) {
       const int beta = j * T + i;
-      const auto ya = data.Ya.col(beta);
-      const auto yv = data.Yv.col(beta);
-      const auto block = data.stacked.template middleRows<Traits::coordinates>(beta * N, N);
+      const auto ya = Ya.col(beta);
+      const auto yv = Yv.col(beta);
+      const auto block = stacked.template middleRows<Traits::coordinates>(beta * N, N);
       const double trig = basis.trig(i);
       double betaRate = trig * vj;
       if (i > 0) {  // d/d theta_k, k in [u, v): gradient slope d_j, (Hessian qd) as below
@@ -320,7 +326,7 @@ void firstOrderDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
   }
   // - 1/2 Hessian of qd^T B qd, weights w_beta = qd^T C_beta qd
   typename Traits::BasisVector weight(table.basisSize);
-  weight.noalias() = data.Yv.transpose() * qd;
+  weight.noalias() = Yv.transpose() * qd;
   for (int p = 0; p < size.pairs; ++p) {
     const int u = table.pairU[static_cast<std::size_t>(p)],
               v = table.pairV[static_cast<std::size_t>(p)];
