@@ -32,6 +32,40 @@ namespace flexlink {
 
 namespace detail {
 
+/// dTauDq -= 1/2 Hessian of qd^T B qd = 1/2 sum over the basis of weight_beta Hessian(beta),
+/// weight_beta = qd^T C_beta qd. Hessian(beta), beta = trig_i(phi_p) d_j: -trig_i d_j between
+/// the angles of pair p, trig_i' between those angles and delta_j, 0 between deflections.
+template <class ArmT, class DerivedQ, class Weight>
+void subtractHalfWeightedHessian(const ArmT& arm, const InertiaBasis<ArmT>& basis,
+                                 const Eigen::MatrixBase<DerivedQ>& q, const Weight& weight,
+                                 typename ArmT::Matrix& dTauDq) noexcept {
+  const InertiaTable& table = arm.inertiaTable();
+  const CallSizes<ArmT> size(arm);
+  const int n = size.n, T = size.T;
+  for (int p = 0; p < size.pairs; ++p) {
+    const int u = table.pairU[static_cast<std::size_t>(p)],
+              v = table.pairV[static_cast<std::size_t>(p)];
+    double angleAngle = 0.0;  // d^2 / d theta_k d theta_l, k, l in [u, v)
+    for (int j = 0; j < size.slots; ++j) {
+      double angleDeflection = 0.0;  // d^2 / d theta_k d delta_j
+      for (int i = 1 + 2 * p; i <= 2 + 2 * p; ++i) {
+        const double g = weight(j * T + i);
+        angleAngle -= g * basis.trig(i) * (j > 0 ? q(n + j - 1) : 1.0);
+        angleDeflection += g * basis.trigSlope(i);
+      }
+      if (j > 0) {
+        for (int k = u; k < v; ++k) {
+          dTauDq(k, n + j - 1) -= 0.5 * angleDeflection;
+          dTauDq(n + j - 1, k) -= 0.5 * angleDeflection;
+        }
+      }
+    }
+    for (int k = u; k < v; ++k) {
+      for (int l = u; l < v; ++l) dTauDq(k, l) -= 0.5 * angleAngle;
+    }
+  }
+}
+
 /// d tau / d q without K and dg/dq, and the Coriolis parts Bdot + X - X^T of d tau / d qd
 /// (X = d(B qd)/dq), of the first-order model in one pass over the coefficient table.
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
@@ -118,29 +152,7 @@ void firstOrderDynamicsDerivatives(const ArmT& arm, const Eigen::MatrixBase<Deri
       Xq(r, k) = runningX;
     }
   }
-  // - 1/2 Hessian of qd^T B qd = - 1/2 sum over the basis of weight * Hessian(beta)
-  for (int p = 0; p < size.pairs; ++p) {
-    const int u = table.pairU[static_cast<std::size_t>(p)],
-              v = table.pairV[static_cast<std::size_t>(p)];
-    double angleAngle = 0.0;  // d^2 / d theta_k d theta_l, k, l in [u, v)
-    for (int j = 0; j < size.slots; ++j) {
-      double angleDeflection = 0.0;  // d^2 / d theta_k d delta_j
-      for (int i = 1 + 2 * p; i <= 2 + 2 * p; ++i) {
-        const double g = weight(j * T + i);
-        angleAngle -= g * basis.trig(i) * (j > 0 ? q(n + j - 1) : 1.0);
-        angleDeflection += g * basis.trigSlope(i);
-      }
-      if (j > 0) {
-        for (int k = u; k < v; ++k) {
-          dTauDq(k, n + j - 1) -= 0.5 * angleDeflection;
-          dTauDq(n + j - 1, k) -= 0.5 * angleDeflection;
-        }
-      }
-    }
-    for (int k = u; k < v; ++k) {
-      for (int l = u; l < v; ++l) dTauDq(k, l) -= 0.5 * angleAngle;
-    }
-  }
+  subtractHalfWeightedHessian(arm, basis, q, weight, dTauDq);
   dTauDqd = Bdot + Xq - Xq.transpose();
 }
 
@@ -324,31 +336,9 @@ void firstOrderDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
     dTauDq.col(k) = prefixTau;
     X.col(k) = prefixX;
   }
-  // - 1/2 Hessian of qd^T B qd, weights w_beta = qd^T C_beta qd
-  typename Traits::BasisVector weight(table.basisSize);
+  typename Traits::BasisVector weight(table.basisSize);  // qd^T C_beta qd
   weight.noalias() = Yv.transpose() * qd;
-  for (int p = 0; p < size.pairs; ++p) {
-    const int u = table.pairU[static_cast<std::size_t>(p)],
-              v = table.pairV[static_cast<std::size_t>(p)];
-    double angleAngle = 0.0;
-    for (int j = 0; j < size.slots; ++j) {
-      double angleDeflection = 0.0;
-      for (int i = 1 + 2 * p; i <= 2 + 2 * p; ++i) {
-        const double g = weight(j * T + i);
-        angleAngle -= g * basis.trig(i) * (j > 0 ? q(n + j - 1) : 1.0);
-        angleDeflection += g * basis.trigSlope(i);
-      }
-      if (j > 0) {
-        for (int k = u; k < v; ++k) {
-          dTauDq(k, n + j - 1) -= 0.5 * angleDeflection;
-          dTauDq(n + j - 1, k) -= 0.5 * angleDeflection;
-        }
-      }
-    }
-    for (int k = u; k < v; ++k) {
-      for (int l = u; l < v; ++l) dTauDq(k, l) -= 0.5 * angleAngle;
-    }
-  }
+  subtractHalfWeightedHessian(arm, basis, q, weight, dTauDq);
   data.dtauDqd = Bdot + X - X.transpose();
 }
 }  // namespace detail
