@@ -134,8 +134,8 @@ void BM_CholeskySolve_6x6(benchmark::State& s) {
   timeSolve(s, [](PaperArm::Matrix& A, V6& x) { choleskySolveInPlace(A, x); });
 }
 // The last link's constant block eliminated with its setup-time inverse, then the 3x3 Schur
-// complement by cofactors (dynamics.hpp; forward dynamics of kernel arms runs the same steps
-// split around h, detail::LastLinkElimination).
+// complement by cofactors (InertiaFactor, arm/inertia_factor.hpp; forward dynamics of kernel
+// arms runs the same steps split around h).
 void BM_EliminationSolve_6x6(benchmark::State& s) {
   timeSolve(s, [](PaperArm::Matrix& A, V6& x) { detail::solveInertiaInPlace(paperArm(), A, x); });
 }

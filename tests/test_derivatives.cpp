@@ -145,20 +145,26 @@ TEST_CASE("fixed-size derivatives equal the run-time sizes (generated-kernel arm
 }
 
 TEST_CASE("the workspace keeps its tables on the heap", "[derivatives]") {
-  // (inline, the stacked blocks of a fixed 3x3 arm would be 80 KB, of a 3x5 arm 290 KB)
+  // (inline, the blocks of a fixed 3x3 arm would be 80 KB, of a 3x5 arm 290 KB)
   STATIC_REQUIRE(sizeof(DerivativesData<Arm<3, 3>>) < 8 * 1024);
   STATIC_REQUIRE(sizeof(DerivativesData<Arm<3, 5>>) < 16 * 1024);
   const Arm<2, 2> arm(deLucaSiciliano1991Arm());
   const DerivativesData<Arm<2, 2>> data(arm);
-  CHECK(data.stacked.rows() == 6 * arm.inertiaTable().basisSize);
-  // the stacked blocks sum back to B: sum_beta beta(q) C_beta
-  const Arm<2, 2>::Vector q = Arm<2, 2>::Vector::Constant(0.05);
-  const detail::InertiaBasis<Arm<2, 2>> basis(arm, q);
-  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(6, 6);
-  for (int beta = 0; beta < arm.inertiaTable().basisSize; ++beta) {
-    B += basis.beta(beta) * data.stacked.middleRows(6 * beta, 6);
+  // the constant basis function and the zero blocks are dropped: 5 of 15 kept for this arm
+  CHECK(data.active.size() == 5);
+  CHECK(data.blocks.cols() == 6 * data.active.size());
+  // the kept blocks give every change of B: B(q) - B(r) = sum_beta (beta(q) - beta(r)) C_beta
+  using V = Arm<2, 2>::Vector;
+  const V q = (V() << 0.3, -1.1, 0.05, -0.02, 0.04, 0.01).finished();
+  const V r = (V() << -0.7, 0.4, -0.03, 0.01, 0.02, -0.05).finished();
+  const detail::InertiaBasis<Arm<2, 2>> at(arm, q), from(arm, r);
+  Eigen::MatrixXd change = Eigen::MatrixXd::Zero(6, 6);
+  for (int k = 0; k < data.active.size(); ++k) {
+    const int beta = data.active(k);
+    change += (at.beta(beta) - from.beta(beta)) * data.blocks.middleCols(6 * k, 6);
   }
-  CHECK(test::relativeError(B, Eigen::MatrixXd(inertia(arm, q))) < 1e-14);
+  const Eigen::MatrixXd expected = inertia(arm, q) - inertia(arm, r);
+  CHECK(test::relativeError(change, expected) < 1e-13);
 }
 
 TEST_CASE("at an equilibrium the derivatives reduce to the linearisation", "[derivatives]") {
@@ -233,4 +239,66 @@ TEST_CASE("the linearised RK4 step equals differences of rk4Step, both models", 
       CHECK(test::relativeError(lin.Bu, Bu) < 1e-7);
     }
   }
+}
+
+namespace {
+/// InertiaFactor against Eigen's LLT of the same B: one and many right-hand sides, both
+/// layouts, and the inverse.
+template <class ArmT>
+void checkInertiaFactor(const ArmT& arm, std::mt19937& rng, bool eliminates) {
+  using V = typename ArmT::Vector;
+  const int n = arm.links(), N = arm.coordinates();
+  CHECK(arm.eliminatesLastLink() == eliminates);
+  for (int s = 0; s < 20; ++s) {
+    // (small deflections: random 3-link arms leave the first-order model's range near 0.05)
+    const V q = test::randomCoordinates<V>(rng, n, N, 0.005);
+    const typename ArmT::Matrix B = inertia(arm, q);
+    const Eigen::LLT<Eigen::MatrixXd> reference{Eigen::MatrixXd(B)};
+    InertiaFactor<ArmT> factor;
+    REQUIRE(factor.factor(arm, B));
+    const Eigen::MatrixXd R = Eigen::MatrixXd::Random(N, 2 * N + n);
+    Eigen::MatrixXd X = R, Xt = R.transpose();
+    factor.solveInPlace(arm, X);
+    factor.solveTransposedInPlace(arm, Xt);
+    const Eigen::MatrixXd expected = reference.solve(R);
+    const Eigen::MatrixXd Bd(B);
+    // backward error at rounding level; the forward error is bounded by cond(B) (up to ~1e5)
+    const auto backward = [&](const Eigen::MatrixXd& x, const Eigen::MatrixXd& r) {
+      return (Bd * x - r).norm() / (Bd.norm() * x.norm() + r.norm());
+    };
+    CHECK(backward(X, R) < 1e-14);
+    CHECK(backward(Xt.transpose(), R) < 1e-14);
+    CHECK(test::relativeError(X, expected) < 1e-9);
+    CHECK(test::relativeError(Eigen::MatrixXd(Xt.transpose()), expected) < 1e-9);
+    V b = R.col(0);
+    factor.solveInPlace(arm, b);
+    CHECK(backward(Eigen::MatrixXd(b), Eigen::MatrixXd(R.col(0))) < 1e-14);
+    typename ArmT::Matrix inverse(N, N);
+    factor.inverse(arm, inverse);
+    CHECK(backward(Eigen::MatrixXd(inverse), Eigen::MatrixXd::Identity(N, N)) < 1e-14);
+    CHECK(test::relativeError(Eigen::MatrixXd(inverse),
+                              reference.solve(Eigen::MatrixXd::Identity(N, N))) < 1e-9);
+  }
+  // not positive definite (theta_1 is outside the eliminated block): false, and solves NaN
+  typename ArmT::Matrix indefinite = ArmT::Matrix::Identity(N, N);
+  indefinite(0, 0) = -1.0;
+  InertiaFactor<ArmT> factor;
+  if (n > 1) {
+    CHECK_FALSE(factor.factor(arm, indefinite));
+    V b = V::Ones(N);
+    factor.solveInPlace(arm, b);
+    CHECK(b.hasNaN());
+  }
+}
+}  // namespace
+
+TEST_CASE("one factorisation of B serves every solve", "[derivatives][solver]") {
+  std::mt19937 rng(31);
+  checkInertiaFactor(Arm<2, 2>(deLucaSiciliano1991Arm()), rng, true);  // Schur 3x3, cofactors
+  checkInertiaFactor(Arm<3, 3>(test::randomArm(rng, {3, 3, 3})), rng, true);  // Schur 8x8, LDL^T
+  checkInertiaFactor(Arm<1, 3>(test::randomArm(rng, {3})), rng, true);        // B constant
+  checkInertiaFactor(DynamicArm(deLucaSiciliano1991Arm()), rng, false);       // LLT
+  ArmParameters nonlinear = deLucaSiciliano1991Arm();
+  nonlinear.model = ArmModel::Nonlinear;
+  checkInertiaFactor(Arm<2, 2>(nonlinear), rng, false);  // L D L^T of all of B
 }

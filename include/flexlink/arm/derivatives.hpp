@@ -13,8 +13,8 @@
 ///   d h_i / d q_l = sum_j (d_l d_v B_ij) qd_j - 1/2 d_l d_i (qd^T B qd),
 /// and every term needs only the gradient and the Hessian of its beta (d^2 trig / d phi^2 =
 /// -trig, beta is linear in the deflections): one pass over the table. Nonlinear model: d tau/dq
-/// by sixth-order central differences of its exact recursion (step 2e-3: truncation below
-/// 1e-14, rounding near 1e-12 relative), d tau / d qd exactly as above.
+/// by forward-mode automatic differentiation of its recursion (exact to rounding), d tau / d qd
+/// as above.
 /// Forward dynamics (Pinocchio's computeABADerivatives does the same for rigid chains):
 ///   d qdd / d q = -B^-1 d tau/dq,  d qdd / d qd = -B^-1 d tau/dqd,  d qdd / d u = B^-1 Q.
 /// noexcept; no allocation for fixed sizes.
@@ -22,8 +22,12 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <algorithm>
 #include <limits>
+#include <optional>
+#include <unsupported/Eigen/AutoDiff>
 #include <utility>
+#include <vector>
 
 #include "flexlink/arm/dynamics.hpp"
 #include "flexlink/arm/gravity.hpp"
@@ -156,15 +160,37 @@ void firstOrderDynamicsDerivatives(const ArmT& arm, const Eigen::MatrixBase<Deri
   dTauDqd = Bdot + Xq - Xq.transpose();
 }
 
-/// tau(q) - K q at fixed (qd, qdd) of the nonlinear model: B qdd + h + g from one recursion.
+/// d tau / d q without K of the nonlinear model, exact: the recursion of nonlinear_dynamics.hpp
+/// run once on forward-mode differentiation scalars (Eigen's AutoDiffScalar) seeded with the
+/// unit directions of q, so that B(q) qdd + h(q, qd) + g(q) carries its gradient. Fixed sizes
+/// up to 24 coordinates in one pass with all directions, larger or run-time sizes in passes of
+/// 8 directions.
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
-void nonlinearTauWithoutStiffness(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
-                                  const Eigen::MatrixBase<DerivedV>& qd,
-                                  const Eigen::MatrixBase<DerivedA>& qdd,
-                                  typename ArmT::Vector& tau) noexcept {
-  typename ArmT::Matrix B(arm.coordinates(), arm.coordinates());
-  nonlinearTerms<true, true>(arm, q, qd, -arm.gravity(), B, tau);
-  tau.noalias() += B * qdd;
+void nonlinearTauGradient(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                          const Eigen::MatrixBase<DerivedV>& qd,
+                          const Eigen::MatrixBase<DerivedA>& qdd,
+                          typename ArmT::Matrix& dTauDq) noexcept {
+  constexpr int NC = ArmT::Traits::coordinates;
+  constexpr int Width = NC != Eigen::Dynamic && NC <= 24 ? NC : 8;
+  using Dual = Eigen::AutoDiffScalar<Eigen::Matrix<double, Width, 1>>;
+  using DualVector = Eigen::Matrix<Dual, NC, 1>;
+  const int N = arm.coordinates();
+  dTauDq.resize(N, N);
+  DualVector x(N), tau(N), Ba(N);
+  for (int first = 0; first < N; first += Width) {
+    const int count = std::min(Width, N - first);
+    for (int k = 0; k < N; ++k) {
+      x(k).value() = q(k);
+      x(k).derivatives().setZero();
+      if (k >= first && k < first + count) x(k).derivatives()(k - first) = 1.0;
+    }
+    nonlinearTermsInto<true, true>(arm, x, qd, -arm.gravity(),
+                                   InertiaTimes<DualVector, DerivedA>{Ba, qdd}, tau);
+    for (int i = 0; i < N; ++i) {
+      const Dual row = tau(i) + Ba(i);
+      dTauDq.row(i).segment(first, count) = row.derivatives().head(count).transpose();
+    }
+  }
 }
 
 }  // namespace detail
@@ -176,29 +202,10 @@ void inverseDynamicsDerivatives(const ArmT& arm, const Eigen::MatrixBase<Derived
                                 const Eigen::MatrixBase<DerivedA>& qdd,
                                 typename ArmT::Matrix& dTauDq,
                                 typename ArmT::Matrix& dTauDqd) noexcept {
-  using Vector = typename ArmT::Vector;
-  const int N = arm.coordinates();
-  eigen_assert(q.size() == N && qd.size() == N && qdd.size() == N);
+  eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates() &&
+               qdd.size() == arm.coordinates());
   if (arm.isNonlinear()) {
-    constexpr double step = 2e-3;
-    Vector x = q, f1(N), f2(N), f3(N), g1(N), g2(N), g3(N);
-    dTauDq.resize(N, N);
-    for (int k = 0; k < N; ++k) {
-      x(k) = q(k) + step;
-      detail::nonlinearTauWithoutStiffness(arm, x, qd, qdd, f1);
-      x(k) = q(k) + 2.0 * step;
-      detail::nonlinearTauWithoutStiffness(arm, x, qd, qdd, f2);
-      x(k) = q(k) + 3.0 * step;
-      detail::nonlinearTauWithoutStiffness(arm, x, qd, qdd, f3);
-      x(k) = q(k) - step;
-      detail::nonlinearTauWithoutStiffness(arm, x, qd, qdd, g1);
-      x(k) = q(k) - 2.0 * step;
-      detail::nonlinearTauWithoutStiffness(arm, x, qd, qdd, g2);
-      x(k) = q(k) - 3.0 * step;
-      detail::nonlinearTauWithoutStiffness(arm, x, qd, qdd, g3);
-      x(k) = q(k);
-      dTauDq.col(k) = (45.0 * (f1 - g1) - 9.0 * (f2 - g2) + (f3 - g3)) / (60.0 * step);
-    }
+    detail::nonlinearTauGradient(arm, q, qd, qdd, dTauDq);
     dTauDqd = 2.0 * detail::nonlinearCoriolis(arm, q, qd);
   } else {
     detail::firstOrderDynamicsDerivatives(arm, q, qd, qdd, dTauDq, dTauDqd);
@@ -210,21 +217,19 @@ void inverseDynamicsDerivatives(const ArmT& arm, const Eigen::MatrixBase<Derived
 
 /// Workspace of the derivatives (Pinocchio's Data, crocoddyl's createData): the first-order
 /// model's coefficients as one dense block per basis function, C_beta (B = sum_beta beta(q)
-/// C_beta), stacked into an (N * basis) x N matrix built at setup, and the results of the last
-/// call. With it the derivatives are dense column operations: Y(x) = [C_beta x] for x = qdd and
-/// qd (one product each), d(B qdd)/dq = Y(qdd) dbeta/dq, and so on; without it (the overloads
-/// above) one pass over the sparse table. Nonlinear arms use the same path as without it.
+/// C_beta), for the basis functions that vary with q and have a nonzero block (5 of 15 for the
+/// paper's arm), side by side in an N x (N * active) matrix built at setup, and the results of the
+/// last call. With it the derivatives are dense column operations: Y(x) = [C_beta x] for x = qdd
+/// and qd, d(B qdd)/dq = Y(qdd) dbeta/dq, and so on; without it (the overloads above) one pass
+/// over the sparse table. Nonlinear arms use the same path as without it.
 template <class ArmT>
 struct DerivativesData {
   using Traits = typename ArmT::Traits;
   static constexpr int NC = Traits::coordinates;
-  static constexpr int Basis = Traits::BasisVector::RowsAtCompileTime;
-  static constexpr int Stacked =
-      NC == Eigen::Dynamic || Basis == Eigen::Dynamic ? Eigen::Dynamic : NC * Basis;
-  /// The types the algorithm views the heap storage as (fixed sizes when the arm's are fixed;
-  /// the storage itself is on the heap: 290 KB for a 3x5 arm).
-  using StackedMatrix = Eigen::Matrix<double, Stacked, NC>;
-  using Columns = Eigen::Matrix<double, NC, Basis>;
+  /// The type the algorithm views the blocks as (N fixed when the arm's is, so each block is a
+  /// fixed-size matrix with a compile-time stride; the storage is on the heap: inline, the
+  /// blocks of a 3x5 arm would be 290 KB).
+  using BlockRow = Eigen::Matrix<double, NC, Eigen::Dynamic>;
 
   explicit DerivativesData(const ArmT& arm) {
     const int N = arm.coordinates();
@@ -236,19 +241,29 @@ struct DerivativesData {
     dqddDu.setZero(N, arm.links());
     if (arm.isNonlinear()) return;
     const InertiaTable& table = arm.inertiaTable();
-    stacked.setZero(static_cast<Eigen::Index>(N) * table.basisSize, N);
+    Eigen::MatrixXd all = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(N) * table.basisSize, N);
     for (int e = 0; e < table.entries(); ++e) {
       const int a = table.entryRow[static_cast<std::size_t>(e)],
                 b = table.entryCol[static_cast<std::size_t>(e)];
       for (int t = table.entryStart[static_cast<std::size_t>(e)];
            t < table.entryStart[static_cast<std::size_t>(e) + 1]; ++t) {
         const int row = table.basisIndex[static_cast<std::size_t>(t)] * N;
-        stacked(row + a, b) += table.coefficient[static_cast<std::size_t>(t)];
-        if (a != b) stacked(row + b, a) += table.coefficient[static_cast<std::size_t>(t)];
+        all(row + a, b) += table.coefficient[static_cast<std::size_t>(t)];
+        if (a != b) all(row + b, a) += table.coefficient[static_cast<std::size_t>(t)];
       }
     }
-    Ya.setZero(N, table.basisSize);
-    Yv.setZero(N, table.basisSize);
+    std::vector<int> kept;
+    for (int beta = 1; beta < table.basisSize; ++beta) {  // (beta_0 = 1 is constant)
+      if (!all.middleRows(static_cast<Eigen::Index>(beta) * N, N).isZero(0.0)) kept.push_back(beta);
+    }
+    const int count = static_cast<int>(kept.size());
+    active = Eigen::Map<const Eigen::VectorXi>(kept.data(), count);
+    blocks.resize(N, static_cast<Eigen::Index>(N) * count);
+    for (int k = 0; k < count; ++k) {
+      blocks.middleCols(static_cast<Eigen::Index>(k) * N, N) =
+          all.middleRows(static_cast<Eigen::Index>(kept[static_cast<std::size_t>(k)]) * N, N);
+    }
+    weight.setZero(table.basisSize);
   }
 
   // results of the last call
@@ -257,8 +272,9 @@ struct DerivativesData {
   typename ArmT::Matrix dqddDq, dqddDqd;  ///< of forward dynamics
   typename ArmT::InputMatrix dqddDu;      ///< B^-1 Q
   // setup and scratch, on the heap (allocated here only)
-  Eigen::MatrixXd stacked;  ///< C_beta in rows [beta N, beta N + N)
-  Eigen::MatrixXd Ya, Yv;   ///< C_beta qdd and C_beta qd, one column per basis function
+  Eigen::VectorXi active;  ///< the basis functions kept (index into the basis)
+  Eigen::MatrixXd blocks;  ///< C_beta of active(k) in columns [k N, k N + N)
+  Eigen::VectorXd weight;  ///< qd^T C_beta qd over the whole basis (0 off the active ones)
 };
 
 /// The workspace of `arm`'s derivatives.
@@ -271,75 +287,77 @@ namespace detail {
 /// firstOrderDynamicsDerivatives with the dense blocks of `data` (same results to rounding).
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
 void firstOrderDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
+                                   const InertiaBasis<ArmT>& basis,
                                    const Eigen::MatrixBase<DerivedQ>& q,
                                    const Eigen::MatrixBase<DerivedV>& qd,
                                    const Eigen::MatrixBase<DerivedA>& qdd) noexcept {
   using Traits = typename ArmT::Traits;
   using Matrix = typename ArmT::Matrix;
   using Vector = typename ArmT::Vector;
-  using AngleColumns = Eigen::Matrix<double, Traits::coordinates, Traits::joints>;
+  constexpr int NC = Traits::coordinates;
+  using AngleColumns = Eigen::Matrix<double, NC, Traits::joints>;
   const InertiaTable& table = arm.inertiaTable();
   const CallSizes<ArmT> size(arm);
   const int n = size.n, N = size.N, T = size.T;
-  const InertiaBasis<ArmT> basis(arm, q);
+  const int count = static_cast<int>(data.active.size());
   typename Traits::ThetaVector rate(n + 1);
   rate(0) = 0.0;
   for (int k = 1; k <= n; ++k) rate(k) = rate(k - 1) + qd(k - 1);
-  // Y(x) = [C_beta x]: the stacked product, read as an N x basis matrix
   using Data = DerivativesData<ArmT>;
-  const Eigen::Index rows = data.stacked.rows();
-  const Eigen::Map<const typename Data::StackedMatrix> stacked(data.stacked.data(), rows, N);
-  const Eigen::Map<typename Data::Columns> Ya(data.Ya.data(), N, table.basisSize),
-      Yv(data.Yv.data(), N, table.basisSize);
-  {
-    using Flat = Eigen::Matrix<double, Data::Stacked, 1>;
-    Eigen::Map<Flat> ya(data.Ya.data(), rows), yv(data.Yv.data(), rows);
-    ya.noalias() = stacked * qdd;
-    yv.noalias() = stacked * qd;
-  }
+  const Eigen::Map<const typename Data::BlockRow> blocks(data.blocks.data(), N, data.blocks.cols());
   Matrix& dTauDq = data.dtauDq;
   AngleColumns angleTau = AngleColumns::Zero(N, n + 1), angleX = AngleColumns::Zero(N, n + 1);
   Matrix X = Matrix::Zero(N, N), Bdot = Matrix::Zero(N, N);
   dTauDq.setZero(N, N);
-  for (int j = 0; j < size.slots; ++j) {
+  for (int k = 0; k < count; ++k) {
+    const int beta = data.active(k), i = beta % T, j = beta / T;
+    const auto block = blocks.template middleCols<NC>(static_cast<Eigen::Index>(k) * N, N);
+    const Vector ya = block * qdd, yv = block * qd;  // C_beta qdd, C_beta qd
+    data.weight(beta) = yv.dot(qd);
     const double dj = j > 0 ? q(n + j - 1) : 1.0, vj = j > 0 ? qd(n + j - 1) : 0.0;
-    for (int i = 0; i < T; ++i) {
-      const int beta = j * T + i;
-      const auto ya = Ya.col(beta);
-      const auto yv = Yv.col(beta);
-      const auto block = stacked.template middleRows<Traits::coordinates>(beta * N, N);
-      const double trig = basis.trig(i);
-      double betaRate = trig * vj;
-      if (i > 0) {  // d/d theta_k, k in [u, v): gradient slope d_j, (Hessian qd) as below
-        const int p = (i - 1) / 2, u = table.pairU[static_cast<std::size_t>(p)],
-                  v = table.pairV[static_cast<std::size_t>(p)];
-        const double slope = basis.trigSlope(i), phiRate = rate(v) - rate(u);
-        const Vector column = (slope * dj) * ya + (slope * vj - trig * dj * phiRate) * yv;
-        const Vector xColumn = (slope * dj) * yv;
-        angleTau.col(u) += column;
-        angleTau.col(v) -= column;
-        angleX.col(u) += xColumn;
-        angleX.col(v) -= xColumn;
-        betaRate += slope * dj * phiRate;
-        if (j > 0) dTauDq.col(n + j - 1).noalias() += (slope * phiRate) * yv;
-      }
-      if (j > 0) {  // d/d delta_j: gradient trig_i
-        dTauDq.col(n + j - 1).noalias() += trig * ya;
-        X.col(n + j - 1).noalias() += trig * yv;
-      }
-      Bdot.noalias() += betaRate * block;
+    const double trig = basis.trig(i);
+    double betaRate = trig * vj;
+    if (i > 0) {  // d/d theta_k, k in [u, v): gradient slope d_j, (Hessian qd) as below
+      const int p = (i - 1) / 2, u = table.pairU[static_cast<std::size_t>(p)],
+                v = table.pairV[static_cast<std::size_t>(p)];
+      const double slope = basis.trigSlope(i), phiRate = rate(v) - rate(u);
+      const Vector column = (slope * dj) * ya + (slope * vj - trig * dj * phiRate) * yv;
+      const Vector xColumn = (slope * dj) * yv;
+      angleTau.col(u) += column;
+      angleTau.col(v) -= column;
+      angleX.col(u) += xColumn;
+      angleX.col(v) -= xColumn;
+      betaRate += slope * dj * phiRate;
+      if (j > 0) dTauDq.col(n + j - 1).noalias() += (slope * phiRate) * yv;
     }
+    if (j > 0) {  // d/d delta_j: gradient trig_i
+      dTauDq.col(n + j - 1).noalias() += trig * ya;
+      X.col(n + j - 1).noalias() += trig * yv;
+    }
+    Bdot.noalias() += betaRate * block;
   }
+  Vector prefixTau = Vector::Zero(N), prefixX = Vector::Zero(N);
   for (int k = 0; k < n; ++k) {
-    const Vector prefixTau = angleTau.leftCols(k + 1).rowwise().sum();
-    const Vector prefixX = angleX.leftCols(k + 1).rowwise().sum();
+    prefixTau += angleTau.col(k);
+    prefixX += angleX.col(k);
     dTauDq.col(k) = prefixTau;
     X.col(k) = prefixX;
   }
-  typename Traits::BasisVector weight(table.basisSize);  // qd^T C_beta qd
-  weight.noalias() = Yv.transpose() * qd;
-  subtractHalfWeightedHessian(arm, basis, q, weight, dTauDq);
+  subtractHalfWeightedHessian(arm, basis, q, data.weight, dTauDq);
   data.dtauDqd = Bdot + X - X.transpose();
+}
+
+/// d tau / d q and d tau / d qd of the first-order model into data.dtauDq, data.dtauDqd.
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
+void firstOrderInverseDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
+                                  const InertiaBasis<ArmT>& basis,
+                                  const Eigen::MatrixBase<DerivedQ>& q,
+                                  const Eigen::MatrixBase<DerivedV>& qd,
+                                  const Eigen::MatrixBase<DerivedA>& qdd) noexcept {
+  firstOrderDynamicsDerivatives(arm, data, basis, q, qd, qdd);
+  if (arm.hasGravity()) data.dtauDq += gravityStiffness(arm, q);
+  data.dtauDq.diagonal() += arm.stiffness();
+  data.dtauDqd.diagonal() += arm.dampingDiagonal();
 }
 }  // namespace detail
 
@@ -355,10 +373,7 @@ void inverseDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
     inverseDynamicsDerivatives(arm, q, qd, qdd, data.dtauDq, data.dtauDqd);
     return;
   }
-  detail::firstOrderDynamicsDerivatives(arm, data, q, qd, qdd);
-  if (arm.hasGravity()) data.dtauDq += gravityStiffness(arm, q);
-  data.dtauDq.diagonal() += arm.stiffness();
-  data.dtauDqd.diagonal() += arm.dampingDiagonal();
+  detail::firstOrderInverseDerivatives(arm, data, detail::InertiaBasis<ArmT>(arm, q), q, qd, qdd);
 }
 
 /// Forward dynamics and its derivatives at (q, qd, u).
@@ -371,8 +386,9 @@ struct ForwardDynamicsDerivatives {
 };
 
 namespace detail {
-/// qdd and its derivatives from the derivatives of inverse dynamics (`tauDerivatives(qdd)`
-/// fills d tau/dq, d tau/dqd): one factorisation of B for all right-hand sides.
+/// qdd and its derivatives from the derivatives of inverse dynamics (`tauDerivatives(qdd,
+/// basis)` fills d tau/dq, d tau/dqd; basis: the first-order basis at q, else null): one
+/// factorisation of B for all right-hand sides.
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedU, class TauDerivatives>
 bool forwardDerivativesFrom(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                             const Eigen::MatrixBase<DerivedV>& qd,
@@ -395,20 +411,31 @@ bool forwardDerivativesFrom(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& 
     dqddDu.setConstant(nan);
     return false;
   };
-  if (!forwardDynamics(arm, q, qd, u, qdd)) return fail();
-  // [-d tau/dq, -d tau/dqd, Q]^T, solved with B (transposed: vectorised across the columns)
-  constexpr int Columns = NC == Eigen::Dynamic ? Eigen::Dynamic : 2 * NC + Traits::links;
-  Eigen::Matrix<double, Columns, NC> rhs(2 * N + n, N);
   typename ArmT::Matrix B(N, N);
-  inertia(arm, q, B);
-  const auto [dTauDq, dTauDqd] = tauDerivatives(qdd);
-  rhs.topRows(N) = -dTauDq.transpose();
-  rhs.middleRows(N, N) = -dTauDqd.transpose();
-  rhs.bottomRows(n) = arm.inputMatrix().transpose();
-  if (!choleskySolveTransposedInPlace(B, rhs)) return fail();
-  dqddDq = rhs.topRows(N).transpose();
-  dqddDqd = rhs.middleRows(N, N).transpose();
-  dqddDu = rhs.bottomRows(n).transpose();
+  InertiaFactor<ArmT> factor;  // one factorisation of B for qdd and all 2N + n columns below
+  std::optional<InertiaBasis<ArmT>> basis;  // one trigonometry for both (first-order model)
+  if (!arm.isNonlinear()) basis.emplace(arm, q);
+  if (!detail::forwardDynamicsInto(arm, q, qd, u, qdd, B, factor, basis ? &*basis : nullptr)) {
+    return fail();
+  }
+  const auto [dTauDq, dTauDqd] = tauDerivatives(qdd, basis ? &*basis : nullptr);
+  if constexpr (NC != Eigen::Dynamic && NC <= 8) {  // small: B^-1 once, then three products
+    typename ArmT::Matrix inverse;
+    factor.inverse(arm, inverse);
+    dqddDq.noalias() = -inverse * dTauDq;
+    dqddDqd.noalias() = -inverse * dTauDqd;
+    dqddDu.noalias() = inverse * arm.inputMatrix();
+  } else {  // [-d tau/dq, -d tau/dqd, Q]^T, solved with B (vectorised across the columns)
+    constexpr int Columns = NC == Eigen::Dynamic ? Eigen::Dynamic : 2 * NC + Traits::links;
+    Eigen::Matrix<double, Columns, NC> rhs(2 * N + n, N);
+    rhs.topRows(N) = -dTauDq.transpose();
+    rhs.middleRows(N, N) = -dTauDqd.transpose();
+    rhs.bottomRows(n) = arm.inputMatrix().transpose();
+    factor.solveTransposedInPlace(arm, rhs);
+    dqddDq = rhs.topRows(N).transpose();
+    dqddDqd = rhs.middleRows(N, N).transpose();
+    dqddDu = rhs.bottomRows(n).transpose();
+  }
   return true;
 }
 }  // namespace detail
@@ -423,7 +450,7 @@ bool forwardDynamicsDerivatives(const ArmT& arm, const Eigen::MatrixBase<Derived
       dTauDqd(arm.coordinates(), arm.coordinates());
   return detail::forwardDerivativesFrom(
       arm, q, qd, u, out.qdd, out.dqddDq, out.dqddDqd, out.dqddDu,
-      [&](const typename ArmT::Vector& qdd) {
+      [&](const typename ArmT::Vector& qdd, const detail::InertiaBasis<ArmT>*) {
         inverseDynamicsDerivatives(arm, q, qd, qdd, dTauDq, dTauDqd);
         return std::pair<const typename ArmT::Matrix&, const typename ArmT::Matrix&>(dTauDq,
                                                                                      dTauDqd);
@@ -440,8 +467,12 @@ bool forwardDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
                                 const Eigen::MatrixBase<DerivedU>& u) noexcept {
   return detail::forwardDerivativesFrom(
       arm, q, qd, u, data.qdd, data.dqddDq, data.dqddDqd, data.dqddDu,
-      [&](const typename ArmT::Vector& qdd) {
-        inverseDynamicsDerivatives(arm, data, q, qd, qdd);
+      [&](const typename ArmT::Vector& qdd, const detail::InertiaBasis<ArmT>* basis) {
+        if (basis) {
+          detail::firstOrderInverseDerivatives(arm, data, *basis, q, qd, qdd);
+        } else {
+          inverseDynamicsDerivatives(arm, data, q, qd, qdd);
+        }
         return std::pair<const typename ArmT::Matrix&, const typename ArmT::Matrix&>(data.dtauDq,
                                                                                      data.dtauDqd);
       });

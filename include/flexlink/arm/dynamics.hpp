@@ -17,6 +17,7 @@
 
 #include "flexlink/arm/arm_model.hpp"
 #include "flexlink/arm/gravity.hpp"
+#include "flexlink/arm/inertia_factor.hpp"
 #include "flexlink/arm/nonlinear_dynamics.hpp"
 #include "flexlink/core/cholesky.hpp"
 
@@ -486,134 +487,38 @@ typename ArmT::Vector elasticAndDampingForces(const ArmT& arm, const Eigen::Matr
 }
 
 namespace detail {
-/// Overwrites b with B^-1 b. For fixed sizes the constant block of the last link's coordinates
-/// S = (theta_n, delta_n*) is eliminated with its inverse from setup (Arm::lastLinkBlockInverse):
-///   x_R = (B_RR - B_RS A^-1 B_SR)^-1 (b_R - B_RS A^-1 b_S),  x_S = A^-1 (b_S - B_SR x_R),
-/// so only the Schur complement over the other coordinates R is factorised at run time (three
-/// divisions instead of six for the paper's arm). False, and NaN, if B is not positive definite.
+/// Overwrites b with B^-1 b (InertiaFactor: the last link's constant block eliminated for fixed
+/// sizes). False, and NaN, if B is not positive definite.
 template <class ArmT>
-bool solveInertiaInPlace(const ArmT& arm, typename ArmT::Matrix& B,
+bool solveInertiaInPlace(const ArmT& arm, const typename ArmT::Matrix& B,
                          typename ArmT::Vector& b) noexcept {
-  using Traits = typename ArmT::Traits;
-  constexpr int NC = Traits::coordinates, S = Traits::lastLinkBlock;
-  if constexpr (S != Eigen::Dynamic && S < NC) {
-    if (arm.eliminatesLastLink()) {
-      constexpr int R = NC - S, n = Traits::links;
-      const auto sIndex = [](int k) { return k == 0 ? n - 1 : NC - S + k; };
-      const auto rIndex = [](int k) { return k < n - 1 ? k : k + 1; };
-      Eigen::Matrix<double, R, S> coupling;  // B_RS
-      Eigen::Matrix<double, R, R> schur;     // B_RR, then its Schur complement
-      Eigen::Matrix<double, S, 1> bS;
-      Eigen::Matrix<double, R, 1> bR;
-      for (int i = 0; i < R; ++i) {
-        for (int j = 0; j < S; ++j) coupling(i, j) = B(rIndex(i), sIndex(j));
-        for (int j = 0; j < R; ++j) schur(i, j) = B(rIndex(i), rIndex(j));
-        bR(i) = b(rIndex(i));
-      }
-      for (int j = 0; j < S; ++j) bS(j) = b(sIndex(j));
-      const Eigen::Matrix<double, R, S> Y = coupling * arm.lastLinkBlockInverse();
-      schur.noalias() -= Y * coupling.transpose();  // (only its lower triangle is read)
-      bR.noalias() -= Y * bS;
-      if (!choleskySolveInPlace(schur, bR)) {
-        b.setConstant(std::numeric_limits<double>::quiet_NaN());
-        return false;
-      }
-      bS.noalias() -= coupling.transpose() * bR;
-      const Eigen::Matrix<double, S, 1> xS = arm.lastLinkBlockInverse() * bS;
-      for (int i = 0; i < R; ++i) b(rIndex(i)) = bR(i);
-      for (int j = 0; j < S; ++j) b(sIndex(j)) = xS(j);
-      return true;
-    }
-  }
-  return choleskySolveInPlace(B, b);
+  InertiaFactor<ArmT> factor;
+  factor.factor(arm, B);
+  factor.solveInPlace(arm, b);
+  return factor.ok();
 }
-}  // namespace detail
 
-namespace detail {
-/// The part of solveInertiaInPlace that needs only B, for arms whose Schur complement over the
-/// coordinates R outside the last link is at most 3x3: Y = B_RS A^-1 and (B_RR - Y B_SR)^-1 by
-/// cofactors. Forward dynamics forms it before h, so its one division overlaps h; solve() is
-/// then two small products, x_R = (..)^-1 (b_R - Y b_S), x_S = A^-1 b_S - Y^T x_R. One-link
-/// arms (R empty, B constant) solve with A^-1 alone.
-template <class ArmT>
-struct LastLinkElimination {
-  using Traits = typename ArmT::Traits;
-  static constexpr int NC = Traits::coordinates, S = Traits::lastLinkBlock, n = Traits::links;
-  static constexpr bool applicable =
-      NC != Eigen::Dynamic && S != Eigen::Dynamic && S <= NC && NC - S <= 3;
-  static constexpr int R = applicable ? NC - S : 0;
-  static constexpr int RS = R > 0 ? R : 1, SS = applicable ? S : 1;  // storage sizes
-  static constexpr int sIndex(int k) { return k == 0 ? n - 1 : NC - S + k; }
-  static constexpr int rIndex(int k) { return k < n - 1 ? k : k + 1; }
-
-  Eigen::Matrix<double, RS, SS> Y;
-  Eigen::Matrix<double, RS, RS> schurInverse;
-  bool positiveDefinite = true;
-
-  // (forced inline: forward dynamics is large enough for GCC to call these out of line,
-  // which costs the overlap of their division with h)
-  EIGEN_ALWAYS_INLINE LastLinkElimination(const ArmT& arm,
-                                          const typename ArmT::Matrix& B) noexcept {
-    if constexpr (R > 0) {
-      Eigen::Matrix<double, R, S> coupling;  // B_RS
-      Eigen::Matrix<double, R, R> schur;     // B_RR - B_RS A^-1 B_SR
-      for (int i = 0; i < R; ++i) {
-        for (int j = 0; j < S; ++j) coupling(i, j) = B(rIndex(i), sIndex(j));
-        for (int j = 0; j < R; ++j) schur(i, j) = B(rIndex(i), rIndex(j));
-      }
-      Y.noalias() = coupling * arm.lastLinkBlockInverse();
-      schur.noalias() -= Y * coupling.transpose();
-      if constexpr (R == 1) {
-        positiveDefinite = schur(0, 0) > 0.0;
-        schurInverse(0, 0) = 1.0 / schur(0, 0);
-      } else {
-        positiveDefinite = spdInverseByCofactors(schur, schurInverse);
-      }
-    }
-  }
-
-  /// b <- B^-1 b (all NaN if B is not positive definite).
-  EIGEN_ALWAYS_INLINE void solve(const ArmT& arm, typename ArmT::Vector& b) const noexcept {
-    if (!positiveDefinite) {
-      b.setConstant(std::numeric_limits<double>::quiet_NaN());
-      return;
-    }
-    Eigen::Matrix<double, S, 1> bS;
-    for (int j = 0; j < S; ++j) bS(j) = b(sIndex(j));
-    if constexpr (R > 0) {
-      Eigen::Matrix<double, R, 1> bR;
-      for (int i = 0; i < R; ++i) bR(i) = b(rIndex(i));
-      bR.noalias() -= Y * bS;
-      const Eigen::Matrix<double, R, 1> xR = schurInverse * bR;
-      Eigen::Matrix<double, S, 1> xS = arm.lastLinkBlockInverse() * bS;
-      xS.noalias() -= Y.transpose() * xR;
-      for (int i = 0; i < R; ++i) b(rIndex(i)) = xR(i);
-      for (int j = 0; j < S; ++j) b(sIndex(j)) = xS(j);
-    } else {
-      const Eigen::Matrix<double, S, 1> xS = arm.lastLinkBlockInverse() * bS;
-      for (int j = 0; j < S; ++j) b(sIndex(j)) = xS(j);
-    }
-  }
-};
-}  // namespace detail
-
-namespace detail {
-/// qdd = B^-1 (Q u - h - K q - D qd - g) into `qdd`; false (and qdd all NaN) if B(q) is not
-/// positive definite.
+/// qdd = B^-1 (Q u - h - K q - D qd - g) into `qdd`, leaving B(q) and its factorisation in `B`
+/// and `factor` for further solves; false (and qdd all NaN) if B(q) is not positive definite.
+/// `basis`, if given, is the first-order model's basis at q (its trigonometry is then reused).
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
 EIGEN_ALWAYS_INLINE bool forwardDynamicsInto(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                                              const Eigen::MatrixBase<DerivedV>& qd,
                                              const Eigen::MatrixBase<DerivedU>& u,
-                                             typename ArmT::Vector& qdd) noexcept {
+                                             typename ArmT::Vector& qdd, typename ArmT::Matrix& B,
+                                             InertiaFactor<ArmT>& factor,
+                                             const InertiaBasis<ArmT>* basis = nullptr) noexcept {
   eigen_assert(u.size() == arm.links());
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
-  typename ArmT::Matrix B(arm.coordinates(), arm.coordinates());
   typename ArmT::Vector h(arm.coordinates());
+  B.resize(arm.coordinates(), arm.coordinates());
   if (arm.isNonlinear()) {  // one recursion for B, h and gravity (as a base acceleration -g)
     nonlinearTerms<true, true>(arm, q, qd, -arm.gravity(), B, h);
     qdd = -h - elasticAndDampingForces(arm, q, qd);
     qdd.head(arm.links()) += u;
-    return choleskySolveInPlace(B, qdd);  // NaN if B is singular (Jacobians of deficient rank)
+    factor.factor(arm, B);  // not PD only if the Jacobians lose rank
+    factor.solveInPlace(arm, qdd);
+    return factor.ok();
   }
   const auto generalizedForces = [&] {  // Q u - h - K q - D qd - g
     qdd = -h - elasticAndDampingForces(arm, q, qd);
@@ -624,27 +529,44 @@ EIGEN_ALWAYS_INLINE bool forwardDynamicsInto(const ArmT& arm, const Eigen::Matri
       qdd -= g;
     }
   };
-  using Elimination = LastLinkElimination<ArmT>;
-  if constexpr (ArmT::Kernel::available && Elimination::applicable) {
-    if (arm.usesGeneratedKernel() && arm.eliminatesLastLink()) {
-      double trig[ArmT::Kernel::trigSize];
-      ArmT::Kernel::angles(q, trig);
+  if constexpr (ArmT::Kernel::available) {
+    if (arm.usesGeneratedKernel()) {
+      double angles[ArmT::Kernel::trigSize];  // (the basis's trig has the kernel's layout)
+      const double* trig = basis ? basis->trig.data() : angles;
+      if (!basis) ArmT::Kernel::angles(q, angles);
       ArmT::Kernel::inertia(arm.kernelCoefficients().data(), trig, q, B);
-      const Elimination elimination(arm, B);  // B-only part first: overlaps h
+      factor.factor(arm, B);  // B only: its divisions overlap h
       ArmT::Kernel::bias(arm.kernelCoefficients().data(), trig, q, qd, h);
       generalizedForces();
-      elimination.solve(arm, qdd);
-      return elimination.positiveDefinite;
+      factor.solveInPlace(arm, qdd);
+      return factor.ok();
     }
   }
-  inertiaAndBias(arm, q, qd, B, h);
+  if (basis) {
+    assembleInertia(arm, *basis, B);
+    velocityTerms(arm, *basis, q, qd, &h, nullptr);
+  } else {
+    inertiaAndBias(arm, q, qd, B, h);
+  }
   generalizedForces();
-  return solveInertiaInPlace(arm, B, qdd);  // NaN if B is not positive definite
+  factor.factor(arm, B);
+  factor.solveInPlace(arm, qdd);
+  return factor.ok();
+}
+
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
+EIGEN_ALWAYS_INLINE bool forwardDynamicsInto(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                                             const Eigen::MatrixBase<DerivedV>& qd,
+                                             const Eigen::MatrixBase<DerivedU>& u,
+                                             typename ArmT::Vector& qdd) noexcept {
+  typename ArmT::Matrix B(arm.coordinates(), arm.coordinates());
+  InertiaFactor<ArmT> factor;
+  return forwardDynamicsInto(arm, q, qd, u, qdd, B, factor);
 }
 }  // namespace detail
 
-/// Forward dynamics qdd = B^-1 (Q u - h - K q - D qd - g), B^-1 by detail::solveInertiaInPlace
-/// (the last link's constant block eliminated, then L D L^T); all NaN if B(q) is not positive
+/// Forward dynamics qdd = B^-1 (Q u - h - K q - D qd - g), B^-1 by InertiaFactor (the last
+/// link's constant block eliminated, then L D L^T or cofactors); all NaN if B(q) is not positive
 /// definite (e.g. deflections far outside the first-order model's range; the overload with an
 /// output argument returns that as its status), which the integrators report by name.
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>

@@ -159,7 +159,7 @@ std::complex<double> linkPoint(const ArmT& arm, int link, double x,
                                const Eigen::MatrixBase<DerivedQ>& q) noexcept {
   double axial = x;
   if (arm.isNonlinear()) {
-    typename NonlinearScratch<ArmT>::Local Gd;
+    typename NonlinearScratch<ArmT>::template Local<double> Gd;
     slopeMoments(arm, link, x, q, Gd);
     axial -= 0.5 * Gd.dot(q.segment(arm.offset(link), arm.modes(link)));
   }
@@ -214,7 +214,8 @@ void pointJacobian(const ArmT& arm, int link, double x, const Eigen::MatrixBase<
   using Complex = std::complex<double>;
   const detail::ChainKinematics<ArmT, DerivedQ> chain(arm, q);
   const Complex p = chain.r(link) + chain.W(link) * detail::linkPoint(arm, link, x, q);
-  typename detail::NonlinearScratch<ArmT>::Local Gd;  // (G_i(x) delta_i), nonlinear model
+  typename detail::NonlinearScratch<ArmT>::template Local<double>
+      Gd;  // (G_i(x) delta_i), nonlinear model
   Gd.setZero(arm.modes(link));
   if (arm.isNonlinear()) detail::slopeMoments(arm, link, x, q, Gd);
   const auto& set = arm.modeSet(link);

@@ -22,6 +22,7 @@
 #include <type_traits>
 
 #include "flexlink/arm/arm_model.hpp"
+#include "flexlink/core/planar.hpp"
 
 namespace flexlink {
 namespace detail {
@@ -30,7 +31,6 @@ namespace detail {
 template <class ArmT>
 struct NonlinearScratch {
   using Traits = typename ArmT::Traits;
-  using Vector = typename ArmT::Vector;
   // (at least 2: GCC 12 warns about packet loads from 1-element buffers in loops that never run)
   static constexpr int Capacity =
       Traits::coordinates == Eigen::Dynamic ? Eigen::Dynamic : std::max(Traits::coordinates, 2);
@@ -44,11 +44,13 @@ struct NonlinearScratch {
     return m;
   }
   static constexpr int Modes = uniformModes() == 0 ? Eigen::Dynamic : uniformModes();
-  using Local = std::conditional_t<Modes != Eigen::Dynamic, Eigen::Matrix<double, Modes, 1>,
-                                   Eigen::Matrix<double, Eigen::Dynamic, 1, 0, Capacity, 1>>;
-  using LocalMatrix = std::conditional_t<
-      Modes != Eigen::Dynamic, Eigen::Matrix<double, Modes, Modes>,
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, Capacity, Capacity>>;
+  template <class S>
+  using Local = std::conditional_t<Modes != Eigen::Dynamic, Eigen::Matrix<S, Modes, 1>,
+                                   Eigen::Matrix<S, Eigen::Dynamic, 1, 0, Capacity, 1>>;
+  template <class S>
+  using LocalMatrix =
+      std::conditional_t<Modes != Eigen::Dynamic, Eigen::Matrix<S, Modes, Modes>,
+                         Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, 0, Capacity, Capacity>>;
 };
 
 /// y = A x for the small per-link matrices (m <= 20), as plain loops: Eigen's dynamic-size
@@ -59,7 +61,7 @@ EIGEN_ALWAYS_INLINE void smallProduct(const A& a, const X& x, Y& y, int size) no
   const int m = M != Eigen::Dynamic ? M : size;
   y.resize(m);
   for (int i = 0; i < m; ++i) {
-    double sum = 0.0;
+    typename Y::Scalar sum(0.0);
     for (int j = 0; j < m; ++j) sum += a(i, j) * x(j);
     y(i) = sum;
   }
@@ -71,45 +73,130 @@ EIGEN_ALWAYS_INLINE void smallTransposedProduct(const A& a, const X& x, Y& y, in
   const int m = M != Eigen::Dynamic ? M : size;
   y.resize(m);
   for (int j = 0; j < m; ++j) {
-    double sum = 0.0;
+    typename Y::Scalar sum(0.0);
     for (int i = 0; i < m; ++i) sum += a(i, j) * x(i);
     y(j) = sum;
   }
 }
+/// x . y for vectors whose scalars may differ (double and a differentiation scalar).
+template <class X, class Y>
+EIGEN_ALWAYS_INLINE auto mixedDot(const X& x, const Y& y) noexcept {
+  using SX = typename X::Scalar;
+  using SY = typename Y::Scalar;
+  if constexpr (std::is_same_v<SX, SY>) {
+    return x.dot(y);
+  } else {
+    using R = std::conditional_t<std::is_same_v<SX, double>, SY, SX>;
+    R sum(0.0);
+    for (Eigen::Index i = 0; i < x.size(); ++i) sum += x(i) * y(i);
+    return sum;
+  }
+}
+/// A constant (double) vector or matrix in the recursion's scalar type (a no-op for double).
+template <class S, class Derived>
+EIGEN_ALWAYS_INLINE decltype(auto) asScalar(const Eigen::MatrixBase<Derived>& x) noexcept {
+  return x.template cast<S>();
+}
+
+/// Where the recursion puts B: the matrix itself (FullInertia) or only its product B x with a
+/// given x (InertiaTimes: what inverse dynamics needs, N times less work for the rank-4 terms).
+template <class DerivedB>
+struct FullInertia {
+  Eigen::MatrixBase<DerivedB>& B;
+  void reset(int N) { B.derived().setZero(N, N); }
+  template <class U, class V>
+  void addProduct(const U& u, const V& v) {  // B += U V^T
+    B.noalias() += u * v.transpose();
+  }
+  template <class V>
+  void addGram(double mass, const V& u, const V& v) {  // B += mass (u u^T + v v^T)
+    B.noalias() += mass * (u * u.transpose() + v * v.transpose());
+  }
+  template <class V>
+  void addOuter(double mass, const V& u) {  // B += mass u u^T
+    B.noalias() += mass * u * u.transpose();
+  }
+  template <class C>
+  void addColumnAndRow(int k, const C& column) {  // B.col(k) += c, B.row(k) += c^T
+    B.col(k) += column;
+    B.row(k) += column.transpose();
+  }
+  template <class M>
+  void addBlock(int o, int m, const M& block) {
+    B.block(o, o, m, m) += block;
+  }
+};
+template <class DerivedY, class DerivedX>
+struct InertiaTimes {
+  Eigen::MatrixBase<DerivedY>& y;  // B x
+  const Eigen::MatrixBase<DerivedX>& x;
+  void reset(int N) { y.derived().setZero(N); }
+  template <class U, class V>
+  void addProduct(const U& u, const V& v) {
+    y.noalias() += u * (v.transpose() * x);
+  }
+  template <class V>
+  void addGram(double mass, const V& u, const V& v) {
+    y.noalias() += (mass * mixedDot(u, x)) * u + (mass * mixedDot(v, x)) * v;
+  }
+  template <class V>
+  void addOuter(double mass, const V& u) {
+    y.noalias() += (mass * mixedDot(u, x)) * u;
+  }
+  template <class C>
+  void addColumnAndRow(int k, const C& column) {
+    y.noalias() += x(k) * column;
+    y(k) += mixedDot(column, x);
+  }
+  template <class M>
+  void addBlock(int o, int m, const M& block) {
+    y.segment(o, m).noalias() += block * x.segment(o, m);
+  }
+};
 
 /// Evaluates B (if `B`) and h + generalised forces of a base acceleration (if `h`), for the
-/// nonlinear model. qd is read only when h is requested.
+/// nonlinear model. qd is read only when h is requested. The scalar type of q, B and h is
+/// double, or a forward-mode differentiation scalar (derivatives.hpp: d tau / d q); qd stays
+/// double.
 template <bool WithInertia, bool WithBias, class ArmT, class DerivedQ, class DerivedV,
-          class DerivedB, class DerivedH>
-void nonlinearTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
-                    const Eigen::MatrixBase<DerivedV>& qd, std::complex<double> baseAcceleration,
-                    Eigen::MatrixBase<DerivedB>& B, Eigen::MatrixBase<DerivedH>& h) noexcept {
-  using Complex = std::complex<double>;
-  using Vector = typename ArmT::Vector;
-  using Local = typename NonlinearScratch<ArmT>::Local;
-  using LocalMatrix = typename NonlinearScratch<ArmT>::LocalMatrix;
-  const Complex I(0.0, 1.0);
+          class Inertia, class DerivedH>
+void nonlinearTermsInto(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                        const Eigen::MatrixBase<DerivedV>& qd,
+                        std::complex<double> baseAcceleration, Inertia&& B,
+                        Eigen::MatrixBase<DerivedH>& h) noexcept {
+  using Scalar = typename DerivedQ::Scalar;
+  using Complex = Planar<Scalar>;
+  constexpr int NC = ArmT::Traits::coordinates;
+  using Vector = Eigen::Matrix<Scalar, NC, 1>;
+  using Local = typename NonlinearScratch<ArmT>::template Local<Scalar>;
+  using LocalRate = typename NonlinearScratch<ArmT>::template Local<double>;
+  using LocalMatrix = typename NonlinearScratch<ArmT>::template LocalMatrix<Scalar>;
   const int n = arm.links(), N = arm.coordinates();
   // d alpha / dq (constant coefficients), and d r_i / dq as real and imaginary parts
-  Vector a = Vector::Zero(N), Ar = Vector::Zero(N), Ai = Vector::Zero(N);
-  if constexpr (WithInertia) B.derived().setZero(N, N);
+  typename ArmT::Vector a = ArmT::Vector::Zero(N);
+  Vector Ar = Vector::Zero(N), Ai = Vector::Zero(N);
+  if constexpr (WithInertia) B.reset(N);
   if constexpr (WithBias) h.derived().setZero(N);
   // Everything is expressed in the frame of link 1 (B and h do not depend on where the whole arm
   // points; only the base acceleration does): one sine and cosine per link after the first.
-  double alpha = -q(0), omega = 0.0;
+  Scalar alpha = -q(0);
+  double omega = 0.0;
+  const bool base = baseAcceleration != std::complex<double>(0.0, 0.0);
   Complex acceleration =  // a_0 of r_i, in link 1's frame
-      baseAcceleration == Complex(0.0, 0.0) ? baseAcceleration
-                                            : std::polar(1.0, -q(0)) * baseAcceleration;
+      base ? Complex::polar(alpha) *
+                 Complex(Scalar(baseAcceleration.real()), Scalar(baseAcceleration.imag()))
+           : Complex(Scalar(0.0), Scalar(0.0));
   const auto addPointMass = [&](double mass) {
     if (mass == 0.0) return;
     if constexpr (WithInertia) {
-      B.noalias() += mass * (Ar * Ar.transpose() + Ai * Ai.transpose());
+      B.addGram(mass, Ar, Ai);
     }
     if constexpr (WithBias) {
       h.noalias() += mass * (acceleration.real() * Ar + acceleration.imag() * Ai);
     }
   };
-  Local d, dd, Gd, GdRate, GxD, MphiD, tipGd, Ydd, Pd, Rdd, RTdd;
+  Local d, Gd, GxD, MphiD, tipGd, Ydd, Pd, Rdd, RTdd;
+  LocalRate dd, GdRate;
   LocalMatrix P, R, Y;
   for (int i = 0; i < n; ++i) {
     const NonlinearLinkTerms& L = arm.nonlinearTerms(i);
@@ -119,7 +206,7 @@ void nonlinearTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
     a(i) += 1.0;
     alpha += q(i);
     if constexpr (WithBias) omega += qd(i);
-    const Complex frame = i == 0 ? Complex(1.0, 0.0) : std::polar(1.0, alpha);
+    const Complex frame = i == 0 ? Complex(Scalar(1.0), Scalar(0.0)) : Complex::polar(alpha);
     // hub i sits at r_i (hub 1 at the fixed base) and turns with link i: its mass joins the
     // link's in the terms of r_i, its inertia the link's second moment
     const double baseMass = L.mass + (i > 0 ? link.hubMass : 0.0);
@@ -134,7 +221,7 @@ void nonlinearTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
     Y.setZero(m, m);
     for (int k = 0; k < m; ++k) {
       for (int b = 0; b < m; ++b) {
-        double r = 0.0, y = 0.0;
+        Scalar r(0.0), y(0.0);
         for (int c = 0; c < m; ++c) {
           r += L.tensor3(k, b, c) * d(c);
           y += L.tensor3(c, k, b) * d(c);
@@ -143,9 +230,9 @@ void nonlinearTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
         Y(k, b) = y;
       }
       for (int l = k; l < m; ++l) {
-        double p = 0.0;
+        Scalar p(0.0);
         for (int b = 0; b < m; ++b) {
-          double s = 0.0;
+          Scalar s(0.0);
           for (int c = 0; c < m; ++c) s += L.tensor4(k, b, l, c) * d(c);
           p += s * d(b);
         }
@@ -153,58 +240,61 @@ void nonlinearTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
       }
     }
     // c = integral(rho w), in the link frame
-    const Complex c(L.first - 0.5 * d.dot(Gd), L.phi1.dot(d));
+    const Complex c(Scalar(L.first - 0.5 * d.dot(Gd)), mixedDot(L.phi1, d));
     smallProduct(L.gx, d, GxD, m);
     smallProduct(L.mphi, d, MphiD, m);
     smallProduct(P, d, Pd, m);  // (T4 contracted with d three times)
 
     if constexpr (WithInertia) {
       // integral(rho |w|^2)
-      const double second =
+      const Scalar second =
           L.second + link.hubInertia - d.dot(GxD) + d.dot(MphiD) + 0.25 * d.dot(Pd);
-      const Complex Z = frame * I * c;
+      const Complex Z = frame * c.turned();
       // (m + m_h) (Ar Ar^T + Ai Ai^T) + second a a^T + a g^T + g a^T as one rank-4 U V^T
-      Eigen::Matrix<double, ArmT::Traits::coordinates, 4> U(N, 4), V(N, 4);
+      Eigen::Matrix<Scalar, NC, 4> U(N, 4), V(N, 4);
       U.col(0) = Ar;
       U.col(1) = Ai;
-      U.col(2) = a;
+      U.col(2) = asScalar<Scalar>(a);
       U.col(3) = Z.real() * Ar + Z.imag() * Ai;  // g
       V.col(0) = baseMass * Ar;
       V.col(1) = baseMass * Ai;
-      V.col(2) = U.col(3) + second * a;
-      V.col(3) = a;
-      B.noalias() += U * V.transpose();
+      V.col(2) = U.col(3) + second * U.col(2);
+      V.col(3) = U.col(2);
+      B.addProduct(U, V);
       for (int l = 0; l < m; ++l) {
-        const Complex W = frame * Complex(-Gd(l), L.phi1(l));  // integral(rho dw/d delta_l)
+        // integral(rho dw/d delta_l)
+        const Complex W = frame * Complex(Scalar(-Gd(l)), Scalar(L.phi1(l)));
         // integral(rho Re(conj(i w) dw/d delta_l))
-        const double v = L.phix(l) - 0.5 * (R.row(l).dot(d)) + R.col(l).dot(d);
-        const Vector column = W.real() * Ar + W.imag() * Ai + v * a;
-        B.col(o + l) += column;
-        B.row(o + l) += column.transpose();
+        const Scalar v = L.phix(l) - 0.5 * (R.row(l).dot(d)) + R.col(l).dot(d);
+        const Vector column = W.real() * Ar + W.imag() * Ai + v * U.col(2);
+        B.addColumnAndRow(o + l, column);
       }
-      B.block(o, o, m, m) += L.mphi + P;
+      B.addBlock(o, m, asScalar<Scalar>(L.mphi) + P);
     }
 
     if constexpr (WithBias) {
-      const Complex local = std::conj(frame) * acceleration;
+      const Complex local = frame.conj() * acceleration;
       smallProduct(L.gbar, dd, GdRate, m);
-      const Complex wRate(-Gd.dot(dd), L.phi1.dot(dd));  // integral(rho dw/dt)
+      const Complex wRate(Scalar(-mixedDot(Gd, dd)),
+                          Scalar(L.phi1.dot(dd)));  // integral(rho dw/dt)
       const double rateG = dd.dot(GdRate);
       const double omega2 = omega * omega;
       // integral(rho b), b = local - omega^2 w + 2 i omega dw/dt + d^2w/dt^2|_(qdd = 0)
-      const Complex F = baseMass * local - omega2 * c + 2.0 * omega * I * wRate - rateG;
+      const Complex F = baseMass * local - omega2 * c + (2.0 * omega) * wRate.turned() -
+                        Complex(Scalar(rateG), Scalar(0.0));
       // integral(rho Re(conj(i w) b))
       smallProduct(Y, dd, Ydd, m);
-      const double torque = std::real(std::conj(I * c) * local) +
-                            2.0 * omega * (-GxD.dot(dd) + 0.5 * Pd.dot(dd) + MphiD.dot(dd)) +
-                            dd.dot(Ydd);
+      const Scalar torque =
+          dot(c.turned(), local) +
+          2.0 * omega * (-mixedDot(GxD, dd) + 0.5 * mixedDot(Pd, dd) + mixedDot(MphiD, dd)) +
+          mixedDot(Ydd, dd);
       const Complex Fb = frame * F;
-      h.noalias() += Fb.real() * Ar + Fb.imag() * Ai + torque * a;
+      h.noalias() += Fb.real() * Ar + Fb.imag() * Ai + torque * asScalar<Scalar>(a);
       // integral(rho Re(conj(dw/d delta_l) b)) for link i's own deflections
       smallProduct(R, dd, Rdd, m);
       smallTransposedProduct(R, dd, RTdd, m);
       for (int l = 0; l < m; ++l) {
-        double s = 0.0;  // sum T4_{lb,cd} d_b dd_c dd_d
+        Scalar s(0.0);  // sum T4_{lb,cd} d_b dd_c dd_d
         for (int b = 0; b < m; ++b) {
           double t = 0.0;
           for (int cc = 0; cc < m; ++cc) {
@@ -214,7 +304,7 @@ void nonlinearTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
           }
           s += t * d(b);
         }
-        const double f = std::real(std::conj(Complex(-Gd(l), L.phi1(l))) * local) -
+        const Scalar f = dot(Complex(Scalar(-Gd(l)), Scalar(L.phi1(l))), local) -
                          omega2 * (-GxD(l) + 0.5 * Pd(l) + MphiD(l)) +
                          2.0 * omega * (RTdd(l) - Rdd(l)) + s;
         h(o + l) += f;
@@ -223,28 +313,41 @@ void nonlinearTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
 
     // the tip of link i: r_{i+1} = r_i + e^{i alpha_i} w_i(l_i)
     smallProduct(L.gtip, d, tipGd, m);
-    const Complex wTip(L.length - 0.5 * d.dot(tipGd), L.tipValue.dot(d));
+    const Complex wTip(Scalar(L.length - 0.5 * d.dot(tipGd)), mixedDot(L.tipValue, d));
     if constexpr (WithBias) {
-      const Complex wTipRate(-tipGd.dot(dd), L.tipValue.dot(dd));
+      const Complex wTipRate(Scalar(-mixedDot(tipGd, dd)), Scalar(L.tipValue.dot(dd)));
       smallProduct(L.gtip, dd, GdRate, m);
       const double tipRateG = dd.dot(GdRate);
-      acceleration += frame * (-omega * omega * wTip + 2.0 * omega * I * wTipRate - tipRateG);
+      acceleration += frame * ((-omega * omega) * wTip + (2.0 * omega) * wTipRate.turned() -
+                               Complex(Scalar(tipRateG), Scalar(0.0)));
     }
-    const Complex turn = frame * I * wTip;
-    Ar.noalias() += turn.real() * a;
-    Ai.noalias() += turn.imag() * a;
+    const Complex turn = frame * wTip.turned();
+    Ar.noalias() += turn.real() * asScalar<Scalar>(a);
+    Ai.noalias() += turn.imag() * asScalar<Scalar>(a);
     for (int j = 0; j < m; ++j) {
-      const Complex W = frame * Complex(-tipGd(j), L.tipValue(j));
+      const Complex W = frame * Complex(Scalar(-tipGd(j)), Scalar(L.tipValue(j)));
       Ar(o + j) += W.real();
       Ai(o + j) += W.imag();
       a(o + j) += L.tipSlope(j);
     }
-    alpha += L.tipSlope.dot(d);
+    alpha += mixedDot(L.tipSlope, d);
     if constexpr (WithBias) omega += L.tipSlope.dot(dd);
   }
   const Payload& payload = arm.parameters().payload;
   addPointMass(payload.mass);
-  if constexpr (WithInertia) B.noalias() += payload.inertia * a * a.transpose();
+  if constexpr (WithInertia) {
+    B.addOuter(payload.inertia, asScalar<Scalar>(a));
+  }
+}
+
+/// nonlinearTermsInto with B as a matrix.
+template <bool WithInertia, bool WithBias, class ArmT, class DerivedQ, class DerivedV,
+          class DerivedB, class DerivedH>
+void nonlinearTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                    const Eigen::MatrixBase<DerivedV>& qd, std::complex<double> baseAcceleration,
+                    Eigen::MatrixBase<DerivedB>& B, Eigen::MatrixBase<DerivedH>& h) noexcept {
+  nonlinearTermsInto<WithInertia, WithBias>(arm, q, qd, baseAcceleration, FullInertia<DerivedB>{B},
+                                            h);
 }
 
 /// Generalised forces of a base acceleration a_base (= -g for gravity) at rest: sum J^T M a_base.

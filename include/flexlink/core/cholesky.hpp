@@ -1,15 +1,15 @@
 /// \file
-/// Solves A x = b for a symmetric positive definite A by Cholesky factorisation, the inner
-/// step of forward dynamics (qdd = B^-1 (...)). Sizes 1-3 use cofactors (one division),
-/// other small fixed sizes a fully unrolled in-place L D L^T factorisation (no pivoting), the
-/// rest Eigen::LLT. choleskySolveTransposedInPlace takes many right-hand sides as the rows of a
-/// matrix (derivatives.hpp).
+/// Symmetric positive definite solves, the inner step of forward dynamics (qdd = B^-1 (...)):
+/// SpdFactor factorises once and solves many right-hand sides. Sizes 1-3 use cofactors (one
+/// division), other small fixed sizes a fully unrolled in-place L D L^T factorisation (no
+/// pivoting), the rest Eigen::LLT.
 #pragma once
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace flexlink {
 
@@ -73,75 +73,131 @@ bool ldltInPlace(Eigen::MatrixBase<DerivedA>& A, double (&inverseDiagonal)[N]) n
 }
 }  // namespace detail
 
-/// Overwrites b (a vector, or a matrix of right-hand sides) with A^-1 b; A is used as scratch
-/// (only its lower triangle is read).
+/// A symmetric positive definite N x N matrix factorised once (Pinocchio's cholesky::decompose)
+/// and solved for any number of right-hand sides (cholesky::solve): N = 1-3 by its inverse from
+/// cofactors (one division), other fixed N <= 12 by an unrolled in-place L D L^T, the rest by
+/// Eigen::LLT (which allocates for run-time sizes). Reads the lower triangle of A only.
+template <int N>
+class SpdFactor {
+ public:
+  using Matrix = Eigen::Matrix<double, N, N>;
+  static constexpr bool byInverse = N != Eigen::Dynamic && N <= 3;
+  static constexpr bool byLdlt = N != Eigen::Dynamic && N > 3 && N <= 12;
+
+  /// Factorises A; false if it is not numerically positive definite (solves then give NaN).
+  template <class DerivedA>
+  EIGEN_DONT_INLINE bool factor(const Eigen::MatrixBase<DerivedA>& A) noexcept {
+    if constexpr (N == 1) {
+      ok_ = A(0, 0) > 0.0;
+      m_(0, 0) = 1.0 / A(0, 0);
+    } else if constexpr (byInverse) {
+      ok_ = spdInverseByCofactors(A, m_);
+    } else if constexpr (byLdlt) {
+      m_ = A;
+      ok_ = detail::ldltInPlace(m_, inverseDiagonal_);
+    } else {
+      llt_.compute(A);
+      ok_ = llt_.info() == Eigen::Success;
+    }
+    return ok_;
+  }
+  bool ok() const noexcept { return ok_; }
+  /// A^-1 itself, for N <= 3 (byInverse) after a successful factor().
+  const Matrix& inverseMatrix() const noexcept {
+    static_assert(byInverse, "SpdFactor::inverseMatrix: sizes 1-3");
+    return m_;
+  }
+
+  /// b <- A^-1 b for a vector or the columns of a matrix (all NaN if A was not PD).
+  template <class DerivedB>
+  void solveInPlace(Eigen::MatrixBase<DerivedB>& b) const noexcept {
+    if (!ok_) {
+      b.setConstant(std::numeric_limits<double>::quiet_NaN());
+      return;
+    }
+    if constexpr (byInverse) {
+      b = (m_ * b).eval();
+    } else if constexpr (byLdlt) {
+      if constexpr (DerivedB::ColsAtCompileTime != 1) {  // many columns: vectorise across them
+        if (b.cols() > 1) {
+          Eigen::Matrix<double, DerivedB::ColsAtCompileTime, N> t = b.transpose();
+          solveTransposedInPlace(t);
+          b = t.transpose();
+          return;
+        }
+      }
+      for (Eigen::Index c = 0; c < b.cols(); ++c) {  // (one column for a vector b)
+        auto x = b.col(c);
+        for (int i = 0; i < N; ++i) {  // L y = b
+          for (int k = 0; k < i; ++k) x(i) -= m_(i, k) * x(k);
+        }
+        for (int i = 0; i < N; ++i) x(i) *= inverseDiagonal_[i];
+        for (int i = N - 1; i >= 0; --i) {  // L^T x = D^-1 y
+          for (int k = i + 1; k < N; ++k) x(i) -= m_(k, i) * x(k);
+        }
+      }
+    } else {
+      llt_.solveInPlace(b);
+    }
+  }
+
+  /// Solves A X = R for the right-hand sides given as the columns of Rt = R^T (k x N), which is
+  /// overwritten with X^T: the substitutions run over contiguous columns of Rt (vectorised
+  /// across the right-hand sides).
+  template <class DerivedRt>
+  void solveTransposedInPlace(Eigen::MatrixBase<DerivedRt>& Rt) const noexcept {
+    if (!ok_) {
+      Rt.setConstant(std::numeric_limits<double>::quiet_NaN());
+      return;
+    }
+    if constexpr (byLdlt) {
+      for (int i = 0; i < N; ++i) {  // L Y = R
+        for (int k = 0; k < i; ++k) Rt.col(i) -= m_(i, k) * Rt.col(k);
+      }
+      for (int i = 0; i < N; ++i) Rt.col(i) *= inverseDiagonal_[i];
+      for (int i = N - 1; i >= 0; --i) {  // L^T X = D^-1 Y
+        for (int k = i + 1; k < N; ++k) Rt.col(i) -= m_(k, i) * Rt.col(k);
+      }
+    } else if constexpr (byInverse) {
+      Rt = (Rt * m_).eval();  // (A^-1 symmetric)
+    } else {
+      Eigen::Matrix<double, DerivedRt::ColsAtCompileTime, DerivedRt::RowsAtCompileTime> R =
+          Rt.transpose();
+      llt_.solveInPlace(R);
+      Rt = R.transpose();
+    }
+  }
+
+ private:
+  struct None {};
+  using Llt = std::conditional_t<byInverse || byLdlt, None, Eigen::LLT<Matrix>>;
+  static constexpr int Diagonal = byLdlt ? N : 1;
+  std::conditional_t<byInverse || byLdlt, Matrix, None> m_;  // A^-1, or L (strict lower) and D
+  double inverseDiagonal_[Diagonal] = {};
+  Llt llt_;
+  bool ok_ = false;
+};
+
+/// Overwrites b (a vector, or a matrix of right-hand sides) with A^-1 b (SpdFactor).
 /// Returns false, and fills b with NaN, if A is not numerically positive definite.
 template <class DerivedA, class DerivedB>
-bool choleskySolveInPlace(Eigen::MatrixBase<DerivedA>& A, Eigen::MatrixBase<DerivedB>& b) noexcept {
-  constexpr int N = DerivedA::RowsAtCompileTime;
-  const auto fail = [&b] {
-    b.setConstant(std::numeric_limits<double>::quiet_NaN());
-    return false;
-  };
-  if constexpr (N == 1) {
-    if (!(A(0, 0) > 0.0)) return fail();
-    b.row(0) /= A(0, 0);
-    return true;
-  } else if constexpr (N == 2 || N == 3) {
-    Eigen::Matrix<double, N, N> inverse;
-    if (!spdInverseByCofactors(A, inverse)) return fail();
-    b = (inverse * b).eval();
-    return true;
-  } else if constexpr (N != Eigen::Dynamic && N <= 12) {
-    double inverseDiagonal[N];
-    if (!detail::ldltInPlace(A, inverseDiagonal)) return fail();
-    for (int c = 0; c < b.cols(); ++c) {  // (one column for a vector b)
-      auto x = b.col(c);
-      for (int i = 0; i < N; ++i) {  // L y = b
-        for (int k = 0; k < i; ++k) x(i) -= A(i, k) * x(k);
-      }
-      for (int i = 0; i < N; ++i) x(i) *= inverseDiagonal[i];
-      for (int i = N - 1; i >= 0; --i) {  // L^T x = D^-1 y
-        for (int k = i + 1; k < N; ++k) x(i) -= A(k, i) * x(k);
-      }
-    }
-    return true;
-  } else {
-    const Eigen::LLT<typename DerivedA::PlainObject> llt(A);
-    if (llt.info() != Eigen::Success) return fail();
-    llt.solveInPlace(b);
-    return true;
-  }
+bool choleskySolveInPlace(const Eigen::MatrixBase<DerivedA>& A,
+                          Eigen::MatrixBase<DerivedB>& b) noexcept {
+  SpdFactor<DerivedA::RowsAtCompileTime> factor;
+  factor.factor(A);
+  factor.solveInPlace(b);
+  return factor.ok();
 }
 
 /// Solves A X = R for many right-hand sides given as the columns of Rt = R^T (k x N), which is
-/// overwritten with X^T: the substitutions then run over contiguous columns of Rt (vectorised
-/// across the right-hand sides). False, and NaN, if A is not numerically positive definite.
+/// overwritten with X^T. False, and NaN, if A is not numerically positive definite.
 template <class DerivedA, class DerivedRt>
-bool choleskySolveTransposedInPlace(Eigen::MatrixBase<DerivedA>& A,
+bool choleskySolveTransposedInPlace(const Eigen::MatrixBase<DerivedA>& A,
                                     Eigen::MatrixBase<DerivedRt>& Rt) noexcept {
-  constexpr int N = DerivedA::RowsAtCompileTime;
-  if constexpr (N != Eigen::Dynamic && N > 3 && N <= 12) {
-    double inverseDiagonal[N];
-    if (!detail::ldltInPlace(A, inverseDiagonal)) {
-      Rt.setConstant(std::numeric_limits<double>::quiet_NaN());
-      return false;
-    }
-    for (int i = 0; i < N; ++i) {  // L Y = R
-      for (int k = 0; k < i; ++k) Rt.col(i) -= A(i, k) * Rt.col(k);
-    }
-    for (int i = 0; i < N; ++i) Rt.col(i) *= inverseDiagonal[i];
-    for (int i = N - 1; i >= 0; --i) {  // L^T X = D^-1 Y
-      for (int k = i + 1; k < N; ++k) Rt.col(i) -= A(k, i) * Rt.col(k);
-    }
-    return true;
-  } else {
-    Eigen::Matrix<double, DerivedRt::ColsAtCompileTime, DerivedRt::RowsAtCompileTime> R =
-        Rt.transpose();
-    const bool ok = choleskySolveInPlace(A, R);
-    Rt = R.transpose();
-    return ok;
-  }
+  SpdFactor<DerivedA::RowsAtCompileTime> factor;
+  factor.factor(A);
+  factor.solveTransposedInPlace(Rt);
+  return factor.ok();
 }
 
 }  // namespace flexlink
