@@ -3,6 +3,14 @@ add_executable(flexlink_bench bench_flexlink.cpp bench_derivatives.cpp bench_set
                               ${PROJECT_SOURCE_DIR}/tests/counting_allocator.cpp)
 target_link_libraries(flexlink_bench PRIVATE flexlink::flexlink flexlink::cvode benchmark::benchmark_main)
 target_compile_options(flexlink_bench PRIVATE ${FLEXLINK_WARNING_FLAGS})
+# GCC 12 warns inside its own AVX-512 intrinsics under -march=native (avx512fintrin.h, reached
+# from Eigen's packet code and Pinocchio's): -W(maybe-)uninitialized from _mm256_undefined_pd
+# (GCC bug 105593, fixed in 13) and -Wstringop-overread / -Warray-bounds on masked loads of
+# small fixed-size matrices. None of them is in this project's code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(flexlink_bench PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized
+                                                -Wno-stringop-overread -Wno-array-bounds)
+endif()
 
 # Optional peer, never a dependency: Pinocchio (e.g. from the PyPI package `pin`).
 find_package(pinocchio QUIET)

@@ -28,3 +28,20 @@ scenarios:
     integrator: {type: rk4, step: 0.0005}
     duration: 1.5
     output_step: 0.01
+  move_cvode:
+    description: the same motion under CVODE (error-controlled deflections)
+    joint_motion: {type: rest_to_rest, start: [0, 0], amplitude: [1.0, -0.5], duration: 1.0}
+    integrator: {type: cvode, rtol: 1.0e-9, atol: 1.0e-11}
+    duration: 1.5
+    output_step: 0.01
+  move_table:
+    description: a minimum-jerk move from a table of joint samples (quintic Hermite between rows)
+    joint_motion:
+      type: table
+      times: [0.0, 0.5, 1.0]
+      positions: [[0, 0], [0.5, -0.25], [1.0, -0.5]]
+      rates: [[0, 0], [1.875, -0.9375], [0, 0]]
+      accelerations: [[0, 0], [0, 0], [0, 0]]
+    integrator: {type: rk4, step: 0.0005}
+    duration: 1.0
+    output_step: 0.01

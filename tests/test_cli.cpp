@@ -299,6 +299,30 @@ TEST_CASE("model: nonlinear, joint_motion and the u columns from YAML", "[cli][n
   CHECK(path.back()[1] == Approx(1.0).epsilon(1e-14));
   CHECK(path.back()[2] == Approx(-0.5).epsilon(1e-14));
   CHECK(std::abs(path[50][4 + 2 * N]) > 0.1);  // u1 mid-motion
+  // the same motion under CVODE: the same joints, deflections and torques to its tolerance
+  const fs::path moveCvode = scratch() / "move_cvode.csv";
+  const Run mc =
+      run("simulate '" + file + "' --scenario move_cvode -o '" + moveCvode.string() + "'");
+  INFO(mc.err);
+  REQUIRE(mc.status == 0);
+  const auto pathCvode = readCsv(moveCvode, header);
+  REQUIRE(pathCvode.size() == path.size());
+  for (std::size_t k = 0; k < path.size(); k += 10) {
+    CHECK(pathCvode[k][1] == path[k][1]);                                  // theta1, exactly
+    CHECK(std::abs(pathCvode[k][3] - path[k][3]) < 1e-6);                  // delta11
+    CHECK(std::abs(pathCvode[k][4 + 2 * N] - path[k][4 + 2 * N]) < 1e-5);  // u1
+  }
+  // a table of joint samples (minimum jerk, quintic between the rows)
+  const fs::path moveTable = scratch() / "move_table.csv";
+  const Run mt =
+      run("simulate '" + file + "' --scenario move_table -o '" + moveTable.string() + "'");
+  INFO(mt.err);
+  REQUIRE(mt.status == 0);
+  const auto pathTable = readCsv(moveTable, header);
+  REQUIRE(pathTable.size() == 101);
+  const double s = 0.3, jerk = 10 * s * s * s - 15 * s * s * s * s + 6 * s * s * s * s * s;
+  CHECK(pathTable[30][1] == Approx(jerk).epsilon(1e-12));  // theta1 at 0.3 s
+  CHECK(pathTable.back()[2] == Approx(-0.5).epsilon(1e-14));
   // the same file under the first-order model stops on fig9 and says why
   std::string text = slurp(file);
   text.replace(text.find("model: nonlinear"), 16, "model: first_order");
@@ -310,11 +334,15 @@ TEST_CASE("model: nonlinear, joint_motion and the u columns from YAML", "[cli][n
   CHECK(f.status == 1);
   CHECK(f.err.find("B(q) is not positive definite at t = ") != std::string::npos);
   CHECK(f.err.find("try model: nonlinear") != std::string::npos);
-  // joint_motion refuses a torque beside it and cvode
+  // joint_motion refuses a torque beside it; a table names its bad row
   std::string both = slurp(file);
   both.replace(both.find("    joint_motion:"), 0,
                "    torque: {type: constant, value: [0.1, 0.1]}\n");
   expectBadInput("both", both, "simulate", {"both.yaml:", "joint_motion", "not both"});
+  std::string backwards = slurp(file);
+  backwards.replace(backwards.find("times: [0.0, 0.5, 1.0]"), 22, "times: [0.0, 0.5, 0.5]");
+  expectBadInput("backwards", backwards, "simulate",
+                 {"backwards.yaml:", "joint_motion.times[2]", "increase"});
 }
 
 TEST_CASE("bad input: exit code 2, one message with line and key, no output touched",

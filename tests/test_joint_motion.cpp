@@ -7,6 +7,9 @@
 
 #include "flexlink/simulate/joint_motion.hpp"
 #include "support.hpp"
+#ifdef FLEXLINK_TEST_CVODE
+#include "flexlink/simulate/joint_motion_cvode.hpp"
+#endif
 
 using namespace flexlink;
 using test::relativeError;
@@ -129,3 +132,126 @@ TEST_CASE("spin-up beam (Kane, Ryan and Banerjee 1987): both models, converged i
   // the centrifugal stiffening reduces the lag (first-order 0.569 m, nonlinear 0.545 m here)
   CHECK(peak[1] > peak[0] + 0.01);
 }
+
+namespace {
+/// The analytic rest-to-rest motion sampled into a table of `rows` rows over [0, T].
+JointMotion<Eigen::Dynamic> sampledTable(const JointMotion<Eigen::Dynamic>& motion, int rows) {
+  const int n = motion.joints();
+  std::vector<double> t(static_cast<std::size_t>(rows));
+  Eigen::MatrixXd p(n, rows), v(n, rows), a(n, rows);
+  for (int k = 0; k < rows; ++k) {
+    t[static_cast<std::size_t>(k)] = motion.duration() * k / (rows - 1);
+    const auto s = motion(t[static_cast<std::size_t>(k)]);
+    p.col(k) = s.position;
+    v.col(k) = s.velocity;
+    a.col(k) = s.acceleration;
+  }
+  return JointMotion<Eigen::Dynamic>::table(t, p, v, a);
+}
+}  // namespace
+
+TEST_CASE("a table of joint samples gives the analytic motion's run", "[joint_motion]") {
+  const Eigen::Vector2d start(0.2, -0.1), amplitude(1.0, -0.5);
+  const auto analytic = JointMotion<Eigen::Dynamic>::restToRest(start, amplitude, 1.0);
+  const auto table = sampledTable(analytic, 101);
+  CHECK(table.kind() == JointMotion<Eigen::Dynamic>::Kind::Table);
+  CHECK(table.duration() == 1.0);
+  // between the rows: quintic Hermite interpolation, error O(h^6) in theta, O(h^4) in theta''
+  double worst[3] = {0.0, 0.0, 0.0};
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = 1e-3 * k + 3.3e-4 * (k % 3 == 1);
+    const auto a = analytic(t), b = table(t);
+    worst[0] = std::max(worst[0], (a.position - b.position).cwiseAbs().maxCoeff());
+    worst[1] = std::max(worst[1], (a.velocity - b.velocity).cwiseAbs().maxCoeff());
+    worst[2] = std::max(worst[2], (a.acceleration - b.acceleration).cwiseAbs().maxCoeff());
+  }
+  INFO("worst errors " << worst[0] << " " << worst[1] << " " << worst[2]);
+  CHECK(worst[0] < 1e-11);
+  CHECK(worst[1] < 1e-9);
+  CHECK(worst[2] < 1e-6);  // (theta'' peaks at 2 pi = 6.3 rad/s^2)
+  // the whole run: deflections and torques as from the analytic motion
+  for (ArmModel model : {ArmModel::FirstOrder, ArmModel::Nonlinear}) {
+    const DynamicArm arm(withModel(deLucaSiciliano1991Arm(2), model));
+    Rk4Options options;
+    options.step = 1e-3;
+    options.duration = 1.2;  // (past the table's end: held at its last row, here at rest)
+    options.outputStep = 1e-2;
+    Trajectory<DynamicArm> a, b;
+    simulateJointMotion(arm, analytic, Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4), options,
+                        a);
+    simulateJointMotion(arm, table, Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4), options, b);
+    REQUIRE(a.size() == b.size());
+    double du = 0.0, dq = 0.0, peak = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      du = std::max(du, (a.u[k] - b.u[k]).cwiseAbs().maxCoeff());
+      dq = std::max(dq, (a.q[k] - b.q[k]).cwiseAbs().maxCoeff());
+      peak = std::max(peak, a.u[k].cwiseAbs().maxCoeff());
+    }
+    INFO("model " << static_cast<int>(model) << ": torque " << du << " of " << peak
+                  << ", coordinates " << dq);
+    CHECK(du < 1e-6 * peak);
+    CHECK(dq < 1e-9);
+  }
+}
+
+TEST_CASE("a joint table names its first bad entry", "[joint_motion][errors]") {
+  using M = JointMotion<Eigen::Dynamic>;
+  const Eigen::MatrixXd p = Eigen::MatrixXd::Zero(2, 3);
+  const auto message = [&](std::vector<double> t, Eigen::MatrixXd positions) {
+    try {
+      M::table(t, positions, Eigen::MatrixXd::Zero(positions.rows(), positions.cols()),
+               Eigen::MatrixXd::Zero(positions.rows(), positions.cols()));
+    } catch (const Error& e) {  // (InvalidParameter; DimensionMismatch for sizes)
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK_THAT(message({0.0, 0.5, 0.5}, p),
+             Catch::Contains("joint_motion.table[2].t") && Catch::Contains("increase"));
+  CHECK_THAT(message({0.1, 0.5, 1.0}, p), Catch::Contains("first time must be 0"));
+  CHECK_THAT(message({0.0}, Eigen::MatrixXd::Zero(2, 1)), Catch::Contains("at least 2 rows"));
+  Eigen::MatrixXd bad = p;
+  bad(1, 1) = std::nan("");
+  CHECK_THAT(message({0.0, 0.5, 1.0}, bad), Catch::Contains("joint_motion.table[1].theta"));
+  CHECK_THAT(message({0.0, 0.5}, p), Catch::Contains("joint_motion.table rows"));
+}
+
+#ifdef FLEXLINK_TEST_CVODE
+TEST_CASE("prescribed joint motion under CVODE equals the RK4 run, both models",
+          "[joint_motion][cvode]") {
+  const Eigen::Vector2d start(0.2, -0.1), amplitude(1.0, -0.5);
+  const auto motion = JointMotion<Eigen::Dynamic>::restToRest(start, amplitude, 1.0);
+  for (ArmModel model : {ArmModel::FirstOrder, ArmModel::Nonlinear}) {
+    const DynamicArm arm(withModel(deLucaSiciliano1991Arm(2), model));
+    Eigen::VectorXd delta0 = Eigen::VectorXd::Zero(4);
+    delta0(0) = 0.01;  // (a deflected start, so that the deflections' own dynamics show)
+    Rk4Options rk4;
+    rk4.step = 2.5e-4;
+    rk4.duration = 1.5;
+    rk4.outputStep = 1e-2;
+    CvodeOptions cvode;
+    cvode.relativeTolerance = 1e-10;
+    cvode.absoluteTolerance = 1e-12;
+    cvode.duration = 1.5;
+    cvode.outputStep = 1e-2;
+    Trajectory<DynamicArm> a, b;
+    simulateJointMotion(arm, motion, delta0, Eigen::VectorXd::Zero(4), rk4, a);
+    simulateJointMotionCvode(arm, motion, delta0, Eigen::VectorXd::Zero(4), cvode, b);
+    REQUIRE(a.size() == b.size());
+    double dq = 0.0, du = 0.0, peak = 0.0, deflection = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      CHECK(b.time[k] == Approx(a.time[k]).margin(1e-12));
+      // the joints exactly where the motion puts them
+      CHECK((b.q[k].head(2) - motion(b.time[k]).position).cwiseAbs().maxCoeff() == 0.0);
+      dq = std::max(dq, (a.q[k] - b.q[k]).cwiseAbs().maxCoeff());
+      du = std::max(du, (a.u[k] - b.u[k]).cwiseAbs().maxCoeff());
+      peak = std::max(peak, a.u[k].cwiseAbs().maxCoeff());
+      deflection = std::max(deflection, a.q[k].tail(4).cwiseAbs().maxCoeff());
+    }
+    INFO("model " << static_cast<int>(model) << ": deflections " << dq << " of " << deflection
+                  << ", torques " << du << " of " << peak);
+    CHECK(dq < 1e-7 * deflection);
+    CHECK(du < 1e-6 * peak);
+  }
+}
+#endif

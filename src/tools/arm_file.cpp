@@ -341,8 +341,35 @@ JointMotion<Eigen::Dynamic> readJointMotion(const Reader& r, const YAML::Node& n
                                             const std::string& path, int links) {
   r.requireMap(node, path);
   const std::string type =
-      r.choice(r.require(node, path, "type"), path + ".type", {"rest_to_rest", "spin_up"});
+      r.choice(r.require(node, path, "type"), path + ".type", {"rest_to_rest", "spin_up", "table"});
   using M = JointMotion<Eigen::Dynamic>;
+  if (type == "table") {  // rows (t, theta, theta', theta''), quintic Hermite between them
+    r.checkKeys(node, path, {"type", "times", "positions", "rates", "accelerations"});
+    const YAML::Node times = r.require(node, path, "times");
+    if (!times.IsSequence() || times.size() < 2)
+      r.fail(times, path + ".times", "expected a list of at least 2 times [s], from 0");
+    const std::size_t rows = times.size();
+    std::vector<double> t;
+    for (std::size_t k = 0; k < rows; ++k) {
+      const std::string tp = path + ".times[" + std::to_string(k) + "]";
+      t.push_back(r.number(times[k], tp));
+      if (k == 0 && t[0] != 0.0) r.fail(times[k], tp, "the first time must be 0");
+      if (k > 0 && !(t[k] > t[k - 1])) r.fail(times[k], tp, "times must increase strictly");
+    }
+    const auto columns = [&](const char* key) {
+      const YAML::Node list = r.require(node, path, key);
+      const std::string kp = path + "." + key;
+      if (!list.IsSequence() || list.size() != rows)
+        r.fail(list, kp, "expected one vector per time (" + std::to_string(rows) + ")");
+      Eigen::MatrixXd m(links, static_cast<Eigen::Index>(rows));
+      for (std::size_t k = 0; k < rows; ++k) {
+        m.col(static_cast<Eigen::Index>(k)) =
+            r.vector(list[k], kp + "[" + std::to_string(k) + "]", links);
+      }
+      return m;
+    };
+    return M::table(t, columns("positions"), columns("rates"), columns("accelerations"));
+  }
   const bool rest = type == "rest_to_rest";
   const char* amount = rest ? "amplitude" : "rate";
   r.checkKeys(node, path, {"type", "start", amount, "duration"});
@@ -756,9 +783,6 @@ ArmFile readArmText(const std::string& text, const std::string& path,
         if (node["torque"])
           r.fail(motion, p + ".joint_motion",
                  "a scenario has a torque or a joint_motion, not both");
-        if (s.integrator != Scenario::Integrator::Rk4)
-          r.fail(node["integrator"], p + ".integrator.type",
-                 "joint_motion scenarios integrate with rk4 (cvode: not yet)");
         s.motion = readJointMotion(r, motion, p + ".joint_motion", n);
         const auto start = (*s.motion)(0.0);
         if (!node["initial"]) s.q0.head(n) = start.position;

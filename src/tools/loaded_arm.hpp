@@ -16,6 +16,7 @@
 #include "flexlink/io/arm_file.hpp"
 #include "flexlink/simulate/cvode.hpp"
 #include "flexlink/simulate/joint_motion.hpp"
+#include "flexlink/simulate/joint_motion_cvode.hpp"
 #include "flexlink/simulate/rk4.hpp"
 
 namespace flexlink::tools {
@@ -164,8 +165,6 @@ inline Scenario resolveScenario(const ArmFile& file, int links, int coordinates,
   if (r.dt && !rk4) throw InvalidParameter("dt: the RK4 step; this run integrates with cvode");
   if ((r.rtol || r.atol) && rk4)
     throw InvalidParameter("rtol / atol: CVODE tolerances; this run integrates with rk4");
-  if (s.motion && !rk4)
-    throw InvalidParameter("scenario " + s.name + ": joint_motion integrates with rk4");
   if (s.motion && r.controller)
     throw InvalidParameter("scenario " + s.name + ": a joint_motion scenario takes no controller");
   if (r.dt) s.step = *r.dt;
@@ -243,9 +242,14 @@ void runScenario(const ArmT& arm, const Scenario& s, const RunRequest& r, Sample
   try {
     if (s.motion) {
       // JointMotion has run-time sizes: prescribed joint motion runs on DynamicArm only
-      if constexpr (ArmT::Traits::links == Eigen::Dynamic)
-        simulateJointMotion(arm, *s.motion, s.q0.tail(N - n), s.qd0.tail(N - n), rk4Options, out);
-      else
+      if constexpr (ArmT::Traits::links == Eigen::Dynamic) {
+        if (rk4) {
+          simulateJointMotion(arm, *s.motion, s.q0.tail(N - n), s.qd0.tail(N - n), rk4Options, out);
+        } else {
+          simulateJointMotionCvode(arm, *s.motion, s.q0.tail(N - n), s.qd0.tail(N - n),
+                                   s.cvodeOptions(), out);
+        }
+      } else
         throw InvalidParameter("joint_motion runs on run-time sizes");
     } else {
       // One input type for every kind (each integrator is instantiated once per arm type): a

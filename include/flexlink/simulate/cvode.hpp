@@ -67,11 +67,27 @@ using DenseMatrix = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDele
 using LinearSolver = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverDeleter>;
 using CvodeMemory = std::unique_ptr<void, CvodeMemoryDeleter>;
 
-/// What the C callbacks need: the arm, the input, the piece's time window, diagnostics.
+/// The free arm under an input u(t, q, qd): qdd = forward dynamics.
 template <class ArmT, class Input>
-struct CvodeProblem {
+struct DrivenArm {
   const ArmT& arm;
   Input& input;
+  template <class Q, class V, class A>
+  void accelerations(double t, const Q& q, const V& qd, A& qdd) {
+    qdd = forwardDynamics(arm, q, qd, input(t, q, qd));
+  }
+  template <class Recorder, class Q, class V>
+  void record(Recorder& out, double t, const Q& q, const V& qd) {
+    out.record(arm, t, q, qd, input(t, q, qd));
+  }
+};
+
+/// What the C callbacks need: the arm, its accelerations (a DrivenArm, or a prescribed joint
+/// motion: joint_motion.hpp), diagnostics.
+template <class ArmT, class Model>
+struct CvodeProblem {
+  const ArmT& arm;
+  Model& model;
   std::string lastError;
   bool nonFinite = false;
   double nonFiniteTime = 0.0;
@@ -86,7 +102,7 @@ struct CvodeProblem {
     const Eigen::Map<const Vector> q(x, N), qd(x + N, N);
     Eigen::Map<Vector> dq(dx, N), dqd(dx + N, N);
     dq = qd;
-    dqd = forwardDynamics(arm, q, qd, input(t, q, qd));
+    model.accelerations(t, q, qd, dqd);
   }
 
   /// Non-finite accelerations at a finite state: B(q) not positive definite (recorded, and
@@ -166,17 +182,13 @@ inline void checkSundials(int flag, const char* call) {
 
 }  // namespace detail
 
-/// Integrates from (q0, qd0) with CVODE and appends samples on the uniform output grid to
-/// `out` (a Trajectory, or any recorder with its clear / reserve / record / stats / wallSeconds,
-/// e.g. one that streams the samples to a file; an exception from record() ends the run). Input
-/// discontinuities reported by `breaks` (e.g. TorqueProfile::discontinuities()) end an integration
-/// piece, so the solver never steps across a jump in u. Throws IntegrationError (naming the CVODE
-/// flag and the time reached) on failure; samples before that time are kept in `out`.
-template <class ArmT, class Input, class DerivedQ, class DerivedV, class Recorder>
-void simulateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
-                   const Eigen::MatrixBase<DerivedV>& qd0, Input&& input,
-                   const CvodeOptions& options, Recorder& out, std::vector<double> breaks = {}) {
-  using detail::checkSundials;
+namespace detail {
+/// The CVODE driver over any Model with accelerations(t, q, qd, qdd) and record(out, t, q, qd)
+/// (see simulateCvode).
+template <class ArmT, class Model, class DerivedQ, class DerivedV, class Recorder>
+void integrateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
+                    const Eigen::MatrixBase<DerivedV>& qd0, Model& model,
+                    const CvodeOptions& options, Recorder& out, std::vector<double> breaks) {
   arm.checkCoordinates(q0, "q0");
   arm.checkCoordinates(qd0, "qd0");
   detail::requirePositive("cvode.rtol", options.relativeTolerance);
@@ -185,8 +197,7 @@ void simulateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
   detail::requirePositive("output_step", options.outputStep);
   detail::requireNonNegative("cvode.max_step", options.maxStep);
   const auto wallStart = std::chrono::steady_clock::now();
-  using InputT = std::remove_reference_t<Input>;
-  detail::CvodeProblem<ArmT, InputT> problem{arm, input, {}, false, 0.0, 0};
+  detail::CvodeProblem<ArmT, Model> problem{arm, model, {}, false, 0.0, 0};
   const int N = arm.coordinates();
   const double t0 = options.startTime, t1 = options.startTime + options.duration;
 
@@ -233,7 +244,7 @@ void simulateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
   out.clear();
   out.reserve(static_cast<std::size_t>(samples + 1));
   const Eigen::Map<const typename ArmT::Vector> q(state.data(), N), qd(state.data() + N, N);
-  out.record(arm, t0, q, qd, input(t0, q, qd));
+  model.record(out, t0, q, qd);
   double t = t0;
   std::size_t piece = 0;
   checkSundials(CVodeSetStopTime(mem, pieceEnds[0]), "CVodeSetStopTime");
@@ -292,12 +303,27 @@ void simulateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
       }
     }
     if (!detail::allFinite(state)) fail(CV_RHSFUNC_FAIL);
-    out.record(arm, tout, q, qd, input(tout, q, qd));
+    model.record(out, tout, q, qd);
   }
   harvest();
   out.stats.rhsEvaluations += problem.jacobianRhs;
   out.wallSeconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+}
+}  // namespace detail
+
+/// Integrates from (q0, qd0) with CVODE and appends samples on the uniform output grid to
+/// `out` (a Trajectory, or any recorder with its clear / reserve / record / stats / wallSeconds,
+/// e.g. one that streams the samples to a file; an exception from record() ends the run). Input
+/// discontinuities reported by `breaks` (e.g. TorqueProfile::discontinuities()) end an integration
+/// piece, so the solver never steps across a jump in u. Throws IntegrationError (naming the CVODE
+/// flag and the time reached) on failure; samples before that time are kept in `out`.
+template <class ArmT, class Input, class DerivedQ, class DerivedV, class Recorder>
+void simulateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
+                   const Eigen::MatrixBase<DerivedV>& qd0, Input&& input,
+                   const CvodeOptions& options, Recorder& out, std::vector<double> breaks = {}) {
+  detail::DrivenArm<ArmT, std::remove_reference_t<Input>> model{arm, input};
+  detail::integrateCvode(arm, q0, qd0, model, options, out, std::move(breaks));
 }
 
 }  // namespace flexlink

@@ -5,9 +5,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <boost/math/interpolators/quintic_hermite.hpp>
 #include <chrono>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "flexlink/arm/joint_space_dynamics.hpp"
 #include "flexlink/simulate/rk4.hpp"
@@ -15,7 +18,9 @@
 
 namespace flexlink {
 
-/// Smooth analytic joint trajectories, per joint (n entries each).
+/// Joint trajectories, per joint (n entries each): smooth analytic ones, or a table of
+/// (t, theta, theta', theta'') rows interpolated by quintic Hermite polynomials (Boost.Math:
+/// position, rate and acceleration consistent, twice continuously differentiable).
 template <int Links>
 class JointMotion {
  public:
@@ -25,6 +30,8 @@ class JointMotion {
                  ///< ends
     SpinUp,      ///< Kane, Ryan and Banerjee (1987): from rest to the rate `amplitude` over
                  ///< [0, duration] with theta'' = (Omega/T)(1 - cos(2 pi t/T)), then constant rate
+    Table,       ///< rows (t_k, theta_k, theta'_k, theta''_k), t_0 = 0; held at the last row's
+                 ///< time with its rate and acceleration beyond it (so the run should end there)
   };
   struct Sample {
     JointVector position, velocity, acceleration;
@@ -37,6 +44,53 @@ class JointMotion {
   static JointMotion spinUp(const JointVector& start, const JointVector& rate, double duration) {
     return JointMotion(Kind::SpinUp, start, rate, duration);
   }
+  /// From rows of times (strictly increasing from 0, at least 2) and the joints' positions,
+  /// rates and accelerations at them (one column per row); throws InvalidParameter naming the
+  /// first bad entry (DimensionMismatch for sizes).
+  static JointMotion table(const std::vector<double>& times, const Eigen::MatrixXd& positions,
+                           const Eigen::MatrixXd& rates, const Eigen::MatrixXd& accelerations) {
+    const long rows = static_cast<long>(times.size()), n = positions.rows();
+    if (rows < 2) {
+      throw InvalidParameter("joint_motion.table: at least 2 rows, got " + std::to_string(rows));
+    }
+    detail::requireSize("joint_motion.table rows", static_cast<long>(positions.cols()), rows);
+    detail::requireSize("joint_motion.table rates", static_cast<long>(rates.cols()), rows);
+    detail::requireSize("joint_motion.table accelerations", static_cast<long>(accelerations.cols()),
+                        rows);
+    detail::requireSize("joint_motion.table rates (joints)", static_cast<long>(rates.rows()), n);
+    detail::requireSize("joint_motion.table accelerations (joints)",
+                        static_cast<long>(accelerations.rows()), n);
+    if (times[0] != 0.0) {
+      throw InvalidParameter("joint_motion.table[0]: the first time must be 0, got " +
+                             detail::formatValue(times[0]));
+    }
+    for (long k = 0; k < rows; ++k) {
+      const std::string row = "joint_motion.table[" + std::to_string(k) + "]";
+      detail::requireFinite(row + ".t", times[static_cast<std::size_t>(k)]);
+      if (k > 0 && !(times[static_cast<std::size_t>(k)] > times[static_cast<std::size_t>(k) - 1])) {
+        throw InvalidParameter(row + ".t: times must increase, got " +
+                               detail::formatValue(times[static_cast<std::size_t>(k)]) + " after " +
+                               detail::formatValue(times[static_cast<std::size_t>(k) - 1]));
+      }
+      for (long i = 0; i < n; ++i) {
+        detail::requireFinite(row + ".theta", positions(i, k));
+        detail::requireFinite(row + ".theta_dot", rates(i, k));
+        detail::requireFinite(row + ".theta_ddot", accelerations(i, k));
+      }
+    }
+    JointMotion m(Kind::Table, positions.col(0), JointVector::Zero(n), times.back());
+    for (long i = 0; i < n; ++i) {
+      std::vector<double> x = times, y(static_cast<std::size_t>(rows)),
+                          v(static_cast<std::size_t>(rows)), a(static_cast<std::size_t>(rows));
+      for (long k = 0; k < rows; ++k) {
+        y[static_cast<std::size_t>(k)] = positions(i, k);
+        v[static_cast<std::size_t>(k)] = rates(i, k);
+        a[static_cast<std::size_t>(k)] = accelerations(i, k);
+      }
+      m.table_.emplace_back(std::move(x), std::move(y), std::move(v), std::move(a));
+    }
+    return m;
+  }
 
   Kind kind() const noexcept { return kind_; }
   double duration() const noexcept { return duration_; }
@@ -44,6 +98,17 @@ class JointMotion {
 
   /// theta, theta', theta'' at time t (t < 0: at rest at the start).
   Sample operator()(double t) const noexcept {
+    if (kind_ == Kind::Table) {
+      const double c = std::min(std::max(t, 0.0), duration_);
+      Sample s{start_, start_, start_};
+      for (std::size_t i = 0; i < table_.size(); ++i) {
+        const auto j = static_cast<Eigen::Index>(i);
+        s.position(j) = table_[i](c);
+        s.velocity(j) = table_[i].prime(c);
+        s.acceleration(j) = table_[i].double_prime(c);
+      }
+      return s;
+    }
     const double T = duration_, tau = std::min(std::max(t, 0.0), T) / T;
     const double w = 2.0 * M_PI;
     Sample s{start_, start_, start_};
@@ -82,7 +147,51 @@ class JointMotion {
   Kind kind_;
   JointVector start_, amplitude_;
   double duration_;
+  std::vector<boost::math::interpolators::quintic_hermite<std::vector<double>>> table_;
 };
+
+namespace detail {
+/// An arm whose joints follow `motion` (from `startTime`): the deflections' accelerations and
+/// the joint torques (jointSpaceInverseDynamics) at any deflection state. The model both
+/// integrators run (RK4 below, CVODE in joint_motion_cvode.hpp).
+template <class ArmT, class Motion>
+struct PrescribedJoints {
+  const ArmT& arm;
+  const Motion& motion;
+  double startTime;
+
+  /// Sets the joints of (q, qd) to the motion's at t; the result's acceleration is qdd.
+  template <class Q, class V>
+  JointSpaceInverseDynamics<ArmT> at(double t, Q& q, V& qd) const noexcept {
+    const auto s = motion(t - startTime);
+    q.head(arm.links()) = s.position;
+    qd.head(arm.links()) = s.velocity;
+    return jointSpaceInverseDynamics(arm, q, qd, s.acceleration);
+  }
+  template <class Q, class V, class A>
+  void accelerations(double t, const Q& q, const V& qd, A& qdd) const noexcept {
+    typename ArmT::Vector qs = q, qds = qd;
+    qdd = at(t, qs, qds).acceleration;
+  }
+  template <class Recorder, class Q, class V>
+  void record(Recorder& out, double t, const Q& q, const V& qd) const {
+    typename ArmT::Vector qs = q, qds = qd;
+    const auto id = at(t, qs, qds);
+    out.record(arm, t, qs, qds, id.torque);
+  }
+};
+
+/// Checks the sizes of a prescribed-motion run.
+template <class ArmT, class Motion, class DerivedD, class DerivedV>
+void checkJointMotion(const ArmT& arm, const Motion& motion,
+                      const Eigen::MatrixBase<DerivedD>& delta0,
+                      const Eigen::MatrixBase<DerivedV>& deltaDot0) {
+  const long m = arm.coordinates() - arm.links();
+  detail::requireSize("initial deflections", static_cast<long>(delta0.size()), m);
+  detail::requireSize("initial deflection rates", static_cast<long>(deltaDot0.size()), m);
+  detail::requireSize("joint_motion joints", motion.joints(), arm.links());
+}
+}  // namespace detail
 
 /// Follows `motion` from the deflections (delta0, deltaDot0) (N - n entries) with RK4 over
 /// [t0, t0 + duration] (Rk4Options; holdInput is not used: the joint accelerations are exact at
@@ -95,9 +204,7 @@ void simulateJointMotion(const ArmT& arm, const Motion& motion,
                          Recorder& out) {
   using Vector = typename ArmT::Vector;
   const int n = arm.links(), N = arm.coordinates(), m = N - n;
-  detail::requireSize("initial deflections", static_cast<long>(delta0.size()), m);
-  detail::requireSize("initial deflection rates", static_cast<long>(deltaDot0.size()), m);
-  detail::requireSize("joint_motion joints", motion.joints(), n);
+  detail::checkJointMotion(arm, motion, delta0, deltaDot0);
   detail::requirePositive("rk4.step", options.step);
   detail::requirePositive("duration", options.duration);
   const auto start = std::chrono::steady_clock::now();
@@ -108,12 +215,9 @@ void simulateJointMotion(const ArmT& arm, const Motion& motion,
   qd.tail(m) = deltaDot0;
   // deflection accelerations at time t for deflection state (d, dd); fills q, qd, u at t
   typename ArmT::JointVector u(n);
+  const detail::PrescribedJoints<ArmT, Motion> model{arm, motion, options.startTime};
   const auto accelerations = [&](double t, Vector& qs, Vector& qds) {
-    const auto s = motion(t - options.startTime);
-    qs.head(n) = s.position;
-    qds.head(n) = s.velocity;
-    const JointSpaceInverseDynamics<ArmT> id =
-        jointSpaceInverseDynamics(arm, qs, qds, s.acceleration);
+    const JointSpaceInverseDynamics<ArmT> id = model.at(t, qs, qds);
     u = id.torque;
     return Vector(id.acceleration);
   };
