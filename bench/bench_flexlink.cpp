@@ -167,6 +167,13 @@ void BM_Coriolis_2x2(benchmark::State& s) {
     benchmark::DoNotOptimize(coriolisMatrix(paperArm(), qPool()[i], qdPool()[i]));
   });
 }
+// with the derivative workspace's blocks (derivatives.hpp), as a controller would call it
+void BM_Coriolis_2x2_Workspace(benchmark::State& s) {
+  DerivativesData<PaperArm> data = createDerivativesData(paperArm());
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(coriolisMatrix(paperArm(), data, qPool()[i], qdPool()[i]).data());
+  });
+}
 void BM_ForwardDynamics_2x2(benchmark::State& s) {
   const Eigen::Vector2d u(0.1, -0.05);
   s.counters["N"] = 6;
@@ -318,6 +325,7 @@ BENCHMARK(BM_EigenLLTSolve_6x6);
 BENCHMARK(BM_CholeskySolve_6x6);
 BENCHMARK(BM_EliminationSolve_6x6);
 BENCHMARK(BM_Coriolis_2x2);
+BENCHMARK(BM_Coriolis_2x2_Workspace);
 BENCHMARK(BM_ForwardDynamics_2x2);
 BENCHMARK(BM_ForwardDynamics_2x2_Nonlinear);
 BENCHMARK(BM_ForwardDynamics_2x2_Table);

@@ -302,3 +302,27 @@ TEST_CASE("one factorisation of B serves every solve", "[derivatives][solver]") 
   nonlinear.model = ArmModel::Nonlinear;
   checkInertiaFactor(Arm<2, 2>(nonlinear), rng, false);  // L D L^T of all of B
 }
+
+TEST_CASE("the workspace's Coriolis matrix is coriolisMatrix's", "[derivatives][coriolis]") {
+  std::mt19937 rng(41);
+  const auto check = [&](const auto& arm) {
+    using ArmT = std::decay_t<decltype(arm)>;
+    using V = typename ArmT::Vector;
+    DerivativesData<ArmT> data = createDerivativesData(arm);
+    for (int s = 0; s < 10; ++s) {
+      const V q = test::randomCoordinates<V>(rng, arm.links(), arm.coordinates(), 0.01);
+      const V qd = test::randomCoordinates<V>(rng, arm.links(), arm.coordinates(), 1.0);
+      const typename ArmT::Matrix& C = coriolisMatrix(arm, data, q, qd);
+      CHECK(test::relativeError(Eigen::MatrixXd(C), Eigen::MatrixXd(coriolisMatrix(arm, q, qd))) <
+            1e-12);
+      CHECK(test::relativeError(Eigen::VectorXd(C * qd), Eigen::VectorXd(bias(arm, q, qd))) <
+            1e-12);
+    }
+  };
+  check(Arm<2, 2>(deLucaSiciliano1991Arm()));
+  check(Arm<3, 2, 1, 3>(test::randomArm(rng, {2, 1, 3})));
+  check(DynamicArm(test::randomArm(rng, {3, 2})));
+  ArmParameters nonlinear = deLucaSiciliano1991Arm();
+  nonlinear.model = ArmModel::Nonlinear;
+  check(Arm<2, 2>(nonlinear));
+}

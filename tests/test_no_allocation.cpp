@@ -89,6 +89,7 @@ void checkArm(const ArmT& arm) {
   CHECK(allocationsDuring([&] {
           sink += forwardDynamicsDerivatives(arm, data, q, qd, u) ? data.dqddDq.sum() : 0.0;
         }) == 0);
+  CHECK(allocationsDuring([&] { sink += coriolisMatrix(arm, data, q, qd).sum(); }) == 0);
   Rk4Linearization<ArmT> step;
   CHECK(allocationsDuring([&] {
           sink += rk4Linearization(arm, data, 1e-3, q, qd, u, step) ? step.A.sum() : 0.0;

@@ -239,6 +239,7 @@ struct DerivativesData {
     dqddDq.setZero(N, N);
     dqddDqd.setZero(N, N);
     dqddDu.setZero(N, arm.links());
+    C.setZero(N, N);
     if (arm.isNonlinear()) return;
     const InertiaTable& table = arm.inertiaTable();
     Eigen::MatrixXd all = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(N) * table.basisSize, N);
@@ -270,6 +271,7 @@ struct DerivativesData {
   typename ArmT::Vector qdd;              ///< forward dynamics
   typename ArmT::Matrix dtauDq, dtauDqd;  ///< of inverse dynamics
   typename ArmT::Matrix dqddDq, dqddDqd;  ///< of forward dynamics
+  typename ArmT::Matrix C;                ///< coriolisMatrix(arm, data, q, qd)
   typename ArmT::InputMatrix dqddDu;      ///< B^-1 Q
   // setup and scratch, on the heap (allocated here only)
   Eigen::VectorXi active;  ///< the basis functions kept (index into the basis)
@@ -284,8 +286,9 @@ DerivativesData<ArmT> createDerivativesData(const ArmT& arm) {
 }
 
 namespace detail {
-/// firstOrderDynamicsDerivatives with the dense blocks of `data` (same results to rounding).
-template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
+/// firstOrderDynamicsDerivatives with the dense blocks of `data` (same results to rounding);
+/// without WithTauDq only data.dtauDqd's Coriolis part Bdot + X - X^T (= 2 C; qdd unread).
+template <bool WithTauDq = true, class ArmT, class DerivedQ, class DerivedV, class DerivedA>
 void firstOrderDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
                                    const InertiaBasis<ArmT>& basis,
                                    const Eigen::MatrixBase<DerivedQ>& q,
@@ -308,12 +311,16 @@ void firstOrderDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
   Matrix& dTauDq = data.dtauDq;
   AngleColumns angleTau = AngleColumns::Zero(N, n + 1), angleX = AngleColumns::Zero(N, n + 1);
   Matrix X = Matrix::Zero(N, N), Bdot = Matrix::Zero(N, N);
-  dTauDq.setZero(N, N);
+  if constexpr (WithTauDq) dTauDq.setZero(N, N);
   for (int k = 0; k < count; ++k) {
     const int beta = data.active(k), i = beta % T, j = beta / T;
     const auto block = blocks.template middleCols<NC>(static_cast<Eigen::Index>(k) * N, N);
-    const Vector ya = block * qdd, yv = block * qd;  // C_beta qdd, C_beta qd
-    data.weight(beta) = yv.dot(qd);
+    const Vector yv = block * qd;  // C_beta qd
+    Vector ya(N);                  // C_beta qdd
+    if constexpr (WithTauDq) {
+      ya.noalias() = block * qdd;
+      data.weight(beta) = yv.dot(qd);
+    }
     const double dj = j > 0 ? q(n + j - 1) : 1.0, vj = j > 0 ? qd(n + j - 1) : 0.0;
     const double trig = basis.trig(i);
     double betaRate = trig * vj;
@@ -321,29 +328,33 @@ void firstOrderDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
       const int p = (i - 1) / 2, u = table.pairU[static_cast<std::size_t>(p)],
                 v = table.pairV[static_cast<std::size_t>(p)];
       const double slope = basis.trigSlope(i), phiRate = rate(v) - rate(u);
-      const Vector column = (slope * dj) * ya + (slope * vj - trig * dj * phiRate) * yv;
       const Vector xColumn = (slope * dj) * yv;
-      angleTau.col(u) += column;
-      angleTau.col(v) -= column;
       angleX.col(u) += xColumn;
       angleX.col(v) -= xColumn;
       betaRate += slope * dj * phiRate;
-      if (j > 0) dTauDq.col(n + j - 1).noalias() += (slope * phiRate) * yv;
+      if constexpr (WithTauDq) {
+        const Vector column = (slope * dj) * ya + (slope * vj - trig * dj * phiRate) * yv;
+        angleTau.col(u) += column;
+        angleTau.col(v) -= column;
+        if (j > 0) dTauDq.col(n + j - 1).noalias() += (slope * phiRate) * yv;
+      }
     }
     if (j > 0) {  // d/d delta_j: gradient trig_i
-      dTauDq.col(n + j - 1).noalias() += trig * ya;
+      if constexpr (WithTauDq) dTauDq.col(n + j - 1).noalias() += trig * ya;
       X.col(n + j - 1).noalias() += trig * yv;
     }
     Bdot.noalias() += betaRate * block;
   }
   Vector prefixTau = Vector::Zero(N), prefixX = Vector::Zero(N);
   for (int k = 0; k < n; ++k) {
-    prefixTau += angleTau.col(k);
     prefixX += angleX.col(k);
-    dTauDq.col(k) = prefixTau;
     X.col(k) = prefixX;
+    if constexpr (WithTauDq) {
+      prefixTau += angleTau.col(k);
+      dTauDq.col(k) = prefixTau;
+    }
   }
-  subtractHalfWeightedHessian(arm, basis, q, data.weight, dTauDq);
+  if constexpr (WithTauDq) subtractHalfWeightedHessian(arm, basis, q, data.weight, dTauDq);
   data.dtauDqd = Bdot + X - X.transpose();
 }
 
@@ -374,6 +385,23 @@ void inverseDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
     return;
   }
   detail::firstOrderInverseDerivatives(arm, data, detail::InertiaBasis<ArmT>(arm, q), q, qd, qdd);
+}
+
+/// The Coriolis matrix of the Christoffel symbols (as coriolisMatrix(arm, q, qd)) into data.C,
+/// from the workspace's blocks: C = (Bdot + X - X^T) / 2 = (d tau / d qd - D) / 2.
+template <class ArmT, class DerivedQ, class DerivedV>
+const typename ArmT::Matrix& coriolisMatrix(const ArmT& arm, DerivativesData<ArmT>& data,
+                                            const Eigen::MatrixBase<DerivedQ>& q,
+                                            const Eigen::MatrixBase<DerivedV>& qd) noexcept {
+  eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
+  if (arm.isNonlinear()) {
+    data.C = detail::nonlinearCoriolis(arm, q, qd);
+    return data.C;
+  }
+  detail::firstOrderDynamicsDerivatives<false>(arm, data, detail::InertiaBasis<ArmT>(arm, q), q, qd,
+                                               qd);
+  data.C = 0.5 * data.dtauDqd;
+  return data.C;
 }
 
 /// Forward dynamics and its derivatives at (q, qd, u).
