@@ -290,22 +290,21 @@ TEST_CASE("model: nonlinear, joint_motion and the u columns from YAML", "[cli][n
   CHECK(rows[60][5 + 2 * N] == -1.0);  // u2 at t = 0.6 s
   CHECK(rows[150][4 + 2 * N] == 0.0);  // off after 1 s
   // prescribed joint motion: joints where the motion puts them, torques in the u columns
-  const fs::path move = scratch() / "move.csv";
-  const Run m = run("simulate '" + file + "' --scenario move -o '" + move.string() + "'");
-  INFO(m.err);
-  REQUIRE(m.status == 0);
-  const auto path = readCsv(move, header);
+  const auto scenarioRows = [&](const std::string& scenario) {
+    const fs::path csv = scratch() / (scenario + ".csv");
+    const Run r =
+        run("simulate '" + file + "' --scenario " + scenario + " -o '" + csv.string() + "'");
+    INFO(scenario << ": " << r.err);
+    REQUIRE(r.status == 0);
+    return readCsv(csv, header);
+  };
+  const auto path = scenarioRows("move");
   REQUIRE(path.size() == 151);
   CHECK(path.back()[1] == Approx(1.0).epsilon(1e-14));
   CHECK(path.back()[2] == Approx(-0.5).epsilon(1e-14));
   CHECK(std::abs(path[50][4 + 2 * N]) > 0.1);  // u1 mid-motion
   // the same motion under CVODE: the same joints, deflections and torques to its tolerance
-  const fs::path moveCvode = scratch() / "move_cvode.csv";
-  const Run mc =
-      run("simulate '" + file + "' --scenario move_cvode -o '" + moveCvode.string() + "'");
-  INFO(mc.err);
-  REQUIRE(mc.status == 0);
-  const auto pathCvode = readCsv(moveCvode, header);
+  const auto pathCvode = scenarioRows("move_cvode");
   REQUIRE(pathCvode.size() == path.size());
   for (std::size_t k = 0; k < path.size(); k += 10) {
     CHECK(pathCvode[k][1] == path[k][1]);                                  // theta1, exactly
@@ -313,12 +312,7 @@ TEST_CASE("model: nonlinear, joint_motion and the u columns from YAML", "[cli][n
     CHECK(std::abs(pathCvode[k][4 + 2 * N] - path[k][4 + 2 * N]) < 1e-5);  // u1
   }
   // a table of joint samples (minimum jerk, quintic between the rows)
-  const fs::path moveTable = scratch() / "move_table.csv";
-  const Run mt =
-      run("simulate '" + file + "' --scenario move_table -o '" + moveTable.string() + "'");
-  INFO(mt.err);
-  REQUIRE(mt.status == 0);
-  const auto pathTable = readCsv(moveTable, header);
+  const auto pathTable = scenarioRows("move_table");
   REQUIRE(pathTable.size() == 101);
   const double s = 0.3, jerk = 10 * s * s * s - 15 * s * s * s * s + 6 * s * s * s * s * s;
   CHECK(pathTable[30][1] == Approx(jerk).epsilon(1e-12));  // theta1 at 0.3 s
