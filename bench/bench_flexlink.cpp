@@ -223,6 +223,24 @@ void BM_ForwardDynamicsFixed(benchmark::State& s) {
            [&](std::size_t i) { benchmark::DoNotOptimize(forwardDynamics(arm, q[i], qd[i], u)); });
 }
 
+// The same arm evaluated by one plan: composite bodies or the coefficient table.
+template <int L, int M, bool Composite>
+void BM_ForwardDynamicsPlan(benchmark::State& s) {
+  using A = Arm<L, M>;
+  static const A arm = [] {
+    A a(scalingArm(L, M));
+    if (a.usesGeneratedKernel()) a.useGeneratedKernel(false);
+    a.useCompositeBodies(Composite);
+    return a;
+  }();
+  const auto q = randomStates<typename A::Vector>(L, A::Traits::coordinates, 0.02, 1.0, 3);
+  const auto qd = randomStates<typename A::Vector>(L, A::Traits::coordinates, 0.2, 1.0, 4);
+  const typename A::JointVector u = A::JointVector::Constant(0.05);
+  s.counters["N"] = A::Traits::coordinates;
+  timeLoop(s, q.size(),
+           [&](std::size_t i) { benchmark::DoNotOptimize(forwardDynamics(arm, q[i], qd[i], u)); });
+}
+
 void BM_ForwardDynamicsDynamic(benchmark::State& s) {
   const int L = static_cast<int>(s.range(0)), M = static_cast<int>(s.range(1));
   const DynamicArm arm(scalingArm(L, M));
@@ -232,6 +250,28 @@ void BM_ForwardDynamicsDynamic(benchmark::State& s) {
   s.counters["N"] = arm.coordinates();
   timeLoop(s, q.size(),
            [&](std::size_t i) { benchmark::DoNotOptimize(forwardDynamics(arm, q[i], qd[i], u)); });
+}
+
+// The same through an ArmData workspace (createData once): allocation-free for run-time sizes.
+void timeDynamicWorkspace(benchmark::State& s, const DynamicArm& arm) {
+  const int L = arm.links();
+  const auto q = randomStates<Eigen::VectorXd>(L, arm.coordinates(), 0.02, 1.0, 3);
+  const auto qd = randomStates<Eigen::VectorXd>(L, arm.coordinates(), 0.2, 1.0, 4);
+  const Eigen::VectorXd u = Eigen::VectorXd::Constant(L, 0.05);
+  ArmData<DynamicArm> data = createData(arm);
+  s.counters["N"] = arm.coordinates();
+  timeLoop(s, q.size(), [&](std::size_t i) {
+    benchmark::DoNotOptimize(forwardDynamics(arm, data, q[i], qd[i], u));
+    benchmark::DoNotOptimize(data.qdd.data());
+  });
+}
+void BM_ForwardDynamicsDynamicWorkspace(benchmark::State& s) {
+  const int L = static_cast<int>(s.range(0)), M = static_cast<int>(s.range(1));
+  timeDynamicWorkspace(s, DynamicArm(scalingArm(L, M)));
+}
+// The paper's arm as the CLI reads it (run-time sizes), against BM_ForwardDynamics_2x2.
+void BM_ForwardDynamics_2x2_DynamicWorkspace(benchmark::State& s) {
+  timeDynamicWorkspace(s, DynamicArm(deLucaSiciliano1991Arm()));
 }
 
 // Simulations: one full 2 s run per iteration.
@@ -349,10 +389,30 @@ FLEXLINK_SCALING_ROW(3)
 FLEXLINK_SCALING_ROW(4)
 FLEXLINK_SCALING_ROW(5)
 FLEXLINK_SCALING_ROW(6)
+#define FLEXLINK_PLAN(L, M) \
+  BENCHMARK_TEMPLATE(BM_ForwardDynamicsPlan, L, M, true)->Name("BM_ForwardDynamics_" #L "x" #M "_Structured");
+#define FLEXLINK_TABLE(L, M) \
+  BENCHMARK_TEMPLATE(BM_ForwardDynamicsPlan, L, M, false)->Name("BM_ForwardDynamics_" #L "x" #M "_TableOnly");
+#define FLEXLINK_PLAN_ROW(L) \
+  FLEXLINK_PLAN(L, 1) FLEXLINK_PLAN(L, 2) FLEXLINK_PLAN(L, 3) FLEXLINK_PLAN(L, 4) FLEXLINK_PLAN(L, 5) \
+  FLEXLINK_TABLE(L, 1) FLEXLINK_TABLE(L, 2) FLEXLINK_TABLE(L, 3) FLEXLINK_TABLE(L, 4) FLEXLINK_TABLE(L, 5)
+FLEXLINK_PLAN_ROW(1)
+FLEXLINK_PLAN_ROW(2)
+FLEXLINK_PLAN_ROW(3)
+FLEXLINK_PLAN_ROW(4)
+FLEXLINK_PLAN_ROW(5)
+FLEXLINK_PLAN_ROW(6)
 // clang-format on
 BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_2x2_Dynamic")->Args({2, 2});
 BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_4x3_Dynamic")->Args({4, 3});
 BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_6x5_Dynamic")->Args({6, 5});
+BENCHMARK(BM_ForwardDynamics_2x2_DynamicWorkspace);
+BENCHMARK(BM_ForwardDynamicsDynamicWorkspace)
+    ->Name("BM_ForwardDynamics_4x3_DynamicWorkspace")
+    ->Args({4, 3});
+BENCHMARK(BM_ForwardDynamicsDynamicWorkspace)
+    ->Name("BM_ForwardDynamics_6x5_DynamicWorkspace")
+    ->Args({6, 5});
 
 BENCHMARK(BM_RK4_PaperRun)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RK4_PaperRun_Nonlinear)->Unit(benchmark::kMicrosecond);

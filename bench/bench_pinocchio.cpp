@@ -1,6 +1,7 @@
-// Peer: Pinocchio's ABA, CRBA and nonLinearEffects on a planar chain of six revolute joints
-// with the flexible arm's link lengths and masses (N = 6, as the 2x2 flexible arm). Built
-// only when find_package(pinocchio) succeeds; Pinocchio is never a dependency of flexlink.
+// Peer: Pinocchio's ABA, CRBA and nonLinearEffects on planar chains of 6 and 12 revolute joints
+// with the flexible arm's link lengths and masses (N = 6 as the 2x2 flexible arm, N = 12 as
+// 3x3). Built only when find_package(pinocchio) succeeds; Pinocchio is never a dependency of
+// flexlink.
 #include <benchmark/benchmark.h>
 
 #include <pinocchio/algorithm/aba-derivatives.hpp>
@@ -14,11 +15,12 @@
 
 namespace {
 
-struct Planar6 {
+template <int Joints>
+struct PlanarChain {
   pinocchio::Model model;
-  Planar6() {
+  PlanarChain() {
     pinocchio::JointIndex parent = 0;
-    for (int i = 0; i < 6; ++i) {
+    for (int i = 0; i < Joints; ++i) {
       const pinocchio::SE3 placement(Eigen::Matrix3d::Identity(),
                                      Eigen::Vector3d(i == 0 ? 0.0 : 0.5, 0.0, 0.0));
       parent = model.addJoint(parent, pinocchio::JointModelRZ(), placement,
@@ -32,7 +34,28 @@ struct Planar6 {
   }
 };
 
-using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Planar6 = PlanarChain<6>;
+
+template <int Joints>
+void BM_Pinocchio_ABA(benchmark::State& s) {
+  static const PlanarChain<Joints> chain;
+  pinocchio::Data data(chain.model);
+  const auto q = flexlink::bench::randomStates<Eigen::VectorXd>(Joints, Joints, 0.0, 1.0, 1);
+  const auto v = flexlink::bench::randomStates<Eigen::VectorXd>(Joints, Joints, 0.0, 1.0, 2);
+  const Eigen::VectorXd tau = Eigen::VectorXd::Constant(Joints, 0.05);
+  flexlink::bench::timeLoop(s, q.size(), [&](std::size_t i) {
+    benchmark::DoNotOptimize(pinocchio::aba(chain.model, data, q[i], v[i], tau));
+  });
+}
+template <int Joints>
+void BM_Pinocchio_CRBA(benchmark::State& s) {
+  static const PlanarChain<Joints> chain;
+  pinocchio::Data data(chain.model);
+  const auto q = flexlink::bench::randomStates<Eigen::VectorXd>(Joints, Joints, 0.0, 1.0, 1);
+  flexlink::bench::timeLoop(s, q.size(), [&](std::size_t i) {
+    benchmark::DoNotOptimize(pinocchio::crba(chain.model, data, q[i]));
+  });
+}
 
 void BM_Pinocchio_ABA_Planar6(benchmark::State& s) {
   static const Planar6 chain;
@@ -82,3 +105,5 @@ BENCHMARK(BM_Pinocchio_ABA_Planar6);
 BENCHMARK(BM_Pinocchio_ABADerivatives_Planar6);
 BENCHMARK(BM_Pinocchio_CRBA_Planar6);
 BENCHMARK(BM_Pinocchio_NLE_Planar6);
+BENCHMARK_TEMPLATE(BM_Pinocchio_ABA, 12)->Name("BM_Pinocchio_ABA_Planar12");
+BENCHMARK_TEMPLATE(BM_Pinocchio_CRBA, 12)->Name("BM_Pinocchio_CRBA_Planar12");

@@ -63,24 +63,47 @@ def main():
     allocs = [r["allocs"] for n, r in rows.items() if r["allocs"] is not None and "Dynamic" not in n and "Pinocchio" not in n]
     print(f"| max allocs/call over fixed-size real-time cases | {max(allocs) if allocs else float('nan'):.2f} | 0 |")
 
+    # scaling: the default plan (kernel, table or composite bodies), composite bodies alone,
+    # the table alone, and Pinocchio's rigid chains, as "N time_ns series name" rows
+    series = {"default": r"BM_ForwardDynamics_(\d)x(\d)", "structured": r"BM_ForwardDynamics_(\d)x(\d)_Structured",
+              "table": r"BM_ForwardDynamics_(\d)x(\d)_TableOnly"}
     points = []
-    for name, r in rows.items():
-        m = re.fullmatch(r"BM_ForwardDynamics_(\d)x(\d)", name)
-        if m:
-            links, modes = int(m.group(1)), int(m.group(2))
-            points.append((links * (1 + modes), r["ns"], name))
-    if len(points) > 2:
-        xs = [math.log(p[0]) for p in points]
-        ys = [math.log(p[1]) for p in points]
-        mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
-        slope = sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
-        print(f"| forward dynamics cost ~ N^k over 1x1..6x5 (log-log fit) | k = {slope:.2f} | |")
-        if len(sys.argv) > 2:
-            with open(sys.argv[2], "w") as f:
-                f.write("# N time_ns name\n")
-                for n, t, name in sorted(points):
-                    f.write(f"{n} {t:.3f} {name}\n")
+    for label, pattern in series.items():
+        for name, r in rows.items():
+            m = re.fullmatch(pattern, name)
+            if m:
+                links, modes = int(m.group(1)), int(m.group(2))
+                points.append((links * (1 + modes), r["ns"], label, name))
+    for joints in (6, 12):
+        name = f"BM_Pinocchio_ABA_Planar{joints}"
+        if name in rows:
+            points.append((joints, rows[name]["ns"], "pinocchio-aba-rigid", name))
 
+    def fit(label):
+        xs = [math.log(p[0]) for p in points if p[2] == label]
+        ys = [math.log(p[1]) for p in points if p[2] == label]
+        if len(xs) < 3:
+            return float("nan")
+        mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+        return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / sum((x - mx) ** 2 for x in xs)
+
+    print(f"| forward dynamics cost ~ N^k over 1x1..6x5 (log-log fit), default plan | k = {fit('default'):.2f} | <= 2.2 |")
+    print(f"| the same, composite bodies only | k = {fit('structured'):.2f} | |")
+    print(f"| the same, coefficient table only | k = {fit('table'):.2f} | |")
+    for case, target in (("3x5", 3e3), ("4x5", 5e3), ("6x5", 10e3)):
+        name = f"BM_ForwardDynamics_{case}"
+        if name in rows:
+            print(f"| forward dynamics {case} (default plan) | {rows[name]['ns'] / 1e3:.2f} us | <= {target / 1e3:.0f} us |")
+    if len(sys.argv) > 2 and points:
+        with open(sys.argv[2], "w") as f:
+            f.write("# N time_ns series name\n")
+            for n, t, label, name in sorted(points, key=lambda p: (p[2], p[0])):
+                f.write(f"{n} {t:.3f} {label} {name}\n")
+        for label in ("default", "structured", "table", "pinocchio-aba-rigid"):
+            with open(f"{sys.argv[2][:-4]}-{label}.dat", "w") as f:
+                for n, t, lab, name in sorted(points, key=lambda p: p[0]):
+                    if lab == label:
+                        f.write(f"{n} {t:.3f} {name}\n")
 
 if __name__ == "__main__":
     main()

@@ -1,4 +1,5 @@
-// The real-time contract: evaluation functions allocate nothing for fixed sizes. Eigen's
+// The real-time contract: evaluation functions allocate nothing for fixed sizes, and forward
+// dynamics through an ArmData workspace allocates nothing for run-time sizes either. Eigen's
 // runtime check (EIGEN_RUNTIME_NO_MALLOC) and a counting global operator new both watch.
 #define EIGEN_RUNTIME_NO_MALLOC
 #include <catch2/catch.hpp>
@@ -68,6 +69,10 @@ void checkArm(const ArmT& arm) {
   CHECK(allocationsDuring([&] { sink += inertiaPositiveDefinite(arm, q); }) == 0);
   CHECK(allocationsDuring([&] { sink += modelValidity(arm, q).eigenvalueRatio(); }) == 0);
   V qdd;
+  ArmData<ArmT> workspace = createData(arm);
+  CHECK(allocationsDuring([&] {
+          sink += forwardDynamics(arm, workspace, q, qd, u) ? workspace.qdd.sum() : 0.0;
+        }) == 0);
   CHECK(allocationsDuring([&] { sink += forwardDynamics(arm, q, qd, u, qdd) ? qdd.sum() : 0.0; }) ==
         0);
   CHECK(allocationsDuring([&] {
@@ -146,4 +151,44 @@ TEST_CASE("evaluation functions allocate nothing for fixed sizes", "[realtime]")
   CHECK(allocationsDuring(
             [&] { sink += paper.forwardDynamics(q, q, Eigen::Vector2d(0.1, 0.1)).sum(); }) == 0);
   CHECK(std::isfinite(sink));
+}
+
+namespace {
+// Forward dynamics through the workspace: nothing allocated after createData, for any sizes.
+template <class ArmT>
+void checkWorkspace(const ArmT& arm) {
+  using V = typename ArmT::Vector;
+  using JV = typename ArmT::JointVector;
+  std::mt19937 rng(5);
+  const V q = test::randomCoordinates<V>(rng, arm.links(), arm.coordinates(), 0.01);
+  const V qd = test::randomCoordinates<V>(rng, arm.links(), arm.coordinates(), 1.0);
+  const JV u = JV::Constant(arm.links(), 0.1);
+  ArmData<ArmT> data = createData(arm);
+  bool ok = false;
+  CHECK(allocationsDuring([&] { ok = forwardDynamics(arm, data, q, qd, u); }) == 0);
+  CHECK(ok);
+  CHECK(data.qdd.allFinite());
+  CHECK(allocationsDuring([&] { data.factor.solveInPlace(arm, data.h); }) == 0);
+}
+}  // namespace
+
+TEST_CASE("forward dynamics through ArmData allocates nothing, also for DynamicArm", "[realtime]") {
+  checkWorkspace(Arm<2, 2>(deLucaSiciliano1991Arm()));
+  checkWorkspace(DynamicArm(deLucaSiciliano1991Arm()));
+  checkWorkspace(DynamicArm(test::verticalPaperArm()));  // with gravity
+  std::mt19937 rng(7);
+  checkWorkspace(DynamicArm(test::randomArm(rng, {2, 1, 3})));  // table path, per-link modes
+  checkWorkspace(DynamicArm(test::randomArm(rng, {3, 3, 3, 2})));
+  checkWorkspace(Arm<3, 2, 1, 3>(test::randomArm(rng, {2, 1, 3})));
+  // composite bodies (the default for large tables), run-time and fixed sizes
+  ArmParameters large = deLucaSiciliano1991Arm(5);
+  large.links.resize(4, large.links.front());
+  const DynamicArm composite(large);
+  REQUIRE(composite.usesCompositeBodies());
+  checkWorkspace(composite);
+  Arm<3, 2, 1, 3> fixed(test::randomArm(rng, {2, 1, 3}));
+  fixed.useCompositeBodies(true);
+  REQUIRE(fixed.usesCompositeBodies());
+  checkWorkspace(fixed);
+  checkArm(fixed);
 }

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "flexlink/arm/composite_terms.hpp"
 #include "flexlink/arm/generated_kernel.hpp"
 #include "flexlink/arm/inertia_table.hpp"
 #include "flexlink/arm/inertia_terms.hpp"
@@ -60,6 +61,10 @@ struct ArmTraits {
   static constexpr int links = Links;
   static constexpr int coordinates = detail::coordinateCount<Links, Modes...>();
   static constexpr int joints = detail::plusOne(Links);  // joint points r_1..r_{n+1}
+  /// Whether every size is a compile-time constant: the by-value evaluation functions then
+  /// allocate nothing and are noexcept; for run-time sizes they allocate (and may throw
+  /// std::bad_alloc), and the ArmData overloads are the allocation-free, noexcept path.
+  static constexpr bool fixedSize = coordinates != Eigen::Dynamic;
 
   using Vector = Eigen::Matrix<double, coordinates, 1>;            ///< q, qd, qdd, h
   using Matrix = Eigen::Matrix<double, coordinates, coordinates>;  ///< B, C, K, D
@@ -194,6 +199,12 @@ class Arm {
   const InputMatrix& inputMatrix() const noexcept { return input_; }
   /// The same coefficients compiled for evaluation (inertia_table.hpp).
   const InertiaTable& inertiaTable() const noexcept { return table_; }
+  /// Body moments of link i and the constant rotational part of B, for the composite-body
+  /// evaluation (composite_dynamics.hpp).
+  const CompositeLinkTerms& compositeTerms(int i) const noexcept {
+    return composite_[static_cast<std::size_t>(i)];
+  }
+  const Eigen::MatrixXd& rotationalInertia() const noexcept { return rotational_; }
   /// Dense form (upper-triangle entry x basis) for small fixed-size arms (Traits::denseTable),
   /// and its nonzero columns (basis functions that occur in B), the first denseActiveCount().
   const typename Traits::DenseTable& denseInertiaTable() const noexcept { return dense_; }
@@ -216,6 +227,14 @@ class Arm {
     }
     kernelEnabled_ = enable;
   }
+  /// True if B and h are evaluated by composite bodies (composite_dynamics.hpp): the default for
+  /// first-order arms without a kernel whose coefficient table has more than
+  /// compositeTermsPerCoordinate terms per coordinate (bench: above that the table costs more).
+  bool usesCompositeBodies() const noexcept { return compositeEnabled_ && !kernelEnabled_; }
+  /// Chooses composite bodies (true) or the coefficient table (false) for arms without a kernel
+  /// in use; both give the same B and h to rounding.
+  void useCompositeBodies(bool enable) noexcept { compositeEnabled_ = enable && !isNonlinear(); }
+  static constexpr int compositeTermsPerCoordinate = 150;
   /// The kernel's coefficients, in the order of Kernel::upper / Kernel::basis.
   const std::array<double, Kernel::terms>& kernelCoefficients() const noexcept { return kernel_; }
 
@@ -347,6 +366,10 @@ class Arm {
     }
     // The constant coefficients of B (eq. 32 generalised), compiled into the table.
     table_ = InertiaTable::compile(expandInertia(data, parameters_.payload.inertia, N_), n_, N_);
+    composite_ = compositeLinkTerms(data);
+    compositeEnabled_ = static_cast<long>(table_.coefficient.size()) >
+                        static_cast<long>(compositeTermsPerCoordinate) * N_;
+    rotational_ = expandRotationalInertia(data, parameters_.payload.inertia, N_);
     firstMoment_ = expandFirstMoment(data, N_);
     if constexpr (Traits::denseTable) {
       dense_.setZero();
@@ -370,6 +393,7 @@ class Arm {
     buildLastLinkBlock();
     if (isNonlinear()) {  // B varies over the last link too, and the kernel is first-order
       kernelEnabled_ = false;
+      compositeEnabled_ = false;
       eliminateLastLink_ = false;
       for (int i = 0; i < n_; ++i) {
         const auto& set = modeSet(i);
@@ -479,10 +503,13 @@ class Arm {
   std::array<double, Kernel::terms> kernel_{};
   bool kernelCovers_ = false;
   bool kernelEnabled_ = false;
+  bool compositeEnabled_ = false;
   typename Traits::LastLinkBlock lastBlockInverse_;
   bool eliminateLastLink_ = false;
   typename Traits::FirstMomentTable firstMoment_;
   std::vector<NonlinearLinkTerms> nonlinear_;
+  std::vector<CompositeLinkTerms> composite_;
+  Eigen::MatrixXd rotational_;
 };
 
 /// Name of coordinate k of q: "theta1".."thetan", then "delta1_1".."deltan_mn" (the CLI's

@@ -24,7 +24,6 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <limits>
-#include <optional>
 #include <unsupported/Eigen/AutoDiff>
 #include <utility>
 #include <vector>
@@ -439,14 +438,18 @@ bool forwardDerivativesFrom(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& 
     dqddDu.setConstant(nan);
     return false;
   };
-  typename ArmT::Matrix B(N, N);
-  InertiaFactor<ArmT> factor;  // one factorisation of B for qdd and all 2N + n columns below
-  std::optional<InertiaBasis<ArmT>> basis;  // one trigonometry for both (first-order model)
-  if (!arm.isNonlinear()) basis.emplace(arm, q);
-  if (!detail::forwardDynamicsInto(arm, q, qd, u, qdd, B, factor, basis ? &*basis : nullptr)) {
-    return fail();
+  // one factorisation of B for qdd and all 2N + n columns below, one trigonometry for both
+  ArmData<ArmT> work(arm);
+  const InertiaBasis<ArmT>* basis = nullptr;  // (first-order model)
+  if (!arm.isNonlinear()) {
+    work.basis.compute(arm, q);
+    basis = &work.basis;
   }
-  const auto [dTauDq, dTauDqd] = tauDerivatives(qdd, basis ? &*basis : nullptr);
+  const bool ok = detail::forwardDynamicsInto(arm, q, qd, u, work, basis);
+  qdd = work.qdd;
+  if (!ok) return fail();
+  const InertiaFactor<ArmT>& factor = work.factor;
+  const auto [dTauDq, dTauDqd] = tauDerivatives(qdd, basis);
   if constexpr (NC != Eigen::Dynamic && NC <= 8) {  // small: B^-1 once, then three products
     typename ArmT::Matrix inverse;
     factor.inverse(arm, inverse);

@@ -26,13 +26,24 @@ struct FirstMomentTerms {
   using LinkComplex = Eigen::Matrix<Complex, ArmT::Traits::links, 1>;
   LinkComplex frame, moment, suffix;  // suffix_j = sum_{k >= j} moment_k
 
+  /// Sized for `arm`: compute() then allocates nothing (a workspace's terms).
+  explicit FirstMomentTerms(const ArmT& arm) {
+    frame.resize(arm.links());
+    moment.resize(arm.links());
+    suffix.resize(arm.links());
+  }
+  /// The terms at q.
   template <class DerivedQ>
-  FirstMomentTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  FirstMomentTerms(const ArmT& arm,
+                   const Eigen::MatrixBase<DerivedQ>& q) noexcept(ArmT::Traits::fixedSize)
+      : FirstMomentTerms(arm) {
+    compute(arm, q);
+  }
+  template <class DerivedQ>
+  void compute(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
     const int n = arm.links(), M = arm.coordinates() - n;
     const auto& table = arm.firstMomentTable();
-    frame.resize(n);
-    moment.resize(n);
-    suffix.resize(n);
+    eigen_assert(frame.size() == n);
     Complex e(1.0, 0.0);
     for (int k = 0; k < n; ++k) {
       e *= std::polar(1.0, static_cast<double>(q(k)));
@@ -74,20 +85,13 @@ double gravitationalEnergy(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q
   return -std::real(std::conj(arm.gravity()) * terms.suffix(0));
 }
 
-/// Generalised gravity forces g(q) = dU/dq (N entries), the term added to eq. (25).
-template <class ArmT, class DerivedQ, class DerivedG>
-void generalizedGravity(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
-                        Eigen::MatrixBase<DerivedG>& g) noexcept {
-  eigen_assert(q.size() == arm.coordinates());
+namespace detail {
+/// g(q) of the first-order model from its first-moment terms at q (g sized N).
+template <class ArmT, class DerivedG>
+void firstOrderGravity(const ArmT& arm, const FirstMomentTerms<ArmT>& terms,
+                       Eigen::MatrixBase<DerivedG>& g) noexcept {
   const int n = arm.links(), N = arm.coordinates();
-  g.derived().setZero(N);
-  if (!arm.hasGravity()) return;
-  if (arm.isNonlinear()) {
-    detail::nonlinearGravity(arm, q, g);
-    return;
-  }
   const std::complex<double> I(0.0, 1.0), conjG = std::conj(arm.gravity());
-  const detail::FirstMomentTerms<ArmT> terms(arm, q);
   const auto& table = arm.firstMomentTable();
   for (int j = 0; j < n; ++j) g(j) = -std::real(conjG * I * terms.suffix(j));  // dP/dtheta_j
   for (int d = 0; d < N - n; ++d) {
@@ -95,6 +99,22 @@ void generalizedGravity(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
     for (int k = 0; k < n; ++k) dP += terms.frame(k) * table(k, 1 + d);
     g(n + d) = -std::real(conjG * dP);
   }
+}
+}  // namespace detail
+
+/// Generalised gravity forces g(q) = dU/dq (N entries), the term added to eq. (25).
+template <class ArmT, class DerivedQ, class DerivedG>
+void generalizedGravity(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                        Eigen::MatrixBase<DerivedG>& g) noexcept {
+  eigen_assert(q.size() == arm.coordinates());
+  g.derived().setZero(arm.coordinates());
+  if (!arm.hasGravity()) return;
+  if (arm.isNonlinear()) {
+    detail::nonlinearGravity(arm, q, g);
+    return;
+  }
+  const detail::FirstMomentTerms<ArmT> terms(arm, q);
+  detail::firstOrderGravity(arm, terms, g);
 }
 
 /// g(q), returned by value.

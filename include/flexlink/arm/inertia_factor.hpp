@@ -27,6 +27,10 @@ class InertiaFactor {
   /// Whether the type allows the elimination (the arm decides at setup: eliminatesLastLink).
   static constexpr bool eliminable = NC != Eigen::Dynamic && S != Eigen::Dynamic && S <= NC;
 
+  InertiaFactor() = default;
+  /// Sized for `arm`: factor() then allocates nothing, also for run-time sizes.
+  explicit InertiaFactor(const ArmT& arm) : full_(arm.coordinates()) {}
+
   /// Factorises B(q); false if it is not positive definite (solves then give NaN).
   EIGEN_ALWAYS_INLINE bool factor(const ArmT& arm, const typename ArmT::Matrix& B) noexcept {
     if constexpr (eliminable) {
@@ -106,7 +110,7 @@ class InertiaFactor {
       }
     }
     out.setIdentity(N, N);
-    solveInPlace(arm, out);
+    solveTransposedInPlace(arm, out);  // (B^-1 is symmetric)
   }
 
   /// Solves B X = R for the right-hand sides given as the columns of Rt = R^T (k x N), which is

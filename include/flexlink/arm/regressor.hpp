@@ -172,8 +172,9 @@ void regressor(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
   const InertiaTable& table = arm.inertiaTable();
   const int n = arm.links(), N = arm.coordinates(), T = table.trigSize;
   const detail::InertiaBasis<ArmT> basis(arm, q);
-  typename ArmT::Traits::BasisVector betaRate(table.basisSize);
-  detail::basisRate(arm, basis, q, qd, betaRate);
+  detail::VelocityScratch<ArmT> scratch(arm);
+  detail::basisRate(arm, basis, q, qd, scratch);
+  const auto& betaRate = scratch.betaRate;
   Y.setZero();
   int column = 0;
   for (int e = 0; e < table.entries(); ++e) {

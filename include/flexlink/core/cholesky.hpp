@@ -84,6 +84,10 @@ class SpdFactor {
   static constexpr bool byInverse = N != Eigen::Dynamic && N <= 3;
   static constexpr bool byLdlt = N != Eigen::Dynamic && N > 3 && N <= 12;
 
+  SpdFactor() = default;
+  /// Sized for size x size matrices: factor() of such a matrix then allocates nothing.
+  explicit SpdFactor(Eigen::Index size) : llt_(makeLlt(size)) {}
+
   /// Factorises A; false if it is not numerically positive definite (solves then give NaN).
   template <class DerivedA>
   EIGEN_DONT_INLINE bool factor(const Eigen::MatrixBase<DerivedA>& A) noexcept {
@@ -174,6 +178,14 @@ class SpdFactor {
   static constexpr int Diagonal = byLdlt ? N : 1;
   std::conditional_t<byInverse || byLdlt, Matrix, None> m_;  // A^-1, or L (strict lower) and D
   double inverseDiagonal_[Diagonal] = {};
+  static Llt makeLlt(Eigen::Index size) {
+    if constexpr (std::is_same_v<Llt, None>) {
+      static_cast<void>(size);
+      return None{};
+    } else {
+      return Llt(size);
+    }
+  }
   Llt llt_;
   bool ok_ = false;
 };

@@ -6,6 +6,14 @@
 
 #include <cmath>
 
+/// Forces inlining of the small arithmetic of planar vectors and truncated numbers (GCC keeps
+/// these out of line in large functions, which costs more than the arithmetic).
+#if defined(__GNUC__) || defined(__clang__)
+#define FLEXLINK_INLINE __attribute__((always_inline)) inline
+#else
+#define FLEXLINK_INLINE inline
+#endif
+
 namespace flexlink {
 
 template <class S>
@@ -24,32 +32,32 @@ struct Planar {
   }
   const S& real() const noexcept { return x; }
   const S& imag() const noexcept { return y; }
-  Planar conj() const { return Planar(x, S(-y)); }
+  FLEXLINK_INLINE Planar conj() const { return Planar(x, S(-y)); }
   /// i z (a quarter turn)
-  Planar turned() const { return Planar(S(-y), x); }
+  FLEXLINK_INLINE Planar turned() const { return Planar(S(-y), x); }
 
-  Planar& operator+=(const Planar& o) {
+  FLEXLINK_INLINE Planar& operator+=(const Planar& o) {
     x += o.x;
     y += o.y;
     return *this;
   }
-  friend Planar operator+(Planar a, const Planar& b) { return a += b; }
-  friend Planar operator-(const Planar& a, const Planar& b) {
+  friend FLEXLINK_INLINE Planar operator+(Planar a, const Planar& b) { return a += b; }
+  friend FLEXLINK_INLINE Planar operator-(const Planar& a, const Planar& b) {
     return Planar(S(a.x - b.x), S(a.y - b.y));
   }
-  friend Planar operator-(const Planar& a) { return Planar(S(-a.x), S(-a.y)); }
-  friend Planar operator*(const Planar& a, const Planar& b) {
+  friend FLEXLINK_INLINE Planar operator-(const Planar& a) { return Planar(S(-a.x), S(-a.y)); }
+  friend FLEXLINK_INLINE Planar operator*(const Planar& a, const Planar& b) {
     return Planar(S(a.x * b.x - a.y * b.y), S(a.x * b.y + a.y * b.x));
   }
   template <class T>
-  friend Planar operator*(const T& s, const Planar& a) {
+  friend FLEXLINK_INLINE Planar operator*(const T& s, const Planar& a) {
     return Planar(S(s * a.x), S(s * a.y));
   }
 };
 
 /// Re(conj(a) b), the dot product of a and b as plane vectors.
 template <class S>
-S dot(const Planar<S>& a, const Planar<S>& b) {
+FLEXLINK_INLINE S dot(const Planar<S>& a, const Planar<S>& b) {
   return S(a.x * b.x + a.y * b.y);
 }
 

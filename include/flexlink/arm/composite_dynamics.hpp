@@ -1,0 +1,567 @@
+/// \file
+/// B(q) and h(q, qd) of the first-order model by composite bodies: O(N^2) for B and O(N) for h
+/// instead of the coefficient table's combinatorial growth, equal to the table to rounding.
+///
+/// The first-order B is the first-order part in the deflections of the B of an exact
+/// kinematics E (inertia_terms.hpp): frames W_k = e^{i Theta_k} prod_{l<k} (1 + i y_l'(l_l)),
+/// joints r_{k+1} = r_k + W_k (l_k + i y_k(l_k)), points p = r_k + W_k (x + i y_k(x)). Every
+/// product of the expansion is truncated, and truncation is a ring homomorphism, so
+///   B(theta, delta) = [B_E(theta, e delta)] at e = 1 with e^2 = 0,
+/// i.e. B_E evaluated once in dual numbers. On the bodies k > l every Jacobian column of a
+/// coordinate of link l (and theta_k on body k) is an affine field alpha + beta p, so
+///   B_ab = Re[conj(alpha_a) alpha_b M0 + conj(alpha_a) beta_b P1 + conj(beta_a) alpha_b conj(P1)
+///          + conj(beta_a) beta_b P2]
+/// with the composite moments (M0, P1 = integral p dm, P2 = integral |p|^2 dm) of the bodies
+/// beyond both coordinates, plus the terms of each link's own modes and the constant
+/// rotational inertias.
+///
+/// h of the first-order model is not the first-order part of h_E: with F = B_E(q) qd at fixed qd
+/// and T1 the first-order part in delta, Lagrange's equations give (derivation in
+/// docs/models.md, "Composite-body evaluation")
+///   h_theta = T1[h_E]_theta - delta^T (d^2 F / d delta^2)(theta, 0) delta',
+///   h_delta = h_E(theta, 0)_delta + (d^2 F / d theta d delta)(theta, 0)[theta', delta],
+/// where h_E = J^T M a_0 (a_0 the acceleration at qdd = 0) is found body by body in O(N), and
+/// the second derivatives of F come from two O(N) evaluations in numbers with two nilpotent
+/// parts (a^2 = b^2 = 0, ab kept).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <complex>
+#include <type_traits>
+#include <vector>
+
+#include "flexlink/arm/arm_model.hpp"
+#include "flexlink/core/planar.hpp"
+
+namespace flexlink {
+namespace detail {
+
+/// v + a e_a + b e_b + ab e_a e_b with e_a^2 = e_b^2 = 0: first-order parts in two directions
+/// and their mixed second-order part.
+struct Bidual {
+  double v = 0.0, a = 0.0, b = 0.0, ab = 0.0;
+  Bidual() = default;
+  constexpr Bidual(double value) : v(value) {}  // NOLINT: a constant
+  constexpr Bidual(double value, double da, double db, double dab)
+      : v(value), a(da), b(db), ab(dab) {}
+  FLEXLINK_INLINE Bidual& operator+=(const Bidual& o) {
+    v += o.v;
+    a += o.a;
+    b += o.b;
+    ab += o.ab;
+    return *this;
+  }
+  FLEXLINK_INLINE Bidual& operator-=(const Bidual& o) {
+    v -= o.v;
+    a -= o.a;
+    b -= o.b;
+    ab -= o.ab;
+    return *this;
+  }
+  friend FLEXLINK_INLINE Bidual operator+(Bidual x, const Bidual& y) { return x += y; }
+  friend FLEXLINK_INLINE Bidual operator-(Bidual x, const Bidual& y) { return x -= y; }
+  friend FLEXLINK_INLINE Bidual operator-(const Bidual& x) { return {-x.v, -x.a, -x.b, -x.ab}; }
+  friend FLEXLINK_INLINE Bidual operator*(const Bidual& x, const Bidual& y) {
+    return {x.v * y.v, x.v * y.a + x.a * y.v, x.v * y.b + x.b * y.v,
+            x.v * y.ab + x.a * y.b + x.b * y.a + x.ab * y.v};
+  }
+  friend FLEXLINK_INLINE Bidual operator*(double s, const Bidual& x) {
+    return {s * x.v, s * x.a, s * x.b, s * x.ab};
+  }
+  friend FLEXLINK_INLINE Bidual operator*(const Bidual& x, double s) { return s * x; }
+  friend FLEXLINK_INLINE Bidual reciprocal(const Bidual& x) {
+    const double r = 1.0 / x.v, r2 = r * r;
+    return {r, -x.a * r2, -x.b * r2, -x.ab * r2 + 2.0 * x.a * x.b * r2 * r};
+  }
+  friend FLEXLINK_INLINE Bidual cos(const Bidual& x) {
+    const double c = std::cos(x.v), s = std::sin(x.v);
+    return {c, -s * x.a, -s * x.b, -s * x.ab - c * x.a * x.b};
+  }
+  friend FLEXLINK_INLINE Bidual sin(const Bidual& x) {
+    const double c = std::cos(x.v), s = std::sin(x.v);
+    return {s, c * x.a, c * x.b, c * x.ab - s * x.a * x.b};
+  }
+};
+
+/// v + a e with e^2 = 0: the first-order part in one direction (B and h_E need no more).
+struct Dual {
+  double v = 0.0, a = 0.0;
+  Dual() = default;
+  constexpr Dual(double value) : v(value) {}  // NOLINT: a constant
+  constexpr Dual(double value, double da) : v(value), a(da) {}
+  FLEXLINK_INLINE Dual& operator+=(const Dual& o) {
+    v += o.v;
+    a += o.a;
+    return *this;
+  }
+  FLEXLINK_INLINE Dual& operator-=(const Dual& o) {
+    v -= o.v;
+    a -= o.a;
+    return *this;
+  }
+  friend FLEXLINK_INLINE Dual operator+(Dual x, const Dual& y) { return x += y; }
+  friend FLEXLINK_INLINE Dual operator-(Dual x, const Dual& y) { return x -= y; }
+  friend FLEXLINK_INLINE Dual operator-(const Dual& x) { return {-x.v, -x.a}; }
+  friend FLEXLINK_INLINE Dual operator*(const Dual& x, const Dual& y) {
+    return {x.v * y.v, x.v * y.a + x.a * y.v};
+  }
+  friend FLEXLINK_INLINE Dual operator*(double s, const Dual& x) { return {s * x.v, s * x.a}; }
+  friend FLEXLINK_INLINE Dual operator*(const Dual& x, double s) { return s * x; }
+  friend FLEXLINK_INLINE Dual reciprocal(const Dual& x) {
+    const double r = 1.0 / x.v;
+    return {r, -x.a * r * r};
+  }
+};
+
+/// e^{i t} from the unit vector (c, s) of the value part of t.
+FLEXLINK_INLINE Planar<Dual> turnOf(double c, double s, const Dual& t) {
+  return {Dual(c, -s * t.a), Dual(s, c * t.a)};
+}
+FLEXLINK_INLINE Planar<Bidual> turnOf(double c, double s, const Bidual& t) {
+  return {Bidual(c, -s * t.a, -s * t.b, -s * t.ab - c * t.a * t.b),
+          Bidual(s, c * t.a, c * t.b, c * t.ab - s * t.a * t.b)};
+}
+
+/// Storage of Capacity elements (std::vector when the capacity is known only at run time).
+template <class T, int Capacity>
+using CompositeStore =
+    std::conditional_t<Capacity == Eigen::Dynamic, std::vector<T>,
+                       std::array<T, static_cast<std::size_t>(Capacity > 0 ? Capacity : 1)>>;
+template <class T, int Capacity>
+void sizeStore(CompositeStore<T, Capacity>& store, int size) {
+  if constexpr (Capacity == Eigen::Dynamic) store.resize(static_cast<std::size_t>(size));
+}
+
+/// Positions of the kinematics E and the body moments at one (theta, delta), in scalars S
+/// (Dual or S).
+template <class ArmT, class S = Bidual>
+struct CompositeKinematics {
+  using C = Planar<S>;
+  static constexpr int NC = ArmT::Traits::coordinates, L = ArmT::Traits::links;
+  static constexpr int L1 = L == Eigen::Dynamic ? Eigen::Dynamic : L + 1;
+  CompositeStore<C, L> W, C1, P1;          // frame, integral rho dm, integral p dm of body k
+  CompositeStore<C, L1> r;                 // r_1..r_{n+1}
+  CompositeStore<S, L> slope, tip, Q, P2;  // y_k'(l_k), y_k(l_k), integral |rho|^2 dm,
+                                           // integral |p|^2 dm
+  // per deflection coordinate c (index c - n): lambda = d W_l / d delta / W_l (l < k),
+  // integral p phi dm, (Z delta)_j, and delta itself in S
+  CompositeStore<C, NC> lambda, pPhi;
+  CompositeStore<S, NC> zDelta, delta;
+  // per coordinate: the affine field alpha + beta p of its Jacobian column on the bodies from
+  // start on (theta_j: i (p - r_j), start j; delta_lj: i W_l phi_j(l_l) + lambda (p - r_{l+1}),
+  // start l + 1)
+  CompositeStore<C, NC> alpha, beta;
+  CompositeStore<int, NC> start;
+
+  explicit CompositeKinematics(const ArmT& arm) {
+    const int n = arm.links(), M = arm.coordinates() - n;
+    sizeStore<C, L>(W, n);
+    sizeStore<C, L>(C1, n);
+    sizeStore<C, L>(P1, n);
+    sizeStore<C, L1>(r, n + 1);
+    sizeStore<S, L>(slope, n);
+    sizeStore<S, L>(tip, n);
+    sizeStore<S, L>(Q, n);
+    sizeStore<S, L>(P2, n);
+    sizeStore<C, NC>(lambda, M);
+    sizeStore<C, NC>(pPhi, M);
+    sizeStore<S, NC>(zDelta, M);
+    sizeStore<S, NC>(delta, M);
+    sizeStore<C, NC>(alpha, arm.coordinates());
+    sizeStore<C, NC>(beta, arm.coordinates());
+    sizeStore<int, NC>(start, arm.coordinates());
+  }
+
+  /// At angles Theta_k = angle(k) (cumulative, as S) whose value parts have the unit
+  /// vectors unit[k] = e^{i Theta_k}, and deflections deltaOf(c) (c = n..N-1, as S).
+  template <class Units, class Angle, class Delta>
+  void compute(const ArmT& arm, const Units& unit, Angle&& angle, Delta&& deltaOf) {
+    const int n = arm.links();
+    C rotation(S(1.0), S(0.0));  // prod_{l<k} (1 + i y_l')
+    r[0] = C(S(0.0), S(0.0));
+    for (int k = 0; k < n; ++k) {
+      const CompositeLinkTerms& T = arm.compositeTerms(k);
+      const int m = T.modes, o = T.offset - n;
+      const C turn = turnOf(unit[k].real(), unit[k].imag(), angle(k));
+      const C frame = turn * rotation;
+      W[k] = frame;
+      S s(0.0), tipY(0.0), vDelta(0.0), zz(0.0);
+      for (int j = 0; j < m; ++j) {
+        const S d = deltaOf(T.offset + j);
+        delta[o + j] = d;
+        s += T.tipSlope(j) * d;
+        tipY += T.tipValue(j) * d;
+        vDelta += T.v(j) * d;
+      }
+      for (int j = 0; j < m; ++j) {
+        S z(0.0);
+        for (int l = 0; l < m; ++l) z += T.z(j, l) * delta[o + l];
+        zDelta[o + j] = z;
+        zz += z * delta[o + j];
+      }
+      slope[k] = s;
+      tip[k] = tipY;
+      C1[k] = C(S(T.first), vDelta);
+      Q[k] = T.second + zz;
+      P1[k] = T.mass * r[k] + frame * C1[k];
+      const C rw = r[k].conj() * frame * C1[k];
+      P2[k] = T.mass * dot(r[k], r[k]) + 2.0 * rw.x + dot(frame, frame) * Q[k];
+      // lambda_j = i phi_j' / (1 + i s) = phi_j' (s + i) / (1 + s^2)
+      const S inverse = reciprocal(1.0 + s * s);
+      const C unit(s * inverse, inverse);
+      for (int j = 0; j < m; ++j) {
+        lambda[o + j] = T.tipSlope(j) * unit;
+        pPhi[o + j] = T.v(j) * r[k] + frame * C(S(T.w(j)), zDelta[o + j]);
+      }
+      r[k + 1] = r[k] + frame * C(S(T.length), tipY);
+      rotation = rotation * C(S(1.0), s);
+    }
+    for (int k = 0; k < n; ++k) {
+      alpha[k] = -(r[k].turned());
+      beta[k] = C(S(0.0), S(1.0));
+      start[k] = k;
+      const CompositeLinkTerms& T = arm.compositeTerms(k);
+      const C iW = W[k].turned();
+      for (int j = 0; j < T.modes; ++j) {
+        const int c = T.offset + j;
+        const C& l = lambda[c - n];
+        alpha[c] = T.tipValue(j) * iW - l * r[k + 1];
+        beta[c] = l;
+        start[c] = k + 1;
+      }
+    }
+  }
+};
+
+/// Re(a b) for planar a, b.
+template <class S>
+FLEXLINK_INLINE S realProduct(const Planar<S>& a, const Planar<S>& b) {
+  return a.x * b.x - a.y * b.y;
+}
+
+/// Everything a composite-body evaluation computes, sized once for an arm (no allocation
+/// afterwards, also for run-time sizes).
+template <class ArmT>
+struct CompositeScratch {
+  using C = Planar<Bidual>;
+  static constexpr int NC = ArmT::Traits::coordinates, L = ArmT::Traits::links;
+  using D = Planar<Dual>;
+  CompositeKinematics<ArmT, Dual> first;         // at (theta, e delta): B and h_E
+  CompositeKinematics<ArmT, Bidual> kinematics;  // at the two second-order points of h
+  CompositeStore<std::complex<double>, L> unit;  // e^{i Theta_k}
+  CompositeStore<double, L> Theta, ThetaRate;
+  // per body: field sums (momentum), joint accelerations and frame rates (h_E), composite sums
+  CompositeStore<C, L> fieldA, fieldB, sumA, sumB;
+  CompositeStore<D, L> rdd, Gamma, Omega, sumAd, sumBd;
+  CompositeStore<Dual, NC> H;           // h_E
+  CompositeStore<Bidual, NC> F1, F2;    // B_E qd at the two second-order points
+  Eigen::Matrix<double, 4, NC> u0, u1;  // (alpha, beta) as real 4-vectors: value and e parts
+  Eigen::Matrix<double, 4, NC> v0, v1, w;
+  Eigen::Matrix<double, 4, NC> own0, ownSum;  // a link's own-mode rows (first m columns)
+  CompositeStore<Eigen::Matrix4d, L> R0, R1;  // composite moments of bodies K.. as 4x4 forms
+
+  explicit CompositeScratch(const ArmT& arm)
+      : first(arm),
+        kinematics(arm),
+        u0(4, arm.coordinates()),
+        u1(4, arm.coordinates()),
+        v0(4, arm.coordinates()),
+        v1(4, arm.coordinates()),
+        w(4, arm.coordinates()),
+        own0(4, arm.coordinates()),
+        ownSum(4, arm.coordinates()) {
+    const int n = arm.links(), N = arm.coordinates();
+    sizeStore<std::complex<double>, L>(unit, n);
+    sizeStore<double, L>(Theta, n);
+    sizeStore<double, L>(ThetaRate, n);
+    for (auto* store : {&fieldA, &fieldB, &sumA, &sumB}) sizeStore<C, L>(*store, n);
+    for (auto* store : {&rdd, &Gamma, &Omega, &sumAd, &sumBd}) sizeStore<D, L>(*store, n);
+    sizeStore<Dual, NC>(H, N);
+    sizeStore<Bidual, NC>(F1, N);
+    sizeStore<Bidual, NC>(F2, N);
+    sizeStore<Eigen::Matrix4d, L>(R0, n);
+    sizeStore<Eigen::Matrix4d, L>(R1, n);
+  }
+};
+
+/// F = B_E(q) x for a fixed x at the kinematics of the scratch, into `out` (N values).
+template <class ArmT, class DerivedX, class Out>
+void compositeMomentum(const ArmT& arm, CompositeScratch<ArmT>& s,
+                       const Eigen::MatrixBase<DerivedX>& x, Out& out) noexcept {
+  using C = Planar<Bidual>;
+  const CompositeKinematics<ArmT>& k = s.kinematics;
+  const int n = arm.links(), N = arm.coordinates();
+  const C zero(Bidual(0.0), Bidual(0.0));
+  C a = zero, b = zero;  // the velocity field a + b p of the columns acting on this body
+  for (int body = 0; body < n; ++body) {
+    a += x(body) * k.alpha[body];
+    b += x(body) * k.beta[body];
+    if (body > 0) {
+      const CompositeLinkTerms& T = arm.compositeTerms(body - 1);
+      for (int j = 0; j < T.modes; ++j) {
+        a += x(T.offset + j) * k.alpha[T.offset + j];
+        b += x(T.offset + j) * k.beta[T.offset + j];
+      }
+    }
+    s.fieldA[body] = a;
+    s.fieldB[body] = b;
+  }
+  C sumL = zero, sumH = zero;  // integral v dm and integral conj(p) v dm from body on
+  for (int body = n - 1; body >= 0; --body) {
+    const CompositeLinkTerms& T = arm.compositeTerms(body);
+    double ownV = 0.0;
+    C ownP = zero;
+    for (int j = 0; j < T.modes; ++j) {
+      const double xj = x(T.offset + j);
+      ownV += T.v(j) * xj;
+      ownP += xj * k.pPhi[T.offset + j - n].conj();
+    }
+    const C iW = k.W[body].turned();
+    sumL += T.mass * s.fieldA[body] + s.fieldB[body] * k.P1[body] + ownV * iW;
+    sumH += s.fieldA[body] * k.P1[body].conj() + k.P2[body] * s.fieldB[body] + iW * ownP;
+    s.sumA[body] = sumL;
+    s.sumB[body] = sumH;
+  }
+  for (int c = 0; c < N; ++c) {
+    const int K = k.start[c];
+    out[c] =
+        K < n ? realProduct(k.alpha[c].conj(), s.sumA[K]) + realProduct(k.beta[c].conj(), s.sumB[K])
+              : Bidual(0.0);
+  }
+  for (int l = 0; l < n; ++l) {  // the own modes of link l on its body
+    const CompositeLinkTerms& T = arm.compositeTerms(l);
+    const C iW = k.W[l].turned(), ciW = iW.conj();
+    for (int j = 0; j < T.modes; ++j) {
+      double zx = 0.0;
+      for (int i = 0; i < T.modes; ++i) zx += T.z(j, i) * x(T.offset + i);
+      const C inner = T.v(j) * s.fieldA[l] + s.fieldB[l] * k.pPhi[T.offset + j - n] + zx * iW;
+      out[T.offset + j] += realProduct(ciW, inner);
+    }
+  }
+}
+
+/// h_E = J^T M a_0 (a_0: accelerations at qdd = 0) at the kinematics of the scratch, rates qd.
+template <class ArmT, class DerivedV, class Out>
+void compositeAccelerationForces(const ArmT& arm, CompositeScratch<ArmT>& s,
+                                 const Eigen::MatrixBase<DerivedV>& qd, Out& out) noexcept {
+  using C = Planar<Dual>;
+  const CompositeKinematics<ArmT, Dual>& k = s.first;
+  const int n = arm.links(), N = arm.coordinates();
+  const C zero(Dual(0.0), Dual(0.0));
+  // Omega_k = W_k' / W_k = i Theta_k' + sum_{l<k} i s_l' / (1 + i s_l), its rate at qdd = 0
+  // sum_{l<k} s_l'^2 / (1 + i s_l)^2, and the joint accelerations r_k''
+  C omega = zero, omegaRate = zero, acceleration = zero;
+  double angleRate = 0.0;
+  for (int body = 0; body < n; ++body) {
+    const CompositeLinkTerms& T = arm.compositeTerms(body);
+    angleRate += qd(body);
+    const C total = omega + C(Dual(0.0), Dual(angleRate));
+    s.Omega[body] = total;
+    s.Gamma[body] = total * total + omegaRate;
+    s.rdd[body] = acceleration;
+    double tipRate = 0.0, slopeRate = 0.0;
+    for (int j = 0; j < T.modes; ++j) {
+      tipRate += T.tipValue(j) * qd(T.offset + j);
+      slopeRate += T.tipSlope(j) * qd(T.offset + j);
+    }
+    // r_{k+1}'' = r_k'' + W_k (Gamma rho(l) + 2 i Omega y'(l))
+    const C rho(Dual(T.length), k.tip[body]);
+    acceleration += k.W[body] * (s.Gamma[body] * rho + (2.0 * tipRate) * total.turned());
+    // 1 / (1 + i s) = (1 - i s) / (1 + s^2)
+    const Dual slope = k.slope[body], inverse = reciprocal(1.0 + slope * slope);
+    const C unit(inverse, -(slope * inverse));
+    omega += slopeRate * unit.turned();  // i s' / (1 + i s)
+    omegaRate += (slopeRate * slopeRate) * (unit * unit);
+  }
+  C sumA = zero, sumG = zero;  // integral a_0 dm and integral conj(p) a_0 dm from body on
+  for (int body = n - 1; body >= 0; --body) {
+    const CompositeLinkTerms& T = arm.compositeTerms(body);
+    const int o = T.offset - n;
+    double vRate = 0.0;
+    C rhoRate = zero;  // integral conj(rho) y' dm
+    for (int j = 0; j < T.modes; ++j) {
+      const double dj = qd(T.offset + j);
+      vRate += T.v(j) * dj;
+      rhoRate += dj * C(Dual(T.w(j)), -k.zDelta[o + j]);
+    }
+    const C& W = k.W[body];
+    const C twoOmegaI = 2.0 * s.Omega[body].turned();
+    const C A0 = T.mass * s.rdd[body] + W * (s.Gamma[body] * k.C1[body] + vRate * twoOmegaI);
+    const C G =
+        k.r[body].conj() * A0 + W.conj() * (s.rdd[body] * k.C1[body].conj() +
+                                            W * (k.Q[body] * s.Gamma[body] + twoOmegaI * rhoRate));
+    sumA += A0;
+    sumG += G;
+    s.sumAd[body] = sumA;
+    s.sumBd[body] = sumG;
+  }
+  for (int c = 0; c < N; ++c) {
+    const int K = k.start[c];
+    out[c] = K < n ? realProduct(k.alpha[c].conj(), s.sumAd[K]) +
+                         realProduct(k.beta[c].conj(), s.sumBd[K])
+                   : Dual(0.0);
+  }
+  for (int l = 0; l < n; ++l) {
+    const CompositeLinkTerms& T = arm.compositeTerms(l);
+    const int o = T.offset - n;
+    const C& W = k.W[l];
+    const C ciW = W.turned().conj();
+    const C twoOmegaI = 2.0 * s.Omega[l].turned();
+    for (int j = 0; j < T.modes; ++j) {
+      double zRate = 0.0;
+      for (int i = 0; i < T.modes; ++i) zRate += T.z(j, i) * qd(T.offset + i);
+      const C inner = T.v(j) * s.rdd[l] +
+                      W * (s.Gamma[l] * C(Dual(T.w(j)), k.zDelta[o + j]) + zRate * twoOmegaI);
+      out[T.offset + j] += realProduct(ciW, inner);
+    }
+  }
+}
+
+/// The first-order B from kinematics at (theta, e delta): the value and e parts of B_E summed.
+/// B over the coordinates of start <= K (rows) and start = K (columns) is one product of the
+/// columns' real 4-vectors with the 4 x 4 form of the composite moments of bodies K..n-1.
+template <class ArmT, class DerivedB>
+void compositeInertia(const ArmT& arm, CompositeScratch<ArmT>& s,
+                      Eigen::MatrixBase<DerivedB>& B) noexcept {
+  using C = Planar<Dual>;
+  const CompositeKinematics<ArmT, Dual>& k = s.first;
+  const int n = arm.links(), N = arm.coordinates();
+  B.derived().resize(N, N);
+  for (int c = 0; c < N; ++c) {
+    const C& a = k.alpha[c];
+    const C& b = k.beta[c];
+    s.u0.col(c) << a.x.v, a.y.v, b.x.v, b.y.v;
+    s.u1.col(c) << a.x.a, a.y.a, b.x.a, b.y.a;
+  }
+  s.w = s.u0 + s.u1;
+  double mass = 0.0;
+  C P1(Dual(0.0), Dual(0.0));
+  Dual P2(0.0);
+  const auto form = [](double m, double pr, double pi, double p2) {
+    Eigen::Matrix4d R;
+    R << m, 0.0, pr, -pi, 0.0, m, pi, pr, pr, pi, p2, 0.0, -pi, pr, 0.0, p2;
+    return R;
+  };
+  for (int K = n - 1; K >= 0; --K) {
+    mass += arm.compositeTerms(K).mass;
+    P1 += k.P1[K];
+    P2 += k.P2[K];
+    s.R0[K] = form(mass, P1.x.v, P1.y.v, P2.v);
+    s.R1[K] = form(0.0, P1.x.a, P1.y.a, P2.a);
+  }
+  // (u0 + e u1)^T (R0 + e R1) (u0 + e u1) at e = 1 without the e^2 term: w^T v0 + u0^T v1 with
+  // v0 = R0 u0, v1 = R0 u1 + R1 u0 and w = u0 + u1. Columns of start K (theta_K and the
+  // deflections of link K-1) against the rows of start <= K (theta_0..theta_K and the
+  // deflections of links 0..K-1).
+  for (int K = 0; K < n; ++K) {
+    const int first = K > 0 ? arm.offset(K - 1) : n, width = K > 0 ? arm.modes(K - 1) : 0;
+    const int deflections = first - n;  // rows of the deflections of links 0..K-2, then K-1
+    const int rows = deflections + width;
+    const auto columns = [&](int col, int cols) {
+      s.v0.middleCols(col, cols).noalias() = s.R0[K] * s.u0.middleCols(col, cols);
+      s.v1.middleCols(col, cols).noalias() =
+          s.R0[K] * s.u1.middleCols(col, cols) + s.R1[K] * s.u0.middleCols(col, cols);
+      B.block(0, col, K + 1, cols).noalias() =
+          s.w.leftCols(K + 1).transpose().lazyProduct(s.v0.middleCols(col, cols)) +
+          s.u0.leftCols(K + 1).transpose().lazyProduct(s.v1.middleCols(col, cols));
+      if (rows > 0) {
+        B.block(n, col, rows, cols).noalias() =
+            s.w.middleCols(n, rows).transpose().lazyProduct(s.v0.middleCols(col, cols)) +
+            s.u0.middleCols(n, rows).transpose().lazyProduct(s.v1.middleCols(col, cols));
+      }
+    };
+    // the mirror images (blocks that do not overlap their images)
+    columns(K, 1);
+    if (K > 0) B.block(K, 0, 1, K) = B.block(0, K, K, 1).transpose();
+    if (rows > 0) B.block(K, n, 1, rows) = B.block(n, K, rows, 1).transpose();
+    if (width > 0) {
+      columns(first, width);
+      B.block(first, 0, width, K + 1) = B.block(0, first, K + 1, width).transpose();
+      if (deflections > 0) {
+        B.block(first, n, width, deflections) = B.block(n, first, deflections, width).transpose();
+      }
+    }
+  }
+  // the last link's deflections have no body beyond them
+  const int lastFirst = arm.offset(n - 1), lastModes = arm.modes(n - 1);
+  B.block(lastFirst, 0, lastModes, N).setZero();
+  B.block(0, lastFirst, N, lastModes).setZero();
+  // each link's own modes on its body: rows conj(i W_l) (V_j, integral p phi_j dm) against the
+  // columns of start <= l, and the modal mass
+  for (int l = 0; l < n; ++l) {
+    const CompositeLinkTerms& T = arm.compositeTerms(l);
+    const int m = T.modes;
+    if (m == 0) continue;
+    const C ciW = k.W[l].turned().conj();
+    for (int j = 0; j < m; ++j) {
+      const C c = T.v(j) * ciW, d = ciW * k.pPhi[T.offset + j - n];
+      s.own0.col(j) << c.x.v, -c.y.v, d.x.v, -d.y.v;
+      s.ownSum.col(j) << c.x.v + c.x.a, -c.y.v - c.y.a, d.x.v + d.x.a, -d.y.v - d.y.a;
+    }
+    const auto add = [&](int col, int cols) {
+      if (cols == 0) return;
+      B.block(T.offset, col, m, cols).noalias() +=
+          s.ownSum.leftCols(m).transpose().lazyProduct(s.u0.middleCols(col, cols)) +
+          s.own0.leftCols(m).transpose().lazyProduct(s.u1.middleCols(col, cols));
+      B.block(col, T.offset, cols, m) = B.block(T.offset, col, m, cols).transpose();
+    };
+    add(0, l + 1);                                                   // theta_0..theta_l
+    add(n, (l > 0 ? arm.offset(l - 1) + arm.modes(l - 1) : n) - n);  // deflections of links < l
+    const Dual norm = dot(k.W[l], k.W[l]);
+    B.block(T.offset, T.offset, m, m) += (norm.v + norm.a) * T.z;
+  }
+  B += arm.rotationalInertia();
+}
+
+/// B(q) and/or h(q, qd) of the first-order model by composite bodies, with a sized scratch.
+template <bool WithInertia, bool WithBias, class ArmT, class DerivedQ, class DerivedV,
+          class DerivedB, class DerivedH>
+void compositeTerms(const ArmT& arm, CompositeScratch<ArmT>& s,
+                    const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
+                    Eigen::MatrixBase<DerivedB>& B, Eigen::MatrixBase<DerivedH>& h) noexcept {
+  const int n = arm.links(), N = arm.coordinates();
+  double angle = 0.0, angleRate = 0.0;
+  for (int j = 0; j < n; ++j) {  // the only trigonometry
+    angle += q(j);
+    s.Theta[j] = angle;
+    s.unit[j] = std::polar(1.0, angle);
+    if constexpr (WithBias) {
+      angleRate += qd(j);
+      s.ThetaRate[j] = angleRate;
+    }
+  }
+  s.first.compute(
+      arm, s.unit, [&](int j) { return Dual(s.Theta[j]); }, [&](int c) { return Dual(0.0, q(c)); });
+  CompositeKinematics<ArmT, Bidual>& k = s.kinematics;
+  if constexpr (WithInertia) compositeInertia(arm, s, B);
+  if constexpr (WithBias) {
+    compositeAccelerationForces(arm, s, qd, s.H);
+    // F = B_E qd at (theta, a delta + b delta') and at (theta + b theta', a delta)
+    k.compute(
+        arm, s.unit, [&](int j) { return Bidual(s.Theta[j]); },
+        [&](int c) { return Bidual(0.0, q(c), qd(c), 0.0); });
+    compositeMomentum(arm, s, qd, s.F1);
+    k.compute(
+        arm, s.unit, [&](int j) { return Bidual(s.Theta[j], 0.0, s.ThetaRate[j], 0.0); },
+        [&](int c) { return Bidual(0.0, q(c), 0.0, 0.0); });
+    compositeMomentum(arm, s, qd, s.F2);
+    h.derived().resize(N);
+    for (int c = 0; c < n; ++c) h(c) = s.H[c].v + s.H[c].a - s.F1[c].ab;
+    for (int c = n; c < N; ++c) h(c) = s.H[c].v + s.F2[c].ab;
+  }
+}
+
+/// The same with a scratch of its own (allocates for run-time sizes).
+template <bool WithInertia, bool WithBias, class ArmT, class DerivedQ, class DerivedV,
+          class DerivedB, class DerivedH>
+void compositeTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                    const Eigen::MatrixBase<DerivedV>& qd, Eigen::MatrixBase<DerivedB>& B,
+                    Eigen::MatrixBase<DerivedH>& h) noexcept(ArmT::Traits::fixedSize) {
+  CompositeScratch<ArmT> s(arm);
+  compositeTerms<WithInertia, WithBias>(arm, s, q, qd, B, h);
+}
+
+}  // namespace detail
+}  // namespace flexlink

@@ -1,0 +1,33 @@
+/// \file
+/// Inverse dynamics: the generalised forces tau = B qdd + h + K q + D qd + g of eq. (25).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "flexlink/arm/coriolis.hpp"
+#include "flexlink/arm/elastic_forces.hpp"
+#include "flexlink/arm/gravity.hpp"
+
+namespace flexlink {
+
+/// Inverse dynamics: the generalised forces tau = B qdd + h + K q + D qd + g (N entries). The arm
+/// follows (q, qd, qdd) under joint torques u = tau_{1..n} only if tau_{n+1..N} = 0.
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
+typename ArmT::Vector inverseDynamics(
+    const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
+    const Eigen::MatrixBase<DerivedA>& qdd) noexcept(ArmT::Traits::fixedSize) {
+  eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates() &&
+               qdd.size() == arm.coordinates());
+  typename ArmT::Matrix B(arm.coordinates(), arm.coordinates());
+  typename ArmT::Vector h(arm.coordinates());
+  detail::inertiaAndBias(arm, q, qd, B, h);
+  typename ArmT::Vector tau = B * qdd + h + elasticAndDampingForces(arm, q, qd);
+  if (arm.hasGravity()) {
+    typename ArmT::Vector g(arm.coordinates());
+    generalizedGravity(arm, q, g);
+    tau += g;
+  }
+  return tau;
+}
+
+}  // namespace flexlink
