@@ -26,14 +26,29 @@ long allocationsDuring(F&& f) {
   return after - before;
 }
 
+// A random state (angles in [-pi, pi], deflections up to `deflection`, rates up to 1) and the
+// input 0.1 at every joint, all drawn before anything is watched.
+template <class ArmT>
+struct State {
+  typename ArmT::Vector q, qd;
+  typename ArmT::JointVector u;
+  State(const ArmT& arm, unsigned seed, double deflection) {
+    std::mt19937 rng(seed);
+    q = test::randomCoordinates<typename ArmT::Vector>(rng, arm.links(), arm.coordinates(),
+                                                       deflection);
+    qd = test::randomCoordinates<typename ArmT::Vector>(rng, arm.links(), arm.coordinates(), 1.0);
+    u = ArmT::JointVector::Constant(arm.links(), 0.1);
+  }
+};
+
 template <class ArmT>
 void checkArm(const ArmT& arm) {
   using V = typename ArmT::Vector;
   using JV = typename ArmT::JointVector;
-  std::mt19937 rng(1);
-  const V q = test::randomCoordinates<V>(rng, arm.links(), arm.coordinates(), 0.05);
-  const V qd = test::randomCoordinates<V>(rng, arm.links(), arm.coordinates(), 1.0);
-  const JV u = JV::Constant(0.1);
+  const State<ArmT> state(arm, 1, 0.05);
+  const V& q = state.q;
+  const V& qd = state.qd;
+  const JV& u = state.u;
   double sink = 0.0;
   CHECK(allocationsDuring([&] { sink += inertia(arm, q).sum(); }) == 0);
   CHECK(allocationsDuring([&] { sink += bias(arm, q, qd).sum(); }) == 0);
@@ -157,12 +172,10 @@ namespace {
 // Forward dynamics through the workspace: nothing allocated after createData, for any sizes.
 template <class ArmT>
 void checkWorkspace(const ArmT& arm) {
-  using V = typename ArmT::Vector;
-  using JV = typename ArmT::JointVector;
-  std::mt19937 rng(5);
-  const V q = test::randomCoordinates<V>(rng, arm.links(), arm.coordinates(), 0.01);
-  const V qd = test::randomCoordinates<V>(rng, arm.links(), arm.coordinates(), 1.0);
-  const JV u = JV::Constant(arm.links(), 0.1);
+  const State<ArmT> state(arm, 5, 0.01);
+  const auto& q = state.q;
+  const auto& qd = state.qd;
+  const auto& u = state.u;
   ArmData<ArmT> data = createData(arm);
   bool ok = false;
   CHECK(allocationsDuring([&] { ok = forwardDynamics(arm, data, q, qd, u); }) == 0);
