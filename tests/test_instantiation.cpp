@@ -45,10 +45,10 @@ template StaticEquilibrium<DynamicArm> holdingEquilibrium(const DynamicArm&,
                                                           const NewtonOptions&);
 template DynamicArm::Vector generalizedGravity(const DynamicArm&,
                                                const Eigen::MatrixBase<Eigen::VectorXd>&) noexcept;
-template DynamicArm::Matrix inertia(const DynamicArm&,
-                                    const Eigen::MatrixBase<Eigen::VectorXd>&) noexcept;
+// Run-time sizes allocate by value, so these two are not noexcept (ArmData is that path).
+template DynamicArm::Matrix inertia(const DynamicArm&, const Eigen::MatrixBase<Eigen::VectorXd>&);
 template DynamicArm::Vector bias(const DynamicArm&, const Eigen::MatrixBase<Eigen::VectorXd>&,
-                                 const Eigen::MatrixBase<Eigen::VectorXd>&) noexcept;
+                                 const Eigen::MatrixBase<Eigen::VectorXd>&);
 }  // namespace flexlink
 
 TEST_CASE("templates instantiate under this language standard", "[build]") {

@@ -136,11 +136,15 @@ void checkArm(const ArmT& arm) {
 
 TEST_CASE("the counting allocator sees an allocation", "[realtime]") {
   // the instrument itself must be able to fail
-  CHECK(allocationsDuring([] {
-          Eigen::internal::set_is_malloc_allowed(true);
-          std::vector<double> v(100);
-          (void)v;
-        }) > 0);
+  // (the pointer escapes to a volatile: clang removes an allocation nobody can observe)
+  static double* volatile escaped = nullptr;
+  const auto count = allocationsDuring([] {
+    Eigen::internal::set_is_malloc_allowed(true);
+    std::vector<double> v(100);
+    escaped = v.data();
+  });
+  CHECK(count > 0);
+  CHECK(escaped != nullptr);
 }
 
 TEST_CASE("evaluation functions allocate nothing for fixed sizes", "[realtime]") {

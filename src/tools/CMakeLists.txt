@@ -26,7 +26,8 @@ target_compile_options(flexlink_runner PRIVATE ${FLEXLINK_WARNING_FLAGS})
 set_target_properties(flexlink_runner PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 find_package(Threads REQUIRED)
-add_executable(flexlink_cli main.cpp output.cpp)
+add_executable(flexlink_cli main.cpp command_line.cpp formatting.cpp modes_command.cpp
+                            simulate_command.cpp eval_command.cpp sweep_command.cpp output.cpp)
 set_target_properties(flexlink_cli PROPERTIES OUTPUT_NAME flexlink)
 target_link_libraries(flexlink_cli PRIVATE flexlink_runner nlohmann_json::nlohmann_json
                                            Threads::Threads)

@@ -1,7 +1,8 @@
 /// \file
 /// Arm<Links, Modes...>: the constant part of the closed-form model of a planar n-link
-/// flexible arm (paper Secs. II-VI), built once at setup. The evaluation algorithms over it
-/// live in dynamics.hpp and kinematics.hpp.
+/// flexible arm (paper Secs. II-VI), built once at setup: sizes (arm_traits.hpp), the tip
+/// bodies and mode sets of the distal chain (distal_chain.hpp), K, D, Q and the coefficient
+/// tables. The evaluation algorithms over it live in dynamics.hpp and kinematics.hpp.
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -14,7 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "flexlink/arm/arm_traits.hpp"
 #include "flexlink/arm/composite_terms.hpp"
+#include "flexlink/arm/distal_chain.hpp"
 #include "flexlink/arm/generated_kernel.hpp"
 #include "flexlink/arm/inertia_table.hpp"
 #include "flexlink/arm/inertia_terms.hpp"
@@ -24,102 +27,6 @@
 #include "flexlink/core/exception.hpp"
 
 namespace flexlink {
-
-namespace detail {
-template <int Links, int... Modes>
-constexpr int coordinateCount() {
-  static_assert(sizeof...(Modes) >= 1, "Arm needs a mode count (uniform) or one per link");
-  static_assert(sizeof...(Modes) == 1 || Links == Eigen::Dynamic ||
-                    static_cast<int>(sizeof...(Modes)) == Links,
-                "Arm<Links, Modes...>: give one uniform mode count or one count per link");
-  if (Links == Eigen::Dynamic) return Eigen::Dynamic;
-  constexpr int counts[] = {Modes...};
-  int total = Links;
-  for (int i = 0; i < Links; ++i) {
-    const int m = counts[sizeof...(Modes) == 1 ? 0 : i];
-    if (m == Eigen::Dynamic) return Eigen::Dynamic;
-    total += m;
-  }
-  return total;
-}
-constexpr int plusOne(int n) { return n == Eigen::Dynamic ? Eigen::Dynamic : n + 1; }
-constexpr int trigSize(int links) {
-  return links == Eigen::Dynamic ? Eigen::Dynamic : 1 + links * (links - 1);
-}
-constexpr int padToPacket(int size) { return (size + 7) / 8 * 8; }
-constexpr int basisSize(int links, int coordinates) {
-  return (links == Eigen::Dynamic || coordinates == Eigen::Dynamic)
-             ? Eigen::Dynamic
-             : trigSize(links) * (1 + coordinates - links);
-}
-}  // namespace detail
-
-/// Sizes and fixed-size Eigen types of an arm: n links, N = n + sum(m_i) coordinates
-/// q = (theta_1..theta_n, delta_11..delta_1m1, ..., delta_n1..delta_nmn) (eq. 25).
-template <int Links, int... Modes>
-struct ArmTraits {
-  static constexpr int links = Links;
-  static constexpr int coordinates = detail::coordinateCount<Links, Modes...>();
-  static constexpr int joints = detail::plusOne(Links);  // joint points r_1..r_{n+1}
-  /// Whether every size is a compile-time constant: the by-value evaluation functions then
-  /// allocate nothing and are noexcept; for run-time sizes they allocate (and may throw
-  /// std::bad_alloc), and the ArmData overloads are the allocation-free, noexcept path.
-  static constexpr bool fixedSize = coordinates != Eigen::Dynamic;
-
-  using Vector = Eigen::Matrix<double, coordinates, 1>;            ///< q, qd, qdd, h
-  using Matrix = Eigen::Matrix<double, coordinates, coordinates>;  ///< B, C, K, D
-  using JointVector = Eigen::Matrix<double, links, 1>;             ///< u
-  using InputMatrix = Eigen::Matrix<double, coordinates, links>;   ///< Q
-  using TipJacobian = Eigen::Matrix<double, 2, coordinates>;       ///< d r_{n+1} / dq
-  using JointPositions = Eigen::Matrix<double, 2, joints>;         ///< r_1..r_{n+1}
-  using AngleTable = Eigen::Matrix<double, joints, joints>;        ///< cos/sin(Theta_v - Theta_u)
-  using ThetaVector = Eigen::Matrix<double, joints, 1>;
-  /// (1, cos phi_p, sin phi_p, ...) over the link pairs, and the basis of inertia_table.hpp.
-  using TrigVector = Eigen::Matrix<double, detail::trigSize(Links), 1>;
-  using BasisVector = Eigen::Matrix<double, detail::basisSize(Links, coordinates), 1>;
-  /// Entries of the upper triangle of B, row by row.
-  static constexpr int upperEntries =
-      coordinates == Eigen::Dynamic ? Eigen::Dynamic : coordinates * (coordinates + 1) / 2;
-  /// Small fixed-size arms evaluate B as one dense product (coefficients x basis), which
-  /// Eigen vectorises; others use the sparse (CSR) table.
-  static constexpr bool denseTable = upperEntries != Eigen::Dynamic &&
-                                     detail::basisSize(Links, coordinates) != Eigen::Dynamic &&
-                                     upperEntries * detail::basisSize(Links, coordinates) <= 4096;
-  using UpperVector = Eigen::Matrix<double, upperEntries, 1>;
-  /// Row counts padded to whole SIMD packets (8 doubles), so the column combinations of
-  /// dynamics.hpp run on full packets with no remainder.
-  static constexpr int paddedUpper = denseTable ? detail::padToPacket(upperEntries) : 0;
-  using PaddedUpperVector = Eigen::Matrix<double, paddedUpper, 1>;
-  /// (upper entry, basis), zero-padded rows, and the indices of its nonzero columns.
-  using DenseTable =
-      Eigen::Matrix<double, paddedUpper, denseTable ? detail::basisSize(Links, coordinates) : 0>;
-  using DenseColumns =
-      Eigen::Matrix<int, denseTable ? detail::basisSize(Links, coordinates) : 0, 1>;
-
-  /// First moment P(q) of the arm over (e^{i Theta_k}) x (1, delta) (inertia_terms.hpp).
-  static constexpr int deflections =
-      coordinates == Eigen::Dynamic ? Eigen::Dynamic : coordinates - links;
-  using FirstMomentTable = Eigen::Matrix<std::complex<double>, links, detail::plusOne(deflections)>;
-
-  /// (n, m_1..m_n) as a type, the key of the generated kernel (NoArmSizes if any is dynamic).
-  using Sizes = typename detail::ArmSizesOf<coordinates != Eigen::Dynamic, Links, Modes...>::type;
-
-  /// The mode count of link i (0-based), or Eigen::Dynamic.
-  static constexpr int modesOf(int i) {
-    constexpr int counts[] = {Modes...};
-    return counts[sizeof...(Modes) == 1 ? 0 : i];
-  }
-
-  /// Size of the block of B over the last link's coordinates (theta_n, delta_n1..delta_nm),
-  /// which the first-order model makes constant; forward dynamics eliminates it with its inverse
-  /// computed at setup (dynamics.hpp). Eigen::Dynamic for arms sized at run time.
-  static constexpr int lastLinkBlock =
-      (coordinates == Eigen::Dynamic ||
-       modesOf(links == Eigen::Dynamic ? 0 : links - 1) == Eigen::Dynamic)
-          ? Eigen::Dynamic
-          : 1 + modesOf(links == Eigen::Dynamic ? 0 : links - 1);
-  using LastLinkBlock = Eigen::Matrix<double, lastLinkBlock, lastLinkBlock>;
-};
 
 /// Model constants of a planar flexible arm. Construct once from ArmParameters (throws on bad
 /// input); then every evaluation function is noexcept and, for fixed sizes, allocation-free.
@@ -154,8 +61,8 @@ class Arm {
       modes_.push_back(m);
       N_ += m;
     }
-    buildBoundaryConditions();
-    buildModes();
+    boundary_ = distalTipBodies(parameters_);
+    modeSets_ = linkModeSets(parameters_, boundary_);
     buildConstants();
   }
 
@@ -273,60 +180,6 @@ class Arm {
   }
 
  private:
-  void buildBoundaryConditions() {
-    const auto& links = parameters_.links;
-    std::vector<double> ref = parameters_.boundary.referenceAngles;
-    if (ref.empty()) ref.assign(static_cast<std::size_t>(n_), 0.0);
-    const Payload& payload = parameters_.payload;
-    for (int i = 0; i < n_; ++i) {
-      // Rigid, undeformed distal chain in the tip frame of link i (x along link i).
-      TipBody tip;
-      double firstMoment = 0.0;
-      std::complex<double> joint(0.0, 0.0);
-      double heading = 0.0;
-      for (int k = i + 1; k < n_; ++k) {
-        const LinkParameters& L = links[static_cast<std::size_t>(k)];
-        heading += ref[static_cast<std::size_t>(k)];
-        const std::complex<double> dir = std::polar(1.0, heading);
-        const double m = L.mass();
-        tip.mass += L.hubMass + m;
-        tip.inertia += L.hubInertia + L.hubMass * std::norm(joint);
-        tip.inertia += m * L.length * L.length / 3.0 + m * std::norm(joint) +
-                       m * L.length * std::real(std::conj(joint) * dir);
-        firstMoment += L.hubMass * joint.real() + m * (joint.real() + 0.5 * L.length * dir.real());
-        joint += L.length * dir;
-      }
-      tip.mass += payload.mass;
-      tip.inertia += payload.inertia + payload.mass * std::norm(joint);
-      firstMoment += payload.mass * joint.real();
-      tip.firstMoment =
-          parameters_.boundary.firstMoment == BoundaryConditions::FirstMoment::ExactAtReference
-              ? firstMoment
-              : 0.0;
-      boundary_.push_back(tip);
-    }
-  }
-
-  void buildModes() {
-    for (int i = 0; i < n_; ++i) {
-      const LinkParameters& L = link(i);
-      if (modes_[static_cast<std::size_t>(i)] == 0) {
-        modeSets_.emplace_back(std::nullopt);
-        continue;
-      }
-      const TipBody& tip = boundary_[static_cast<std::size_t>(i)];
-      try {
-        modeSets_.emplace_back(DynamicModeSet(BeamProperties{L.length, L.density, L.rigidity}, tip,
-                                              modes_[static_cast<std::size_t>(i)]));
-      } catch (const Error& e) {  // name the link and the tip body it was bounded by
-        throw InvalidParameter(
-            "links[" + std::to_string(i) + "]: the modes of the link (tip body " + "M_L = " +
-            detail::formatValue(tip.mass) + " kg, J_L = " + detail::formatValue(tip.inertia) +
-            " kg m^2 from the distal " + "chain) cannot be computed: " + e.what());
-      }
-    }
-  }
-
   void buildConstants() {
     tipValue_ = Vector::Zero(N_);
     tipSlope_ = Vector::Zero(N_);

@@ -1,0 +1,55 @@
+// flexlink eval (commands.hpp).
+#include <Eigen/Cholesky>
+#include <iomanip>
+#include <iostream>
+
+#include "commands.hpp"
+#include "flexlink/flexlink.hpp"
+#include "formatting.hpp"
+#include "loaded_arm.hpp"
+
+namespace flexlink::tools {
+
+int evalCommand(const Arguments& a) {
+  const ArmFile file = readArmFile(a.file, a.overrides);
+  Damping damping;
+  if (!file.scenarios.empty()) damping = file.scenario(option(a, "--scenario")).damping;
+  const DynamicArm arm = LoadedArm::build(file, damping);
+  const Eigen::VectorXd q = vectorOption(a, "--q", arm.coordinates());
+  const Eigen::VectorXd qd = vectorOption(a, "--qd", arm.coordinates());
+  const std::string format = option(a, "--format", "json");
+  if (format != "json" && format != "table")
+    throw InputError("--format: expected json or table, got '" + format + "'");
+  const Eigen::MatrixXd B = inertia(arm, q);
+  const Eigen::VectorXd h = bias(arm, q, qd);
+  if (!B.allFinite() || !h.allFinite()) {
+    std::cerr << "flexlink: warning: B or h is not finite at this state\n";
+  } else if (Eigen::LLT<Eigen::MatrixXd>(B).info() != Eigen::Success) {
+    std::cerr << "flexlink: warning: B(q) is not positive definite at this state: the "
+                 "deflections are too large for the first-order model\n";
+  }
+  const Eigen::Vector2d tip = tipPosition(arm, q);
+  const double energy = totalEnergy(arm, q, qd);
+  if (format == "json") {
+    const Json out = {{"q", vectorJson(q)},
+                      {"qd", vectorJson(qd)},
+                      {"B", matrixJson(B)},
+                      {"h", vectorJson(h)},
+                      {"K", vectorJson(arm.stiffness())},
+                      {"D", matrixJson(arm.damping())},
+                      {"tip", vectorJson(tip)},
+                      {"energy", energy}};
+    std::cout << std::setprecision(17) << out.dump(2) << "\n";
+  } else {
+    const Eigen::IOFormat fmt(8, 0, "  ", "\n", "  ");
+    std::cout << "B =\n"
+              << B.format(fmt) << "\nh =\n"
+              << h.transpose().format(fmt) << "\nK (diagonal) =\n"
+              << arm.stiffness().transpose().format(fmt) << "\nD =\n"
+              << arm.damping().format(fmt) << "\ntip = " << tip.transpose()
+              << "\nenergy = " << std::setprecision(12) << energy << "\n";
+  }
+  return 0;
+}
+
+}  // namespace flexlink::tools
