@@ -43,13 +43,52 @@ template StaticEquilibrium<A22> holdingEquilibrium(const A22&,
 template StaticEquilibrium<DynamicArm> holdingEquilibrium(const DynamicArm&,
                                                           const Eigen::MatrixBase<Eigen::VectorXd>&,
                                                           const NewtonOptions&);
+// Run-time sizes allocate by value, so these are not noexcept (ArmData is that path).
 template DynamicArm::Vector generalizedGravity(const DynamicArm&,
-                                               const Eigen::MatrixBase<Eigen::VectorXd>&) noexcept;
-// Run-time sizes allocate by value, so these two are not noexcept (ArmData is that path).
+                                               const Eigen::MatrixBase<Eigen::VectorXd>&);
 template DynamicArm::Matrix inertia(const DynamicArm&, const Eigen::MatrixBase<Eigen::VectorXd>&);
 template DynamicArm::Vector bias(const DynamicArm&, const Eigen::MatrixBase<Eigen::VectorXd>&,
                                  const Eigen::MatrixBase<Eigen::VectorXd>&);
 }  // namespace flexlink
+
+namespace {
+using namespace flexlink;
+/// Whether every by-value evaluation function is noexcept for ArmT: true for fixed sizes, false
+/// for run-time sizes, which allocate (a bad_alloc must reach the caller, not terminate).
+template <class T>
+const T& value() noexcept;  // for unevaluated operands only (as std::declval)
+
+template <class ArmT>
+constexpr bool noexceptByValue(bool expected) {
+  using V = typename ArmT::Vector;
+  using U = typename ArmT::JointVector;
+  const bool each[] = {noexcept(inertia(value<ArmT>(), value<V>())),
+                       noexcept(bias(value<ArmT>(), value<V>(), value<V>())),
+                       noexcept(coriolisMatrix(value<ArmT>(), value<V>(), value<V>())),
+                       noexcept(forwardDynamics(value<ArmT>(), value<V>(), value<V>(), value<U>())),
+                       noexcept(inverseDynamics(value<ArmT>(), value<V>(), value<V>(), value<V>())),
+                       noexcept(generalizedGravity(value<ArmT>(), value<V>())),
+                       noexcept(gravityStiffness(value<ArmT>(), value<V>())),
+                       noexcept(gravitationalEnergy(value<ArmT>(), value<V>())),
+                       noexcept(elasticAndDampingForces(value<ArmT>(), value<V>(), value<V>())),
+                       noexcept(totalEnergy(value<ArmT>(), value<V>(), value<V>())),
+                       noexcept(tipPosition(value<ArmT>(), value<V>())),
+                       noexcept(jointPositions(value<ArmT>(), value<V>())),
+                       noexcept(tipJacobian(value<ArmT>(), value<V>())),
+                       noexcept(firstMoment(value<ArmT>(), value<V>()))};
+  for (bool e : each) {
+    if (e != expected) return false;
+  }
+  return true;
+}
+static_assert(noexceptByValue<Arm<2, 2>>(true));
+static_assert(noexceptByValue<Arm<3, 1, 2, 3>>(true));
+static_assert(noexceptByValue<DynamicArm>(false));
+// the workspace overload is the noexcept path of run-time sizes
+static_assert(noexcept(forwardDynamics(value<DynamicArm>(), std::declval<ArmData<DynamicArm>&>(),
+                                       value<Eigen::VectorXd>(), value<Eigen::VectorXd>(),
+                                       value<Eigen::VectorXd>())));
+}  // namespace
 
 TEST_CASE("templates instantiate under this language standard", "[build]") {
   CHECK(flexlink::Arm<3, 1, 2, 3>::Traits::coordinates == 9);

@@ -119,7 +119,8 @@ void tableBias(const ArmT& arm, const InertiaBasis<ArmT>& basis,
 /// h(q, qd) of the first-order model (kernel or table).
 template <class ArmT, class DerivedQ, class DerivedV>
 void firstOrderBias(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
-                    const Eigen::MatrixBase<DerivedV>& qd, typename ArmT::Vector& h) noexcept {
+                    const Eigen::MatrixBase<DerivedV>& qd,
+                    typename ArmT::Vector& h) noexcept(ArmT::Traits::fixedSize) {
   if constexpr (ArmT::Kernel::available) {
     if (arm.usesGeneratedKernel()) {
       double trig[ArmT::Kernel::trigSize];
@@ -141,8 +142,9 @@ void firstOrderBias(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
 /// h(qd) = Gamma(qd, qd) with Gamma_ijk the Christoffel symbols of B, so
 /// C e_j = Gamma(e_j, qd) = (h(qd + e_j) - h(qd - e_j)) / 4, exactly (2N evaluations of h).
 template <class ArmT, class DerivedQ, class DerivedV>
-typename ArmT::Matrix nonlinearCoriolis(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
-                                        const Eigen::MatrixBase<DerivedV>& qd) noexcept {
+typename ArmT::Matrix nonlinearCoriolis(
+    const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+    const Eigen::MatrixBase<DerivedV>& qd) noexcept(ArmT::Traits::fixedSize) {
   const int N = arm.coordinates();
   typename ArmT::Matrix C(N, N), unused;
   typename ArmT::Vector v = qd, plus(N), minus(N);
@@ -243,7 +245,7 @@ namespace detail {
 template <class ArmT, class DerivedQ, class DerivedV>
 void inertiaAndBias(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                     const Eigen::MatrixBase<DerivedV>& qd, typename ArmT::Matrix& B,
-                    typename ArmT::Vector& h) noexcept {
+                    typename ArmT::Vector& h) noexcept(ArmT::Traits::fixedSize) {
   if (arm.isNonlinear()) {
     nonlinearTerms<true, true>(arm, q, qd, {}, B, h);
     return;

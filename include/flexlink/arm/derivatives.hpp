@@ -72,11 +72,10 @@ void subtractHalfWeightedHessian(const ArmT& arm, const InertiaBasis<ArmT>& basi
 /// d tau / d q without K and dg/dq, and the Coriolis parts Bdot + X - X^T of d tau / d qd
 /// (X = d(B qd)/dq), of the first-order model in one pass over the coefficient table.
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
-void firstOrderDynamicsDerivatives(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
-                                   const Eigen::MatrixBase<DerivedV>& qd,
-                                   const Eigen::MatrixBase<DerivedA>& qdd,
-                                   typename ArmT::Matrix& dTauDq,
-                                   typename ArmT::Matrix& dTauDqd) noexcept {
+void firstOrderDynamicsDerivatives(
+    const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
+    const Eigen::MatrixBase<DerivedA>& qdd, typename ArmT::Matrix& dTauDq,
+    typename ArmT::Matrix& dTauDqd) noexcept(ArmT::Traits::fixedSize) {
   using Traits = typename ArmT::Traits;
   using Matrix = typename ArmT::Matrix;
   // Columns 0..n of the angle parts: d/d theta_k as difference arrays over the joints (a term
@@ -168,7 +167,7 @@ template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
 void nonlinearTauGradient(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                           const Eigen::MatrixBase<DerivedV>& qd,
                           const Eigen::MatrixBase<DerivedA>& qdd,
-                          typename ArmT::Matrix& dTauDq) noexcept {
+                          typename ArmT::Matrix& dTauDq) noexcept(ArmT::Traits::fixedSize) {
   constexpr int NC = ArmT::Traits::coordinates;
   constexpr int Width = NC != Eigen::Dynamic && NC <= 24 ? NC : 8;
   using Dual = Eigen::AutoDiffScalar<Eigen::Matrix<double, Width, 1>>;
@@ -288,11 +287,10 @@ namespace detail {
 /// firstOrderDynamicsDerivatives with the dense blocks of `data` (same results to rounding);
 /// without WithTauDq only data.dtauDqd's Coriolis part Bdot + X - X^T (= 2 C; qdd unread).
 template <bool WithTauDq = true, class ArmT, class DerivedQ, class DerivedV, class DerivedA>
-void firstOrderDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
-                                   const InertiaBasis<ArmT>& basis,
-                                   const Eigen::MatrixBase<DerivedQ>& q,
-                                   const Eigen::MatrixBase<DerivedV>& qd,
-                                   const Eigen::MatrixBase<DerivedA>& qdd) noexcept {
+void firstOrderDynamicsDerivatives(
+    const ArmT& arm, DerivativesData<ArmT>& data, const InertiaBasis<ArmT>& basis,
+    const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
+    const Eigen::MatrixBase<DerivedA>& qdd) noexcept(ArmT::Traits::fixedSize) {
   using Traits = typename ArmT::Traits;
   using Matrix = typename ArmT::Matrix;
   using Vector = typename ArmT::Vector;
@@ -373,10 +371,10 @@ void firstOrderInverseDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
 
 /// d tau / d q and d tau / d qd into data.dtauDq, data.dtauDqd.
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
-void inverseDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
-                                const Eigen::MatrixBase<DerivedQ>& q,
-                                const Eigen::MatrixBase<DerivedV>& qd,
-                                const Eigen::MatrixBase<DerivedA>& qdd) noexcept {
+void inverseDynamicsDerivatives(
+    const ArmT& arm, DerivativesData<ArmT>& data, const Eigen::MatrixBase<DerivedQ>& q,
+    const Eigen::MatrixBase<DerivedV>& qd,
+    const Eigen::MatrixBase<DerivedA>& qdd) noexcept(ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates() &&
                qdd.size() == arm.coordinates());
   if (arm.isNonlinear()) {
@@ -389,9 +387,9 @@ void inverseDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
 /// The Coriolis matrix of the Christoffel symbols (as coriolisMatrix(arm, q, qd)) into data.C,
 /// from the workspace's blocks: C = (Bdot + X - X^T) / 2 = (d tau / d qd - D) / 2.
 template <class ArmT, class DerivedQ, class DerivedV>
-const typename ArmT::Matrix& coriolisMatrix(const ArmT& arm, DerivativesData<ArmT>& data,
-                                            const Eigen::MatrixBase<DerivedQ>& q,
-                                            const Eigen::MatrixBase<DerivedV>& qd) noexcept {
+const typename ArmT::Matrix& coriolisMatrix(
+    const ArmT& arm, DerivativesData<ArmT>& data, const Eigen::MatrixBase<DerivedQ>& q,
+    const Eigen::MatrixBase<DerivedV>& qd) noexcept(ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
   if (arm.isNonlinear()) {
     data.C = detail::nonlinearCoriolis(arm, q, qd);
@@ -422,7 +420,7 @@ bool forwardDerivativesFrom(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& 
                             const Eigen::MatrixBase<DerivedU>& u, typename ArmT::Vector& qdd,
                             typename ArmT::Matrix& dqddDq, typename ArmT::Matrix& dqddDqd,
                             typename ArmT::InputMatrix& dqddDu,
-                            TauDerivatives&& tauDerivatives) noexcept {
+                            TauDerivatives&& tauDerivatives) noexcept(ArmT::Traits::fixedSize) {
   using Traits = typename ArmT::Traits;
   constexpr int NC = Traits::coordinates;
   const int n = arm.links(), N = arm.coordinates();
@@ -473,10 +471,10 @@ bool forwardDerivativesFrom(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& 
 
 /// Fills `out`; returns false (everything NaN) if B(q) is not positive definite.
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
-bool forwardDynamicsDerivatives(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
-                                const Eigen::MatrixBase<DerivedV>& qd,
-                                const Eigen::MatrixBase<DerivedU>& u,
-                                ForwardDynamicsDerivatives<ArmT>& out) noexcept {
+bool forwardDynamicsDerivatives(
+    const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
+    const Eigen::MatrixBase<DerivedU>& u,
+    ForwardDynamicsDerivatives<ArmT>& out) noexcept(ArmT::Traits::fixedSize) {
   typename ArmT::Matrix dTauDq(arm.coordinates(), arm.coordinates()),
       dTauDqd(arm.coordinates(), arm.coordinates());
   return detail::forwardDerivativesFrom(

@@ -62,7 +62,8 @@ struct FirstMomentTerms {
 /// First moment integral of p dm over the whole arm (links, hubs, payload) [kg m], eq. (2)
 /// to first order; divide by the total mass for the centre of mass.
 template <class ArmT, class DerivedQ>
-Eigen::Vector2d firstMoment(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+Eigen::Vector2d firstMoment(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept(
+    ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates());
   if (arm.isNonlinear()) {
     const std::complex<double> P = detail::nonlinearFirstMoment(arm, q);
@@ -75,7 +76,8 @@ Eigen::Vector2d firstMoment(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& 
 
 /// Gravitational potential U(q) = -g . P(q) [J] (zero for the horizontal arm).
 template <class ArmT, class DerivedQ>
-double gravitationalEnergy(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+double gravitationalEnergy(const ArmT& arm,
+                           const Eigen::MatrixBase<DerivedQ>& q) noexcept(ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates());
   if (!arm.hasGravity()) return 0.0;
   if (arm.isNonlinear()) {
@@ -105,7 +107,7 @@ void firstOrderGravity(const ArmT& arm, const FirstMomentTerms<ArmT>& terms,
 /// Generalised gravity forces g(q) = dU/dq (N entries), the term added to eq. (25).
 template <class ArmT, class DerivedQ, class DerivedG>
 void generalizedGravity(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
-                        Eigen::MatrixBase<DerivedG>& g) noexcept {
+                        Eigen::MatrixBase<DerivedG>& g) noexcept(ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates());
   g.derived().setZero(arm.coordinates());
   if (!arm.hasGravity()) return;
@@ -119,8 +121,8 @@ void generalizedGravity(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
 
 /// g(q), returned by value.
 template <class ArmT, class DerivedQ>
-typename ArmT::Vector generalizedGravity(const ArmT& arm,
-                                         const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+typename ArmT::Vector generalizedGravity(
+    const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept(ArmT::Traits::fixedSize) {
   typename ArmT::Vector g(arm.coordinates());
   generalizedGravity(arm, q, g);
   return g;
@@ -131,8 +133,8 @@ typename ArmT::Vector generalizedGravity(const ArmT& arm,
 /// differences of the exact g(q) with step 1e-3 (truncation and rounding both near 1e-12
 /// relative), symmetrised.
 template <class ArmT, class DerivedQ>
-typename ArmT::Matrix gravityStiffness(const ArmT& arm,
-                                       const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+typename ArmT::Matrix gravityStiffness(
+    const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept(ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates());
   const int n = arm.links(), N = arm.coordinates();
   typename ArmT::Matrix H = ArmT::Matrix::Zero(N, N);

@@ -30,7 +30,7 @@ struct JointSpaceInverseDynamics {
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
 JointSpaceInverseDynamics<ArmT> jointSpaceInverseDynamics(
     const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
-    const Eigen::MatrixBase<DerivedA>& jointAcceleration) noexcept {
+    const Eigen::MatrixBase<DerivedA>& jointAcceleration) noexcept(ArmT::Traits::fixedSize) {
   using Traits = typename ArmT::Traits;
   constexpr int M = Traits::deflections;
   const int n = arm.links(), N = arm.coordinates(), m = N - n;

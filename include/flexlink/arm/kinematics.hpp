@@ -26,7 +26,8 @@ struct ChainKinematics {
   Eigen::Matrix<Complex, ArmT::Traits::joints, 1> W;  // W_1..W_n (last entry: W_n E_n)
   Eigen::Matrix<Complex, ArmT::Traits::joints, 1> E;  // E_1..E_n
 
-  ChainKinematics(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  ChainKinematics(const ArmT& arm,
+                  const Eigen::MatrixBase<DerivedQ>& q) noexcept(ArmT::Traits::fixedSize) {
     const int n = arm.links();
     r.resize(n + 1);
     W.resize(n + 1);
@@ -97,7 +98,7 @@ std::complex<double> linkPoint(const ArmT& arm, int link, double x,
 /// Joint positions r_1 (= 0) .. r_n and the tip r_{n+1} as columns (eq. 2).
 template <class ArmT, class DerivedQ>
 typename ArmT::Traits::JointPositions jointPositions(
-    const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+    const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept(ArmT::Traits::fixedSize) {
   const detail::ChainKinematics<ArmT, DerivedQ> chain(arm, q);
   typename ArmT::Traits::JointPositions out(2, arm.links() + 1);
   for (int k = 0; k <= arm.links(); ++k) out.col(k) = detail::toVector(chain.r(k));
@@ -106,7 +107,8 @@ typename ArmT::Traits::JointPositions jointPositions(
 
 /// Tip position r_{n+1} (eq. 2).
 template <class ArmT, class DerivedQ>
-Eigen::Vector2d tipPosition(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+Eigen::Vector2d tipPosition(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept(
+    ArmT::Traits::fixedSize) {
   const detail::ChainKinematics<ArmT, DerivedQ> chain(arm, q);
   return detail::toVector(chain.r(arm.links()));
 }
@@ -146,8 +148,9 @@ typename ArmT::JointVector tipDeflections(const ArmT& arm,
 
 /// Absolute position p_i(x) of the point at abscissa x on link i (0-based) (eq. 2).
 template <class ArmT, class DerivedQ>
-Eigen::Vector2d pointPosition(const ArmT& arm, int link, double x,
-                              const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+Eigen::Vector2d pointPosition(
+    const ArmT& arm, int link, double x,
+    const Eigen::MatrixBase<DerivedQ>& q) noexcept(ArmT::Traits::fixedSize) {
   const detail::ChainKinematics<ArmT, DerivedQ> chain(arm, q);
   const std::complex<double> p = chain.r(link) + chain.W(link) * detail::linkPoint(arm, link, x, q);
   return detail::toVector(p);
@@ -210,7 +213,7 @@ void chainJacobian(const ArmT& arm, const Chain& chain, int link, std::complex<d
 /// detail::chainJacobian for the columns.
 template <class ArmT, class DerivedQ, class DerivedJ>
 void pointJacobian(const ArmT& arm, int link, double x, const Eigen::MatrixBase<DerivedQ>& q,
-                   Eigen::MatrixBase<DerivedJ>& J) noexcept {
+                   Eigen::MatrixBase<DerivedJ>& J) noexcept(ArmT::Traits::fixedSize) {
   using Complex = std::complex<double>;
   const detail::ChainKinematics<ArmT, DerivedQ> chain(arm, q);
   const Complex p = chain.r(link) + chain.W(link) * detail::linkPoint(arm, link, x, q);
@@ -226,8 +229,8 @@ void pointJacobian(const ArmT& arm, int link, double x, const Eigen::MatrixBase<
 /// Tip Jacobian d r_{n+1} / d q (2 x N), the point x = l_n of the last link, from the tip
 /// values of setup (no mode shape is evaluated).
 template <class ArmT, class DerivedQ>
-typename ArmT::Traits::TipJacobian tipJacobian(const ArmT& arm,
-                                               const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+typename ArmT::Traits::TipJacobian tipJacobian(
+    const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept(ArmT::Traits::fixedSize) {
   using Complex = std::complex<double>;
   typename ArmT::Traits::TipJacobian J(2, arm.coordinates());
   const detail::ChainKinematics<ArmT, DerivedQ> chain(arm, q);

@@ -163,7 +163,7 @@ template <bool WithInertia, bool WithBias, class ArmT, class DerivedQ, class Der
 void nonlinearTermsInto(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                         const Eigen::MatrixBase<DerivedV>& qd,
                         std::complex<double> baseAcceleration, Inertia&& B,
-                        Eigen::MatrixBase<DerivedH>& h) noexcept {
+                        Eigen::MatrixBase<DerivedH>& h) noexcept(ArmT::Traits::fixedSize) {
   using Scalar = typename DerivedQ::Scalar;
   using Complex = Planar<Scalar>;
   constexpr int NC = ArmT::Traits::coordinates;
@@ -353,7 +353,7 @@ void nonlinearTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
 /// Generalised forces of a base acceleration a_base (= -g for gravity) at rest: sum J^T M a_base.
 template <class ArmT, class DerivedQ, class DerivedG>
 void nonlinearGravity(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
-                      Eigen::MatrixBase<DerivedG>& g) noexcept {
+                      Eigen::MatrixBase<DerivedG>& g) noexcept(ArmT::Traits::fixedSize) {
   const typename ArmT::Vector rest = ArmT::Vector::Zero(arm.coordinates());
   typename ArmT::Matrix unused;  // not written: no inertia requested
   nonlinearTerms<false, true>(arm, q, rest, -arm.gravity(), unused, g);

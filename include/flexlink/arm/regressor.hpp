@@ -166,7 +166,7 @@ Eigen::VectorXd regressorParameters(const ArmT& arm) {
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedA, class DerivedY>
 void regressor(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                const Eigen::MatrixBase<DerivedV>& qd, const Eigen::MatrixBase<DerivedA>& qdd,
-               Eigen::MatrixBase<DerivedY>& Y) noexcept {
+               Eigen::MatrixBase<DerivedY>& Y) noexcept(ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates() &&
                qdd.size() == arm.coordinates() && Y.rows() == arm.coordinates());
   const InertiaTable& table = arm.inertiaTable();

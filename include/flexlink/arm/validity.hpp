@@ -29,7 +29,8 @@ struct ModelValidity {
 
 /// Eigenvalues of B(q) and the relative tip deflections at q.
 template <class ArmT, class DerivedQ>
-ModelValidity modelValidity(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+ModelValidity modelValidity(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept(
+    ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates());
   ModelValidity v;
   typename ArmT::Matrix B(arm.coordinates(), arm.coordinates());

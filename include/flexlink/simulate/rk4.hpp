@@ -22,11 +22,11 @@ struct Rk4Options {
   bool holdInput = true;
 };
 
-/// One RK4 step of eq. (25) for the arm; noexcept, allocation-free for fixed sizes.
+/// One RK4 step of eq. (25) for the arm; noexcept and allocation-free for fixed sizes.
 template <class ArmT, class Input>
 void rk4Step(const ArmT& arm, double t, double dt, typename ArmT::Vector& q,
              typename ArmT::Vector& qd, Input& input, typename ArmT::JointVector& heldInput,
-             bool holdInput) noexcept {
+             bool holdInput) noexcept(ArmT::Traits::fixedSize) {
   using Vector = typename ArmT::Vector;
   auto accel = [&](double time, const Vector& qs, const Vector& qds) {
     if (!holdInput) heldInput = input(time, qs, qds);

@@ -29,7 +29,8 @@ namespace detail {
 template <class ArmT, class DerivedQ, class DerivedV, class Derivatives, class Evaluate>
 bool rk4LinearizationWith(const ArmT& arm, double dt, const Eigen::MatrixBase<DerivedQ>& q,
                           const Eigen::MatrixBase<DerivedV>& qd, Derivatives& d,
-                          Evaluate&& evaluate, Rk4Linearization<ArmT>& out) noexcept {
+                          Evaluate&& evaluate,
+                          Rk4Linearization<ArmT>& out) noexcept(ArmT::Traits::fixedSize) {
   using Vector = typename ArmT::Vector;
   using StateMatrix = typename Linearization<ArmT>::StateMatrix;
   using InputMatrix = typename Linearization<ArmT>::InputMatrix;
@@ -80,7 +81,7 @@ bool rk4LinearizationWith(const ArmT& arm, double dt, const Eigen::MatrixBase<De
 template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
 bool rk4Linearization(const ArmT& arm, double dt, const Eigen::MatrixBase<DerivedQ>& q,
                       const Eigen::MatrixBase<DerivedV>& qd, const Eigen::MatrixBase<DerivedU>& u,
-                      Rk4Linearization<ArmT>& out) noexcept {
+                      Rk4Linearization<ArmT>& out) noexcept(ArmT::Traits::fixedSize) {
   ForwardDynamicsDerivatives<ArmT> d;
   return detail::rk4LinearizationWith(
       arm, dt, q, qd, d,
