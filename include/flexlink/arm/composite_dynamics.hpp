@@ -21,8 +21,8 @@
 ///   h_theta = T1[h_E]_theta - delta^T (d^2 F / d delta^2)(theta, 0) delta',
 ///   h_delta = h_E(theta, 0)_delta + (d^2 F / d theta d delta)(theta, 0)[theta', delta],
 /// where h_E = J^T M a_0 (a_0 the acceleration at qdd = 0) is found body by body in O(N), and
-/// the second derivatives of F come from two O(N) evaluations in numbers with two nilpotent
-/// parts (a^2 = b^2 = 0, ab kept).
+/// both second derivatives of F come from one O(N) evaluation in numbers with three nilpotent
+/// parts (Tridual: a^2 = b^2 = c^2 = bc = 0, ab and ac kept).
 #pragma once
 
 #include <Eigen/Core>
@@ -38,52 +38,68 @@
 namespace flexlink {
 namespace detail {
 
-/// v + a e_a + b e_b + ab e_a e_b with e_a^2 = e_b^2 = 0: first-order parts in two directions
-/// and their mixed second-order part.
-struct Bidual {
-  double v = 0.0, a = 0.0, b = 0.0, ab = 0.0;
-  Bidual() = default;
-  constexpr Bidual(double value) : v(value) {}  // NOLINT: a constant
-  constexpr Bidual(double value, double da, double db, double dab)
-      : v(value), a(da), b(db), ab(dab) {}
-  FLEXLINK_INLINE Bidual& operator+=(const Bidual& o) {
+/// v + a e_a + b e_b + c e_c + ab e_a e_b + ac e_a e_c with e_a^2 = e_b^2 = e_c^2 = e_b e_c = 0:
+/// first-order parts in three directions and the mixed second-order parts of a with b and of a
+/// with c (a quotient of the polynomial ring, so products and compositions truncate exactly).
+struct Tridual {
+  double v = 0.0, a = 0.0, b = 0.0, c = 0.0, ab = 0.0, ac = 0.0;
+  Tridual() = default;
+  constexpr Tridual(double value) : v(value) {}  // NOLINT: a constant
+  constexpr Tridual(double value, double da, double db, double dc, double dab, double dac)
+      : v(value), a(da), b(db), c(dc), ab(dab), ac(dac) {}
+  FLEXLINK_INLINE Tridual& operator+=(const Tridual& o) {
     v += o.v;
     a += o.a;
     b += o.b;
+    c += o.c;
     ab += o.ab;
+    ac += o.ac;
     return *this;
   }
-  FLEXLINK_INLINE Bidual& operator-=(const Bidual& o) {
+  FLEXLINK_INLINE Tridual& operator-=(const Tridual& o) {
     v -= o.v;
     a -= o.a;
     b -= o.b;
+    c -= o.c;
     ab -= o.ab;
+    ac -= o.ac;
     return *this;
   }
-  friend FLEXLINK_INLINE Bidual operator+(Bidual x, const Bidual& y) { return x += y; }
-  friend FLEXLINK_INLINE Bidual operator-(Bidual x, const Bidual& y) { return x -= y; }
-  friend FLEXLINK_INLINE Bidual operator-(const Bidual& x) { return {-x.v, -x.a, -x.b, -x.ab}; }
-  friend FLEXLINK_INLINE Bidual operator*(const Bidual& x, const Bidual& y) {
-    return {x.v * y.v, x.v * y.a + x.a * y.v, x.v * y.b + x.b * y.v,
-            x.v * y.ab + x.a * y.b + x.b * y.a + x.ab * y.v};
+  friend FLEXLINK_INLINE Tridual operator+(Tridual x, const Tridual& y) { return x += y; }
+  friend FLEXLINK_INLINE Tridual operator-(Tridual x, const Tridual& y) { return x -= y; }
+  friend FLEXLINK_INLINE Tridual operator-(const Tridual& x) {
+    return {-x.v, -x.a, -x.b, -x.c, -x.ab, -x.ac};
   }
-  friend FLEXLINK_INLINE Bidual operator*(double s, const Bidual& x) {
-    return {s * x.v, s * x.a, s * x.b, s * x.ab};
+  friend FLEXLINK_INLINE Tridual operator*(const Tridual& x, const Tridual& y) {
+    return {x.v * y.v,
+            x.v * y.a + x.a * y.v,
+            x.v * y.b + x.b * y.v,
+            x.v * y.c + x.c * y.v,
+            x.v * y.ab + x.a * y.b + x.b * y.a + x.ab * y.v,
+            x.v * y.ac + x.a * y.c + x.c * y.a + x.ac * y.v};
   }
-  friend FLEXLINK_INLINE Bidual operator*(const Bidual& x, double s) { return s * x; }
-  friend FLEXLINK_INLINE Bidual reciprocal(const Bidual& x) {
-    const double r = 1.0 / x.v, r2 = r * r;
-    return {r, -x.a * r2, -x.b * r2, -x.ab * r2 + 2.0 * x.a * x.b * r2 * r};
+  friend FLEXLINK_INLINE Tridual operator*(double s, const Tridual& x) {
+    return {s * x.v, s * x.a, s * x.b, s * x.c, s * x.ab, s * x.ac};
   }
-  friend FLEXLINK_INLINE Bidual cos(const Bidual& x) {
-    const double c = std::cos(x.v), s = std::sin(x.v);
-    return {c, -s * x.a, -s * x.b, -s * x.ab - c * x.a * x.b};
-  }
-  friend FLEXLINK_INLINE Bidual sin(const Bidual& x) {
-    const double c = std::cos(x.v), s = std::sin(x.v);
-    return {s, c * x.a, c * x.b, c * x.ab - s * x.a * x.b};
+  friend FLEXLINK_INLINE Tridual operator*(const Tridual& x, double s) { return s * x; }
+  friend FLEXLINK_INLINE Tridual reciprocal(const Tridual& x) {
+    const double r = 1.0 / x.v, r2 = r * r, r3 = 2.0 * r2 * r;
+    return {r,
+            -x.a * r2,
+            -x.b * r2,
+            -x.c * r2,
+            -x.ab * r2 + x.a * x.b * r3,
+            -x.ac * r2 + x.a * x.c * r3};
   }
 };
+
+/// The e_a e_b and e_a e_c parts of x y, without the rest of the product.
+FLEXLINK_INLINE double abOf(const Tridual& x, const Tridual& y) {
+  return x.v * y.ab + x.a * y.b + x.b * y.a + x.ab * y.v;
+}
+FLEXLINK_INLINE double acOf(const Tridual& x, const Tridual& y) {
+  return x.v * y.ac + x.a * y.c + x.c * y.a + x.ac * y.v;
+}
 
 /// v + a e with e^2 = 0: the first-order part in one direction (B and h_E need no more).
 struct Dual {
@@ -119,9 +135,11 @@ struct Dual {
 FLEXLINK_INLINE Planar<Dual> turnOf(double c, double s, const Dual& t) {
   return {Dual(c, -s * t.a), Dual(s, c * t.a)};
 }
-FLEXLINK_INLINE Planar<Bidual> turnOf(double c, double s, const Bidual& t) {
-  return {Bidual(c, -s * t.a, -s * t.b, -s * t.ab - c * t.a * t.b),
-          Bidual(s, c * t.a, c * t.b, c * t.ab - s * t.a * t.b)};
+FLEXLINK_INLINE Planar<Tridual> turnOf(double c, double s, const Tridual& t) {
+  return {
+      Tridual(c, -s * t.a, -s * t.b, -s * t.c, -s * t.ab - c * t.a * t.b,
+              -s * t.ac - c * t.a * t.c),
+      Tridual(s, c * t.a, c * t.b, c * t.c, c * t.ab - s * t.a * t.b, c * t.ac - s * t.a * t.c)};
 }
 
 /// Storage of Capacity elements (std::vector when the capacity is known only at run time).
@@ -135,8 +153,8 @@ void sizeStore(CompositeStore<T, Capacity>& store, int size) {
 }
 
 /// Positions of the kinematics E and the body moments at one (theta, delta), in scalars S
-/// (Dual or S).
-template <class ArmT, class S = Bidual>
+/// (Dual or Tridual).
+template <class ArmT, class S>
 struct CompositeKinematics {
   using C = Planar<S>;
   static constexpr int NC = ArmT::Traits::coordinates, L = ArmT::Traits::links;
@@ -245,18 +263,18 @@ FLEXLINK_INLINE S realProduct(const Planar<S>& a, const Planar<S>& b) {
 /// afterwards, also for run-time sizes).
 template <class ArmT>
 struct CompositeScratch {
-  using C = Planar<Bidual>;
+  using C = Planar<Tridual>;
   static constexpr int NC = ArmT::Traits::coordinates, L = ArmT::Traits::links;
   using D = Planar<Dual>;
-  CompositeKinematics<ArmT, Dual> first;         // at (theta, e delta): B and h_E
-  CompositeKinematics<ArmT, Bidual> kinematics;  // at the two second-order points of h
-  CompositeStore<std::complex<double>, L> unit;  // e^{i Theta_k}
+  CompositeKinematics<ArmT, Dual> first;          // at (theta, e delta): B and h_E
+  CompositeKinematics<ArmT, Tridual> kinematics;  // at (theta + c theta', a delta + b delta')
+  CompositeStore<std::complex<double>, L> unit;   // e^{i Theta_k}
   CompositeStore<double, L> Theta, ThetaRate;
   // per body: field sums (momentum), joint accelerations and frame rates (h_E), composite sums
   CompositeStore<C, L> fieldA, fieldB, sumA, sumB;
   CompositeStore<D, L> rdd, Gamma, Omega, sumAd, sumBd;
   CompositeStore<Dual, NC> H;           // h_E
-  CompositeStore<Bidual, NC> F1, F2;    // B_E qd at the two second-order points
+  CompositeStore<double, NC> F;         // second-order parts of B_E qd (compositeMomentum)
   Eigen::Matrix<double, 4, NC> u0, u1;  // (alpha, beta) as real 4-vectors: value and e parts
   Eigen::Matrix<double, 4, NC> v0, v1, w;
   Eigen::Matrix<double, 4, NC> own0, ownSum;  // a link's own-mode rows (first m columns)
@@ -279,21 +297,22 @@ struct CompositeScratch {
     for (auto* store : {&fieldA, &fieldB, &sumA, &sumB}) sizeStore<C, L>(*store, n);
     for (auto* store : {&rdd, &Gamma, &Omega, &sumAd, &sumBd}) sizeStore<D, L>(*store, n);
     sizeStore<Dual, NC>(H, N);
-    sizeStore<Bidual, NC>(F1, N);
-    sizeStore<Bidual, NC>(F2, N);
+    sizeStore<double, NC>(F, N);
     sizeStore<Eigen::Matrix4d, L>(R0, n);
     sizeStore<Eigen::Matrix4d, L>(R1, n);
   }
 };
 
-/// F = B_E(q) x for a fixed x at the kinematics of the scratch, into `out` (N values).
+/// The second-order parts of F = B_E(q) x for a fixed x at the kinematics of the scratch, into
+/// `out`: the e_a e_b part for the joint angles (rows c < n), the e_a e_c part for the
+/// deflections (the only parts h needs).
 template <class ArmT, class DerivedX, class Out>
 void compositeMomentum(const ArmT& arm, CompositeScratch<ArmT>& s,
                        const Eigen::MatrixBase<DerivedX>& x, Out& out) noexcept {
-  using C = Planar<Bidual>;
-  const CompositeKinematics<ArmT>& k = s.kinematics;
+  using C = Planar<Tridual>;
+  const CompositeKinematics<ArmT, Tridual>& k = s.kinematics;
   const int n = arm.links(), N = arm.coordinates();
-  const C zero(Bidual(0.0), Bidual(0.0));
+  const C zero(Tridual(0.0), Tridual(0.0));
   C a = zero, b = zero;  // the velocity field a + b p of the columns acting on this body
   for (int body = 0; body < n; ++body) {
     a += x(body) * k.alpha[body];
@@ -324,20 +343,25 @@ void compositeMomentum(const ArmT& arm, CompositeScratch<ArmT>& s,
     s.sumA[body] = sumL;
     s.sumB[body] = sumH;
   }
+  // F_c = Re[conj(alpha_c) sumA_K + conj(beta_c) sumB_K], K = start(c)
   for (int c = 0; c < N; ++c) {
     const int K = k.start[c];
-    out[c] =
-        K < n ? realProduct(k.alpha[c].conj(), s.sumA[K]) + realProduct(k.beta[c].conj(), s.sumB[K])
-              : Bidual(0.0);
+    if (K >= n) {
+      out[c] = 0.0;
+      continue;
+    }
+    const C &al = k.alpha[c], &be = k.beta[c], &A = s.sumA[K], &Bs = s.sumB[K];
+    out[c] = c < n ? abOf(al.x, A.x) + abOf(al.y, A.y) + abOf(be.x, Bs.x) + abOf(be.y, Bs.y)
+                   : acOf(al.x, A.x) + acOf(al.y, A.y) + acOf(be.x, Bs.x) + acOf(be.y, Bs.y);
   }
-  for (int l = 0; l < n; ++l) {  // the own modes of link l on its body
+  for (int l = 0; l < n; ++l) {  // the own modes of link l on its body (deflection rows)
     const CompositeLinkTerms& T = arm.compositeTerms(l);
     const C iW = k.W[l].turned(), ciW = iW.conj();
     for (int j = 0; j < T.modes; ++j) {
       double zx = 0.0;
       for (int i = 0; i < T.modes; ++i) zx += T.z(j, i) * x(T.offset + i);
       const C inner = T.v(j) * s.fieldA[l] + s.fieldB[l] * k.pPhi[T.offset + j - n] + zx * iW;
-      out[T.offset + j] += realProduct(ciW, inner);
+      out[T.offset + j] += acOf(ciW.x, inner.x) - acOf(ciW.y, inner.y);
     }
   }
 }
@@ -534,22 +558,18 @@ void compositeTerms(const ArmT& arm, CompositeScratch<ArmT>& s,
   }
   s.first.compute(
       arm, s.unit, [&](int j) { return Dual(s.Theta[j]); }, [&](int c) { return Dual(0.0, q(c)); });
-  CompositeKinematics<ArmT, Bidual>& k = s.kinematics;
   if constexpr (WithInertia) compositeInertia(arm, s, B);
   if constexpr (WithBias) {
     compositeAccelerationForces(arm, s, qd, s.H);
-    // F = B_E qd at (theta, a delta + b delta') and at (theta + b theta', a delta)
-    k.compute(
-        arm, s.unit, [&](int j) { return Bidual(s.Theta[j]); },
-        [&](int c) { return Bidual(0.0, q(c), qd(c), 0.0); });
-    compositeMomentum(arm, s, qd, s.F1);
-    k.compute(
-        arm, s.unit, [&](int j) { return Bidual(s.Theta[j], 0.0, s.ThetaRate[j], 0.0); },
-        [&](int c) { return Bidual(0.0, q(c), 0.0, 0.0); });
-    compositeMomentum(arm, s, qd, s.F2);
+    // F = B_E qd once at (theta + c theta', a delta + b delta'): its e_a e_b part is
+    // delta^T d2F/ddelta2 delta' and its e_a e_c part theta'^T d2F/dtheta ddelta delta
+    s.kinematics.compute(
+        arm, s.unit, [&](int j) { return Tridual(s.Theta[j], 0.0, 0.0, s.ThetaRate[j], 0.0, 0.0); },
+        [&](int c) { return Tridual(0.0, q(c), qd(c), 0.0, 0.0, 0.0); });
+    compositeMomentum(arm, s, qd, s.F);
     h.derived().resize(N);
-    for (int c = 0; c < n; ++c) h(c) = s.H[c].v + s.H[c].a - s.F1[c].ab;
-    for (int c = n; c < N; ++c) h(c) = s.H[c].v + s.F2[c].ab;
+    for (int c = 0; c < n; ++c) h(c) = s.H[c].v + s.H[c].a - s.F[c];
+    for (int c = n; c < N; ++c) h(c) = s.H[c].v + s.F[c];
   }
 }
 
