@@ -105,7 +105,8 @@ TEST_CASE("composite bodies agree with the generated kernel", "[composite]") {
 TEST_CASE("the default evaluation: kernel, else composite bodies for large tables", "[composite]") {
   CHECK(Arm<2, 2>(deLucaSiciliano1991Arm()).usesGeneratedKernel());
   CHECK_FALSE(Arm<2, 2>(deLucaSiciliano1991Arm()).usesCompositeBodies());
-  CHECK_FALSE(DynamicArm(repeatedPaperLink(3, 4)).usesCompositeBodies());  // 123 terms per N
+  CHECK_FALSE(DynamicArm(repeatedPaperLink(5, 1)).usesCompositeBodies());  // 100 terms per N
+  CHECK(DynamicArm(repeatedPaperLink(3, 4)).usesCompositeBodies());        // 123 terms per N
   CHECK(DynamicArm(repeatedPaperLink(4, 5)).usesCompositeBodies());        // 490 terms per N
   CHECK(DynamicArm(repeatedPaperLink(6, 5)).usesCompositeBodies());
   ArmParameters nonlinear = repeatedPaperLink(6, 5);

@@ -136,12 +136,13 @@ class Arm {
   }
   /// True if B and h are evaluated by composite bodies (composite_dynamics.hpp): the default for
   /// first-order arms without a kernel whose coefficient table has more than
-  /// compositeTermsPerCoordinate terms per coordinate (bench: above that the table costs more).
+  /// compositeTermsPerCoordinate terms per coordinate (bench: above that the table costs more;
+  /// 5x1 has 100 and the table wins, 4x2 has 118 and composite bodies win).
   bool usesCompositeBodies() const noexcept { return compositeEnabled_ && !kernelEnabled_; }
   /// Chooses composite bodies (true) or the coefficient table (false) for arms without a kernel
   /// in use; both give the same B and h to rounding.
   void useCompositeBodies(bool enable) noexcept { compositeEnabled_ = enable && !isNonlinear(); }
-  static constexpr int compositeTermsPerCoordinate = 150;
+  static constexpr int compositeTermsPerCoordinate = 110;
   /// The kernel's coefficients, in the order of Kernel::upper / Kernel::basis.
   const std::array<double, Kernel::terms>& kernelCoefficients() const noexcept { return kernel_; }
 
