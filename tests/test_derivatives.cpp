@@ -72,7 +72,12 @@ void checkDerivatives(const ArmT& arm, std::mt19937& rng, double deflection) {
 
   ForwardDynamicsDerivatives<ArmT> fd;
   REQUIRE(forwardDynamicsDerivatives(arm, q, qd, u, fd));
-  CHECK(test::relativeError(fd.qdd, forwardDynamics(arm, q, qd, u)) < 1e-13);
+  // the derivatives evaluate the coefficient table; forwardDynamics may use composite bodies
+  // (equal to rounding, test_composite), whose qdd differs by rounding times cond(B)
+  ArmT table = arm;
+  table.useCompositeBodies(false);
+  CHECK(test::relativeError(fd.qdd, forwardDynamics(table, q, qd, u)) < 1e-13);
+  CHECK(test::relativeError(fd.qdd, forwardDynamics(arm, q, qd, u)) < 1e-9);
   const Eigen::MatrixXd numericFq =
       numericJacobian(q, [&](const Vector& x) { return forwardDynamics(arm, x, qd, u); });
   const Eigen::MatrixXd numericFqd =
