@@ -273,6 +273,12 @@ void BM_ForwardDynamicsDynamicWorkspace(benchmark::State& s) {
 void BM_ForwardDynamics_2x2_DynamicWorkspace(benchmark::State& s) {
   timeDynamicWorkspace(s, DynamicArm(deLucaSiciliano1991Arm()));
 }
+// The same without the kernel its run-time sizes find at setup (the coefficient table).
+void BM_ForwardDynamics_2x2_DynamicWorkspace_Table(benchmark::State& s) {
+  DynamicArm arm(deLucaSiciliano1991Arm());
+  arm.useGeneratedKernel(false);
+  timeDynamicWorkspace(s, arm);
+}
 
 // Simulations: one full 2 s run per iteration.
 template <class ArmT, class Simulate>
@@ -407,6 +413,7 @@ BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_2x2_Dynamic")->Ar
 BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_4x3_Dynamic")->Args({4, 3});
 BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_6x5_Dynamic")->Args({6, 5});
 BENCHMARK(BM_ForwardDynamics_2x2_DynamicWorkspace);
+BENCHMARK(BM_ForwardDynamics_2x2_DynamicWorkspace_Table);
 BENCHMARK(BM_ForwardDynamicsDynamicWorkspace)
     ->Name("BM_ForwardDynamics_4x3_DynamicWorkspace")
     ->Args({4, 3});

@@ -54,6 +54,8 @@ def main():
     print(f"| h (3x3, N = 12): finite-difference Christoffel / analytic | {ratio('BM_Bias_3x3_FiniteDifferenceChristoffel', 'BM_Bias_3x3'):.1f} | >= 20 |")
     print(f"| 6x6 solve: L D L^T / last-link elimination | {ratio('BM_CholeskySolve_6x6', 'BM_EliminationSolve_6x6'):.2f} | |")
     print(f"| forward dynamics 2x2 / fixed-size 6x6 LDL^T factor + solve | {ratio('BM_ForwardDynamics_2x2', 'BM_CholeskySolve_6x6'):.2f} | |")
+    print(f"| forward dynamics 2x2: run-time sizes (ArmData) / fixed | {ratio('BM_ForwardDynamics_2x2_DynamicWorkspace', 'BM_ForwardDynamics_2x2'):.2f} | <= 1.5 |")
+    print(f"| forward dynamics 2x2, run-time sizes: table / kernel | {ratio('BM_ForwardDynamics_2x2_DynamicWorkspace_Table', 'BM_ForwardDynamics_2x2_DynamicWorkspace'):.2f} | |")
     print(f"| forward dynamics 2x2 / Pinocchio ABA (6 joints) | {ratio('BM_ForwardDynamics_2x2', 'BM_Pinocchio_ABA_Planar6'):.2f} | <= 0.5 |")
     if "BM_RK4_PaperRun" in rows:
         rk = rows["BM_RK4_PaperRun"]["ns"]

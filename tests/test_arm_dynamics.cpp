@@ -426,6 +426,43 @@ TEST_CASE("the fixed-size Cholesky solver equals Eigen's LLT and flags indefinit
   CHECK((A * x - b).norm() < 1e-12);
 }
 
+TEST_CASE("the run-time-size solver: unrolled L D L^T up to 12, Eigen's LLT above, same results",
+          "[dynamics][solver]") {
+  using Matrix = Eigen::MatrixXd;
+  std::srand(5);
+  for (int n = 1; n <= 14; ++n) {  // 13 and 14: the Eigen::LLT path
+    INFO("size " << n);
+    SpdFactor<Eigen::Dynamic> factor(n), unsized;  // unsized: always Eigen::LLT
+    for (int trial = 0; trial < 20; ++trial) {
+      const Matrix R = Matrix::Random(n, n);
+      const Matrix A = R * R.transpose() + 1e-6 * Matrix::Identity(n, n);
+      const Eigen::LLT<Matrix> reference(A);
+      REQUIRE(factor.factor(A));
+      REQUIRE(unsized.factor(A));
+      Eigen::VectorXd x = Eigen::VectorXd::Random(n), y = x;
+      const Eigen::VectorXd expected = reference.solve(x);
+      factor.solveInPlace(x);
+      unsized.solveInPlace(y);
+      CHECK(test::relativeError(x, expected) < 1e-7);
+      CHECK(test::relativeError(y, expected) < 1e-7);
+      Matrix X = Matrix::Random(n, 3);
+      const Matrix expectedX = reference.solve(X);
+      factor.solveInPlace(X);
+      CHECK(test::relativeError(X, expectedX) < 1e-7);
+      Matrix Rt = Matrix::Random(3, n);  // right-hand sides as columns of R = Rt^T
+      const Matrix expectedT = reference.solve(Matrix(Rt.transpose())).transpose();
+      factor.solveTransposedInPlace(Rt);
+      CHECK(test::relativeError(Rt, expectedT) < 1e-7);
+    }
+    Matrix indefinite = Matrix::Identity(n, n);
+    indefinite(n - 1, n - 1) = -1.0;
+    CHECK_FALSE(factor.factor(indefinite));
+    Eigen::VectorXd x = Eigen::VectorXd::Ones(n);
+    factor.solveInPlace(x);
+    CHECK(x.hasNaN());
+  }
+}
+
 namespace {
 template <class ArmT>
 void checkLastLinkElimination(const ArmParameters& p, std::mt19937& rng) {

@@ -21,9 +21,7 @@ template <class ArmT>
 void compareWithTable(ArmT arm, unsigned seed, int trials = 3) {
   using V = typename ArmT::Vector;
   using JV = typename ArmT::JointVector;
-  if constexpr (ArmT::Kernel::available) {
-    if (arm.usesGeneratedKernel()) arm.useGeneratedKernel(false);
-  }
+  if (arm.usesGeneratedKernel()) arm.useGeneratedKernel(false);  // (fixed or run-time kernel)
   std::mt19937 rng(seed);
   for (int trial = 0; trial < trials; ++trial) {
     // (deflections of realistic size: far larger ones make B of the longer arms indefinite)

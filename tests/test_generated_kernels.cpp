@@ -90,8 +90,12 @@ TEST_CASE("kernels exist only for the generated sizes; the table is the fallback
   Arm<2, 2, 1> mixed(randomArm(rng, {2, 1}));
   CHECK_FALSE(mixed.usesGeneratedKernel());
   CHECK_THROWS_AS(mixed.useGeneratedKernel(true), InvalidParameter);
-  DynamicArm dynamic(deLucaSiciliano1991Arm());
+  DynamicArm dynamic(randomArm(rng, {1, 1, 1, 1}));  // 4 links: no kernel generated
+  CHECK(dynamic.runTimeKernelIndex() == -1);
+  CHECK_FALSE(dynamic.usesGeneratedKernel());
   CHECK_THROWS_WITH(dynamic.useGeneratedKernel(true), Catch::Contains("none for an arm"));
+  const DynamicArm dynamicMixed(randomArm(rng, {2, 1}));
+  CHECK(dynamicMixed.runTimeKernelIndex() == -1);
   // The paper's arm: per-link spelling Arm<2, 2, 2> uses the same kernel as Arm<2, 2>.
   const Arm<2, 2, 2> perLink(deLucaSiciliano1991Arm());
   const Arm<2, 2> uniform(deLucaSiciliano1991Arm());
@@ -112,4 +116,62 @@ TEST_CASE("kernel coefficients are the table's, slot by slot", "[kernel]") {
     covered += std::abs(k[slot]);
   }
   CHECK(covered == Approx(dense.cwiseAbs().sum()).epsilon(1e-15));  // nothing outside the pattern
+}
+
+namespace {
+template <int Links, int... Modes>
+std::vector<int> modesOf(ArmSizes<Links, Modes...>) {
+  return {Modes...};
+}
+template <class... Sizes>
+std::vector<std::vector<int>> generatedSizes(ArmSizeList<Sizes...>) {
+  return {modesOf(Sizes{})...};
+}
+}  // namespace
+
+TEST_CASE("arms with run-time sizes find the kernel of their sizes at setup", "[kernel]") {
+  const std::vector<std::vector<int>> sizes = generatedSizes(GeneratedKernelSizes{});
+  REQUIRE(sizes.size() == 13);
+  std::mt19937 rng(29);
+  double worstB = 0.0, worstH = 0.0, worstF = 0.0;
+  for (std::size_t index = 0; index < sizes.size(); ++index) {
+    const ArmParameters p = randomArm(rng, sizes[index]);
+    const DynamicArm kernel(p);
+    DynamicArm other(p);  // the table or composite bodies
+    INFO("links " << p.links.size() << ", modes " << sizes[index][0]);
+    CHECK(generatedKernelIndex(sizes[index]) == static_cast<int>(index));
+    REQUIRE(kernel.runTimeKernelIndex() == static_cast<int>(index));
+    REQUIRE(kernel.usesGeneratedKernel());
+    other.useGeneratedKernel(false);
+    REQUIRE_FALSE(other.usesGeneratedKernel());
+    const int n = kernel.links(), N = kernel.coordinates();
+    ArmData<DynamicArm> kernelData(kernel), otherData(other);
+    for (int s = 0; s < 20; ++s) {
+      // (deflections of realistic size: larger ones make B of some random arms indefinite)
+      const Eigen::VectorXd q = randomCoordinates<Eigen::VectorXd>(rng, n, N, 0.01),
+                            qd = randomCoordinates<Eigen::VectorXd>(rng, n, N, 2.0),
+                            u = Eigen::VectorXd::Random(n);
+      worstB = std::max(worstB, relativeError(inertia(kernel, q), inertia(other, q)));
+      worstH = std::max(worstH, relativeError(bias(kernel, q, qd), bias(other, q, qd)));
+      REQUIRE(forwardDynamics(kernel, kernelData, q, qd, u));
+      REQUIRE(forwardDynamics(other, otherData, q, qd, u));
+      CHECK(relativeError(kernelData.B, otherData.B) < 1e-13);
+      CHECK(relativeError(kernelData.h, otherData.h) < 1e-12);
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(otherData.B);
+      const double condition = eigen.eigenvalues().maxCoeff() / eigen.eigenvalues().minCoeff();
+      worstF = std::max(worstF, relativeError(kernelData.qdd, otherData.qdd) / condition);
+    }
+  }
+  INFO("max relative run-time kernel - table: B " << worstB << ", h " << worstH
+                                                  << ", qdd / cond(B) " << worstF);
+  CHECK(worstB < 1e-14);
+  CHECK(worstH < 1e-12);
+  CHECK(worstF < 1e-14);
+  // The same coefficients as the fixed-size arm's kernel, slot by slot.
+  const Arm<2, 2> fixed(deLucaSiciliano1991Arm());
+  const DynamicArm dynamic(deLucaSiciliano1991Arm());
+  REQUIRE(dynamic.runTimeKernelCoefficients().size() == fixed.kernelCoefficients().size());
+  for (std::size_t t = 0; t < fixed.kernelCoefficients().size(); ++t) {
+    CHECK(dynamic.runTimeKernelCoefficients()[t] == fixed.kernelCoefficients()[t]);
+  }
 }

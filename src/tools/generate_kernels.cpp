@@ -375,8 +375,19 @@ int main(int argc, char** argv) {
         << "// clang-format off\n#pragma once\n\n"
         << "#include <cmath>\n\n#include \"flexlink/arm/generated_kernel.hpp\"\n\nnamespace "
            "flexlink {\n";
-    for (const auto& s : sizes) writeKernel(out, parseSizes(s));
-    out << "\n}  // namespace flexlink\n// clang-format on\n";
+    std::string list;  // the sizes as types, for arms whose sizes are known at run time
+    for (const auto& s : sizes) {
+      const std::vector<int> parsed = parseSizes(s);
+      writeKernel(out, parsed);
+      list += list.empty() ? "\n    ArmSizes<" : ",\n    ArmSizes<";
+      for (std::size_t i = 0; i < parsed.size(); ++i) {
+        list += (i ? ", " : "") + std::to_string(parsed[i]);
+      }
+      list += ">";
+    }
+    out << "\n/// Every size above, in this order (generatedKernelIndex, visitGeneratedKernel).\n"
+        << "using GeneratedKernelSizes = ArmSizeList<" << list << ">;\n"
+        << "\n}  // namespace flexlink\n// clang-format on\n";
     std::ofstream file(argv[1]);
     file << out.str();
     if (!file) throw std::runtime_error(std::string("cannot write ") + argv[1]);

@@ -7,12 +7,14 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <complex>
 #include <map>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "flexlink/arm/arm_traits.hpp"
@@ -119,7 +121,7 @@ class Arm {
   int denseActiveCount() const noexcept { return activeCount_; }
 
   /// True if B and h are evaluated by the generated kernel (the default when one exists for the
-  /// arm's sizes), false if by the coefficient table.
+  /// arm's sizes, whether they are fixed by the type or given at run time), false otherwise.
   bool usesGeneratedKernel() const noexcept { return kernelEnabled_; }
   /// Chooses the kernel or the table (e.g. to compare them); throws InvalidParameter if no
   /// kernel exists for these sizes or it does not hold every coefficient of this arm.
@@ -128,9 +130,10 @@ class Arm {
       throw InvalidParameter("generated kernel: it evaluates the first-order model only");
     }
     if (enable && !kernelCovers_) {
+      const bool exists = Kernel::available || runTimeKernel_ >= 0;
       throw InvalidParameter(
-          Kernel::available ? "generated kernel: this arm has a coefficient outside its pattern"
-                            : "generated kernel: none for an arm of these sizes");
+          exists ? "generated kernel: this arm has a coefficient outside its pattern"
+                 : "generated kernel: none for an arm of these sizes");
     }
     kernelEnabled_ = enable;
   }
@@ -145,6 +148,12 @@ class Arm {
   static constexpr int compositeTermsPerCoordinate = 110;
   /// The kernel's coefficients, in the order of Kernel::upper / Kernel::basis.
   const std::array<double, Kernel::terms>& kernelCoefficients() const noexcept { return kernel_; }
+  /// For run-time sizes: the position of the arm's sizes in GeneratedKernelSizes (-1 if none has
+  /// a kernel) and the kernel's coefficients (empty if none); withGeneratedKernel dispatches.
+  int runTimeKernelIndex() const noexcept { return runTimeKernel_; }
+  const std::vector<double>& runTimeKernelCoefficients() const noexcept {
+    return runTimeCoefficients_;
+  }
 
   /// Inverse of the constant block of B over the last link's coordinates (theta_n, then
   /// delta_n1..delta_nm; Traits::lastLinkBlock), and whether forward dynamics uses it (fixed
@@ -260,33 +269,48 @@ class Arm {
   }
 
   /// Places the table's coefficients in the kernel's slots; the kernel is used only if every
-  /// nonzero coefficient has a slot (it always should: the pattern is the generic arm's).
+  /// nonzero coefficient has a slot (it always should: the pattern is the generic arm's). A
+  /// fixed-size arm has its kernel by type; an arm with run-time sizes looks up the kernel of
+  /// the sizes it was given (generatedKernelIndex).
   void buildKernelCoefficients() {
-    if constexpr (Kernel::available) {          // discarded for sizes without a kernel
-      std::map<std::pair<int, int>, int> slot;  // (upper entry, basis index) -> coefficient
-      for (int t = 0; t < Kernel::terms; ++t) {
-        slot[{Kernel::upper[static_cast<std::size_t>(t)],
-              Kernel::basis[static_cast<std::size_t>(t)]}] = t;
-      }
-      kernel_.fill(0.0);
-      kernelCovers_ = true;
-      for (int e = 0; e < table_.entries(); ++e) {
-        const int r = table_.entryRow[static_cast<std::size_t>(e)],
-                  c = table_.entryCol[static_cast<std::size_t>(e)];
-        const int upper = r * N_ - r * (r - 1) / 2 + (c - r);
-        for (int t = table_.entryStart[static_cast<std::size_t>(e)];
-             t < table_.entryStart[static_cast<std::size_t>(e) + 1]; ++t) {
-          const auto it = slot.find({upper, table_.basisIndex[static_cast<std::size_t>(t)]});
-          if (it == slot.end()) {
-            kernelCovers_ = false;
-          } else {
-            kernel_[static_cast<std::size_t>(it->second)] +=
-                table_.coefficient[static_cast<std::size_t>(t)];
-          }
-        }
-      }
+    if constexpr (Kernel::available) {  // discarded for sizes without a kernel
+      kernelCovers_ = fillKernelCoefficients(Kernel::upper.data(), Kernel::basis.data(),
+                                             Kernel::terms, kernel_.data());
+      kernelEnabled_ = kernelCovers_;
+    } else if constexpr (!Traits::fixedSize) {
+      runTimeKernel_ = generatedKernelIndex(modes_);
+      visitGeneratedKernel(runTimeKernel_, [&](auto* kernel) {
+        using K = std::remove_pointer_t<decltype(kernel)>;
+        runTimeCoefficients_.assign(static_cast<std::size_t>(K::terms), 0.0);
+        kernelCovers_ = fillKernelCoefficients(K::upper.data(), K::basis.data(), K::terms,
+                                               runTimeCoefficients_.data());
+      });
       kernelEnabled_ = kernelCovers_;
     }
+  }
+
+  /// Sums the table's terms into out[t] for the kernel pattern (upper[t], basis[t]); false if a
+  /// term has no slot.
+  bool fillKernelCoefficients(const int* upper, const int* basis, int terms, double* out) const {
+    std::map<std::pair<int, int>, int> slot;  // (upper entry, basis index) -> coefficient
+    for (int t = 0; t < terms; ++t) slot[{upper[t], basis[t]}] = t;
+    std::fill(out, out + terms, 0.0);
+    bool covers = true;
+    for (int e = 0; e < table_.entries(); ++e) {
+      const int r = table_.entryRow[static_cast<std::size_t>(e)],
+                c = table_.entryCol[static_cast<std::size_t>(e)];
+      const int entry = r * N_ - r * (r - 1) / 2 + (c - r);
+      for (int t = table_.entryStart[static_cast<std::size_t>(e)];
+           t < table_.entryStart[static_cast<std::size_t>(e) + 1]; ++t) {
+        const auto it = slot.find({entry, table_.basisIndex[static_cast<std::size_t>(t)]});
+        if (it == slot.end()) {
+          covers = false;
+        } else {
+          out[it->second] += table_.coefficient[static_cast<std::size_t>(t)];
+        }
+      }
+    }
+    return covers;
   }
 
   /// The block of B over theta_n and delta_n*: constant if every term of its entries is on the
@@ -355,6 +379,8 @@ class Arm {
   typename Traits::DenseColumns active_;
   int activeCount_ = 0;
   std::array<double, Kernel::terms> kernel_{};
+  int runTimeKernel_ = -1;
+  std::vector<double> runTimeCoefficients_;
   bool kernelCovers_ = false;
   bool kernelEnabled_ = false;
   bool compositeEnabled_ = false;

@@ -5,7 +5,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <type_traits>
 
+#include "flexlink/arm/generated_kernel.hpp"
 #include "flexlink/arm/inertia.hpp"
 #include "flexlink/arm/inertia_basis.hpp"
 #include "flexlink/arm/nonlinear_dynamics.hpp"
@@ -121,13 +123,13 @@ template <class ArmT, class DerivedQ, class DerivedV>
 void firstOrderBias(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                     const Eigen::MatrixBase<DerivedV>& qd,
                     typename ArmT::Vector& h) noexcept(ArmT::Traits::fixedSize) {
-  if constexpr (ArmT::Kernel::available) {
-    if (arm.usesGeneratedKernel()) {
-      double trig[ArmT::Kernel::trigSize];
-      ArmT::Kernel::angles(q, trig);
-      ArmT::Kernel::bias(arm.kernelCoefficients().data(), trig, q, qd, h);
-      return;
-    }
+  if (withGeneratedKernel(arm, [&](auto* kernel, const double* k) {
+        using K = std::remove_pointer_t<decltype(kernel)>;
+        double trig[K::trigSize];
+        K::angles(q, trig);
+        K::bias(k, trig, q, qd, h);
+      })) {
+    return;
   }
   if (arm.usesCompositeBodies()) {
     typename ArmT::Matrix unused;  // (no inertia requested)
@@ -250,14 +252,14 @@ void inertiaAndBias(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
     nonlinearTerms<true, true>(arm, q, qd, {}, B, h);
     return;
   }
-  if constexpr (ArmT::Kernel::available) {
-    if (arm.usesGeneratedKernel()) {
-      double trig[ArmT::Kernel::trigSize];
-      ArmT::Kernel::angles(q, trig);
-      ArmT::Kernel::inertia(arm.kernelCoefficients().data(), trig, q, B);
-      ArmT::Kernel::bias(arm.kernelCoefficients().data(), trig, q, qd, h);
-      return;
-    }
+  if (withGeneratedKernel(arm, [&](auto* kernel, const double* k) {
+        using K = std::remove_pointer_t<decltype(kernel)>;
+        double trig[K::trigSize];
+        K::angles(q, trig);
+        K::inertia(k, trig, q, B);
+        K::bias(k, trig, q, qd, h);
+      })) {
+    return;
   }
   if (arm.usesCompositeBodies()) {
     compositeTerms<true, true>(arm, q, qd, B, h);

@@ -5,10 +5,12 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <type_traits>
 
 #include "flexlink/arm/arm_data.hpp"
 #include "flexlink/arm/coriolis.hpp"
 #include "flexlink/arm/elastic_forces.hpp"
+#include "flexlink/arm/generated_kernel.hpp"
 #include "flexlink/arm/gravity.hpp"
 #include "flexlink/arm/inertia.hpp"
 #include "flexlink/arm/inertia_factor.hpp"
@@ -49,18 +51,15 @@ EIGEN_ALWAYS_INLINE bool forwardDynamicsInto(const ArmT& arm, const Eigen::Matri
   if (arm.isNonlinear()) {  // one recursion for B, h and gravity (as a base acceleration -g)
     nonlinearTerms<true, true>(arm, q, qd, -arm.gravity(), B, h);
   } else {
-    bool factored = false;
-    if constexpr (ArmT::Kernel::available) {
-      if (arm.usesGeneratedKernel()) {
-        double angles[ArmT::Kernel::trigSize];  // (the basis's trig has the kernel's layout)
-        const double* trig = basis ? basis->trig.data() : angles;
-        if (!basis) ArmT::Kernel::angles(q, angles);
-        ArmT::Kernel::inertia(arm.kernelCoefficients().data(), trig, q, B);
-        data.factor.factor(arm, B);  // B only: its divisions overlap h
-        factored = true;
-        ArmT::Kernel::bias(arm.kernelCoefficients().data(), trig, q, qd, h);
-      }
-    }
+    const bool factored = withGeneratedKernel(arm, [&](auto* kernel, const double* k) {
+      using K = std::remove_pointer_t<decltype(kernel)>;
+      double angles[K::trigSize];  // (the basis's trig has the kernel's layout)
+      const double* trig = basis ? basis->trig.data() : angles;
+      if (!basis) K::angles(q, angles);
+      K::inertia(k, trig, q, B);
+      data.factor.factor(arm, B);  // B only: its divisions overlap h
+      K::bias(k, trig, q, qd, h);
+    });
     if (!factored && !basis && data.composite && arm.usesCompositeBodies()) {
       compositeTerms<true, true>(arm, *data.composite, q, qd, B, h);
     } else if (!factored) {

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 namespace flexlink {
 
@@ -19,8 +20,13 @@ namespace flexlink {
 template <int Links, int... ModesPerLink>
 struct ArmSizes {};
 
-/// Key of arms with any size known only at run time: no kernel.
+/// Key of arms with any size known only at run time: no compile-time kernel (a DynamicArm
+/// finds the kernel of its sizes at setup: generatedKernelIndex).
 struct NoArmSizes {};
+
+/// A list of ArmSizes (GeneratedKernelSizes: every size with a kernel).
+template <class... Sizes>
+struct ArmSizeList {};
 
 /// The generated kernel of an arm size; this primary template says there is none.
 /// A specialisation provides:
@@ -58,3 +64,67 @@ struct ArmSizesOf<true, Links, M0, M1, Ms...> {
 }  // namespace flexlink
 
 #include "flexlink/arm/generated/kernels.hpp"
+
+namespace flexlink {
+namespace detail {
+
+template <int Links, int... Modes>
+bool sameSizes(ArmSizes<Links, Modes...>, const std::vector<int>& modes) noexcept {
+  const int fixed[] = {Modes...};
+  if (static_cast<int>(modes.size()) != Links) return false;
+  for (int i = 0; i < Links; ++i) {
+    if (modes[static_cast<std::size_t>(i)] != fixed[i]) return false;
+  }
+  return true;
+}
+
+template <class... Sizes>
+int generatedKernelIndex(ArmSizeList<Sizes...>, const std::vector<int>& modes) noexcept {
+  int index = 0;
+  const bool found = ((sameSizes(Sizes{}, modes) ? true : (++index, false)) || ...);
+  return found ? index : -1;
+}
+
+template <class F, class... Sizes>
+EIGEN_ALWAYS_INLINE bool visitGeneratedKernel(ArmSizeList<Sizes...>, int index, F&& f) {
+  int i = 0;
+  return ((i++ == index ? (f(static_cast<GeneratedKernel<Sizes>*>(nullptr)), true) : false) || ...);
+}
+
+}  // namespace detail
+
+/// Position in GeneratedKernelSizes of the arm with these mode counts per link, or -1 if no
+/// kernel was generated for them: how an arm whose sizes are known only at run time (DynamicArm)
+/// finds its kernel, once at setup.
+inline int generatedKernelIndex(const std::vector<int>& modes) noexcept {
+  return detail::generatedKernelIndex(GeneratedKernelSizes{}, modes);
+}
+
+/// Calls f(static_cast<GeneratedKernel<S>*>(nullptr)) for the S at `index` of
+/// GeneratedKernelSizes; false (f not called) for an index out of range.
+template <class F>
+EIGEN_ALWAYS_INLINE bool visitGeneratedKernel(int index, F&& f) {
+  return detail::visitGeneratedKernel(GeneratedKernelSizes{}, index, f);
+}
+
+/// Calls f(kernel, coefficients) if the arm evaluates B and h by a generated kernel: `kernel` a
+/// null pointer of the kernel's type (its functions are static), `coefficients` the arm's values
+/// for it. The kernel of a fixed-size arm is chosen at compile time; that of a DynamicArm by
+/// the index found at setup (Arm::runTimeKernelIndex), the same code on run-time storage.
+/// Returns false, without calling f, if the arm uses another evaluation.
+template <class ArmT, class F>
+EIGEN_ALWAYS_INLINE bool withGeneratedKernel(const ArmT& arm, F&& f) {
+  if (!arm.usesGeneratedKernel()) return false;
+  if constexpr (ArmT::Kernel::available) {
+    f(static_cast<typename ArmT::Kernel*>(nullptr), arm.kernelCoefficients().data());
+    return true;
+  } else if constexpr (!ArmT::Traits::fixedSize) {
+    const double* coefficients = arm.runTimeKernelCoefficients().data();
+    return visitGeneratedKernel(arm.runTimeKernelIndex(),
+                                [&](auto* kernel) { f(kernel, coefficients); });
+  } else {
+    return false;
+  }
+}
+
+}  // namespace flexlink

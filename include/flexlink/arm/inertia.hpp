@@ -5,9 +5,11 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <type_traits>
 
 #include "flexlink/arm/arm_model.hpp"
 #include "flexlink/arm/composite_dynamics.hpp"
+#include "flexlink/arm/generated_kernel.hpp"
 #include "flexlink/arm/inertia_basis.hpp"
 #include "flexlink/arm/nonlinear_dynamics.hpp"
 
@@ -87,13 +89,13 @@ void inertia(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
     detail::nonlinearTerms<true, false>(arm, q, q, {}, B, unused);
     return;
   }
-  if constexpr (ArmT::Kernel::available) {
-    if (arm.usesGeneratedKernel()) {
-      double trig[ArmT::Kernel::trigSize];
-      ArmT::Kernel::angles(q, trig);
-      ArmT::Kernel::inertia(arm.kernelCoefficients().data(), trig, q, B);
-      return;
-    }
+  if (withGeneratedKernel(arm, [&](auto* kernel, const double* k) {
+        using K = std::remove_pointer_t<decltype(kernel)>;
+        double trig[K::trigSize];
+        K::angles(q, trig);
+        K::inertia(k, trig, q, B);
+      })) {
+    return;
   }
   if (arm.usesCompositeBodies()) {
     typename ArmT::Vector unused;  // (no bias requested)

@@ -1,8 +1,8 @@
 /// \file
 /// Symmetric positive definite solves, the inner step of forward dynamics (qdd = B^-1 (...)):
 /// SpdFactor factorises once and solves many right-hand sides. Sizes 1-3 use cofactors (one
-/// division), other small fixed sizes a fully unrolled in-place L D L^T factorisation (no
-/// pivoting), the rest Eigen::LLT.
+/// division), other small sizes (fixed, or run-time up to 12) a fully unrolled in-place L D L^T
+/// factorisation (no pivoting), the rest Eigen::LLT.
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
+#include <utility>
 
 namespace flexlink {
 
@@ -51,8 +52,8 @@ namespace detail {
 /// A = L D L^T in place for a small fixed-size A (unit L in the strict lower triangle, only the
 /// lower triangle read): one division per column and no square roots on the serial path.
 /// False if A is not numerically positive definite.
-template <class DerivedA, int N = DerivedA::RowsAtCompileTime>
-bool ldltInPlace(Eigen::MatrixBase<DerivedA>& A, double (&inverseDiagonal)[N]) noexcept {
+template <int N, class DerivedA>
+bool ldltInPlace(Eigen::MatrixBase<DerivedA>& A, double* inverseDiagonal) noexcept {
   double diagonal[N], scaled[N];
   for (int j = 0; j < N; ++j) {
     double d = A(j, j);
@@ -71,22 +72,69 @@ bool ldltInPlace(Eigen::MatrixBase<DerivedA>& A, double (&inverseDiagonal)[N]) n
   }
   return true;
 }
+
+/// x <- A^-1 x for one column x, from ldltInPlace's L (strict lower triangle of m) and D^-1.
+template <int N, class DerivedM, class DerivedX>
+EIGEN_ALWAYS_INLINE void ldltSolveColumn(const Eigen::MatrixBase<DerivedM>& m,
+                                         const double* inverseDiagonal, DerivedX&& x) noexcept {
+  for (int i = 0; i < N; ++i) {  // L y = b
+    for (int k = 0; k < i; ++k) x(i) -= m(i, k) * x(k);
+  }
+  for (int i = 0; i < N; ++i) x(i) *= inverseDiagonal[i];
+  for (int i = N - 1; i >= 0; --i) {  // L^T x = D^-1 y
+    for (int k = i + 1; k < N; ++k) x(i) -= m(k, i) * x(k);
+  }
+}
+
+/// Rt <- Rt A^-T for the right-hand sides as the columns of Rt (k x N): the same substitutions
+/// on whole columns of Rt (vectorised across the right-hand sides).
+template <int N, class DerivedM, class DerivedRt>
+EIGEN_ALWAYS_INLINE void ldltSolveTransposed(const Eigen::MatrixBase<DerivedM>& m,
+                                             const double* inverseDiagonal,
+                                             Eigen::MatrixBase<DerivedRt>& Rt) noexcept {
+  for (int i = 0; i < N; ++i) {  // L Y = R
+    for (int k = 0; k < i; ++k) Rt.col(i) -= m(i, k) * Rt.col(k);
+  }
+  for (int i = 0; i < N; ++i) Rt.col(i) *= inverseDiagonal[i];
+  for (int i = N - 1; i >= 0; --i) {  // L^T X = D^-1 Y
+    for (int k = i + 1; k < N; ++k) Rt.col(i) -= m(k, i) * Rt.col(k);
+  }
+}
+
+/// Calls f(std::integral_constant<int, S>) for the run-time size n = S in 1..Max; false if n is
+/// outside that range.
+template <int Max, class F, int... S>
+EIGEN_ALWAYS_INLINE bool withSmallSize(Eigen::Index n, F&& f,
+                                       std::integer_sequence<int, S...>) noexcept {
+  return ((n == S + 1 ? (f(std::integral_constant<int, S + 1>{}), true) : false) || ...);
+}
+template <int Max, class F>
+EIGEN_ALWAYS_INLINE bool withSmallSize(Eigen::Index n, F&& f) noexcept {
+  return withSmallSize<Max>(n, f, std::make_integer_sequence<int, Max>{});
+}
 }  // namespace detail
 
 /// A symmetric positive definite N x N matrix factorised once (Pinocchio's cholesky::decompose)
 /// and solved for any number of right-hand sides (cholesky::solve): N = 1-3 by its inverse from
-/// cofactors (one division), other fixed N <= 12 by an unrolled in-place L D L^T, the rest by
-/// Eigen::LLT (which allocates for run-time sizes). Reads the lower triangle of A only.
+/// cofactors (one division), other fixed N <= 12 by an unrolled in-place L D L^T, run-time sizes
+/// up to 12 by the same unrolled L D L^T of their size (chosen per call), the rest by Eigen::LLT
+/// (sized at construction, then allocation-free). Reads the lower triangle of A only.
 template <int N>
 class SpdFactor {
  public:
   using Matrix = Eigen::Matrix<double, N, N>;
   static constexpr bool byInverse = N != Eigen::Dynamic && N <= 3;
   static constexpr bool byLdlt = N != Eigen::Dynamic && N > 3 && N <= 12;
+  /// Largest run-time size factorised by the unrolled L D L^T (above it: Eigen::LLT).
+  static constexpr int smallRunTimeSize = 12;
 
   SpdFactor() = default;
   /// Sized for size x size matrices: factor() of such a matrix then allocates nothing.
-  explicit SpdFactor(Eigen::Index size) : llt_(makeLlt(size)) {}
+  explicit SpdFactor(Eigen::Index size) : llt_(makeLlt(size)) {
+    if constexpr (N == Eigen::Dynamic) {
+      if (size <= smallRunTimeSize) m_.resize(size, size);
+    }
+  }
 
   /// Factorises A; false if it is not numerically positive definite (solves then give NaN).
   template <class DerivedA>
@@ -98,8 +146,18 @@ class SpdFactor {
       ok_ = spdInverseByCofactors(A, m_);
     } else if constexpr (byLdlt) {
       m_ = A;
-      ok_ = detail::ldltInPlace(m_, inverseDiagonal_);
+      ok_ = detail::ldltInPlace<N>(m_, inverseDiagonal_);
     } else {
+      if constexpr (N == Eigen::Dynamic) {
+        small_ = A.rows() == m_.rows() &&
+                 detail::withSmallSize<smallRunTimeSize>(A.rows(), [&](auto size) {
+                   constexpr int S = decltype(size)::value;
+                   Eigen::Map<Eigen::Matrix<double, S, S>> m(m_.data());
+                   m = A;
+                   ok_ = detail::ldltInPlace<S>(m, inverseDiagonal_);
+                 });
+        if (small_) return ok_;
+      }
       llt_.compute(A);
       ok_ = llt_.info() == Eigen::Success;
     }
@@ -131,16 +189,21 @@ class SpdFactor {
         }
       }
       for (Eigen::Index c = 0; c < b.cols(); ++c) {  // (one column for a vector b)
-        auto x = b.col(c);
-        for (int i = 0; i < N; ++i) {  // L y = b
-          for (int k = 0; k < i; ++k) x(i) -= m_(i, k) * x(k);
-        }
-        for (int i = 0; i < N; ++i) x(i) *= inverseDiagonal_[i];
-        for (int i = N - 1; i >= 0; --i) {  // L^T x = D^-1 y
-          for (int k = i + 1; k < N; ++k) x(i) -= m_(k, i) * x(k);
-        }
+        detail::ldltSolveColumn<N>(m_, inverseDiagonal_, b.col(c));
       }
     } else {
+      if constexpr (N == Eigen::Dynamic) {
+        if (small_) {
+          detail::withSmallSize<smallRunTimeSize>(m_.rows(), [&](auto size) {
+            constexpr int S = decltype(size)::value;
+            const Eigen::Map<const Eigen::Matrix<double, S, S>> m(m_.data());
+            for (Eigen::Index c = 0; c < b.cols(); ++c) {
+              detail::ldltSolveColumn<S>(m, inverseDiagonal_, b.col(c));
+            }
+          });
+          return;
+        }
+      }
       llt_.solveInPlace(b);
     }
   }
@@ -155,16 +218,20 @@ class SpdFactor {
       return;
     }
     if constexpr (byLdlt) {
-      for (int i = 0; i < N; ++i) {  // L Y = R
-        for (int k = 0; k < i; ++k) Rt.col(i) -= m_(i, k) * Rt.col(k);
-      }
-      for (int i = 0; i < N; ++i) Rt.col(i) *= inverseDiagonal_[i];
-      for (int i = N - 1; i >= 0; --i) {  // L^T X = D^-1 Y
-        for (int k = i + 1; k < N; ++k) Rt.col(i) -= m_(k, i) * Rt.col(k);
-      }
+      detail::ldltSolveTransposed<N>(m_, inverseDiagonal_, Rt);
     } else if constexpr (byInverse) {
       Rt = (Rt * m_).eval();  // (A^-1 symmetric)
     } else {
+      if constexpr (N == Eigen::Dynamic) {
+        if (small_) {
+          detail::withSmallSize<smallRunTimeSize>(m_.rows(), [&](auto size) {
+            constexpr int S = decltype(size)::value;
+            const Eigen::Map<const Eigen::Matrix<double, S, S>> m(m_.data());
+            detail::ldltSolveTransposed<S>(m, inverseDiagonal_, Rt);
+          });
+          return;
+        }
+      }
       Eigen::Matrix<double, DerivedRt::ColsAtCompileTime, DerivedRt::RowsAtCompileTime> R =
           Rt.transpose();
       llt_.solveInPlace(R);
@@ -175,8 +242,9 @@ class SpdFactor {
  private:
   struct None {};
   using Llt = std::conditional_t<byInverse || byLdlt, None, Eigen::LLT<Matrix>>;
-  static constexpr int Diagonal = byLdlt ? N : 1;
-  std::conditional_t<byInverse || byLdlt, Matrix, None> m_;  // A^-1, or L (strict lower) and D
+  static constexpr int Diagonal = byLdlt ? N : (N == Eigen::Dynamic ? smallRunTimeSize : 1);
+  // A^-1, or L (strict lower) and D; for run-time sizes up to smallRunTimeSize, L of that size
+  std::conditional_t<byInverse || byLdlt || N == Eigen::Dynamic, Matrix, None> m_;
   double inverseDiagonal_[Diagonal] = {};
   static Llt makeLlt(Eigen::Index size) {
     if constexpr (std::is_same_v<Llt, None>) {
@@ -188,6 +256,7 @@ class SpdFactor {
   }
   Llt llt_;
   bool ok_ = false;
+  bool small_ = false;  // run-time size factorised by the unrolled L D L^T
 };
 
 /// Overwrites b (a vector, or a matrix of right-hand sides) with A^-1 b (SpdFactor).
@@ -195,7 +264,7 @@ class SpdFactor {
 template <class DerivedA, class DerivedB>
 bool choleskySolveInPlace(const Eigen::MatrixBase<DerivedA>& A,
                           Eigen::MatrixBase<DerivedB>& b) noexcept {
-  SpdFactor<DerivedA::RowsAtCompileTime> factor;
+  SpdFactor<DerivedA::RowsAtCompileTime> factor(A.rows());
   factor.factor(A);
   factor.solveInPlace(b);
   return factor.ok();
@@ -206,7 +275,7 @@ bool choleskySolveInPlace(const Eigen::MatrixBase<DerivedA>& A,
 template <class DerivedA, class DerivedRt>
 bool choleskySolveTransposedInPlace(const Eigen::MatrixBase<DerivedA>& A,
                                     Eigen::MatrixBase<DerivedRt>& Rt) noexcept {
-  SpdFactor<DerivedA::RowsAtCompileTime> factor;
+  SpdFactor<DerivedA::RowsAtCompileTime> factor(A.rows());
   factor.factor(A);
   factor.solveTransposedInPlace(Rt);
   return factor.ok();

@@ -6073,5 +6073,21 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
   }
 };
 
+/// Every size above, in this order (generatedKernelIndex, visitGeneratedKernel).
+using GeneratedKernelSizes = ArmSizeList<
+    ArmSizes<1, 1>,
+    ArmSizes<1, 2>,
+    ArmSizes<1, 3>,
+    ArmSizes<1, 4>,
+    ArmSizes<1, 5>,
+    ArmSizes<2, 1, 1>,
+    ArmSizes<2, 2, 2>,
+    ArmSizes<2, 3, 3>,
+    ArmSizes<2, 4, 4>,
+    ArmSizes<2, 5, 5>,
+    ArmSizes<3, 1, 1, 1>,
+    ArmSizes<3, 2, 2, 2>,
+    ArmSizes<3, 3, 3, 3>>;
+
 }  // namespace flexlink
 // clang-format on
