@@ -43,8 +43,10 @@ class InertiaFactor {
             for (int j = 0; j < S; ++j) coupling(i, j) = B(rIndex(i), sIndex(j));
             for (int j = 0; j < R; ++j) schur(i, j) = B(rIndex(i), rIndex(j));
           }
-          Y_.noalias() = coupling * arm.lastLinkBlockInverse();
-          schur.noalias() -= Y_ * coupling.transpose();  // (only its lower triangle is read)
+          // (coefficient-based products: Eigen's blocked GEMM, which it picks above 20 for
+          // rows + cols + depth, packs and blocks these small fixed sizes at a loss)
+          Y_.noalias() = coupling.lazyProduct(arm.lastLinkBlockInverse());
+          schur.noalias() -= Y_.lazyProduct(coupling.transpose());  // (lower triangle read)
           ok_ = schur_.factor(schur);
         } else {
           ok_ = true;  // one link: B = A
