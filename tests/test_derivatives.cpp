@@ -221,11 +221,12 @@ TEST_CASE("the linearised RK4 step equals differences of rk4Step, both models", 
       x.tail(N) = Eigen::VectorXd::Constant(N, 0.5);
       const double dt = 2e-3;
       const auto step = [&](const Eigen::VectorXd& state, const Eigen::VectorXd& input) {
-        Eigen::VectorXd q = state.head(N), qd = state.tail(N), held = input;
+        Eigen::VectorXd q = state.head(N), qd = state.tail(N);
         auto constant = [&](double, const Eigen::VectorXd&, const Eigen::VectorXd&) {
           return input;
         };
-        rk4Step(arm, 0.0, dt, q, qd, constant, held, true);
+        Rk4Data<DynamicArm> data(arm);
+        rk4Step(arm, data, constant, 0.0, dt, q, qd);
         Eigen::VectorXd next(2 * N);
         next << q, qd;
         return next;

@@ -122,13 +122,15 @@ void checkArm(const ArmT& arm) {
   CHECK(allocationsDuring([&] { sink += forwardDynamics(arm, qm, qdm, u).sum(); }) == 0);
   // one RK4 step with a profile input and with a controller lambda
   V qs = q, qds = qd;
-  JV held;
+  Rk4Data<ArmT> rk4(arm);
   const auto profile = TorqueProfile<ArmT::Traits::links>::bangBang(JV::Constant(0.2), 0.5, 1.0);
   auto controller = [](double, const V& x, const V&) {
     return JV(-x.template head<ArmT::Traits::links>());
   };
-  CHECK(allocationsDuring([&] { rk4Step(arm, 0.0, 1e-3, qs, qds, profile, held, true); }) == 0);
-  CHECK(allocationsDuring([&] { rk4Step(arm, 0.0, 1e-3, qs, qds, controller, held, false); }) == 0);
+  CHECK(allocationsDuring([&] { sink += rk4Step(arm, rk4, profile, 0.0, 1e-3, qs, qds); }) == 0);
+  CHECK(allocationsDuring([&] {
+          sink += rk4Step(arm, rk4, controller, 0.0, 1e-3, qs, qds, InputSampling::EveryStage);
+        }) == 0);
   CHECK(std::isfinite(sink));
 }
 
@@ -186,10 +188,26 @@ void checkWorkspace(const ArmT& arm) {
   CHECK(ok);
   CHECK(data.qdd.allFinite());
   CHECK(allocationsDuring([&] { data.factor.solveInPlace(arm, data.h); }) == 0);
+  // an RK4 step through its workspace, with an input that returns a stored torque
+  typename ArmT::Vector qs = q, qds = qd;
+  Rk4Data<ArmT> rk4(arm);
+  const auto input = [&u](double, const typename ArmT::Vector&,
+                          const typename ArmT::Vector&) -> const typename ArmT::JointVector& {
+    return u;
+  };
+  ok = false;
+  CHECK(allocationsDuring([&] { ok = rk4Step(arm, rk4, input, 0.0, 1e-3, qs, qds); }) == 0);
+  CHECK(ok);
+  CHECK(allocationsDuring([&] {
+          ok = rk4Step(arm, rk4, input, 0.0, 1e-3, qs, qds, InputSampling::EveryStage);
+        }) == 0);
+  CHECK(ok);
+  CHECK(qs.allFinite());
 }
 }  // namespace
 
-TEST_CASE("forward dynamics through ArmData allocates nothing, also for DynamicArm", "[realtime]") {
+TEST_CASE("forward dynamics and RK4 through workspaces allocate nothing, also for DynamicArm",
+          "[realtime]") {
   checkWorkspace(Arm<2, 2>(deLucaSiciliano1991Arm()));
   checkWorkspace(DynamicArm(deLucaSiciliano1991Arm()));
   checkWorkspace(DynamicArm(test::verticalPaperArm()));  // with gravity

@@ -67,14 +67,18 @@ using DenseMatrix = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDele
 using LinearSolver = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinearSolverDeleter>;
 using CvodeMemory = std::unique_ptr<void, CvodeMemoryDeleter>;
 
-/// The free arm under an input u(t, q, qd): qdd = forward dynamics.
+/// The free arm under an input u(t, q, qd): qdd = forward dynamics, through one workspace (no
+/// allocation per call for run-time sizes beyond what the input does).
 template <class ArmT, class Input>
 struct DrivenArm {
+  DrivenArm(const ArmT& a, Input& u) : arm(a), input(u), data(a) {}
   const ArmT& arm;
   Input& input;
+  ArmData<ArmT> data;
   template <class Q, class V, class A>
   void accelerations(double t, const Q& q, const V& qd, A& qdd) {
-    qdd = forwardDynamics(arm, q, qd, input(t, q, qd));
+    forwardDynamics(arm, data, q, qd, input(t, q, qd));
+    qdd = data.qdd;
   }
   template <class Recorder, class Q, class V>
   void record(Recorder& out, double t, const Q& q, const V& qd) {

@@ -22,27 +22,71 @@ struct Rk4Options {
   bool holdInput = true;
 };
 
-/// One RK4 step of eq. (25) for the arm; noexcept and allocation-free for fixed sizes.
-template <class ArmT, class Input>
-void rk4Step(const ArmT& arm, double t, double dt, typename ArmT::Vector& q,
-             typename ArmT::Vector& qd, Input& input, typename ArmT::JointVector& heldInput,
-             bool holdInput) noexcept(ArmT::Traits::fixedSize) {
+/// How an RK4 step samples the input u(t, q, qd).
+enum class InputSampling {
+  Held,       ///< once at the step's start, held over the step (a sampled controller)
+  EveryStage  ///< at each of the four stages (a continuous input)
+};
+
+/// The workspace of rk4Step (createData-style: sized once for an arm, then allocation-free,
+/// also for DynamicArm): the dynamics' workspace, the stage vectors, and the input the last step
+/// applied.
+template <class ArmT>
+struct Rk4Data {
   using Vector = typename ArmT::Vector;
-  auto accel = [&](double time, const Vector& qs, const Vector& qds) {
-    if (!holdInput) heldInput = input(time, qs, qds);
-    return forwardDynamics(arm, qs, qds, heldInput);
+  using JointVector = typename ArmT::JointVector;
+
+  explicit Rk4Data(const ArmT& arm)
+      : dynamics(arm),
+        u(JointVector::Zero(arm.links())),
+        k1(arm.coordinates()),
+        k2(arm.coordinates()),
+        k3(arm.coordinates()),
+        k4(arm.coordinates()),
+        qs(arm.coordinates()),
+        v2(arm.coordinates()),
+        v3(arm.coordinates()),
+        v4(arm.coordinates()) {}
+
+  ArmData<ArmT> dynamics;  ///< forward dynamics of the last stage (B, h, factorisation)
+  JointVector u;           ///< the input of the last step (Held) or of its last stage
+  Vector k1, k2, k3, k4;   ///< stage accelerations
+  Vector qs, v2, v3, v4;   ///< stage positions (one at a time) and rates
+};
+
+/// One RK4 step of eq. (25) from (q, qd) at time t over dt, in place. The input is called as
+/// u(t, q, qd) once (Held) or at every stage, and its value is left in data.u. Returns false if
+/// B(q) was not positive definite at a stage (q, qd are then NaN). Allocation-free with the
+/// workspace (also for DynamicArm, given an input that does not allocate); noexcept for fixed
+/// sizes and a noexcept input.
+template <class ArmT, class Input>
+bool rk4Step(const ArmT& arm, Rk4Data<ArmT>& data, Input&& input, double t, double dt,
+             typename ArmT::Vector& q, typename ArmT::Vector& qd,
+             InputSampling sampling =
+                 InputSampling::Held) noexcept(ArmT::Traits::fixedSize&& noexcept(input(t, q,
+                                                                                        qd))) {
+  const bool held = sampling == InputSampling::Held;
+  bool ok = true;
+  const auto stage = [&](double time, const typename ArmT::Vector& qStage,
+                         const typename ArmT::Vector& vStage, typename ArmT::Vector& out) {
+    if (!held) data.u = input(time, qStage, vStage);
+    ok = forwardDynamics(arm, data.dynamics, qStage, vStage, data.u) && ok;
+    out = data.dynamics.qdd;
   };
-  if (holdInput) heldInput = input(t, q, qd);
-  const Vector k1q = qd;
-  const Vector k1v = accel(t, q, qd);
-  const Vector q2 = q + 0.5 * dt * k1q, v2 = qd + 0.5 * dt * k1v;
-  const Vector k2v = accel(t + 0.5 * dt, q2, v2);
-  const Vector q3 = q + 0.5 * dt * v2, v3 = qd + 0.5 * dt * k2v;
-  const Vector k3v = accel(t + 0.5 * dt, q3, v3);
-  const Vector q4 = q + dt * v3, v4 = qd + dt * k3v;
-  const Vector k4v = accel(t + dt, q4, v4);
-  q += (dt / 6.0) * (k1q + 2.0 * v2 + 2.0 * v3 + v4);
-  qd += (dt / 6.0) * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+  if (held) data.u = input(t, q, qd);
+  stage(t, q, qd, data.k1);
+  data.qs = q + 0.5 * dt * qd;
+  data.v2 = qd + 0.5 * dt * data.k1;
+  stage(t + 0.5 * dt, data.qs, data.v2, data.k2);
+  data.qs = q + 0.5 * dt * data.v2;
+  data.v3 = qd + 0.5 * dt * data.k2;
+  stage(t + 0.5 * dt, data.qs, data.v3, data.k3);
+  data.qs = q + dt * data.v3;
+  data.v4 = qd + dt * data.k3;
+  stage(t + dt, data.qs, data.v4, data.k4);
+  q += (dt / 6.0) * (qd + 2.0 * data.v2 + 2.0 * data.v3 + data.v4);
+  qd += (dt / 6.0) * (data.k1 + 2.0 * data.k2 + 2.0 * data.k3 + data.k4);
+  return ok;
 }
 
 namespace detail {
@@ -100,13 +144,17 @@ void simulateRk4(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
   out.reserve(static_cast<std::size_t>(steps / every + 2));
   typename ArmT::Vector q = q0, qd = qd0, qPrevious = q0, qdPrevious = qd0;
   const double dt0 = options.step;
-  typename ArmT::JointVector u = input(options.startTime, q, qd);
+  Rk4Data<ArmT> data(arm);
+  const InputSampling sampling =
+      options.holdInput ? InputSampling::Held : InputSampling::EveryStage;
+  typename ArmT::JointVector& u = data.u;
+  u = input(options.startTime, q, qd);
   out.record(arm, options.startTime, q, qd, u);
   for (long k = 0; k < steps; ++k) {
     const double t = options.startTime + k * options.step;
     qPrevious = q;
     qdPrevious = qd;
-    rk4Step(arm, t, options.step, q, qd, input, u, options.holdInput);
+    rk4Step(arm, data, input, t, options.step, q, qd, sampling);
     ++out.stats.steps;
     out.stats.rhsEvaluations += 4;
     const double tNext = options.startTime + (k + 1) * options.step;
