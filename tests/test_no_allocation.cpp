@@ -195,11 +195,13 @@ void checkWorkspace(const ArmT& arm) {
                           const typename ArmT::Vector&) -> const typename ArmT::JointVector& {
     return u;
   };
+  // (a step short enough for the stiffest random arm: RK4 at 1 ms diverges on its top modes)
+  const double dt = 1e-5;
   ok = false;
-  CHECK(allocationsDuring([&] { ok = rk4Step(arm, rk4, input, 0.0, 1e-3, qs, qds); }) == 0);
+  CHECK(allocationsDuring([&] { ok = rk4Step(arm, rk4, input, 0.0, dt, qs, qds); }) == 0);
   CHECK(ok);
   CHECK(allocationsDuring([&] {
-          ok = rk4Step(arm, rk4, input, 0.0, 1e-3, qs, qds, InputSampling::EveryStage);
+          ok = rk4Step(arm, rk4, input, 0.0, dt, qs, qds, InputSampling::EveryStage);
         }) == 0);
   CHECK(ok);
   CHECK(qs.allFinite());
