@@ -10,6 +10,9 @@ endif()
 
 option(FLEXLINK_BUILD_TESTS "Build the ctest suite" ${FLEXLINK_TOP_LEVEL})
 option(FLEXLINK_BUILD_TOOLS "Build the flexlink command-line simulator" ${FLEXLINK_TOP_LEVEL})
+option(FLEXLINK_BUILD_GENERATOR
+       "Build the kernel generator (src/tools/generate_kernels.cpp; needs only the library)"
+       ${FLEXLINK_TOP_LEVEL})
 option(FLEXLINK_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
 option(FLEXLINK_WITH_CVODE "Provide the SUNDIALS CVODE integrator component" ON)
 option(FLEXLINK_INSTALL "Generate the install target" ${FLEXLINK_TOP_LEVEL})
@@ -55,7 +58,7 @@ if(FLEXLINK_TOP_LEVEL)
   endif()
 endif()
 
-if(FLEXLINK_BUILD_TOOLS OR SKBUILD)
+if(FLEXLINK_BUILD_TOOLS OR SKBUILD OR FLEXLINK_BUILD_GENERATOR)
   add_subdirectory(src/tools)
 endif()
 

@@ -300,6 +300,24 @@ void BM_RK4_PaperRun(benchmark::State& s) {
   o.outputStep = 1e-2;
   timeRuns(s, out, [&] { simulateRk4(paperArm(), run.q0, V6::Zero(), input, o, out); });
 }
+// The same run on run-time sizes (the arm as read from a file): its generated kernel found at
+// setup, every stage through the RK4 workspace.
+void BM_RK4_PaperRun_DynamicArm(benchmark::State& s) {
+  const PaperRun run = paperRuns()[4];
+  const auto profile = run.input();
+  const DynamicArm arm(deLucaSiciliano1991Arm());
+  Eigen::VectorXd u(2);
+  const auto input = [&](double t, const Eigen::VectorXd&,
+                         const Eigen::VectorXd&) -> const Eigen::VectorXd& {
+    u = profile(t);
+    return u;
+  };
+  Trajectory<DynamicArm> out;
+  Rk4Options o;
+  o.outputStep = 1e-2;
+  const Eigen::VectorXd q0 = run.q0;
+  timeRuns(s, out, [&] { simulateRk4(arm, q0, Eigen::VectorXd::Zero(6), input, o, out); });
+}
 void BM_RK4_PaperRun_Nonlinear(benchmark::State& s) {
   const PaperRun run = paperRuns()[4];
   const auto input = run.input();
@@ -422,6 +440,7 @@ BENCHMARK(BM_ForwardDynamicsDynamicWorkspace)
     ->Args({6, 5});
 
 BENCHMARK(BM_RK4_PaperRun)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RK4_PaperRun_DynamicArm)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RK4_PaperRun_Nonlinear)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CVODE_PaperRun)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RK4_Stiff2x10)->Unit(benchmark::kMillisecond);

@@ -90,7 +90,7 @@ if(FLEXLINK_BUILD_TOOLS)
 endif()
 flexlink_add_test(test_linearization)
 flexlink_add_test(test_generated_kernels)
-if(FLEXLINK_BUILD_TOOLS)
+if(TARGET flexlink_generate_kernels)
   # The committed kernels are what the generator writes from the current expansion.
   add_test(NAME generated_kernels_up_to_date
            COMMAND bash -c "'$<TARGET_FILE:flexlink_generate_kernels>' '${CMAKE_CURRENT_BINARY_DIR}/kernels.hpp' && cmp '${CMAKE_CURRENT_BINARY_DIR}/kernels.hpp' '${PROJECT_SOURCE_DIR}/include/flexlink/arm/generated/kernels.hpp'")

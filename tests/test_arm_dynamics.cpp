@@ -175,6 +175,9 @@ TEST_CASE("B is symmetric positive definite; Bdot - 2C is skew-symmetric; C qd =
 TEST_CASE("zero modes give the textbook rigid two-link arm", "[arm][limits]") {
   ArmParameters p = deLucaSiciliano1991Arm(0);
   const Arm<2, 0> arm(p);
+  CHECK_FALSE(arm.isFlexible(0));
+  CHECK_THROWS_WITH(arm.modeSet(1), Catch::Contains("links[1] is rigid"));
+  CHECK(Arm<2, 2>(deLucaSiciliano1991Arm()).isFlexible(1));
   const double l1 = 0.5, l2 = 0.5, m2 = 0.1, mh2 = 1.0, mp = 0.1, Jp = 0.0005, Jh = 0.1;
   const double Jo = 0.1 * l1 * l1 / 3.0, d2 = 0.25;
   const double a1 = Jh + Jo + Jh + Jo + (m2 + mh2 + mp) * l1 * l1 + Jp + mp * l2 * l2;
@@ -204,7 +207,7 @@ TEST_CASE("one link: the classical one-link flexible arm", "[arm][limits]") {
   ArmParameters p = deLucaSiciliano1991Arm(3);
   p.links.resize(1);
   const Arm<1, 3> arm(p);
-  const auto& set = *arm.modeSet(0);
+  const auto& set = arm.modeSet(0);
   // boundary conditions: the payload only (eq. 16 with M_L = m_p, J_L = J_p, MD = 0)
   CHECK(arm.boundary(0).mass == 0.1);
   CHECK(arm.boundary(0).inertia == 0.0005);
@@ -285,7 +288,7 @@ TEST_CASE("K, D and Q are those of eq. (25) and (35)", "[arm]") {
   CHECK(K(0) == 0.0);
   CHECK(K(1) == 0.0);
   for (int i = 0; i < 2; ++i) {
-    const auto& set = *arm.modeSet(i);
+    const auto& set = arm.modeSet(i);
     for (int j = 0; j < 2; ++j) {
       const int k = arm.offset(i) + j;
       CHECK(K(k) == Approx(set.stiffness()(j, j)).epsilon(1e-10));  // eq. (24g)
@@ -299,7 +302,7 @@ TEST_CASE("K, D and Q are those of eq. (25) and (35)", "[arm]") {
         (Eigen::Matrix<double, 6, 2>() << 1, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0).finished());
   arm.setDamping(Damping{{}, Damping::Structural::ModalRatio, 0.05});
   const int k = arm.offset(1) + 1;
-  CHECK(arm.damping()(k, k) == Approx(2 * 0.05 * arm.modeSet(1)->omega()(1) * 0.1).epsilon(1e-14));
+  CHECK(arm.damping()(k, k) == Approx(2 * 0.05 * arm.modeSet(1).omega()(1) * 0.1).epsilon(1e-14));
   CHECK(arm.damping()(0, 0) == 0.0);
 }
 

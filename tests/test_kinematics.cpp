@@ -55,14 +55,14 @@ TEST_CASE("positions follow eqs. (1)-(3) on the paper's arm", "[kinematics][pape
   CHECK((tipPosition(arm, q) - Eigen::Vector2d(0.0, 1.0)).norm() < 1e-15);
   q.setZero();
   q(4) = 0.1;  // delta_21: tip of link 2 deflects by phi21e * 0.1
-  const auto& set2 = *arm.modeSet(1);
+  const auto& set2 = arm.modeSet(1);
   CHECK(tipPosition(arm, q)(1) == Approx(0.1 * set2.tipValue()(0)).epsilon(1e-14));
   CHECK(tipDeflections(arm, q)(1) == Approx(0.1 * set2.tipValue()(0)).epsilon(1e-14));
   CHECK(linkDeflection(arm, 1, 0.5, q) == Approx(0.1 * set2.tipValue()(0)).epsilon(1e-12));
   CHECK(tipOrientation(arm, q) == Approx(0.1 * set2.tipSlope()(0)).epsilon(1e-14));
   q.setZero();
   q(2) = 0.1;  // delta_11: link 1 tip displaced and rotated; link 2 follows rigidly (E_1)
-  const auto& set1 = *arm.modeSet(0);
+  const auto& set1 = arm.modeSet(0);
   const auto joints = jointPositions(arm, q);
   CHECK(joints(1, 1) == Approx(0.1 * set1.tipValue()(0)).epsilon(1e-14));
   CHECK(joints(1, 2) ==

@@ -48,7 +48,7 @@ TEST_CASE("arm-level modes: one link reproduces its clamped-mass modes; theta2 c
   const Arm<1, 3> one(p);
   const ArmModes clamped = armModes(one, Arm<1, 3>::Vector::Zero(), true);
   for (int j = 0; j < 3; ++j)
-    CHECK(clamped.frequencyHz(j) == Approx(one.modeSet(0)->frequencyHz()(j)).epsilon(1e-12));
+    CHECK(clamped.frequencyHz(j) == Approx(one.modeSet(0).frequencyHz()(j)).epsilon(1e-12));
 
   const Arm<2, 2> arm(deLucaSiciliano1991Arm());
   using V = Arm<2, 2>::Vector;

@@ -344,7 +344,7 @@ TEST_CASE("nonlinear rotating cantilever: the Southwell coefficient of its first
   p.model = ArmModel::Nonlinear;
   const DynamicArm arm(p);
   const int M = link.modes;
-  const double Omega = 0.05, omega0 = arm.modeSet(0)->omega()(0);
+  const double Omega = 0.05, omega0 = arm.modeSet(0).omega()(0);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(1 + M), qd = q;
   qd(0) = Omega;
   Eigen::MatrixXd stiffness = arm.stiffness().tail(M).asDiagonal();

@@ -207,7 +207,7 @@ TEST_CASE("a stiff arm: CVODE BDF needs far fewer evaluations than RK4", "[simul
   ArmParameters p = deLucaSiciliano1991Arm(10);
   p.damping = Damping{{}, Damping::Structural::ModalRatio, 0.02};
   const Arm<2, 10> arm(p);
-  const double fmax = arm.modeSet(1)->frequencyHz()(9);
+  const double fmax = arm.modeSet(1).frequencyHz()(9);
   INFO("highest clamped frequency " << fmax << " Hz");
   REQUIRE(fmax > 1000.0);
   using SV = Arm<2, 10>::Vector;

@@ -169,16 +169,17 @@ py::list modalTable(const LoadedArm& a) {
                                 py::arg("first_moment") = tip.firstMoment);
     py::list modes;
     Eigen::MatrixXd z(0, 0);
-    if (const auto& set = arm.modeSet(i)) {
-      for (int j = 0; j < set->count(); ++j) {
-        modes.append(py::dict(py::arg("beta") = set->beta()(j), py::arg("omega") = set->omega()(j),
-                              py::arg("frequency_hz") = set->omega()(j) / (2 * M_PI),
-                              py::arg("phi_tip") = set->tipValue()(j),
-                              py::arg("dphi_tip") = set->tipSlope()(j), py::arg("v") = set->v()(j),
-                              py::arg("w") = set->w()(j),
-                              py::arg("stiffness") = set->stiffness()(j, j)));
+    if (arm.isFlexible(i)) {
+      const DynamicModeSet& set = arm.modeSet(i);
+      for (int j = 0; j < set.count(); ++j) {
+        modes.append(py::dict(py::arg("beta") = set.beta()(j), py::arg("omega") = set.omega()(j),
+                              py::arg("frequency_hz") = set.omega()(j) / (2 * M_PI),
+                              py::arg("phi_tip") = set.tipValue()(j),
+                              py::arg("dphi_tip") = set.tipSlope()(j), py::arg("v") = set.v()(j),
+                              py::arg("w") = set.w()(j),
+                              py::arg("stiffness") = set.stiffness()(j, j)));
       }
-      z = set->z();
+      z = set.z();
     }
     link["modes"] = modes;
     link["z"] = z;

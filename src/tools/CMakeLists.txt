@@ -1,3 +1,14 @@
+# Generator of include/flexlink/arm/generated/kernels.hpp (a developer tool; not installed): the
+# library alone, without the CLI's YAML and JSON dependencies.
+if(FLEXLINK_BUILD_GENERATOR)
+  add_executable(flexlink_generate_kernels generate_kernels.cpp)
+  target_link_libraries(flexlink_generate_kernels PRIVATE flexlink::flexlink)
+  target_compile_options(flexlink_generate_kernels PRIVATE ${FLEXLINK_WARNING_FLAGS})
+endif()
+if(NOT (FLEXLINK_BUILD_TOOLS OR SKBUILD))
+  return()
+endif()
+
 find_package(yaml-cpp 0.7 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 
@@ -36,8 +47,3 @@ if(FLEXLINK_INSTALL)
   # OPTIONAL: an install after building only some targets (e.g. the reader) skips the CLI.
   install(TARGETS flexlink_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} OPTIONAL)
 endif()
-
-# Generator of include/flexlink/arm/generated/kernels.hpp (a developer tool; not installed).
-add_executable(flexlink_generate_kernels generate_kernels.cpp)
-target_link_libraries(flexlink_generate_kernels PRIVATE flexlink::flexlink)
-target_compile_options(flexlink_generate_kernels PRIVATE ${FLEXLINK_WARNING_FLAGS})

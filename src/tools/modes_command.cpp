@@ -124,18 +124,19 @@ int modesCommand(const Arguments& a) {
            {{"mass", tip.mass}, {"inertia", tip.inertia}, {"first_moment", tip.firstMoment}}},
           {"modes", Json::array()},
           {"z", Json::array()}};
-      if (const auto& set = arm.modeSet(i)) {
-        for (int j = 0; j < set->count(); ++j) {
-          link["modes"].push_back({{"beta", set->beta()(j)},
-                                   {"omega", set->omega()(j)},
-                                   {"frequency_hz", set->omega()(j) / (2 * M_PI)},
-                                   {"phi_tip", set->tipValue()(j)},
-                                   {"dphi_tip", set->tipSlope()(j)},
-                                   {"v", set->v()(j)},
-                                   {"w", set->w()(j)},
-                                   {"stiffness", set->stiffness()(j, j)}});
+      if (arm.isFlexible(i)) {
+        const DynamicModeSet& set = arm.modeSet(i);
+        for (int j = 0; j < set.count(); ++j) {
+          link["modes"].push_back({{"beta", set.beta()(j)},
+                                   {"omega", set.omega()(j)},
+                                   {"frequency_hz", set.omega()(j) / (2 * M_PI)},
+                                   {"phi_tip", set.tipValue()(j)},
+                                   {"dphi_tip", set.tipSlope()(j)},
+                                   {"v", set.v()(j)},
+                                   {"w", set.w()(j)},
+                                   {"stiffness", set.stiffness()(j, j)}});
         }
-        link["z"] = matrixJson(set->z());
+        link["z"] = matrixJson(set.z());
       }
       links.push_back(link);
     }
@@ -145,12 +146,13 @@ int modesCommand(const Arguments& a) {
                  "boundary_inertia,boundary_first_moment\n";
     std::cout << std::setprecision(17);
     for (int i = 0; i < arm.links(); ++i) {
-      if (const auto& set = arm.modeSet(i)) {
-        for (int j = 0; j < set->count(); ++j) {
-          std::cout << i + 1 << "," << j + 1 << "," << set->beta()(j) << "," << set->omega()(j)
-                    << "," << set->omega()(j) / (2 * M_PI) << "," << set->tipValue()(j) << ","
-                    << set->tipSlope()(j) << "," << set->v()(j) << "," << set->w()(j) << ","
-                    << set->stiffness()(j, j) << "," << arm.boundary(i).mass << ","
+      if (arm.isFlexible(i)) {
+        const DynamicModeSet& set = arm.modeSet(i);
+        for (int j = 0; j < set.count(); ++j) {
+          std::cout << i + 1 << "," << j + 1 << "," << set.beta()(j) << "," << set.omega()(j) << ","
+                    << set.omega()(j) / (2 * M_PI) << "," << set.tipValue()(j) << ","
+                    << set.tipSlope()(j) << "," << set.v()(j) << "," << set.w()(j) << ","
+                    << set.stiffness()(j, j) << "," << arm.boundary(i).mass << ","
                     << arm.boundary(i).inertia << "," << arm.boundary(i).firstMoment << "\n";
         }
       }
@@ -163,18 +165,17 @@ int modesCommand(const Arguments& a) {
       const TipBody& tip = arm.boundary(i);
       std::printf("\nlink %d: M_L = %.6g kg, J_L = %.6g kg m^2, MD = %.6g kg m\n", i + 1, tip.mass,
                   tip.inertia, tip.firstMoment);
-      const auto& set = arm.modeSet(i);
-      if (!set) {
+      if (!arm.isFlexible(i)) {
         std::printf("  rigid (no modes)\n");
         continue;
       }
+      const DynamicModeSet& set = arm.modeSet(i);
       std::printf("  %4s %12s %12s %10s %10s %10s %10s %10s %12s\n", "mode", "beta [1/m]",
                   "omega[rad/s]", "f [Hz]", "phi(l)", "phi'(l)", "v [kg]", "w [kg m]", "k [N/m]");
-      for (int j = 0; j < set->count(); ++j) {
+      for (int j = 0; j < set.count(); ++j) {
         std::printf("  %4d %12.6f %12.6f %10.5f %10.4f %10.4f %10.6f %10.6f %12.6g\n", j + 1,
-                    set->beta()(j), set->omega()(j), set->omega()(j) / (2 * M_PI),
-                    set->tipValue()(j), set->tipSlope()(j), set->v()(j), set->w()(j),
-                    set->stiffness()(j, j));
+                    set.beta()(j), set.omega()(j), set.omega()(j) / (2 * M_PI), set.tipValue()(j),
+                    set.tipSlope()(j), set.v()(j), set.w()(j), set.stiffness()(j, j));
       }
     }
   }
@@ -194,7 +195,7 @@ int modesCommand(const Arguments& a) {
         o << xi;
         for (int i = 0; i < arm.links(); ++i) {
           for (int j = 0; j < arm.modes(i); ++j)
-            o << "," << arm.modeSet(i)->shape(j).value(xi * arm.link(i).length);
+            o << "," << arm.modeSet(i).shape(j).value(xi * arm.link(i).length);
         }
         o << "\n";
       }

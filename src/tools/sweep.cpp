@@ -306,8 +306,7 @@ SweepRow runSweepCase(const std::string& armText, const std::string& armPath, co
         c += 3;
       } else if (o == "link_frequencies") {
         for (int i = 0; i < links; ++i) {
-          const auto& set = model.modeSet(i);
-          row.results[c++] = set && set->count() > 0 ? set->omega()(0) / (2 * M_PI) : kNaN;
+          row.results[c++] = model.isFlexible(i) ? model.modeSet(i).omega()(0) / (2 * M_PI) : kNaN;
         }
       } else if (o == "peak_tip_deflection") {
         row.results[c++] = ran ? summary.peakTipDeflection : kNaN;

@@ -13,7 +13,7 @@ int main() {
   flexlink::CvodeOptions options;
   options.duration = 0.1;
   flexlink::simulateCvode(arm, q, qd, flexlink::ZeroTorque<2>{}, options, out);
-  std::printf("f11 = %.2f Hz, qdd1 = %.4f, samples = %zu\n", arm.modeSet(0)->frequencyHz()(0),
+  std::printf("f11 = %.2f Hz, qdd1 = %.4f, samples = %zu\n", arm.modeSet(0).frequencyHz()(0),
               qdd(0), out.size());
-  return (std::abs(arm.modeSet(0)->frequencyHz()(0) - 0.48) < 0.005 && out.size() == 101) ? 0 : 1;
+  return (std::abs(arm.modeSet(0).frequencyHz()(0) - 0.48) < 0.005 && out.size() == 101) ? 0 : 1;
 }

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <complex>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -88,9 +89,18 @@ class Arm {
   }
   /// Tip body (M_L, J_L, MD) that bounds link i's mode shapes (eq. 16, 28, 29).
   const TipBody& boundary(int i) const noexcept { return boundary_[static_cast<std::size_t>(i)]; }
-  /// Mode set of link i; empty for a rigid link (0 modes).
-  const std::optional<DynamicModeSet>& modeSet(int i) const noexcept {
-    return modeSets_[static_cast<std::size_t>(i)];
+  /// True if link i is flexible (at least one mode), false for a rigid link.
+  bool isFlexible(int i) const noexcept {
+    return modeSets_[static_cast<std::size_t>(i)].has_value();
+  }
+  /// Mode set of link i (roots, frequencies, shapes, modal integrals); throws InvalidParameter
+  /// for a rigid link (isFlexible(i) false), which has none.
+  const DynamicModeSet& modeSet(int i) const {
+    const auto& set = modeSets_[static_cast<std::size_t>(i)];
+    if (!set) {
+      throw InvalidParameter("links[" + std::to_string(i) + "] is rigid (0 modes): no mode set");
+    }
+    return *set;
   }
   /// phi_ij(l_i) and phi'_ij(l_i) placed at the coordinates of delta_ij (0 at joint angles).
   const Vector& tipValues() const noexcept { return tipValue_; }
@@ -114,9 +124,13 @@ class Arm {
     return composite_[static_cast<std::size_t>(i)];
   }
   const Eigen::MatrixXd& rotationalInertia() const noexcept { return rotational_; }
-  /// Dense form (upper-triangle entry x basis) for small fixed-size arms (Traits::denseTable),
-  /// and its nonzero columns (basis functions that occur in B), the first denseActiveCount().
-  const typename Traits::DenseTable& denseInertiaTable() const noexcept { return dense_; }
+  /// Dense form (upper-triangle entry x basis) for small fixed-size arms (Traits::denseTable;
+  /// kept on the heap, shared by copies of the arm: up to 32 KB), and its nonzero columns (basis
+  /// functions that occur in B), the first denseActiveCount().
+  const typename Traits::DenseTable& denseInertiaTable() const noexcept {
+    static_assert(Traits::denseTable, "denseInertiaTable: arms with Traits::denseTable only");
+    return *dense_;
+  }
   const typename Traits::DenseColumns& denseActiveColumns() const noexcept { return active_; }
   int denseActiveCount() const noexcept { return activeCount_; }
 
@@ -212,16 +226,17 @@ class Arm {
       d.v = Eigen::VectorXd::Zero(m);
       d.w = Eigen::VectorXd::Zero(m);
       d.z = Eigen::MatrixXd::Zero(m, m);
-      if (const auto& set = modeSet(i)) {
-        d.tipValue = set->tipValue();
-        d.tipSlope = set->tipSlope();
-        d.v = set->v();
-        d.w = set->w();
-        d.z = set->z();
+      if (isFlexible(i)) {
+        const DynamicModeSet& set = modeSet(i);
+        d.tipValue = set.tipValue();
+        d.tipSlope = set.tipSlope();
+        d.v = set.v();
+        d.w = set.w();
+        d.z = set.z();
         for (int j = 0; j < m; ++j) {
           tipValue_(d.offset + j) = d.tipValue(j);
           tipSlope_(d.offset + j) = d.tipSlope(j);
-          stiffness_(d.offset + j) = set->omega()(j) * set->omega()(j) * L.mass();
+          stiffness_(d.offset + j) = set.omega()(j) * set.omega()(j) * L.mass();
           linkOf_[static_cast<std::size_t>(d.offset + j)] = i;
         }
       }
@@ -235,22 +250,25 @@ class Arm {
     rotational_ = expandRotationalInertia(data, parameters_.payload.inertia, N_);
     firstMoment_ = expandFirstMoment(data, N_);
     if constexpr (Traits::denseTable) {
-      dense_.setZero();
+      auto table = std::make_shared<typename Traits::DenseTable>();
+      typename Traits::DenseTable& dense = *table;
+      dense.setZero();
       for (int e = 0; e < table_.entries(); ++e) {
         const int r = table_.entryRow[static_cast<std::size_t>(e)],
                   c = table_.entryCol[static_cast<std::size_t>(e)];
         const int upper = r * N_ - r * (r - 1) / 2 + (c - r);  // row-major upper-triangle index
         for (int t = table_.entryStart[static_cast<std::size_t>(e)];
              t < table_.entryStart[static_cast<std::size_t>(e) + 1]; ++t) {
-          dense_(upper, table_.basisIndex[static_cast<std::size_t>(t)]) +=
+          dense(upper, table_.basisIndex[static_cast<std::size_t>(t)]) +=
               table_.coefficient[static_cast<std::size_t>(t)];
         }
       }
       active_.setZero();
       activeCount_ = 0;
-      for (int c = 0; c < dense_.cols(); ++c) {
-        if (!dense_.col(c).isZero(0.0)) active_(activeCount_++) = c;
+      for (int c = 0; c < dense.cols(); ++c) {
+        if (!dense.col(c).isZero(0.0)) active_(activeCount_++) = c;
       }
+      dense_ = std::move(table);
     }
     buildKernelCoefficients();
     buildLastLinkBlock();
@@ -259,8 +277,8 @@ class Arm {
       compositeEnabled_ = false;
       eliminateLastLink_ = false;
       for (int i = 0; i < n_; ++i) {
-        const auto& set = modeSet(i);
-        nonlinear_.push_back(nonlinearLinkTerms(link(i), offset(i), set ? &*set : nullptr));
+        nonlinear_.push_back(
+            nonlinearLinkTerms(link(i), offset(i), isFlexible(i) ? &modeSet(i) : nullptr));
       }
     }
     input_ = InputMatrix::Zero(N_, n_);
@@ -375,7 +393,7 @@ class Arm {
   Vector dampingDiagonal_;
   InputMatrix input_;
   InertiaTable table_;
-  typename Traits::DenseTable dense_;
+  std::shared_ptr<const typename Traits::DenseTable> dense_;  // (constant after setup)
   typename Traits::DenseColumns active_;
   int activeCount_ = 0;
   std::array<double, Kernel::terms> kernel_{};

@@ -45,7 +45,8 @@ template <int Links, int... Modes>
 struct ArmTraits {
   static constexpr int links = Links;
   static constexpr int coordinates = detail::coordinateCount<Links, Modes...>();
-  static constexpr int joints = detail::plusOne(Links);  // joint points r_1..r_{n+1}
+  /// The n + 1 joint points r_1..r_{n+1} (the tip is r_{n+1}); `links` joints carry angles.
+  static constexpr int jointPoints = detail::plusOne(Links);
   /// Whether every size is a compile-time constant: the by-value evaluation functions then
   /// allocate nothing and are noexcept; for run-time sizes they allocate (and may throw
   /// std::bad_alloc), and the ArmData overloads are the allocation-free, noexcept path.
@@ -56,9 +57,10 @@ struct ArmTraits {
   using JointVector = Eigen::Matrix<double, links, 1>;             ///< u
   using InputMatrix = Eigen::Matrix<double, coordinates, links>;   ///< Q
   using TipJacobian = Eigen::Matrix<double, 2, coordinates>;       ///< d r_{n+1} / dq
-  using JointPositions = Eigen::Matrix<double, 2, joints>;         ///< r_1..r_{n+1}
-  using AngleTable = Eigen::Matrix<double, joints, joints>;        ///< cos/sin(Theta_v - Theta_u)
-  using ThetaVector = Eigen::Matrix<double, joints, 1>;
+  using JointPositions = Eigen::Matrix<double, 2, jointPoints>;    ///< r_1..r_{n+1}
+  using AngleTable =
+      Eigen::Matrix<double, jointPoints, jointPoints>;  ///< cos/sin(Theta_v - Theta_u)
+  using ThetaVector = Eigen::Matrix<double, jointPoints, 1>;
   /// (1, cos phi_p, sin phi_p, ...) over the link pairs, and the basis of inertia_table.hpp.
   using TrigVector = Eigen::Matrix<double, detail::trigSize(Links), 1>;
   using BasisVector = Eigen::Matrix<double, detail::basisSize(Links, coordinates), 1>;

@@ -62,9 +62,9 @@ template <class ArmT>
 ConditioningReport conditioning(const ArmT& arm) {
   ConditioningReport report;
   for (int i = 0; i < arm.links(); ++i) {
-    const auto& set = arm.modeSet(i);
-    if (!set) continue;
-    const Eigen::MatrixXd g = set->orthogonality() / set->linkMass();
+    if (!arm.isFlexible(i)) continue;
+    const DynamicModeSet& set = arm.modeSet(i);
+    const Eigen::MatrixXd g = set.orthogonality() / set.linkMass();
     const double error = (g - Eigen::MatrixXd::Identity(g.rows(), g.cols())).cwiseAbs().maxCoeff();
     if (!(error <= report.orthogonalityError)) {
       report.orthogonalityError = error;

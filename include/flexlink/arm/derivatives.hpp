@@ -80,7 +80,7 @@ void firstOrderDynamicsDerivatives(
   using Matrix = typename ArmT::Matrix;
   // Columns 0..n of the angle parts: d/d theta_k as difference arrays over the joints (a term
   // of pair p adds the same value to every theta_k, k in [u_p, v_p)).
-  using AngleColumns = Eigen::Matrix<double, Traits::coordinates, Traits::joints>;
+  using AngleColumns = Eigen::Matrix<double, Traits::coordinates, Traits::jointPoints>;
   const InertiaTable& table = arm.inertiaTable();
   const CallSizes<ArmT> size(arm);
   const int n = size.n, N = size.N, T = size.T;
@@ -295,7 +295,7 @@ void firstOrderDynamicsDerivatives(
   using Matrix = typename ArmT::Matrix;
   using Vector = typename ArmT::Vector;
   constexpr int NC = Traits::coordinates;
-  using AngleColumns = Eigen::Matrix<double, NC, Traits::joints>;
+  using AngleColumns = Eigen::Matrix<double, NC, Traits::jointPoints>;
   const InertiaTable& table = arm.inertiaTable();
   const CallSizes<ArmT> size(arm);
   const int n = size.n, N = size.N, T = size.T;

@@ -22,9 +22,9 @@ namespace detail {
 template <class ArmT, class DerivedQ>
 struct ChainKinematics {
   using Complex = std::complex<double>;
-  Eigen::Matrix<Complex, ArmT::Traits::joints, 1> r;  // r_1..r_{n+1}
-  Eigen::Matrix<Complex, ArmT::Traits::joints, 1> W;  // W_1..W_n (last entry: W_n E_n)
-  Eigen::Matrix<Complex, ArmT::Traits::joints, 1> E;  // E_1..E_n
+  Eigen::Matrix<Complex, ArmT::Traits::jointPoints, 1> r;  // r_1..r_{n+1}
+  Eigen::Matrix<Complex, ArmT::Traits::jointPoints, 1> W;  // W_1..W_n (last entry: W_n E_n)
+  Eigen::Matrix<Complex, ArmT::Traits::jointPoints, 1> E;  // E_1..E_n
 
   ChainKinematics(const ArmT& arm,
                   const Eigen::MatrixBase<DerivedQ>& q) noexcept(ArmT::Traits::fixedSize) {
@@ -71,18 +71,18 @@ void slopeMoments(const ArmT& arm, int link, double x, const Eigen::MatrixBase<D
                   Eigen::MatrixBase<DerivedOut>& out) noexcept {
   const int m = arm.modes(link), o = arm.offset(link);
   out.derived().setZero(m);
-  const auto& set = arm.modeSet(link);
-  if (!set || x <= 0.0) return;
+  if (!arm.isFlexible(link) || x <= 0.0) return;
+  const DynamicModeSet& set = arm.modeSet(link);
   const double l = arm.link(link).length;
-  const double sMax = set->beta()(m - 1) * l;
+  const double sMax = set.beta()(m - 1) * l;
   const int panels = std::max(
       1, static_cast<int>(std::ceil(std::max(8.0, std::ceil(sMax) + 4.0) * std::min(x, l) / l)));
   const double h = std::min(x, l) / panels;
   for (int p = 0; p < panels; ++p) {
     gauss20(p * h, (p + 1) * h, [&](double s, double w) {
       double slope = 0.0;
-      for (int j = 0; j < m; ++j) slope += set->shape(j).derivative(1, s) * q(o + j);
-      for (int j = 0; j < m; ++j) out(j) += w * set->shape(j).derivative(1, s) * slope;
+      for (int j = 0; j < m; ++j) slope += set.shape(j).derivative(1, s) * q(o + j);
+      for (int j = 0; j < m; ++j) out(j) += w * set.shape(j).derivative(1, s) * slope;
     });
   }
 }
@@ -127,8 +127,9 @@ template <class ArmT, class DerivedQ>
 double linkDeflection(const ArmT& arm, int link, double x,
                       const Eigen::MatrixBase<DerivedQ>& q) noexcept {
   double y = 0.0;
-  if (const auto& set = arm.modeSet(link)) {
-    for (int j = 0; j < arm.modes(link); ++j) y += set->shape(j).value(x) * q(arm.offset(link) + j);
+  if (arm.isFlexible(link)) {
+    const DynamicModeSet& set = arm.modeSet(link);
+    for (int j = 0; j < arm.modes(link); ++j) y += set.shape(j).value(x) * q(arm.offset(link) + j);
   }
   return y;
 }
@@ -221,9 +222,10 @@ void pointJacobian(const ArmT& arm, int link, double x, const Eigen::MatrixBase<
       Gd;  // (G_i(x) delta_i), nonlinear model
   Gd.setZero(arm.modes(link));
   if (arm.isNonlinear()) detail::slopeMoments(arm, link, x, q, Gd);
-  const auto& set = arm.modeSet(link);
-  detail::chainJacobian(arm, chain, link, p, q, J,
-                        [&](int j) { return Complex(-Gd(j), set->shape(j).value(x)); });
+  // (the column function is called for the link's modes only: never for a rigid link)
+  detail::chainJacobian(arm, chain, link, p, q, J, [&](int j) {
+    return Complex(-Gd(j), arm.modeSet(link).shape(j).value(x));
+  });
 }
 
 /// Tip Jacobian d r_{n+1} / d q (2 x N), the point x = l_n of the last link, from the tip

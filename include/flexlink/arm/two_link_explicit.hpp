@@ -35,8 +35,8 @@ class TwoLinkExplicitModel {
     const LinkParameters& L1 = arm.link(0);
     const LinkParameters& L2 = arm.link(1);
     const Payload& P = arm.parameters().payload;
-    const auto& s1 = *arm.modeSet(0);
-    const auto& s2 = *arm.modeSet(1);
+    const auto& s1 = arm.modeSet(0);
+    const auto& s2 = arm.modeSet(1);
     const double l1 = L1.length, l2 = L2.length, m1 = L1.mass(), m2 = L2.mass();
     const double d2 = 0.5 * l2, Jo1 = m1 * l1 * l1 / 3.0, Jo2 = m2 * l2 * l2 / 3.0;
     const double Jh1 = L1.hubInertia, Jh2 = L2.hubInertia, mh2 = L2.hubMass;
