@@ -128,7 +128,7 @@ class Arm {
   /// kept on the heap, shared by copies of the arm: up to 32 KB), and its nonzero columns (basis
   /// functions that occur in B), the first denseActiveCount().
   const typename Traits::DenseTable& denseInertiaTable() const noexcept {
-    static_assert(Traits::denseTable, "denseInertiaTable: arms with Traits::denseTable only");
+    eigen_assert(dense_ && "denseInertiaTable: arms with Traits::denseTable only");
     return *dense_;
   }
   const typename Traits::DenseColumns& denseActiveColumns() const noexcept { return active_; }
