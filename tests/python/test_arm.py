@@ -29,7 +29,11 @@ def test_nonlinear_and_run_time_sizes(nonlinear_arm):
     link = {"length": 0.5, "density": 0.2, "rigidity": 1.0, "hub_mass": 1.0, "hub_inertia": 0.1}
     mixed = flexlink.arm_from_dict({"links": [dict(link, modes=2), dict(link, modes=3)]})
     assert mixed.modes == [2, 3] and mixed.fixed_size == ""  # run-time sizes
-    assert flexlink.load_arm(PAPER, fixed_size=False).fixed_size == ""
+    assert not mixed.uses_generated_kernel  # (no kernel for per-link mode counts)
+    dynamic = flexlink.load_arm(PAPER, fixed_size=False)
+    assert dynamic.fixed_size == ""
+    assert dynamic.uses_generated_kernel  # run-time sizes find the 2x2 kernel at setup
+    assert not nonlinear_arm.uses_generated_kernel  # the kernels are first-order
 
 
 def test_modal_table_matches_the_cli(paper_arm):
