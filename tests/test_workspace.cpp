@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "flexlink/simulate/rk4.hpp"
 #include "support.hpp"
 
 using namespace flexlink;
@@ -105,8 +106,18 @@ TEST_CASE("ArmData reports an indefinite B like the by-value call", "[workspace]
   const Eigen::VectorXd qd = Eigen::VectorXd::Zero(6), u = Eigen::VectorXd::Zero(2);
   CHECK_FALSE(forwardDynamics(arm, data, q, qd, u));
   CHECK(data.qdd.array().isNaN().all());
-  // and the workspace works again at a valid state
+  // an RK4 step from there says so and leaves NaN
+  Rk4Data<DynamicArm> rk4(arm);
+  const auto zero = [&u](double, const Eigen::VectorXd&, const Eigen::VectorXd&) { return u; };
+  Eigen::VectorXd qs = q, qds = qd;
+  CHECK_FALSE(rk4Step(arm, rk4, zero, 0.0, 1e-3, qs, qds));
+  CHECK(qs.hasNaN());
+  // and the workspaces work again at a valid state
   q.tail(4).setZero();
   CHECK(forwardDynamics(arm, data, q, qd, u));
   CHECK(data.qdd.allFinite());
+  qs = q;
+  qds = qd;
+  CHECK(rk4Step(arm, rk4, zero, 0.0, 1e-3, qs, qds));
+  CHECK(qs.allFinite());
 }
