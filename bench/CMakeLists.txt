@@ -12,6 +12,13 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
                                                 -Wno-stringop-overread -Wno-array-bounds)
 endif()
 
+# The CLI's runner (src/tools), when the tools are built: BM_CLI_Fig9.
+if(TARGET flexlink_runner)
+  target_sources(flexlink_bench PRIVATE bench_runner.cpp)
+  target_link_libraries(flexlink_bench PRIVATE flexlink_runner)
+  target_compile_definitions(flexlink_bench PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
 # Optional peer, never a dependency: Pinocchio (e.g. from the PyPI package `pin`).
 find_package(pinocchio QUIET)
 if(pinocchio_FOUND)

@@ -29,14 +29,11 @@ const PaperArm& paperArm() {
   static const PaperArm arm(deLucaSiciliano1991Arm());
   return arm;
 }
-// The same arm evaluated by the coefficient table instead of its generated kernel.
-const PaperArm& paperArmTable() {
-  static const PaperArm arm = [] {
-    PaperArm a(deLucaSiciliano1991Arm());
-    a.useGeneratedKernel(false);
-    return a;
-  }();
-  return arm;
+// A workspace of the paper's arm that evaluates by the coefficient table instead of its
+// generated kernel (plan::Table; the by-value functions take the automatic plan, the kernel).
+ArmData<PaperArm, plan::Table>& paperTable() {
+  static ArmData<PaperArm, plan::Table> data = createData<plan::Table>(paperArm());
+  return data;
 }
 // The paper's arm under the nonlinear model (docs/models.md).
 const PaperArm& paperArmNonlinear() {
@@ -65,8 +62,9 @@ void BM_Inertia_2x2(benchmark::State& s) {
            [&](std::size_t i) { benchmark::DoNotOptimize(inertia(paperArm(), qPool()[i])); });
 }
 void BM_Inertia_2x2_Table(benchmark::State& s) {
-  timeLoop(s, 256,
-           [&](std::size_t i) { benchmark::DoNotOptimize(inertia(paperArmTable(), qPool()[i])); });
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(inertia(paperArm(), paperTable(), qPool()[i]).data());
+  });
 }
 void BM_Inertia_2x2_Explicit(benchmark::State& s) {
   timeLoop(s, 256,
@@ -79,7 +77,8 @@ void BM_Bias_2x2(benchmark::State& s) {
 }
 void BM_Bias_2x2_Table(benchmark::State& s) {
   timeLoop(s, 256, [&](std::size_t i) {
-    benchmark::DoNotOptimize(bias(paperArmTable(), qPool()[i], qdPool()[i]));
+    benchmark::DoNotOptimize(
+        nonlinearEffects(paperArm(), paperTable(), qPool()[i], qdPool()[i]).data());
   });
 }
 void BM_Bias_2x2_Explicit(benchmark::State& s) {
@@ -190,7 +189,8 @@ void BM_ForwardDynamics_2x2_Nonlinear(benchmark::State& s) {
 void BM_ForwardDynamics_2x2_Table(benchmark::State& s) {
   const Eigen::Vector2d u(0.1, -0.05);
   timeLoop(s, 256, [&](std::size_t i) {
-    benchmark::DoNotOptimize(forwardDynamics(paperArmTable(), qPool()[i], qdPool()[i], u));
+    benchmark::DoNotOptimize(forwardDynamics(paperArm(), paperTable(), qPool()[i], qdPool()[i], u));
+    benchmark::DoNotOptimize(paperTable().qdd.data());
   });
 }
 void BM_ForwardDynamics_2x2_Explicit(benchmark::State& s) {
@@ -223,22 +223,20 @@ void BM_ForwardDynamicsFixed(benchmark::State& s) {
            [&](std::size_t i) { benchmark::DoNotOptimize(forwardDynamics(arm, q[i], qd[i], u)); });
 }
 
-// The same arm evaluated by one plan: composite bodies or the coefficient table.
-template <int L, int M, bool Composite>
+// The same arm evaluated by one plan (plan::Composite or plan::Table), through its workspace.
+template <int L, int M, class Plan>
 void BM_ForwardDynamicsPlan(benchmark::State& s) {
   using A = Arm<L, M>;
-  static const A arm = [] {
-    A a(scalingArm(L, M));
-    if (a.usesGeneratedKernel()) a.useGeneratedKernel(false);
-    a.useCompositeBodies(Composite);
-    return a;
-  }();
+  static const A arm(scalingArm(L, M));
+  ArmData<A, Plan> data = createData<Plan>(arm);
   const auto q = randomStates<typename A::Vector>(L, A::Traits::coordinates, 0.02, 1.0, 3);
   const auto qd = randomStates<typename A::Vector>(L, A::Traits::coordinates, 0.2, 1.0, 4);
   const typename A::JointVector u = A::JointVector::Constant(0.05);
   s.counters["N"] = A::Traits::coordinates;
-  timeLoop(s, q.size(),
-           [&](std::size_t i) { benchmark::DoNotOptimize(forwardDynamics(arm, q[i], qd[i], u)); });
+  timeLoop(s, q.size(), [&](std::size_t i) {
+    benchmark::DoNotOptimize(forwardDynamics(arm, data, q[i], qd[i], u));
+    benchmark::DoNotOptimize(data.qdd.data());
+  });
 }
 
 void BM_ForwardDynamicsDynamic(benchmark::State& s) {
@@ -253,12 +251,13 @@ void BM_ForwardDynamicsDynamic(benchmark::State& s) {
 }
 
 // The same through an ArmData workspace (createData once): allocation-free for run-time sizes.
+template <class Plan = plan::Automatic>
 void timeDynamicWorkspace(benchmark::State& s, const DynamicArm& arm) {
   const int L = arm.links();
   const auto q = randomStates<Eigen::VectorXd>(L, arm.coordinates(), 0.02, 1.0, 3);
   const auto qd = randomStates<Eigen::VectorXd>(L, arm.coordinates(), 0.2, 1.0, 4);
   const Eigen::VectorXd u = Eigen::VectorXd::Constant(L, 0.05);
-  ArmData<DynamicArm> data = createData(arm);
+  ArmData<DynamicArm, Plan> data = createData<Plan>(arm);
   s.counters["N"] = arm.coordinates();
   timeLoop(s, q.size(), [&](std::size_t i) {
     benchmark::DoNotOptimize(forwardDynamics(arm, data, q[i], qd[i], u));
@@ -275,9 +274,7 @@ void BM_ForwardDynamics_2x2_DynamicWorkspace(benchmark::State& s) {
 }
 // The same without the kernel its run-time sizes find at setup (the coefficient table).
 void BM_ForwardDynamics_2x2_DynamicWorkspace_Table(benchmark::State& s) {
-  DynamicArm arm(deLucaSiciliano1991Arm());
-  arm.useGeneratedKernel(false);
-  timeDynamicWorkspace(s, arm);
+  timeDynamicWorkspace<plan::Table>(s, DynamicArm(deLucaSiciliano1991Arm()));
 }
 // The nonlinear model with run-time sizes (allocation-free through the workspace), against
 // BM_ForwardDynamics_2x2_Nonlinear.
@@ -421,9 +418,9 @@ FLEXLINK_SCALING_ROW(4)
 FLEXLINK_SCALING_ROW(5)
 FLEXLINK_SCALING_ROW(6)
 #define FLEXLINK_PLAN(L, M) \
-  BENCHMARK_TEMPLATE(BM_ForwardDynamicsPlan, L, M, true)->Name("BM_ForwardDynamics_" #L "x" #M "_Structured");
+  BENCHMARK_TEMPLATE(BM_ForwardDynamicsPlan, L, M, plan::Composite)->Name("BM_ForwardDynamics_" #L "x" #M "_Structured");
 #define FLEXLINK_TABLE(L, M) \
-  BENCHMARK_TEMPLATE(BM_ForwardDynamicsPlan, L, M, false)->Name("BM_ForwardDynamics_" #L "x" #M "_TableOnly");
+  BENCHMARK_TEMPLATE(BM_ForwardDynamicsPlan, L, M, plan::Table)->Name("BM_ForwardDynamics_" #L "x" #M "_TableOnly");
 #define FLEXLINK_PLAN_ROW(L) \
   FLEXLINK_PLAN(L, 1) FLEXLINK_PLAN(L, 2) FLEXLINK_PLAN(L, 3) FLEXLINK_PLAN(L, 4) FLEXLINK_PLAN(L, 5) \
   FLEXLINK_TABLE(L, 1) FLEXLINK_TABLE(L, 2) FLEXLINK_TABLE(L, 3) FLEXLINK_TABLE(L, 4) FLEXLINK_TABLE(L, 5)

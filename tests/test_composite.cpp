@@ -16,45 +16,47 @@ ArmParameters repeatedPaperLink(int links, int modes) {
   return p;
 }
 
-// Composite bodies against the table on the same arm object (toggled), at random states.
+// Composite bodies against the table (two plans on one arm), at random states; the automatic
+// plan is the one the arm chooses.
 template <class ArmT>
-void compareWithTable(ArmT arm, unsigned seed, int trials = 3) {
+void compareWithTable(const ArmT& arm, unsigned seed, int trials = 3) {
   using V = typename ArmT::Vector;
   using JV = typename ArmT::JointVector;
-  if (arm.usesGeneratedKernel()) arm.useGeneratedKernel(false);  // (fixed or run-time kernel)
+  ArmData<ArmT, plan::Table> table = createData<plan::Table>(arm);
+  ArmData<ArmT, plan::Composite> composite = createData<plan::Composite>(arm);
+  REQUIRE(composite.composite.has_value());
   std::mt19937 rng(seed);
   for (int trial = 0; trial < trials; ++trial) {
     // (deflections of realistic size: far larger ones make B of the longer arms indefinite)
     const V q = test::randomCoordinates<V>(rng, arm.links(), arm.coordinates(), 0.01);
     const V qd = test::randomCoordinates<V>(rng, arm.links(), arm.coordinates(), 1.0);
     const JV u = JV::Random(arm.links());
-    arm.useCompositeBodies(false);
-    REQUIRE_FALSE(arm.usesCompositeBodies());
-    const typename ArmT::Matrix Bt = inertia(arm, q);
-    const V ht = bias(arm, q, qd), ft = forwardDynamics(arm, q, qd, u);
-    const V taut = inverseDynamics(arm, q, qd, ft);
-    arm.useCompositeBodies(true);
-    REQUIRE(arm.usesCompositeBodies());
-    const typename ArmT::Matrix Bc = inertia(arm, q);
-    const V hc = bias(arm, q, qd), fc = forwardDynamics(arm, q, qd, u);
+    const typename ArmT::Matrix Bt = inertia(arm, table, q);
+    const V ht = nonlinearEffects(arm, table, q, qd);
+    REQUIRE(forwardDynamics(arm, table, q, qd, u));
+    const V ft = table.qdd, taut = inverseDynamics(arm, table, q, qd, ft);
+    const typename ArmT::Matrix Bc = inertia(arm, composite, q);
+    const V hc = nonlinearEffects(arm, composite, q, qd);
+    REQUIRE(forwardDynamics(arm, composite, q, qd, u));
+    const V fc = composite.qdd;
     CHECK(test::relativeError(Bc, Bt) < 1e-12);
     // (relative to |h|, or to |B| |qd|^2 where h vanishes: one link has h = 0 exactly)
     const double hScale = std::max(ht.norm(), 1e-3 * Bt.norm() * qd.squaredNorm());
     CHECK((hc - ht).norm() < 1e-12 * hScale);
+    CHECK(test::relativeError(composite.B, Bc) < 1e-15);  // (forward dynamics leaves them)
+    CHECK(test::relativeError(composite.h, hc) < 1e-15);
     // forward dynamics: the table's equations of motion hold with the composite result to
     // 1e-12 backward error, |B| |qdd| (its difference from the table's result is bounded by
     // cond(B) times that)
-    arm.useCompositeBodies(false);
-    const V residual = inverseDynamics(arm, q, qd, fc) - taut;
-    arm.useCompositeBodies(true);
+    const V residual = inverseDynamics(arm, table, q, qd, fc) - taut;
     CHECK(residual.norm() < 1e-12 * (taut.norm() + Bt.norm() * ft.norm()));
     CHECK(test::relativeError(fc, ft) < 1e-6);
-    // the workspace path takes the same evaluation
-    ArmData<ArmT> data = createData(arm);
-    REQUIRE(data.composite.has_value());
-    REQUIRE(forwardDynamics(arm, data, q, qd, u));
-    CHECK(test::relativeError(data.qdd, fc) < 1e-13);
-    CHECK(test::relativeError(data.B, Bc) < 1e-15);
+    // the by-value functions take the automatic plan: composite bodies or the table here
+    const V chosen = arm.usesCompositeBodies() ? fc : ft;
+    if (!arm.usesGeneratedKernel()) {
+      CHECK(test::relativeError(forwardDynamics(arm, q, qd, u), chosen) < 1e-15);
+      CHECK(test::relativeError(inertia(arm, q), arm.usesCompositeBodies() ? Bc : Bt) < 1e-15);
+    }
   }
 }
 
@@ -86,7 +88,7 @@ TEST_CASE("composite bodies give the table's B, h and forward dynamics", "[compo
 }
 
 TEST_CASE("composite bodies agree with the generated kernel", "[composite]") {
-  Arm<2, 2> arm(deLucaSiciliano1991Arm());
+  const Arm<2, 2> arm(deLucaSiciliano1991Arm());
   REQUIRE(arm.usesGeneratedKernel());
   std::mt19937 rng(21);
   using V = Arm<2, 2>::Vector;
@@ -94,10 +96,9 @@ TEST_CASE("composite bodies agree with the generated kernel", "[composite]") {
   const V qd = test::randomCoordinates<V>(rng, 2, 6, 1.0);
   const Arm<2, 2>::Matrix Bk = inertia(arm, q);
   const V hk = bias(arm, q, qd);
-  arm.useGeneratedKernel(false);
-  arm.useCompositeBodies(true);
-  CHECK(test::relativeError(inertia(arm, q), Bk) < 1e-12);
-  CHECK(test::relativeError(bias(arm, q, qd), hk) < 1e-12);
+  ArmData<Arm<2, 2>, plan::Composite> composite = createData<plan::Composite>(arm);
+  CHECK(test::relativeError(inertia(arm, composite, q), Bk) < 1e-12);
+  CHECK(test::relativeError(nonlinearEffects(arm, composite, q, qd), hk) < 1e-12);
 }
 
 TEST_CASE("the default evaluation: kernel, else composite bodies for large tables", "[composite]") {
@@ -109,8 +110,11 @@ TEST_CASE("the default evaluation: kernel, else composite bodies for large table
   CHECK(DynamicArm(repeatedPaperLink(6, 5)).usesCompositeBodies());
   ArmParameters nonlinear = repeatedPaperLink(6, 5);
   nonlinear.model = ArmModel::Nonlinear;
-  DynamicArm arm(nonlinear);
+  const DynamicArm arm(nonlinear);
   CHECK_FALSE(arm.usesCompositeBodies());  // its own recursion
-  arm.useCompositeBodies(true);
-  CHECK_FALSE(arm.usesCompositeBodies());
+  CHECK_THROWS_WITH(createData<plan::Composite>(arm),
+                    Catch::Contains("plan Composite") && Catch::Contains("first-order model"));
+  CHECK_THROWS_WITH(createData<plan::Nonlinear>(DynamicArm(repeatedPaperLink(2, 2))),
+                    Catch::Contains("plan Nonlinear"));
+  CHECK_NOTHROW(createData<plan::Nonlinear>(arm));
 }

@@ -72,11 +72,16 @@ void checkDerivatives(const ArmT& arm, std::mt19937& rng, double deflection) {
 
   ForwardDynamicsDerivatives<ArmT> fd;
   REQUIRE(forwardDynamicsDerivatives(arm, q, qd, u, fd));
-  // the derivatives evaluate the coefficient table; forwardDynamics may use composite bodies
-  // (equal to rounding, test_composite), whose qdd differs by rounding times cond(B)
-  ArmT table = arm;
-  table.useCompositeBodies(false);
-  CHECK(test::relativeError(fd.qdd, forwardDynamics(table, q, qd, u)) < 1e-13);
+  // the derivatives evaluate the kernel or the coefficient table; forwardDynamics may use
+  // composite bodies (equal to rounding, test_composite), whose qdd differs by rounding times
+  // cond(B)
+  if (arm.usesCompositeBodies()) {
+    ArmData<ArmT, plan::Table> table = createData<plan::Table>(arm);
+    REQUIRE(forwardDynamics(arm, table, q, qd, u));
+    CHECK(test::relativeError(fd.qdd, table.qdd) < 1e-13);
+  } else {
+    CHECK(test::relativeError(fd.qdd, forwardDynamics(arm, q, qd, u)) < 1e-13);
+  }
   CHECK(test::relativeError(fd.qdd, forwardDynamics(arm, q, qd, u)) < 1e-9);
   const Eigen::MatrixXd numericFq =
       numericJacobian(q, [&](const Vector& x) { return forwardDynamics(arm, x, qd, u); });

@@ -48,29 +48,31 @@ TEMPLATE_TEST_CASE("generated kernels equal the coefficient table", "[kernel]", 
   std::mt19937 rng(17 + N);
   double worstB = 0.0, worstH = 0.0, worstF = 0.0;
   for (const ArmParameters& p : armVariants<ArmT>(rng)) {
-    const ArmT kernel(p);
-    ArmT table(p);
-    REQUIRE(kernel.usesGeneratedKernel());  // every coefficient of this arm has a slot
-    table.useGeneratedKernel(false);
-    REQUIRE_FALSE(table.usesGeneratedKernel());
+    const ArmT arm(p);
+    REQUIRE(arm.usesGeneratedKernel());  // every coefficient of this arm has a slot
+    ArmData<ArmT, plan::Table> table = createData<plan::Table>(arm);
     for (int s = 0; s < 40; ++s) {
       const V q = randomCoordinates<V>(rng, n, N, 0.1), qd = randomCoordinates<V>(rng, n, N, 2.0);
       const typename ArmT::JointVector u = ArmT::JointVector::Random();
-      worstB = std::max(worstB, relativeError(inertia(kernel, q), inertia(table, q)));
-      worstH = std::max(worstH, relativeError(bias(kernel, q, qd), bias(table, q, qd)));
+      // (the by-value functions take the automatic plan: the kernel)
+      const typename ArmT::Matrix& Bt = inertia(arm, table, q);
+      worstB = std::max(worstB, relativeError(inertia(arm, q), Bt));
+      worstH =
+          std::max(worstH, relativeError(bias(arm, q, qd), nonlinearEffects(arm, table, q, qd)));
       // qdd through B^-1: the difference is bounded by cond(B) times the rounding of B and h
       // (run-time sizes: one eigensolver instantiation for all 13 arm types, compile time)
-      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(
-          Eigen::MatrixXd(inertia(table, q)));
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(Eigen::MatrixXd(table.B));
       const double condition = eigen.eigenvalues().maxCoeff() / eigen.eigenvalues().minCoeff();
-      worstF = std::max(worstF, relativeError(forwardDynamics(kernel, q, qd, u),
-                                              forwardDynamics(table, q, qd, u)) /
-                                    condition);
-      CHECK(relativeError(inverseDynamics(kernel, q, qd, qd), inverseDynamics(table, q, qd, qd)) <
+      // (at deflections of 0.1 B of some random arms is indefinite: both paths say so)
+      const bool definite = forwardDynamics(arm, table, q, qd, u);
+      const V qdd = forwardDynamics(arm, q, qd, u);
+      CHECK(qdd.allFinite() == definite);
+      if (definite) worstF = std::max(worstF, relativeError(qdd, table.qdd) / condition);
+      CHECK(relativeError(inverseDynamics(arm, q, qd, qd), inverseDynamics(arm, table, q, qd, qd)) <
             1e-12);
       // C qd = h with C from the table path, h from the kernel
-      const V Cqd = coriolisMatrix(kernel, q, qd) * qd;
-      CHECK(relativeError(Cqd, bias(kernel, q, qd)) < 1e-12);
+      const V Cqd = coriolisMatrix(arm, q, qd) * qd;
+      CHECK(relativeError(Cqd, bias(arm, q, qd)) < 1e-12);
     }
   }
   INFO("max relative kernel - table: B " << worstB << ", h " << worstH << ", qdd / cond(B) "
@@ -87,13 +89,13 @@ TEST_CASE("kernels exist only for the generated sizes; the table is the fallback
   STATIC_REQUIRE_FALSE(DynamicArm::Kernel::available);
   STATIC_REQUIRE(std::is_same_v<Arm<2, 2>::Traits::Sizes, ArmSizes<2, 2, 2>>);
   STATIC_REQUIRE(std::is_same_v<Arm<2, 2, 2>::Kernel, Arm<2, 2>::Kernel>);
-  Arm<2, 2, 1> mixed(randomArm(rng, {2, 1}));
-  CHECK_FALSE(mixed.usesGeneratedKernel());
-  CHECK_THROWS_AS(mixed.useGeneratedKernel(true), InvalidParameter);
-  DynamicArm dynamic(randomArm(rng, {1, 1, 1, 1}));  // 4 links: no kernel generated
+  const Arm<2, 2, 1> mixed(randomArm(rng, {2, 1}));
+  CHECK_FALSE(mixed.usesGeneratedKernel());  // (createData<plan::Kernel>(mixed): compile error)
+  const DynamicArm dynamic(randomArm(rng, {1, 1, 1, 1}));  // 4 links: no kernel generated
   CHECK(dynamic.runTimeKernelIndex() == -1);
   CHECK_FALSE(dynamic.usesGeneratedKernel());
-  CHECK_THROWS_WITH(dynamic.useGeneratedKernel(true), Catch::Contains("none for an arm"));
+  CHECK_THROWS_WITH(createData<plan::Kernel>(dynamic),
+                    Catch::Contains("plan Kernel") && Catch::Contains("no generated kernel"));
   const DynamicArm dynamicMixed(randomArm(rng, {2, 1}));
   CHECK(dynamicMixed.runTimeKernelIndex() == -1);
   // The paper's arm: per-link spelling Arm<2, 2, 2> uses the same kernel as Arm<2, 2>.
@@ -136,30 +138,32 @@ TEST_CASE("arms with run-time sizes find the kernel of their sizes at setup", "[
   double worstB = 0.0, worstH = 0.0, worstF = 0.0;
   for (std::size_t index = 0; index < sizes.size(); ++index) {
     const ArmParameters p = randomArm(rng, sizes[index]);
-    const DynamicArm kernel(p);
-    DynamicArm other(p);  // the table or composite bodies
+    const DynamicArm arm(p);
     INFO("links " << p.links.size() << ", modes " << sizes[index][0]);
     CHECK(generatedKernelIndex(sizes[index]) == static_cast<int>(index));
-    REQUIRE(kernel.runTimeKernelIndex() == static_cast<int>(index));
-    REQUIRE(kernel.usesGeneratedKernel());
-    other.useGeneratedKernel(false);
-    REQUIRE_FALSE(other.usesGeneratedKernel());
-    const int n = kernel.links(), N = kernel.coordinates();
-    ArmData<DynamicArm> kernelData(kernel), otherData(other);
+    REQUIRE(arm.runTimeKernelIndex() == static_cast<int>(index));
+    REQUIRE(arm.usesGeneratedKernel());
+    const int n = arm.links(), N = arm.coordinates();
+    ArmData<DynamicArm> automatic(arm);
+    ArmData<DynamicArm, plan::Kernel> kernel(arm);
+    ArmData<DynamicArm, plan::Table> table(arm);
     for (int s = 0; s < 20; ++s) {
       // (deflections of realistic size: larger ones make B of some random arms indefinite)
       const Eigen::VectorXd q = randomCoordinates<Eigen::VectorXd>(rng, n, N, 0.01),
                             qd = randomCoordinates<Eigen::VectorXd>(rng, n, N, 2.0),
                             u = Eigen::VectorXd::Random(n);
-      worstB = std::max(worstB, relativeError(inertia(kernel, q), inertia(other, q)));
-      worstH = std::max(worstH, relativeError(bias(kernel, q, qd), bias(other, q, qd)));
-      REQUIRE(forwardDynamics(kernel, kernelData, q, qd, u));
-      REQUIRE(forwardDynamics(other, otherData, q, qd, u));
-      CHECK(relativeError(kernelData.B, otherData.B) < 1e-13);
-      CHECK(relativeError(kernelData.h, otherData.h) < 1e-12);
-      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(otherData.B);
+      worstB = std::max(worstB, relativeError(inertia(arm, q), inertia(arm, table, q)));
+      worstH =
+          std::max(worstH, relativeError(bias(arm, q, qd), nonlinearEffects(arm, table, q, qd)));
+      REQUIRE(forwardDynamics(arm, automatic, q, qd, u));
+      REQUIRE(forwardDynamics(arm, kernel, q, qd, u));
+      REQUIRE(forwardDynamics(arm, table, q, qd, u));
+      CHECK(relativeError(automatic.qdd, kernel.qdd) < 1e-15);  // the automatic plan: the kernel
+      CHECK(relativeError(kernel.B, table.B) < 1e-13);
+      CHECK(relativeError(kernel.h, table.h) < 1e-12);
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(table.B);
       const double condition = eigen.eigenvalues().maxCoeff() / eigen.eigenvalues().minCoeff();
-      worstF = std::max(worstF, relativeError(kernelData.qdd, otherData.qdd) / condition);
+      worstF = std::max(worstF, relativeError(kernel.qdd, table.qdd) / condition);
     }
   }
   INFO("max relative run-time kernel - table: B " << worstB << ", h " << worstH

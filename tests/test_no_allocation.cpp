@@ -3,6 +3,7 @@
 // runtime check (EIGEN_RUNTIME_NO_MALLOC) and a counting global operator new both watch.
 #define EIGEN_RUNTIME_NO_MALLOC
 #include <catch2/catch.hpp>
+#include <type_traits>
 
 #include "counting_allocator.hpp"
 #include "flexlink/arm/joint_space_dynamics.hpp"
@@ -175,13 +176,40 @@ TEST_CASE("evaluation functions allocate nothing for fixed sizes", "[realtime]")
 }
 
 namespace {
-// Forward dynamics through the workspace: nothing allocated after createData, for any sizes.
+// The workspace functions of one plan, if it can evaluate the arm: nothing allocated after
+// createData<Plan>.
+template <class Plan, class ArmT>
+void checkPlan(const ArmT& arm, const State<ArmT>& state) {
+  if constexpr (!std::is_same_v<Plan, plan::Kernel> || ArmT::Kernel::available ||
+                !ArmT::Traits::fixedSize) {
+    if (!planMismatch<Plan>(arm).empty()) return;
+    INFO("plan " << Plan::name);
+    ArmData<ArmT, Plan> data = createData<Plan>(arm);
+    const auto& q = state.q;
+    const auto& qd = state.qd;
+    double sink = 0.0;
+    CHECK(allocationsDuring([&] {
+            sink += forwardDynamics(arm, data, q, qd, state.u) ? data.qdd.sum() : 0.0;
+          }) == 0);
+    CHECK(allocationsDuring([&] { sink += inertia(arm, data, q).sum(); }) == 0);
+    CHECK(allocationsDuring([&] { sink += nonlinearEffects(arm, data, q, qd).sum(); }) == 0);
+    CHECK(allocationsDuring([&] { sink += inverseDynamics(arm, data, q, qd, qd).sum(); }) == 0);
+    CHECK(std::isfinite(sink));
+  }
+}
+
+// Forward dynamics through the workspace: nothing allocated after createData, for any sizes
+// and every plan that serves the arm.
 template <class ArmT>
 void checkWorkspace(const ArmT& arm) {
   const State<ArmT> state(arm, 5, 0.01);
   const auto& q = state.q;
   const auto& qd = state.qd;
   const auto& u = state.u;
+  checkPlan<plan::Kernel>(arm, state);
+  checkPlan<plan::Composite>(arm, state);
+  checkPlan<plan::Table>(arm, state);
+  checkPlan<plan::Nonlinear>(arm, state);
   ArmData<ArmT> data = createData(arm);
   bool ok = false;
   CHECK(allocationsDuring([&] { ok = forwardDynamics(arm, data, q, qd, u); }) == 0);
@@ -223,11 +251,19 @@ TEST_CASE("forward dynamics and RK4 through workspaces allocate nothing, also fo
   const DynamicArm composite(large);
   REQUIRE(composite.usesCompositeBodies());
   checkWorkspace(composite);
-  Arm<3, 2, 1, 3> fixed(test::randomArm(rng, {2, 1, 3}));
-  fixed.useCompositeBodies(true);
-  REQUIRE(fixed.usesCompositeBodies());
+  // (fixed sizes: every plan through checkWorkspace; the by-value functions' composite bodies)
+  ArmParameters fourByTwo = deLucaSiciliano1991Arm(2);
+  fourByTwo.links.resize(4, fourByTwo.links.front());
+  const Arm<4, 2> fixed(fourByTwo);
+  REQUIRE(fixed.usesCompositeBodies());  // 118 terms per coordinate
   checkWorkspace(fixed);
-  checkArm(fixed);
+  const State<Arm<4, 2>> state(fixed, 9, 0.01);
+  double sink = 0.0;
+  CHECK(allocationsDuring([&] { sink += inertia(fixed, state.q).sum(); }) == 0);
+  CHECK(allocationsDuring([&] { sink += bias(fixed, state.q, state.qd).sum(); }) == 0);
+  CHECK(allocationsDuring(
+            [&] { sink += forwardDynamics(fixed, state.q, state.qd, state.u).sum(); }) == 0);
+  CHECK(std::isfinite(sink));
   // the nonlinear model: the paper's arm, with gravity, and per-link mode counts with a rigid
   // link (its recursion works in views of the workspace's storage of the largest link)
   ArmParameters nonlinear = deLucaSiciliano1991Arm();

@@ -420,7 +420,7 @@ TEST_CASE("nonlinear Fig. 9 converges in the number of modes where the first-ord
 
 TEST_CASE("nonlinear fixed-size and dynamic arms agree; the kernel is refused", "[nonlinear]") {
   const ArmParameters p = nonlinear(deLucaSiciliano1991Arm(2));
-  Arm<2, 2> fixed(p);
+  const Arm<2, 2> fixed(p);
   const DynamicArm dynamic(p);
   std::mt19937 rng(18);
   const Eigen::VectorXd q = randomState(rng, dynamic, 0.4);
@@ -429,7 +429,7 @@ TEST_CASE("nonlinear fixed-size and dynamic arms agree; the kernel is refused", 
   const Arm<2, 2>::Vector qf = q, qdf = qd;
   const Eigen::Vector2d u(0.3, -0.1);
   CHECK_FALSE(fixed.usesGeneratedKernel());
-  CHECK_THROWS_AS(fixed.useGeneratedKernel(true), InvalidParameter);
+  CHECK_THROWS_WITH(createData<plan::Kernel>(fixed), Catch::Contains("first-order model only"));
   CHECK(relativeError(inertia(fixed, qf), inertia(dynamic, q)) < 1e-14);
   CHECK(relativeError(bias(fixed, qf, qdf), bias(dynamic, q, qd)) < 1e-14);
   CHECK(relativeError(forwardDynamics(fixed, qf, qdf, u), forwardDynamics(dynamic, q, qd, u)) <

@@ -1,16 +1,20 @@
 /// \file
 /// ArmData: the workspace of the evaluation algorithms, apart from the model (Arm holds the
-/// constants, ArmData what a call computes), in the style of Pinocchio's Model / Data. Sized
-/// once by createData(arm); forwardDynamics(arm, data, q, qd, u) then reuses it, leaves B, h + g
-/// and the factorisation of B for the caller, and allocates nothing, also for DynamicArm
-/// (both models).
+/// constants, ArmData what a call computes), in the style of Pinocchio's Model / Data, with the
+/// evaluation plan as a type (evaluation_plan.hpp). Sized once by createData<Plan>(arm), which
+/// checks that the plan can evaluate the arm; forwardDynamics(arm, data, q, qd, u),
+/// inertia(arm, data, q), nonlinearEffects(arm, data, q, qd) and inverseDynamics(arm, data, q,
+/// qd, qdd) then reuse it, leave B, h + g and the factorisation of B for the caller, and
+/// allocate nothing, also for DynamicArm (both models).
 #pragma once
 
 #include <Eigen/Core>
 #include <optional>
+#include <type_traits>
 
 #include "flexlink/arm/arm_model.hpp"
 #include "flexlink/arm/composite_dynamics.hpp"
+#include "flexlink/arm/evaluation_plan.hpp"
 #include "flexlink/arm/gravity.hpp"
 #include "flexlink/arm/inertia_basis.hpp"
 #include "flexlink/arm/inertia_factor.hpp"
@@ -18,29 +22,45 @@
 
 namespace flexlink {
 
-template <class ArmT>
+/// \tparam ArmT the arm type
+/// \tparam Plan how B and h are evaluated (flexlink::plan; Automatic: the arm's choice)
+template <class ArmT, class Plan = plan::Automatic>
 struct ArmData {
   using Vector = typename ArmT::Vector;
   using Matrix = typename ArmT::Matrix;
+  using EvaluationPlan = Plan;
+  static_assert(isEvaluationPlan<Plan>, "Plan: one of the types in flexlink::plan");
+  static_assert(!std::is_same_v<Plan, plan::Kernel> || ArmT::Kernel::available ||
+                    !ArmT::Traits::fixedSize,
+                "plan::Kernel: no generated kernel for these fixed sizes (GeneratedKernelSizes)");
 
-  /// Sized for `arm` (the only allocation for run-time sizes). Use with that arm only.
+  /// Sized for `arm` (the only allocation for run-time sizes). Use with that arm only. Throws
+  /// InvalidParameter if `Plan` cannot evaluate it (e.g. plan::Kernel for sizes without one).
   explicit ArmData(const ArmT& arm)
       : B(arm.coordinates(), arm.coordinates()),
         h(arm.coordinates()),
         g(arm.coordinates()),
         qdd(arm.coordinates()),
+        tau(arm.coordinates()),
         factor(arm),
         basis(arm),
         velocity(arm),
         moments(arm) {
-    if (arm.usesCompositeBodies()) composite.emplace(arm);
-    if (arm.isNonlinear()) nonlinear.emplace(arm);
+    requirePlan<Plan>(arm);
+    constexpr bool automatic = std::is_same_v<Plan, plan::Automatic>;
+    if (std::is_same_v<Plan, plan::Composite> || (automatic && arm.usesCompositeBodies())) {
+      composite.emplace(arm);
+    }
+    if (std::is_same_v<Plan, plan::Nonlinear> || (automatic && arm.isNonlinear())) {
+      nonlinear.emplace(arm);
+    }
   }
 
   Matrix B;                    ///< B(q) of the last call (symmetric, full)
   Vector h;                    ///< h(q, qd) + g(q) of the last call (Pinocchio's "nle")
   Vector g;                    ///< scratch of g(q), first-order model with gravity
   Vector qdd;                  ///< the last forward dynamics result
+  Vector tau;                  ///< the last inverse dynamics result
   InertiaFactor<ArmT> factor;  ///< factorisation of B: factor.solveInPlace(arm, x) gives B^-1 x
 
   detail::InertiaBasis<ArmT> basis;        ///< the table's basis at q (first-order model)
@@ -52,10 +72,11 @@ struct ArmData {
   std::optional<detail::NonlinearWorkspace<ArmT>> nonlinear;
 };
 
-/// The workspace of `arm` (crocoddyl's createData()).
-template <class ArmT>
-ArmData<ArmT> createData(const ArmT& arm) {
-  return ArmData<ArmT>(arm);
+/// The workspace of `arm` for `Plan` (crocoddyl's createData()); throws InvalidParameter if
+/// the plan cannot evaluate the arm.
+template <class Plan = plan::Automatic, class ArmT>
+ArmData<ArmT, Plan> createData(const ArmT& arm) {
+  return ArmData<ArmT, Plan>(arm);
 }
 
 }  // namespace flexlink

@@ -134,36 +134,20 @@ class Arm {
   const typename Traits::DenseColumns& denseActiveColumns() const noexcept { return active_; }
   int denseActiveCount() const noexcept { return activeCount_; }
 
-  /// True if B and h are evaluated by the generated kernel (the default when one exists for the
-  /// arm's sizes, whether they are fixed by the type or given at run time), false otherwise.
+  /// True if plan::Automatic (evaluation_plan.hpp) evaluates B and h by the generated kernel:
+  /// a first-order arm whose sizes, fixed by the type or given at run time, have one.
   bool usesGeneratedKernel() const noexcept { return kernelEnabled_; }
-  /// Chooses the kernel or the table (e.g. to compare them); throws InvalidParameter if no
-  /// kernel exists for these sizes or it does not hold every coefficient of this arm.
-  void useGeneratedKernel(bool enable) {
-    if (enable && isNonlinear()) {
-      throw InvalidParameter("generated kernel: it evaluates the first-order model only");
-    }
-    if (enable && !kernelCovers_) {
-      const bool exists = Kernel::available || runTimeKernel_ >= 0;
-      throw InvalidParameter(
-          exists ? "generated kernel: this arm has a coefficient outside its pattern"
-                 : "generated kernel: none for an arm of these sizes");
-    }
-    kernelEnabled_ = enable;
-  }
-  /// True if B and h are evaluated by composite bodies (composite_dynamics.hpp): the default for
-  /// first-order arms without a kernel whose coefficient table has more than
+  /// True if plan::Automatic evaluates B and h by composite bodies (composite_dynamics.hpp): a
+  /// first-order arm without a kernel whose coefficient table has more than
   /// compositeTermsPerCoordinate terms per coordinate (bench: above that the table costs more;
-  /// 5x1 has 100 and the table wins, 4x2 has 118 and composite bodies win).
+  /// 5x1 has 100 and the table wins, 4x2 has 118 and composite bodies win). Other plans are
+  /// chosen by type (createData<plan::Table>(arm), ...).
   bool usesCompositeBodies() const noexcept { return compositeEnabled_ && !kernelEnabled_; }
-  /// Chooses composite bodies (true) or the coefficient table (false) for arms without a kernel
-  /// in use; both give the same B and h to rounding.
-  void useCompositeBodies(bool enable) noexcept { compositeEnabled_ = enable && !isNonlinear(); }
   static constexpr int compositeTermsPerCoordinate = 110;
   /// The kernel's coefficients, in the order of Kernel::upper / Kernel::basis.
   const std::array<double, Kernel::terms>& kernelCoefficients() const noexcept { return kernel_; }
   /// For run-time sizes: the position of the arm's sizes in GeneratedKernelSizes (-1 if none has
-  /// a kernel) and the kernel's coefficients (empty if none); withGeneratedKernel dispatches.
+  /// a kernel) and the kernel's coefficients (empty if none).
   int runTimeKernelIndex() const noexcept { return runTimeKernel_; }
   const std::vector<double>& runTimeKernelCoefficients() const noexcept {
     return runTimeCoefficients_;
@@ -290,18 +274,22 @@ class Arm {
   /// the sizes it was given (generatedKernelIndex).
   void buildKernelCoefficients() {
     if constexpr (Kernel::available) {  // discarded for sizes without a kernel
-      kernelCovers_ = fillKernelCoefficients(Kernel::upper.data(), Kernel::basis.data(),
-                                             Kernel::terms, kernel_.data());
-      kernelEnabled_ = kernelCovers_;
+      // (plan::Automatic compiles only the kernel for these sizes: it must hold every term)
+      if (!fillKernelCoefficients(Kernel::upper.data(), Kernel::basis.data(), Kernel::terms,
+                                  kernel_.data())) {
+        throw InvalidParameter(
+            "generated kernel: a coefficient of this arm is outside the pattern of its sizes "
+            "(regenerate the kernels: CONTRIBUTING.md)");
+      }
+      kernelEnabled_ = true;
     } else if constexpr (!Traits::fixedSize) {
       runTimeKernel_ = generatedKernelIndex(modes_);
       visitGeneratedKernel(runTimeKernel_, [&](auto* kernel) {
         using K = std::remove_pointer_t<decltype(kernel)>;
         runTimeCoefficients_.assign(static_cast<std::size_t>(K::terms), 0.0);
-        kernelCovers_ = fillKernelCoefficients(K::upper.data(), K::basis.data(), K::terms,
-                                               runTimeCoefficients_.data());
+        kernelEnabled_ = fillKernelCoefficients(K::upper.data(), K::basis.data(), K::terms,
+                                                runTimeCoefficients_.data());
       });
-      kernelEnabled_ = kernelCovers_;
     }
   }
 
@@ -395,7 +383,6 @@ class Arm {
   std::array<double, Kernel::terms> kernel_{};
   int runTimeKernel_ = -1;
   std::vector<double> runTimeCoefficients_;
-  bool kernelCovers_ = false;
   bool kernelEnabled_ = false;
   bool compositeEnabled_ = false;
   typename Traits::LastLinkBlock lastBlockInverse_;

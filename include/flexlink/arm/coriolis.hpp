@@ -1,144 +1,19 @@
 /// \file
-/// Velocity terms of eq. (25): h(q, qd) = C(q, qd) qd by the Christoffel formula (26),
-/// h = Bdot qd - 1/2 d(qd^T B qd)/dq, term by term over the coefficient table (cost linear in the
-/// number of coefficients), or the generated kernel, or the nonlinear recursion; C and Bdot.
+/// Velocity terms of eq. (25): h(q, qd) = C(q, qd) qd (the Christoffel formula, eq. 26) by the
+/// arm's automatic plan (evaluation_plan.hpp), the Coriolis matrix C and Bdot.
 #pragma once
 
 #include <Eigen/Core>
-#include <type_traits>
 
-#include "flexlink/arm/generated_kernel.hpp"
 #include "flexlink/arm/inertia.hpp"
 #include "flexlink/arm/inertia_basis.hpp"
 #include "flexlink/arm/nonlinear_dynamics.hpp"
+#include "flexlink/arm/plan_terms.hpp"
+#include "flexlink/arm/table_dynamics.hpp"
 
 namespace flexlink {
 
 namespace detail {
-
-/// Velocity terms from one pass over the table with a precomputed basis, into `h` (WithBias:
-/// h(q, qd) = Bdot qd - 1/2 d(qd^T B qd)/dq, eq. 26) and/or `Bdot` (WithRate). Allocates nothing
-/// with a sized scratch.
-template <bool WithBias, bool WithRate, class ArmT, class DerivedQ, class DerivedV>
-void tableVelocityTerms(const ArmT& arm, const InertiaBasis<ArmT>& basis,
-                        const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
-                        VelocityScratch<ArmT>& s, typename ArmT::Vector& h,
-                        typename ArmT::Matrix& Bdot) noexcept {
-  using Traits = typename ArmT::Traits;
-  const InertiaTable& table = arm.inertiaTable();
-  const CallSizes<ArmT> size(arm);
-  const int N = size.N, n = size.n, T = size.T, slots = size.slots;
-  basisRate(arm, basis, q, qd, s);
-  const auto& rates = s.rates;
-  auto& weight = s.weight;
-  auto& bdotQd = s.bdotQd;
-  weight.setZero();
-  bdotQd.setZero();
-  bool sparsePass = true;  // false when the dense product did bdotQd and weight
-  if constexpr (Traits::denseTable && !WithRate) {
-    sparsePass = false;
-    // Bdot (upper triangle) = C rates; weights of qd^T B qd; gradient weights C^T w
-    const typename Traits::PaddedUpperVector bdot = combineColumns(
-        arm.denseInertiaTable(), rates, arm.denseActiveColumns(), arm.denseActiveCount());
-    typename Traits::PaddedUpperVector w = Traits::PaddedUpperVector::Zero();
-    constexpr int NC = Traits::coordinates;
-    int k = 0;
-    for (int a = 0; a < NC; ++a) {
-      for (int b = a; b < NC; ++b, ++k) {
-        w(k) = (a == b ? 1.0 : 2.0) * qd(a) * qd(b);
-        bdotQd(a) += bdot(k) * qd(b);
-        if (a != b) bdotQd(b) += bdot(k) * qd(a);
-      }
-    }
-    transposedActiveProduct(arm.denseInertiaTable(), w, arm.denseActiveColumns(),
-                            arm.denseActiveCount(), weight);
-  }
-  if constexpr (WithRate) Bdot.setZero(N, N);
-  const int* index = table.basisIndex.data();
-  const double* coefficient = table.coefficient.data();
-  for (int e = 0; sparsePass && e < table.entries(); ++e) {
-    const int a = table.entryRow[static_cast<std::size_t>(e)],
-              b = table.entryCol[static_cast<std::size_t>(e)];
-    const int begin = table.entryStart[static_cast<std::size_t>(e)],
-              end = table.entryStart[static_cast<std::size_t>(e) + 1];
-    const double w = (a == b ? 1.0 : 2.0) * qd(a) * qd(b);  // weight of B_ab in qd^T B qd
-    double bdot = 0.0;
-    for (int t = begin; t < end; ++t) {
-      bdot += coefficient[t] * rates(index[t]);
-      weight(index[t]) += coefficient[t] * w;
-    }
-    bdotQd(a) += bdot * qd(b);
-    if (a != b) bdotQd(b) += bdot * qd(a);
-    if constexpr (WithRate) {
-      Bdot(a, b) += bdot;
-      if (a != b) Bdot(b, a) += bdot;
-    }
-  }
-  if constexpr (WithBias) {
-    // d(qd^T B qd)/dq = sum over the basis of weight * d f / dq
-    auto& grad = s.grad;
-    auto& thetaGrad = s.thetaGrad;  // range adds
-    // sum_j weight_{i,j} d_j (for the angle derivatives), and sum_i weight_{i,j} trig_i
-    auto& weightedSlope = s.weightedSlope;
-    grad.setZero();
-    thetaGrad.setZero();
-    weightedSlope.setZero();
-    for (int j = 0; j < slots; ++j) {
-      const double dj = j > 0 ? q(n + j - 1) : 1.0;
-      double deltaGrad = 0.0;
-      for (int i = 0; i < T; ++i) {
-        const double g = weight(j * T + i);
-        deltaGrad += g * basis.trig(i);
-        weightedSlope(i) += g * dj;
-      }
-      if (j > 0) grad(n + j - 1) += deltaGrad;
-    }
-    for (int p = 0; p < size.pairs; ++p) {  // d/dtheta_k for k = u+1..v of pair p
-      const double value = weightedSlope(1 + 2 * p) * basis.trigSlope(1 + 2 * p) +
-                           weightedSlope(2 + 2 * p) * basis.trigSlope(2 + 2 * p);
-      thetaGrad(table.pairU[static_cast<std::size_t>(p)]) += value;
-      thetaGrad(table.pairV[static_cast<std::size_t>(p)]) -= value;
-    }
-    double running = 0.0;
-    for (int k = 0; k < n; ++k) {
-      running += thetaGrad(k);
-      grad(k) += running;
-    }
-    h = bdotQd - 0.5 * grad;
-  }
-}
-
-/// h(q, qd) from the table (tableVelocityTerms with a scratch of its own).
-template <class ArmT, class DerivedQ, class DerivedV>
-void tableBias(const ArmT& arm, const InertiaBasis<ArmT>& basis,
-               const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
-               typename ArmT::Vector& h) noexcept(ArmT::Traits::fixedSize) {
-  VelocityScratch<ArmT> scratch(arm);
-  typename ArmT::Matrix unused;
-  tableVelocityTerms<true, false>(arm, basis, q, qd, scratch, h, unused);
-}
-
-/// h(q, qd) of the first-order model (kernel or table).
-template <class ArmT, class DerivedQ, class DerivedV>
-void firstOrderBias(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
-                    const Eigen::MatrixBase<DerivedV>& qd,
-                    typename ArmT::Vector& h) noexcept(ArmT::Traits::fixedSize) {
-  if (withGeneratedKernel(arm, [&](auto* kernel, const double* k) {
-        using K = std::remove_pointer_t<decltype(kernel)>;
-        double trig[K::trigSize];
-        K::angles(q, trig);
-        K::bias(k, trig, q, qd, h);
-      })) {
-    return;
-  }
-  if (arm.usesCompositeBodies()) {
-    typename ArmT::Matrix unused;  // (no inertia requested)
-    compositeTerms<false, true>(arm, q, qd, unused, h);
-    return;
-  }
-  const InertiaBasis<ArmT> basis(arm, q);
-  tableBias(arm, basis, q, qd, h);
-}
 
 /// C(q, qd) of the nonlinear model by polarisation of h, which is a quadratic form in qd:
 /// h(qd) = Gamma(qd, qd) with Gamma_ijk the Christoffel symbols of B, so
@@ -170,13 +45,19 @@ typename ArmT::Vector bias(
     const Eigen::MatrixBase<DerivedV>& qd) noexcept(ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
   typename ArmT::Vector h(arm.coordinates());
-  if (arm.isNonlinear()) {
-    typename ArmT::Matrix unused;  // not written: no inertia requested
-    detail::nonlinearTerms<false, true>(arm, q, qd, {}, unused, h);
-  } else {
-    detail::firstOrderBias(arm, q, qd, h);
-  }
+  typename ArmT::Matrix unused;  // not written: no inertia requested
+  detail::planTerms<plan::Automatic, false, true>(arm, q, qd, unused, h);
   return h;
+}
+
+/// h(q, qd) + g(q) into data.h by the data's plan (Pinocchio's nonLinearEffects: the velocity
+/// terms and gravity; bias() without gravity); allocates nothing.
+template <class ArmT, class Plan, class DerivedQ, class DerivedV>
+const typename ArmT::Vector& nonlinearEffects(const ArmT& arm, ArmData<ArmT, Plan>& data,
+                                              const Eigen::MatrixBase<DerivedQ>& q,
+                                              const Eigen::MatrixBase<DerivedV>& qd) noexcept {
+  detail::planTermsInto<false, true>(arm, data, q, qd);
+  return data.h;
 }
 
 /// Coriolis matrix of the Christoffel symbols, C_ij = sum_k Gamma_ijk qd_k: C qd = h and
@@ -243,31 +124,12 @@ typename ArmT::Matrix inertiaRate(
 
 namespace detail {
 
-/// B(q) and h(q, qd) with the trigonometry of one call shared (kernel or table).
+/// B(q) and h(q, qd) with the trigonometry of one call shared.
 template <class ArmT, class DerivedQ, class DerivedV>
 void inertiaAndBias(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                     const Eigen::MatrixBase<DerivedV>& qd, typename ArmT::Matrix& B,
                     typename ArmT::Vector& h) noexcept(ArmT::Traits::fixedSize) {
-  if (arm.isNonlinear()) {
-    nonlinearTerms<true, true>(arm, q, qd, {}, B, h);
-    return;
-  }
-  if (withGeneratedKernel(arm, [&](auto* kernel, const double* k) {
-        using K = std::remove_pointer_t<decltype(kernel)>;
-        double trig[K::trigSize];
-        K::angles(q, trig);
-        K::inertia(k, trig, q, B);
-        K::bias(k, trig, q, qd, h);
-      })) {
-    return;
-  }
-  if (arm.usesCompositeBodies()) {
-    compositeTerms<true, true>(arm, q, qd, B, h);
-    return;
-  }
-  const InertiaBasis<ArmT> basis(arm, q);
-  assembleInertia(arm, basis, B);
-  tableBias(arm, basis, q, qd, h);
+  planTerms<plan::Automatic, true, true>(arm, q, qd, B, h);
 }
 
 }  // namespace detail

@@ -8,13 +8,8 @@
 #include <type_traits>
 
 #include "flexlink/arm/arm_data.hpp"
-#include "flexlink/arm/coriolis.hpp"
-#include "flexlink/arm/elastic_forces.hpp"
-#include "flexlink/arm/generated_kernel.hpp"
-#include "flexlink/arm/gravity.hpp"
-#include "flexlink/arm/inertia.hpp"
 #include "flexlink/arm/inertia_factor.hpp"
-#include "flexlink/arm/nonlinear_dynamics.hpp"
+#include "flexlink/arm/plan_terms.hpp"
 
 namespace flexlink {
 
@@ -31,63 +26,24 @@ bool solveInertiaInPlace(const ArmT& arm, const typename ArmT::Matrix& B,
   return factor.ok();
 }
 
-/// qdd = B^-1 (Q u - h - K q - D qd - g) into data.qdd, leaving B(q), h + g and the
-/// factorisation of B in `data` for further solves; false (and qdd all NaN) if B(q) is not
-/// positive definite. `basis`, if given, is the first-order model's basis at q (its
-/// trigonometry is then reused); otherwise data.basis is computed when the table needs it.
-/// Allocates nothing (both models, fixed and run-time sizes).
-template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
+/// qdd = B^-1 (Q u - h - K q - D qd - g) into data.qdd by the data's plan, leaving B(q), h + g
+/// and the factorisation of B in `data` for further solves; false (and qdd all NaN) if B(q) is
+/// not positive definite. `basis`: as for planTermsInto. Allocates nothing (both models, fixed
+/// and run-time sizes).
+template <class ArmT, class Plan, class DerivedQ, class DerivedV, class DerivedU>
 EIGEN_ALWAYS_INLINE bool forwardDynamicsInto(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
                                              const Eigen::MatrixBase<DerivedV>& qd,
                                              const Eigen::MatrixBase<DerivedU>& u,
-                                             ArmData<ArmT>& data,
+                                             ArmData<ArmT, Plan>& data,
                                              const InertiaBasis<ArmT>* basis = nullptr) noexcept {
-  eigen_assert(u.size() == arm.links());
-  eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
-  eigen_assert(data.B.rows() == arm.coordinates() && data.qdd.size() == arm.coordinates());
-  auto& B = data.B;
-  auto& h = data.h;
-  auto& qdd = data.qdd;
-  if (arm.isNonlinear()) {  // one recursion for B, h and gravity (as a base acceleration -g)
-    eigen_assert(data.nonlinear && "ArmData made for this arm");
-    nonlinearTerms<true, true>(arm, *data.nonlinear, q, qd, -arm.gravity(), B, h);
-  } else {
-    const bool factored = withGeneratedKernel(arm, [&](auto* kernel, const double* k) {
-      using K = std::remove_pointer_t<decltype(kernel)>;
-      double angles[K::trigSize];  // (the basis's trig has the kernel's layout)
-      const double* trig = basis ? basis->trig.data() : angles;
-      if (!basis) K::angles(q, angles);
-      K::inertia(k, trig, q, B);
-      data.factor.factor(arm, B);  // B only: its divisions overlap h
-      K::bias(k, trig, q, qd, h);
-    });
-    if (!factored && !basis && data.composite && arm.usesCompositeBodies()) {
-      compositeTerms<true, true>(arm, *data.composite, q, qd, B, h);
-    } else if (!factored) {
-      if (!basis) {
-        data.basis.compute(arm, q);
-        basis = &data.basis;
-      }
-      assembleInertia(arm, *basis, B);
-      typename ArmT::Matrix& unused = B;  // (no Bdot requested)
-      tableVelocityTerms<true, false>(arm, *basis, q, qd, data.velocity, h, unused);
-    }
-    if (arm.hasGravity()) {
-      data.moments.compute(arm, q);
-      firstOrderGravity(arm, data.moments, data.g);
-      h += data.g;
-    }
-    if (factored) {
-      qdd = -h - arm.stiffness().cwiseProduct(q) - arm.dampingDiagonal().cwiseProduct(qd);
-      qdd.head(arm.links()) += u;
-      data.factor.solveInPlace(arm, qdd);
-      return data.factor.ok();
-    }
-  }
+  eigen_assert(u.size() == arm.links() && data.qdd.size() == arm.coordinates());
+  const bool factored = planTermsInto<true, true, true>(arm, data, q, qd, basis);
   // Q u - h - g - K q - D qd
-  qdd = -h - arm.stiffness().cwiseProduct(q) - arm.dampingDiagonal().cwiseProduct(qd);
+  auto& qdd = data.qdd;
+  qdd = -data.h - arm.stiffness().cwiseProduct(q) - arm.dampingDiagonal().cwiseProduct(qd);
   qdd.head(arm.links()) += u;
-  data.factor.factor(arm, B);  // (nonlinear model: not PD only if the Jacobians lose rank)
+  // (nonlinear model: B is not positive definite only if the Jacobians lose rank)
+  if (!factored) data.factor.factor(arm, data.B);
   data.factor.solveInPlace(arm, qdd);
   return data.factor.ok();
 }
@@ -118,12 +74,12 @@ bool forwardDynamics(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
   return ok;
 }
 
-/// Forward dynamics through a workspace (createData(arm)): the result in data.qdd, and B(q),
-/// h + g and the factorisation of B left in `data`; returns false (qdd all NaN) if B(q) is not
-/// positive definite. Allocates nothing, also for DynamicArm (both models).
-template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
-bool forwardDynamics(const ArmT& arm, ArmData<ArmT>& data, const Eigen::MatrixBase<DerivedQ>& q,
-                     const Eigen::MatrixBase<DerivedV>& qd,
+/// Forward dynamics through a workspace (createData<Plan>(arm)) by its plan: the result in
+/// data.qdd, and B(q), h + g and the factorisation of B left in `data`; returns false (qdd all
+/// NaN) if B(q) is not positive definite. Allocates nothing, also for DynamicArm (both models).
+template <class ArmT, class Plan, class DerivedQ, class DerivedV, class DerivedU>
+bool forwardDynamics(const ArmT& arm, ArmData<ArmT, Plan>& data,
+                     const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
                      const Eigen::MatrixBase<DerivedU>& u) noexcept {
   return detail::forwardDynamicsInto(arm, q, qd, u, data);
 }

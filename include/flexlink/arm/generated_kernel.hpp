@@ -4,7 +4,8 @@
 /// generated/kernels.hpp). Which coefficients of B(q) can be nonzero depends only on the sizes
 /// (n, m_1..m_n), so the pattern is fixed at generation time and each Arm fills in its values at
 /// setup. A kernel writes B (eq. 32) and the Christoffel pieces of h (eq. 26) with no index
-/// lookups; dynamics.hpp uses it when one exists for the arm's sizes.
+/// lookups: plan::Kernel (evaluation_plan.hpp, plan_terms.hpp), the automatic plan's choice
+/// when one exists for the arm's sizes.
 #pragma once
 
 #include <Eigen/Core>
@@ -105,26 +106,6 @@ inline int generatedKernelIndex(const std::vector<int>& modes) noexcept {
 template <class F>
 EIGEN_ALWAYS_INLINE bool visitGeneratedKernel(int index, F&& f) {
   return detail::visitGeneratedKernel(GeneratedKernelSizes{}, index, f);
-}
-
-/// Calls f(kernel, coefficients) if the arm evaluates B and h by a generated kernel: `kernel` a
-/// null pointer of the kernel's type (its functions are static), `coefficients` the arm's values
-/// for it. The kernel of a fixed-size arm is chosen at compile time; that of a DynamicArm by
-/// the index found at setup (Arm::runTimeKernelIndex), the same code on run-time storage.
-/// Returns false, without calling f, if the arm uses another evaluation.
-template <class ArmT, class F>
-EIGEN_ALWAYS_INLINE bool withGeneratedKernel(const ArmT& arm, F&& f) {
-  if (!arm.usesGeneratedKernel()) return false;
-  if constexpr (ArmT::Kernel::available) {
-    f(static_cast<typename ArmT::Kernel*>(nullptr), arm.kernelCoefficients().data());
-    return true;
-  } else if constexpr (!ArmT::Traits::fixedSize) {
-    const double* coefficients = arm.runTimeKernelCoefficients().data();
-    return visitGeneratedKernel(arm.runTimeKernelIndex(),
-                                [&](auto* kernel) { f(kernel, coefficients); });
-  } else {
-    return false;
-  }
 }
 
 }  // namespace flexlink

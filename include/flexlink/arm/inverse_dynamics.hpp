@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include "flexlink/arm/arm_data.hpp"
 #include "flexlink/arm/coriolis.hpp"
 #include "flexlink/arm/elastic_forces.hpp"
 #include "flexlink/arm/gravity.hpp"
@@ -28,6 +29,20 @@ typename ArmT::Vector inverseDynamics(
     tau += g;
   }
   return tau;
+}
+
+/// Inverse dynamics into data.tau by the data's plan (createData<Plan>(arm)), leaving B(q) and
+/// h + g in `data`; allocates nothing.
+template <class ArmT, class Plan, class DerivedQ, class DerivedV, class DerivedA>
+const typename ArmT::Vector& inverseDynamics(const ArmT& arm, ArmData<ArmT, Plan>& data,
+                                             const Eigen::MatrixBase<DerivedQ>& q,
+                                             const Eigen::MatrixBase<DerivedV>& qd,
+                                             const Eigen::MatrixBase<DerivedA>& qdd) noexcept {
+  eigen_assert(qdd.size() == arm.coordinates());
+  detail::planTermsInto<true, true>(arm, data, q, qd);
+  data.tau.noalias() = data.B * qdd;
+  data.tau += data.h + arm.stiffness().cwiseProduct(q) + arm.dampingDiagonal().cwiseProduct(qd);
+  return data.tau;
 }
 
 }  // namespace flexlink
