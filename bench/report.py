@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Reads Google Benchmark JSON (bench/results/latest.json) and prints the table, the ratios
 against the baselines, and the scaling exponent of forward dynamics; optionally writes the
-scaling data for gnuplot. Usage: report.py RESULTS.json [SCALING.dat]"""
+scaling data for gnuplot. Usage: report.py RESULTS.json [MORE.json ...] [SCALING.dat]; with
+several results (launches of the same binary), each case's time is the median over them."""
 import json
 import math
 import re
@@ -21,8 +22,25 @@ def load(path):
     return data.get("context", {}), rows
 
 
+def load_all(paths):
+    """Each case's median time over the launches in `paths` (the other fields from the first)."""
+    loaded = [load(p) for p in paths]
+    context, rows = loaded[0]
+    for name, r in rows.items():
+        times = sorted(other[name]["ns"] for _, other in loaded if name in other)
+        mid = len(times) // 2
+        r["ns"] = times[mid] if len(times) % 2 else 0.5 * (times[mid - 1] + times[mid])
+        r["launches"] = len(times)
+    return context, rows
+
+
 def main():
-    context, rows = load(sys.argv[1])
+    results = [a for a in sys.argv[1:] if a.endswith(".json")]
+    scaling = [a for a in sys.argv[1:] if a.endswith(".dat")]
+    sys.argv[1:] = results[:1] + scaling  # (below: argv[2] is the scaling file)
+    context, rows = load_all(results)
+    if len(results) > 1:
+        print(f"medians over {len(results)} launches")
     print(f"host: {context.get('host_name', '?')}, {context.get('num_cpus', '?')} CPUs @ "
           f"{context.get('mhz_per_cpu', '?')} MHz, library build: {context.get('library_build_type', '?')}")
     print()
@@ -63,6 +81,13 @@ def main():
     if "BM_RK4_PaperRun" in rows:
         rk = rows["BM_RK4_PaperRun"]["ns"]
         print(f"| paper run (2 s, RK4 1 ms): faster than real time | {2e9 / rk:.0f}x ({rk / 1e6:.3f} ms) | >= 2000x (< 1 ms) |")
+    if "BM_CLI_Fig9" in rows:
+        print(f"| Fig. 9 through the CLI's runner (BM_CLI_Fig9) / library (BM_RK4_PaperRun) | {ratio('BM_CLI_Fig9', 'BM_RK4_PaperRun'):.2f} | <= 1.3 |")
+    print(f"| coriolisMatrix (workspace) / bias, 2x2 | {ratio('BM_Coriolis_2x2_Workspace', 'BM_Bias_2x2'):.2f} | <= 2 |")
+    if "BM_TipJacobian_2x2" in rows:
+        print(f"| tipJacobian 2x2 | {rows['BM_TipJacobian_2x2']['ns']:.1f} ns | <= 100 ns |")
+    if "BM_Setup_3x5" in rows:
+        print(f"| setup 3x5 | {rows['BM_Setup_3x5']['ns'] / 1e6:.2f} ms | < 20 ms |")
     if "BM_CVODE_Stiff2x10" in rows and "BM_RK4_Stiff2x10" in rows:
         print(f"| stiff 2x10: RK4 (25 us) / CVODE BDF (rtol 1e-6) wall time | {ratio('BM_RK4_Stiff2x10', 'BM_CVODE_Stiff2x10'):.1f} | |")
     allocs = [r["allocs"] for n, r in rows.items() if r["allocs"] is not None and "Dynamic" not in n and "Pinocchio" not in n]

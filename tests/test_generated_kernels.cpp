@@ -2,7 +2,9 @@
 // they were generated from, on arms whose constants vary in every way the setup allows.
 #include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
+#include <map>
 #include <random>
+#include <utility>
 
 #include "support.hpp"
 
@@ -109,15 +111,26 @@ TEST_CASE("kernels exist only for the generated sizes; the table is the fallback
 TEST_CASE("kernel coefficients are the table's, slot by slot", "[kernel]") {
   const Arm<2, 2> arm(deLucaSiciliano1991Arm());
   using Kernel = Arm<2, 2>::Kernel;
+  STATIC_REQUIRE_FALSE(Arm<2, 2>::Traits::denseTable);  // (a kernel's sizes keep the CSR only)
   const auto& k = arm.kernelCoefficients();
-  const auto& dense = arm.denseInertiaTable();
+  const InertiaTable& table = arm.inertiaTable();
+  std::map<std::pair<int, int>, double> sum;  // (upper entry, basis) -> the table's coefficient
+  for (int e = 0; e < table.entries(); ++e) {
+    for (int t = table.entryStart[static_cast<std::size_t>(e)];
+         t < table.entryStart[static_cast<std::size_t>(e) + 1]; ++t) {
+      sum[{table.upperIndexOf(e), table.basisIndex[static_cast<std::size_t>(t)]}] +=
+          table.coefficient[static_cast<std::size_t>(t)];
+    }
+  }
+  double total = 0.0;
+  for (const auto& entry : sum) total += std::abs(entry.second);
   double covered = 0.0;
   for (int t = 0; t < Kernel::terms; ++t) {
     const auto slot = static_cast<std::size_t>(t);
-    CHECK(k[slot] == dense(Kernel::upper[slot], Kernel::basis[slot]));
+    CHECK(k[slot] == sum[{Kernel::upper[slot], Kernel::basis[slot]}]);
     covered += std::abs(k[slot]);
   }
-  CHECK(covered == Approx(dense.cwiseAbs().sum()).epsilon(1e-15));  // nothing outside the pattern
+  CHECK(covered == Approx(total).epsilon(1e-15));  // nothing outside the pattern
 }
 
 namespace {

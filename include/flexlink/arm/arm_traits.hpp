@@ -67,11 +67,15 @@ struct ArmTraits {
   /// Entries of the upper triangle of B, row by row.
   static constexpr int upperEntries =
       coordinates == Eigen::Dynamic ? Eigen::Dynamic : coordinates * (coordinates + 1) / 2;
-  /// Small fixed-size arms evaluate B as one dense product (coefficients x basis), which
-  /// Eigen vectorises; others use the sparse (CSR) table.
+  /// (n, m_1..m_n) as a type, the key of the generated kernel (NoArmSizes if any is dynamic).
+  using Sizes = typename detail::ArmSizesOf<coordinates != Eigen::Dynamic, Links, Modes...>::type;
+  /// Small fixed-size arms without a generated kernel evaluate the table (plan::Table) as one
+  /// dense product (coefficients x basis), which Eigen vectorises; others use the sparse (CSR)
+  /// table. (Sizes with a kernel keep only the CSR table, for plan::Table.)
   static constexpr bool denseTable = upperEntries != Eigen::Dynamic &&
                                      detail::basisSize(Links, coordinates) != Eigen::Dynamic &&
-                                     upperEntries * detail::basisSize(Links, coordinates) <= 4096;
+                                     upperEntries * detail::basisSize(Links, coordinates) <= 4096 &&
+                                     !GeneratedKernel<Sizes>::available;
   using UpperVector = Eigen::Matrix<double, upperEntries, 1>;
   /// Row counts padded to whole SIMD packets (8 doubles), so the column combinations of
   /// dynamics.hpp run on full packets with no remainder.
@@ -87,9 +91,6 @@ struct ArmTraits {
   static constexpr int deflections =
       coordinates == Eigen::Dynamic ? Eigen::Dynamic : coordinates - links;
   using FirstMomentTable = Eigen::Matrix<std::complex<double>, links, detail::plusOne(deflections)>;
-
-  /// (n, m_1..m_n) as a type, the key of the generated kernel (NoArmSizes if any is dynamic).
-  using Sizes = typename detail::ArmSizesOf<coordinates != Eigen::Dynamic, Links, Modes...>::type;
 
   /// The mode count of link i (0-based), or Eigen::Dynamic.
   static constexpr int modesOf(int i) {
