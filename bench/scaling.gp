@@ -11,7 +11,7 @@ set logscale xy
 set grid
 set xlabel 'N = n (1 + m) coordinates'
 set ylabel 'forward dynamics [ns/call]'
-set title 'Forward dynamics of Arm<n, m>, n = 1..6, m = 1..5 (medians of one run)'
+set title 'Forward dynamics of Arm<n, m>, n = 1..6, m = 1..5 (medians over the launches of one run)'
 set key top left
 plot 'bench/results/scaling-table.dat' using 1:2 with points pt 6 ps 1.1 title 'coefficient table only', \
      'bench/results/scaling-structured.dat' using 1:2 with points pt 4 ps 1.1 title 'composite bodies only', \
