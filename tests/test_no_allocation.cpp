@@ -177,12 +177,12 @@ TEST_CASE("evaluation functions allocate nothing for fixed sizes", "[realtime]")
 
 namespace {
 // The workspace functions of one plan, if it can evaluate the arm: nothing allocated after
-// createData<Plan>.
+// createData<Plan>. Returns whether the plan was checked.
 template <class Plan, class ArmT>
-void checkPlan(const ArmT& arm, const State<ArmT>& state) {
+bool checkPlan(const ArmT& arm, const State<ArmT>& state) {
   if constexpr (!std::is_same_v<Plan, plan::Kernel> || ArmT::Kernel::available ||
                 !ArmT::Traits::fixedSize) {
-    if (!planMismatch<Plan>(arm).empty()) return;
+    if (!planMismatch<Plan>(arm).empty()) return false;
     INFO("plan " << Plan::name);
     ArmData<ArmT, Plan> data = createData<Plan>(arm);
     const auto& q = state.q;
@@ -195,7 +195,9 @@ void checkPlan(const ArmT& arm, const State<ArmT>& state) {
     CHECK(allocationsDuring([&] { sink += nonlinearEffects(arm, data, q, qd).sum(); }) == 0);
     CHECK(allocationsDuring([&] { sink += inverseDynamics(arm, data, q, qd, qd).sum(); }) == 0);
     CHECK(std::isfinite(sink));
+    return true;
   }
+  return false;
 }
 
 // Forward dynamics through the workspace: nothing allocated after createData, for any sizes
@@ -206,10 +208,11 @@ void checkWorkspace(const ArmT& arm) {
   const auto& q = state.q;
   const auto& qd = state.qd;
   const auto& u = state.u;
-  checkPlan<plan::Kernel>(arm, state);
-  checkPlan<plan::Composite>(arm, state);
-  checkPlan<plan::Table>(arm, state);
-  checkPlan<plan::Nonlinear>(arm, state);
+  const int checked = checkPlan<plan::Kernel>(arm, state) + checkPlan<plan::Composite>(arm, state) +
+                      checkPlan<plan::Table>(arm, state) + checkPlan<plan::Nonlinear>(arm, state);
+  // every plan that serves the arm: the recursion of a nonlinear arm, else composite bodies,
+  // the table and the kernel where the sizes have one
+  CHECK(checked == (arm.isNonlinear() ? 1 : (arm.usesGeneratedKernel() ? 3 : 2)));
   ArmData<ArmT> data = createData(arm);
   bool ok = false;
   CHECK(allocationsDuring([&] { ok = forwardDynamics(arm, data, q, qd, u); }) == 0);
