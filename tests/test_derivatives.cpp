@@ -155,9 +155,10 @@ TEST_CASE("fixed-size derivatives equal the run-time sizes (generated-kernel arm
 }
 
 TEST_CASE("the workspace keeps its tables on the heap", "[derivatives]") {
-  // (inline, the blocks of a fixed 3x3 arm would be 80 KB, of a 3x5 arm 290 KB)
-  STATIC_REQUIRE(sizeof(DerivativesData<Arm<3, 3>>) < 8 * 1024);
-  STATIC_REQUIRE(sizeof(DerivativesData<Arm<3, 5>>) < 16 * 1024);
+  // (inline, the blocks of a fixed 3x3 arm would be 80 KB, of a 3x5 arm 290 KB; what the
+  // derivatives add to ArmData is fixed-size scratch: 13 KB and 29 KB)
+  STATIC_REQUIRE(sizeof(DerivativesData<Arm<3, 3>>) - sizeof(ArmData<Arm<3, 3>>) < 16 * 1024);
+  STATIC_REQUIRE(sizeof(DerivativesData<Arm<3, 5>>) - sizeof(ArmData<Arm<3, 5>>) < 32 * 1024);
   const Arm<2, 2> arm(deLucaSiciliano1991Arm());
   const DerivativesData<Arm<2, 2>> data(arm);
   // the constant basis function and the zero blocks are dropped: 5 of 15 kept for this arm

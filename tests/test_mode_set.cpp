@@ -1,8 +1,10 @@
 // Modal analysis of a clamped link with a tip body (paper Sec. IV, eqs. 14-24, 30).
 #include <Eigen/Eigenvalues>
+#include <boost/math/quadrature/gauss.hpp>
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "flexlink/core/gauss_legendre.hpp"
 #include "support.hpp"
 
 using namespace flexlink;
@@ -75,6 +77,30 @@ TipBody paperLink2Tip(double payloadScale) {  // eq. (29)
 }
 
 }  // namespace
+
+TEST_CASE("the 20-point Gauss-Legendre rule equals Boost.Math's table and is exact to degree 39",
+          "[modes][quadrature]") {
+  using Boost = boost::math::quadrature::gauss<double, 20>;
+  const GaussLegendre20& rule = GaussLegendre20::rule();
+  REQUIRE(Boost::abscissa().size() == rule.abscissa.size());
+  for (std::size_t i = 0; i < rule.abscissa.size(); ++i) {
+    CHECK(std::abs(rule.abscissa[i] - Boost::abscissa()[i]) <= 1e-16);
+    CHECK(std::abs(rule.weight[i] - Boost::weights()[i]) <= 1e-16 * Boost::weights()[i] * 4);
+    if (i > 0) CHECK(rule.abscissa[i] > rule.abscissa[i - 1]);  // ascending, as Boost's
+  }
+  // integral_{-1}^{1} x^k dx = 2 / (k + 1) for even k, 0 for odd k, exactly up to k = 39
+  for (int k = 0; k <= 39; ++k) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < rule.abscissa.size(); ++i)
+      sum += rule.weight[i] * (std::pow(rule.abscissa[i], k) + std::pow(-rule.abscissa[i], k));
+    CHECK(std::abs(sum - (k % 2 == 0 ? 2.0 / (k + 1) : 0.0)) < 1e-15);
+  }
+  // and not beyond: x^40 is off by the rule's error term
+  double sum40 = 0.0;
+  for (std::size_t i = 0; i < rule.abscissa.size(); ++i)
+    sum40 += 2.0 * rule.weight[i] * std::pow(rule.abscissa[i], 40);
+  CHECK(std::abs(sum40 - 2.0 / 41.0) > 1e-12);
+}
 
 TEST_CASE("clamped-free roots match the classical values", "[modes]") {
   const ModeSet<Eigen::Dynamic> set(BeamProperties{1.0, 1.0, 1.0}, TipBody{}, 20);

@@ -219,6 +219,16 @@ void checkWorkspace(const ArmT& arm) {
   CHECK(ok);
   CHECK(data.qdd.allFinite());
   CHECK(allocationsDuring([&] { data.factor.solveInPlace(arm, data.h); }) == 0);
+  if (!arm.isNonlinear()) {  // the derivatives' workspace (the first-order model's dense path)
+    DerivativesData<ArmT> derivatives = createDerivativesData(arm);
+    CHECK(allocationsDuring([&] { ok = forwardDynamicsDerivatives(arm, derivatives, q, qd, u); }) ==
+          0);
+    CHECK(ok);
+    CHECK((derivatives.dqddDq.allFinite() && derivatives.qdd.isApprox(data.qdd, 1e-12)));
+    CHECK(allocationsDuring([&] { inverseDynamicsDerivatives(arm, derivatives, q, qd, qd); }) == 0);
+    CHECK(allocationsDuring([&] { coriolisMatrix(arm, derivatives, q, qd); }) == 0);
+    CHECK(derivatives.C.allFinite());
+  }
   // an RK4 step through its workspace, with an input that returns a stored torque
   typename ArmT::Vector qs = q, qds = qd;
   Rk4Data<ArmT> rk4(arm);

@@ -127,6 +127,41 @@ TEST_CASE("Figs. 9-10: bang-bang input excites coupled vibrations that damping s
   CHECK(residualDamped < 0.1 * residualFree);
 }
 
+TEST_CASE("RK4 and CVODE run on the evaluation plan they are given", "[simulation][plan]") {
+  const PaperRun run = paperRuns()[4];  // Fig. 9: bang-bang input
+  const PaperArm arm = armFor(run);
+  REQUIRE(arm.usesGeneratedKernel());
+  const auto input = run.input();
+  Rk4Options o;
+  o.duration = 1.0;
+  o.outputStep = 1e-2;
+  Trajectory<PaperArm> kernel, table, composite;
+  simulateRk4(arm, run.q0, V::Zero(), input, o, kernel);
+  simulateRk4<plan::Table>(arm, run.q0, V::Zero(), input, o, table);
+  simulateRk4<plan::Composite>(arm, run.q0, V::Zero(), input, o, composite);
+  REQUIRE(table.size() == kernel.size());
+  REQUIRE(composite.size() == kernel.size());
+  // the same B and h to rounding, so the same trajectory to rounding (deflections ~1e-3 m)
+  CHECK(maxDifference(kernel, table) < 1e-11);
+  CHECK(maxDifference(kernel, composite) < 1e-11);
+  CHECK(maxDifference(kernel, table) > 0.0);  // (another evaluation did run)
+  // a plan that cannot serve the arm is refused before the run
+  CHECK_THROWS_AS(simulateRk4<plan::Nonlinear>(arm, run.q0, V::Zero(), input, o, table),
+                  InvalidParameter);
+  CvodeOptions c;
+  c.duration = 1.0;
+  c.outputStep = 1e-2;
+  c.relativeTolerance = 1e-10;
+  c.absoluteTolerance = 1e-12;
+  Trajectory<PaperArm> cvodeKernel, cvodeTable;
+  simulateCvode(arm, run.q0, V::Zero(), input, c, cvodeKernel, input.discontinuities());
+  simulateCvode<plan::Table>(arm, run.q0, V::Zero(), input, c, cvodeTable, input.discontinuities());
+  REQUIRE(cvodeTable.size() == cvodeKernel.size());
+  CHECK(maxDifference(cvodeKernel, cvodeTable) < 1e-8);
+  CHECK_THROWS_AS(simulateCvode<plan::Nonlinear>(arm, run.q0, V::Zero(), input, c, cvodeTable),
+                  InvalidParameter);
+}
+
 TEST_CASE("undamped free motion conserves energy", "[simulation][energy]") {
   const auto& fig5 = paperResults().at("fig5");
   const auto& fig6 = paperResults().at("fig6");

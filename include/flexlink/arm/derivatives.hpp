@@ -214,32 +214,52 @@ void inverseDynamicsDerivatives(const ArmT& arm, const Eigen::MatrixBase<Derived
   dTauDqd.diagonal() += arm.dampingDiagonal();
 }
 
-/// Workspace of the derivatives (Pinocchio's Data, crocoddyl's createData): the first-order
-/// model's coefficients as one dense block per basis function, C_f (B = sum_f f(q)
-/// C_f), for the basis functions that vary with q and have a nonzero block (5 of 15 for the
-/// paper's arm), side by side in an N x (N * active) matrix built at setup, and the results of the
-/// last call. With it the derivatives are dense column operations: Y(x) = [C_f x] for x = qdd
-/// and qd, d(B qdd)/dq = Y(qdd) df/dq, and so on; without it (the overloads above) one pass
-/// over the sparse table. Nonlinear arms use the same path as without it.
-template <class ArmT>
-struct DerivativesData {
+/// Workspace of the derivatives (Pinocchio's Data, crocoddyl's createData): an ArmData (B, h,
+/// the factorisation of B and qdd of the last call, evaluated by `Plan`) plus the first-order
+/// model's coefficients as one dense block per basis function, C_f (B = sum_f f(q) C_f), for
+/// the basis functions that vary with q and have a nonzero block (5 of 15 for the paper's arm),
+/// side by side in an N x (N * active) matrix built at setup, and the results of the last call.
+/// With it the derivatives are dense column operations: Y(x) = [C_f x] for x = qdd and qd,
+/// d(B qdd)/dq = Y(qdd) df/dq, and so on; without it (the overloads above) one pass over the
+/// sparse table. Nonlinear arms use the same path as without it. After setup the first-order
+/// model's calls through it allocate nothing, also for DynamicArm.
+template <class ArmT, class Plan = plan::Automatic>
+struct DerivativesData : ArmData<ArmT, Plan> {
   using Traits = typename ArmT::Traits;
+  using Vector = typename ArmT::Vector;
+  using Matrix = typename ArmT::Matrix;
   static constexpr int NC = Traits::coordinates;
   /// The type the algorithm views the blocks as (N fixed when the arm's is, so each block is a
   /// fixed-size matrix with a compile-time stride; the storage is on the heap: inline, the
   /// blocks of a 3x5 arm would be 290 KB).
   using BlockRow = Eigen::Matrix<double, NC, Eigen::Dynamic>;
+  /// [-d tau/dq, -d tau/dqd, Q]^T, the right-hand sides of one solve with B
+  using SolveColumns =
+      Eigen::Matrix<double, NC == Eigen::Dynamic ? Eigen::Dynamic : 2 * NC + Traits::links, NC>;
+  /// the angle parts of a derivative as difference arrays over the joints
+  using AngleColumns = Eigen::Matrix<double, NC, Traits::jointPoints>;
 
-  explicit DerivativesData(const ArmT& arm) {
-    const int N = arm.coordinates();
-    qdd.setZero(N);
+  explicit DerivativesData(const ArmT& arm) : ArmData<ArmT, Plan>(arm) {
+    const int n = arm.links(), N = arm.coordinates();
     dtauDq.setZero(N, N);
     dtauDqd.setZero(N, N);
     dqddDq.setZero(N, N);
     dqddDqd.setZero(N, N);
-    dqddDu.setZero(N, arm.links());
+    dqddDu.setZero(N, n);
     C.setZero(N, N);
+    inverse.setZero(N, N);
+    rhs.setZero(2 * N + n, N);
     if (arm.isNonlinear()) return;
+    rate.setZero(n + 1);
+    angleTau.setZero(N, n + 1);
+    angleX.setZero(N, n + 1);
+    X.setZero(N, N);
+    Bdot.setZero(N, N);
+    yv.setZero(N);
+    ya.setZero(N);
+    column.setZero(N);
+    prefixTau.setZero(N);
+    prefixX.setZero(N);
     const InertiaTable& table = arm.inertiaTable();
     Eigen::MatrixXd all = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(N) * table.basisSize, N);
     for (int e = 0; e < table.entries(); ++e) {
@@ -266,57 +286,67 @@ struct DerivativesData {
     weight.setZero(table.basisSize);
   }
 
-  // results of the last call
-  typename ArmT::Vector qdd;              ///< forward dynamics
-  typename ArmT::Matrix dtauDq, dtauDqd;  ///< of inverse dynamics
-  typename ArmT::Matrix dqddDq, dqddDqd;  ///< of forward dynamics
-  typename ArmT::Matrix C;                ///< coriolisMatrix(arm, data, q, qd)
-  typename ArmT::InputMatrix dqddDu;      ///< B^-1 Q
-  // setup and scratch, on the heap (allocated here only)
+  // results of the last call (qdd, B, h and the factorisation of B: ArmData's)
+  Matrix dtauDq, dtauDqd;             ///< of inverse dynamics
+  Matrix dqddDq, dqddDqd;             ///< of forward dynamics
+  Matrix C;                           ///< coriolisMatrix(arm, data, q, qd)
+  typename ArmT::InputMatrix dqddDu;  ///< B^-1 Q
+  // setup, on the heap (allocated here only)
   Eigen::VectorXi active;  ///< the basis functions kept (index into the basis)
   Eigen::MatrixXd blocks;  ///< C_f of active(k) in columns [k N, k N + N)
   Eigen::VectorXd weight;  ///< qd^T C_f qd over the whole basis (0 off the active ones)
+  // scratch, sized here
+  Matrix inverse;                     ///< B^-1 (small fixed sizes)
+  SolveColumns rhs;                   ///< the solve's right-hand sides (other sizes)
+  typename Traits::ThetaVector rate;  ///< rate(k) = theta_1' + .. + theta_k'
+  AngleColumns angleTau, angleX;      ///< angle parts of d tau/dq and of X = d(B qd)/dq
+  Matrix X, Bdot;                     ///< d(B qd)/dq and dB/dt
+  Vector yv, ya, column;              ///< C_f qd, C_f qdd, one angle column
+  Vector prefixTau, prefixX;          ///< running sums over the difference arrays
 };
 
-/// The workspace of `arm`'s derivatives.
-template <class ArmT>
-DerivativesData<ArmT> createDerivativesData(const ArmT& arm) {
-  return DerivativesData<ArmT>(arm);
+/// The workspace of `arm`'s derivatives, with forward dynamics by `Plan`.
+template <class Plan = plan::Automatic, class ArmT>
+DerivativesData<ArmT, Plan> createDerivativesData(const ArmT& arm) {
+  return DerivativesData<ArmT, Plan>(arm);
 }
 
 namespace detail {
 /// firstOrderDynamicsDerivatives with the dense blocks of `data` (same results to rounding);
 /// without WithTauDq only data.dtauDqd's Coriolis part Bdot + X - X^T (= 2 C; qdd unread).
-template <bool WithTauDq = true, class ArmT, class DerivedQ, class DerivedV, class DerivedA>
-void firstOrderDynamicsDerivatives(
-    const ArmT& arm, DerivativesData<ArmT>& data, const InertiaBasis<ArmT>& basis,
-    const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
-    const Eigen::MatrixBase<DerivedA>& qdd) noexcept(ArmT::Traits::fixedSize) {
-  using Traits = typename ArmT::Traits;
-  using Matrix = typename ArmT::Matrix;
-  using Vector = typename ArmT::Vector;
-  constexpr int NC = Traits::coordinates;
-  using AngleColumns = Eigen::Matrix<double, NC, Traits::jointPoints>;
+/// data.basis must hold the basis at q.
+template <bool WithTauDq = true, class ArmT, class Plan, class DerivedQ, class DerivedV,
+          class DerivedA>
+void firstOrderDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT, Plan>& data,
+                                   const Eigen::MatrixBase<DerivedQ>& q,
+                                   const Eigen::MatrixBase<DerivedV>& qd,
+                                   const Eigen::MatrixBase<DerivedA>& qdd) noexcept {
+  using Data = DerivativesData<ArmT, Plan>;
+  constexpr int NC = ArmT::Traits::coordinates;
   const InertiaTable& table = arm.inertiaTable();
+  const InertiaBasis<ArmT>& basis = data.basis;
   const CallSizes<ArmT> size(arm);
   const int n = size.n, N = size.N, T = size.T;
   const int count = static_cast<int>(data.active.size());
-  typename Traits::ThetaVector rate(n + 1);
+  auto& rate = data.rate;
   rate(0) = 0.0;
   for (int k = 1; k <= n; ++k) rate(k) = rate(k - 1) + qd(k - 1);
-  using Data = DerivativesData<ArmT>;
   const Eigen::Map<const typename Data::BlockRow> blocks(data.blocks.data(), N, data.blocks.cols());
-  Matrix& dTauDq = data.dtauDq;
-  AngleColumns angleTau = AngleColumns::Zero(N, n + 1), angleX = AngleColumns::Zero(N, n + 1);
-  Matrix X = Matrix::Zero(N, N), Bdot = Matrix::Zero(N, N);
-  if constexpr (WithTauDq) dTauDq.setZero(N, N);
+  auto& dTauDq = data.dtauDq;
+  auto &angleTau = data.angleTau, &angleX = data.angleX;
+  auto &X = data.X, &Bdot = data.Bdot;
+  auto &yv = data.yv, &ya = data.ya, &column = data.column;
+  angleTau.setZero();
+  angleX.setZero();
+  X.setZero();
+  Bdot.setZero();
+  if constexpr (WithTauDq) dTauDq.setZero();
   for (int k = 0; k < count; ++k) {
     const int f = data.active(k), i = f % T, j = f / T;
     const auto block = blocks.template middleCols<NC>(static_cast<Eigen::Index>(k) * N, N);
-    const Vector yv = block * qd;  // C_f qd
-    Vector ya(N);                  // C_f qdd
+    yv.noalias() = block * qd;  // C_f qd
     if constexpr (WithTauDq) {
-      ya.noalias() = block * qdd;
+      ya.noalias() = block * qdd;  // C_f qdd
       data.weight(f) = yv.dot(qd);
     }
     const double dj = j > 0 ? q(n + j - 1) : 1.0, vj = j > 0 ? qd(n + j - 1) : 0.0;
@@ -326,12 +356,11 @@ void firstOrderDynamicsDerivatives(
       const int p = (i - 1) / 2, u = table.pairU[static_cast<std::size_t>(p)],
                 v = table.pairV[static_cast<std::size_t>(p)];
       const double slope = basis.trigSlope(i), phiRate = rate(v) - rate(u);
-      const Vector xColumn = (slope * dj) * yv;
-      angleX.col(u) += xColumn;
-      angleX.col(v) -= xColumn;
+      angleX.col(u) += (slope * dj) * yv;
+      angleX.col(v) -= (slope * dj) * yv;
       fRate += slope * dj * phiRate;
       if constexpr (WithTauDq) {
-        const Vector column = (slope * dj) * ya + (slope * vj - trig * dj * phiRate) * yv;
+        column = (slope * dj) * ya + (slope * vj - trig * dj * phiRate) * yv;
         angleTau.col(u) += column;
         angleTau.col(v) -= column;
         if (j > 0) dTauDq.col(n + j - 1).noalias() += (slope * phiRate) * yv;
@@ -343,7 +372,9 @@ void firstOrderDynamicsDerivatives(
     }
     Bdot.noalias() += fRate * block;
   }
-  Vector prefixTau = Vector::Zero(N), prefixX = Vector::Zero(N);
+  auto &prefixTau = data.prefixTau, &prefixX = data.prefixX;
+  prefixTau.setZero();
+  prefixX.setZero();
   for (int k = 0; k < n; ++k) {
     prefixX += angleX.col(k);
     X.col(k) = prefixX;
@@ -356,24 +387,28 @@ void firstOrderDynamicsDerivatives(
   data.dtauDqd = Bdot + X - X.transpose();
 }
 
-/// d tau / d q and d tau / d qd of the first-order model into data.dtauDq, data.dtauDqd.
-template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
-void firstOrderInverseDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
-                                  const InertiaBasis<ArmT>& basis,
+/// d tau / d q and d tau / d qd of the first-order model into data.dtauDq, data.dtauDqd
+/// (data.basis at q).
+template <class ArmT, class Plan, class DerivedQ, class DerivedV, class DerivedA>
+void firstOrderInverseDerivatives(const ArmT& arm, DerivativesData<ArmT, Plan>& data,
                                   const Eigen::MatrixBase<DerivedQ>& q,
                                   const Eigen::MatrixBase<DerivedV>& qd,
                                   const Eigen::MatrixBase<DerivedA>& qdd) noexcept {
-  firstOrderDynamicsDerivatives(arm, data, basis, q, qd, qdd);
-  if (arm.hasGravity()) data.dtauDq += gravityStiffness(arm, q);
+  firstOrderDynamicsDerivatives(arm, data, q, qd, qdd);
+  if (arm.hasGravity()) {
+    data.moments.compute(arm, q);
+    addFirstOrderGravityStiffness(arm, data.moments, data.dtauDq);
+  }
   data.dtauDq.diagonal() += arm.stiffness();
   data.dtauDqd.diagonal() += arm.dampingDiagonal();
 }
 }  // namespace detail
 
-/// d tau / d q and d tau / d qd into data.dtauDq, data.dtauDqd.
-template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
+/// d tau / d q and d tau / d qd into data.dtauDq, data.dtauDqd. Allocates nothing for the
+/// first-order model; the nonlinear model's scratch is per call for run-time sizes.
+template <class ArmT, class Plan, class DerivedQ, class DerivedV, class DerivedA>
 void inverseDynamicsDerivatives(
-    const ArmT& arm, DerivativesData<ArmT>& data, const Eigen::MatrixBase<DerivedQ>& q,
+    const ArmT& arm, DerivativesData<ArmT, Plan>& data, const Eigen::MatrixBase<DerivedQ>& q,
     const Eigen::MatrixBase<DerivedV>& qd,
     const Eigen::MatrixBase<DerivedA>& qdd) noexcept(ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates() &&
@@ -382,22 +417,23 @@ void inverseDynamicsDerivatives(
     inverseDynamicsDerivatives(arm, q, qd, qdd, data.dtauDq, data.dtauDqd);
     return;
   }
-  detail::firstOrderInverseDerivatives(arm, data, detail::InertiaBasis<ArmT>(arm, q), q, qd, qdd);
+  data.basis.compute(arm, q);
+  detail::firstOrderInverseDerivatives(arm, data, q, qd, qdd);
 }
 
 /// The Coriolis matrix of the Christoffel symbols (as coriolisMatrix(arm, q, qd)) into data.C,
 /// from the workspace's blocks: C = (Bdot + X - X^T) / 2 = (d tau / d qd - D) / 2.
-template <class ArmT, class DerivedQ, class DerivedV>
+template <class ArmT, class Plan, class DerivedQ, class DerivedV>
 const typename ArmT::Matrix& coriolisMatrix(
-    const ArmT& arm, DerivativesData<ArmT>& data, const Eigen::MatrixBase<DerivedQ>& q,
+    const ArmT& arm, DerivativesData<ArmT, Plan>& data, const Eigen::MatrixBase<DerivedQ>& q,
     const Eigen::MatrixBase<DerivedV>& qd) noexcept(ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
   if (arm.isNonlinear()) {
     data.C = detail::nonlinearCoriolis(arm, q, qd);
     return data.C;
   }
-  detail::firstOrderDynamicsDerivatives<false>(arm, data, detail::InertiaBasis<ArmT>(arm, q), q, qd,
-                                               qd);
+  data.basis.compute(arm, q);
+  detail::firstOrderDynamicsDerivatives<false>(arm, data, q, qd, qd);
   data.C = 0.5 * data.dtauDqd;
   return data.C;
 }
@@ -412,52 +448,43 @@ struct ForwardDynamicsDerivatives {
 };
 
 namespace detail {
-/// qdd and its derivatives from the derivatives of inverse dynamics (`tauDerivatives(qdd,
-/// basis)` fills d tau/dq, d tau/dqd; basis: the first-order basis at q, else null): one
-/// factorisation of B for all right-hand sides.
-template <class ArmT, class DerivedQ, class DerivedV, class DerivedU, class TauDerivatives>
-bool forwardDerivativesFrom(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+/// qdd (into work.qdd) and its derivatives from the derivatives of inverse dynamics
+/// (`tauDerivatives(qdd)` fills d tau/dq, d tau/dqd; work.basis holds the first-order basis at
+/// q): one factorisation of B for qdd and all 2N + n right-hand sides (`inverse`, `rhs`:
+/// scratch).
+template <class ArmT, class Plan, class DerivedQ, class DerivedV, class DerivedU,
+          class SolveColumns, class TauDerivatives>
+bool forwardDerivativesFrom(const ArmT& arm, ArmData<ArmT, Plan>& work,
+                            const Eigen::MatrixBase<DerivedQ>& q,
                             const Eigen::MatrixBase<DerivedV>& qd,
-                            const Eigen::MatrixBase<DerivedU>& u, typename ArmT::Vector& qdd,
-                            typename ArmT::Matrix& dqddDq, typename ArmT::Matrix& dqddDqd,
-                            typename ArmT::InputMatrix& dqddDu,
-                            TauDerivatives&& tauDerivatives) noexcept(ArmT::Traits::fixedSize) {
-  using Traits = typename ArmT::Traits;
-  constexpr int NC = Traits::coordinates;
+                            const Eigen::MatrixBase<DerivedU>& u, typename ArmT::Matrix& dqddDq,
+                            typename ArmT::Matrix& dqddDqd, typename ArmT::InputMatrix& dqddDu,
+                            typename ArmT::Matrix& inverse, SolveColumns& rhs,
+                            TauDerivatives&& tauDerivatives) noexcept {
+  constexpr int NC = ArmT::Traits::coordinates;
   const int n = arm.links(), N = arm.coordinates();
   eigen_assert(q.size() == N && qd.size() == N && u.size() == n);
-  dqddDq.resize(N, N);
-  dqddDqd.resize(N, N);
-  dqddDu.resize(N, n);
-  const auto fail = [&] {
-    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-    qdd.setConstant(N, nan);
-    dqddDq.setConstant(nan);
-    dqddDqd.setConstant(nan);
-    dqddDu.setConstant(nan);
-    return false;
-  };
-  // one factorisation of B for qdd and all 2N + n columns below, one trigonometry for both
-  ArmData<ArmT> work(arm);
+  eigen_assert(dqddDq.rows() == N && dqddDqd.rows() == N && dqddDu.rows() == N);
   const InertiaBasis<ArmT>* basis = nullptr;  // (first-order model)
   if (!arm.isNonlinear()) {
     work.basis.compute(arm, q);
     basis = &work.basis;
   }
-  const bool ok = detail::forwardDynamicsInto(arm, q, qd, u, work, basis);
-  qdd = work.qdd;
-  if (!ok) return fail();
+  if (!detail::forwardDynamicsInto(arm, q, qd, u, work, basis)) {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    dqddDq.setConstant(nan);
+    dqddDqd.setConstant(nan);
+    dqddDu.setConstant(nan);
+    return false;
+  }
   const InertiaFactor<ArmT>& factor = work.factor;
-  const auto [dTauDq, dTauDqd] = tauDerivatives(qdd, basis);
+  const auto [dTauDq, dTauDqd] = tauDerivatives(work.qdd);
   if constexpr (NC != Eigen::Dynamic && NC <= 8) {  // small: B^-1 once, then three products
-    typename ArmT::Matrix inverse;
     factor.inverse(arm, inverse);
     dqddDq.noalias() = -inverse * dTauDq;
     dqddDqd.noalias() = -inverse * dTauDqd;
     dqddDu.noalias() = inverse * arm.inputMatrix();
   } else {  // [-d tau/dq, -d tau/dqd, Q]^T, solved with B (vectorised across the columns)
-    constexpr int Columns = NC == Eigen::Dynamic ? Eigen::Dynamic : 2 * NC + Traits::links;
-    Eigen::Matrix<double, Columns, NC> rhs(2 * N + n, N);
     rhs.topRows(N) = -dTauDq.transpose();
     rhs.middleRows(N, N) = -dTauDqd.transpose();
     rhs.bottomRows(n) = arm.inputMatrix().transpose();
@@ -476,32 +503,40 @@ bool forwardDynamicsDerivatives(
     const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
     const Eigen::MatrixBase<DerivedU>& u,
     ForwardDynamicsDerivatives<ArmT>& out) noexcept(ArmT::Traits::fixedSize) {
-  typename ArmT::Matrix dTauDq(arm.coordinates(), arm.coordinates()),
-      dTauDqd(arm.coordinates(), arm.coordinates());
-  return detail::forwardDerivativesFrom(
-      arm, q, qd, u, out.qdd, out.dqddDq, out.dqddDqd, out.dqddDu,
-      [&](const typename ArmT::Vector& qdd, const detail::InertiaBasis<ArmT>*) {
+  const int n = arm.links(), N = arm.coordinates();
+  ArmData<ArmT> work(arm);
+  typename ArmT::Matrix dTauDq(N, N), dTauDqd(N, N), inverse(N, N);
+  typename DerivativesData<ArmT>::SolveColumns rhs(2 * N + n, N);
+  out.dqddDq.resize(N, N);
+  out.dqddDqd.resize(N, N);
+  out.dqddDu.resize(N, n);
+  const bool ok = detail::forwardDerivativesFrom(
+      arm, work, q, qd, u, out.dqddDq, out.dqddDqd, out.dqddDu, inverse, rhs,
+      [&](const typename ArmT::Vector& qdd) {
         inverseDynamicsDerivatives(arm, q, qd, qdd, dTauDq, dTauDqd);
         return std::pair<const typename ArmT::Matrix&, const typename ArmT::Matrix&>(dTauDq,
                                                                                      dTauDqd);
       });
+  out.qdd = work.qdd;
+  return ok;
 }
 
 /// Forward dynamics and its derivatives into data.qdd, data.dqddDq, data.dqddDqd and
-/// data.dqddDu (and the inverse dynamics derivatives into data.dtauDq, data.dtauDqd); false
-/// (everything NaN) if B(q) is not positive definite.
-template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
-bool forwardDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT>& data,
-                                const Eigen::MatrixBase<DerivedQ>& q,
-                                const Eigen::MatrixBase<DerivedV>& qd,
-                                const Eigen::MatrixBase<DerivedU>& u) noexcept {
+/// data.dqddDu (inverse dynamics' into data.dtauDq, data.dtauDqd; B, h and the factorisation of
+/// B as forwardDynamics(arm, data, ...) leaves them); false (everything NaN) if B(q) is not
+/// positive definite. Allocates nothing for the first-order model, also for DynamicArm.
+template <class ArmT, class Plan, class DerivedQ, class DerivedV, class DerivedU>
+bool forwardDynamicsDerivatives(
+    const ArmT& arm, DerivativesData<ArmT, Plan>& data, const Eigen::MatrixBase<DerivedQ>& q,
+    const Eigen::MatrixBase<DerivedV>& qd,
+    const Eigen::MatrixBase<DerivedU>& u) noexcept(ArmT::Traits::fixedSize) {
   return detail::forwardDerivativesFrom(
-      arm, q, qd, u, data.qdd, data.dqddDq, data.dqddDqd, data.dqddDu,
-      [&](const typename ArmT::Vector& qdd, const detail::InertiaBasis<ArmT>* basis) {
-        if (basis) {
-          detail::firstOrderInverseDerivatives(arm, data, *basis, q, qd, qdd);
+      arm, data, q, qd, u, data.dqddDq, data.dqddDqd, data.dqddDu, data.inverse, data.rhs,
+      [&](const typename ArmT::Vector& qdd) {
+        if (arm.isNonlinear()) {
+          inverseDynamicsDerivatives(arm, q, qd, qdd, data.dtauDq, data.dtauDqd);
         } else {
-          inverseDynamicsDerivatives(arm, data, q, qd, qdd);
+          detail::firstOrderInverseDerivatives(arm, data, q, qd, qdd);
         }
         return std::pair<const typename ArmT::Matrix&, const typename ArmT::Matrix&>(data.dtauDq,
                                                                                      data.dtauDqd);

@@ -128,6 +128,34 @@ typename ArmT::Vector generalizedGravity(
   return g;
 }
 
+namespace detail {
+/// dTauDq += dg/dq of the first-order model (the closed form of gravityStiffness) with the
+/// first-moment terms at q.
+template <class ArmT>
+void addFirstOrderGravityStiffness(const ArmT& arm, const FirstMomentTerms<ArmT>& terms,
+                                   typename ArmT::Matrix& dTauDq) noexcept {
+  const int n = arm.links(), N = arm.coordinates();
+  const std::complex<double> I(0.0, 1.0), conjG = std::conj(arm.gravity());
+  const auto& table = arm.firstMomentTable();
+  for (int j = 0; j < n; ++j) {
+    for (int l = j; l < n; ++l) {
+      const double value = std::real(conjG * terms.suffix(l));
+      dTauDq(j, l) += value;
+      if (l != j) dTauDq(l, j) += value;
+    }
+  }
+  for (int d = 0; d < N - n; ++d) {
+    std::complex<double> running(0.0, 0.0);  // sum_{k >= j} e^{i Theta_k} c_k,d
+    for (int j = n - 1; j >= 0; --j) {
+      running += terms.frame(j) * table(j, 1 + d);
+      const double value = -std::real(conjG * I * running);
+      dTauDq(j, n + d) += value;
+      dTauDq(n + d, j) += value;
+    }
+  }
+}
+}  // namespace detail
+
 /// Gravitational stiffness dg/dq = d^2 U / dq^2 (N x N, symmetric; for the first-order model
 /// zero between deflections, since U is linear in them). Nonlinear model: fourth-order central
 /// differences of the exact g(q) with step 1e-3 (truncation and rounding both near 1e-12
@@ -136,7 +164,7 @@ template <class ArmT, class DerivedQ>
 typename ArmT::Matrix gravityStiffness(
     const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept(ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates());
-  const int n = arm.links(), N = arm.coordinates();
+  const int N = arm.coordinates();
   typename ArmT::Matrix H = ArmT::Matrix::Zero(N, N);
   if (!arm.hasGravity()) return H;
   if (arm.isNonlinear()) {
@@ -157,19 +185,7 @@ typename ArmT::Matrix gravityStiffness(
     const typename ArmT::Matrix Hs = 0.5 * (H + H.transpose());
     return Hs;
   }
-  const std::complex<double> I(0.0, 1.0), conjG = std::conj(arm.gravity());
-  const detail::FirstMomentTerms<ArmT> terms(arm, q);
-  const auto& table = arm.firstMomentTable();
-  for (int j = 0; j < n; ++j) {
-    for (int l = j; l < n; ++l) H(j, l) = H(l, j) = std::real(conjG * terms.suffix(l));
-  }
-  for (int d = 0; d < N - n; ++d) {
-    std::complex<double> running(0.0, 0.0);  // sum_{k >= j} e^{i Theta_k} c_k,d
-    for (int j = n - 1; j >= 0; --j) {
-      running += terms.frame(j) * table(j, 1 + d);
-      H(j, n + d) = H(n + d, j) = -std::real(conjG * I * running);
-    }
-  }
+  detail::addFirstOrderGravityStiffness(arm, detail::FirstMomentTerms<ArmT>(arm, q), H);
   return H;
 }
 

@@ -7,12 +7,12 @@
 
 #include <Eigen/Core>
 #include <algorithm>
-#include <boost/math/quadrature/gauss.hpp>
 #include <cmath>
 #include <vector>
 
 #include "flexlink/arm/parameters.hpp"
 #include "flexlink/beam/mode_set.hpp"
+#include "flexlink/core/gauss_legendre.hpp"
 
 namespace flexlink {
 
@@ -39,15 +39,15 @@ struct NonlinearLinkTerms {
 
 namespace detail {
 
-/// Adds integral_a^b f(x) dx by 20-point Gauss-Legendre (Boost.Math), f(x, weight) accumulating.
+/// Adds integral_a^b f(x) dx by 20-point Gauss-Legendre, f(x, weight) accumulating.
 template <class F>
 void gauss20(double a, double b, F&& f) {
-  using Rule = boost::math::quadrature::gauss<double, 20>;
+  const GaussLegendre20& rule = GaussLegendre20::rule();
   const double centre = 0.5 * (a + b), half = 0.5 * (b - a);
-  for (std::size_t i = 0; i < Rule::abscissa().size(); ++i) {
-    const double x = half * Rule::abscissa()[i], w = half * Rule::weights()[i];
+  for (std::size_t i = 0; i < rule.abscissa.size(); ++i) {
+    const double x = half * rule.abscissa[i], w = half * rule.weight[i];
     f(centre + x, w);
-    if (Rule::abscissa()[i] != 0.0) f(centre - x, w);
+    f(centre - x, w);
   }
 }
 

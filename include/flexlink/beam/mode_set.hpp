@@ -4,7 +4,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <boost/math/quadrature/gauss.hpp>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -13,18 +12,18 @@
 #include "flexlink/beam/frequency_equation.hpp"
 #include "flexlink/beam/mode_shape.hpp"
 #include "flexlink/core/exception.hpp"
+#include "flexlink/core/gauss_legendre.hpp"
 
 namespace flexlink {
 
-/// Composite Gauss-Legendre rule on [0, l] (Boost.Math 20-point nodes on each panel).
+/// Composite Gauss-Legendre rule on [0, l] (the 20-point rule on each panel).
 struct LinkQuadrature {
   std::vector<double> nodes;
   std::vector<double> weights;
 
   LinkQuadrature(double length, int panels) {
-    using Rule = boost::math::quadrature::gauss<double, 20>;
-    const auto& abscissa = Rule::abscissa();  // non-negative half of the symmetric rule
-    const auto& weight = Rule::weights();
+    const auto& abscissa = GaussLegendre20::rule().abscissa;  // (the non-negative half)
+    const auto& weight = GaussLegendre20::rule().weight;
     const double h = length / panels;
     for (int p = 0; p < panels; ++p) {
       const double centre = (p + 0.5) * h;
@@ -33,10 +32,8 @@ struct LinkQuadrature {
         const double wgt = 0.5 * h * weight[i];
         nodes.push_back(centre + offset);
         weights.push_back(wgt);
-        if (abscissa[i] != 0.0) {
-          nodes.push_back(centre - offset);
-          weights.push_back(wgt);
-        }
+        nodes.push_back(centre - offset);
+        weights.push_back(wgt);
       }
     }
   }

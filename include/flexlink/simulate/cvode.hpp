@@ -68,13 +68,13 @@ using LinearSolver = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, Lin
 using CvodeMemory = std::unique_ptr<void, CvodeMemoryDeleter>;
 
 /// The free arm under an input u(t, q, qd): qdd = forward dynamics, through one workspace (no
-/// allocation per call for run-time sizes beyond what the input does).
-template <class ArmT, class Input>
+/// allocation per call for run-time sizes beyond what the input does), evaluated by `Plan`.
+template <class ArmT, class Input, class Plan = plan::Automatic>
 struct DrivenArm {
   DrivenArm(const ArmT& a, Input& u) : arm(a), input(u), data(a) {}
   const ArmT& arm;
   Input& input;
-  ArmData<ArmT> data;
+  ArmData<ArmT, Plan> data;
   template <class Q, class V, class A>
   void accelerations(double t, const Q& q, const V& qd, A& qdd) {
     forwardDynamics(arm, data, q, qd, input(t, q, qd));
@@ -321,12 +321,14 @@ void integrateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
 /// e.g. one that streams the samples to a file; an exception from record() ends the run). Input
 /// discontinuities reported by `breaks` (e.g. TorqueProfile::discontinuities()) end an integration
 /// piece, so the solver never steps across a jump in u. Throws IntegrationError (naming the CVODE
-/// flag and the time reached) on failure; samples before that time are kept in `out`.
-template <class ArmT, class Input, class DerivedQ, class DerivedV, class Recorder>
+/// flag and the time reached) on failure; samples before that time are kept in `out`. `Plan`
+/// (evaluation_plan.hpp) evaluates the dynamics: `simulateCvode<plan::Table>(arm, ...)`.
+template <class Plan = plan::Automatic, class ArmT, class Input, class DerivedQ, class DerivedV,
+          class Recorder>
 void simulateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
                    const Eigen::MatrixBase<DerivedV>& qd0, Input&& input,
                    const CvodeOptions& options, Recorder& out, std::vector<double> breaks = {}) {
-  detail::DrivenArm<ArmT, std::remove_reference_t<Input>> model{arm, input};
+  detail::DrivenArm<ArmT, std::remove_reference_t<Input>, Plan> model{arm, input};
   detail::integrateCvode(arm, q0, qd0, model, options, out, std::move(breaks));
 }
 

@@ -30,8 +30,8 @@ enum class InputSampling {
 
 /// The workspace of rk4Step (createData-style: sized once for an arm, then allocation-free,
 /// also for DynamicArm): the dynamics' workspace, the stage vectors, and the input the last step
-/// applied.
-template <class ArmT>
+/// applied. `Plan` is the dynamics' evaluation plan (evaluation_plan.hpp).
+template <class ArmT, class Plan = plan::Automatic>
 struct Rk4Data {
   using Vector = typename ArmT::Vector;
   using JointVector = typename ArmT::JointVector;
@@ -48,10 +48,10 @@ struct Rk4Data {
         v3(arm.coordinates()),
         v4(arm.coordinates()) {}
 
-  ArmData<ArmT> dynamics;  ///< forward dynamics of the last stage (B, h, factorisation)
-  JointVector u;           ///< the input of the last step (Held) or of its last stage
-  Vector k1, k2, k3, k4;   ///< stage accelerations
-  Vector qs, v2, v3, v4;   ///< stage positions (one at a time) and rates
+  ArmData<ArmT, Plan> dynamics;  ///< forward dynamics of the last stage (B, h, factorisation)
+  JointVector u;                 ///< the input of the last step (Held) or of its last stage
+  Vector k1, k2, k3, k4;         ///< stage accelerations
+  Vector qs, v2, v3, v4;         ///< stage positions (one at a time) and rates
 };
 
 /// One RK4 step of eq. (25) from (q, qd) at time t over dt, in place. The input is called as
@@ -59,8 +59,8 @@ struct Rk4Data {
 /// B(q) was not positive definite at a stage (q, qd are then NaN). Allocation-free with the
 /// workspace (also for DynamicArm, given an input that does not allocate); noexcept for fixed
 /// sizes and a noexcept input.
-template <class ArmT, class Input>
-bool rk4Step(const ArmT& arm, Rk4Data<ArmT>& data, Input&& input, double t, double dt,
+template <class ArmT, class Plan, class Input>
+bool rk4Step(const ArmT& arm, Rk4Data<ArmT, Plan>& data, Input&& input, double t, double dt,
              typename ArmT::Vector& q, typename ArmT::Vector& qd,
              InputSampling sampling =
                  InputSampling::Held) noexcept(ArmT::Traits::fixedSize&& noexcept(input(t, q,
@@ -118,8 +118,10 @@ double rk4IndefiniteStage(const ArmT& arm, double dt, const typename ArmT::Vecto
 /// (t, q, qd, u, tip, tip deflections, energy): a Trajectory, or any recorder with its clear /
 /// reserve / record / stats / wallSeconds (an exception from record() ends the run). Throws
 /// IntegrationError, keeping the samples so far, if the state becomes non-finite (naming a B(q)
-/// that is not positive definite when that is the cause).
-template <class ArmT, class Input, class DerivedQ, class DerivedV, class Recorder>
+/// that is not positive definite when that is the cause). `Plan` (evaluation_plan.hpp) evaluates
+/// the dynamics: `simulateRk4<plan::Table>(arm, ...)`.
+template <class Plan = plan::Automatic, class ArmT, class Input, class DerivedQ, class DerivedV,
+          class Recorder>
 void simulateRk4(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
                  const Eigen::MatrixBase<DerivedV>& qd0, Input&& input, const Rk4Options& options,
                  Recorder& out) {
@@ -144,7 +146,7 @@ void simulateRk4(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
   out.reserve(static_cast<std::size_t>(steps / every + 2));
   typename ArmT::Vector q = q0, qd = qd0, qPrevious = q0, qdPrevious = qd0;
   const double dt0 = options.step;
-  Rk4Data<ArmT> data(arm);
+  Rk4Data<ArmT, Plan> data(arm);
   const InputSampling sampling =
       options.holdInput ? InputSampling::Held : InputSampling::EveryStage;
   typename ArmT::JointVector& u = data.u;

@@ -92,10 +92,11 @@ bool rk4Linearization(const ArmT& arm, double dt, const Eigen::MatrixBase<Derive
 }
 
 /// The same with the workspace of derivatives.hpp (its dense path for the first-order model).
-template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
-bool rk4Linearization(const ArmT& arm, DerivativesData<ArmT>& data, double dt,
+template <class ArmT, class Plan, class DerivedQ, class DerivedV, class DerivedU>
+bool rk4Linearization(const ArmT& arm, DerivativesData<ArmT, Plan>& data, double dt,
                       const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
-                      const Eigen::MatrixBase<DerivedU>& u, Rk4Linearization<ArmT>& out) noexcept {
+                      const Eigen::MatrixBase<DerivedU>& u,
+                      Rk4Linearization<ArmT>& out) noexcept(ArmT::Traits::fixedSize) {
   return detail::rk4LinearizationWith(
       arm, dt, q, qd, data,
       [&](const typename ArmT::Vector& qs, const typename ArmT::Vector& vs) {
