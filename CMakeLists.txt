@@ -58,6 +58,20 @@ if(FLEXLINK_TOP_LEVEL)
   endif()
 endif()
 
+# The separately compiled setup (flexlink/arm/arm_setup.hpp): a static library with the
+# size-independent part of Arm's constructor (mode sets, quadrature, the expansion of B).
+# Linking flexlink::setup defines FLEXLINK_SEPARATE_SETUP for the user, whose translation
+# units then declare that code instead of compiling it (a unit with Arm<2, 2> and forward
+# dynamics: docs/architecture.md, "Compile time"). Without it the library stays header-only.
+# Used by this project's CLI, Python module and tests; a user of the installed headers does the
+# same with one source file of their own (README, "Compile time").
+add_library(flexlink_setup STATIC EXCLUDE_FROM_ALL src/setup/arm_setup.cpp)
+add_library(flexlink::setup ALIAS flexlink_setup)
+set_target_properties(flexlink_setup PROPERTIES EXPORT_NAME setup POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(flexlink_setup PUBLIC flexlink)
+target_compile_definitions(flexlink_setup INTERFACE FLEXLINK_SEPARATE_SETUP)
+target_compile_options(flexlink_setup PRIVATE ${FLEXLINK_WARNING_FLAGS})
+
 if(FLEXLINK_BUILD_TOOLS OR SKBUILD OR FLEXLINK_BUILD_GENERATOR)
   add_subdirectory(src/tools)
 endif()

@@ -30,6 +30,7 @@ run("${CMAKE_COMMAND}" -S "${ROOT}/tests/consumer_core" -B "${WORK}/core" -G "${
     -DCMAKE_DISABLE_FIND_PACKAGE_SUNDIALS=TRUE ${consumer_flags})
 run("${CMAKE_COMMAND}" --build "${WORK}/core")
 run("${WORK}/core/core_consumer")
+run("${WORK}/core/core_consumer_separate")
 
 # README: cmake -S . -B build-install -DCMAKE_BUILD_TYPE=Release -DFLEXLINK_BUILD_TESTS=OFF
 #         cmake --build build-install --target flexlink_arm_file   (the reader without the CLI)

@@ -4,10 +4,14 @@
 #pragma once
 
 #include "flexlink/arm/arm_model.hpp"
+#include "flexlink/arm/arm_setup.hpp"
+#include "flexlink/arm/composite_terms.hpp"
 #include "flexlink/arm/conditioning.hpp"
 #include "flexlink/arm/derivatives.hpp"
+#include "flexlink/arm/distal_chain.hpp"
 #include "flexlink/arm/dynamics.hpp"
 #include "flexlink/arm/gravity.hpp"
+#include "flexlink/arm/inertia_terms.hpp"
 #include "flexlink/arm/joint_space_dynamics.hpp"
 #include "flexlink/arm/kinematics.hpp"
 #include "flexlink/arm/linearization.hpp"

@@ -2,7 +2,7 @@
 # library alone, without the CLI's YAML and JSON dependencies.
 if(FLEXLINK_BUILD_GENERATOR)
   add_executable(flexlink_generate_kernels generate_kernels.cpp)
-  target_link_libraries(flexlink_generate_kernels PRIVATE flexlink::flexlink)
+  target_link_libraries(flexlink_generate_kernels PRIVATE flexlink::flexlink flexlink::setup)
   target_compile_options(flexlink_generate_kernels PRIVATE ${FLEXLINK_WARNING_FLAGS})
 endif()
 if(NOT (FLEXLINK_BUILD_TOOLS OR SKBUILD))
@@ -32,7 +32,7 @@ endif()
 add_library(flexlink_runner STATIC sweep.cpp loaded_arm.cpp fixed_arms_1.cpp fixed_arms_2.cpp
                                    fixed_arms_3.cpp)
 target_include_directories(flexlink_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(flexlink_runner PUBLIC flexlink_arm_file)
+target_link_libraries(flexlink_runner PUBLIC flexlink_arm_file flexlink::setup)
 target_compile_options(flexlink_runner PRIVATE ${FLEXLINK_WARNING_FLAGS})
 set_target_properties(flexlink_runner PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

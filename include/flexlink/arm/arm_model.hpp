@@ -1,11 +1,11 @@
 /// \file
 /// Arm<Links, Modes...>: the constant part of the closed-form model of a planar n-link
 /// flexible arm (paper Secs. II-VI), built once at setup: sizes (arm_traits.hpp), the tip
-/// bodies and mode sets of the distal chain (distal_chain.hpp), K, D, Q and the coefficient
-/// tables. The evaluation algorithms over it live in dynamics.hpp and kinematics.hpp.
+/// bodies and mode sets of the distal chain, K and the coefficient tables (arm_setup.hpp, the
+/// part that does not depend on the sizes), D, Q and the kernel's coefficients. The evaluation
+/// algorithms over it live in dynamics.hpp and kinematics.hpp.
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
@@ -18,15 +18,15 @@
 #include <type_traits>
 #include <vector>
 
+#include "flexlink/arm/arm_setup.hpp"
 #include "flexlink/arm/arm_traits.hpp"
 #include "flexlink/arm/composite_terms.hpp"
-#include "flexlink/arm/distal_chain.hpp"
 #include "flexlink/arm/generated_kernel.hpp"
 #include "flexlink/arm/inertia_table.hpp"
-#include "flexlink/arm/inertia_terms.hpp"
 #include "flexlink/arm/nonlinear_terms.hpp"
 #include "flexlink/arm/parameters.hpp"
 #include "flexlink/beam/mode_set.hpp"
+#include "flexlink/core/cholesky.hpp"
 #include "flexlink/core/exception.hpp"
 
 namespace flexlink {
@@ -49,10 +49,9 @@ class Arm {
 
   explicit Arm(const ArmParameters& parameters) : parameters_(parameters) {
     parameters.validate();
-    n_ = static_cast<int>(parameters.links.size());
-    if (Links != Eigen::Dynamic) detail::requireSize("links", n_, Links);
-    N_ = n_;
-    for (int i = 0; i < n_; ++i) {
+    const int n = static_cast<int>(parameters.links.size());
+    if (Links != Eigen::Dynamic) detail::requireSize("links", n, Links);
+    for (int i = 0; i < n; ++i) {
       const int m = parameters.links[static_cast<std::size_t>(i)].modes;
       const int expected =
           Traits::modesOf(sizeof...(Modes) == 1 ? 0 : (Links == Eigen::Dynamic ? 0 : i));
@@ -60,13 +59,8 @@ class Arm {
         throw DimensionMismatch("links[" + std::to_string(i) + "].modes is " + std::to_string(m) +
                                 ", but the arm type fixes " + std::to_string(expected));
       }
-      offsets_.push_back(N_);
-      modes_.push_back(m);
-      N_ += m;
     }
-    boundary_ = distalTipBodies(parameters_);
-    modeSets_ = linkModeSets(parameters_, boundary_);
-    buildConstants();
+    buildConstants(detail::buildArmSetup(parameters_));
   }
 
   /// Number of links n and of coordinates N = n + sum m_i.
@@ -188,51 +182,26 @@ class Arm {
   }
 
  private:
-  void buildConstants() {
-    tipValue_ = Vector::Zero(N_);
-    tipSlope_ = Vector::Zero(N_);
-    stiffness_ = Vector::Zero(N_);
-    linkOf_.assign(static_cast<std::size_t>(N_), -1);
-    std::vector<LinkInertiaData> data;
-    for (int i = 0; i < n_; ++i) {
-      const LinkParameters& L = link(i);
-      LinkInertiaData d;
-      d.length = L.length;
-      d.mass = L.mass();
-      d.firstMoment = 0.5 * L.mass() * L.length;
-      d.secondMoment = L.mass() * L.length * L.length / 3.0;
-      d.tipPointMass = (i + 1 < n_) ? link(i + 1).hubMass : parameters_.payload.mass;
-      d.hubInertia = L.hubInertia;
-      d.offset = offset(i);
-      const int m = modes(i);
-      d.tipValue = Eigen::VectorXd::Zero(m);
-      d.tipSlope = Eigen::VectorXd::Zero(m);
-      d.v = Eigen::VectorXd::Zero(m);
-      d.w = Eigen::VectorXd::Zero(m);
-      d.z = Eigen::MatrixXd::Zero(m, m);
-      if (isFlexible(i)) {
-        const DynamicModeSet& set = modeSet(i);
-        d.tipValue = set.tipValue();
-        d.tipSlope = set.tipSlope();
-        d.v = set.v();
-        d.w = set.w();
-        d.z = set.z();
-        for (int j = 0; j < m; ++j) {
-          tipValue_(d.offset + j) = d.tipValue(j);
-          tipSlope_(d.offset + j) = d.tipSlope(j);
-          stiffness_(d.offset + j) = set.omega()(j) * set.omega()(j) * L.mass();
-          linkOf_[static_cast<std::size_t>(d.offset + j)] = i;
-        }
-      }
-      data.push_back(d);
-    }
-    // The constant coefficients of B (eq. 32 generalised), compiled into the table.
-    table_ = InertiaTable::compile(expandInertia(data, parameters_.payload.inertia, N_), n_, N_);
-    composite_ = compositeLinkTerms(data);
+  /// The size-independent setup (arm_setup.hpp) moved into this arm's types, then what depends
+  /// on the sizes: the dense table, the kernel's coefficients, the last link's block.
+  void buildConstants(ArmSetup&& setup) {
+    n_ = setup.links;
+    N_ = setup.coordinates;
+    offsets_ = std::move(setup.offsets);
+    modes_ = std::move(setup.modes);
+    linkOf_ = std::move(setup.linkOf);
+    boundary_ = std::move(setup.boundary);
+    modeSets_ = std::move(setup.modeSets);
+    tipValue_ = setup.tipValue;
+    tipSlope_ = setup.tipSlope;
+    stiffness_ = setup.stiffness;
+    table_ = std::move(setup.table);
+    composite_ = std::move(setup.composite);
+    rotational_ = std::move(setup.rotational);
+    firstMoment_ = setup.firstMoment;
+    nonlinear_ = std::move(setup.nonlinear);
     compositeEnabled_ = static_cast<long>(table_.coefficient.size()) >
                         static_cast<long>(compositeTermsPerCoordinate) * N_;
-    rotational_ = expandRotationalInertia(data, parameters_.payload.inertia, N_);
-    firstMoment_ = expandFirstMoment(data, N_);
     if constexpr (Traits::denseTable) {
       auto table = std::make_shared<typename Traits::DenseTable>();
       typename Traits::DenseTable& dense = *table;
@@ -258,10 +227,6 @@ class Arm {
       kernelEnabled_ = false;
       compositeEnabled_ = false;
       eliminateLastLink_ = false;
-      for (int i = 0; i < n_; ++i) {
-        nonlinear_.push_back(
-            nonlinearLinkTerms(link(i), offset(i), isFlexible(i) ? &modeSet(i) : nullptr));
-      }
     }
     input_ = InputMatrix::Zero(N_, n_);
     for (int i = 0; i < n_; ++i) input_(i, i) = 1.0;
@@ -337,10 +302,11 @@ class Arm {
         }
         block(c, r) = block(r, c);
       }
-      const Eigen::LLT<typename Traits::LastLinkBlock> llt(block);
-      eliminateLastLink_ = constant && llt.info() == Eigen::Success;
+      SpdFactor<S> factor;  // (the unrolled factorisation: Eigen's LLT compiles far slower)
+      eliminateLastLink_ = constant && factor.factor(block);
       if (eliminateLastLink_) {
-        lastBlockInverse_ = llt.solve(Traits::LastLinkBlock::Identity());
+        lastBlockInverse_.setIdentity();
+        factor.solveInPlace(lastBlockInverse_);
       }
     }
   }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "flexlink/arm/inertia_terms.hpp"
+#include "flexlink/core/setup_linkage.hpp"
 
 namespace flexlink {
 
@@ -28,8 +29,10 @@ struct CompositeLinkTerms {
 };
 
 /// The body moments of every link, from the per-link data of the expansion.
-inline std::vector<CompositeLinkTerms> compositeLinkTerms(
-    const std::vector<LinkInertiaData>& links) {
+FLEXLINK_SETUP_INLINE std::vector<CompositeLinkTerms> compositeLinkTerms(
+    const std::vector<LinkInertiaData>& links)
+#if FLEXLINK_SETUP_DEFINITIONS
+{
   std::vector<CompositeLinkTerms> out;
   for (const LinkInertiaData& L : links) {
     const double tip = L.tipPointMass;
@@ -49,11 +52,16 @@ inline std::vector<CompositeLinkTerms> compositeLinkTerms(
   }
   return out;
 }
+#else
+    ;
+#endif
 
 /// The constant part of B from the rotational inertias: hub i turns at theta_1' + .. + theta_i'
 /// + the tip slope rates of links 1..i-1, the payload at theta_1' + .. + theta_n' + all of them.
-inline Eigen::MatrixXd expandRotationalInertia(const std::vector<LinkInertiaData>& links,
-                                               double payloadInertia, int coordinates) {
+FLEXLINK_SETUP_INLINE Eigen::MatrixXd expandRotationalInertia(
+    const std::vector<LinkInertiaData>& links, double payloadInertia, int coordinates)
+#if FLEXLINK_SETUP_DEFINITIONS
+{
   const int n = static_cast<int>(links.size());
   Eigen::MatrixXd B = Eigen::MatrixXd::Zero(coordinates, coordinates);
   const auto add = [&](double inertia, int lastTheta, int lastSlopeLink) {
@@ -69,5 +77,8 @@ inline Eigen::MatrixXd expandRotationalInertia(const std::vector<LinkInertiaData
   add(payloadInertia, n, n);
   return B;
 }
+#else
+    ;
+#endif
 
 }  // namespace flexlink

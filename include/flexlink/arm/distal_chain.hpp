@@ -11,6 +11,7 @@
 #include "flexlink/arm/parameters.hpp"
 #include "flexlink/beam/mode_set.hpp"
 #include "flexlink/core/exception.hpp"
+#include "flexlink/core/setup_linkage.hpp"
 
 namespace flexlink {
 
@@ -18,7 +19,9 @@ namespace flexlink {
 /// uniform rods at the reference angles of BoundaryConditions) and the payload, seen from the
 /// tip frame of the link (x along it). The first moment MD is kept only for
 /// BoundaryConditions::FirstMoment::ExactAtReference.
-inline std::vector<TipBody> distalTipBodies(const ArmParameters& parameters) {
+FLEXLINK_SETUP_INLINE std::vector<TipBody> distalTipBodies(const ArmParameters& parameters)
+#if FLEXLINK_SETUP_DEFINITIONS
+{
   const auto& links = parameters.links;
   const int n = static_cast<int>(links.size());
   std::vector<double> ref = parameters.boundary.referenceAngles;
@@ -54,12 +57,17 @@ inline std::vector<TipBody> distalTipBodies(const ArmParameters& parameters) {
   }
   return tips;
 }
+#else
+    ;
+#endif
 
 /// Mode set of every link, clamped at its hub and bounded by its tip body; empty for a rigid
 /// link (0 modes). Throws InvalidParameter naming the link and its tip body if the modes cannot
 /// be computed.
-inline std::vector<std::optional<DynamicModeSet>> linkModeSets(const ArmParameters& parameters,
-                                                               const std::vector<TipBody>& tips) {
+FLEXLINK_SETUP_INLINE std::vector<std::optional<DynamicModeSet>> linkModeSets(
+    const ArmParameters& parameters, const std::vector<TipBody>& tips)
+#if FLEXLINK_SETUP_DEFINITIONS
+{
   std::vector<std::optional<DynamicModeSet>> sets;
   sets.reserve(parameters.links.size());
   for (std::size_t i = 0; i < parameters.links.size(); ++i) {
@@ -81,5 +89,8 @@ inline std::vector<std::optional<DynamicModeSet>> linkModeSets(const ArmParamete
   }
   return sets;
 }
+#else
+    ;
+#endif
 
 }  // namespace flexlink

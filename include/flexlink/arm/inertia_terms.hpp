@@ -21,6 +21,8 @@
 #include <tuple>
 #include <vector>
 
+#include "flexlink/core/setup_linkage.hpp"
+
 namespace flexlink {
 
 /// One constant coefficient of B: entry (row <= col), relative angle of links (u, v) with
@@ -216,8 +218,10 @@ struct SymbolicChain {
 
 /// Expands B(q) for links `links` (0-based, hub inertias and tip point masses included) and
 /// a payload of rotational inertia `payloadInertia`. `coordinates` is N = n + sum m_i.
-inline std::vector<InertiaTerm> expandInertia(const std::vector<LinkInertiaData>& links,
-                                              double payloadInertia, int coordinates) {
+FLEXLINK_SETUP_INLINE std::vector<InertiaTerm> expandInertia(
+    const std::vector<LinkInertiaData>& links, double payloadInertia, int coordinates)
+#if FLEXLINK_SETUP_DEFINITIONS
+{
   using detail::SymbolicComplex;
   using C = std::complex<double>;
   const C I(0.0, 1.0);
@@ -320,14 +324,19 @@ inline std::vector<InertiaTerm> expandInertia(const std::vector<LinkInertiaData>
   addRotation(payloadInertia, n, n);
   return acc.terms();
 }
+#else
+    ;
+#endif
 
 /// First moment of the whole arm, P(q) = integral of p dm over links, hubs and payload, to
 /// first order in the deflections: P = sum_k e^{i Theta_k} (c_k0 + sum_d c_kd delta_d).
 /// Returned as an n x (1 + N - n) complex matrix, row k-1 = Theta_k, column 0 = constant and
 /// column 1 + d - n = delta_d. The gravitational potential is U = -Re[conj(g) P] (g complex).
 /// The hub of link 1 sits at the fixed origin and contributes nothing.
-inline Eigen::MatrixXcd expandFirstMoment(const std::vector<LinkInertiaData>& links,
-                                          int coordinates) {
+FLEXLINK_SETUP_INLINE Eigen::MatrixXcd expandFirstMoment(const std::vector<LinkInertiaData>& links,
+                                                         int coordinates)
+#if FLEXLINK_SETUP_DEFINITIONS
+{
   using detail::SymbolicComplex;
   const std::complex<double> I(0.0, 1.0);
   const int n = static_cast<int>(links.size());
@@ -349,5 +358,8 @@ inline Eigen::MatrixXcd expandFirstMoment(const std::vector<LinkInertiaData>& li
   }
   return table;
 }
+#else
+    ;
+#endif
 
 }  // namespace flexlink

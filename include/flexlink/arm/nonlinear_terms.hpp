@@ -13,6 +13,7 @@
 #include "flexlink/arm/parameters.hpp"
 #include "flexlink/beam/mode_set.hpp"
 #include "flexlink/core/gauss_legendre.hpp"
+#include "flexlink/core/setup_linkage.hpp"
 
 namespace flexlink {
 
@@ -57,8 +58,10 @@ void gauss20(double a, double b, F&& f) {
 /// G(x) at every node of the outer rule is integrated panel by panel (prefix sums over whole
 /// panels plus one 20-point rule on the last partial panel), with as many panels as the mode
 /// set uses for its own integrals.
-inline NonlinearLinkTerms nonlinearLinkTerms(const LinkParameters& link, int offset,
-                                             const DynamicModeSet* set) {
+FLEXLINK_SETUP_INLINE NonlinearLinkTerms nonlinearLinkTerms(const LinkParameters& link, int offset,
+                                                            const DynamicModeSet* set)
+#if FLEXLINK_SETUP_DEFINITIONS
+{
   NonlinearLinkTerms t;
   const double l = link.length, rho = link.density;
   const int m = set ? set->count() : 0;
@@ -126,5 +129,8 @@ inline NonlinearLinkTerms nonlinearLinkTerms(const LinkParameters& link, int off
   }
   return t;
 }
+#else
+    ;
+#endif
 
 }  // namespace flexlink

@@ -5,7 +5,6 @@
 
 #include <Eigen/Core>
 #include <algorithm>
-#include <boost/math/tools/roots.hpp>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -14,6 +13,11 @@
 #include "flexlink/beam/boundary.hpp"
 #include "flexlink/beam/mode_shape.hpp"
 #include "flexlink/core/exception.hpp"
+#include "flexlink/core/setup_linkage.hpp"
+
+#if FLEXLINK_SETUP_DEFINITIONS
+#include <boost/math/tools/roots.hpp>
+#endif
 
 namespace flexlink {
 
@@ -62,8 +66,10 @@ struct RootSearchOptions {
 /// The first `count` positive roots s_j = beta_j l of det F, in increasing order. Brackets
 /// are found by scanning a grid whose step is `relativeStep * s` capped by `maximumStep` (the
 /// spacing of consecutive roots tends to pi), and refined with Boost.Math toms748_solve.
-inline std::vector<double> frequencyRoots(int count, const DimensionlessTip& tip,
-                                          const RootSearchOptions& options = {}) {
+FLEXLINK_SETUP_INLINE std::vector<double> frequencyRoots(int count, const DimensionlessTip& tip,
+                                                         const RootSearchOptions& options = {})
+#if FLEXLINK_SETUP_DEFINITIONS
+{
   if (count < 0) {
     throw InvalidParameter("mode count must be non-negative, got " + std::to_string(count));
   }
@@ -98,5 +104,8 @@ inline std::vector<double> frequencyRoots(int count, const DimensionlessTip& tip
   }
   return roots;
 }
+#else
+    ;
+#endif
 
 }  // namespace flexlink

@@ -232,10 +232,9 @@ class SpdFactor {
           return;
         }
       }
-      Eigen::Matrix<double, DerivedRt::ColsAtCompileTime, DerivedRt::RowsAtCompileTime> R =
-          Rt.transpose();
-      llt_.solveInPlace(R);
-      Rt = R.transpose();
+      // Rt <- Rt A^-1 = Rt L^-T L^-1, from the right (no transposed copy: nothing allocated)
+      llt_.matrixU().template solveInPlace<Eigen::OnTheRight>(Rt);
+      llt_.matrixL().template solveInPlace<Eigen::OnTheRight>(Rt);
     }
   }
 
