@@ -200,6 +200,26 @@ bool checkPlan(const ArmT& arm, const State<ArmT>& state) {
   return false;
 }
 
+// The derivatives' workspace of a first-order arm: nothing allocated after setup.
+template <class ArmT>
+void checkDerivativesWorkspace(const ArmT& arm, const State<ArmT>& state,
+                               const typename ArmT::Vector& qdd) {
+  const auto& q = state.q;
+  const auto& qd = state.qd;
+  DerivativesData<ArmT> derivatives = createDerivativesData(arm);
+  bool ok = false;
+  CHECK(allocationsDuring(
+            [&] { ok = forwardDynamicsDerivatives(arm, derivatives, q, qd, state.u); }) == 0);
+  CHECK(ok);
+  CHECK(derivatives.dqddDq.allFinite());
+  // (its B and h come from the table at the shared basis; composite bodies agree to rounding,
+  // amplified by the conditioning of B: 2e-11 relative for a 4-link (3, 3, 3, 2) arm)
+  CHECK(derivatives.qdd.isApprox(qdd, 1e-9));
+  CHECK(allocationsDuring([&] { inverseDynamicsDerivatives(arm, derivatives, q, qd, qd); }) == 0);
+  CHECK(allocationsDuring([&] { coriolisMatrix(arm, derivatives, q, qd); }) == 0);
+  CHECK(derivatives.C.allFinite());
+}
+
 // Forward dynamics through the workspace: nothing allocated after createData, for any sizes
 // and every plan that serves the arm.
 template <class ArmT>
@@ -219,15 +239,9 @@ void checkWorkspace(const ArmT& arm) {
   CHECK(ok);
   CHECK(data.qdd.allFinite());
   CHECK(allocationsDuring([&] { data.factor.solveInPlace(arm, data.h); }) == 0);
-  if (!arm.isNonlinear()) {  // the derivatives' workspace (the first-order model's dense path)
-    DerivativesData<ArmT> derivatives = createDerivativesData(arm);
-    CHECK(allocationsDuring([&] { ok = forwardDynamicsDerivatives(arm, derivatives, q, qd, u); }) ==
-          0);
-    CHECK(ok);
-    CHECK((derivatives.dqddDq.allFinite() && derivatives.qdd.isApprox(data.qdd, 1e-12)));
-    CHECK(allocationsDuring([&] { inverseDynamicsDerivatives(arm, derivatives, q, qd, qd); }) == 0);
-    CHECK(allocationsDuring([&] { coriolisMatrix(arm, derivatives, q, qd); }) == 0);
-    CHECK(derivatives.C.allFinite());
+  // the derivatives' workspace, run-time sizes (fixed sizes: checkArm)
+  if constexpr (!ArmT::Traits::fixedSize) {
+    if (!arm.isNonlinear()) checkDerivativesWorkspace(arm, state, data.qdd);
   }
   // an RK4 step through its workspace, with an input that returns a stored torque
   typename ArmT::Vector qs = q, qds = qd;
