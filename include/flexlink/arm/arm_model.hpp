@@ -304,9 +304,14 @@ class Arm {
       }
       SpdFactor<S> factor;  // (the unrolled factorisation: Eigen's LLT compiles far slower)
       eliminateLastLink_ = constant && factor.factor(block);
-      if (eliminateLastLink_) {
-        lastBlockInverse_.setIdentity();
-        factor.solveInPlace(lastBlockInverse_);
+      if (eliminateLastLink_) {  // column by column (g++ 12 -O1 warns on the many-column solve)
+        Eigen::Matrix<double, S, 1> column;
+        for (int c = 0; c < S; ++c) {
+          column.setZero();
+          column(c) = 1.0;
+          factor.solveInPlace(column);
+          lastBlockInverse_.col(c) = column;
+        }
       }
     }
   }
