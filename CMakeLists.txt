@@ -18,6 +18,9 @@ option(FLEXLINK_WITH_CVODE "Provide the SUNDIALS CVODE integrator component" ON)
 option(FLEXLINK_INSTALL "Generate the install target" ${FLEXLINK_TOP_LEVEL})
 option(FLEXLINK_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(FLEXLINK_FUZZ "Build the libFuzzer target of the arm-file reader (clang)" OFF)
+option(FLEXLINK_RUNNER_ALL_SIZES
+       "CLI and Python runner: a fixed-size type for every size with a kernel (OFF: 1x3 and 2x2 only)"
+       ON)
 option(FLEXLINK_BUILD_PYTHON
        "Build the Python package (pybind11, NumPy; on when they are found and the tools are built)"
        ${FLEXLINK_TOP_LEVEL})

@@ -29,8 +29,14 @@ endif()
 
 # Scenario runs on the fixed-size types (loaded_arm.hpp) and sweeps (sweep.hpp), shared by the CLI
 # and the Python package; internal, not installed.
-add_library(flexlink_runner STATIC sweep.cpp loaded_arm.cpp fixed_arms_1.cpp fixed_arms_2.cpp
-                                   fixed_arms_3.cpp)
+# FLEXLINK_RUNNER_ALL_SIZES=OFF (the sanitizer build, scripts/sanitize) compiles two of the 13
+# fixed sizes: the same template code at a fraction of the build time; other arms run on DynamicArm.
+if(FLEXLINK_RUNNER_ALL_SIZES)
+  set(fixed_arm_sources fixed_arms_1.cpp fixed_arms_2.cpp fixed_arms_3.cpp)
+else()
+  set(fixed_arm_sources fixed_arms_few.cpp)
+endif()
+add_library(flexlink_runner STATIC sweep.cpp loaded_arm.cpp ${fixed_arm_sources})
 target_include_directories(flexlink_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flexlink_runner PUBLIC flexlink_arm_file flexlink::setup)
 target_compile_options(flexlink_runner PRIVATE ${FLEXLINK_WARNING_FLAGS})

@@ -320,7 +320,8 @@ class FixedPath {
 };
 
 /// The fixed-size path for the arm's sizes, or null if none is compiled for them (the list is in
-/// loaded_arm.cpp: every size with a generated kernel, 1x1..1x5, 2x1..2x5, 3x1..3x3).
+/// loaded_arm.cpp: every size with a generated kernel, 1x1..1x5, 2x1..2x5, 3x1..3x3, unless the
+/// build has FLEXLINK_RUNNER_ALL_SIZES=OFF).
 std::unique_ptr<FixedPath> makeFixedPath(const ArmParameters& p);
 
 inline bool sameDamping(const Damping& a, const Damping& b) {
@@ -345,18 +346,7 @@ class LoadedArm {
     return std::make_shared<LoadedArm>(readArmText(text, name, overrides), fixedSize, scenario);
   }
 
-  LoadedArm(ArmFile file, bool fixedSize, const std::string& scenario)
-      : file_(std::move(file)),
-        damping_(file_.scenarios.empty() && scenario.empty() ? Damping{}
-                                                             : file_.scenario(scenario).damping),
-        fixedSizeAllowed_(fixedSize),
-        dynamic_(build(file_, damping_)) {
-    if (fixedSize) {
-      ArmParameters p = file_.arm;
-      p.damping = damping_;
-      fixed_ = runner::makeFixedPath(p);
-    }
-  }
+  LoadedArm(ArmFile file, bool fixedSize, const std::string& scenario);
 
   const ArmFile& file() const noexcept { return file_; }
   const DynamicArm& dynamic() const noexcept { return dynamic_; }
@@ -391,36 +381,15 @@ class LoadedArm {
                              ": expected 0..l = " + flexlink::detail::formatValue(l) + " m");
   }
 
+  // Out of line (loaded_arm.cpp): the run-time-size paths are compiled in one unit, not in each
+  // command's and the Python module's.
   void forwardDynamicsRows(const RowsIn& Q, const RowsIn& V, const RowsIn& U,
-                           RowsOut out) const noexcept {
-    if (fixed_)
-      fixed_->forwardDynamicsRows(Q, V, U, out);
-    else
-      runner::forwardDynamicsRows(dynamic_, Q, V, U, out);
-  }
-  void biasRows(const RowsIn& Q, const RowsIn& V, RowsOut out) const noexcept {
-    if (fixed_)
-      fixed_->biasRows(Q, V, out);
-    else
-      runner::biasRows(dynamic_, Q, V, out);
-  }
+                           RowsOut out) const noexcept;
+  void biasRows(const RowsIn& Q, const RowsIn& V, RowsOut out) const noexcept;
 
   /// Runs a scenario (with the scenario's damping) into `sink`; a failure of the run is reported
   /// in sink.failure, a bad request thrown (InvalidParameter, InputError).
-  void run(const RunRequest& r, SampleSink& sink) const {
-    const Scenario s = runner::resolveScenario(file_, links(), coordinates(), r);
-    if (!runner::sameDamping(s.damping, damping_)) {
-      withScenarioDamping(s.name)->run(r, sink);
-      return;
-    }
-    // joint_motion runs on the dynamic arm (JointMotion has run-time sizes).
-    if (fixed_ && r.fixedSize && !s.motion) {
-      sink.fixedSize = fixed_->name();
-      fixed_->run(s, r, sink);
-    } else {
-      runner::runScenario(dynamic_, s, r, sink);
-    }
-  }
+  void run(const RunRequest& r, SampleSink& sink) const;
   /// The run's samples as arrays.
   RunResult simulate(const RunRequest& r, std::function<void()> poll = {}) const {
     RunResult out;
@@ -439,17 +408,7 @@ class LoadedArm {
 
   /// The run-time-sized arm of a file with `damping`, refused (InputError, located) if its setup
   /// fails or it is numerically ill-conditioned (conditioning.hpp).
-  static DynamicArm build(const ArmFile& file, const Damping& damping) {
-    ArmParameters p = file.arm;
-    p.damping = damping;
-    try {
-      DynamicArm arm(p);
-      requireWellConditioned(arm);
-      return arm;
-    } catch (const Error& e) {
-      throw InputError(file.located(e.what()));
-    }
-  }
+  static DynamicArm build(const ArmFile& file, const Damping& damping);
 
  private:
   ArmFile file_;

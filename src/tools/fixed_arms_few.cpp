@@ -1,0 +1,11 @@
+// Arm<1, 3> and Arm<2, 2> behind LoadedArm (fixed_arms.hpp), in place of fixed_arms_<links>.cpp
+// when FLEXLINK_RUNNER_ALL_SIZES is OFF: the sizes of the CLI tests' arms.
+#include "fixed_arms.hpp"
+
+namespace flexlink::tools::runner {
+
+std::unique_ptr<FixedPath> makeFixedPath1(const ArmParameters& p) { return make<1, 3>(p); }
+std::unique_ptr<FixedPath> makeFixedPath2(const ArmParameters& p) { return make<2, 2>(p); }
+std::unique_ptr<FixedPath> makeFixedPath3(const ArmParameters&) { return nullptr; }
+
+}  // namespace flexlink::tools::runner
