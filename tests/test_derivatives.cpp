@@ -72,16 +72,9 @@ void checkDerivatives(const ArmT& arm, std::mt19937& rng, double deflection) {
 
   ForwardDynamicsDerivatives<ArmT> fd;
   REQUIRE(forwardDynamicsDerivatives(arm, q, qd, u, fd));
-  // the derivatives evaluate the kernel or the coefficient table; forwardDynamics may use
-  // composite bodies (equal to rounding, test_composite), whose qdd differs by rounding times
-  // cond(B)
-  if (arm.usesCompositeBodies()) {
-    ArmData<ArmT, plan::Table> table = createData<plan::Table>(arm);
-    REQUIRE(forwardDynamics(arm, table, q, qd, u));
-    CHECK(test::relativeError(fd.qdd, table.qdd) < 1e-13);
-  } else {
-    CHECK(test::relativeError(fd.qdd, forwardDynamics(arm, q, qd, u)) < 1e-13);
-  }
+  // the derivatives' qdd is forward dynamics by the same (automatic) plan: the kernel, composite
+  // bodies or the coefficient table, whichever forwardDynamics takes
+  CHECK(test::relativeError(fd.qdd, forwardDynamics(arm, q, qd, u)) < 1e-13);
   CHECK(test::relativeError(fd.qdd, forwardDynamics(arm, q, qd, u)) < 1e-9);
   const Eigen::MatrixXd numericFq =
       numericJacobian(q, [&](const Vector& x) { return forwardDynamics(arm, x, qd, u); });
@@ -337,4 +330,5 @@ TEST_CASE("the workspace's Coriolis matrix is coriolisMatrix's", "[derivatives][
   ArmParameters nonlinear = deLucaSiciliano1991Arm();
   nonlinear.model = ArmModel::Nonlinear;
   check(Arm<2, 2>(nonlinear));
+  check(DynamicArm(nonlinear));
 }

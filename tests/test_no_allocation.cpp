@@ -200,7 +200,7 @@ bool checkPlan(const ArmT& arm, const State<ArmT>& state) {
   return false;
 }
 
-// The derivatives' workspace of a first-order arm: nothing allocated after setup.
+// The derivatives' workspace (both models): nothing allocated after setup.
 template <class ArmT>
 void checkDerivativesWorkspace(const ArmT& arm, const State<ArmT>& state,
                                const typename ArmT::Vector& qdd) {
@@ -212,9 +212,8 @@ void checkDerivativesWorkspace(const ArmT& arm, const State<ArmT>& state,
             [&] { ok = forwardDynamicsDerivatives(arm, derivatives, q, qd, state.u); }) == 0);
   CHECK(ok);
   CHECK(derivatives.dqddDq.allFinite());
-  // (its B and h come from the table at the shared basis; composite bodies agree to rounding,
-  // amplified by the conditioning of B: 2e-11 relative for a 4-link (3, 3, 3, 2) arm)
-  CHECK(derivatives.qdd.isApprox(qdd, 1e-9));
+  // (the same plan as `qdd`'s, on the same arm: equal to rounding)
+  CHECK(derivatives.qdd.isApprox(qdd, 1e-13));
   CHECK(allocationsDuring([&] { inverseDynamicsDerivatives(arm, derivatives, q, qd, qd); }) == 0);
   CHECK(allocationsDuring([&] { coriolisMatrix(arm, derivatives, q, qd); }) == 0);
   CHECK(derivatives.C.allFinite());
@@ -241,7 +240,7 @@ void checkWorkspace(const ArmT& arm) {
   CHECK(allocationsDuring([&] { data.factor.solveInPlace(arm, data.h); }) == 0);
   // the derivatives' workspace, run-time sizes (fixed sizes: checkArm)
   if constexpr (!ArmT::Traits::fixedSize) {
-    if (!arm.isNonlinear()) checkDerivativesWorkspace(arm, state, data.qdd);
+    checkDerivativesWorkspace(arm, state, data.qdd);
   }
   // an RK4 step through its workspace, with an input that returns a stored torque
   typename ArmT::Vector qs = q, qds = qd;
@@ -306,4 +305,8 @@ TEST_CASE("forward dynamics and RK4 through workspaces allocate nothing, also fo
   REQUIRE(mixedArm.isNonlinear());
   checkWorkspace(mixedArm);
   checkWorkspace(Arm<3, 3, 0, 1>(mixed));
+  // 11 coordinates: the derivatives' dual numbers in two passes of 8 directions
+  ArmParameters larger = test::randomArm(rng, {3, 3, 2});
+  larger.model = ArmModel::Nonlinear;
+  checkWorkspace(DynamicArm(larger));
 }

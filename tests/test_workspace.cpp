@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <type_traits>
 
 #include "flexlink/simulate/rk4.hpp"
 #include "support.hpp"
@@ -120,4 +121,25 @@ TEST_CASE("ArmData reports an indefinite B like the by-value call", "[workspace]
   qds = qd;
   CHECK(rk4Step(arm, rk4, zero, 0.0, 1e-3, qs, qds));
   CHECK(qs.allFinite());
+}
+
+TEST_CASE("ArmData keeps storage only for the algorithms its plan can run", "[workspace]") {
+  // a fixed-size arm with a kernel never takes composite bodies under the automatic plan
+  STATIC_REQUIRE(std::is_same_v<decltype(ArmData<Arm<2, 2>>::composite), detail::NoStorage>);
+  STATIC_REQUIRE(
+      std::is_same_v<decltype(ArmData<Arm<2, 2>, plan::Table>::nonlinear), detail::NoStorage>);
+  STATIC_REQUIRE(!std::is_same_v<decltype(ArmData<Arm<3, 5>>::composite), detail::NoStorage>);
+  STATIC_REQUIRE(!std::is_same_v<decltype(ArmData<DynamicArm>::composite), detail::NoStorage>);
+  STATIC_REQUIRE(sizeof(ArmData<Arm<2, 2>>) < sizeof(ArmData<Arm<2, 2>, plan::Composite>));
+  // and it holds what it needs: composite bodies for a large first-order arm, the recursion for
+  // a nonlinear one
+  std::mt19937 rng(7);
+  const DynamicArm large(test::randomArm(rng, {5, 5, 5, 5}));
+  REQUIRE(large.usesCompositeBodies());
+  CHECK(createData(large).composite.has_value());
+  ArmParameters paper = deLucaSiciliano1991Arm();
+  paper.model = ArmModel::Nonlinear;
+  const Arm<2, 2> nonlinear(paper);
+  CHECK(createData(nonlinear).nonlinear.has_value());
+  CHECK_FALSE(createData(DynamicArm(deLucaSiciliano1991Arm())).composite.has_value());
 }

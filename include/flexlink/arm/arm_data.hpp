@@ -22,6 +22,21 @@
 
 namespace flexlink {
 
+namespace detail {
+/// Whether ArmData<ArmT, Plan> may evaluate by composite bodies / the nonlinear recursion
+/// (visitPlan's choices): a fixed-size arm with a kernel never takes composite bodies under
+/// plan::Automatic, so its data keeps no storage for them.
+template <class ArmT, class Plan>
+inline constexpr bool mayUseComposite = std::is_same_v<Plan, plan::Composite> ||
+                                        (std::is_same_v<Plan, plan::Automatic> &&
+                                         !ArmT::Kernel::available);
+template <class Plan>
+inline constexpr bool mayUseNonlinear =
+    std::is_same_v<Plan, plan::Nonlinear> || std::is_same_v<Plan, plan::Automatic>;
+/// The storage of an algorithm the plan never runs.
+struct NoStorage {};
+}  // namespace detail
+
 /// \tparam ArmT the arm type
 /// \tparam Plan how B and h are evaluated (flexlink::plan; Automatic: the arm's choice)
 template <class ArmT, class Plan = plan::Automatic>
@@ -48,11 +63,11 @@ struct ArmData {
         moments(arm) {
     requirePlan<Plan>(arm);
     constexpr bool automatic = std::is_same_v<Plan, plan::Automatic>;
-    if (std::is_same_v<Plan, plan::Composite> || (automatic && arm.usesCompositeBodies())) {
-      composite.emplace(arm);
+    if constexpr (detail::mayUseComposite<ArmT, Plan>) {
+      if (!automatic || arm.usesCompositeBodies()) composite.emplace(arm);
     }
-    if (std::is_same_v<Plan, plan::Nonlinear> || (automatic && arm.isNonlinear())) {
-      nonlinear.emplace(arm);
+    if constexpr (detail::mayUseNonlinear<Plan>) {
+      if (!automatic || arm.isNonlinear()) nonlinear.emplace(arm);
     }
   }
 
@@ -67,9 +82,14 @@ struct ArmData {
   detail::VelocityScratch<ArmT> velocity;  ///< the table's velocity-term scratch
   detail::FirstMomentTerms<ArmT> moments;  ///< first-moment terms at q (gravity)
   /// the composite-body evaluation's scratch, for arms that use it when the data is created
-  std::optional<detail::CompositeScratch<ArmT>> composite;
-  /// the nonlinear model's recursion storage, for nonlinear arms
-  std::optional<detail::NonlinearWorkspace<ArmT>> nonlinear;
+  /// (none in the type if the plan never uses it)
+  std::conditional_t<detail::mayUseComposite<ArmT, Plan>,
+                     std::optional<detail::CompositeScratch<ArmT>>, detail::NoStorage>
+      composite;
+  /// the nonlinear model's recursion storage, for nonlinear arms (likewise)
+  std::conditional_t<detail::mayUseNonlinear<Plan>, std::optional<detail::NonlinearWorkspace<ArmT>>,
+                     detail::NoStorage>
+      nonlinear;
 };
 
 /// The workspace of `arm` for `Plan` (crocoddyl's createData()); throws InvalidParameter if

@@ -17,22 +17,38 @@ namespace detail {
 
 /// C(q, qd) of the nonlinear model by polarisation of h, which is a quadratic form in qd:
 /// h(qd) = Gamma(qd, qd) with Gamma_ijk the Christoffel symbols of B, so
-/// C e_j = Gamma(e_j, qd) = (h(qd + e_j) - h(qd - e_j)) / 4, exactly (2N evaluations of h).
+/// C e_j = Gamma(e_j, qd) = (h(qd + e_j) - h(qd - e_j)) / 4, exactly (2N evaluations of h), into
+/// C on the recursion's workspace `w` and the vectors v, plus, minus (allocates nothing).
+template <class ArmT, class DerivedQ, class DerivedV>
+void nonlinearCoriolisInto(const ArmT& arm, NonlinearWorkspace<ArmT>& w,
+                           const Eigen::MatrixBase<DerivedQ>& q,
+                           const Eigen::MatrixBase<DerivedV>& qd, typename ArmT::Vector& v,
+                           typename ArmT::Vector& plus, typename ArmT::Vector& minus,
+                           typename ArmT::Matrix& C) noexcept {
+  const int N = arm.coordinates();
+  eigen_assert(C.rows() == N && C.cols() == N && plus.size() == N && minus.size() == N);
+  typename ArmT::Matrix unused;  // (not written: no inertia requested)
+  v = qd;
+  for (int j = 0; j < N; ++j) {
+    v(j) = qd(j) + 1.0;
+    nonlinearTerms<false, true>(arm, w, q, v, {}, unused, plus);
+    v(j) = qd(j) - 1.0;
+    nonlinearTerms<false, true>(arm, w, q, v, {}, unused, minus);
+    v(j) = qd(j);
+    C.col(j) = 0.25 * (plus - minus);
+  }
+}
+
+/// The same on storage of its own (which allocates for run-time sizes).
 template <class ArmT, class DerivedQ, class DerivedV>
 typename ArmT::Matrix nonlinearCoriolis(
     const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
     const Eigen::MatrixBase<DerivedV>& qd) noexcept(ArmT::Traits::fixedSize) {
   const int N = arm.coordinates();
-  typename ArmT::Matrix C(N, N), unused;
-  typename ArmT::Vector v = qd, plus(N), minus(N);
-  for (int j = 0; j < N; ++j) {
-    v(j) = qd(j) + 1.0;
-    nonlinearTerms<false, true>(arm, q, v, {}, unused, plus);
-    v(j) = qd(j) - 1.0;
-    nonlinearTerms<false, true>(arm, q, v, {}, unused, minus);
-    v(j) = qd(j);
-    C.col(j) = 0.25 * (plus - minus);
-  }
+  NonlinearWorkspace<ArmT> w(arm);
+  typename ArmT::Vector v(N), plus(N), minus(N);
+  typename ArmT::Matrix C(N, N);
+  nonlinearCoriolisInto(arm, w, q, qd, v, plus, minus, C);
   return C;
 }
 

@@ -17,13 +17,16 @@
 /// as above.
 /// Forward dynamics (Pinocchio's computeABADerivatives does the same for rigid chains):
 ///   d qdd / d q = -B^-1 d tau/dq,  d qdd / d qd = -B^-1 d tau/dqd,  d qdd / d u = B^-1 Q.
-/// noexcept; no allocation for fixed sizes.
+/// The workspace overloads (DerivativesData) are noexcept and allocate nothing after setup, for
+/// both models and any sizes; the others allocate their scratch for run-time sizes and are
+/// noexcept for fixed sizes.
 #pragma once
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
 #include <limits>
+#include <memory>
 #include <unsupported/Eigen/AutoDiff>
 #include <utility>
 #include <vector>
@@ -158,24 +161,48 @@ void firstOrderDynamicsDerivatives(
   dTauDqd = Bdot + Xq - Xq.transpose();
 }
 
-/// d tau / d q without K of the nonlinear model, exact: the recursion of nonlinear_dynamics.hpp
-/// run once on forward-mode differentiation scalars (Eigen's AutoDiffScalar) seeded with the
-/// unit directions of q, so that B(q) qdd + h(q, qd) + g(q) carries its gradient. Fixed sizes
-/// up to 24 coordinates in one pass with all directions, larger or run-time sizes in passes of
-/// 8 directions.
-template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
-void nonlinearTauGradient(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
-                          const Eigen::MatrixBase<DerivedV>& qd,
-                          const Eigen::MatrixBase<DerivedA>& qdd,
-                          typename ArmT::Matrix& dTauDq) noexcept(ArmT::Traits::fixedSize) {
-  constexpr int NC = ArmT::Traits::coordinates;
-  constexpr int Width = NC != Eigen::Dynamic && NC <= 24 ? NC : 8;
+/// Storage of the nonlinear model's derivatives: the recursion on forward-mode differentiation
+/// scalars (Eigen's AutoDiffScalar) of Width directions (all of them for fixed sizes up to 24
+/// coordinates, else passes of 8), and the vectors of the polarisation of h
+/// (nonlinearCoriolisInto).
+template <class ArmT>
+struct NonlinearDerivativeScratch {
+  static constexpr int NC = ArmT::Traits::coordinates;
+  static constexpr int Width = NC != Eigen::Dynamic && NC <= 24 ? NC : 8;
   using Dual = Eigen::AutoDiffScalar<Eigen::Matrix<double, Width, 1>>;
   using DualVector = Eigen::Matrix<Dual, NC, 1>;
+
+  explicit NonlinearDerivativeScratch(const ArmT& arm)
+      : x(arm.coordinates()),
+        tau(arm.coordinates()),
+        Ba(arm.coordinates()),
+        dual(arm),
+        recursion(arm),
+        v(arm.coordinates()),
+        plus(arm.coordinates()),
+        minus(arm.coordinates()) {}
+
+  DualVector x, tau, Ba;                 ///< q seeded with directions; tau; B qdd
+  NonlinearWorkspace<ArmT, Dual> dual;   ///< the recursion's storage on dual numbers
+  NonlinearWorkspace<ArmT> recursion;    ///< ... and on doubles (the polarisation of h)
+  typename ArmT::Vector v, plus, minus;  ///< qd +- e_j and h there
+};
+
+/// d tau / d q without K of the nonlinear model, exact: the recursion of nonlinear_dynamics.hpp
+/// run on the dual numbers of `scratch` seeded with the unit directions of q, so that
+/// B(q) qdd + h(q, qd) + g(q) carries its gradient (allocates nothing).
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
+void nonlinearTauGradient(const ArmT& arm, NonlinearDerivativeScratch<ArmT>& scratch,
+                          const Eigen::MatrixBase<DerivedQ>& q,
+                          const Eigen::MatrixBase<DerivedV>& qd,
+                          const Eigen::MatrixBase<DerivedA>& qdd,
+                          typename ArmT::Matrix& dTauDq) noexcept {
+  using Scratch = NonlinearDerivativeScratch<ArmT>;
+  using Dual = typename Scratch::Dual;
+  constexpr int Width = Scratch::Width;
   const int N = arm.coordinates();
-  dTauDq.resize(N, N);
-  DualVector x(N), tau(N), Ba(N);
-  NonlinearWorkspace<ArmT, Dual> workspace(arm);
+  eigen_assert(dTauDq.rows() == N && dTauDq.cols() == N);
+  auto& x = scratch.x;
   for (int first = 0; first < N; first += Width) {
     const int count = std::min(Width, N - first);
     for (int k = 0; k < N; ++k) {
@@ -183,13 +210,30 @@ void nonlinearTauGradient(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
       x(k).derivatives().setZero();
       if (k >= first && k < first + count) x(k).derivatives()(k - first) = 1.0;
     }
-    nonlinearTermsInto<true, true>(arm, workspace, x, qd, -arm.gravity(),
-                                   InertiaTimes<DualVector, DerivedA>{Ba, qdd}, tau);
+    nonlinearTermsInto<true, true>(
+        arm, scratch.dual, x, qd, -arm.gravity(),
+        InertiaTimes<typename Scratch::DualVector, DerivedA>{scratch.Ba, qdd}, scratch.tau);
     for (int i = 0; i < N; ++i) {
-      const Dual row = tau(i) + Ba(i);
+      const Dual row = scratch.tau(i) + scratch.Ba(i);
       dTauDq.row(i).segment(first, count) = row.derivatives().head(count).transpose();
     }
   }
+}
+
+/// d tau / d q and d tau / d qd of the nonlinear model (with K and D) on `scratch`.
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedA>
+void nonlinearInverseDerivatives(const ArmT& arm, NonlinearDerivativeScratch<ArmT>& scratch,
+                                 const Eigen::MatrixBase<DerivedQ>& q,
+                                 const Eigen::MatrixBase<DerivedV>& qd,
+                                 const Eigen::MatrixBase<DerivedA>& qdd,
+                                 typename ArmT::Matrix& dTauDq,
+                                 typename ArmT::Matrix& dTauDqd) noexcept {
+  nonlinearTauGradient(arm, scratch, q, qd, qdd, dTauDq);
+  nonlinearCoriolisInto(arm, scratch.recursion, q, qd, scratch.v, scratch.plus, scratch.minus,
+                        dTauDqd);
+  dTauDqd *= 2.0;
+  dTauDq.diagonal() += arm.stiffness();
+  dTauDqd.diagonal() += arm.dampingDiagonal();
 }
 
 }  // namespace detail
@@ -200,16 +244,19 @@ void inverseDynamicsDerivatives(const ArmT& arm, const Eigen::MatrixBase<Derived
                                 const Eigen::MatrixBase<DerivedV>& qd,
                                 const Eigen::MatrixBase<DerivedA>& qdd,
                                 typename ArmT::Matrix& dTauDq,
-                                typename ArmT::Matrix& dTauDqd) noexcept {
+                                typename ArmT::Matrix& dTauDqd) noexcept(ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates() &&
                qdd.size() == arm.coordinates());
+  const int N = arm.coordinates();
+  dTauDq.resize(N, N);
+  dTauDqd.resize(N, N);
   if (arm.isNonlinear()) {
-    detail::nonlinearTauGradient(arm, q, qd, qdd, dTauDq);
-    dTauDqd = 2.0 * detail::nonlinearCoriolis(arm, q, qd);
-  } else {
-    detail::firstOrderDynamicsDerivatives(arm, q, qd, qdd, dTauDq, dTauDqd);
-    if (arm.hasGravity()) dTauDq += gravityStiffness(arm, q);
+    detail::NonlinearDerivativeScratch<ArmT> scratch(arm);
+    detail::nonlinearInverseDerivatives(arm, scratch, q, qd, qdd, dTauDq, dTauDqd);
+    return;
   }
+  detail::firstOrderDynamicsDerivatives(arm, q, qd, qdd, dTauDq, dTauDqd);
+  if (arm.hasGravity()) dTauDq += gravityStiffness(arm, q);
   dTauDq.diagonal() += arm.stiffness();
   dTauDqd.diagonal() += arm.dampingDiagonal();
 }
@@ -221,8 +268,8 @@ void inverseDynamicsDerivatives(const ArmT& arm, const Eigen::MatrixBase<Derived
 /// side by side in an N x (N * active) matrix built at setup, and the results of the last call.
 /// With it the derivatives are dense column operations: Y(x) = [C_f x] for x = qdd and qd,
 /// d(B qdd)/dq = Y(qdd) df/dq, and so on; without it (the overloads above) one pass over the
-/// sparse table. Nonlinear arms use the same path as without it. After setup the first-order
-/// model's calls through it allocate nothing, also for DynamicArm.
+/// sparse table. Nonlinear arms keep the dual numbers' recursion storage instead. After setup the
+/// calls through it allocate nothing, also for DynamicArm.
 template <class ArmT, class Plan = plan::Automatic>
 struct DerivativesData : ArmData<ArmT, Plan> {
   using Traits = typename ArmT::Traits;
@@ -249,7 +296,10 @@ struct DerivativesData : ArmData<ArmT, Plan> {
     C.setZero(N, N);
     inverse.setZero(N, N);
     rhs.setZero(2 * N + n, N);
-    if (arm.isNonlinear()) return;
+    if (arm.isNonlinear()) {
+      nonlinearDerivatives = std::make_unique<detail::NonlinearDerivativeScratch<ArmT>>(arm);
+      return;
+    }
     rate.setZero(n + 1);
     angleTau.setZero(N, n + 1);
     angleX.setZero(N, n + 1);
@@ -303,6 +353,9 @@ struct DerivativesData : ArmData<ArmT, Plan> {
   Matrix X, Bdot;                     ///< d(B qd)/dq and dB/dt
   Vector yv, ya, column;              ///< C_f qd, C_f qdd, one angle column
   Vector prefixTau, prefixX;          ///< running sums over the difference arrays
+  /// the nonlinear model's scratch, for nonlinear arms (on the heap: the dual numbers' recursion
+  /// storage of a 3x5 arm is about 60 KB)
+  std::unique_ptr<detail::NonlinearDerivativeScratch<ArmT>> nonlinearDerivatives;
 };
 
 /// The workspace of `arm`'s derivatives, with forward dynamics by `Plan`.
@@ -404,17 +457,19 @@ void firstOrderInverseDerivatives(const ArmT& arm, DerivativesData<ArmT, Plan>& 
 }
 }  // namespace detail
 
-/// d tau / d q and d tau / d qd into data.dtauDq, data.dtauDqd. Allocates nothing for the
-/// first-order model; the nonlinear model's scratch is per call for run-time sizes.
+/// d tau / d q and d tau / d qd into data.dtauDq, data.dtauDqd. Allocates nothing (both
+/// models, fixed and run-time sizes).
 template <class ArmT, class Plan, class DerivedQ, class DerivedV, class DerivedA>
-void inverseDynamicsDerivatives(
-    const ArmT& arm, DerivativesData<ArmT, Plan>& data, const Eigen::MatrixBase<DerivedQ>& q,
-    const Eigen::MatrixBase<DerivedV>& qd,
-    const Eigen::MatrixBase<DerivedA>& qdd) noexcept(ArmT::Traits::fixedSize) {
+void inverseDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT, Plan>& data,
+                                const Eigen::MatrixBase<DerivedQ>& q,
+                                const Eigen::MatrixBase<DerivedV>& qd,
+                                const Eigen::MatrixBase<DerivedA>& qdd) noexcept {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates() &&
                qdd.size() == arm.coordinates());
   if (arm.isNonlinear()) {
-    inverseDynamicsDerivatives(arm, q, qd, qdd, data.dtauDq, data.dtauDqd);
+    eigen_assert(data.nonlinearDerivatives && "DerivativesData made for this arm");
+    detail::nonlinearInverseDerivatives(arm, *data.nonlinearDerivatives, q, qd, qdd, data.dtauDq,
+                                        data.dtauDqd);
     return;
   }
   data.basis.compute(arm, q);
@@ -424,12 +479,14 @@ void inverseDynamicsDerivatives(
 /// The Coriolis matrix of the Christoffel symbols (as coriolisMatrix(arm, q, qd)) into data.C,
 /// from the workspace's blocks: C = (Bdot + X - X^T) / 2 = (d tau / d qd - D) / 2.
 template <class ArmT, class Plan, class DerivedQ, class DerivedV>
-const typename ArmT::Matrix& coriolisMatrix(
-    const ArmT& arm, DerivativesData<ArmT, Plan>& data, const Eigen::MatrixBase<DerivedQ>& q,
-    const Eigen::MatrixBase<DerivedV>& qd) noexcept(ArmT::Traits::fixedSize) {
+const typename ArmT::Matrix& coriolisMatrix(const ArmT& arm, DerivativesData<ArmT, Plan>& data,
+                                            const Eigen::MatrixBase<DerivedQ>& q,
+                                            const Eigen::MatrixBase<DerivedV>& qd) noexcept {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
   if (arm.isNonlinear()) {
-    data.C = detail::nonlinearCoriolis(arm, q, qd);
+    eigen_assert(data.nonlinearDerivatives && "DerivativesData made for this arm");
+    auto& s = *data.nonlinearDerivatives;
+    detail::nonlinearCoriolisInto(arm, s.recursion, q, qd, s.v, s.plus, s.minus, data.C);
     return data.C;
   }
   data.basis.compute(arm, q);
@@ -524,17 +581,18 @@ bool forwardDynamicsDerivatives(
 /// Forward dynamics and its derivatives into data.qdd, data.dqddDq, data.dqddDqd and
 /// data.dqddDu (inverse dynamics' into data.dtauDq, data.dtauDqd; B, h and the factorisation of
 /// B as forwardDynamics(arm, data, ...) leaves them); false (everything NaN) if B(q) is not
-/// positive definite. Allocates nothing for the first-order model, also for DynamicArm.
+/// positive definite. Allocates nothing (both models, fixed and run-time sizes).
 template <class ArmT, class Plan, class DerivedQ, class DerivedV, class DerivedU>
-bool forwardDynamicsDerivatives(
-    const ArmT& arm, DerivativesData<ArmT, Plan>& data, const Eigen::MatrixBase<DerivedQ>& q,
-    const Eigen::MatrixBase<DerivedV>& qd,
-    const Eigen::MatrixBase<DerivedU>& u) noexcept(ArmT::Traits::fixedSize) {
+bool forwardDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT, Plan>& data,
+                                const Eigen::MatrixBase<DerivedQ>& q,
+                                const Eigen::MatrixBase<DerivedV>& qd,
+                                const Eigen::MatrixBase<DerivedU>& u) noexcept {
   return detail::forwardDerivativesFrom(
       arm, data, q, qd, u, data.dqddDq, data.dqddDqd, data.dqddDu, data.inverse, data.rhs,
       [&](const typename ArmT::Vector& qdd) {
         if (arm.isNonlinear()) {
-          inverseDynamicsDerivatives(arm, q, qd, qdd, data.dtauDq, data.dtauDqd);
+          detail::nonlinearInverseDerivatives(arm, *data.nonlinearDerivatives, q, qd, qdd,
+                                              data.dtauDq, data.dtauDqd);
         } else {
           detail::firstOrderInverseDerivatives(arm, data, q, qd, qdd);
         }

@@ -65,6 +65,13 @@ EIGEN_ALWAYS_INLINE void visitKernel(const ArmT& arm, F&& f) {
   }
 }
 
+/// `x`, as an expression that depends on P: in visitPlan's generic lambda a branch for a plan
+/// that the data has no storage for (detail::NoStorage) is then not compiled.
+template <class P, class T>
+constexpr T& dependentOn(T& x) noexcept {
+  return x;
+}
+
 /// B(q) (WithInertia) and/or h(q, qd) without gravity (WithBias) by `Plan`, on scratch of the
 /// call's own (which allocates for run-time sizes; ArmData's functions do not).
 template <class Plan, bool WithInertia, bool WithBias, class ArmT, class DerivedQ, class DerivedV,
@@ -96,7 +103,8 @@ void planTerms(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
 
 /// B(q) into data.B (WithInertia) and/or h(q, qd) + g(q) into data.h (WithBias) by the data's
 /// plan, on its scratch (allocates nothing). `basis`, if given, is the first-order model's basis
-/// at q, whose trigonometry is then reused (and the table serves where composite bodies would).
+/// at q (e.g. computed for the derivatives), which the table and the kernel then reuse; composite
+/// bodies do not need it.
 /// With Factor, a plan that can factorise B before h is formed (the kernel: the divisions
 /// overlap h) does so into data.factor and returns true; false otherwise.
 template <bool WithInertia, bool WithBias, bool Factor = false, class ArmT, class Plan,
@@ -125,8 +133,9 @@ EIGEN_ALWAYS_INLINE bool planTermsInto(const ArmT& arm, ArmData<ArmT, Plan>& dat
     using P = decltype(chosen);
     if constexpr (std::is_same_v<P, plan::Nonlinear>) {
       // one recursion for B, h and gravity (as a base acceleration -g)
-      eigen_assert(data.nonlinear && "ArmData made for this arm");
-      nonlinearTerms<WithInertia, WithBias>(arm, *data.nonlinear, q, qd, -arm.gravity(), B, h);
+      auto& recursion = dependentOn<P>(data).nonlinear;
+      eigen_assert(recursion && "ArmData made for this arm");
+      nonlinearTerms<WithInertia, WithBias>(arm, *recursion, q, qd, -arm.gravity(), B, h);
       return;
     } else if constexpr (std::is_same_v<P, plan::Kernel>) {
       visitKernel(arm, [&](auto* kernel, const double* k) {
@@ -142,12 +151,9 @@ EIGEN_ALWAYS_INLINE bool planTermsInto(const ArmT& arm, ArmData<ArmT, Plan>& dat
         if constexpr (WithBias) K::bias(k, trig, q, qd, h);
       });
     } else if constexpr (std::is_same_v<P, plan::Composite>) {
-      if (basis) {
-        table();
-      } else {
-        eigen_assert(data.composite && "ArmData made for this arm");
-        compositeTerms<WithInertia, WithBias>(arm, *data.composite, q, qd, B, h);
-      }
+      auto& composite = dependentOn<P>(data).composite;
+      eigen_assert(composite && "ArmData made for this arm");
+      compositeTerms<WithInertia, WithBias>(arm, *composite, q, qd, B, h);
     } else {
       table();
     }
