@@ -1,12 +1,15 @@
 // Helpers of the CLI tests: a file's contents and a per-process scratch directory.
 #pragma once
 
+#include <stdlib.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
+#include <system_error>
 
 namespace flexlink::test {
 
@@ -17,16 +20,23 @@ inline std::string slurp(const std::filesystem::path& p) {
   return s.str();
 }
 
-/// An empty directory $TMPDIR/<prefix><pid>, made on first use.
+/// A new empty directory $TMPDIR/<prefix>XXXXXX (mkdtemp: never one that exists), made on first
+/// use and removed with its contents when the process exits.
 inline const std::filesystem::path& scratchDirectory(const std::string& prefix) {
-  static const std::filesystem::path dir = [&] {
-    std::filesystem::path d =
-        std::filesystem::temp_directory_path() / (prefix + std::to_string(::getpid()));
-    std::filesystem::remove_all(d);
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+  struct Scratch {
+    std::filesystem::path path;
+    explicit Scratch(const std::string& prefix) {
+      std::string pattern = (std::filesystem::temp_directory_path() / (prefix + "XXXXXX")).string();
+      if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed: " + pattern);
+      path = pattern;
+    }
+    ~Scratch() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  };
+  static const Scratch dir(prefix);
+  return dir.path;
 }
 
 }  // namespace flexlink::test

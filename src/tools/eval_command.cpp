@@ -20,16 +20,17 @@ int evalCommand(const Arguments& a) {
   const std::string format = option(a, "--format", "json");
   if (format != "json" && format != "table")
     throw InputError("--format: expected json or table, got '" + format + "'");
-  const Eigen::MatrixXd B = inertia(arm, q);
-  const Eigen::VectorXd h = bias(arm, q, qd);
+  const runner::StateTerms terms = runner::stateTerms(arm, q, qd);
+  const Eigen::MatrixXd& B = terms.B;
+  const Eigen::VectorXd& h = terms.h;
   if (!B.allFinite() || !h.allFinite()) {
     std::cerr << "flexlink: warning: B or h is not finite at this state\n";
   } else if (Eigen::LLT<Eigen::MatrixXd>(B).info() != Eigen::Success) {
     std::cerr << "flexlink: warning: B(q) is not positive definite at this state: the "
                  "deflections are too large for the first-order model\n";
   }
-  const Eigen::Vector2d tip = tipPosition(arm, q);
-  const double energy = totalEnergy(arm, q, qd);
+  const Eigen::Vector2d& tip = terms.tip;
+  const double energy = terms.energy;
   if (format == "json") {
     const Json out = {{"q", vectorJson(q)},
                       {"qd", vectorJson(qd)},

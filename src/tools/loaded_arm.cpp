@@ -1,6 +1,7 @@
-// LoadedArm's run-time-size paths (compiled here once), and the choice of its fixed-size type:
-// every size with a generated kernel (1x1..1x5, 2x1..2x5, 3x1..3x3), compiled in
-// fixed_arms_<links>.cpp; with FLEXLINK_RUNNER_ALL_SIZES=OFF only 1x3 and 2x2 (fixed_arms_few.cpp).
+// LoadedArm's run-time-size paths and the commands' evaluations (compiled here once), and the
+// choice of its fixed-size type: every size with a generated kernel (1x1..1x5, 2x1..2x5, 3x1..3x3),
+// compiled in fixed_arms_<links>.cpp; with FLEXLINK_RUNNER_ALL_SIZES=OFF only 1x3 and 2x2
+// (fixed_arms_few.cpp).
 #include "fixed_arms.hpp"
 
 namespace flexlink::tools::runner {
@@ -16,6 +17,17 @@ std::unique_ptr<FixedPath> makeFixedPath(const ArmParameters& p) {
     default:
       return nullptr;
   }
+}
+
+StateTerms stateTerms(const DynamicArm& arm, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  return {inertia(arm, q), bias(arm, q, qd), tipPosition(arm, q), totalEnergy(arm, q, qd)};
+}
+
+HeldModes heldModes(const DynamicArm& arm, const Eigen::VectorXd& theta, bool withFree) {
+  HeldModes m{holdingEquilibrium(arm, theta), {}, {}};
+  m.clamped = armModes(arm, m.equilibrium.q, true);
+  if (withFree) m.free = armModes(arm, m.equilibrium.q, false);
+  return m;
 }
 
 }  // namespace flexlink::tools::runner

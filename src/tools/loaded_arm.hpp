@@ -324,6 +324,23 @@ class FixedPath {
 /// build has FLEXLINK_RUNNER_ALL_SIZES=OFF).
 std::unique_ptr<FixedPath> makeFixedPath(const ArmParameters& p);
 
+/// What `flexlink eval` prints of a state: B(q), h(q, qd), the tip position and the energy.
+struct StateTerms {
+  Eigen::MatrixXd B;
+  Eigen::VectorXd h;
+  Eigen::Vector2d tip;
+  double energy;
+};
+StateTerms stateTerms(const DynamicArm& arm, const Eigen::VectorXd& q, const Eigen::VectorXd& qd);
+
+/// The holding equilibrium at joint angles theta and the arm-level modes there with the joints
+/// clamped, and free if `withFree` (`flexlink modes --arm-at`, the sweeps' frequencies).
+struct HeldModes {
+  StaticEquilibrium<DynamicArm> equilibrium;
+  ArmModes clamped, free;
+};
+HeldModes heldModes(const DynamicArm& arm, const Eigen::VectorXd& theta, bool withFree);
+
 inline bool sameDamping(const Damping& a, const Damping& b) {
   return a.joint == b.joint && a.structural == b.structural && a.value == b.value;
 }

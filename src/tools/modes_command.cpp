@@ -42,13 +42,12 @@ int armModesReport(const Arguments& a, const ArmFile& file, const DynamicArm& ar
   Json rows = Json::array();
   std::vector<std::string> lines;
   for (const Eigen::VectorXd& theta : configurations) {
-    const auto eq = holdingEquilibrium(arm, theta);
-    const ArmModes clamped = armModes(arm, eq.q, true), free = armModes(arm, eq.q, false);
+    const runner::HeldModes held = runner::heldModes(arm, theta, true);
     rows.push_back({{"theta", vectorJson(theta)},
                     {"theta_deg", vectorJson(theta * (180.0 / M_PI))},
-                    {"holding_torque", vectorJson(eq.u)},
-                    {"clamped_hz", vectorJson(clamped.frequencyHz)},
-                    {"free_hz", vectorJson(free.frequencyHz)}});
+                    {"holding_torque", vectorJson(held.equilibrium.u)},
+                    {"clamped_hz", vectorJson(held.clamped.frequencyHz)},
+                    {"free_hz", vectorJson(held.free.frequencyHz)}});
   }
   if (format == "json") {
     std::cout << Json{{"arm", file.name}, {"configurations", rows}}.dump(2) << "\n";

@@ -295,8 +295,7 @@ SweepRow runSweepCase(const std::string& armText, const std::string& armPath, co
       } else if (o == "frequencies") {
         // arm-level modes with the joints clamped where the scenario starts (Sec. VI)
         try {
-          const auto eq = holdingEquilibrium(model, scenario.q0.head(links));
-          const ArmModes modes = armModes(model, eq.q, true);
+          const ArmModes modes = runner::heldModes(model, scenario.q0.head(links), false).clamped;
           for (int k = 0; k < 3; ++k)
             row.results[c + k] = k < modes.frequencyHz.size() ? modes.frequencyHz(k) : kNaN;
         } catch (const Error& e) {
