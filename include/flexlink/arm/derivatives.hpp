@@ -356,6 +356,12 @@ struct DerivativesData : ArmData<ArmT, Plan> {
   /// the nonlinear model's scratch, for nonlinear arms (on the heap: the dual numbers' recursion
   /// storage of a 3x5 arm is about 60 KB)
   std::unique_ptr<detail::NonlinearDerivativeScratch<ArmT>> nonlinearDerivatives;
+
+  /// *nonlinearDerivatives; the data must have been made for a nonlinear arm.
+  detail::NonlinearDerivativeScratch<ArmT>& nonlinearScratch() noexcept {
+    eigen_assert(nonlinearDerivatives && "DerivativesData made for this arm");
+    return *nonlinearDerivatives;
+  }
 };
 
 /// The workspace of `arm`'s derivatives, with forward dynamics by `Plan`.
@@ -467,8 +473,7 @@ void inverseDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT, Plan>& da
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates() &&
                qdd.size() == arm.coordinates());
   if (arm.isNonlinear()) {
-    eigen_assert(data.nonlinearDerivatives && "DerivativesData made for this arm");
-    detail::nonlinearInverseDerivatives(arm, *data.nonlinearDerivatives, q, qd, qdd, data.dtauDq,
+    detail::nonlinearInverseDerivatives(arm, data.nonlinearScratch(), q, qd, qdd, data.dtauDq,
                                         data.dtauDqd);
     return;
   }
@@ -484,8 +489,7 @@ const typename ArmT::Matrix& coriolisMatrix(const ArmT& arm, DerivativesData<Arm
                                             const Eigen::MatrixBase<DerivedV>& qd) noexcept {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
   if (arm.isNonlinear()) {
-    eigen_assert(data.nonlinearDerivatives && "DerivativesData made for this arm");
-    auto& s = *data.nonlinearDerivatives;
+    auto& s = data.nonlinearScratch();
     detail::nonlinearCoriolisInto(arm, s.recursion, q, qd, s.v, s.plus, s.minus, data.C);
     return data.C;
   }
@@ -591,8 +595,8 @@ bool forwardDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT, Plan>& da
       arm, data, q, qd, u, data.dqddDq, data.dqddDqd, data.dqddDu, data.inverse, data.rhs,
       [&](const typename ArmT::Vector& qdd) {
         if (arm.isNonlinear()) {
-          detail::nonlinearInverseDerivatives(arm, *data.nonlinearDerivatives, q, qd, qdd,
-                                              data.dtauDq, data.dtauDqd);
+          detail::nonlinearInverseDerivatives(arm, data.nonlinearScratch(), q, qd, qdd, data.dtauDq,
+                                              data.dtauDqd);
         } else {
           detail::firstOrderInverseDerivatives(arm, data, q, qd, qdd);
         }
