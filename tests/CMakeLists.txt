@@ -1,42 +1,54 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
+# Compile options added after the build type's to the test units whose tests run in seconds
+# (all but the RUNS_LONG ones below). scripts/test passes -O0: those units then compile in about
+# half their -O1 time, while the simulations, the CLI and the Python module keep -O1.
+set(FLEXLINK_QUICK_TEST_OPTIONS "" CACHE STRING
+    "Compile options of the test units whose tests run quickly (e.g. -O0)")
+
 add_library(flexlink_catch_main OBJECT catch_main.cpp)
 target_link_libraries(flexlink_catch_main PUBLIC Catch2::Catch2)
+target_compile_options(flexlink_catch_main PRIVATE ${FLEXLINK_QUICK_TEST_OPTIONS})
 
 # One executable per capability; each test case becomes a ctest test.
 # The tests link the separately compiled setup (flexlink::setup), except HEADER_ONLY ones.
+# RUNS_LONG: the unit's tests run simulations (minutes at -O0), so it keeps the build type's
+# flags only.
 function(flexlink_add_test name)
-  cmake_parse_arguments(ARG "HEADER_ONLY" "STANDARD" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "HEADER_ONLY;RUNS_LONG" "STANDARD" "LIBS" ${ARGN})
   add_executable(${name} ${name}.cpp $<TARGET_OBJECTS:flexlink_catch_main>)
   target_link_libraries(${name} PRIVATE flexlink::flexlink Catch2::Catch2 ${ARG_LIBS})
   if(NOT ARG_HEADER_ONLY)
     target_link_libraries(${name} PRIVATE flexlink::setup)
   endif()
   target_compile_options(${name} PRIVATE ${FLEXLINK_WARNING_FLAGS})
+  if(NOT ARG_RUNS_LONG)
+    target_compile_options(${name} PRIVATE ${FLEXLINK_QUICK_TEST_OPTIONS})
+  endif()
   if(ARG_STANDARD)
     set_target_properties(${name} PROPERTIES CXX_STANDARD ${ARG_STANDARD} CXX_STANDARD_REQUIRED ON)
   endif()
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
-flexlink_add_test(test_mode_set)
+flexlink_add_test(test_mode_set RUNS_LONG)
 flexlink_add_test(test_arm_dynamics)
 flexlink_add_test(test_kinematics)
 if(FLEXLINK_WITH_CVODE)
-  flexlink_add_test(test_simulation LIBS flexlink::cvode)
+  flexlink_add_test(test_simulation RUNS_LONG LIBS flexlink::cvode)
 endif()
 if(FLEXLINK_WITH_CVODE)
   flexlink_add_test(test_gravity LIBS flexlink::cvode)
-  flexlink_add_test(test_nonlinear LIBS flexlink::cvode)
-  flexlink_add_test(test_finite_segment LIBS flexlink::cvode)
+  flexlink_add_test(test_nonlinear RUNS_LONG LIBS flexlink::cvode)
+  flexlink_add_test(test_finite_segment RUNS_LONG LIBS flexlink::cvode)
 endif()
-flexlink_add_test(test_regressor)
+flexlink_add_test(test_regressor RUNS_LONG)
 if(FLEXLINK_WITH_CVODE)
-  flexlink_add_test(test_joint_motion LIBS flexlink::cvode)
+  flexlink_add_test(test_joint_motion RUNS_LONG LIBS flexlink::cvode)
   target_compile_definitions(test_joint_motion PRIVATE FLEXLINK_TEST_CVODE)
 else()
-  flexlink_add_test(test_joint_motion)
+  flexlink_add_test(test_joint_motion RUNS_LONG)
 endif()
 flexlink_add_test(test_derivatives)
 flexlink_add_test(test_no_allocation)
@@ -47,7 +59,8 @@ flexlink_add_test(test_instantiation HEADER_ONLY)  # (and its C++20 build below)
 target_compile_definitions(test_instantiation PRIVATE FLEXLINK_PROJECT_VERSION="${PROJECT_VERSION}")
 add_executable(test_instantiation_cxx20 test_instantiation.cpp $<TARGET_OBJECTS:flexlink_catch_main>)
 target_link_libraries(test_instantiation_cxx20 PRIVATE flexlink::flexlink Catch2::Catch2)
-target_compile_options(test_instantiation_cxx20 PRIVATE ${FLEXLINK_WARNING_FLAGS})
+target_compile_options(test_instantiation_cxx20 PRIVATE ${FLEXLINK_WARNING_FLAGS}
+                                                ${FLEXLINK_QUICK_TEST_OPTIONS})
 set_target_properties(test_instantiation_cxx20 PROPERTIES CXX_STANDARD 20 CXX_STANDARD_REQUIRED ON)
 target_compile_definitions(test_instantiation_cxx20 PRIVATE FLEXLINK_PROJECT_VERSION="${PROJECT_VERSION}")
 catch_discover_tests(test_instantiation_cxx20 TEST_PREFIX "test_instantiation_cxx20: ")
@@ -57,6 +70,8 @@ if(FLEXLINK_INSTALL AND FLEXLINK_WITH_CVODE)
            COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer -DGENERATOR=${CMAKE_GENERATOR}
                    -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/find_package_test.cmake)
+  # the suite's longest test (five builds): started first, so that it is not the last one left
+  set_tests_properties(find_package_consumer PROPERTIES COST 1000)
 endif()
 if(FLEXLINK_BUILD_TOOLS)
   find_package(nlohmann_json 3.10 REQUIRED)

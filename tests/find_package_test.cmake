@@ -10,9 +10,10 @@ function(run)
     message(FATAL_ERROR "failed (${rc}): ${shown}")
   endif()
 endfunction()
-# The consumers are built by the test build's compiler at -O1: what is checked is that they
-# configure, compile, link and run against the installed package, not how fast they run.
-set(consumer_flags "-DCMAKE_CXX_COMPILER=${CXX}" "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DNDEBUG")
+# The consumers (and the reader's Release build) are built by the test build's compiler at -O0:
+# what is checked is that they configure, compile, link and run against the installed package,
+# not how fast they run, and -O0 compiles them in about half the time of -O1.
+set(consumer_flags "-DCMAKE_CXX_COMPILER=${CXX}" "-DCMAKE_CXX_FLAGS_RELEASE=-O0 -DNDEBUG")
 # README: cmake -S . -B build-install -DFLEXLINK_BUILD_TESTS=OFF -DFLEXLINK_BUILD_TOOLS=OFF
 #         cmake --install build-install --prefix /your/prefix
 run("${CMAKE_COMMAND}" -S "${ROOT}" -B "${WORK}/build-install" -G "${GENERATOR}"
@@ -36,7 +37,7 @@ run("${WORK}/core/core_consumer_separate")
 #         cmake --build build-install --target flexlink_arm_file   (the reader without the CLI)
 #         cmake --install build-install --prefix /your/prefix
 run("${CMAKE_COMMAND}" -S "${ROOT}" -B "${WORK}/build-reader" -G "${GENERATOR}"
-    -DCMAKE_BUILD_TYPE=Release -DFLEXLINK_BUILD_TESTS=OFF)
+    -DCMAKE_BUILD_TYPE=Release -DFLEXLINK_BUILD_TESTS=OFF ${consumer_flags})
 run("${CMAKE_COMMAND}" --build "${WORK}/build-reader" --target flexlink_arm_file)
 run("${CMAKE_COMMAND}" --install "${WORK}/build-reader" --prefix "${WORK}/prefix-reader")
 run("${CMAKE_COMMAND}" -S "${ROOT}/tests/consumer_arm_file" -B "${WORK}/reader" -G "${GENERATOR}"
@@ -52,5 +53,5 @@ if(rc)
   message(FATAL_ERROR "pkg-config --cflags flexlink failed")
 endif()
 separate_arguments(cflags UNIX_COMMAND "${cflags}")
-run("${CXX}" ${cflags} -O1 "${ROOT}/tests/consumer_core/main.cpp" -o "${WORK}/pc_consumer")
+run("${CXX}" ${cflags} -O0 "${ROOT}/tests/consumer_core/main.cpp" -o "${WORK}/pc_consumer")
 run("${WORK}/pc_consumer")

@@ -157,6 +157,13 @@ TEST_CASE("the workspace keeps its tables on the heap", "[derivatives]") {
   // the constant basis function and the zero blocks are dropped: 5 of 15 kept for this arm
   CHECK(data.active.size() == 5);
   CHECK(data.blocks.cols() == 6 * data.active.size());
+  // the setup's decoding of each kept index f = j T + i (T = 3: 1, cos theta_2, sin theta_2)
+  for (int k = 0; k < data.active.size(); ++k) {
+    const int i = data.activeParts(0, k), j = data.activeParts(1, k);
+    CHECK(j * 3 + i == data.active(k));
+    CHECK(data.activeParts(2, k) == (i > 0 ? 1 : 0));  // phi_(1,2) = theta_2: columns [1, 2)
+    CHECK(data.activeParts(3, k) == (i > 0 ? 2 : 0));
+  }
   // the kept blocks give every change of B: B(q) - B(r) = sum_f (f(q) - f(r)) C_f
   using V = Arm<2, 2>::Vector;
   const V q = (V() << 0.3, -1.1, 0.05, -0.02, 0.04, 0.01).finished();

@@ -328,6 +328,16 @@ struct DerivativesData : ArmData<ArmT, Plan> {
     }
     const int count = static_cast<int>(kept.size());
     active = Eigen::Map<const Eigen::VectorXi>(kept.data(), count);
+    activeParts.setZero(4, count);
+    for (int k = 0; k < count; ++k) {
+      const int f = active(k), i = f % table.trigSize, j = f / table.trigSize;
+      activeParts(0, k) = i;
+      activeParts(1, k) = j;
+      if (i > 0) {
+        activeParts(2, k) = table.pairU[static_cast<std::size_t>((i - 1) / 2)];
+        activeParts(3, k) = table.pairV[static_cast<std::size_t>((i - 1) / 2)];
+      }
+    }
     blocks.resize(N, static_cast<Eigen::Index>(N) * count);
     for (int k = 0; k < count; ++k) {
       blocks.middleCols(static_cast<Eigen::Index>(k) * N, N) =
@@ -343,6 +353,9 @@ struct DerivativesData : ArmData<ArmT, Plan> {
   typename ArmT::InputMatrix dqddDu;  ///< B^-1 Q
   // setup, on the heap (allocated here only)
   Eigen::VectorXi active;  ///< the basis functions kept (index into the basis)
+  /// of active(k): its trigonometric index i, deflection slot j and, for i > 0, the joints
+  /// (u, v) of its angle phi_(u,v) (f = j T + i; decoded at setup)
+  Eigen::Matrix<int, 4, Eigen::Dynamic> activeParts;
   Eigen::MatrixXd blocks;  ///< C_f of active(k) in columns [k N, k N + N)
   Eigen::VectorXd weight;  ///< qd^T C_f qd over the whole basis (0 off the active ones)
   // scratch, sized here
@@ -372,7 +385,7 @@ DerivativesData<ArmT, Plan> createDerivativesData(const ArmT& arm) {
 
 namespace detail {
 /// firstOrderDynamicsDerivatives with the dense blocks of `data` (same results to rounding);
-/// without WithTauDq only data.dtauDqd's Coriolis part Bdot + X - X^T (= 2 C; qdd unread).
+/// without WithTauDq only the Coriolis matrix data.C = (Bdot + X - X^T) / 2 (qdd unread).
 /// data.basis must hold the basis at q.
 template <bool WithTauDq = true, class ArmT, class Plan, class DerivedQ, class DerivedV,
           class DerivedA>
@@ -382,38 +395,48 @@ void firstOrderDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT, Plan>&
                                    const Eigen::MatrixBase<DerivedA>& qdd) noexcept {
   using Data = DerivativesData<ArmT, Plan>;
   constexpr int NC = ArmT::Traits::coordinates;
-  const InertiaTable& table = arm.inertiaTable();
   const InertiaBasis<ArmT>& basis = data.basis;
   const CallSizes<ArmT> size(arm);
-  const int n = size.n, N = size.N, T = size.T;
+  const int n = size.n, N = size.N;
   const int count = static_cast<int>(data.active.size());
   auto& rate = data.rate;
   rate(0) = 0.0;
   for (int k = 1; k <= n; ++k) rate(k) = rate(k - 1) + qd(k - 1);
   const Eigen::Map<const typename Data::BlockRow> blocks(data.blocks.data(), N, data.blocks.cols());
   auto& dTauDq = data.dtauDq;
-  auto &angleTau = data.angleTau, &angleX = data.angleX;
-  auto &X = data.X, &Bdot = data.Bdot;
-  auto &yv = data.yv, &ya = data.ya, &column = data.column;
-  angleTau.setZero();
+  // Fixed sizes work in locals, which the compiler keeps in registers (the workspace's members
+  // it must store back: 2x2's Coriolis matrix took 8% longer); run-time sizes in the workspace.
+  constexpr bool local = NC != Eigen::Dynamic;
+  typename Data::AngleColumns localAngleTau, localAngleX;
+  typename Data::Matrix localX, localBdot;
+  typename Data::Vector localYv, localYa, localColumn;
+  auto& angleTau = local ? localAngleTau : data.angleTau;
+  auto& angleX = local ? localAngleX : data.angleX;
+  auto& X = local ? localX : data.X;
+  auto& Bdot = local ? localBdot : data.Bdot;
+  auto& yv = local ? localYv : data.yv;
+  auto& ya = local ? localYa : data.ya;
+  auto& column = local ? localColumn : data.column;
   angleX.setZero();
-  X.setZero();
-  Bdot.setZero();
-  if constexpr (WithTauDq) dTauDq.setZero();
+  X.rightCols(N - n).setZero();  // (the angle columns are written from angleX below)
+  if (count == 0) Bdot.setZero();
+  if constexpr (WithTauDq) {
+    angleTau.setZero();
+    dTauDq.setZero();
+  }
   for (int k = 0; k < count; ++k) {
-    const int f = data.active(k), i = f % T, j = f / T;
+    const int i = data.activeParts(0, k), j = data.activeParts(1, k);
     const auto block = blocks.template middleCols<NC>(static_cast<Eigen::Index>(k) * N, N);
     yv.noalias() = block * qd;  // C_f qd
     if constexpr (WithTauDq) {
       ya.noalias() = block * qdd;  // C_f qdd
-      data.weight(f) = yv.dot(qd);
+      data.weight(data.active(k)) = yv.dot(qd);
     }
     const double dj = j > 0 ? q(n + j - 1) : 1.0, vj = j > 0 ? qd(n + j - 1) : 0.0;
     const double trig = basis.trig(i);
     double fRate = trig * vj;  // d f / dt
     if (i > 0) {  // d/d theta_k, k in [u, v): gradient slope d_j, (Hessian qd) as below
-      const int p = (i - 1) / 2, u = table.pairU[static_cast<std::size_t>(p)],
-                v = table.pairV[static_cast<std::size_t>(p)];
+      const int u = data.activeParts(2, k), v = data.activeParts(3, k);
       const double slope = basis.trigSlope(i), phiRate = rate(v) - rate(u);
       angleX.col(u) += (slope * dj) * yv;
       angleX.col(v) -= (slope * dj) * yv;
@@ -429,21 +452,29 @@ void firstOrderDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT, Plan>&
       if constexpr (WithTauDq) dTauDq.col(n + j - 1).noalias() += trig * ya;
       X.col(n + j - 1).noalias() += trig * yv;
     }
-    Bdot.noalias() += fRate * block;
+    if (k == 0) {
+      Bdot.noalias() = fRate * block;
+    } else {
+      Bdot.noalias() += fRate * block;
+    }
   }
   auto &prefixTau = data.prefixTau, &prefixX = data.prefixX;
-  prefixTau.setZero();
   prefixX.setZero();
   for (int k = 0; k < n; ++k) {
     prefixX += angleX.col(k);
     X.col(k) = prefixX;
-    if constexpr (WithTauDq) {
+  }
+  if constexpr (WithTauDq) {
+    prefixTau.setZero();
+    for (int k = 0; k < n; ++k) {
       prefixTau += angleTau.col(k);
       dTauDq.col(k) = prefixTau;
     }
+    subtractHalfWeightedHessian(arm, basis, q, data.weight, dTauDq);
+    data.dtauDqd = Bdot + X - X.transpose();
+  } else {
+    data.C = 0.5 * (Bdot + X - X.transpose());
   }
-  if constexpr (WithTauDq) subtractHalfWeightedHessian(arm, basis, q, data.weight, dTauDq);
-  data.dtauDqd = Bdot + X - X.transpose();
 }
 
 /// d tau / d q and d tau / d qd of the first-order model into data.dtauDq, data.dtauDqd
@@ -495,7 +526,6 @@ const typename ArmT::Matrix& coriolisMatrix(const ArmT& arm, DerivativesData<Arm
   }
   data.basis.compute(arm, q);
   detail::firstOrderDynamicsDerivatives<false>(arm, data, q, qd, qd);
-  data.C = 0.5 * data.dtauDqd;
   return data.C;
 }
 
