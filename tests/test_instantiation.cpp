@@ -23,6 +23,16 @@ template struct Trajectory<DynamicArm>;
 template struct StaticEquilibrium<Arm<2, 2>>;
 template struct StaticEquilibrium<DynamicArm>;
 template struct Linearization<Arm<2, 2>>;
+// the workspaces: every plan a fixed size can take, and the run-time sizes' automatic one
+template struct ArmData<Arm<2, 2>>;
+template struct ArmData<Arm<2, 2>, plan::Kernel>;
+template struct ArmData<Arm<2, 2>, plan::Table>;
+template struct ArmData<Arm<2, 2>, plan::Composite>;
+template struct ArmData<Arm<2, 2>, plan::Nonlinear>;
+template struct ArmData<DynamicArm>;
+template struct DerivativesData<Arm<2, 2>>;
+template struct DerivativesData<DynamicArm>;
+template struct Rk4Data<Arm<2, 2>>;
 
 using A22 = Arm<2, 2>;
 template A22::Matrix inertia(const A22&, const Eigen::MatrixBase<A22::Vector>&) noexcept;
@@ -43,6 +53,31 @@ template StaticEquilibrium<A22> holdingEquilibrium(const A22&,
 template StaticEquilibrium<DynamicArm> holdingEquilibrium(const DynamicArm&,
                                                           const Eigen::MatrixBase<Eigen::VectorXd>&,
                                                           const NewtonOptions&);
+// through the workspaces (noexcept for run-time sizes too). DynamicArm's forward dynamics and its
+// derivatives dispatch to all 13 generated kernels; the former is compiled with g++ in the CLI's
+// loaded_arm.cpp, and both here would make this unit 1.5x as long (g++ ASan: 219 s, 297 s with
+// what is here, 368 s with both).
+template bool forwardDynamics(const A22&, ArmData<A22>&, const Eigen::MatrixBase<A22::Vector>&,
+                              const Eigen::MatrixBase<A22::Vector>&,
+                              const Eigen::MatrixBase<Eigen::Vector2d>&) noexcept;
+template bool forwardDynamicsDerivatives(const A22&, DerivativesData<A22>&,
+                                         const Eigen::MatrixBase<A22::Vector>&,
+                                         const Eigen::MatrixBase<A22::Vector>&,
+                                         const Eigen::MatrixBase<Eigen::Vector2d>&) noexcept;
+template void inverseDynamicsDerivatives(const A22&, DerivativesData<A22>&,
+                                         const Eigen::MatrixBase<A22::Vector>&,
+                                         const Eigen::MatrixBase<A22::Vector>&,
+                                         const Eigen::MatrixBase<A22::Vector>&) noexcept;
+template void inverseDynamicsDerivatives(const DynamicArm&, DerivativesData<DynamicArm>&,
+                                         const Eigen::MatrixBase<Eigen::VectorXd>&,
+                                         const Eigen::MatrixBase<Eigen::VectorXd>&,
+                                         const Eigen::MatrixBase<Eigen::VectorXd>&) noexcept;
+template const A22::Matrix& coriolisMatrix(const A22&, DerivativesData<A22>&,
+                                           const Eigen::MatrixBase<A22::Vector>&,
+                                           const Eigen::MatrixBase<A22::Vector>&) noexcept;
+template const DynamicArm::Matrix& coriolisMatrix(
+    const DynamicArm&, DerivativesData<DynamicArm>&, const Eigen::MatrixBase<Eigen::VectorXd>&,
+    const Eigen::MatrixBase<Eigen::VectorXd>&) noexcept;
 // Run-time sizes allocate by value, so these are not noexcept (ArmData is that path).
 template DynamicArm::Vector generalizedGravity(const DynamicArm&,
                                                const Eigen::MatrixBase<Eigen::VectorXd>&);
