@@ -55,8 +55,8 @@ template StaticEquilibrium<DynamicArm> holdingEquilibrium(const DynamicArm&,
                                                           const NewtonOptions&);
 // through the workspaces (noexcept for run-time sizes too). DynamicArm's forward dynamics and its
 // derivatives dispatch to all 13 generated kernels; the former is compiled with g++ in the CLI's
-// loaded_arm.cpp, and both here would make this unit 1.5x as long (g++ ASan: 219 s, 297 s with
-// what is here, 368 s with both).
+// loaded_arm.cpp, and both here would make this unit 1.7x as long (g++ ASan: 219 s without the
+// workspaces, 297-335 s with what is here, 368 s with both).
 template bool forwardDynamics(const A22&, ArmData<A22>&, const Eigen::MatrixBase<A22::Vector>&,
                               const Eigen::MatrixBase<A22::Vector>&,
                               const Eigen::MatrixBase<Eigen::Vector2d>&) noexcept;
