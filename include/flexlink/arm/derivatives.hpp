@@ -404,8 +404,9 @@ void firstOrderDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT, Plan>&
   for (int k = 1; k <= n; ++k) rate(k) = rate(k - 1) + qd(k - 1);
   const Eigen::Map<const typename Data::BlockRow> blocks(data.blocks.data(), N, data.blocks.cols());
   auto& dTauDq = data.dtauDq;
-  // Fixed sizes work in locals, which the compiler keeps in registers (the workspace's members
-  // it must store back: 2x2's Coriolis matrix took 8% longer); run-time sizes in the workspace.
+  // Fixed sizes work in locals, which the compiler can keep in registers; the workspace's members
+  // it must store back (paper's arm, callgrind: C 1241 instructions per call with the members,
+  // 1030 with locals). Run-time sizes work in the workspace.
   constexpr bool local = NC != Eigen::Dynamic;
   typename Data::AngleColumns localAngleTau, localAngleX;
   typename Data::Matrix localX, localBdot;
