@@ -142,6 +142,23 @@ FLEXLINK_INLINE Planar<Tridual> turnOf(double c, double s, const Tridual& t) {
       Tridual(s, c * t.a, c * t.b, c * t.c, c * t.ab - s * t.a * t.b, c * t.ac - s * t.a * t.c)};
 }
 
+/// x d for a d linear in the deflections (only its e_a and e_b parts, Dual: e part, nonzero):
+/// the same number as x * d with the products of d's zero parts left out.
+FLEXLINK_INLINE Tridual timesDeflection(const Tridual& x, const Tridual& d) {
+  return {0.0, x.v * d.a, x.v * d.b, 0.0, x.a * d.b + x.b * d.a, x.c * d.a};
+}
+FLEXLINK_INLINE Dual timesDeflection(const Dual& x, const Dual& d) { return {0.0, x.v * d.a}; }
+template <class S>
+FLEXLINK_INLINE Planar<S> timesDeflection(const Planar<S>& z, const S& d) {
+  return {timesDeflection(z.x, d), timesDeflection(z.y, d)};
+}
+
+/// x y for x, y both linear in the deflections: only e_a e_b survives (Dual: zero).
+FLEXLINK_INLINE Tridual deflectionProduct(const Tridual& x, const Tridual& y) {
+  return {0.0, 0.0, 0.0, 0.0, x.a * y.b + x.b * y.a, 0.0};
+}
+FLEXLINK_INLINE Dual deflectionProduct(const Dual&, const Dual&) { return Dual(0.0); }
+
 /// Storage of Capacity elements (std::vector when the capacity is known only at run time).
 template <class T, int Capacity>
 using CompositeStore =
@@ -193,18 +210,25 @@ struct CompositeKinematics {
   }
 
   /// At angles Theta_k = angle(k) (cumulative, as S) whose value parts have the unit
-  /// vectors unit[k] = e^{i Theta_k}, and deflections deltaOf(c) (c = n..N-1, as S).
+  /// vectors unit[k] = e^{i Theta_k}, and deflections deltaOf(c) (c = n..N-1, as S), which
+  /// must have only e_a and e_b parts (Dual: only the e part), as both callers' do.
   template <class Units, class Angle, class Delta>
   void compute(const ArmT& arm, const Units& unit, Angle&& angle, Delta&& deltaOf) {
     const int n = arm.links();
     C rotation(S(1.0), S(0.0));  // prod_{l<k} (1 + i y_l')
     r[0] = C(S(0.0), S(0.0));
+    // Products with a factor linear in the deflections (d = sum c_j delta_j: s, y(l), V delta,
+    // Z delta) skip that factor's zero parts (timesDeflection; z w = z.x + i z.y for real parts
+    // of constants); products of two such factors keep only e_a e_b.
     for (int k = 0; k < n; ++k) {
       const CompositeLinkTerms& T = arm.compositeTerms(k);
       const int m = T.modes, o = T.offset - n;
       const C turn = turnOf(unit[k].real(), unit[k].imag(), angle(k));
-      const C frame = turn * rotation;
+      const C frame = turn * rotation, iW = frame.turned();
       W[k] = frame;
+      a0[k] = -(r[k].turned());  // theta_k: i (p - r_k)
+      a1[k] = C(S(0.0), S(1.0));
+      start[k] = k;
       S s(0.0), tipY(0.0), vDelta(0.0), zz(0.0);
       for (int j = 0; j < m; ++j) {
         const S d = deltaOf(T.offset + j);
@@ -217,36 +241,32 @@ struct CompositeKinematics {
         S z(0.0);
         for (int l = 0; l < m; ++l) z += T.z(j, l) * delta[o + l];
         zDelta[o + j] = z;
-        zz += z * delta[o + j];
+        zz += deflectionProduct(z, delta[o + j]);
       }
       slope[k] = s;
       tip[k] = tipY;
       C1[k] = C(S(T.first), vDelta);
       Q[k] = T.second + zz;
-      P1[k] = T.mass * r[k] + frame * C1[k];
-      const C rw = r[k].conj() * frame * C1[k];
+      const C frameC1 = T.first * frame + timesDeflection(iW, vDelta);  // W (M1 + i V delta)
+      P1[k] = T.mass * r[k] + frameC1;
+      const C rw = r[k].conj() * frameC1;
       P2[k] = T.mass * dot(r[k], r[k]) + 2.0 * rw.x + dot(frame, frame) * Q[k];
       // lambda_j = i phi_j' / (1 + i s) = phi_j' (s + i) / (1 + s^2)
-      const S inverse = reciprocal(1.0 + s * s);
-      const C unit(s * inverse, inverse);
+      const S inverse = reciprocal(1.0 + deflectionProduct(s, s));
+      const C lambdaUnit(timesDeflection(inverse, s), inverse);
       for (int j = 0; j < m; ++j) {
-        lambda[o + j] = T.tipSlope(j) * unit;
-        pPhi[o + j] = T.v(j) * r[k] + frame * C(S(T.w(j)), zDelta[o + j]);
+        lambda[o + j] = T.tipSlope(j) * lambdaUnit;
+        // r_k V_j + W (w_j + i (Z delta)_j)
+        pPhi[o + j] = T.v(j) * r[k] + T.w(j) * frame + timesDeflection(iW, zDelta[o + j]);
       }
-      r[k + 1] = r[k] + frame * C(S(T.length), tipY);
-      rotation = rotation * C(S(1.0), s);
-    }
-    for (int k = 0; k < n; ++k) {
-      a0[k] = -(r[k].turned());
-      a1[k] = C(S(0.0), S(1.0));
-      start[k] = k;
-      const CompositeLinkTerms& T = arm.compositeTerms(k);
-      const C iW = W[k].turned();
-      for (int j = 0; j < T.modes; ++j) {
+      r[k + 1] = r[k] + T.length * frame + timesDeflection(iW, tipY);
+      rotation = rotation + timesDeflection(rotation.turned(), s);  // (1 + i s)
+      // delta_kj: i W_k phi_j(l_k) + lambda_j (p - r_{k+1})
+      const C unitR = lambdaUnit * r[k + 1];
+      for (int j = 0; j < m; ++j) {
         const int c = T.offset + j;
-        const C& l = lambda[c - n];
-        a0[c] = T.tipValue(j) * iW - l * r[k + 1];
-        a1[c] = l;
+        a0[c] = T.tipValue(j) * iW - T.tipSlope(j) * unitR;
+        a1[c] = lambda[o + j];
         start[c] = k + 1;
       }
     }
@@ -291,6 +311,42 @@ FLEXLINK_INLINE S realProduct(const Planar<S>& a, const Planar<S>& b) {
   return a.x * b.x - a.y * b.y;
 }
 
+/// Which entries of compositeInertia's two products are B's (start(c): the first body that
+/// coordinate c moves, theta_k body k and the modes of link l body l + 1): upperPart 1 where
+/// start(a) < start(b), 0.5 where equal; lowerPart 1 where start(a) > start(b); 0 elsewhere.
+/// Rows are padded to whole SIMD packets for fixed sizes (NP), the padding 0.
+template <class ArmT>
+struct CompositeMasks {
+  static constexpr int NC = ArmT::Traits::coordinates;
+  static constexpr int NP = NC == Eigen::Dynamic ? Eigen::Dynamic : (NC + 3) / 4 * 4;
+  static int paddedRows(const ArmT& arm) noexcept {
+    return NP == Eigen::Dynamic ? arm.coordinates() : NP;
+  }
+  Eigen::Matrix<double, NP, NC> upperPart, lowerPart;
+  explicit CompositeMasks(const ArmT& arm)
+      : upperPart(Eigen::Matrix<double, NP, NC>::Zero(paddedRows(arm), arm.coordinates())),
+        lowerPart(Eigen::Matrix<double, NP, NC>::Zero(paddedRows(arm), arm.coordinates())) {
+    const int n = arm.links(), N = arm.coordinates();
+    // (no storage: for fixed sizes this runs at the first evaluation, which allocates nothing)
+    const auto start = [&](int c) {
+      int l = 0;
+      while (c >= n && c >= arm.offset(l) + arm.modes(l)) ++l;
+      return c < n ? c : l + 1;
+    };
+    for (int b = 0; b < N; ++b) {
+      for (int a = 0; a < N; ++a) {
+        const int sa = start(a), sb = start(b);
+        upperPart(a, b) = sa < sb ? 1.0 : sa == sb ? 0.5 : 0.0;
+        lowerPart(a, b) = sa > sb ? 1.0 : 0.0;
+      }
+    }
+  }
+};
+struct NoMasks {
+  template <class ArmT>
+  explicit NoMasks(const ArmT&) noexcept {}
+};
+
 /// Everything a composite-body evaluation computes, sized once for an arm (no allocation
 /// afterwards, also for run-time sizes).
 template <class ArmT>
@@ -305,24 +361,41 @@ struct CompositeScratch {
   // per body: field sums (momentum), joint accelerations and frame rates (h_E), composite sums
   CompositeStore<C, L> fieldA, fieldB, sumA, sumB;
   CompositeStore<D, L> rdd, Gamma, Omega, sumAd, sumBd;
-  CompositeStore<Dual, NC> H;           // h_E
-  CompositeStore<double, NC> F;         // second-order parts of B_E qd (compositeMomentum)
-  Eigen::Matrix<double, 4, NC> u0, u1;  // (a0, a1) as real 4-vectors: value and e parts
-  Eigen::Matrix<double, 4, NC> v0, v1, w;
-  Eigen::Matrix<double, 4, NC> own0, ownSum;  // a link's own-mode rows (first m columns)
-  CompositeStore<Eigen::Matrix4d, L> R0, R1;  // composite moments of bodies K.. as 4x4 forms
+  CompositeStore<Dual, NC> H;    // h_E
+  CompositeStore<double, NC> F;  // second-order parts of B_E qd (compositeMomentum)
+  // compositeInertia's products, per coordinate c: fields (u0; u1), the value and e parts of
+  // (a0, a1) as real 4-vectors; rowsT (u0 + u1; u0) and ownT (the own-mode row of a
+  // deflection, zero for an angle) as rows, padded to whole SIMD packets for fixed sizes;
+  // moments (R0 u0; R0 u1 + R1 u0) with R0 + e R1 the bodies start(c).. as a 4 x 4 form
+  static constexpr int NP = CompositeMasks<ArmT>::NP;
+  Eigen::Matrix<double, 8, NC> fields, moments;
+  Eigen::Matrix<double, NP, 8> rowsT, ownT;
+  Eigen::Matrix<double, NP, NC> upper, lower;  // rowsT moments and ownT fields
+  CompositeStore<Eigen::Matrix4d, L> R0, R1;   // composite moments of bodies K.. as 4x4 forms
+  // the masks of the arm (fixed sizes: one per type, their layout is the type's)
+  std::conditional_t<ArmT::Traits::fixedSize, NoMasks, CompositeMasks<ArmT>> ownMasks;
+  const CompositeMasks<ArmT>& masks(const ArmT& arm) const noexcept {
+    if constexpr (ArmT::Traits::fixedSize) {
+      static const CompositeMasks<ArmT> shared(arm);
+      return shared;
+    } else {
+      return ownMasks;
+    }
+  }
 
   explicit CompositeScratch(const ArmT& arm)
       : first(arm),
         kinematics(arm),
-        u0(4, arm.coordinates()),
-        u1(4, arm.coordinates()),
-        v0(4, arm.coordinates()),
-        v1(4, arm.coordinates()),
-        w(4, arm.coordinates()),
-        own0(4, arm.coordinates()),
-        ownSum(4, arm.coordinates()) {
+        fields(8, arm.coordinates()),
+        moments(8, arm.coordinates()),
+        rowsT(CompositeMasks<ArmT>::paddedRows(arm), 8),
+        ownT(CompositeMasks<ArmT>::paddedRows(arm), 8),
+        upper(CompositeMasks<ArmT>::paddedRows(arm), arm.coordinates()),
+        lower(CompositeMasks<ArmT>::paddedRows(arm), arm.coordinates()),
+        ownMasks(arm) {
     const int n = arm.links(), N = arm.coordinates();
+    rowsT.setZero();
+    ownT.setZero();
     sizeStore<std::complex<double>, L>(unit, n);
     sizeStore<double, L>(Theta, n);
     sizeStore<double, L>(ThetaRate, n);
@@ -386,14 +459,20 @@ void compositeMomentum(const ArmT& arm, CompositeScratch<ArmT>& s,
     out[c] = c < n ? abOf(al.x, A.x) + abOf(al.y, A.y) + abOf(be.x, Bs.x) + abOf(be.y, Bs.y)
                    : acOf(al.x, A.x) + acOf(al.y, A.y) + acOf(be.x, Bs.x) + acOf(be.y, Bs.y);
   }
-  for (int l = 0; l < n; ++l) {  // the own modes of link l on its body (deflection rows)
+  for (int l = 0; l < n; ++l) {  // the own modes of link l on its body (deflection rows):
+    // Re[conj(i W) (V_j a + b pPhi_j + (Z x)_j i W)], its e_a e_c part, with the factors that
+    // do not depend on j formed once
     const CompositeLinkTerms& T = arm.compositeTerms(l);
-    const C iW = k.W[l].turned(), ciW = iW.conj();
+    const C ciW = k.W[l].turned().conj();
+    const C rotated = ciW * s.fieldB[l];
+    const double fieldPart = acOf(ciW.x, s.fieldA[l].x) - acOf(ciW.y, s.fieldA[l].y);
+    const double normPart = acOf(k.W[l].x, k.W[l].x) + acOf(k.W[l].y, k.W[l].y);
     for (int j = 0; j < T.modes; ++j) {
       double zx = 0.0;
       for (int i = 0; i < T.modes; ++i) zx += T.z(j, i) * x(T.offset + i);
-      const C inner = T.v(j) * s.fieldA[l] + s.fieldB[l] * k.pPhi[T.offset + j - n] + zx * iW;
-      out[T.offset + j] += acOf(ciW.x, inner.x) - acOf(ciW.y, inner.y);
+      const C& p = k.pPhi[T.offset + j - n];
+      out[T.offset + j] +=
+          T.v(j) * fieldPart + acOf(rotated.x, p.x) - acOf(rotated.y, p.y) + zx * normPart;
     }
   }
 }
@@ -476,8 +555,11 @@ void compositeAccelerationForces(const ArmT& arm, CompositeScratch<ArmT>& s,
 }
 
 /// The first-order B from kinematics at (theta, e delta): the value and e parts of B_E summed.
-/// B over the coordinates of start <= K (rows) and start = K (columns) is one product of the
-/// columns' real 4-vectors with the 4 x 4 form of the composite moments of bodies K..n-1.
+/// Entry (a, b) with start(a) <= start(b) is (u0 + e u1)_a^T (R0 + e R1) (u0 + e u1)_b at e = 1
+/// without the e^2 term, R0 + e R1 the 4 x 4 form of the composite moments of bodies
+/// start(b)..n-1: (u0 + u1; u0)_a . (R0 u0; R0 u1 + R1 u0)_b. With start(a) > start(b) and a
+/// a mode of link l, the own-mode terms of body l add own_a . (u0; u1)_b. Both are dense
+/// products of 8-row matrices masked at setup to their triangles (T), and B = T + T^T.
 template <class ArmT, class DerivedB>
 void compositeInertia(const ArmT& arm, CompositeScratch<ArmT>& s,
                       Eigen::MatrixBase<DerivedB>& B) noexcept {
@@ -488,10 +570,10 @@ void compositeInertia(const ArmT& arm, CompositeScratch<ArmT>& s,
   for (int c = 0; c < N; ++c) {
     const C& a = k.a0[c];
     const C& b = k.a1[c];
-    s.u0.col(c) << a.x.v, a.y.v, b.x.v, b.y.v;
-    s.u1.col(c) << a.x.a, a.y.a, b.x.a, b.y.a;
+    s.fields.col(c) << a.x.v, a.y.v, b.x.v, b.y.v, a.x.a, a.y.a, b.x.a, b.y.a;
+    s.rowsT.row(c) << a.x.v + a.x.a, a.y.v + a.y.a, b.x.v + b.x.a, b.y.v + b.y.a, a.x.v, a.y.v,
+        b.x.v, b.y.v;
   }
-  s.w = s.u0 + s.u1;
   double mass = 0.0;
   C P1(Dual(0.0), Dual(0.0));
   Dual P2(0.0);
@@ -507,66 +589,37 @@ void compositeInertia(const ArmT& arm, CompositeScratch<ArmT>& s,
     s.R0[K] = form(mass, P1.x.v, P1.y.v, P2.v);
     s.R1[K] = form(0.0, P1.x.a, P1.y.a, P2.a);
   }
-  // (u0 + e u1)^T (R0 + e R1) (u0 + e u1) at e = 1 without the e^2 term: w^T v0 + u0^T v1 with
-  // v0 = R0 u0, v1 = R0 u1 + R1 u0 and w = u0 + u1. Columns of start K (theta_K and the
-  // deflections of link K-1) against the rows of start <= K (theta_0..theta_K and the
-  // deflections of links 0..K-1).
-  for (int K = 0; K < n; ++K) {
-    const int first = K > 0 ? arm.offset(K - 1) : n, width = K > 0 ? arm.modes(K - 1) : 0;
-    const int deflections = first - n;  // rows of the deflections of links 0..K-2, then K-1
-    const int rows = deflections + width;
-    const auto columns = [&](int col, int cols) {
-      s.v0.middleCols(col, cols).noalias() = s.R0[K] * s.u0.middleCols(col, cols);
-      s.v1.middleCols(col, cols).noalias() =
-          s.R0[K] * s.u1.middleCols(col, cols) + s.R1[K] * s.u0.middleCols(col, cols);
-      B.block(0, col, K + 1, cols).noalias() =
-          s.w.leftCols(K + 1).transpose().lazyProduct(s.v0.middleCols(col, cols)) +
-          s.u0.leftCols(K + 1).transpose().lazyProduct(s.v1.middleCols(col, cols));
-      if (rows > 0) {
-        B.block(n, col, rows, cols).noalias() =
-            s.w.middleCols(n, rows).transpose().lazyProduct(s.v0.middleCols(col, cols)) +
-            s.u0.middleCols(n, rows).transpose().lazyProduct(s.v1.middleCols(col, cols));
-      }
-    };
-    // the mirror images (blocks that do not overlap their images)
-    columns(K, 1);
-    if (K > 0) B.block(K, 0, 1, K) = B.block(0, K, K, 1).transpose();
-    if (rows > 0) B.block(K, n, 1, rows) = B.block(n, K, rows, 1).transpose();
-    if (width > 0) {
-      columns(first, width);
-      B.block(first, 0, width, K + 1) = B.block(0, first, K + 1, width).transpose();
-      if (deflections > 0) {
-        B.block(first, n, width, deflections) = B.block(n, first, deflections, width).transpose();
-      }
+  for (int c = 0; c < N; ++c) {
+    const int K = k.start[c];
+    if (K >= n) {  // the last link's modes: no body beyond them
+      s.moments.col(c).setZero();
+      continue;
     }
+    const auto u0 = s.fields.col(c).template head<4>();
+    const auto u1 = s.fields.col(c).template tail<4>();
+    s.moments.col(c).template head<4>().noalias() = s.R0[K] * u0;
+    s.moments.col(c).template tail<4>().noalias() = s.R0[K] * u1 + s.R1[K] * u0;
   }
-  // the last link's deflections have no body beyond them
-  const int lastFirst = arm.offset(n - 1), lastModes = arm.modes(n - 1);
-  B.block(lastFirst, 0, lastModes, N).setZero();
-  B.block(0, lastFirst, N, lastModes).setZero();
-  // each link's own modes on its body: rows conj(i W_l) (V_j, integral p phi_j dm) against the
-  // columns of start <= l, and the modal mass
+  // each link's own modes on its body: the row conj(i W_l) (V_j, integral p phi_j dm), value
+  // + e and value parts
   for (int l = 0; l < n; ++l) {
     const CompositeLinkTerms& T = arm.compositeTerms(l);
-    const int m = T.modes;
-    if (m == 0) continue;
     const C ciW = k.W[l].turned().conj();
-    for (int j = 0; j < m; ++j) {
+    for (int j = 0; j < T.modes; ++j) {
       const C c = T.v(j) * ciW, d = ciW * k.pPhi[T.offset + j - n];
-      s.own0.col(j) << c.x.v, -c.y.v, d.x.v, -d.y.v;
-      s.ownSum.col(j) << c.x.v + c.x.a, -c.y.v - c.y.a, d.x.v + d.x.a, -d.y.v - d.y.a;
+      s.ownT.row(T.offset + j) << c.x.v + c.x.a, -c.y.v - c.y.a, d.x.v + d.x.a, -d.y.v - d.y.a,
+          c.x.v, -c.y.v, d.x.v, -d.y.v;
     }
-    const auto add = [&](int col, int cols) {
-      if (cols == 0) return;
-      B.block(T.offset, col, m, cols).noalias() +=
-          s.ownSum.leftCols(m).transpose().lazyProduct(s.u0.middleCols(col, cols)) +
-          s.own0.leftCols(m).transpose().lazyProduct(s.u1.middleCols(col, cols));
-      B.block(col, T.offset, cols, m) = B.block(T.offset, col, m, cols).transpose();
-    };
-    add(0, l + 1);                                                   // theta_0..theta_l
-    add(n, (l > 0 ? arm.offset(l - 1) + arm.modes(l - 1) : n) - n);  // deflections of links < l
+  }
+  s.upper.noalias() = s.rowsT.lazyProduct(s.moments);
+  s.lower.noalias() = s.ownT.lazyProduct(s.fields);
+  const CompositeMasks<ArmT>& mask = s.masks(arm);
+  s.upper = mask.upperPart.cwiseProduct(s.upper) + mask.lowerPart.cwiseProduct(s.lower);
+  B.noalias() = s.upper.topRows(N) + s.upper.topRows(N).transpose();
+  for (int l = 0; l < n; ++l) {  // the modal masses
+    const CompositeLinkTerms& T = arm.compositeTerms(l);
     const Dual norm = dot(k.W[l], k.W[l]);
-    B.block(T.offset, T.offset, m, m) += (norm.v + norm.a) * T.z;
+    B.block(T.offset, T.offset, T.modes, T.modes) += (norm.v + norm.a) * T.z;
   }
   B += arm.rotationalInertia();
 }
