@@ -21,6 +21,12 @@ option(FLEXLINK_FUZZ "Build the libFuzzer target of the arm-file reader (clang)"
 option(FLEXLINK_RUNNER_ALL_SIZES
        "CLI and Python runner: a fixed-size type for every size with a kernel (OFF: 1x3 and 2x2 only)"
        ON)
+# Compile options added after the build type's to the units whose code the test suite runs only
+# briefly: the test units whose tests run in seconds (all but tests/'s RUNS_LONG ones) and the
+# runner's fixed sizes that no shipped example has (src/tools). scripts/test passes -O0: those
+# units then compile in about half their -O1 time.
+set(FLEXLINK_QUICK_TEST_OPTIONS "" CACHE STRING
+    "Compile options of the units that the tests run only briefly (e.g. -O0)")
 option(FLEXLINK_BUILD_PYTHON
        "Build the Python package (pybind11, NumPy; on when they are found and the tools are built)"
        ${FLEXLINK_TOP_LEVEL})

@@ -1,22 +1,35 @@
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
-# Compile options added after the build type's to the test units whose tests run in seconds
-# (all but the RUNS_LONG ones below). scripts/test passes -O0: those units then compile in about
-# half their -O1 time, while the simulations, the CLI and the Python module keep -O1.
-set(FLEXLINK_QUICK_TEST_OPTIONS "" CACHE STRING
-    "Compile options of the test units whose tests run quickly (e.g. -O0)")
+# FLEXLINK_QUICK_TEST_OPTIONS (CMakeLists.txt, scripts/test: -O0) go to the units whose tests run
+# in seconds, all but the RUNS_LONG ones below.
 
 add_library(flexlink_catch_main OBJECT catch_main.cpp)
 target_link_libraries(flexlink_catch_main PUBLIC Catch2::Catch2)
 target_compile_options(flexlink_catch_main PRIVATE ${FLEXLINK_QUICK_TEST_OPTIONS})
 
+# Precompiled headers (flexlink.hpp, the tests' support.hpp, Catch2), one per group of test units
+# with the same flags: about 3 s of parsing per unit at -O0. FLEXLINK_TEST_PCH=OFF (and
+# CMAKE_DISABLE_PRECOMPILE_HEADERS) parse them in every unit instead.
+option(FLEXLINK_TEST_PCH "Precompile the test units' common headers" ON)
+if(FLEXLINK_TEST_PCH)
+  foreach(group quick long)
+    add_library(flexlink_test_pch_${group} OBJECT pch.cpp)
+    target_link_libraries(flexlink_test_pch_${group} PRIVATE flexlink::flexlink flexlink::setup
+                                                             Catch2::Catch2)
+    target_compile_options(flexlink_test_pch_${group} PRIVATE ${FLEXLINK_WARNING_FLAGS})
+    target_precompile_headers(flexlink_test_pch_${group} PRIVATE <catch2/catch.hpp> support.hpp)
+  endforeach()
+  target_compile_options(flexlink_test_pch_quick PRIVATE ${FLEXLINK_QUICK_TEST_OPTIONS})
+endif()
+
 # One executable per capability; each test case becomes a ctest test.
 # The tests link the separately compiled setup (flexlink::setup), except HEADER_ONLY ones.
 # RUNS_LONG: the unit's tests run simulations (minutes at -O0), so it keeps the build type's
-# flags only.
+# flags only. NO_PCH: the unit defines macros before its first include (a precompiled header
+# would come before them).
 function(flexlink_add_test name)
-  cmake_parse_arguments(ARG "HEADER_ONLY;RUNS_LONG" "STANDARD" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "HEADER_ONLY;RUNS_LONG;NO_PCH" "STANDARD" "LIBS" ${ARGN})
   add_executable(${name} ${name}.cpp $<TARGET_OBJECTS:flexlink_catch_main>)
   target_link_libraries(${name} PRIVATE flexlink::flexlink Catch2::Catch2 ${ARG_LIBS})
   if(NOT ARG_HEADER_ONLY)
@@ -28,6 +41,13 @@ function(flexlink_add_test name)
   endif()
   if(ARG_STANDARD)
     set_target_properties(${name} PROPERTIES CXX_STANDARD ${ARG_STANDARD} CXX_STANDARD_REQUIRED ON)
+  endif()
+  if(FLEXLINK_TEST_PCH AND NOT (ARG_HEADER_ONLY OR ARG_NO_PCH OR ARG_STANDARD))
+    if(ARG_RUNS_LONG)
+      target_precompile_headers(${name} REUSE_FROM flexlink_test_pch_long)
+    else()
+      target_precompile_headers(${name} REUSE_FROM flexlink_test_pch_quick)
+    endif()
   endif()
   catch_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
@@ -51,7 +71,7 @@ else()
   flexlink_add_test(test_joint_motion RUNS_LONG)
 endif()
 flexlink_add_test(test_derivatives)
-flexlink_add_test(test_no_allocation)
+flexlink_add_test(test_no_allocation NO_PCH)  # (EIGEN_RUNTIME_NO_MALLOC first)
 flexlink_add_test(test_workspace)
 flexlink_add_test(test_composite)
 target_sources(test_no_allocation PRIVATE counting_allocator.cpp)

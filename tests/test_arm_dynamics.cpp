@@ -1,6 +1,7 @@
 // The closed-form model B(q) qdd + h(q, qd) + K q + D qd = Q u (eqs. 25-35) for n links.
 #include <Eigen/Eigenvalues>
 #include <catch2/catch.hpp>
+#include <limits>
 
 #include "support.hpp"
 
@@ -463,6 +464,11 @@ TEST_CASE("the run-time-size solver: unrolled L D L^T up to 12, Eigen's LLT abov
     Eigen::VectorXd x = Eigen::VectorXd::Ones(n);
     factor.solveInPlace(x);
     CHECK(x.hasNaN());
+    // a NaN in the lower triangle (Eigen::LLT's own pivot test lets it through)
+    Matrix poisoned = Matrix::Identity(n, n);
+    poisoned(n - 1, 0) = std::numeric_limits<double>::quiet_NaN();
+    CHECK_FALSE(factor.factor(poisoned));
+    CHECK_FALSE(unsized.factor(poisoned));
   }
 }
 

@@ -3,6 +3,7 @@
 // sizes, per-link mode counts, rigid links, with gravity; and the default choice between them.
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <limits>
 
 #include "support.hpp"
 
@@ -25,6 +26,14 @@ void compareWithTable(const ArmT& arm, unsigned seed, int trials = 3) {
   ArmData<ArmT, plan::Table> table = createData<plan::Table>(arm);
   ArmData<ArmT, plan::Composite> composite = createData<plan::Composite>(arm);
   REQUIRE(composite.composite.has_value());
+  // a state of NaN first: it gives NaN (and false: B is not known to be positive definite,
+  // except for one link, whose B is constant), and nothing of it stays in the workspace
+  // (compositeInertia writes parts of its scratch only)
+  const V bad = V::Constant(arm.coordinates(), std::numeric_limits<double>::quiet_NaN());
+  const bool badOk = forwardDynamics(arm, composite, bad, bad, JV::Zero(arm.links()));
+  CHECK((!badOk || arm.links() == 1));
+  CHECK(composite.B.hasNaN());
+  CHECK(composite.qdd.hasNaN());
   std::mt19937 rng(seed);
   for (int trial = 0; trial < trials; ++trial) {
     // (deflections of realistic size: far larger ones make B of the longer arms indefinite)

@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "flexlink/simulate/cvode.hpp"
 #include "flexlink/simulate/paper_runs.hpp"
@@ -374,7 +375,11 @@ TEST_CASE("nonlinear Fig. 9 converges in the number of modes where the first-ord
   const PaperRun fig9 = paperRuns()[4];
   for (double amplitude : {0.2, 1.0}) {
     std::vector<Eigen::Vector3d> at1, at2;  // (theta1, tip x, tip y) at t = 1 s and 2 s
-    for (int modes : {2, 3, 4, 6, 8}) {
+    // 1.0 N m runs to 2 s, not converged at 8 modes: it is run up to 6 (the 8-mode run alone
+    // takes about 10 s at -O1)
+    const std::vector<int> modeCounts =
+        amplitude < 0.5 ? std::vector<int>{2, 3, 4, 6, 8} : std::vector<int>{2, 4, 6};
+    for (int modes : modeCounts) {
       const DynamicArm arm(nonlinear(deLucaSiciliano1991Arm(modes)));
       const auto torque = TorqueProfile<Eigen::Dynamic>::bangBang(
           Eigen::VectorXd::Constant(2, amplitude), fig9.switchTime, fig9.stopTime);
@@ -389,9 +394,9 @@ TEST_CASE("nonlinear Fig. 9 converges in the number of modes where the first-ord
       at2.emplace_back(out.q[4](0), out.tip[4](0), out.tip[4](1));
       CHECK(out.tip.back().norm() <= 1.0);
     }
+    if (amplitude > 0.5) continue;
     INFO("amplitude " << amplitude << ": 6 -> 8 modes at 1 s " << (at1[4] - at1[3]).transpose()
                       << ", at 2 s " << (at2[4] - at2[3]).transpose());
-    if (amplitude > 0.5) continue;  // 1.0 N m: runs to 2 s, not converged at 8 modes
     for (const auto* at : {&at1, &at2}) {
       const Eigen::Vector3d change = (*at)[4] - (*at)[3];
       CHECK(std::abs(change(0)) < 1e-3);

@@ -31,8 +31,12 @@ endif()
 # and the Python package; internal, not installed.
 # FLEXLINK_RUNNER_ALL_SIZES=OFF (the sanitizer build, scripts/sanitize) compiles two of the 13
 # fixed sizes: the same template code at a fraction of the build time; other arms run on DynamicArm.
+# The shipped examples' sizes (fixed_arms_examples.cpp), which the tests simulate, keep the build
+# type's flags; the other sizes (fixed_arms_<links>.cpp) also get FLEXLINK_QUICK_TEST_OPTIONS.
 if(FLEXLINK_RUNNER_ALL_SIZES)
-  set(fixed_arm_sources fixed_arms_1.cpp fixed_arms_2.cpp fixed_arms_3.cpp)
+  set(fixed_arm_sources fixed_arms_examples.cpp fixed_arms_1.cpp fixed_arms_2.cpp fixed_arms_3.cpp)
+  set_source_files_properties(fixed_arms_1.cpp fixed_arms_2.cpp fixed_arms_3.cpp PROPERTIES
+                              COMPILE_OPTIONS "${FLEXLINK_QUICK_TEST_OPTIONS}")
 else()
   set(fixed_arm_sources fixed_arms_few.cpp)
 endif()

@@ -1,5 +1,5 @@
 // The fixed-size arm types behind LoadedArm (loaded_arm.cpp): one FixedPath per size, compiled
-// in fixed_arms_<links>.cpp so that the sizes build in parallel.
+// in fixed_arms_examples.cpp and fixed_arms_<links>.cpp so that the sizes build in parallel.
 #pragma once
 
 #include <memory>
@@ -41,15 +41,19 @@ std::unique_ptr<FixedPath> make(const ArmParameters& p) {
   return std::make_unique<FixedArmPath<Links, Modes>>(p);
 }
 
-/// The path for `p` if its links all have one of the mode counts Modes... + 1, else null.
+/// The path for `p` if it has Links links of one of the mode counts Modes..., else null.
 template <int Links, int... Modes>
-std::unique_ptr<FixedPath> makeAny(const ArmParameters& p, std::integer_sequence<int, Modes...>) {
+std::unique_ptr<FixedPath> makeAny(const ArmParameters& p) {
   std::unique_ptr<FixedPath> path;
-  ((path = path ? std::move(path) : make<Links, Modes + 1>(p)), ...);
+  ((path = path ? std::move(path) : make<Links, Modes>(p)), ...);
   return path;
 }
 
-/// Defined in fixed_arms_<links>.cpp: Arm<links, 1..5> (1..3 for three links).
+/// The 13 sizes with a generated kernel (1 x 1..5, 2 x 1..5, 3 x 1..3), in two groups that the
+/// test build compiles at different optimisation levels (src/tools/CMakeLists.txt):
+/// fixed_arms_examples.cpp: the shipped examples' sizes, Arm<1, 3>, <1, 4>, <2, 2>, <2, 4>, <3, 3>;
+std::unique_ptr<FixedPath> makeExampleSizePath(const ArmParameters& p);
+/// fixed_arms_<links>.cpp: the others of that link count.
 std::unique_ptr<FixedPath> makeFixedPath1(const ArmParameters& p);
 std::unique_ptr<FixedPath> makeFixedPath2(const ArmParameters& p);
 std::unique_ptr<FixedPath> makeFixedPath3(const ArmParameters& p);

@@ -1,10 +1,9 @@
-// Arm<3, 1..3> behind LoadedArm (fixed_arms.hpp).
+// Arm<3, 1>, <3, 2> behind LoadedArm (fixed_arms.hpp): the sizes with 3 links
+// that no shipped example has.
 #include "fixed_arms.hpp"
 
 namespace flexlink::tools::runner {
 
-std::unique_ptr<FixedPath> makeFixedPath3(const ArmParameters& p) {
-  return makeAny<3>(p, std::make_integer_sequence<int, 3>());
-}
+std::unique_ptr<FixedPath> makeFixedPath3(const ArmParameters& p) { return makeAny<3, 1, 2>(p); }
 
 }  // namespace flexlink::tools::runner

@@ -4,8 +4,11 @@
 
 namespace flexlink::tools::runner {
 
-std::unique_ptr<FixedPath> makeFixedPath1(const ArmParameters& p) { return make<1, 3>(p); }
-std::unique_ptr<FixedPath> makeFixedPath2(const ArmParameters& p) { return make<2, 2>(p); }
+std::unique_ptr<FixedPath> makeExampleSizePath(const ArmParameters& p) {
+  return p.links.size() == 1 ? make<1, 3>(p) : make<2, 2>(p);
+}
+std::unique_ptr<FixedPath> makeFixedPath1(const ArmParameters&) { return nullptr; }
+std::unique_ptr<FixedPath> makeFixedPath2(const ArmParameters&) { return nullptr; }
 std::unique_ptr<FixedPath> makeFixedPath3(const ArmParameters&) { return nullptr; }
 
 }  // namespace flexlink::tools::runner

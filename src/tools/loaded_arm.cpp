@@ -7,6 +7,7 @@
 namespace flexlink::tools::runner {
 
 std::unique_ptr<FixedPath> makeFixedPath(const ArmParameters& p) {
+  if (auto path = makeExampleSizePath(p)) return path;
   switch (p.links.size()) {
     case 1:
       return makeFixedPath1(p);

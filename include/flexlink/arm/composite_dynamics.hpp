@@ -159,6 +159,27 @@ FLEXLINK_INLINE Tridual deflectionProduct(const Tridual& x, const Tridual& y) {
 }
 FLEXLINK_INLINE Dual deflectionProduct(const Dual&, const Dual&) { return Dual(0.0); }
 
+/// sum_j c_j d_j for deflections d_j with only e_a and e_b parts (Dual: only e): those parts
+/// alone are summed, value() is the number in S (the products with the zero parts, which the
+/// compiler must keep, are not formed).
+template <class S>
+struct DeflectionSum;
+template <>
+struct DeflectionSum<Tridual> {
+  double a = 0.0, b = 0.0;
+  FLEXLINK_INLINE void add(double c, const Tridual& d) {
+    a += c * d.a;
+    b += c * d.b;
+  }
+  FLEXLINK_INLINE Tridual value() const { return {0.0, a, b, 0.0, 0.0, 0.0}; }
+};
+template <>
+struct DeflectionSum<Dual> {
+  double a = 0.0;
+  FLEXLINK_INLINE void add(double c, const Dual& d) { a += c * d.a; }
+  FLEXLINK_INLINE Dual value() const { return {0.0, a}; }
+};
+
 /// Storage of Capacity elements (std::vector when the capacity is known only at run time).
 template <class T, int Capacity>
 using CompositeStore =
@@ -229,19 +250,21 @@ struct CompositeKinematics {
       a0[k] = -(r[k].turned());  // theta_k: i (p - r_k)
       a1[k] = C(S(0.0), S(1.0));
       start[k] = k;
-      S s(0.0), tipY(0.0), vDelta(0.0), zz(0.0);
+      DeflectionSum<S> slopeSum, tipSum, vSum;
       for (int j = 0; j < m; ++j) {
         const S d = deltaOf(T.offset + j);
         delta[o + j] = d;
-        s += T.tipSlope(j) * d;
-        tipY += T.tipValue(j) * d;
-        vDelta += T.v(j) * d;
+        slopeSum.add(T.tipSlope(j), d);
+        tipSum.add(T.tipValue(j), d);
+        vSum.add(T.v(j), d);
       }
+      const S s = slopeSum.value(), tipY = tipSum.value(), vDelta = vSum.value();
+      S zz(0.0);
       for (int j = 0; j < m; ++j) {
-        S z(0.0);
-        for (int l = 0; l < m; ++l) z += T.z(j, l) * delta[o + l];
-        zDelta[o + j] = z;
-        zz += deflectionProduct(z, delta[o + j]);
+        DeflectionSum<S> z;
+        for (int l = 0; l < m; ++l) z.add(T.z(j, l), delta[o + l]);
+        zDelta[o + j] = z.value();
+        zz += deflectionProduct(zDelta[o + j], delta[o + j]);
       }
       slope[k] = s;
       tip[k] = tipY;
@@ -322,6 +345,18 @@ struct CompositeMasks {
   static int paddedRows(const ArmT& arm) noexcept {
     return NP == Eigen::Dynamic ? arm.coordinates() : NP;
   }
+  /// The coordinates with a body beyond them (all but the last link's modes, which come last):
+  /// the only columns of the products, and the only rows of the upper one, that B needs (NU,
+  /// padded UP).
+  static constexpr int NU =
+      NC == Eigen::Dynamic ? Eigen::Dynamic : NC - (ArmT::Traits::lastLinkBlock - 1);
+  static constexpr int UP = NU == Eigen::Dynamic ? Eigen::Dynamic : (NU + 3) / 4 * 4;
+  static int moving(const ArmT& arm) noexcept {
+    return arm.coordinates() - arm.modes(arm.links() - 1);
+  }
+  static int paddedMoving(const ArmT& arm) noexcept {
+    return UP == Eigen::Dynamic ? moving(arm) : UP;
+  }
   Eigen::Matrix<double, NP, NC> upperPart, lowerPart;
   explicit CompositeMasks(const ArmT& arm)
       : upperPart(Eigen::Matrix<double, NP, NC>::Zero(paddedRows(arm), arm.coordinates())),
@@ -396,6 +431,8 @@ struct CompositeScratch {
     const int n = arm.links(), N = arm.coordinates();
     rowsT.setZero();
     ownT.setZero();
+    upper.setZero();  // (the columns of the last link's modes stay zero)
+    lower.setZero();
     sizeStore<std::complex<double>, L>(unit, n);
     sizeStore<double, L>(Theta, n);
     sizeStore<double, L>(ThetaRate, n);
@@ -589,12 +626,11 @@ void compositeInertia(const ArmT& arm, CompositeScratch<ArmT>& s,
     s.R0[K] = form(mass, P1.x.v, P1.y.v, P2.v);
     s.R1[K] = form(0.0, P1.x.a, P1.y.a, P2.a);
   }
-  for (int c = 0; c < N; ++c) {
+  using Masks = CompositeMasks<ArmT>;
+  const int U = Masks::moving(arm), UP = Masks::paddedMoving(arm);
+  for (int c = 0; c < U; ++c) {  // (the last link's modes have no body beyond them)
     const int K = k.start[c];
-    if (K >= n) {  // the last link's modes: no body beyond them
-      s.moments.col(c).setZero();
-      continue;
-    }
+    eigen_assert(K < n);
     const auto u0 = s.fields.col(c).template head<4>();
     const auto u1 = s.fields.col(c).template tail<4>();
     s.moments.col(c).template head<4>().noalias() = s.R0[K] * u0;
@@ -611,10 +647,27 @@ void compositeInertia(const ArmT& arm, CompositeScratch<ArmT>& s,
           c.x.v, -c.y.v, d.x.v, -d.y.v;
     }
   }
-  s.upper.noalias() = s.rowsT.lazyProduct(s.moments);
-  s.lower.noalias() = s.ownT.lazyProduct(s.fields);
-  const CompositeMasks<ArmT>& mask = s.masks(arm);
-  s.upper = mask.upperPart.cwiseProduct(s.upper) + mask.lowerPart.cwiseProduct(s.lower);
+  // only the columns of the moving coordinates (the rest of T is zero) and, for the upper
+  // product, only their rows (the last link's modes never have start(a) <= start(b) there)
+  auto upper = s.upper.template leftCols<Masks::NU>(U);
+  upper.template topRows<Masks::UP>(UP).noalias() =
+      s.rowsT.template topRows<Masks::UP>(UP).lazyProduct(
+          s.moments.template leftCols<Masks::NU>(U));
+  auto lower = s.lower.template leftCols<Masks::NU>(U);
+  lower.noalias() = s.ownT.lazyProduct(s.fields.template leftCols<Masks::NU>(U));
+  // T: below row UP only the lower part (upperPart is zero there), so that nothing of an
+  // earlier call's upper product is read
+  const Masks& mask = s.masks(arm);
+  const int rows = Masks::paddedRows(arm);
+  constexpr int below = Masks::NP == Eigen::Dynamic ? Eigen::Dynamic : Masks::NP - Masks::UP;
+  upper.template topRows<Masks::UP>(UP) =
+      mask.upperPart.template block<Masks::UP, Masks::NU>(0, 0, UP, U)
+          .cwiseProduct(upper.template topRows<Masks::UP>(UP)) +
+      mask.lowerPart.template block<Masks::UP, Masks::NU>(0, 0, UP, U)
+          .cwiseProduct(lower.template topRows<Masks::UP>(UP));
+  upper.template bottomRows<below>(rows - UP) =
+      mask.lowerPart.template block<below, Masks::NU>(UP, 0, rows - UP, U)
+          .cwiseProduct(lower.template bottomRows<below>(rows - UP));
   B.noalias() = s.upper.topRows(N) + s.upper.topRows(N).transpose();
   for (int l = 0; l < n; ++l) {  // the modal masses
     const CompositeLinkTerms& T = arm.compositeTerms(l);

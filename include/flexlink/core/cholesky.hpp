@@ -50,25 +50,20 @@ EIGEN_ALWAYS_INLINE bool spdInverseByCofactors(
 
 namespace detail {
 /// A = L D L^T in place for a small fixed-size A (unit L in the strict lower triangle, only the
-/// lower triangle read): one division per column and no square roots on the serial path.
-/// False if A is not numerically positive definite.
+/// lower triangle read; the upper triangle and the diagonal are left as scratch): one division
+/// per column and no square roots on the serial path. Column j is updated by whole columns,
+/// A_j -= (L_jk d_k) A_k for k < j (fixed-length, vectorised), which forms d_j on the diagonal
+/// and d_j L_ij below it. False if A is not numerically positive definite.
 template <int N, class DerivedA>
 bool ldltInPlace(Eigen::MatrixBase<DerivedA>& A, double* inverseDiagonal) noexcept {
-  double diagonal[N], scaled[N];
+  double diagonal[N];
   for (int j = 0; j < N; ++j) {
-    double d = A(j, j);
-    for (int k = 0; k < j; ++k) {
-      scaled[k] = A(j, k) * diagonal[k];  // L_jk d_k
-      d -= A(j, k) * scaled[k];
-    }
+    for (int k = 0; k < j; ++k) A.col(j) -= (A(j, k) * diagonal[k]) * A.col(k);
+    const double d = A(j, j);
     if (!(d > 0.0)) return false;
     diagonal[j] = d;
     inverseDiagonal[j] = 1.0 / d;
-    for (int i = j + 1; i < N; ++i) {
-      double s = A(i, j);
-      for (int k = 0; k < j; ++k) s -= A(i, k) * scaled[k];
-      A(i, j) = s * inverseDiagonal[j];
-    }
+    A.col(j) *= inverseDiagonal[j];
   }
   return true;
 }
@@ -159,7 +154,9 @@ class SpdFactor {
         if (small_) return ok_;
       }
       llt_.compute(A);
-      ok_ = llt_.info() == Eigen::Success;
+      // (Eigen::LLT tests pivots by x <= 0, which NaN passes: a NaN in A's lower triangle
+      // reaches the diagonal of L)
+      ok_ = llt_.info() == Eigen::Success && llt_.matrixLLT().diagonal().allFinite();
     }
     return ok_;
   }
