@@ -473,6 +473,53 @@ TEST_CASE("the run-time-size solver: unrolled L D L^T up to 12, Eigen's LLT abov
 }
 
 namespace {
+// SpdFactor<N> of one fixed size against Eigen::LLT: solves, many right-hand sides, and the
+// refusals (indefinite, NaN).
+template <int N>
+void checkFixedSpdFactor() {
+  using Matrix = Eigen::Matrix<double, N, N>;
+  using Vector = Eigen::Matrix<double, N, 1>;
+  INFO("size " << N);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Matrix R = Matrix::Random();
+    const Matrix A = R * R.transpose() + 1e-3 * Matrix::Identity();
+    const Eigen::LLT<Matrix> reference(A);
+    SpdFactor<N> factor;
+    REQUIRE(factor.factor(A));
+    Vector x = Vector::Random();
+    const Vector expected = reference.solve(x);
+    factor.solveInPlace(x);
+    CHECK(test::relativeError(x, expected) < 1e-9);
+    Eigen::Matrix<double, N, 3> X = Eigen::Matrix<double, N, 3>::Random();
+    const Eigen::Matrix<double, N, 3> expectedX = reference.solve(X);
+    factor.solveInPlace(X);
+    CHECK(test::relativeError(X, expectedX) < 1e-9);
+  }
+  SpdFactor<N> factor;
+  Matrix indefinite = Matrix::Identity();
+  indefinite(N - 1, N - 1) = -1.0;
+  CHECK_FALSE(factor.factor(indefinite));
+  Matrix poisoned = Matrix::Identity();
+  poisoned(N - 1, 0) = std::numeric_limits<double>::quiet_NaN();
+  CHECK_FALSE(factor.factor(poisoned));
+  Vector x = Vector::Ones();
+  factor.solveInPlace(x);
+  CHECK(x.hasNaN());
+}
+}  // namespace
+
+TEST_CASE("the fixed-size solver: L D L^T up to 32, Eigen's LLT above, same results",
+          "[dynamics][solver]") {
+  static_assert(SpdFactor<4>::byLdlt && SpdFactor<32>::byLdlt && !SpdFactor<33>::byLdlt);
+  checkFixedSpdFactor<4>();
+  checkFixedSpdFactor<12>();
+  checkFixedSpdFactor<13>();
+  checkFixedSpdFactor<18>();
+  checkFixedSpdFactor<30>();
+  checkFixedSpdFactor<33>();  // (Eigen::LLT)
+}
+
+namespace {
 template <class ArmT>
 void checkLastLinkElimination(const ArmParameters& p, std::mt19937& rng) {
   using V = typename ArmT::Vector;

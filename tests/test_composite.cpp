@@ -83,6 +83,7 @@ TEST_CASE("composite bodies give the table's B, h and forward dynamics", "[compo
     compareWithTable(DynamicArm(repeatedPaperLink(4, 5)), 6, 2);
     compareWithTable(DynamicArm(repeatedPaperLink(6, 5)), 7, 1);
     compareWithTable(Arm<3, 5>(repeatedPaperLink(3, 5)), 8);
+    compareWithTable(Arm<4, 5>(repeatedPaperLink(4, 5)), 15, 2);  // (Schur size 18: L D L^T)
   }
   SECTION("per-link mode counts, rigid links, random parameters, gravity") {
     std::mt19937 rng(9);

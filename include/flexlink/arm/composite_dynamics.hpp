@@ -431,8 +431,9 @@ struct CompositeScratch {
     const int n = arm.links(), N = arm.coordinates();
     rowsT.setZero();
     ownT.setZero();
-    upper.setZero();  // (the columns of the last link's modes stay zero)
-    lower.setZero();
+    // the columns of the last link's modes: zero, never written (compositeInertia writes the
+    // rest of upper and the part of lower that it reads at every call)
+    upper.rightCols(N - CompositeMasks<ArmT>::moving(arm)).setZero();
     sizeStore<std::complex<double>, L>(unit, n);
     sizeStore<double, L>(Theta, n);
     sizeStore<double, L>(ThetaRate, n);

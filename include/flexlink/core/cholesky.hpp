@@ -1,7 +1,7 @@
 /// \file
 /// Symmetric positive definite solves, the inner step of forward dynamics (qdd = B^-1 (...)):
 /// SpdFactor factorises once and solves many right-hand sides. Sizes 1-3 use cofactors (one
-/// division), other small sizes (fixed, or run-time up to 12) a fully unrolled in-place L D L^T
+/// division), other small sizes (fixed up to 32, run-time up to 12) an in-place L D L^T
 /// factorisation (no pivoting), the rest Eigen::LLT.
 #pragma once
 
@@ -111,15 +111,17 @@ EIGEN_ALWAYS_INLINE bool withSmallSize(Eigen::Index n, F&& f) noexcept {
 
 /// A symmetric positive definite N x N matrix factorised once (Pinocchio's cholesky::decompose)
 /// and solved for any number of right-hand sides (cholesky::solve): N = 1-3 by its inverse from
-/// cofactors (one division), other fixed N <= 12 by an unrolled in-place L D L^T, run-time sizes
-/// up to 12 by the same unrolled L D L^T of their size (chosen per call), the rest by Eigen::LLT
+/// cofactors (one division), other fixed N <= 32 by an in-place L D L^T of whole columns (fewer
+/// instructions than Eigen::LLT there: forward dynamics 4x5, Schur size 18, 43.7k -> 40.2k per
+/// call), run-time sizes up to 12 by the same L D L^T of their size (chosen per call: one
+/// instantiation per size), the rest by Eigen::LLT
 /// (sized at construction, then allocation-free). Reads the lower triangle of A only.
 template <int N>
 class SpdFactor {
  public:
   using Matrix = Eigen::Matrix<double, N, N>;
   static constexpr bool byInverse = N != Eigen::Dynamic && N <= 3;
-  static constexpr bool byLdlt = N != Eigen::Dynamic && N > 3 && N <= 12;
+  static constexpr bool byLdlt = N != Eigen::Dynamic && N > 3 && N <= 32;
   /// Largest run-time size factorised by the unrolled L D L^T (above it: Eigen::LLT).
   static constexpr int smallRunTimeSize = 12;
 
