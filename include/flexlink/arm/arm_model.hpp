@@ -112,12 +112,12 @@ class Arm {
   const InputMatrix& inputMatrix() const noexcept { return input_; }
   /// The same coefficients compiled for evaluation (inertia_table.hpp).
   const InertiaTable& inertiaTable() const noexcept { return table_; }
-  /// Body moments of link i and the constant rotational part of B, for the composite-body
-  /// evaluation (composite_dynamics.hpp).
+  /// Body moments of link i and the constant part of B (rotational inertias, modal masses),
+  /// for the composite-body evaluation (composite_dynamics.hpp).
   const CompositeLinkTerms& compositeTerms(int i) const noexcept {
     return composite_[static_cast<std::size_t>(i)];
   }
-  const Eigen::MatrixXd& rotationalInertia() const noexcept { return rotational_; }
+  const Eigen::MatrixXd& constantInertia() const noexcept { return constantInertia_; }
   /// Dense form (upper-triangle entry x basis) for small fixed-size arms (Traits::denseTable;
   /// kept on the heap, shared by copies of the arm: up to 32 KB), and its nonzero columns (basis
   /// functions that occur in B), the first denseActiveCount().
@@ -197,7 +197,7 @@ class Arm {
     stiffness_ = setup.stiffness;
     table_ = std::move(setup.table);
     composite_ = std::move(setup.composite);
-    rotational_ = std::move(setup.rotational);
+    constantInertia_ = std::move(setup.constantInertia);
     firstMoment_ = setup.firstMoment;
     nonlinear_ = std::move(setup.nonlinear);
     compositeEnabled_ = static_cast<long>(table_.coefficient.size()) >
@@ -361,7 +361,7 @@ class Arm {
   typename Traits::FirstMomentTable firstMoment_;
   std::vector<NonlinearLinkTerms> nonlinear_;
   std::vector<CompositeLinkTerms> composite_;
-  Eigen::MatrixXd rotational_;
+  Eigen::MatrixXd constantInertia_;
 };
 
 /// Name of coordinate k of q: "theta1".."thetan", then "delta1_1".."deltan_mn" (the CLI's

@@ -33,9 +33,9 @@ struct ArmSetup {
   Eigen::VectorXd tipValue, tipSlope, stiffness;        ///< per coordinate
   InertiaTable table;                                   ///< coefficients of B, compiled
   std::vector<CompositeLinkTerms> composite;            ///< body moments per link
-  Eigen::MatrixXd rotational;                           ///< constant rotational part of B
-  Eigen::MatrixXcd firstMoment;                         ///< rows Theta_k, columns (1, delta)
-  std::vector<NonlinearLinkTerms> nonlinear;            ///< nonlinear model's tensors (else empty)
+  Eigen::MatrixXd constantInertia;  ///< constant part of B: rotational inertias, modal masses
+  Eigen::MatrixXcd firstMoment;     ///< rows Theta_k, columns (1, delta)
+  std::vector<NonlinearLinkTerms> nonlinear;  ///< nonlinear model's tensors (else empty)
 };
 
 namespace detail {

@@ -12,8 +12,9 @@
 ///   B_ab = Re[conj(a0_a) a0_b M0 + conj(a0_a) a1_b P1 + conj(a1_a) a0_b conj(P1)
 ///          + conj(a1_a) a1_b P2]
 /// with the composite moments (M0, P1 = integral p dm, P2 = integral |p|^2 dm) of the bodies
-/// beyond both coordinates, plus the terms of each link's own modes and the constant
-/// rotational inertias.
+/// beyond both coordinates, plus the terms of each link's own modes and a constant: the
+/// rotational inertias and the modal masses Z_l (|W_l|^2 Z_l with |W_l|^2 = prod (1 + s^2), whose
+/// first-order part is 1).
 ///
 /// h of the first-order model is not the first-order part of h_E: with F = B_E(q) qd at fixed qd
 /// and T1 the first-order part in delta, Lagrange's equations give (derivation in
@@ -41,10 +42,13 @@ namespace detail {
 /// v + a e_a + b e_b + c e_c + ab e_a e_b + ac e_a e_c with e_a^2 = e_b^2 = e_c^2 = e_b e_c = 0:
 /// first-order parts in three directions and the mixed second-order parts of a with b and of a
 /// with c (a quotient of the polynomial ring, so products and compositions truncate exactly).
+/// Default construction leaves the parts uninitialised (as for double: scratch arrays cost
+/// nothing to create).
 struct Tridual {
-  double v = 0.0, a = 0.0, b = 0.0, c = 0.0, ab = 0.0, ac = 0.0;
+  double v, a, b, c, ab, ac;
   Tridual() = default;
-  constexpr Tridual(double value) : v(value) {}  // NOLINT: a constant
+  constexpr Tridual(double value)  // NOLINT: a constant
+      : v(value), a(0.0), b(0.0), c(0.0), ab(0.0), ac(0.0) {}
   constexpr Tridual(double value, double da, double db, double dc, double dab, double dac)
       : v(value), a(da), b(db), c(dc), ab(dab), ac(dac) {}
   FLEXLINK_INLINE Tridual& operator+=(const Tridual& o) {
@@ -102,10 +106,11 @@ FLEXLINK_INLINE double acOf(const Tridual& x, const Tridual& y) {
 }
 
 /// v + a e with e^2 = 0: the first-order part in one direction (B and h_E need no more).
+/// (default construction: uninitialised, as Tridual)
 struct Dual {
-  double v = 0.0, a = 0.0;
+  double v, a;
   Dual() = default;
-  constexpr Dual(double value) : v(value) {}  // NOLINT: a constant
+  constexpr Dual(double value) : v(value), a(0.0) {}  // NOLINT: a constant
   constexpr Dual(double value, double da) : v(value), a(da) {}
   FLEXLINK_INLINE Dual& operator+=(const Dual& o) {
     v += o.v;
@@ -201,15 +206,19 @@ struct CompositeKinematics {
   CompositeStore<C, L1> r;                 // r_1..r_{n+1}
   CompositeStore<S, L> slope, tip, Q, P2;  // y_k'(l_k), y_k(l_k), integral |rho|^2 dm,
                                            // integral |p|^2 dm
-  // per deflection coordinate c (index c - n): lambda = d W_l / d delta / W_l (l < k),
-  // integral p phi dm, (Z delta)_j, and delta itself in S
-  CompositeStore<C, NC> lambda, pPhi;
+  // per deflection coordinate c (index c - n): integral p phi dm, (Z delta)_j, and delta
+  // itself in S
+  CompositeStore<C, NC> pPhi;
   CompositeStore<S, NC> zDelta, delta;
   // per coordinate: the affine field a0 + a1 p of its Jacobian column on the bodies from
   // start on (theta_j: i (p - r_j), start j; delta_lj: i W_l phi_j(l_l) + lambda (p - r_{l+1}),
-  // start l + 1)
+  // start l + 1, with lambda = (d W_k / d delta_lj) / W_k, the same for every k > l)
   CompositeStore<C, NC> a0, a1;
   CompositeStore<int, NC> start;
+  // per link k: i / (1 + i s_k), the turn of the frames beyond k per unit tip slope, and that
+  // times r_{k+1}; the field of mode (k, j) is phi_j(l_k) (i W_k, 0) + phi_j'(l_k) (-tipTurnR_k,
+  // tipTurn_k), so sums over a link's modes need only its tip value and slope rates
+  CompositeStore<C, L> tipTurn, tipTurnR;
 
   explicit CompositeKinematics(const ArmT& arm) {
     const int n = arm.links(), M = arm.coordinates() - n;
@@ -221,13 +230,14 @@ struct CompositeKinematics {
     sizeStore<S, L>(tip, n);
     sizeStore<S, L>(Q, n);
     sizeStore<S, L>(P2, n);
-    sizeStore<C, NC>(lambda, M);
     sizeStore<C, NC>(pPhi, M);
     sizeStore<S, NC>(zDelta, M);
     sizeStore<S, NC>(delta, M);
     sizeStore<C, NC>(a0, arm.coordinates());
     sizeStore<C, NC>(a1, arm.coordinates());
     sizeStore<int, NC>(start, arm.coordinates());
+    sizeStore<C, L>(tipTurn, n);
+    sizeStore<C, L>(tipTurnR, n);
   }
 
   /// At angles Theta_k = angle(k) (cumulative, as S) whose value parts have the unit
@@ -278,7 +288,6 @@ struct CompositeKinematics {
       const S inverse = reciprocal(1.0 + deflectionProduct(s, s));
       const C lambdaUnit(timesDeflection(inverse, s), inverse);
       for (int j = 0; j < m; ++j) {
-        lambda[o + j] = T.tipSlope(j) * lambdaUnit;
         // r_k V_j + W (w_j + i (Z delta)_j)
         pPhi[o + j] = T.v(j) * r[k] + T.w(j) * frame + timesDeflection(iW, zDelta[o + j]);
       }
@@ -286,46 +295,26 @@ struct CompositeKinematics {
       rotation = rotation + timesDeflection(rotation.turned(), s);  // (1 + i s)
       // delta_kj: i W_k phi_j(l_k) + lambda_j (p - r_{k+1})
       const C unitR = lambdaUnit * r[k + 1];
+      tipTurn[k] = lambdaUnit;
+      tipTurnR[k] = unitR;
       for (int j = 0; j < m; ++j) {
         const int c = T.offset + j;
         a0[c] = T.tipValue(j) * iW - T.tipSlope(j) * unitR;
-        a1[c] = lambda[o + j];
+        a1[c] = T.tipSlope(j) * lambdaUnit;  // lambda
         start[c] = k + 1;
       }
     }
   }
 };
 
-/// The first-order kinematics (Dual) as the (v, a) parts of the Tridual kinematics at the same
-/// theta and delta: the same numbers, since Tridual arithmetic forms those parts exactly as
-/// Dual arithmetic does. Saves the Dual pass when both are needed.
-template <class ArmT>
-void projectFirstOrder(const ArmT& arm, const CompositeKinematics<ArmT, Tridual>& from,
-                       CompositeKinematics<ArmT, Dual>& to) noexcept {
-  const auto dual = [](const Tridual& x) { return Dual(x.v, x.a); };
-  const auto planar = [&](const Planar<Tridual>& z) { return Planar<Dual>(dual(z.x), dual(z.y)); };
-  const int n = arm.links(), N = arm.coordinates(), M = N - n;
-  for (int k = 0; k < n; ++k) {
-    to.W[k] = planar(from.W[k]);
-    to.C1[k] = planar(from.C1[k]);
-    to.P1[k] = planar(from.P1[k]);
-    to.slope[k] = dual(from.slope[k]);
-    to.tip[k] = dual(from.tip[k]);
-    to.Q[k] = dual(from.Q[k]);
-    to.P2[k] = dual(from.P2[k]);
-  }
-  for (int k = 0; k <= n; ++k) to.r[k] = planar(from.r[k]);
-  for (int c = 0; c < M; ++c) {
-    to.lambda[c] = planar(from.lambda[c]);
-    to.pPhi[c] = planar(from.pPhi[c]);
-    to.zDelta[c] = dual(from.zDelta[c]);
-    to.delta[c] = dual(from.delta[c]);
-  }
-  for (int c = 0; c < N; ++c) {
-    to.a0[c] = planar(from.a0[c]);
-    to.a1[c] = planar(from.a1[c]);
-    to.start[c] = from.start[c];
-  }
+/// The first-order part (value and e) of a kinematics number: itself for Dual, the (v, a)
+/// parts of a Tridual, which Tridual arithmetic forms exactly as Dual arithmetic does (so B and
+/// h_E read the Tridual kinematics of h without a Dual pass of their own).
+FLEXLINK_INLINE Dual firstOrder(const Dual& x) { return x; }
+FLEXLINK_INLINE Dual firstOrder(const Tridual& x) { return {x.v, x.a}; }
+template <class S>
+FLEXLINK_INLINE Planar<Dual> firstOrder(const Planar<S>& z) {
+  return {firstOrder(z.x), firstOrder(z.y)};
 }
 
 /// Re(a b) for planar a, b.
@@ -389,14 +378,14 @@ struct CompositeScratch {
   using C = Planar<Tridual>;
   static constexpr int NC = ArmT::Traits::coordinates, L = ArmT::Traits::links;
   using D = Planar<Dual>;
-  CompositeKinematics<ArmT, Dual> first;          // at (theta, e delta): B and h_E
+  CompositeKinematics<ArmT, Dual> first;          // at (theta, e delta): B alone (without h)
   CompositeKinematics<ArmT, Tridual> kinematics;  // at (theta + c theta', a delta + b delta')
   CompositeStore<std::complex<double>, L> unit;   // e^{i Theta_k}
   CompositeStore<double, L> Theta, ThetaRate;
   // per body: field sums (momentum), joint accelerations and frame rates (h_E), composite sums
   CompositeStore<C, L> fieldA, fieldB, sumA, sumB;
   CompositeStore<D, L> rdd, Gamma, Omega, sumAd, sumBd;
-  CompositeStore<Dual, NC> H;    // h_E
+  CompositeStore<double, NC> H;  // h_E: value + e parts (angles), value parts (deflections)
   CompositeStore<double, NC> F;  // second-order parts of B_E qd (compositeMomentum)
   // compositeInertia's products, per coordinate c: fields (u0; u1), the value and e parts of
   // (a0, a1) as real 4-vectors; rowsT (u0 + u1; u0) and ownT (the own-mode row of a
@@ -429,8 +418,11 @@ struct CompositeScratch {
         lower(CompositeMasks<ArmT>::paddedRows(arm), arm.coordinates()),
         ownMasks(arm) {
     const int n = arm.links(), N = arm.coordinates();
-    rowsT.setZero();
-    ownT.setZero();
+    // the rows that compositeInertia does not write: padding, and the angles' own-mode rows
+    const int rows = CompositeMasks<ArmT>::paddedRows(arm);
+    rowsT.bottomRows(rows - N).setZero();
+    ownT.topRows(n).setZero();
+    ownT.bottomRows(rows - N).setZero();
     // the columns of the last link's modes: zero, never written (compositeInertia writes the
     // rest of upper and the part of lower that it reads at every call)
     upper.rightCols(N - CompositeMasks<ArmT>::moving(arm)).setZero();
@@ -439,7 +431,7 @@ struct CompositeScratch {
     sizeStore<double, L>(ThetaRate, n);
     for (auto* store : {&fieldA, &fieldB, &sumA, &sumB}) sizeStore<C, L>(*store, n);
     for (auto* store : {&rdd, &Gamma, &Omega, &sumAd, &sumBd}) sizeStore<D, L>(*store, n);
-    sizeStore<Dual, NC>(H, N);
+    sizeStore<double, NC>(H, N);
     sizeStore<double, NC>(F, N);
     sizeStore<Eigen::Matrix4d, L>(R0, n);
     sizeStore<Eigen::Matrix4d, L>(R1, n);
@@ -454,18 +446,22 @@ void compositeMomentum(const ArmT& arm, CompositeScratch<ArmT>& s,
                        const Eigen::MatrixBase<DerivedX>& x, Out& out) noexcept {
   using C = Planar<Tridual>;
   const CompositeKinematics<ArmT, Tridual>& k = s.kinematics;
-  const int n = arm.links(), N = arm.coordinates();
+  const int n = arm.links();
   const C zero(Tridual(0.0), Tridual(0.0));
   C a = zero, b = zero;  // the velocity field a + b p of the columns acting on this body
   for (int body = 0; body < n; ++body) {
     a += x(body) * k.a0[body];
     b += x(body) * k.a1[body];
-    if (body > 0) {
-      const CompositeLinkTerms& T = arm.compositeTerms(body - 1);
+    if (body > 0) {  // the modes of link l = body - 1, through its tip value and slope rates
+      const int l = body - 1;
+      const CompositeLinkTerms& T = arm.compositeTerms(l);
+      double tipRate = 0.0, slopeRate = 0.0;
       for (int j = 0; j < T.modes; ++j) {
-        a += x(T.offset + j) * k.a0[T.offset + j];
-        b += x(T.offset + j) * k.a1[T.offset + j];
+        tipRate += T.tipValue(j) * x(T.offset + j);
+        slopeRate += T.tipSlope(j) * x(T.offset + j);
       }
+      a += tipRate * k.W[l].turned() - slopeRate * k.tipTurnR[l];
+      b += slopeRate * k.tipTurn[l];
     }
     s.fieldA[body] = a;
     s.fieldB[body] = b;
@@ -486,42 +482,49 @@ void compositeMomentum(const ArmT& arm, CompositeScratch<ArmT>& s,
     s.sumA[body] = sumL;
     s.sumB[body] = sumH;
   }
-  // F_c = Re[conj(a0_c) sumA_K + conj(a1_c) sumB_K], K = start(c)
-  for (int c = 0; c < N; ++c) {
-    const int K = k.start[c];
-    if (K >= n) {
-      out[c] = 0.0;
-      continue;
+  // F_c = Re[conj(a0_c) sumA_K + conj(a1_c) sumB_K], K = start(c): for the angles (K = c)
+  for (int c = 0; c < n; ++c) {
+    const C &al = k.a0[c], &be = k.a1[c], &A = s.sumA[c], &Bs = s.sumB[c];
+    out[c] = abOf(al.x, A.x) + abOf(al.y, A.y) + abOf(be.x, Bs.x) + abOf(be.y, Bs.y);
+  }
+  // for the modes of link l (K = l + 1), linear in the fields: the parts of the tip translation
+  // (i W_l, 0) and the tip rotation (-tipTurnR_l, tipTurn_l) formed once per link
+  for (int l = 0; l < n; ++l) {
+    const CompositeLinkTerms& T = arm.compositeTerms(l);
+    double along = 0.0, turning = 0.0;
+    if (l + 1 < n) {
+      const C iW = k.W[l].turned(), &R = k.tipTurnR[l], &U = k.tipTurn[l];
+      const C &A = s.sumA[l + 1], &Bs = s.sumB[l + 1];
+      along = acOf(iW.x, A.x) + acOf(iW.y, A.y);
+      turning = acOf(U.x, Bs.x) + acOf(U.y, Bs.y) - acOf(R.x, A.x) - acOf(R.y, A.y);
     }
-    const C &al = k.a0[c], &be = k.a1[c], &A = s.sumA[K], &Bs = s.sumB[K];
-    out[c] = c < n ? abOf(al.x, A.x) + abOf(al.y, A.y) + abOf(be.x, Bs.x) + abOf(be.y, Bs.y)
-                   : acOf(al.x, A.x) + acOf(al.y, A.y) + acOf(be.x, Bs.x) + acOf(be.y, Bs.y);
+    for (int j = 0; j < T.modes; ++j) {
+      out[T.offset + j] = T.tipValue(j) * along + T.tipSlope(j) * turning;
+    }
   }
   for (int l = 0; l < n; ++l) {  // the own modes of link l on its body (deflection rows):
     // Re[conj(i W) (V_j a + b pPhi_j + (Z x)_j i W)], its e_a e_c part, with the factors that
-    // do not depend on j formed once
+    // do not depend on j formed once; the last term is |W|^2 (Z x)_j, and |W|^2 =
+    // prod (1 + s^2) has no e_a e_c part
     const CompositeLinkTerms& T = arm.compositeTerms(l);
     const C ciW = k.W[l].turned().conj();
     const C rotated = ciW * s.fieldB[l];
     const double fieldPart = acOf(ciW.x, s.fieldA[l].x) - acOf(ciW.y, s.fieldA[l].y);
-    const double normPart = acOf(k.W[l].x, k.W[l].x) + acOf(k.W[l].y, k.W[l].y);
     for (int j = 0; j < T.modes; ++j) {
-      double zx = 0.0;
-      for (int i = 0; i < T.modes; ++i) zx += T.z(j, i) * x(T.offset + i);
       const C& p = k.pPhi[T.offset + j - n];
-      out[T.offset + j] +=
-          T.v(j) * fieldPart + acOf(rotated.x, p.x) - acOf(rotated.y, p.y) + zx * normPart;
+      out[T.offset + j] += T.v(j) * fieldPart + acOf(rotated.x, p.x) - acOf(rotated.y, p.y);
     }
   }
 }
 
-/// h_E = J^T M a_0 (a_0: accelerations at qdd = 0) at the kinematics of the scratch, rates qd.
-template <class ArmT, class DerivedV, class Out>
+/// h_E = J^T M a_0 (a_0: accelerations at qdd = 0) at kinematics k, rates qd, as h needs it:
+/// its value + e parts for the angles (T1[h_E] at e = 1), its value parts for the deflections.
+template <class ArmT, class S, class DerivedV, class Out>
 void compositeAccelerationForces(const ArmT& arm, CompositeScratch<ArmT>& s,
+                                 const CompositeKinematics<ArmT, S>& k,
                                  const Eigen::MatrixBase<DerivedV>& qd, Out& out) noexcept {
   using C = Planar<Dual>;
-  const CompositeKinematics<ArmT, Dual>& k = s.first;
-  const int n = arm.links(), N = arm.coordinates();
+  const int n = arm.links();
   const C zero(Dual(0.0), Dual(0.0));
   // Omega_k = W_k' / W_k = i Theta_k' + sum_{l<k} i s_l' / (1 + i s_l), its rate at qdd = 0
   // sum_{l<k} s_l'^2 / (1 + i s_l)^2, and the joint accelerations r_k''
@@ -540,10 +543,11 @@ void compositeAccelerationForces(const ArmT& arm, CompositeScratch<ArmT>& s,
       slopeRate += T.tipSlope(j) * qd(T.offset + j);
     }
     // r_{k+1}'' = r_k'' + W_k (Gamma rho(l) + 2 i Omega y'(l))
-    const C rho(Dual(T.length), k.tip[body]);
-    acceleration += k.W[body] * (s.Gamma[body] * rho + (2.0 * tipRate) * total.turned());
+    const C rho(Dual(T.length), firstOrder(k.tip[body]));
+    acceleration +=
+        firstOrder(k.W[body]) * (s.Gamma[body] * rho + (2.0 * tipRate) * total.turned());
     // 1 / (1 + i s) = (1 - i s) / (1 + s^2)
-    const Dual slope = k.slope[body], inverse = reciprocal(1.0 + slope * slope);
+    const Dual slope = firstOrder(k.slope[body]), inverse = reciprocal(1.0 + slope * slope);
     const C unit(inverse, -(slope * inverse));
     omega += slopeRate * unit.turned();  // i s' / (1 + i s)
     omegaRate += (slopeRate * slopeRate) * (unit * unit);
@@ -557,38 +561,47 @@ void compositeAccelerationForces(const ArmT& arm, CompositeScratch<ArmT>& s,
     for (int j = 0; j < T.modes; ++j) {
       const double dj = qd(T.offset + j);
       vRate += T.v(j) * dj;
-      rhoRate += dj * C(Dual(T.w(j)), -k.zDelta[o + j]);
+      rhoRate += dj * C(Dual(T.w(j)), -firstOrder(k.zDelta[o + j]));
     }
-    const C& W = k.W[body];
+    const C W = firstOrder(k.W[body]), C1 = firstOrder(k.C1[body]);
     const C twoOmegaI = 2.0 * s.Omega[body].turned();
-    const C A0 = T.mass * s.rdd[body] + W * (s.Gamma[body] * k.C1[body] + vRate * twoOmegaI);
-    const C G =
-        k.r[body].conj() * A0 + W.conj() * (s.rdd[body] * k.C1[body].conj() +
-                                            W * (k.Q[body] * s.Gamma[body] + twoOmegaI * rhoRate));
+    const C A0 = T.mass * s.rdd[body] + W * (s.Gamma[body] * C1 + vRate * twoOmegaI);
+    // (conj(W) W = |W|^2 = 1 at first order)
+    const C G = firstOrder(k.r[body]).conj() * A0 + W.conj() * (s.rdd[body] * C1.conj()) +
+                firstOrder(k.Q[body]) * s.Gamma[body] + twoOmegaI * rhoRate;
     sumA += A0;
     sumG += G;
     s.sumAd[body] = sumA;
     s.sumBd[body] = sumG;
   }
-  for (int c = 0; c < N; ++c) {
-    const int K = k.start[c];
-    out[c] = K < n
-                 ? realProduct(k.a0[c].conj(), s.sumAd[K]) + realProduct(k.a1[c].conj(), s.sumBd[K])
-                 : Dual(0.0);
+  // rows of the angles: value and e parts (h_theta takes T1[h_E]); rows of the deflections:
+  // the value part, h_E at delta = 0
+  for (int c = 0; c < n; ++c) {  // (K = start(c) = c)
+    const Dual e = realProduct(firstOrder(k.a0[c]).conj(), s.sumAd[c]) +
+                   realProduct(firstOrder(k.a1[c]).conj(), s.sumBd[c]);
+    out[c] = e.v + e.a;
   }
+  for (int l = 0; l < n; ++l) {  // the modes of link l (K = l + 1) as in compositeMomentum
+    const CompositeLinkTerms& T = arm.compositeTerms(l);
+    double along = 0.0, turning = 0.0;
+    if (l + 1 < n) {
+      const C iW = firstOrder(k.W[l]).turned();
+      const C R = firstOrder(k.tipTurnR[l]), U = firstOrder(k.tipTurn[l]);
+      along = realProduct(iW.conj(), s.sumAd[l + 1]).v;
+      turning = (realProduct(U.conj(), s.sumBd[l + 1]) - realProduct(R.conj(), s.sumAd[l + 1])).v;
+    }
+    for (int j = 0; j < T.modes; ++j) {
+      out[T.offset + j] = T.tipValue(j) * along + T.tipSlope(j) * turning;
+    }
+  }
+  // each link's own modes on its body: Re[conj(i W) (V_j r'' + W (Gamma (w_j + i (Z delta)_j) +
+  // 2 i Omega (Z delta')_j))]; conj(i W) W = -i |W|^2 = -i at first order, and at delta = 0
+  // Gamma is real and Omega imaginary (the frames turn at Theta' alone) and Z delta = 0, so
+  // only V_j Re[conj(i W) r''] is left
   for (int l = 0; l < n; ++l) {
     const CompositeLinkTerms& T = arm.compositeTerms(l);
-    const int o = T.offset - n;
-    const C& W = k.W[l];
-    const C ciW = W.turned().conj();
-    const C twoOmegaI = 2.0 * s.Omega[l].turned();
-    for (int j = 0; j < T.modes; ++j) {
-      double zRate = 0.0;
-      for (int i = 0; i < T.modes; ++i) zRate += T.z(j, i) * qd(T.offset + i);
-      const C inner = T.v(j) * s.rdd[l] +
-                      W * (s.Gamma[l] * C(Dual(T.w(j)), k.zDelta[o + j]) + zRate * twoOmegaI);
-      out[T.offset + j] += realProduct(ciW, inner);
-    }
+    const double along = realProduct(firstOrder(k.W[l]).turned().conj(), s.rdd[l]).v;
+    for (int j = 0; j < T.modes; ++j) out[T.offset + j] += T.v(j) * along;
   }
 }
 
@@ -598,16 +611,16 @@ void compositeAccelerationForces(const ArmT& arm, CompositeScratch<ArmT>& s,
 /// start(b)..n-1: (u0 + u1; u0)_a . (R0 u0; R0 u1 + R1 u0)_b. With start(a) > start(b) and a
 /// a mode of link l, the own-mode terms of body l add own_a . (u0; u1)_b. Both are dense
 /// products of 8-row matrices masked at setup to their triangles (T), and B = T + T^T.
-template <class ArmT, class DerivedB>
+template <class ArmT, class S, class DerivedB>
 void compositeInertia(const ArmT& arm, CompositeScratch<ArmT>& s,
+                      const CompositeKinematics<ArmT, S>& k,
                       Eigen::MatrixBase<DerivedB>& B) noexcept {
   using C = Planar<Dual>;
-  const CompositeKinematics<ArmT, Dual>& k = s.first;
   const int n = arm.links(), N = arm.coordinates();
   B.derived().resize(N, N);
   for (int c = 0; c < N; ++c) {
-    const C& a = k.a0[c];
-    const C& b = k.a1[c];
+    const auto& a = k.a0[c];
+    const auto& b = k.a1[c];
     s.fields.col(c) << a.x.v, a.y.v, b.x.v, b.y.v, a.x.a, a.y.a, b.x.a, b.y.a;
     s.rowsT.row(c) << a.x.v + a.x.a, a.y.v + a.y.a, b.x.v + b.x.a, b.y.v + b.y.a, a.x.v, a.y.v,
         b.x.v, b.y.v;
@@ -622,8 +635,8 @@ void compositeInertia(const ArmT& arm, CompositeScratch<ArmT>& s,
   };
   for (int K = n - 1; K >= 0; --K) {
     mass += arm.compositeTerms(K).mass;
-    P1 += k.P1[K];
-    P2 += k.P2[K];
+    P1 += firstOrder(k.P1[K]);
+    P2 += firstOrder(k.P2[K]);
     s.R0[K] = form(mass, P1.x.v, P1.y.v, P2.v);
     s.R1[K] = form(0.0, P1.x.a, P1.y.a, P2.a);
   }
@@ -641,9 +654,9 @@ void compositeInertia(const ArmT& arm, CompositeScratch<ArmT>& s,
   // + e and value parts
   for (int l = 0; l < n; ++l) {
     const CompositeLinkTerms& T = arm.compositeTerms(l);
-    const C ciW = k.W[l].turned().conj();
+    const C ciW = firstOrder(k.W[l]).turned().conj();
     for (int j = 0; j < T.modes; ++j) {
-      const C c = T.v(j) * ciW, d = ciW * k.pPhi[T.offset + j - n];
+      const C c = T.v(j) * ciW, d = ciW * firstOrder(k.pPhi[T.offset + j - n]);
       s.ownT.row(T.offset + j) << c.x.v + c.x.a, -c.y.v - c.y.a, d.x.v + d.x.a, -d.y.v - d.y.a,
           c.x.v, -c.y.v, d.x.v, -d.y.v;
     }
@@ -669,13 +682,7 @@ void compositeInertia(const ArmT& arm, CompositeScratch<ArmT>& s,
   upper.template bottomRows<below>(rows - UP) =
       mask.lowerPart.template block<below, Masks::NU>(UP, 0, rows - UP, U)
           .cwiseProduct(lower.template bottomRows<below>(rows - UP));
-  B.noalias() = s.upper.topRows(N) + s.upper.topRows(N).transpose();
-  for (int l = 0; l < n; ++l) {  // the modal masses
-    const CompositeLinkTerms& T = arm.compositeTerms(l);
-    const Dual norm = dot(k.W[l], k.W[l]);
-    B.block(T.offset, T.offset, T.modes, T.modes) += (norm.v + norm.a) * T.z;
-  }
-  B += arm.rotationalInertia();
+  B.noalias() = s.upper.topRows(N) + s.upper.topRows(N).transpose() + arm.constantInertia();
 }
 
 /// B(q) and/or h(q, qd) of the first-order model by composite bodies, with a sized scratch.
@@ -698,23 +705,21 @@ void compositeTerms(const ArmT& arm, CompositeScratch<ArmT>& s,
   if constexpr (WithBias) {
     // F = B_E qd once at (theta + c theta', a delta + b delta'): its e_a e_b part is
     // delta^T d2F/ddelta2 delta' and its e_a e_c part theta'^T d2F/dtheta ddelta delta; its
-    // (v, a) parts are the kinematics at (theta, e delta) that B and h_E need
+    // (v, a) parts are the kinematics at (theta, e delta), which B and h_E read (firstOrder)
     s.kinematics.compute(
         arm, s.unit, [&](int j) { return Tridual(s.Theta[j], 0.0, 0.0, s.ThetaRate[j], 0.0, 0.0); },
         [&](int c) { return Tridual(0.0, q(c), qd(c), 0.0, 0.0, 0.0); });
-    projectFirstOrder(arm, s.kinematics, s.first);
+    if constexpr (WithInertia) compositeInertia(arm, s, s.kinematics, B);
+    compositeAccelerationForces(arm, s, s.kinematics, qd, s.H);
+    compositeMomentum(arm, s, qd, s.F);
+    h.derived().resize(N);
+    for (int c = 0; c < n; ++c) h(c) = s.H[c] - s.F[c];
+    for (int c = n; c < N; ++c) h(c) = s.H[c] + s.F[c];
   } else {
     s.first.compute(
         arm, s.unit, [&](int j) { return Dual(s.Theta[j]); },
         [&](int c) { return Dual(0.0, q(c)); });
-  }
-  if constexpr (WithInertia) compositeInertia(arm, s, B);
-  if constexpr (WithBias) {
-    compositeAccelerationForces(arm, s, qd, s.H);
-    compositeMomentum(arm, s, qd, s.F);
-    h.derived().resize(N);
-    for (int c = 0; c < n; ++c) h(c) = s.H[c].v + s.H[c].a - s.F[c];
-    for (int c = n; c < N; ++c) h(c) = s.H[c].v + s.F[c];
+    if constexpr (WithInertia) compositeInertia(arm, s, s.first, B);
   }
 }
 

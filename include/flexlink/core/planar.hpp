@@ -16,9 +16,12 @@
 
 namespace flexlink {
 
+/// Default construction leaves x and y as S's default construction does (uninitialised for
+/// double, like a double), so that arrays of scratch cost nothing to create; write
+/// Planar<S>(S(0), S(0)) or Planar<S>{} for zero.
 template <class S>
 struct Planar {
-  S x{}, y{};
+  S x, y;
 
   Planar() = default;
   Planar(const S& re, const S& im) : x(re), y(im) {}

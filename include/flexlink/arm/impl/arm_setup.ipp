@@ -70,7 +70,10 @@ inline ArmSetup buildArmSetup(const ArmParameters& parameters) {
   // The constant coefficients of B (eq. 32 generalised), compiled into the table.
   s.table = InertiaTable::compile(expandInertia(data, parameters.payload.inertia, N), n, N);
   s.composite = compositeLinkTerms(data);
-  s.rotational = expandRotationalInertia(data, parameters.payload.inertia, N);
+  s.constantInertia = expandRotationalInertia(data, parameters.payload.inertia, N);
+  for (const CompositeLinkTerms& T : s.composite) {  // (their factor |W|^2 is 1 to first order)
+    s.constantInertia.block(T.offset, T.offset, T.modes, T.modes) += T.z;
+  }
   s.firstMoment = expandFirstMoment(data, N);
   if (parameters.model == ArmModel::Nonlinear) {
     for (int i = 0; i < n; ++i) {
