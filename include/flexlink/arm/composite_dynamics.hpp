@@ -195,6 +195,16 @@ void sizeStore(CompositeStore<T, Capacity>& store, int size) {
   if constexpr (Capacity == Eigen::Dynamic) store.resize(static_cast<std::size_t>(size));
 }
 
+/// The first-order part (value and e) of a kinematics number: itself for Dual, the (v, a)
+/// parts of a Tridual, which Tridual arithmetic forms exactly as Dual arithmetic does (so B and
+/// h_E read the Tridual kinematics of h without a Dual pass of their own).
+FLEXLINK_INLINE Dual firstOrder(const Dual& x) { return x; }
+FLEXLINK_INLINE Dual firstOrder(const Tridual& x) { return {x.v, x.a}; }
+template <class S>
+FLEXLINK_INLINE Planar<Dual> firstOrder(const Planar<S>& z) {
+  return {firstOrder(z.x), firstOrder(z.y)};
+}
+
 /// Positions of the kinematics E and the body moments at one (theta, delta), in scalars S
 /// (Dual or Tridual).
 template <class ArmT, class S>
@@ -212,8 +222,9 @@ struct CompositeKinematics {
   CompositeStore<S, NC> zDelta, delta;
   // per coordinate: the affine field a0 + a1 p of its Jacobian column on the bodies from
   // start on (theta_j: i (p - r_j), start j; delta_lj: i W_l phi_j(l_l) + lambda (p - r_{l+1}),
-  // start l + 1, with lambda = (d W_k / d delta_lj) / W_k, the same for every k > l)
-  CompositeStore<C, NC> a0, a1;
+  // start l + 1, with lambda = (d W_k / d delta_lj) / W_k, the same for every k > l), its
+  // first-order parts (B's; h's momentum forms the angles' from r and the modes' from tipTurn)
+  CompositeStore<Planar<Dual>, NC> a0, a1;
   CompositeStore<int, NC> start;
   // per link k: i / (1 + i s_k), the turn of the frames beyond k per unit tip slope, and that
   // times r_{k+1}; the field of mode (k, j) is phi_j(l_k) (i W_k, 0) + phi_j'(l_k) (-tipTurnR_k,
@@ -233,8 +244,8 @@ struct CompositeKinematics {
     sizeStore<C, NC>(pPhi, M);
     sizeStore<S, NC>(zDelta, M);
     sizeStore<S, NC>(delta, M);
-    sizeStore<C, NC>(a0, arm.coordinates());
-    sizeStore<C, NC>(a1, arm.coordinates());
+    sizeStore<Planar<Dual>, NC>(a0, arm.coordinates());
+    sizeStore<Planar<Dual>, NC>(a1, arm.coordinates());
     sizeStore<int, NC>(start, arm.coordinates());
     sizeStore<C, L>(tipTurn, n);
     sizeStore<C, L>(tipTurnR, n);
@@ -257,8 +268,8 @@ struct CompositeKinematics {
       const C turn = turnOf(unit[k].real(), unit[k].imag(), angle(k));
       const C frame = turn * rotation, iW = frame.turned();
       W[k] = frame;
-      a0[k] = -(r[k].turned());  // theta_k: i (p - r_k)
-      a1[k] = C(S(0.0), S(1.0));
+      a0[k] = firstOrder(-(r[k].turned()));  // theta_k: i (p - r_k)
+      a1[k] = Planar<Dual>(Dual(0.0), Dual(1.0));
       start[k] = k;
       DeflectionSum<S> slopeSum, tipSum, vSum;
       for (int j = 0; j < m; ++j) {
@@ -297,25 +308,17 @@ struct CompositeKinematics {
       const C unitR = lambdaUnit * r[k + 1];
       tipTurn[k] = lambdaUnit;
       tipTurnR[k] = unitR;
+      const Planar<Dual> iW1 = firstOrder(iW), unitR1 = firstOrder(unitR),
+                         turn1 = firstOrder(lambdaUnit);
       for (int j = 0; j < m; ++j) {
         const int c = T.offset + j;
-        a0[c] = T.tipValue(j) * iW - T.tipSlope(j) * unitR;
-        a1[c] = T.tipSlope(j) * lambdaUnit;  // lambda
+        a0[c] = T.tipValue(j) * iW1 - T.tipSlope(j) * unitR1;
+        a1[c] = T.tipSlope(j) * turn1;  // lambda
         start[c] = k + 1;
       }
     }
   }
 };
-
-/// The first-order part (value and e) of a kinematics number: itself for Dual, the (v, a)
-/// parts of a Tridual, which Tridual arithmetic forms exactly as Dual arithmetic does (so B and
-/// h_E read the Tridual kinematics of h without a Dual pass of their own).
-FLEXLINK_INLINE Dual firstOrder(const Dual& x) { return x; }
-FLEXLINK_INLINE Dual firstOrder(const Tridual& x) { return {x.v, x.a}; }
-template <class S>
-FLEXLINK_INLINE Planar<Dual> firstOrder(const Planar<S>& z) {
-  return {firstOrder(z.x), firstOrder(z.y)};
-}
 
 /// Re(a b) for planar a, b.
 template <class S>
@@ -450,8 +453,8 @@ void compositeMomentum(const ArmT& arm, CompositeScratch<ArmT>& s,
   const C zero(Tridual(0.0), Tridual(0.0));
   C a = zero, b = zero;  // the velocity field a + b p of the columns acting on this body
   for (int body = 0; body < n; ++body) {
-    a += x(body) * k.a0[body];
-    b += x(body) * k.a1[body];
+    a += x(body) * -(k.r[body].turned());  // theta_body: i (p - r_body)
+    b.y += Tridual(x(body));
     if (body > 0) {  // the modes of link l = body - 1, through its tip value and slope rates
       const int l = body - 1;
       const CompositeLinkTerms& T = arm.compositeTerms(l);
@@ -482,10 +485,11 @@ void compositeMomentum(const ArmT& arm, CompositeScratch<ArmT>& s,
     s.sumA[body] = sumL;
     s.sumB[body] = sumH;
   }
-  // F_c = Re[conj(a0_c) sumA_K + conj(a1_c) sumB_K], K = start(c): for the angles (K = c)
+  // F_c = Re[conj(a0_c) sumA_K + conj(a1_c) sumB_K], K = start(c): for the angles (K = c,
+  // a0 = -i r_c, a1 = i)
   for (int c = 0; c < n; ++c) {
-    const C &al = k.a0[c], &be = k.a1[c], &A = s.sumA[c], &Bs = s.sumB[c];
-    out[c] = abOf(al.x, A.x) + abOf(al.y, A.y) + abOf(be.x, Bs.x) + abOf(be.y, Bs.y);
+    const C al = -(k.r[c].turned());
+    out[c] = abOf(al.x, s.sumA[c].x) + abOf(al.y, s.sumA[c].y) + s.sumB[c].y.ab;
   }
   // for the modes of link l (K = l + 1), linear in the fields: the parts of the tip translation
   // (i W_l, 0) and the tip rotation (-tipTurnR_l, tipTurn_l) formed once per link
@@ -577,8 +581,8 @@ void compositeAccelerationForces(const ArmT& arm, CompositeScratch<ArmT>& s,
   // rows of the angles: value and e parts (h_theta takes T1[h_E]); rows of the deflections:
   // the value part, h_E at delta = 0
   for (int c = 0; c < n; ++c) {  // (K = start(c) = c)
-    const Dual e = realProduct(firstOrder(k.a0[c]).conj(), s.sumAd[c]) +
-                   realProduct(firstOrder(k.a1[c]).conj(), s.sumBd[c]);
+    const Dual e =
+        realProduct(k.a0[c].conj(), s.sumAd[c]) + realProduct(k.a1[c].conj(), s.sumBd[c]);
     out[c] = e.v + e.a;
   }
   for (int l = 0; l < n; ++l) {  // the modes of link l (K = l + 1) as in compositeMomentum
