@@ -210,12 +210,27 @@ void BM_TipJacobian_2x2(benchmark::State& s) {
            [&](std::size_t i) { benchmark::DoNotOptimize(tipJacobian(paperArm(), qPool()[i])); });
 }
 
+// Positions for the scaling cases: drawn as randomStates draws them, keeping only those where
+// B(q) is positive definite (deflections of 0.02 in every mode make it indefinite at some
+// states of the longer arms, 32 of 256 at 3x5, where forward dynamics returns NaN early).
+template <class Vector, class ArmT>
+std::vector<Vector> definiteStates(const ArmT& arm, unsigned seed) {
+  const int L = arm.links(), N = arm.coordinates();
+  std::vector<Vector> kept;
+  for (unsigned draw = seed; kept.size() < 256; draw += 1000) {
+    for (const Vector& q : randomStates<Vector>(L, N, 0.02, 1.0, draw)) {
+      if (kept.size() < 256 && inertiaPositiveDefinite(arm, q)) kept.push_back(q);
+    }
+  }
+  return kept;
+}
+
 // Scaling of forward dynamics with N = n (1 + m), fixed sizes and Eigen::Dynamic.
 template <int L, int M>
 void BM_ForwardDynamicsFixed(benchmark::State& s) {
   using A = Arm<L, M>;
   static const A arm(scalingArm(L, M));
-  const auto q = randomStates<typename A::Vector>(L, A::Traits::coordinates, 0.02, 1.0, 3);
+  const auto q = definiteStates<typename A::Vector>(arm, 3);
   const auto qd = randomStates<typename A::Vector>(L, A::Traits::coordinates, 0.2, 1.0, 4);
   const typename A::JointVector u = A::JointVector::Constant(0.05);
   s.counters["N"] = A::Traits::coordinates;
@@ -229,7 +244,7 @@ void BM_ForwardDynamicsPlan(benchmark::State& s) {
   using A = Arm<L, M>;
   static const A arm(scalingArm(L, M));
   ArmData<A, Plan> data = createData<Plan>(arm);
-  const auto q = randomStates<typename A::Vector>(L, A::Traits::coordinates, 0.02, 1.0, 3);
+  const auto q = definiteStates<typename A::Vector>(arm, 3);
   const auto qd = randomStates<typename A::Vector>(L, A::Traits::coordinates, 0.2, 1.0, 4);
   const typename A::JointVector u = A::JointVector::Constant(0.05);
   s.counters["N"] = A::Traits::coordinates;
@@ -242,7 +257,7 @@ void BM_ForwardDynamicsPlan(benchmark::State& s) {
 void BM_ForwardDynamicsDynamic(benchmark::State& s) {
   const int L = static_cast<int>(s.range(0)), M = static_cast<int>(s.range(1));
   const DynamicArm arm(scalingArm(L, M));
-  const auto q = randomStates<Eigen::VectorXd>(L, arm.coordinates(), 0.02, 1.0, 3);
+  const auto q = definiteStates<Eigen::VectorXd>(arm, 3);
   const auto qd = randomStates<Eigen::VectorXd>(L, arm.coordinates(), 0.2, 1.0, 4);
   const Eigen::VectorXd u = Eigen::VectorXd::Constant(L, 0.05);
   s.counters["N"] = arm.coordinates();
@@ -254,7 +269,7 @@ void BM_ForwardDynamicsDynamic(benchmark::State& s) {
 template <class Plan = plan::Automatic>
 void timeDynamicWorkspace(benchmark::State& s, const DynamicArm& arm) {
   const int L = arm.links();
-  const auto q = randomStates<Eigen::VectorXd>(L, arm.coordinates(), 0.02, 1.0, 3);
+  const auto q = definiteStates<Eigen::VectorXd>(arm, 3);
   const auto qd = randomStates<Eigen::VectorXd>(L, arm.coordinates(), 0.2, 1.0, 4);
   const Eigen::VectorXd u = Eigen::VectorXd::Constant(L, 0.05);
   ArmData<DynamicArm, Plan> data = createData<Plan>(arm);

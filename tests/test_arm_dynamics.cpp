@@ -505,6 +505,14 @@ void checkFixedSpdFactor() {
   Vector x = Vector::Ones();
   factor.solveInPlace(x);
   CHECK(x.hasNaN());
+  // the same factor reused after the refusals: nothing of them stays in its storage
+  const Matrix R = Matrix::Random();
+  const Matrix A = R * R.transpose() + 1e-3 * Matrix::Identity();
+  REQUIRE(factor.factor(A));
+  Vector y = Vector::Random();
+  const Vector expected = Eigen::LLT<Matrix>(A).solve(y);
+  factor.solveInPlace(y);
+  CHECK(test::relativeError(y, expected) < 1e-9);
 }
 }  // namespace
 
@@ -515,6 +523,7 @@ TEST_CASE("the fixed-size solver: L D L^T up to 32, Eigen's LLT above, same resu
   checkFixedSpdFactor<12>();
   checkFixedSpdFactor<13>();
   checkFixedSpdFactor<18>();
+  checkFixedSpdFactor<25>();  // (padded to 28 rows: substitutions by whole columns)
   checkFixedSpdFactor<30>();
   checkFixedSpdFactor<33>();  // (Eigen::LLT)
 }

@@ -3,7 +3,14 @@
 // sizes, per-link mode counts, rigid links, with gravity; and the default choice between them.
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <cstdint>
 #include <limits>
+#include <memory>
+#include <new>
+#include <vector>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "support.hpp"
 
@@ -69,6 +76,72 @@ void compareWithTable(const ArmT& arm, unsigned seed, int trials = 3) {
   }
 }
 
+// A workspace constructed in memory that holds NaN (its inline members, by placement new, and
+// its heap blocks, by glibc's M_PERTURB where the allocator honours it): anything an evaluation
+// reads before it writes it (the number types and the scratch are left uninitialised on
+// purpose) then comes out NaN.
+template <class Data>
+class PoisonedWorkspace {
+ public:
+  template <class ArmT>
+  explicit PoisonedWorkspace(const ArmT& arm)
+      : memory_(sizeof(Data) / sizeof(double) + 16, std::numeric_limits<double>::quiet_NaN()) {
+    void* at = memory_.data();
+    std::size_t space = memory_.size() * sizeof(double);
+    at = std::align(64, sizeof(Data), at, space);
+    REQUIRE(at != nullptr);
+#if defined(__GLIBC__)
+    mallopt(M_PERTURB, 0x100);  // (allocations filled with bytes 0xff: NaN doubles)
+#endif
+    data_ = new (at) Data(arm);
+#if defined(__GLIBC__)
+    mallopt(M_PERTURB, 0);
+#endif
+  }
+  ~PoisonedWorkspace() { data_->~Data(); }
+  PoisonedWorkspace(const PoisonedWorkspace&) = delete;
+  PoisonedWorkspace& operator=(const PoisonedWorkspace&) = delete;
+  Data& operator*() noexcept { return *data_; }
+
+ private:
+  std::vector<double> memory_;
+  Data* data_ = nullptr;
+};
+
+// The first evaluations through a poisoned workspace equal those through a fresh one, bit for
+// bit, and are finite: B, h, forward and inverse dynamics, by the given plan.
+template <class Plan, class ArmT>
+void firstUseReadsNothingUnwritten(const ArmT& arm, unsigned seed) {
+  using V = typename ArmT::Vector;
+  using JV = typename ArmT::JointVector;
+  using Data = ArmData<ArmT, Plan>;
+  std::mt19937 rng(seed);
+  const V q = test::randomCoordinates<V>(rng, arm.links(), arm.coordinates(), 0.01);
+  const V qd = test::randomCoordinates<V>(rng, arm.links(), arm.coordinates(), 1.0);
+  const JV u = JV::Random(arm.links());
+  Data fresh = createData<Plan>(arm);
+  PoisonedWorkspace<Data> poisoned(arm);
+  Data& data = *poisoned;
+  REQUIRE(forwardDynamics(arm, data, q, qd, u));
+  REQUIRE(forwardDynamics(arm, fresh, q, qd, u));
+  CHECK(data.qdd.allFinite());
+  CHECK(data.B.allFinite());
+  CHECK(data.h.allFinite());
+  CHECK(data.qdd == fresh.qdd);
+  CHECK(data.B == fresh.B);
+  CHECK(data.h == fresh.h);
+  PoisonedWorkspace<Data> second(arm);  // (each call on a first use)
+  const typename ArmT::Matrix B = inertia(arm, *second, q);
+  CHECK(B == fresh.B);
+  PoisonedWorkspace<Data> third(arm);
+  const V h = nonlinearEffects(arm, *third, q, qd);
+  CHECK(h == fresh.h);
+  PoisonedWorkspace<Data> fourth(arm);
+  const V tau = inverseDynamics(arm, *fourth, q, qd, fresh.qdd);
+  CHECK(tau.allFinite());
+  CHECK(tau == inverseDynamics(arm, fresh, q, qd, fresh.qdd));
+}
+
 }  // namespace
 
 TEST_CASE("composite bodies give the table's B, h and forward dynamics", "[composite]") {
@@ -127,4 +200,25 @@ TEST_CASE("the default evaluation: kernel, else composite bodies for large table
   CHECK_THROWS_WITH(createData<plan::Nonlinear>(DynamicArm(repeatedPaperLink(2, 2))),
                     Catch::Contains("plan Nonlinear"));
   CHECK_NOTHROW(createData<plan::Nonlinear>(arm));
+}
+
+TEST_CASE("a workspace's first use reads nothing it has not written", "[composite][workspace]") {
+  SECTION("fixed sizes") {
+    const Arm<2, 2> paper(deLucaSiciliano1991Arm());
+    firstUseReadsNothingUnwritten<plan::Automatic>(paper, 31);  // (the kernel)
+    firstUseReadsNothingUnwritten<plan::Composite>(paper, 32);
+    firstUseReadsNothingUnwritten<plan::Table>(paper, 33);
+    const Arm<3, 5> arm35(repeatedPaperLink(3, 5));
+    firstUseReadsNothingUnwritten<plan::Automatic>(arm35, 34);  // (composite bodies)
+    firstUseReadsNothingUnwritten<plan::Table>(arm35, 35);
+    const Arm<6, 4> arm64(repeatedPaperLink(6, 4));  // (Schur size 25: padded L D L^T)
+    firstUseReadsNothingUnwritten<plan::Automatic>(arm64, 36);
+  }
+  SECTION("run-time sizes") {
+    const DynamicArm paper(deLucaSiciliano1991Arm());
+    firstUseReadsNothingUnwritten<plan::Automatic>(paper, 37);
+    const DynamicArm arm45(repeatedPaperLink(4, 5));
+    firstUseReadsNothingUnwritten<plan::Automatic>(arm45, 38);
+    firstUseReadsNothingUnwritten<plan::Table>(arm45, 39);
+  }
 }

@@ -85,6 +85,21 @@ std::string joinSum(const std::vector<std::string>& parts, std::size_t indent) {
   return out + line;
 }
 
+/// The sum of `parts` as a balanced tree of additions, "(a + b) + (c + d)": its dependency
+/// chain grows with log2 of the number of terms, not linearly; wrapped like joinSum.
+std::string balancedSum(const std::vector<std::string>& parts, std::size_t indent) {
+  std::vector<std::string> level = parts;
+  while (level.size() > 2) {
+    std::vector<std::string> next;
+    for (std::size_t i = 0; i + 1 < level.size(); i += 2) {
+      next.push_back("(" + level[i] + " + " + level[i + 1] + ")");
+    }
+    if (level.size() % 2) next.push_back(level.back());
+    level = next;
+  }
+  return joinSum(level, indent);
+}
+
 std::string indexList(const std::vector<int>& values) {
   std::string out;
   for (std::size_t i = 0; i < values.size(); ++i) {
@@ -201,7 +216,8 @@ void writeKernel(std::ostream& out, const std::vector<int>& sizes) {
   out << "  static constexpr std::array<int, terms> basis = {\n      " << indexList(basis)
       << "};\n\n";
 
-  // trig = (1, cos phi_p, sin phi_p, ...), phi_(u,v) = phi_(u,v-1) + theta_v: one sincos per joint.
+  // trig = (1, cos phi_p, sin phi_p, ...), phi_(u,v) = phi_(u,v-1) + theta_v: one sinCos per
+  // joint (core/sincos.hpp: inline, a short chain at the head of the kernel).
   {
     out << "  template <class DerivedQ>\n"
         << "  static void angles(const Eigen::MatrixBase<DerivedQ>& q, double* t) noexcept {\n"
@@ -209,8 +225,8 @@ void writeKernel(std::ostream& out, const std::vector<int>& sizes) {
     if (P == 0) out << "    static_cast<void>(q);\n";
     for (int v = 2; v <= n; ++v) {
       const int adjacent = InertiaTable::pairIndex(v - 1, v);
-      out << "    t[" << 1 + 2 * adjacent << "] = std::cos(q(" << v - 1 << "));\n"
-          << "    t[" << 2 + 2 * adjacent << "] = std::sin(q(" << v - 1 << "));\n";
+      out << "    detail::sinCos(q(" << v - 1 << "), t[" << 2 + 2 * adjacent << "], t["
+          << 1 + 2 * adjacent << "]);\n";
       for (int u = 1; u < v - 1; ++u) {
         const int before = InertiaTable::pairIndex(u, v - 1), p = InertiaTable::pairIndex(u, v);
         const std::string c = "t[" + I(1 + 2 * before) + "]", sn = "t[" + I(2 + 2 * before) + "]";
@@ -225,7 +241,8 @@ void writeKernel(std::ostream& out, const std::vector<int>& sizes) {
     out << "  }\n\n";
   }
 
-  // B(q) (eq. 32): every entry of the upper triangle, mirrored.
+  // B(q) (eq. 32): every entry of the upper triangle, mirrored, as balanced sums (B heads the
+  // serial chain of forward dynamics: its entries, the Schur complement, its division, the solve).
   std::map<std::pair<int, int>, int> entryOf;
   for (int e = 0; e < t.entries(); ++e) entryOf[{at(t.entryRow, e), at(t.entryCol, e)}] = e;
   {
@@ -247,7 +264,7 @@ void writeKernel(std::ostream& out, const std::vector<int>& sizes) {
         const std::string lhs =
             r == c ? "B(" + I(r) + ", " + I(c) + ") = "
                    : "B(" + I(r) + ", " + I(c) + ") = B(" + I(c) + ", " + I(r) + ") = ";
-        body.statement(lhs + joinSum(parts, lhs.size() + 4) + ";");
+        body.statement(lhs + balancedSum(parts, lhs.size() + 4) + ";");
       }
     }
     out << "  template <class DerivedQ, class DerivedB>\n"
@@ -372,8 +389,8 @@ int main(int argc, char** argv) {
         << "///   BUILD/src/tools/flexlink_generate_kernels "
            "include/flexlink/arm/generated/kernels.hpp\n"
         << "// clang-format off\n#pragma once\n\n"
-        << "#include <cmath>\n\n#include \"flexlink/arm/generated_kernel.hpp\"\n\nnamespace "
-           "flexlink {\n";
+        << "#include <cmath>\n\n#include \"flexlink/arm/generated_kernel.hpp\"\n"
+        << "#include \"flexlink/core/sincos.hpp\"\n\nnamespace flexlink {\n";
     std::string list;  // the sizes as types, for arms whose sizes are known at run time
     for (const auto& s : sizes) {
       const std::vector<int> parsed = parseSizes(s);

@@ -35,6 +35,7 @@
 
 #include "flexlink/arm/arm_model.hpp"
 #include "flexlink/core/planar.hpp"
+#include "flexlink/core/sincos.hpp"
 
 namespace flexlink {
 namespace detail {
@@ -700,7 +701,9 @@ void compositeTerms(const ArmT& arm, CompositeScratch<ArmT>& s,
   for (int j = 0; j < n; ++j) {  // the only trigonometry
     angle += q(j);
     s.Theta[j] = angle;
-    s.unit[j] = std::polar(1.0, angle);
+    double sine, cosine;
+    sinCos(angle, sine, cosine);
+    s.unit[j] = {cosine, sine};
     if constexpr (WithBias) {
       angleRate += qd(j);
       s.ThetaRate[j] = angleRate;

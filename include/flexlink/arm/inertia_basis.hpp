@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "flexlink/arm/arm_model.hpp"
+#include "flexlink/core/sincos.hpp"
 
 namespace flexlink {
 
@@ -63,7 +64,8 @@ struct InertiaBasis {
     trigSlope(0) = 0.0;
     // e^{i phi_(u,v)} = e^{i phi_(u,v-1)} e^{i theta_v}, phi_(v-1,v) = theta_v
     for (int v = 2; v <= n; ++v) {
-      const double cv = std::cos(q(v - 1)), sv = std::sin(q(v - 1));
+      double cv, sv;
+      sinCos(q(v - 1), sv, cv);  // (as the generated kernels: the same trig)
       const int first = InertiaTable::pairIndex(v - 1, v);
       trig(1 + 2 * first) = cv;
       trig(2 + 2 * first) = sv;

@@ -54,7 +54,8 @@ namespace detail {
 /// per column and no square roots on the serial path. Column j is updated by whole columns,
 /// A_j -= (L_jk d_k) A_k for k < j (fixed-length, vectorised), which forms d_j on the diagonal
 /// and d_j L_ij below it. False if A is not numerically positive definite.
-template <int N, class DerivedA>
+/// ZeroAbove: also zero each column on and above the diagonal (for ldltSolvePadded).
+template <int N, bool ZeroAbove, class DerivedA>
 bool ldltInPlace(Eigen::MatrixBase<DerivedA>& A, double* inverseDiagonal) noexcept {
   double diagonal[N];
   for (int j = 0; j < N; ++j) {
@@ -64,6 +65,7 @@ bool ldltInPlace(Eigen::MatrixBase<DerivedA>& A, double* inverseDiagonal) noexce
     diagonal[j] = d;
     inverseDiagonal[j] = 1.0 / d;
     A.col(j) *= inverseDiagonal[j];
+    if constexpr (ZeroAbove) A.col(j).head(j + 1).setZero();
   }
   return true;
 }
@@ -79,6 +81,21 @@ EIGEN_ALWAYS_INLINE void ldltSolveColumn(const Eigen::MatrixBase<DerivedM>& m,
   for (int i = N - 1; i >= 0; --i) {  // L^T x = D^-1 y
     for (int k = i + 1; k < N; ++k) x(i) -= m(k, i) * x(k);
   }
+}
+
+/// x <- A^-1 x for one column x from ldltInPlace's L, stored with zeros on and above the
+/// diagonal in columns padded with zero rows to Rows (whole SIMD packets): both substitutions
+/// by whole columns, L y = b as y -= L_k y_k and L^T x = D^-1 y as x_i -= L_i . x.
+template <int N, int Rows, class DerivedM, class DerivedX>
+EIGEN_ALWAYS_INLINE void ldltSolvePadded(const Eigen::MatrixBase<DerivedM>& m,
+                                         const double* inverseDiagonal, DerivedX&& x) noexcept {
+  Eigen::Matrix<double, Rows, 1> y;
+  y.template head<N>() = x;
+  if constexpr (Rows > N) y.template tail<Rows - N>().setZero();
+  for (int k = 0; k + 1 < N; ++k) y -= m.col(k) * y(k);
+  y.template head<N>().array() *= Eigen::Map<const Eigen::Array<double, N, 1>>(inverseDiagonal);
+  for (int i = N - 2; i >= 0; --i) y(i) -= m.col(i).dot(y);
+  x = y.template head<N>();
 }
 
 /// Rt <- Rt A^-T for the right-hand sides as the columns of Rt (k x N): the same substitutions
@@ -142,8 +159,9 @@ class SpdFactor {
     } else if constexpr (byInverse) {
       ok_ = spdInverseByCofactors(A, m_);
     } else if constexpr (byLdlt) {
-      m_ = A;
-      ok_ = detail::ldltInPlace<N>(m_, inverseDiagonal_);
+      m_.template topRows<N>() = A;
+      if constexpr (Rows > N) m_.template bottomRows<Rows - N>().setZero();
+      ok_ = detail::ldltInPlace<N, wholeColumns>(m_, inverseDiagonal_);
     } else {
       if constexpr (N == Eigen::Dynamic) {
         small_ = A.rows() == m_.rows() &&
@@ -151,7 +169,7 @@ class SpdFactor {
                    constexpr int S = decltype(size)::value;
                    Eigen::Map<Eigen::Matrix<double, S, S>> m(m_.data());
                    m = A;
-                   ok_ = detail::ldltInPlace<S>(m, inverseDiagonal_);
+                   ok_ = detail::ldltInPlace<S, false>(m, inverseDiagonal_);
                  });
         if (small_) return ok_;
       }
@@ -188,7 +206,11 @@ class SpdFactor {
         }
       }
       for (Eigen::Index c = 0; c < b.cols(); ++c) {  // (one column for a vector b)
-        detail::ldltSolveColumn<N>(m_, inverseDiagonal_, b.col(c));
+        if constexpr (wholeColumns) {
+          detail::ldltSolvePadded<N, Rows>(m_, inverseDiagonal_, b.col(c));
+        } else {
+          detail::ldltSolveColumn<N>(m_, inverseDiagonal_, b.col(c));
+        }
       }
     } else {
       if constexpr (N == Eigen::Dynamic) {
@@ -241,8 +263,18 @@ class SpdFactor {
   struct None {};
   using Llt = std::conditional_t<byInverse || byLdlt, None, Eigen::LLT<Matrix>>;
   static constexpr int Diagonal = byLdlt ? N : (N == Eigen::Dynamic ? smallRunTimeSize : 1);
+  // L D L^T's columns padded with zero rows to whole SIMD packets (its column updates then have
+  // no scalar tail: with AVX, Schur size 25 took 16.5k instructions against 10.8k at 24)
+  static constexpr int Packet = Eigen::internal::packet_traits<double>::size;
+  static constexpr int Rows = byLdlt ? (N + Packet - 1) / Packet * Packet : N;
+  // one right-hand side by whole columns (ldltSolvePadded) from 24 rows, else by scalar
+  // substitutions (callgrind, forward dynamics: 6x5 -3.8% and 6x4 -2% by columns, 3x5 and 5x3
+  // +1% by columns, counting the zeros the factorisation then writes)
+  static constexpr bool wholeColumns = byLdlt && Rows >= 24;
   // A^-1, or L (strict lower) and D; for run-time sizes up to smallRunTimeSize, L of that size
-  std::conditional_t<byInverse || byLdlt || N == Eigen::Dynamic, Matrix, None> m_;
+  std::conditional_t<byLdlt, Eigen::Matrix<double, Rows, N>,
+                     std::conditional_t<byInverse || N == Eigen::Dynamic, Matrix, None>>
+      m_;
   double inverseDiagonal_[Diagonal] = {};
   static Llt makeLlt(Eigen::Index size) {
     if constexpr (std::is_same_v<Llt, None>) {
