@@ -1,8 +1,8 @@
 /// \file
 /// sin x and cos x together, inline and with a short dependency chain: the first step of every
-/// generated kernel (arm/generated/kernels.hpp), on the serial path of an RK4 step. glibc's
-/// sincos is an out-of-line call whose latency heads that path: the paper's RK4 run takes
-/// 1070 us with it and 1045 us with this (bench/, BM_RK4_PaperRun, docs/performance.md).
+/// generated kernel (arm/generated/kernels.hpp), on the serial path of an RK4 step, where
+/// glibc's sincos is an out-of-line call whose latency heads the chain (docs/performance.md,
+/// the paper run).
 ///
 /// |x| <= pi/2: Taylor polynomials in z = x^2 to degree 21 (sin) and 22 (cos), whose truncation
 /// error is below 2e-18 there, with the coefficients 1/n! as written; cos as (1 - z/2) plus a
