@@ -39,14 +39,14 @@ TEST_CASE("sinCos equals std::sin and std::cos to a few ulp", "[sincos]") {
   struct Range {
     double low, high;
   };
-  const Range ranges[] = {{0.0, 0.1},       {0.1, 1.0},     {1.0, 1.5707963267948966},
-                          {1.5, 1.7},       {1.7, 10.0},    {10.0, 1000.0},
-                          {1000.0, 1.0e5},  {9.9e4, 1.0e5}, {1.0e5, 1.0e9}};
+  const Range ranges[] = {{0.0, 0.1},      {0.1, 1.0},     {1.0, 1.5707963267948966},
+                          {1.5, 1.7},      {1.7, 10.0},    {10.0, 1000.0},
+                          {1000.0, 1.0e5}, {9.9e4, 1.0e5}, {1.0e5, 1.0e9}};
   unsigned seed = 1;
   for (const Range& r : ranges) {
     const Errors e = maxErrors(r.low, r.high, 200000, seed++);
-    INFO("|x| in [" << r.low << ", " << r.high << "]: errors " << e.sine << ", " << e.cosine
-                     << ", " << e.pythagoras);
+    INFO("|x| in [" << r.low << ", " << r.high << "]: errors " << e.sine << ", " << e.cosine << ", "
+                    << e.pythagoras);
     CHECK(e.sine <= tolerance);
     CHECK(e.cosine <= tolerance);
     CHECK(e.pythagoras <= 1.0e-15);
@@ -89,9 +89,9 @@ TEST_CASE("sinCos of special values", "[sincos]") {
   CHECK(s == 0.0);
   CHECK(std::signbit(s));  // (sin -0 = -0)
   CHECK(c == 1.0);
-  for (const double v : {std::numeric_limits<double>::quiet_NaN(),
-                         std::numeric_limits<double>::infinity(),
-                         -std::numeric_limits<double>::infinity()}) {
+  for (const double v :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity()}) {
     sinCos(v, s, c);
     CHECK(std::isnan(s));
     CHECK(std::isnan(c));

@@ -28,9 +28,9 @@ inline void sinCosNear(double r, double& s, double& c) noexcept {
                    S7 = 1.0 / 355687428096000.0, S8 = -1.0 / 121645100408832000.0,
                    S9 = 1.0 / 51090942171709440000.0;
   constexpr double C0 = 1.0 / 24.0, C1 = -1.0 / 720.0, C2 = 1.0 / 40320.0, C3 = -1.0 / 3628800.0,
-                   C4 = 1.0 / 479001600.0, C5 = -1.0 / 87178291200.0,
-                   C6 = 1.0 / 20922789888000.0, C7 = -1.0 / 6402373705728000.0,
-                   C8 = 1.0 / 2432902008176640000.0, C9 = -1.0 / 1124000727777607680000.0;
+                   C4 = 1.0 / 479001600.0, C5 = -1.0 / 87178291200.0, C6 = 1.0 / 20922789888000.0,
+                   C7 = -1.0 / 6402373705728000.0, C8 = 1.0 / 2432902008176640000.0,
+                   C9 = -1.0 / 1124000727777607680000.0;
   // (Estrin's scheme: the chain grows with the log of the degree)
   const double ps = ((S0 + S1 * z) + z2 * (S2 + S3 * z)) +
                     z4 * ((S4 + S5 * z) + z2 * (S6 + S7 * z)) + z8 * (S8 + S9 * z);
@@ -43,10 +43,10 @@ inline void sinCosNear(double r, double& s, double& c) noexcept {
 
 /// s = sin x, c = cos x.
 inline void sinCos(double x, double& s, double& c) noexcept {
-  constexpr double halfPi = 1.5707963267948966;           // pi/2 rounded
-  constexpr double halfPiTail = 6.123233995736766e-17;    // pi/2 - halfPi
+  constexpr double halfPi = 1.5707963267948966;         // pi/2 rounded
+  constexpr double halfPiTail = 6.123233995736766e-17;  // pi/2 - halfPi
   constexpr double twoOverPi = 0.63661977236758134308;
-  constexpr double shifter = 6755399441055744.0;          // 1.5 * 2^52: rounds to an integer
+  constexpr double shifter = 6755399441055744.0;  // 1.5 * 2^52: rounds to an integer
   const double magnitude = std::abs(x);
   if (magnitude <= halfPi) {
     sinCosNear(x, s, c);
