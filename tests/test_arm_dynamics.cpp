@@ -505,6 +505,11 @@ void checkFixedSpdFactor() {
   Vector x = Vector::Ones();
   factor.solveInPlace(x);
   CHECK(x.hasNaN());
+  if constexpr (N > 1) {  // (a NaN in an early column reaches the padding rows of the next)
+    Matrix early = Matrix::Identity();
+    early(1, 0) = std::numeric_limits<double>::quiet_NaN();
+    CHECK_FALSE(factor.factor(early));
+  }
   // the same factor reused after the refusals: nothing of them stays in its storage
   const Matrix R = Matrix::Random();
   const Matrix A = R * R.transpose() + 1e-3 * Matrix::Identity();

@@ -160,6 +160,8 @@ class SpdFactor {
       ok_ = spdInverseByCofactors(A, m_);
     } else if constexpr (byLdlt) {
       m_.template topRows<N>() = A;
+      // (at every call: a refused A with NaN leaves NaN in the padding, which the whole-column
+      // solve would read)
       if constexpr (Rows > N) m_.template bottomRows<Rows - N>().setZero();
       ok_ = detail::ldltInPlace<N, wholeColumns>(m_, inverseDiagonal_);
     } else {
