@@ -212,7 +212,8 @@ void BM_TipJacobian_2x2(benchmark::State& s) {
 
 // Positions for the scaling cases: drawn as randomStates draws them, keeping only those where
 // B(q) is positive definite (deflections of 0.02 in every mode make it indefinite at some
-// states of the longer arms, 32 of 256 at 3x5, where forward dynamics returns NaN early).
+// states of the longer arms, 51 of 256 at 3x5 and 187 at 6x5, where forward dynamics returns
+// NaN early).
 template <class Vector, class ArmT>
 std::vector<Vector> definiteStates(const ArmT& arm, unsigned seed) {
   const int L = arm.links(), N = arm.coordinates();
