@@ -162,6 +162,107 @@ TEST_CASE("RK4 and CVODE run on the evaluation plan they are given", "[simulatio
                   InvalidParameter);
 }
 
+namespace {
+// RK4 as written in the paper's terms, every stage through the by-value forward dynamics.
+template <class ArmT, class Input>
+void referenceRk4Step(const ArmT& arm, Input&& input, double t, double dt, bool held,
+                      typename ArmT::Vector& q, typename ArmT::Vector& qd) {
+  using Vec = typename ArmT::Vector;
+  typename ArmT::JointVector u = input(t, q, qd);
+  const auto f = [&](double time, const Vec& x, const Vec& v) -> Vec {
+    if (!held) u = input(time, x, v);
+    return forwardDynamics(arm, x, v, u);
+  };
+  const Vec k1 = f(t, q, qd);
+  const Vec v2 = qd + 0.5 * dt * k1;
+  const Vec k2 = f(t + 0.5 * dt, q + 0.5 * dt * qd, v2);
+  const Vec v3 = qd + 0.5 * dt * k2;
+  const Vec k3 = f(t + 0.5 * dt, q + 0.5 * dt * v2, v3);
+  const Vec v4 = qd + dt * k3;
+  const Vec k4 = f(t + dt, q + dt * v3, v4);
+  q += (dt / 6.0) * (qd + 2.0 * v2 + 2.0 * v3 + v4);
+  qd += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+template <class Vec>
+double relativeDifference(const Vec& a, const Vec& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(1e-300, b.cwiseAbs().maxCoeff());
+}
+
+// simulateRk4 and rk4Step against referenceRk4Step: for an arm evaluated by its kernel the
+// stages form their position terms a stage ahead (and simulateRk4 a step ahead), which must not
+// change what is computed.
+template <class ArmT>
+void checkStagesAhead(const ArmT& arm, bool held) {
+  using Vec = typename ArmT::Vector;
+  using JV = typename ArmT::JointVector;
+  const int n = ArmT::Traits::links;
+  const auto input = [](double t, const Vec& q, const Vec& qd) {
+    return JV(JV::Constant(0.3 * std::sin(7.0 * t)) - 0.5 * q.template head<n>() -
+              0.1 * qd.template head<n>());
+  };
+  Vec q0 = Vec::LinSpaced(0.4, -0.3) * 0.02;  // (deflections of centimetres)
+  q0.template head<n>() = JV::LinSpaced(0.4, -0.3);
+  const Vec qd0 = Vec::LinSpaced(-0.5, 0.7) * 0.1;
+  Rk4Options o;
+  o.duration = 0.2;
+  o.holdInput = held;
+  Trajectory<ArmT> run;
+  simulateRk4(arm, q0, qd0, input, o, run);
+  Vec q = q0, qd = qd0, qs = q0, qds = qd0;
+  Rk4Data<ArmT> data(arm);
+  const InputSampling sampling = held ? InputSampling::Held : InputSampling::EveryStage;
+  double worst = 0.0, worstStep = 0.0;
+  for (std::size_t k = 1; k < run.size(); ++k) {
+    const double t = run.time[k - 1];
+    referenceRk4Step(arm, input, t, o.step, held, q, qd);
+    worst = std::max({worst, relativeDifference(run.q[k], q), relativeDifference(run.qd[k], qd)});
+    // rk4Step from a position the step before did not produce (a user's loop may move the arm
+    // between steps): nothing of the last step may be reused
+    qs = q + Vec::Constant(1e-3 * static_cast<double>(k % 3));
+    qds = qd;
+    Vec qr = qs, qdr = qds;
+    REQUIRE(rk4Step(arm, data, input, t, o.step, qs, qds, sampling));
+    referenceRk4Step(arm, input, t, o.step, held, qr, qdr);
+    worstStep = std::max({worstStep, relativeDifference(qs, qr), relativeDifference(qds, qdr)});
+  }
+  REQUIRE(run.size() == 201);
+  // (the same operations in another order of the program: equal but for the compiler's freedom
+  // to fuse a multiply-add in one place and not in the other)
+  CHECK(worst < 1e-13);
+  CHECK(worstStep < 1e-13);
+  CHECK(run.q.back().allFinite());
+}
+}  // namespace
+
+TEST_CASE("RK4 with position terms a stage ahead equals RK4 through forward dynamics",
+          "[simulation][rk4]") {
+  ArmParameters p = deLucaSiciliano1991Arm();
+  const PaperArm paper(p);
+  REQUIRE(detail::splitsForwardDynamics<plan::Automatic>(paper));
+  for (const bool held : {true, false}) {
+    checkStagesAhead(paper, held);
+  }
+  // gravity (g(q) with the position terms) and damping in the right-hand side
+  p.gravity = {0.0, -9.81};
+  p.damping = Damping{{}, Damping::Structural::ModalRatio, 0.02};
+  checkStagesAhead(PaperArm(p), false);
+  // one link (no Schur complement: B is the constant block) and three links
+  ArmParameters one = deLucaSiciliano1991Arm(3);
+  one.links.resize(1);
+  checkStagesAhead(Arm<1, 3>(one), true);
+  ArmParameters three = deLucaSiciliano1991Arm(1);
+  three.links.resize(3, three.links.front());
+  checkStagesAhead(Arm<3, 1>(three), false);
+  // the nonlinear model keeps the stages through forward dynamics (its recursion gives B and h
+  // together)
+  ArmParameters nonlinear = deLucaSiciliano1991Arm();
+  nonlinear.model = ArmModel::Nonlinear;
+  const PaperArm nonlinearArm(nonlinear);
+  CHECK_FALSE(detail::splitsForwardDynamics<plan::Automatic>(nonlinearArm));
+  checkStagesAhead(nonlinearArm, true);
+}
+
 TEST_CASE("undamped free motion conserves energy", "[simulation][energy]") {
   const auto& fig5 = paperResults().at("fig5");
   const auto& fig6 = paperResults().at("fig6");

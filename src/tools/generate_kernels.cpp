@@ -274,17 +274,16 @@ void writeKernel(std::ostream& out, const std::vector<int>& sizes) {
         << body.text({"k", "t", "q"}) << "  }\n\n";
   }
 
-  // h(q, qd) = Bdot qd - 1/2 d(qd^T B qd)/dq (eq. 26).
+  // h(q, qd) = Bdot qd - 1/2 d(qd^T B qd)/dq (eq. 26), in two passes over the entries with a
+  // changing Bdot, each in accumulate form (few live values):
+  //   1. W<idx> += k p_ac, p = half the weight of B_ac in qd^T B qd (the rates alone: these sums
+  //      head the serial chain rates -> h -> solve; a sum of more than 12 terms in two halves);
+  //   2. hd<a> += Bdot_ac qd_c, Bdot_ac = sum of k r<idx> (r: the basis functions' rates).
   {
     Body body;
     declareInputs(body, true);
     std::vector<bool> usedBasis(static_cast<std::size_t>(t.basisSize), false);
     for (const int idx : basis) usedBasis[static_cast<std::size_t>(idx)] = true;
-    for (int idx = 1; idx < t.basisSize; ++idx) {
-      if (usedBasis[static_cast<std::size_t>(idx)]) body.local("r" + I(idx), rateOf(idx));
-    }
-    // One pass over the entries with a changing Bdot, in accumulate form (few live values):
-    // hd<a> += Bdot_ac qd_c, W<idx> += k p_ac with p = half the weight of B_ac in qd^T B qd.
     std::vector<std::vector<std::string>> weightParts(static_cast<std::size_t>(t.basisSize));
     std::vector<int> varying;
     for (int e = 0; e < t.entries(); ++e) {
@@ -297,12 +296,39 @@ void writeKernel(std::ostream& out, const std::vector<int>& sizes) {
       }
       if (changes) varying.push_back(e);
     }
-    for (int a = 0; a < N; ++a) body.statement("double hd" + I(a) + " = 0.0;");
+    constexpr std::size_t longSum = 12;
+    std::vector<std::size_t> added(static_cast<std::size_t>(t.basisSize), 0);
     for (int idx = 1; idx < t.basisSize; ++idx) {
-      if (!weightParts[static_cast<std::size_t>(idx)].empty()) {
-        body.statement("double W" + I(idx) + " = 0.0;");
-      }
+      const std::size_t count = weightParts[static_cast<std::size_t>(idx)].size();
+      if (count > 0) body.statement("double W" + I(idx) + " = 0.0;");
+      if (count > longSum) body.statement("double W" + I(idx) + "b = 0.0;");
     }
+    for (const int e : varying) {
+      const int a = at(t.entryRow, e), c = at(t.entryCol, e);
+      std::string block = "{  // B_" + I(a) + "_" + I(c) + "\n      const double p = " +
+                          (a == c ? "0.5 * v" + I(a) + " * v" + I(a) : "v" + I(a) + " * v" + I(c)) +
+                          ";\n";
+      for (int s = at(t.entryStart, e); s < at(t.entryStart, e + 1); ++s) {
+        const int idx = at(t.basisIndex, s);
+        if (idx == 0) continue;
+        const std::size_t count = weightParts[static_cast<std::size_t>(idx)].size();
+        const bool second = count > longSum && added[static_cast<std::size_t>(idx)]++ >= count / 2;
+        block += "      W" + I(idx) + (second ? "b" : "") + " += k[" + I(s) + "] * p;\n";
+      }
+      body.statement(block + "    }");
+    }
+    for (int idx = 1; idx < t.basisSize; ++idx) {
+      if (weightParts[static_cast<std::size_t>(idx)].size() > longSum)
+        body.statement("W" + I(idx) + " += W" + I(idx) + "b;");
+    }
+    // (a compiler barrier: the second pass loads its coefficients again instead of the compiler
+    // keeping them from the first, which would spill them)
+    if (!varying.empty()) body.statement("std::atomic_signal_fence(std::memory_order_seq_cst);");
+    for (int idx = 1; idx < t.basisSize; ++idx) {
+      if (usedBasis[static_cast<std::size_t>(idx)])
+        body.statement("const double r" + I(idx) + " = " + rateOf(idx) + ";");
+    }
+    for (int a = 0; a < N; ++a) body.statement("double hd" + I(a) + " = 0.0;");
     for (const int e : varying) {
       const int a = at(t.entryRow, e), c = at(t.entryCol, e);
       std::vector<std::string> parts;
@@ -314,12 +340,6 @@ void writeKernel(std::ostream& out, const std::vector<int>& sizes) {
                           "\n      const double d = " + joinSum(parts, 22) + ";\n      hd" + I(a) +
                           " += d * v" + I(c) + ";\n";
       if (a != c) block += "      hd" + I(c) + " += d * v" + I(a) + ";\n";
-      block += "      const double p = " +
-               (a == c ? "0.5 * v" + I(a) + " * v" + I(a) : "v" + I(a) + " * v" + I(c)) + ";\n";
-      for (int s = at(t.entryStart, e); s < at(t.entryStart, e + 1); ++s) {
-        const int idx = at(t.basisIndex, s);
-        if (idx != 0) block += "      W" + I(idx) + " += k[" + I(s) + "] * p;\n";
-      }
       body.statement(block + "    }");
     }
     const auto weight = [&](int i, int j) {
@@ -389,7 +409,7 @@ int main(int argc, char** argv) {
         << "///   BUILD/src/tools/flexlink_generate_kernels "
            "include/flexlink/arm/generated/kernels.hpp\n"
         << "// clang-format off\n#pragma once\n\n"
-        << "#include <cmath>\n\n#include \"flexlink/arm/generated_kernel.hpp\"\n"
+        << "#include <atomic>\n#include <cmath>\n\n#include \"flexlink/arm/generated_kernel.hpp\"\n"
         << "#include \"flexlink/core/sincos.hpp\"\n\nnamespace flexlink {\n";
     std::string list;  // the sizes as types, for arms whose sizes are known at run time
     for (const auto& s : sizes) {

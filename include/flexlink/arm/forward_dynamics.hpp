@@ -41,7 +41,11 @@ EIGEN_ALWAYS_INLINE bool forwardDynamicsInto(const ArmT& arm, const Eigen::Matri
   // Q u - h - g - K q - D qd
   auto& qdd = data.qdd;
   qdd = -data.h - arm.stiffness().cwiseProduct(q) - arm.dampingDiagonal().cwiseProduct(qd);
-  qdd.head(arm.links()) += u;
+  if constexpr (ArmT::Traits::links != Eigen::Dynamic) {
+    qdd.template head<ArmT::Traits::links>() += u;  // (a run-time length costs a loop here)
+  } else {
+    qdd.head(arm.links()) += u;
+  }
   // (nonlinear model: B is not positive definite only if the Jacobians lose rank)
   if (!factored) data.factor.factor(arm, data.B);
   data.factor.solveInPlace(arm, qdd);

@@ -15,6 +15,7 @@
 #include "flexlink/arm/inertia_basis.hpp"
 #include "flexlink/arm/nonlinear_dynamics.hpp"
 #include "flexlink/arm/table_dynamics.hpp"
+#include "flexlink/core/inline.hpp"
 
 namespace flexlink {
 namespace detail {
@@ -129,7 +130,7 @@ EIGEN_ALWAYS_INLINE bool planTermsInto(const ArmT& arm, ArmData<ArmT, Plan>& dat
       tableVelocityTerms<true, false>(arm, *basis, q, qd, data.velocity, h, unused);
     }
   };
-  visitPlan<Plan>(arm, [&](auto chosen) {
+  visitPlan<Plan>(arm, [&](auto chosen) FLEXLINK_INLINE_LAMBDA {
     using P = decltype(chosen);
     if constexpr (std::is_same_v<P, plan::Nonlinear>) {
       // one recursion for B, h and gravity (as a base acceleration -g)

@@ -6,13 +6,7 @@
 
 #include <cmath>
 
-/// Forces inlining of the small arithmetic of planar vectors and truncated numbers (GCC keeps
-/// these out of line in large functions, which costs more than the arithmetic).
-#if defined(__GNUC__) || defined(__clang__)
-#define FLEXLINK_INLINE __attribute__((always_inline)) inline
-#else
-#define FLEXLINK_INLINE inline
-#endif
+#include "flexlink/core/inline.hpp"
 
 namespace flexlink {
 

@@ -3,10 +3,13 @@
 /// paper's Sec. VII (1 ms step, 2 s). Header-only; no allocation per step for fixed sizes.
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <type_traits>
 
 #include "flexlink/arm/dynamics.hpp"
+#include "flexlink/arm/position_terms.hpp"
 #include "flexlink/simulate/trajectory.hpp"
 
 namespace flexlink {
@@ -35,6 +38,9 @@ template <class ArmT, class Plan = plan::Automatic>
 struct Rk4Data {
   using Vector = typename ArmT::Vector;
   using JointVector = typename ArmT::JointVector;
+  using Positions =
+      std::conditional_t<detail::hasPositionTerms<ArmT, Plan>,
+                         std::array<detail::PositionTerms<ArmT>, 2>, detail::NoStorage>;
 
   explicit Rk4Data(const ArmT& arm)
       : dynamics(arm),
@@ -46,13 +52,86 @@ struct Rk4Data {
         qs(arm.coordinates()),
         v2(arm.coordinates()),
         v3(arm.coordinates()),
-        v4(arm.coordinates()) {}
+        v4(arm.coordinates()),
+        positions(makePositions(arm)) {}
 
-  ArmData<ArmT, Plan> dynamics;  ///< forward dynamics of the last stage (B, h, factorisation)
+  ArmData<ArmT, Plan> dynamics;  ///< the stages' workspace (B, h, factorisation)
   JointVector u;                 ///< the input of the last step (Held) or of its last stage
   Vector k1, k2, k3, k4;         ///< stage accelerations
   Vector qs, v2, v3, v4;         ///< stage positions (one at a time) and rates
+  /// The position terms of the odd and the even stages, for arms evaluated by their kernel
+  /// (detail::PositionTerms: each is formed during the stage before its own)
+  Positions positions;
+
+ private:
+  static Positions makePositions(const ArmT& arm) {
+    if constexpr (detail::hasPositionTerms<ArmT, Plan>) {
+      return Positions{detail::PositionTerms<ArmT>(arm), detail::PositionTerms<ArmT>(arm)};
+    } else {
+      return {};
+    }
+  }
 };
+
+namespace detail {
+/// rk4Step with each stage's position terms formed during the stage before (PositionTerms):
+/// stages 1 and 3 on positions[0], 2 and 4 on positions[1]. `ready`: positions[0] already holds
+/// q's (the last step's look-ahead); `lookAhead`: form the next step's first position terms at
+/// the last stage. The arithmetic of the stages through forwardDynamics, in its order.
+template <class ArmT, class Plan, class Input>
+bool rk4StepSplit(const ArmT& arm, Rk4Data<ArmT, Plan>& data, Input&& input, double t, double dt,
+                  typename ArmT::Vector& q, typename ArmT::Vector& qd, InputSampling sampling,
+                  bool ready, bool lookAhead) {
+  using Vector = typename ArmT::Vector;
+  auto& dyn = data.dynamics;
+  PositionTerms<ArmT>& odd = data.positions[0];
+  PositionTerms<ArmT>& even = data.positions[1];
+  const bool held = sampling == InputSampling::Held;
+  if (!ready) {
+    odd.q = q;
+    computePositionTerms(arm, dyn, odd);
+  }
+  bool ok = true;
+  // h at the stage's rates (on the serial chain), the next stage's position terms (off it),
+  // then the solve
+  const auto rates = [&](double time, const PositionTerms<ArmT>& p, const Vector& v) {
+    if (!held) data.u = input(time, p.q, v);
+    rateTerms(arm, dyn, p, v);
+  };
+  const auto solve = [&](const PositionTerms<ArmT>& p, const Vector& v, Vector& k) {
+    ok = solveFromTerms(arm, dyn, p, v, data.u, k) && ok;
+  };
+  if (held) data.u = input(t, q, qd);
+  rates(t, odd, qd);
+  even.q = q + 0.5 * dt * qd;
+  computePositionTerms(arm, dyn, even);
+  solve(odd, qd, data.k1);
+  data.v2 = qd + 0.5 * dt * data.k1;
+  rates(t + 0.5 * dt, even, data.v2);
+  odd.q = q + 0.5 * dt * data.v2;
+  computePositionTerms(arm, dyn, odd);
+  solve(even, data.v2, data.k2);
+  data.v3 = qd + 0.5 * dt * data.k2;
+  rates(t + 0.5 * dt, odd, data.v3);
+  even.q = q + dt * data.v3;
+  computePositionTerms(arm, dyn, even);
+  solve(odd, data.v3, data.k3);
+  data.v4 = qd + dt * data.k3;
+  rates(t + dt, even, data.v4);
+  if (lookAhead) {
+    odd.q = q + (dt / 6.0) * (qd + 2.0 * data.v2 + 2.0 * data.v3 + data.v4);
+    computePositionTerms(arm, dyn, odd);
+  }
+  solve(even, data.v4, data.k4);
+  if (lookAhead) {
+    q = odd.q;
+  } else {
+    q += (dt / 6.0) * (qd + 2.0 * data.v2 + 2.0 * data.v3 + data.v4);
+  }
+  qd += (dt / 6.0) * (data.k1 + 2.0 * data.k2 + 2.0 * data.k3 + data.k4);
+  return ok;
+}
+}  // namespace detail
 
 /// One RK4 step of eq. (25) from (q, qd) at time t over dt, in place. The input is called as
 /// u(t, q, qd) once (Held) or at every stage, and its value is left in data.u. Returns false if
@@ -65,6 +144,11 @@ bool rk4Step(const ArmT& arm, Rk4Data<ArmT, Plan>& data, Input&& input, double t
              InputSampling sampling =
                  InputSampling::Held) noexcept(ArmT::Traits::fixedSize&& noexcept(input(t, q,
                                                                                         qd))) {
+  if constexpr (detail::hasPositionTerms<ArmT, Plan>) {
+    if (detail::splitsForwardDynamics<Plan>(arm)) {
+      return detail::rk4StepSplit(arm, data, input, t, dt, q, qd, sampling, false, false);
+    }
+  }
   const bool held = sampling == InputSampling::Held;
   bool ok = true;
   const auto stage = [&](double time, const typename ArmT::Vector& qStage,
@@ -152,11 +236,21 @@ void simulateRk4(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
   typename ArmT::JointVector& u = data.u;
   u = input(options.startTime, q, qd);
   out.record(arm, options.startTime, q, qd, u);
+  // (an arm evaluated by its kernel: each step's first position terms from the step before)
+  [[maybe_unused]] const bool split = detail::splitsForwardDynamics<Plan>(arm);
+  const auto step = [&](long k, double t) {
+    if constexpr (detail::hasPositionTerms<ArmT, Plan>) {
+      if (split)
+        return detail::rk4StepSplit(arm, data, input, t, options.step, q, qd, sampling, k > 0,
+                                    true);
+    }
+    return rk4Step(arm, data, input, t, options.step, q, qd, sampling);
+  };
   for (long k = 0; k < steps; ++k) {
     const double t = options.startTime + k * options.step;
     qPrevious = q;
     qdPrevious = qd;
-    rk4Step(arm, data, input, t, options.step, q, qd, sampling);
+    step(k, t);
     ++out.stats.steps;
     out.stats.rhsEvaluations += 4;
     const double tNext = options.startTime + (k + 1) * options.step;

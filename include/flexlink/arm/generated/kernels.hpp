@@ -6,6 +6,7 @@
 // clang-format off
 #pragma once
 
+#include <atomic>
 #include <cmath>
 
 #include "flexlink/arm/generated_kernel.hpp"
@@ -338,6 +339,48 @@ struct GeneratedKernel<ArmSizes<2, 1, 1>> {
     const double v2 = qd(2);
     const double v3 = qd(3);
     const double w0 = v1;
+    double W1 = 0.0;
+    double W5 = 0.0;
+    double W8 = 0.0;
+    {  // B_0_0
+      const double p = 0.5 * v0 * v0;
+      W1 += k[1] * p;
+      W5 += k[2] * p;
+      W8 += k[3] * p;
+    }
+    {  // B_0_1
+      const double p = v0 * v1;
+      W1 += k[5] * p;
+      W5 += k[6] * p;
+      W8 += k[7] * p;
+    }
+    {  // B_0_2
+      const double p = v0 * v2;
+      W1 += k[9] * p;
+      W8 += k[10] * p;
+    }
+    {  // B_0_3
+      const double p = v0 * v3;
+      W1 += k[12] * p;
+      W5 += k[13] * p;
+    }
+    {  // B_1_2
+      const double p = v1 * v2;
+      W1 += k[16] * p;
+      W5 += k[17] * p;
+      W8 += k[18] * p;
+    }
+    {  // B_2_2
+      const double p = 0.5 * v2 * v2;
+      W1 += k[21] * p;
+      W8 += k[22] * p;
+    }
+    {  // B_2_3
+      const double p = v2 * v3;
+      W1 += k[24] * p;
+      W5 += k[25] * p;
+    }
+    std::atomic_signal_fence(std::memory_order_seq_cst);
     const double r1 = -s0 * w0;
     const double r5 = (c0 * w0 * q2 + s0 * v2);
     const double r8 = (c0 * w0 * q3 + s0 * v3);
@@ -345,65 +388,38 @@ struct GeneratedKernel<ArmSizes<2, 1, 1>> {
     double hd1 = 0.0;
     double hd2 = 0.0;
     double hd3 = 0.0;
-    double W1 = 0.0;
-    double W5 = 0.0;
-    double W8 = 0.0;
     {  // B_0_0
       const double d = k[1] * r1 + k[2] * r5 + k[3] * r8;
       hd0 += d * v0;
-      const double p = 0.5 * v0 * v0;
-      W1 += k[1] * p;
-      W5 += k[2] * p;
-      W8 += k[3] * p;
     }
     {  // B_0_1
       const double d = k[5] * r1 + k[6] * r5 + k[7] * r8;
       hd0 += d * v1;
       hd1 += d * v0;
-      const double p = v0 * v1;
-      W1 += k[5] * p;
-      W5 += k[6] * p;
-      W8 += k[7] * p;
     }
     {  // B_0_2
       const double d = k[9] * r1 + k[10] * r8;
       hd0 += d * v2;
       hd2 += d * v0;
-      const double p = v0 * v2;
-      W1 += k[9] * p;
-      W8 += k[10] * p;
     }
     {  // B_0_3
       const double d = k[12] * r1 + k[13] * r5;
       hd0 += d * v3;
       hd3 += d * v0;
-      const double p = v0 * v3;
-      W1 += k[12] * p;
-      W5 += k[13] * p;
     }
     {  // B_1_2
       const double d = k[16] * r1 + k[17] * r5 + k[18] * r8;
       hd1 += d * v2;
       hd2 += d * v1;
-      const double p = v1 * v2;
-      W1 += k[16] * p;
-      W5 += k[17] * p;
-      W8 += k[18] * p;
     }
     {  // B_2_2
       const double d = k[21] * r1 + k[22] * r8;
       hd2 += d * v2;
-      const double p = 0.5 * v2 * v2;
-      W1 += k[21] * p;
-      W8 += k[22] * p;
     }
     {  // B_2_3
       const double d = k[24] * r1 + k[25] * r5;
       hd2 += d * v3;
       hd3 += d * v2;
-      const double p = v2 * v3;
-      W1 += k[24] * p;
-      W5 += k[25] * p;
     }
     const double G0 = c0 * (W5 * q2 + W8 * q3) - s0 * (W1);
     h(0) = hd0;
@@ -492,6 +508,114 @@ struct GeneratedKernel<ArmSizes<2, 2, 2>> {
     const double v4 = qd(4);
     const double v5 = qd(5);
     const double w0 = v1;
+    double W1 = 0.0;
+    double W1b = 0.0;
+    double W5 = 0.0;
+    double W8 = 0.0;
+    double W11 = 0.0;
+    double W14 = 0.0;
+    {  // B_0_0
+      const double p = 0.5 * v0 * v0;
+      W1 += k[1] * p;
+      W5 += k[2] * p;
+      W8 += k[3] * p;
+      W11 += k[4] * p;
+      W14 += k[5] * p;
+    }
+    {  // B_0_1
+      const double p = v0 * v1;
+      W1 += k[7] * p;
+      W5 += k[8] * p;
+      W8 += k[9] * p;
+      W11 += k[10] * p;
+      W14 += k[11] * p;
+    }
+    {  // B_0_2
+      const double p = v0 * v2;
+      W1 += k[13] * p;
+      W8 += k[14] * p;
+      W11 += k[15] * p;
+      W14 += k[16] * p;
+    }
+    {  // B_0_3
+      const double p = v0 * v3;
+      W1 += k[18] * p;
+      W5 += k[19] * p;
+      W11 += k[20] * p;
+      W14 += k[21] * p;
+    }
+    {  // B_0_4
+      const double p = v0 * v4;
+      W1 += k[23] * p;
+      W5 += k[24] * p;
+      W8 += k[25] * p;
+    }
+    {  // B_0_5
+      const double p = v0 * v5;
+      W1 += k[27] * p;
+      W5 += k[28] * p;
+      W8 += k[29] * p;
+    }
+    {  // B_1_2
+      const double p = v1 * v2;
+      W1 += k[32] * p;
+      W5 += k[33] * p;
+      W8 += k[34] * p;
+      W11 += k[35] * p;
+      W14 += k[36] * p;
+    }
+    {  // B_1_3
+      const double p = v1 * v3;
+      W1b += k[38] * p;
+      W5 += k[39] * p;
+      W8 += k[40] * p;
+      W11 += k[41] * p;
+      W14 += k[42] * p;
+    }
+    {  // B_2_2
+      const double p = 0.5 * v2 * v2;
+      W1b += k[46] * p;
+      W11 += k[47] * p;
+      W14 += k[48] * p;
+    }
+    {  // B_2_3
+      const double p = v2 * v3;
+      W1b += k[50] * p;
+      W11 += k[51] * p;
+      W14 += k[52] * p;
+    }
+    {  // B_2_4
+      const double p = v2 * v4;
+      W1b += k[54] * p;
+      W5 += k[55] * p;
+      W8 += k[56] * p;
+    }
+    {  // B_2_5
+      const double p = v2 * v5;
+      W1b += k[58] * p;
+      W5 += k[59] * p;
+      W8 += k[60] * p;
+    }
+    {  // B_3_3
+      const double p = 0.5 * v3 * v3;
+      W1b += k[62] * p;
+      W11 += k[63] * p;
+      W14 += k[64] * p;
+    }
+    {  // B_3_4
+      const double p = v3 * v4;
+      W1b += k[66] * p;
+      W5 += k[67] * p;
+      W8 += k[68] * p;
+    }
+    {  // B_3_5
+      const double p = v3 * v5;
+      W1b += k[70] * p;
+      W5 += k[71] * p;
+      W8 += k[72] * p;
+    }
+    W1 += W1b;
+    std::atomic_signal_fence(std::memory_order_seq_cst);
     const double r1 = -s0 * w0;
     const double r5 = (c0 * w0 * q2 + s0 * v2);
     const double r8 = (c0 * w0 * q3 + s0 * v3);
@@ -503,152 +627,77 @@ struct GeneratedKernel<ArmSizes<2, 2, 2>> {
     double hd3 = 0.0;
     double hd4 = 0.0;
     double hd5 = 0.0;
-    double W1 = 0.0;
-    double W5 = 0.0;
-    double W8 = 0.0;
-    double W11 = 0.0;
-    double W14 = 0.0;
     {  // B_0_0
       const double d = k[1] * r1 + k[2] * r5 + k[3] * r8 + k[4] * r11 + k[5] * r14;
       hd0 += d * v0;
-      const double p = 0.5 * v0 * v0;
-      W1 += k[1] * p;
-      W5 += k[2] * p;
-      W8 += k[3] * p;
-      W11 += k[4] * p;
-      W14 += k[5] * p;
     }
     {  // B_0_1
       const double d = k[7] * r1 + k[8] * r5 + k[9] * r8 + k[10] * r11 + k[11] * r14;
       hd0 += d * v1;
       hd1 += d * v0;
-      const double p = v0 * v1;
-      W1 += k[7] * p;
-      W5 += k[8] * p;
-      W8 += k[9] * p;
-      W11 += k[10] * p;
-      W14 += k[11] * p;
     }
     {  // B_0_2
       const double d = k[13] * r1 + k[14] * r8 + k[15] * r11 + k[16] * r14;
       hd0 += d * v2;
       hd2 += d * v0;
-      const double p = v0 * v2;
-      W1 += k[13] * p;
-      W8 += k[14] * p;
-      W11 += k[15] * p;
-      W14 += k[16] * p;
     }
     {  // B_0_3
       const double d = k[18] * r1 + k[19] * r5 + k[20] * r11 + k[21] * r14;
       hd0 += d * v3;
       hd3 += d * v0;
-      const double p = v0 * v3;
-      W1 += k[18] * p;
-      W5 += k[19] * p;
-      W11 += k[20] * p;
-      W14 += k[21] * p;
     }
     {  // B_0_4
       const double d = k[23] * r1 + k[24] * r5 + k[25] * r8;
       hd0 += d * v4;
       hd4 += d * v0;
-      const double p = v0 * v4;
-      W1 += k[23] * p;
-      W5 += k[24] * p;
-      W8 += k[25] * p;
     }
     {  // B_0_5
       const double d = k[27] * r1 + k[28] * r5 + k[29] * r8;
       hd0 += d * v5;
       hd5 += d * v0;
-      const double p = v0 * v5;
-      W1 += k[27] * p;
-      W5 += k[28] * p;
-      W8 += k[29] * p;
     }
     {  // B_1_2
       const double d = k[32] * r1 + k[33] * r5 + k[34] * r8 + k[35] * r11 + k[36] * r14;
       hd1 += d * v2;
       hd2 += d * v1;
-      const double p = v1 * v2;
-      W1 += k[32] * p;
-      W5 += k[33] * p;
-      W8 += k[34] * p;
-      W11 += k[35] * p;
-      W14 += k[36] * p;
     }
     {  // B_1_3
       const double d = k[38] * r1 + k[39] * r5 + k[40] * r8 + k[41] * r11 + k[42] * r14;
       hd1 += d * v3;
       hd3 += d * v1;
-      const double p = v1 * v3;
-      W1 += k[38] * p;
-      W5 += k[39] * p;
-      W8 += k[40] * p;
-      W11 += k[41] * p;
-      W14 += k[42] * p;
     }
     {  // B_2_2
       const double d = k[46] * r1 + k[47] * r11 + k[48] * r14;
       hd2 += d * v2;
-      const double p = 0.5 * v2 * v2;
-      W1 += k[46] * p;
-      W11 += k[47] * p;
-      W14 += k[48] * p;
     }
     {  // B_2_3
       const double d = k[50] * r1 + k[51] * r11 + k[52] * r14;
       hd2 += d * v3;
       hd3 += d * v2;
-      const double p = v2 * v3;
-      W1 += k[50] * p;
-      W11 += k[51] * p;
-      W14 += k[52] * p;
     }
     {  // B_2_4
       const double d = k[54] * r1 + k[55] * r5 + k[56] * r8;
       hd2 += d * v4;
       hd4 += d * v2;
-      const double p = v2 * v4;
-      W1 += k[54] * p;
-      W5 += k[55] * p;
-      W8 += k[56] * p;
     }
     {  // B_2_5
       const double d = k[58] * r1 + k[59] * r5 + k[60] * r8;
       hd2 += d * v5;
       hd5 += d * v2;
-      const double p = v2 * v5;
-      W1 += k[58] * p;
-      W5 += k[59] * p;
-      W8 += k[60] * p;
     }
     {  // B_3_3
       const double d = k[62] * r1 + k[63] * r11 + k[64] * r14;
       hd3 += d * v3;
-      const double p = 0.5 * v3 * v3;
-      W1 += k[62] * p;
-      W11 += k[63] * p;
-      W14 += k[64] * p;
     }
     {  // B_3_4
       const double d = k[66] * r1 + k[67] * r5 + k[68] * r8;
       hd3 += d * v4;
       hd4 += d * v3;
-      const double p = v3 * v4;
-      W1 += k[66] * p;
-      W5 += k[67] * p;
-      W8 += k[68] * p;
     }
     {  // B_3_5
       const double d = k[70] * r1 + k[71] * r5 + k[72] * r8;
       hd3 += d * v5;
       hd5 += d * v3;
-      const double p = v3 * v5;
-      W1 += k[70] * p;
-      W5 += k[71] * p;
-      W8 += k[72] * p;
     }
     const double G0 = c0 * (W5 * q2 + W8 * q3 + W11 * q4 + W14 * q5) - s0 * (W1);
     h(0) = hd0;
@@ -777,6 +826,231 @@ struct GeneratedKernel<ArmSizes<2, 3, 3>> {
     const double v6 = qd(6);
     const double v7 = qd(7);
     const double w0 = v1;
+    double W1 = 0.0;
+    double W1b = 0.0;
+    double W5 = 0.0;
+    double W5b = 0.0;
+    double W8 = 0.0;
+    double W8b = 0.0;
+    double W11 = 0.0;
+    double W11b = 0.0;
+    double W14 = 0.0;
+    double W14b = 0.0;
+    double W17 = 0.0;
+    double W17b = 0.0;
+    double W20 = 0.0;
+    double W20b = 0.0;
+    {  // B_0_0
+      const double p = 0.5 * v0 * v0;
+      W1 += k[1] * p;
+      W5 += k[2] * p;
+      W8 += k[3] * p;
+      W11 += k[4] * p;
+      W14 += k[5] * p;
+      W17 += k[6] * p;
+      W20 += k[7] * p;
+    }
+    {  // B_0_1
+      const double p = v0 * v1;
+      W1 += k[9] * p;
+      W5 += k[10] * p;
+      W8 += k[11] * p;
+      W11 += k[12] * p;
+      W14 += k[13] * p;
+      W17 += k[14] * p;
+      W20 += k[15] * p;
+    }
+    {  // B_0_2
+      const double p = v0 * v2;
+      W1 += k[17] * p;
+      W8 += k[18] * p;
+      W11 += k[19] * p;
+      W14 += k[20] * p;
+      W17 += k[21] * p;
+      W20 += k[22] * p;
+    }
+    {  // B_0_3
+      const double p = v0 * v3;
+      W1 += k[24] * p;
+      W5 += k[25] * p;
+      W11 += k[26] * p;
+      W14 += k[27] * p;
+      W17 += k[28] * p;
+      W20 += k[29] * p;
+    }
+    {  // B_0_4
+      const double p = v0 * v4;
+      W1 += k[31] * p;
+      W5 += k[32] * p;
+      W8 += k[33] * p;
+      W14 += k[34] * p;
+      W17 += k[35] * p;
+      W20 += k[36] * p;
+    }
+    {  // B_0_5
+      const double p = v0 * v5;
+      W1 += k[38] * p;
+      W5 += k[39] * p;
+      W8 += k[40] * p;
+      W11 += k[41] * p;
+    }
+    {  // B_0_6
+      const double p = v0 * v6;
+      W1 += k[43] * p;
+      W5 += k[44] * p;
+      W8 += k[45] * p;
+      W11 += k[46] * p;
+    }
+    {  // B_0_7
+      const double p = v0 * v7;
+      W1 += k[48] * p;
+      W5 += k[49] * p;
+      W8 += k[50] * p;
+      W11 += k[51] * p;
+    }
+    {  // B_1_2
+      const double p = v1 * v2;
+      W1 += k[54] * p;
+      W5 += k[55] * p;
+      W8 += k[56] * p;
+      W11 += k[57] * p;
+      W14 += k[58] * p;
+      W17 += k[59] * p;
+      W20 += k[60] * p;
+    }
+    {  // B_1_3
+      const double p = v1 * v3;
+      W1 += k[62] * p;
+      W5 += k[63] * p;
+      W8 += k[64] * p;
+      W11 += k[65] * p;
+      W14 += k[66] * p;
+      W17 += k[67] * p;
+      W20 += k[68] * p;
+    }
+    {  // B_1_4
+      const double p = v1 * v4;
+      W1 += k[70] * p;
+      W5b += k[71] * p;
+      W8b += k[72] * p;
+      W11b += k[73] * p;
+      W14b += k[74] * p;
+      W17b += k[75] * p;
+      W20b += k[76] * p;
+    }
+    {  // B_2_2
+      const double p = 0.5 * v2 * v2;
+      W1 += k[81] * p;
+      W14b += k[82] * p;
+      W17b += k[83] * p;
+      W20b += k[84] * p;
+    }
+    {  // B_2_3
+      const double p = v2 * v3;
+      W1 += k[86] * p;
+      W14b += k[87] * p;
+      W17b += k[88] * p;
+      W20b += k[89] * p;
+    }
+    {  // B_2_4
+      const double p = v2 * v4;
+      W1b += k[91] * p;
+      W14b += k[92] * p;
+      W17b += k[93] * p;
+      W20b += k[94] * p;
+    }
+    {  // B_2_5
+      const double p = v2 * v5;
+      W1b += k[96] * p;
+      W5b += k[97] * p;
+      W8b += k[98] * p;
+      W11b += k[99] * p;
+    }
+    {  // B_2_6
+      const double p = v2 * v6;
+      W1b += k[101] * p;
+      W5b += k[102] * p;
+      W8b += k[103] * p;
+      W11b += k[104] * p;
+    }
+    {  // B_2_7
+      const double p = v2 * v7;
+      W1b += k[106] * p;
+      W5b += k[107] * p;
+      W8b += k[108] * p;
+      W11b += k[109] * p;
+    }
+    {  // B_3_3
+      const double p = 0.5 * v3 * v3;
+      W1b += k[111] * p;
+      W14b += k[112] * p;
+      W17b += k[113] * p;
+      W20b += k[114] * p;
+    }
+    {  // B_3_4
+      const double p = v3 * v4;
+      W1b += k[116] * p;
+      W14b += k[117] * p;
+      W17b += k[118] * p;
+      W20b += k[119] * p;
+    }
+    {  // B_3_5
+      const double p = v3 * v5;
+      W1b += k[121] * p;
+      W5b += k[122] * p;
+      W8b += k[123] * p;
+      W11b += k[124] * p;
+    }
+    {  // B_3_6
+      const double p = v3 * v6;
+      W1b += k[126] * p;
+      W5b += k[127] * p;
+      W8b += k[128] * p;
+      W11b += k[129] * p;
+    }
+    {  // B_3_7
+      const double p = v3 * v7;
+      W1b += k[131] * p;
+      W5b += k[132] * p;
+      W8b += k[133] * p;
+      W11b += k[134] * p;
+    }
+    {  // B_4_4
+      const double p = 0.5 * v4 * v4;
+      W1b += k[136] * p;
+      W14b += k[137] * p;
+      W17b += k[138] * p;
+      W20b += k[139] * p;
+    }
+    {  // B_4_5
+      const double p = v4 * v5;
+      W1b += k[141] * p;
+      W5b += k[142] * p;
+      W8b += k[143] * p;
+      W11b += k[144] * p;
+    }
+    {  // B_4_6
+      const double p = v4 * v6;
+      W1b += k[146] * p;
+      W5b += k[147] * p;
+      W8b += k[148] * p;
+      W11b += k[149] * p;
+    }
+    {  // B_4_7
+      const double p = v4 * v7;
+      W1b += k[151] * p;
+      W5b += k[152] * p;
+      W8b += k[153] * p;
+      W11b += k[154] * p;
+    }
+    W1 += W1b;
+    W5 += W5b;
+    W8 += W8b;
+    W11 += W11b;
+    W14 += W14b;
+    W17 += W17b;
+    W20 += W20b;
+    std::atomic_signal_fence(std::memory_order_seq_cst);
     const double r1 = -s0 * w0;
     const double r5 = (c0 * w0 * q2 + s0 * v2);
     const double r8 = (c0 * w0 * q3 + s0 * v3);
@@ -792,297 +1066,139 @@ struct GeneratedKernel<ArmSizes<2, 3, 3>> {
     double hd5 = 0.0;
     double hd6 = 0.0;
     double hd7 = 0.0;
-    double W1 = 0.0;
-    double W5 = 0.0;
-    double W8 = 0.0;
-    double W11 = 0.0;
-    double W14 = 0.0;
-    double W17 = 0.0;
-    double W20 = 0.0;
     {  // B_0_0
       const double d = k[1] * r1 + k[2] * r5 + k[3] * r8 + k[4] * r11 + k[5] * r14 + k[6] * r17
         + k[7] * r20;
       hd0 += d * v0;
-      const double p = 0.5 * v0 * v0;
-      W1 += k[1] * p;
-      W5 += k[2] * p;
-      W8 += k[3] * p;
-      W11 += k[4] * p;
-      W14 += k[5] * p;
-      W17 += k[6] * p;
-      W20 += k[7] * p;
     }
     {  // B_0_1
       const double d = k[9] * r1 + k[10] * r5 + k[11] * r8 + k[12] * r11 + k[13] * r14
         + k[14] * r17 + k[15] * r20;
       hd0 += d * v1;
       hd1 += d * v0;
-      const double p = v0 * v1;
-      W1 += k[9] * p;
-      W5 += k[10] * p;
-      W8 += k[11] * p;
-      W11 += k[12] * p;
-      W14 += k[13] * p;
-      W17 += k[14] * p;
-      W20 += k[15] * p;
     }
     {  // B_0_2
       const double d = k[17] * r1 + k[18] * r8 + k[19] * r11 + k[20] * r14 + k[21] * r17
         + k[22] * r20;
       hd0 += d * v2;
       hd2 += d * v0;
-      const double p = v0 * v2;
-      W1 += k[17] * p;
-      W8 += k[18] * p;
-      W11 += k[19] * p;
-      W14 += k[20] * p;
-      W17 += k[21] * p;
-      W20 += k[22] * p;
     }
     {  // B_0_3
       const double d = k[24] * r1 + k[25] * r5 + k[26] * r11 + k[27] * r14 + k[28] * r17
         + k[29] * r20;
       hd0 += d * v3;
       hd3 += d * v0;
-      const double p = v0 * v3;
-      W1 += k[24] * p;
-      W5 += k[25] * p;
-      W11 += k[26] * p;
-      W14 += k[27] * p;
-      W17 += k[28] * p;
-      W20 += k[29] * p;
     }
     {  // B_0_4
       const double d = k[31] * r1 + k[32] * r5 + k[33] * r8 + k[34] * r14 + k[35] * r17
         + k[36] * r20;
       hd0 += d * v4;
       hd4 += d * v0;
-      const double p = v0 * v4;
-      W1 += k[31] * p;
-      W5 += k[32] * p;
-      W8 += k[33] * p;
-      W14 += k[34] * p;
-      W17 += k[35] * p;
-      W20 += k[36] * p;
     }
     {  // B_0_5
       const double d = k[38] * r1 + k[39] * r5 + k[40] * r8 + k[41] * r11;
       hd0 += d * v5;
       hd5 += d * v0;
-      const double p = v0 * v5;
-      W1 += k[38] * p;
-      W5 += k[39] * p;
-      W8 += k[40] * p;
-      W11 += k[41] * p;
     }
     {  // B_0_6
       const double d = k[43] * r1 + k[44] * r5 + k[45] * r8 + k[46] * r11;
       hd0 += d * v6;
       hd6 += d * v0;
-      const double p = v0 * v6;
-      W1 += k[43] * p;
-      W5 += k[44] * p;
-      W8 += k[45] * p;
-      W11 += k[46] * p;
     }
     {  // B_0_7
       const double d = k[48] * r1 + k[49] * r5 + k[50] * r8 + k[51] * r11;
       hd0 += d * v7;
       hd7 += d * v0;
-      const double p = v0 * v7;
-      W1 += k[48] * p;
-      W5 += k[49] * p;
-      W8 += k[50] * p;
-      W11 += k[51] * p;
     }
     {  // B_1_2
       const double d = k[54] * r1 + k[55] * r5 + k[56] * r8 + k[57] * r11 + k[58] * r14
         + k[59] * r17 + k[60] * r20;
       hd1 += d * v2;
       hd2 += d * v1;
-      const double p = v1 * v2;
-      W1 += k[54] * p;
-      W5 += k[55] * p;
-      W8 += k[56] * p;
-      W11 += k[57] * p;
-      W14 += k[58] * p;
-      W17 += k[59] * p;
-      W20 += k[60] * p;
     }
     {  // B_1_3
       const double d = k[62] * r1 + k[63] * r5 + k[64] * r8 + k[65] * r11 + k[66] * r14
         + k[67] * r17 + k[68] * r20;
       hd1 += d * v3;
       hd3 += d * v1;
-      const double p = v1 * v3;
-      W1 += k[62] * p;
-      W5 += k[63] * p;
-      W8 += k[64] * p;
-      W11 += k[65] * p;
-      W14 += k[66] * p;
-      W17 += k[67] * p;
-      W20 += k[68] * p;
     }
     {  // B_1_4
       const double d = k[70] * r1 + k[71] * r5 + k[72] * r8 + k[73] * r11 + k[74] * r14
         + k[75] * r17 + k[76] * r20;
       hd1 += d * v4;
       hd4 += d * v1;
-      const double p = v1 * v4;
-      W1 += k[70] * p;
-      W5 += k[71] * p;
-      W8 += k[72] * p;
-      W11 += k[73] * p;
-      W14 += k[74] * p;
-      W17 += k[75] * p;
-      W20 += k[76] * p;
     }
     {  // B_2_2
       const double d = k[81] * r1 + k[82] * r14 + k[83] * r17 + k[84] * r20;
       hd2 += d * v2;
-      const double p = 0.5 * v2 * v2;
-      W1 += k[81] * p;
-      W14 += k[82] * p;
-      W17 += k[83] * p;
-      W20 += k[84] * p;
     }
     {  // B_2_3
       const double d = k[86] * r1 + k[87] * r14 + k[88] * r17 + k[89] * r20;
       hd2 += d * v3;
       hd3 += d * v2;
-      const double p = v2 * v3;
-      W1 += k[86] * p;
-      W14 += k[87] * p;
-      W17 += k[88] * p;
-      W20 += k[89] * p;
     }
     {  // B_2_4
       const double d = k[91] * r1 + k[92] * r14 + k[93] * r17 + k[94] * r20;
       hd2 += d * v4;
       hd4 += d * v2;
-      const double p = v2 * v4;
-      W1 += k[91] * p;
-      W14 += k[92] * p;
-      W17 += k[93] * p;
-      W20 += k[94] * p;
     }
     {  // B_2_5
       const double d = k[96] * r1 + k[97] * r5 + k[98] * r8 + k[99] * r11;
       hd2 += d * v5;
       hd5 += d * v2;
-      const double p = v2 * v5;
-      W1 += k[96] * p;
-      W5 += k[97] * p;
-      W8 += k[98] * p;
-      W11 += k[99] * p;
     }
     {  // B_2_6
       const double d = k[101] * r1 + k[102] * r5 + k[103] * r8 + k[104] * r11;
       hd2 += d * v6;
       hd6 += d * v2;
-      const double p = v2 * v6;
-      W1 += k[101] * p;
-      W5 += k[102] * p;
-      W8 += k[103] * p;
-      W11 += k[104] * p;
     }
     {  // B_2_7
       const double d = k[106] * r1 + k[107] * r5 + k[108] * r8 + k[109] * r11;
       hd2 += d * v7;
       hd7 += d * v2;
-      const double p = v2 * v7;
-      W1 += k[106] * p;
-      W5 += k[107] * p;
-      W8 += k[108] * p;
-      W11 += k[109] * p;
     }
     {  // B_3_3
       const double d = k[111] * r1 + k[112] * r14 + k[113] * r17 + k[114] * r20;
       hd3 += d * v3;
-      const double p = 0.5 * v3 * v3;
-      W1 += k[111] * p;
-      W14 += k[112] * p;
-      W17 += k[113] * p;
-      W20 += k[114] * p;
     }
     {  // B_3_4
       const double d = k[116] * r1 + k[117] * r14 + k[118] * r17 + k[119] * r20;
       hd3 += d * v4;
       hd4 += d * v3;
-      const double p = v3 * v4;
-      W1 += k[116] * p;
-      W14 += k[117] * p;
-      W17 += k[118] * p;
-      W20 += k[119] * p;
     }
     {  // B_3_5
       const double d = k[121] * r1 + k[122] * r5 + k[123] * r8 + k[124] * r11;
       hd3 += d * v5;
       hd5 += d * v3;
-      const double p = v3 * v5;
-      W1 += k[121] * p;
-      W5 += k[122] * p;
-      W8 += k[123] * p;
-      W11 += k[124] * p;
     }
     {  // B_3_6
       const double d = k[126] * r1 + k[127] * r5 + k[128] * r8 + k[129] * r11;
       hd3 += d * v6;
       hd6 += d * v3;
-      const double p = v3 * v6;
-      W1 += k[126] * p;
-      W5 += k[127] * p;
-      W8 += k[128] * p;
-      W11 += k[129] * p;
     }
     {  // B_3_7
       const double d = k[131] * r1 + k[132] * r5 + k[133] * r8 + k[134] * r11;
       hd3 += d * v7;
       hd7 += d * v3;
-      const double p = v3 * v7;
-      W1 += k[131] * p;
-      W5 += k[132] * p;
-      W8 += k[133] * p;
-      W11 += k[134] * p;
     }
     {  // B_4_4
       const double d = k[136] * r1 + k[137] * r14 + k[138] * r17 + k[139] * r20;
       hd4 += d * v4;
-      const double p = 0.5 * v4 * v4;
-      W1 += k[136] * p;
-      W14 += k[137] * p;
-      W17 += k[138] * p;
-      W20 += k[139] * p;
     }
     {  // B_4_5
       const double d = k[141] * r1 + k[142] * r5 + k[143] * r8 + k[144] * r11;
       hd4 += d * v5;
       hd5 += d * v4;
-      const double p = v4 * v5;
-      W1 += k[141] * p;
-      W5 += k[142] * p;
-      W8 += k[143] * p;
-      W11 += k[144] * p;
     }
     {  // B_4_6
       const double d = k[146] * r1 + k[147] * r5 + k[148] * r8 + k[149] * r11;
       hd4 += d * v6;
       hd6 += d * v4;
-      const double p = v4 * v6;
-      W1 += k[146] * p;
-      W5 += k[147] * p;
-      W8 += k[148] * p;
-      W11 += k[149] * p;
     }
     {  // B_4_7
       const double d = k[151] * r1 + k[152] * r5 + k[153] * r8 + k[154] * r11;
       hd4 += d * v7;
       hd7 += d * v4;
-      const double p = v4 * v7;
-      W1 += k[151] * p;
-      W5 += k[152] * p;
-      W8 += k[153] * p;
-      W11 += k[154] * p;
     }
     const double G0 = c0 * (W5 * q2 + W8 * q3 + W11 * q4 + W14 * q5 + W17 * q6 + W20 * q7) - s0 * (W1);
     h(0) = hd0;
@@ -1284,6 +1400,390 @@ struct GeneratedKernel<ArmSizes<2, 4, 4>> {
     const double v8 = qd(8);
     const double v9 = qd(9);
     const double w0 = v1;
+    double W1 = 0.0;
+    double W1b = 0.0;
+    double W5 = 0.0;
+    double W5b = 0.0;
+    double W8 = 0.0;
+    double W8b = 0.0;
+    double W11 = 0.0;
+    double W11b = 0.0;
+    double W14 = 0.0;
+    double W14b = 0.0;
+    double W17 = 0.0;
+    double W17b = 0.0;
+    double W20 = 0.0;
+    double W20b = 0.0;
+    double W23 = 0.0;
+    double W23b = 0.0;
+    double W26 = 0.0;
+    double W26b = 0.0;
+    {  // B_0_0
+      const double p = 0.5 * v0 * v0;
+      W1 += k[1] * p;
+      W5 += k[2] * p;
+      W8 += k[3] * p;
+      W11 += k[4] * p;
+      W14 += k[5] * p;
+      W17 += k[6] * p;
+      W20 += k[7] * p;
+      W23 += k[8] * p;
+      W26 += k[9] * p;
+    }
+    {  // B_0_1
+      const double p = v0 * v1;
+      W1 += k[11] * p;
+      W5 += k[12] * p;
+      W8 += k[13] * p;
+      W11 += k[14] * p;
+      W14 += k[15] * p;
+      W17 += k[16] * p;
+      W20 += k[17] * p;
+      W23 += k[18] * p;
+      W26 += k[19] * p;
+    }
+    {  // B_0_2
+      const double p = v0 * v2;
+      W1 += k[21] * p;
+      W8 += k[22] * p;
+      W11 += k[23] * p;
+      W14 += k[24] * p;
+      W17 += k[25] * p;
+      W20 += k[26] * p;
+      W23 += k[27] * p;
+      W26 += k[28] * p;
+    }
+    {  // B_0_3
+      const double p = v0 * v3;
+      W1 += k[30] * p;
+      W5 += k[31] * p;
+      W11 += k[32] * p;
+      W14 += k[33] * p;
+      W17 += k[34] * p;
+      W20 += k[35] * p;
+      W23 += k[36] * p;
+      W26 += k[37] * p;
+    }
+    {  // B_0_4
+      const double p = v0 * v4;
+      W1 += k[39] * p;
+      W5 += k[40] * p;
+      W8 += k[41] * p;
+      W14 += k[42] * p;
+      W17 += k[43] * p;
+      W20 += k[44] * p;
+      W23 += k[45] * p;
+      W26 += k[46] * p;
+    }
+    {  // B_0_5
+      const double p = v0 * v5;
+      W1 += k[48] * p;
+      W5 += k[49] * p;
+      W8 += k[50] * p;
+      W11 += k[51] * p;
+      W17 += k[52] * p;
+      W20 += k[53] * p;
+      W23 += k[54] * p;
+      W26 += k[55] * p;
+    }
+    {  // B_0_6
+      const double p = v0 * v6;
+      W1 += k[57] * p;
+      W5 += k[58] * p;
+      W8 += k[59] * p;
+      W11 += k[60] * p;
+      W14 += k[61] * p;
+    }
+    {  // B_0_7
+      const double p = v0 * v7;
+      W1 += k[63] * p;
+      W5 += k[64] * p;
+      W8 += k[65] * p;
+      W11 += k[66] * p;
+      W14 += k[67] * p;
+    }
+    {  // B_0_8
+      const double p = v0 * v8;
+      W1 += k[69] * p;
+      W5 += k[70] * p;
+      W8 += k[71] * p;
+      W11 += k[72] * p;
+      W14 += k[73] * p;
+    }
+    {  // B_0_9
+      const double p = v0 * v9;
+      W1 += k[75] * p;
+      W5 += k[76] * p;
+      W8 += k[77] * p;
+      W11 += k[78] * p;
+      W14 += k[79] * p;
+    }
+    {  // B_1_2
+      const double p = v1 * v2;
+      W1 += k[82] * p;
+      W5 += k[83] * p;
+      W8 += k[84] * p;
+      W11 += k[85] * p;
+      W14 += k[86] * p;
+      W17 += k[87] * p;
+      W20 += k[88] * p;
+      W23 += k[89] * p;
+      W26 += k[90] * p;
+    }
+    {  // B_1_3
+      const double p = v1 * v3;
+      W1 += k[92] * p;
+      W5 += k[93] * p;
+      W8 += k[94] * p;
+      W11 += k[95] * p;
+      W14 += k[96] * p;
+      W17 += k[97] * p;
+      W20 += k[98] * p;
+      W23 += k[99] * p;
+      W26 += k[100] * p;
+    }
+    {  // B_1_4
+      const double p = v1 * v4;
+      W1 += k[102] * p;
+      W5 += k[103] * p;
+      W8 += k[104] * p;
+      W11 += k[105] * p;
+      W14 += k[106] * p;
+      W17 += k[107] * p;
+      W20 += k[108] * p;
+      W23 += k[109] * p;
+      W26 += k[110] * p;
+    }
+    {  // B_1_5
+      const double p = v1 * v5;
+      W1 += k[112] * p;
+      W5 += k[113] * p;
+      W8 += k[114] * p;
+      W11 += k[115] * p;
+      W14 += k[116] * p;
+      W17 += k[117] * p;
+      W20 += k[118] * p;
+      W23 += k[119] * p;
+      W26 += k[120] * p;
+    }
+    {  // B_2_2
+      const double p = 0.5 * v2 * v2;
+      W1 += k[126] * p;
+      W17b += k[127] * p;
+      W20b += k[128] * p;
+      W23b += k[129] * p;
+      W26b += k[130] * p;
+    }
+    {  // B_2_3
+      const double p = v2 * v3;
+      W1 += k[132] * p;
+      W17b += k[133] * p;
+      W20b += k[134] * p;
+      W23b += k[135] * p;
+      W26b += k[136] * p;
+    }
+    {  // B_2_4
+      const double p = v2 * v4;
+      W1 += k[138] * p;
+      W17b += k[139] * p;
+      W20b += k[140] * p;
+      W23b += k[141] * p;
+      W26b += k[142] * p;
+    }
+    {  // B_2_5
+      const double p = v2 * v5;
+      W1 += k[144] * p;
+      W17b += k[145] * p;
+      W20b += k[146] * p;
+      W23b += k[147] * p;
+      W26b += k[148] * p;
+    }
+    {  // B_2_6
+      const double p = v2 * v6;
+      W1 += k[150] * p;
+      W5 += k[151] * p;
+      W8 += k[152] * p;
+      W11 += k[153] * p;
+      W14 += k[154] * p;
+    }
+    {  // B_2_7
+      const double p = v2 * v7;
+      W1 += k[156] * p;
+      W5b += k[157] * p;
+      W8b += k[158] * p;
+      W11b += k[159] * p;
+      W14b += k[160] * p;
+    }
+    {  // B_2_8
+      const double p = v2 * v8;
+      W1b += k[162] * p;
+      W5b += k[163] * p;
+      W8b += k[164] * p;
+      W11b += k[165] * p;
+      W14b += k[166] * p;
+    }
+    {  // B_2_9
+      const double p = v2 * v9;
+      W1b += k[168] * p;
+      W5b += k[169] * p;
+      W8b += k[170] * p;
+      W11b += k[171] * p;
+      W14b += k[172] * p;
+    }
+    {  // B_3_3
+      const double p = 0.5 * v3 * v3;
+      W1b += k[174] * p;
+      W17b += k[175] * p;
+      W20b += k[176] * p;
+      W23b += k[177] * p;
+      W26b += k[178] * p;
+    }
+    {  // B_3_4
+      const double p = v3 * v4;
+      W1b += k[180] * p;
+      W17b += k[181] * p;
+      W20b += k[182] * p;
+      W23b += k[183] * p;
+      W26b += k[184] * p;
+    }
+    {  // B_3_5
+      const double p = v3 * v5;
+      W1b += k[186] * p;
+      W17b += k[187] * p;
+      W20b += k[188] * p;
+      W23b += k[189] * p;
+      W26b += k[190] * p;
+    }
+    {  // B_3_6
+      const double p = v3 * v6;
+      W1b += k[192] * p;
+      W5b += k[193] * p;
+      W8b += k[194] * p;
+      W11b += k[195] * p;
+      W14b += k[196] * p;
+    }
+    {  // B_3_7
+      const double p = v3 * v7;
+      W1b += k[198] * p;
+      W5b += k[199] * p;
+      W8b += k[200] * p;
+      W11b += k[201] * p;
+      W14b += k[202] * p;
+    }
+    {  // B_3_8
+      const double p = v3 * v8;
+      W1b += k[204] * p;
+      W5b += k[205] * p;
+      W8b += k[206] * p;
+      W11b += k[207] * p;
+      W14b += k[208] * p;
+    }
+    {  // B_3_9
+      const double p = v3 * v9;
+      W1b += k[210] * p;
+      W5b += k[211] * p;
+      W8b += k[212] * p;
+      W11b += k[213] * p;
+      W14b += k[214] * p;
+    }
+    {  // B_4_4
+      const double p = 0.5 * v4 * v4;
+      W1b += k[216] * p;
+      W17b += k[217] * p;
+      W20b += k[218] * p;
+      W23b += k[219] * p;
+      W26b += k[220] * p;
+    }
+    {  // B_4_5
+      const double p = v4 * v5;
+      W1b += k[222] * p;
+      W17b += k[223] * p;
+      W20b += k[224] * p;
+      W23b += k[225] * p;
+      W26b += k[226] * p;
+    }
+    {  // B_4_6
+      const double p = v4 * v6;
+      W1b += k[228] * p;
+      W5b += k[229] * p;
+      W8b += k[230] * p;
+      W11b += k[231] * p;
+      W14b += k[232] * p;
+    }
+    {  // B_4_7
+      const double p = v4 * v7;
+      W1b += k[234] * p;
+      W5b += k[235] * p;
+      W8b += k[236] * p;
+      W11b += k[237] * p;
+      W14b += k[238] * p;
+    }
+    {  // B_4_8
+      const double p = v4 * v8;
+      W1b += k[240] * p;
+      W5b += k[241] * p;
+      W8b += k[242] * p;
+      W11b += k[243] * p;
+      W14b += k[244] * p;
+    }
+    {  // B_4_9
+      const double p = v4 * v9;
+      W1b += k[246] * p;
+      W5b += k[247] * p;
+      W8b += k[248] * p;
+      W11b += k[249] * p;
+      W14b += k[250] * p;
+    }
+    {  // B_5_5
+      const double p = 0.5 * v5 * v5;
+      W1b += k[252] * p;
+      W17b += k[253] * p;
+      W20b += k[254] * p;
+      W23b += k[255] * p;
+      W26b += k[256] * p;
+    }
+    {  // B_5_6
+      const double p = v5 * v6;
+      W1b += k[258] * p;
+      W5b += k[259] * p;
+      W8b += k[260] * p;
+      W11b += k[261] * p;
+      W14b += k[262] * p;
+    }
+    {  // B_5_7
+      const double p = v5 * v7;
+      W1b += k[264] * p;
+      W5b += k[265] * p;
+      W8b += k[266] * p;
+      W11b += k[267] * p;
+      W14b += k[268] * p;
+    }
+    {  // B_5_8
+      const double p = v5 * v8;
+      W1b += k[270] * p;
+      W5b += k[271] * p;
+      W8b += k[272] * p;
+      W11b += k[273] * p;
+      W14b += k[274] * p;
+    }
+    {  // B_5_9
+      const double p = v5 * v9;
+      W1b += k[276] * p;
+      W5b += k[277] * p;
+      W8b += k[278] * p;
+      W11b += k[279] * p;
+      W14b += k[280] * p;
+    }
+    W1 += W1b;
+    W5 += W5b;
+    W8 += W8b;
+    W11 += W11b;
+    W14 += W14b;
+    W17 += W17b;
+    W20 += W20b;
+    W23 += W23b;
+    W26 += W26b;
+    std::atomic_signal_fence(std::memory_order_seq_cst);
     const double r1 = -s0 * w0;
     const double r5 = (c0 * w0 * q2 + s0 * v2);
     const double r8 = (c0 * w0 * q3 + s0 * v3);
@@ -1303,495 +1803,210 @@ struct GeneratedKernel<ArmSizes<2, 4, 4>> {
     double hd7 = 0.0;
     double hd8 = 0.0;
     double hd9 = 0.0;
-    double W1 = 0.0;
-    double W5 = 0.0;
-    double W8 = 0.0;
-    double W11 = 0.0;
-    double W14 = 0.0;
-    double W17 = 0.0;
-    double W20 = 0.0;
-    double W23 = 0.0;
-    double W26 = 0.0;
     {  // B_0_0
       const double d = k[1] * r1 + k[2] * r5 + k[3] * r8 + k[4] * r11 + k[5] * r14 + k[6] * r17
         + k[7] * r20 + k[8] * r23 + k[9] * r26;
       hd0 += d * v0;
-      const double p = 0.5 * v0 * v0;
-      W1 += k[1] * p;
-      W5 += k[2] * p;
-      W8 += k[3] * p;
-      W11 += k[4] * p;
-      W14 += k[5] * p;
-      W17 += k[6] * p;
-      W20 += k[7] * p;
-      W23 += k[8] * p;
-      W26 += k[9] * p;
     }
     {  // B_0_1
       const double d = k[11] * r1 + k[12] * r5 + k[13] * r8 + k[14] * r11 + k[15] * r14
         + k[16] * r17 + k[17] * r20 + k[18] * r23 + k[19] * r26;
       hd0 += d * v1;
       hd1 += d * v0;
-      const double p = v0 * v1;
-      W1 += k[11] * p;
-      W5 += k[12] * p;
-      W8 += k[13] * p;
-      W11 += k[14] * p;
-      W14 += k[15] * p;
-      W17 += k[16] * p;
-      W20 += k[17] * p;
-      W23 += k[18] * p;
-      W26 += k[19] * p;
     }
     {  // B_0_2
       const double d = k[21] * r1 + k[22] * r8 + k[23] * r11 + k[24] * r14 + k[25] * r17
         + k[26] * r20 + k[27] * r23 + k[28] * r26;
       hd0 += d * v2;
       hd2 += d * v0;
-      const double p = v0 * v2;
-      W1 += k[21] * p;
-      W8 += k[22] * p;
-      W11 += k[23] * p;
-      W14 += k[24] * p;
-      W17 += k[25] * p;
-      W20 += k[26] * p;
-      W23 += k[27] * p;
-      W26 += k[28] * p;
     }
     {  // B_0_3
       const double d = k[30] * r1 + k[31] * r5 + k[32] * r11 + k[33] * r14 + k[34] * r17
         + k[35] * r20 + k[36] * r23 + k[37] * r26;
       hd0 += d * v3;
       hd3 += d * v0;
-      const double p = v0 * v3;
-      W1 += k[30] * p;
-      W5 += k[31] * p;
-      W11 += k[32] * p;
-      W14 += k[33] * p;
-      W17 += k[34] * p;
-      W20 += k[35] * p;
-      W23 += k[36] * p;
-      W26 += k[37] * p;
     }
     {  // B_0_4
       const double d = k[39] * r1 + k[40] * r5 + k[41] * r8 + k[42] * r14 + k[43] * r17
         + k[44] * r20 + k[45] * r23 + k[46] * r26;
       hd0 += d * v4;
       hd4 += d * v0;
-      const double p = v0 * v4;
-      W1 += k[39] * p;
-      W5 += k[40] * p;
-      W8 += k[41] * p;
-      W14 += k[42] * p;
-      W17 += k[43] * p;
-      W20 += k[44] * p;
-      W23 += k[45] * p;
-      W26 += k[46] * p;
     }
     {  // B_0_5
       const double d = k[48] * r1 + k[49] * r5 + k[50] * r8 + k[51] * r11 + k[52] * r17
         + k[53] * r20 + k[54] * r23 + k[55] * r26;
       hd0 += d * v5;
       hd5 += d * v0;
-      const double p = v0 * v5;
-      W1 += k[48] * p;
-      W5 += k[49] * p;
-      W8 += k[50] * p;
-      W11 += k[51] * p;
-      W17 += k[52] * p;
-      W20 += k[53] * p;
-      W23 += k[54] * p;
-      W26 += k[55] * p;
     }
     {  // B_0_6
       const double d = k[57] * r1 + k[58] * r5 + k[59] * r8 + k[60] * r11 + k[61] * r14;
       hd0 += d * v6;
       hd6 += d * v0;
-      const double p = v0 * v6;
-      W1 += k[57] * p;
-      W5 += k[58] * p;
-      W8 += k[59] * p;
-      W11 += k[60] * p;
-      W14 += k[61] * p;
     }
     {  // B_0_7
       const double d = k[63] * r1 + k[64] * r5 + k[65] * r8 + k[66] * r11 + k[67] * r14;
       hd0 += d * v7;
       hd7 += d * v0;
-      const double p = v0 * v7;
-      W1 += k[63] * p;
-      W5 += k[64] * p;
-      W8 += k[65] * p;
-      W11 += k[66] * p;
-      W14 += k[67] * p;
     }
     {  // B_0_8
       const double d = k[69] * r1 + k[70] * r5 + k[71] * r8 + k[72] * r11 + k[73] * r14;
       hd0 += d * v8;
       hd8 += d * v0;
-      const double p = v0 * v8;
-      W1 += k[69] * p;
-      W5 += k[70] * p;
-      W8 += k[71] * p;
-      W11 += k[72] * p;
-      W14 += k[73] * p;
     }
     {  // B_0_9
       const double d = k[75] * r1 + k[76] * r5 + k[77] * r8 + k[78] * r11 + k[79] * r14;
       hd0 += d * v9;
       hd9 += d * v0;
-      const double p = v0 * v9;
-      W1 += k[75] * p;
-      W5 += k[76] * p;
-      W8 += k[77] * p;
-      W11 += k[78] * p;
-      W14 += k[79] * p;
     }
     {  // B_1_2
       const double d = k[82] * r1 + k[83] * r5 + k[84] * r8 + k[85] * r11 + k[86] * r14
         + k[87] * r17 + k[88] * r20 + k[89] * r23 + k[90] * r26;
       hd1 += d * v2;
       hd2 += d * v1;
-      const double p = v1 * v2;
-      W1 += k[82] * p;
-      W5 += k[83] * p;
-      W8 += k[84] * p;
-      W11 += k[85] * p;
-      W14 += k[86] * p;
-      W17 += k[87] * p;
-      W20 += k[88] * p;
-      W23 += k[89] * p;
-      W26 += k[90] * p;
     }
     {  // B_1_3
       const double d = k[92] * r1 + k[93] * r5 + k[94] * r8 + k[95] * r11 + k[96] * r14
         + k[97] * r17 + k[98] * r20 + k[99] * r23 + k[100] * r26;
       hd1 += d * v3;
       hd3 += d * v1;
-      const double p = v1 * v3;
-      W1 += k[92] * p;
-      W5 += k[93] * p;
-      W8 += k[94] * p;
-      W11 += k[95] * p;
-      W14 += k[96] * p;
-      W17 += k[97] * p;
-      W20 += k[98] * p;
-      W23 += k[99] * p;
-      W26 += k[100] * p;
     }
     {  // B_1_4
       const double d = k[102] * r1 + k[103] * r5 + k[104] * r8 + k[105] * r11 + k[106] * r14
         + k[107] * r17 + k[108] * r20 + k[109] * r23 + k[110] * r26;
       hd1 += d * v4;
       hd4 += d * v1;
-      const double p = v1 * v4;
-      W1 += k[102] * p;
-      W5 += k[103] * p;
-      W8 += k[104] * p;
-      W11 += k[105] * p;
-      W14 += k[106] * p;
-      W17 += k[107] * p;
-      W20 += k[108] * p;
-      W23 += k[109] * p;
-      W26 += k[110] * p;
     }
     {  // B_1_5
       const double d = k[112] * r1 + k[113] * r5 + k[114] * r8 + k[115] * r11 + k[116] * r14
         + k[117] * r17 + k[118] * r20 + k[119] * r23 + k[120] * r26;
       hd1 += d * v5;
       hd5 += d * v1;
-      const double p = v1 * v5;
-      W1 += k[112] * p;
-      W5 += k[113] * p;
-      W8 += k[114] * p;
-      W11 += k[115] * p;
-      W14 += k[116] * p;
-      W17 += k[117] * p;
-      W20 += k[118] * p;
-      W23 += k[119] * p;
-      W26 += k[120] * p;
     }
     {  // B_2_2
       const double d = k[126] * r1 + k[127] * r17 + k[128] * r20 + k[129] * r23 + k[130] * r26;
       hd2 += d * v2;
-      const double p = 0.5 * v2 * v2;
-      W1 += k[126] * p;
-      W17 += k[127] * p;
-      W20 += k[128] * p;
-      W23 += k[129] * p;
-      W26 += k[130] * p;
     }
     {  // B_2_3
       const double d = k[132] * r1 + k[133] * r17 + k[134] * r20 + k[135] * r23 + k[136] * r26;
       hd2 += d * v3;
       hd3 += d * v2;
-      const double p = v2 * v3;
-      W1 += k[132] * p;
-      W17 += k[133] * p;
-      W20 += k[134] * p;
-      W23 += k[135] * p;
-      W26 += k[136] * p;
     }
     {  // B_2_4
       const double d = k[138] * r1 + k[139] * r17 + k[140] * r20 + k[141] * r23 + k[142] * r26;
       hd2 += d * v4;
       hd4 += d * v2;
-      const double p = v2 * v4;
-      W1 += k[138] * p;
-      W17 += k[139] * p;
-      W20 += k[140] * p;
-      W23 += k[141] * p;
-      W26 += k[142] * p;
     }
     {  // B_2_5
       const double d = k[144] * r1 + k[145] * r17 + k[146] * r20 + k[147] * r23 + k[148] * r26;
       hd2 += d * v5;
       hd5 += d * v2;
-      const double p = v2 * v5;
-      W1 += k[144] * p;
-      W17 += k[145] * p;
-      W20 += k[146] * p;
-      W23 += k[147] * p;
-      W26 += k[148] * p;
     }
     {  // B_2_6
       const double d = k[150] * r1 + k[151] * r5 + k[152] * r8 + k[153] * r11 + k[154] * r14;
       hd2 += d * v6;
       hd6 += d * v2;
-      const double p = v2 * v6;
-      W1 += k[150] * p;
-      W5 += k[151] * p;
-      W8 += k[152] * p;
-      W11 += k[153] * p;
-      W14 += k[154] * p;
     }
     {  // B_2_7
       const double d = k[156] * r1 + k[157] * r5 + k[158] * r8 + k[159] * r11 + k[160] * r14;
       hd2 += d * v7;
       hd7 += d * v2;
-      const double p = v2 * v7;
-      W1 += k[156] * p;
-      W5 += k[157] * p;
-      W8 += k[158] * p;
-      W11 += k[159] * p;
-      W14 += k[160] * p;
     }
     {  // B_2_8
       const double d = k[162] * r1 + k[163] * r5 + k[164] * r8 + k[165] * r11 + k[166] * r14;
       hd2 += d * v8;
       hd8 += d * v2;
-      const double p = v2 * v8;
-      W1 += k[162] * p;
-      W5 += k[163] * p;
-      W8 += k[164] * p;
-      W11 += k[165] * p;
-      W14 += k[166] * p;
     }
     {  // B_2_9
       const double d = k[168] * r1 + k[169] * r5 + k[170] * r8 + k[171] * r11 + k[172] * r14;
       hd2 += d * v9;
       hd9 += d * v2;
-      const double p = v2 * v9;
-      W1 += k[168] * p;
-      W5 += k[169] * p;
-      W8 += k[170] * p;
-      W11 += k[171] * p;
-      W14 += k[172] * p;
     }
     {  // B_3_3
       const double d = k[174] * r1 + k[175] * r17 + k[176] * r20 + k[177] * r23 + k[178] * r26;
       hd3 += d * v3;
-      const double p = 0.5 * v3 * v3;
-      W1 += k[174] * p;
-      W17 += k[175] * p;
-      W20 += k[176] * p;
-      W23 += k[177] * p;
-      W26 += k[178] * p;
     }
     {  // B_3_4
       const double d = k[180] * r1 + k[181] * r17 + k[182] * r20 + k[183] * r23 + k[184] * r26;
       hd3 += d * v4;
       hd4 += d * v3;
-      const double p = v3 * v4;
-      W1 += k[180] * p;
-      W17 += k[181] * p;
-      W20 += k[182] * p;
-      W23 += k[183] * p;
-      W26 += k[184] * p;
     }
     {  // B_3_5
       const double d = k[186] * r1 + k[187] * r17 + k[188] * r20 + k[189] * r23 + k[190] * r26;
       hd3 += d * v5;
       hd5 += d * v3;
-      const double p = v3 * v5;
-      W1 += k[186] * p;
-      W17 += k[187] * p;
-      W20 += k[188] * p;
-      W23 += k[189] * p;
-      W26 += k[190] * p;
     }
     {  // B_3_6
       const double d = k[192] * r1 + k[193] * r5 + k[194] * r8 + k[195] * r11 + k[196] * r14;
       hd3 += d * v6;
       hd6 += d * v3;
-      const double p = v3 * v6;
-      W1 += k[192] * p;
-      W5 += k[193] * p;
-      W8 += k[194] * p;
-      W11 += k[195] * p;
-      W14 += k[196] * p;
     }
     {  // B_3_7
       const double d = k[198] * r1 + k[199] * r5 + k[200] * r8 + k[201] * r11 + k[202] * r14;
       hd3 += d * v7;
       hd7 += d * v3;
-      const double p = v3 * v7;
-      W1 += k[198] * p;
-      W5 += k[199] * p;
-      W8 += k[200] * p;
-      W11 += k[201] * p;
-      W14 += k[202] * p;
     }
     {  // B_3_8
       const double d = k[204] * r1 + k[205] * r5 + k[206] * r8 + k[207] * r11 + k[208] * r14;
       hd3 += d * v8;
       hd8 += d * v3;
-      const double p = v3 * v8;
-      W1 += k[204] * p;
-      W5 += k[205] * p;
-      W8 += k[206] * p;
-      W11 += k[207] * p;
-      W14 += k[208] * p;
     }
     {  // B_3_9
       const double d = k[210] * r1 + k[211] * r5 + k[212] * r8 + k[213] * r11 + k[214] * r14;
       hd3 += d * v9;
       hd9 += d * v3;
-      const double p = v3 * v9;
-      W1 += k[210] * p;
-      W5 += k[211] * p;
-      W8 += k[212] * p;
-      W11 += k[213] * p;
-      W14 += k[214] * p;
     }
     {  // B_4_4
       const double d = k[216] * r1 + k[217] * r17 + k[218] * r20 + k[219] * r23 + k[220] * r26;
       hd4 += d * v4;
-      const double p = 0.5 * v4 * v4;
-      W1 += k[216] * p;
-      W17 += k[217] * p;
-      W20 += k[218] * p;
-      W23 += k[219] * p;
-      W26 += k[220] * p;
     }
     {  // B_4_5
       const double d = k[222] * r1 + k[223] * r17 + k[224] * r20 + k[225] * r23 + k[226] * r26;
       hd4 += d * v5;
       hd5 += d * v4;
-      const double p = v4 * v5;
-      W1 += k[222] * p;
-      W17 += k[223] * p;
-      W20 += k[224] * p;
-      W23 += k[225] * p;
-      W26 += k[226] * p;
     }
     {  // B_4_6
       const double d = k[228] * r1 + k[229] * r5 + k[230] * r8 + k[231] * r11 + k[232] * r14;
       hd4 += d * v6;
       hd6 += d * v4;
-      const double p = v4 * v6;
-      W1 += k[228] * p;
-      W5 += k[229] * p;
-      W8 += k[230] * p;
-      W11 += k[231] * p;
-      W14 += k[232] * p;
     }
     {  // B_4_7
       const double d = k[234] * r1 + k[235] * r5 + k[236] * r8 + k[237] * r11 + k[238] * r14;
       hd4 += d * v7;
       hd7 += d * v4;
-      const double p = v4 * v7;
-      W1 += k[234] * p;
-      W5 += k[235] * p;
-      W8 += k[236] * p;
-      W11 += k[237] * p;
-      W14 += k[238] * p;
     }
     {  // B_4_8
       const double d = k[240] * r1 + k[241] * r5 + k[242] * r8 + k[243] * r11 + k[244] * r14;
       hd4 += d * v8;
       hd8 += d * v4;
-      const double p = v4 * v8;
-      W1 += k[240] * p;
-      W5 += k[241] * p;
-      W8 += k[242] * p;
-      W11 += k[243] * p;
-      W14 += k[244] * p;
     }
     {  // B_4_9
       const double d = k[246] * r1 + k[247] * r5 + k[248] * r8 + k[249] * r11 + k[250] * r14;
       hd4 += d * v9;
       hd9 += d * v4;
-      const double p = v4 * v9;
-      W1 += k[246] * p;
-      W5 += k[247] * p;
-      W8 += k[248] * p;
-      W11 += k[249] * p;
-      W14 += k[250] * p;
     }
     {  // B_5_5
       const double d = k[252] * r1 + k[253] * r17 + k[254] * r20 + k[255] * r23 + k[256] * r26;
       hd5 += d * v5;
-      const double p = 0.5 * v5 * v5;
-      W1 += k[252] * p;
-      W17 += k[253] * p;
-      W20 += k[254] * p;
-      W23 += k[255] * p;
-      W26 += k[256] * p;
     }
     {  // B_5_6
       const double d = k[258] * r1 + k[259] * r5 + k[260] * r8 + k[261] * r11 + k[262] * r14;
       hd5 += d * v6;
       hd6 += d * v5;
-      const double p = v5 * v6;
-      W1 += k[258] * p;
-      W5 += k[259] * p;
-      W8 += k[260] * p;
-      W11 += k[261] * p;
-      W14 += k[262] * p;
     }
     {  // B_5_7
       const double d = k[264] * r1 + k[265] * r5 + k[266] * r8 + k[267] * r11 + k[268] * r14;
       hd5 += d * v7;
       hd7 += d * v5;
-      const double p = v5 * v7;
-      W1 += k[264] * p;
-      W5 += k[265] * p;
-      W8 += k[266] * p;
-      W11 += k[267] * p;
-      W14 += k[268] * p;
     }
     {  // B_5_8
       const double d = k[270] * r1 + k[271] * r5 + k[272] * r8 + k[273] * r11 + k[274] * r14;
       hd5 += d * v8;
       hd8 += d * v5;
-      const double p = v5 * v8;
-      W1 += k[270] * p;
-      W5 += k[271] * p;
-      W8 += k[272] * p;
-      W11 += k[273] * p;
-      W14 += k[274] * p;
     }
     {  // B_5_9
       const double d = k[276] * r1 + k[277] * r5 + k[278] * r8 + k[279] * r11 + k[280] * r14;
       hd5 += d * v9;
       hd9 += d * v5;
-      const double p = v5 * v9;
-      W1 += k[276] * p;
-      W5 += k[277] * p;
-      W8 += k[278] * p;
-      W11 += k[279] * p;
-      W14 += k[280] * p;
     }
     const double G0 = c0 * (W5 * q2 + W8 * q3 + W11 * q4 + W14 * q5 + W17 * q6 + W20 * q7 + W23 * q8
         + W26 * q9) - s0 * (W1);
@@ -2062,6 +2277,608 @@ struct GeneratedKernel<ArmSizes<2, 5, 5>> {
     const double v10 = qd(10);
     const double v11 = qd(11);
     const double w0 = v1;
+    double W1 = 0.0;
+    double W1b = 0.0;
+    double W5 = 0.0;
+    double W5b = 0.0;
+    double W8 = 0.0;
+    double W8b = 0.0;
+    double W11 = 0.0;
+    double W11b = 0.0;
+    double W14 = 0.0;
+    double W14b = 0.0;
+    double W17 = 0.0;
+    double W17b = 0.0;
+    double W20 = 0.0;
+    double W20b = 0.0;
+    double W23 = 0.0;
+    double W23b = 0.0;
+    double W26 = 0.0;
+    double W26b = 0.0;
+    double W29 = 0.0;
+    double W29b = 0.0;
+    double W32 = 0.0;
+    double W32b = 0.0;
+    {  // B_0_0
+      const double p = 0.5 * v0 * v0;
+      W1 += k[1] * p;
+      W5 += k[2] * p;
+      W8 += k[3] * p;
+      W11 += k[4] * p;
+      W14 += k[5] * p;
+      W17 += k[6] * p;
+      W20 += k[7] * p;
+      W23 += k[8] * p;
+      W26 += k[9] * p;
+      W29 += k[10] * p;
+      W32 += k[11] * p;
+    }
+    {  // B_0_1
+      const double p = v0 * v1;
+      W1 += k[13] * p;
+      W5 += k[14] * p;
+      W8 += k[15] * p;
+      W11 += k[16] * p;
+      W14 += k[17] * p;
+      W17 += k[18] * p;
+      W20 += k[19] * p;
+      W23 += k[20] * p;
+      W26 += k[21] * p;
+      W29 += k[22] * p;
+      W32 += k[23] * p;
+    }
+    {  // B_0_2
+      const double p = v0 * v2;
+      W1 += k[25] * p;
+      W8 += k[26] * p;
+      W11 += k[27] * p;
+      W14 += k[28] * p;
+      W17 += k[29] * p;
+      W20 += k[30] * p;
+      W23 += k[31] * p;
+      W26 += k[32] * p;
+      W29 += k[33] * p;
+      W32 += k[34] * p;
+    }
+    {  // B_0_3
+      const double p = v0 * v3;
+      W1 += k[36] * p;
+      W5 += k[37] * p;
+      W11 += k[38] * p;
+      W14 += k[39] * p;
+      W17 += k[40] * p;
+      W20 += k[41] * p;
+      W23 += k[42] * p;
+      W26 += k[43] * p;
+      W29 += k[44] * p;
+      W32 += k[45] * p;
+    }
+    {  // B_0_4
+      const double p = v0 * v4;
+      W1 += k[47] * p;
+      W5 += k[48] * p;
+      W8 += k[49] * p;
+      W14 += k[50] * p;
+      W17 += k[51] * p;
+      W20 += k[52] * p;
+      W23 += k[53] * p;
+      W26 += k[54] * p;
+      W29 += k[55] * p;
+      W32 += k[56] * p;
+    }
+    {  // B_0_5
+      const double p = v0 * v5;
+      W1 += k[58] * p;
+      W5 += k[59] * p;
+      W8 += k[60] * p;
+      W11 += k[61] * p;
+      W17 += k[62] * p;
+      W20 += k[63] * p;
+      W23 += k[64] * p;
+      W26 += k[65] * p;
+      W29 += k[66] * p;
+      W32 += k[67] * p;
+    }
+    {  // B_0_6
+      const double p = v0 * v6;
+      W1 += k[69] * p;
+      W5 += k[70] * p;
+      W8 += k[71] * p;
+      W11 += k[72] * p;
+      W14 += k[73] * p;
+      W20 += k[74] * p;
+      W23 += k[75] * p;
+      W26 += k[76] * p;
+      W29 += k[77] * p;
+      W32 += k[78] * p;
+    }
+    {  // B_0_7
+      const double p = v0 * v7;
+      W1 += k[80] * p;
+      W5 += k[81] * p;
+      W8 += k[82] * p;
+      W11 += k[83] * p;
+      W14 += k[84] * p;
+      W17 += k[85] * p;
+    }
+    {  // B_0_8
+      const double p = v0 * v8;
+      W1 += k[87] * p;
+      W5 += k[88] * p;
+      W8 += k[89] * p;
+      W11 += k[90] * p;
+      W14 += k[91] * p;
+      W17 += k[92] * p;
+    }
+    {  // B_0_9
+      const double p = v0 * v9;
+      W1 += k[94] * p;
+      W5 += k[95] * p;
+      W8 += k[96] * p;
+      W11 += k[97] * p;
+      W14 += k[98] * p;
+      W17 += k[99] * p;
+    }
+    {  // B_0_10
+      const double p = v0 * v10;
+      W1 += k[101] * p;
+      W5 += k[102] * p;
+      W8 += k[103] * p;
+      W11 += k[104] * p;
+      W14 += k[105] * p;
+      W17 += k[106] * p;
+    }
+    {  // B_0_11
+      const double p = v0 * v11;
+      W1 += k[108] * p;
+      W5 += k[109] * p;
+      W8 += k[110] * p;
+      W11 += k[111] * p;
+      W14 += k[112] * p;
+      W17 += k[113] * p;
+    }
+    {  // B_1_2
+      const double p = v1 * v2;
+      W1 += k[116] * p;
+      W5 += k[117] * p;
+      W8 += k[118] * p;
+      W11 += k[119] * p;
+      W14 += k[120] * p;
+      W17 += k[121] * p;
+      W20 += k[122] * p;
+      W23 += k[123] * p;
+      W26 += k[124] * p;
+      W29 += k[125] * p;
+      W32 += k[126] * p;
+    }
+    {  // B_1_3
+      const double p = v1 * v3;
+      W1 += k[128] * p;
+      W5 += k[129] * p;
+      W8 += k[130] * p;
+      W11 += k[131] * p;
+      W14 += k[132] * p;
+      W17 += k[133] * p;
+      W20 += k[134] * p;
+      W23 += k[135] * p;
+      W26 += k[136] * p;
+      W29 += k[137] * p;
+      W32 += k[138] * p;
+    }
+    {  // B_1_4
+      const double p = v1 * v4;
+      W1 += k[140] * p;
+      W5 += k[141] * p;
+      W8 += k[142] * p;
+      W11 += k[143] * p;
+      W14 += k[144] * p;
+      W17 += k[145] * p;
+      W20 += k[146] * p;
+      W23 += k[147] * p;
+      W26 += k[148] * p;
+      W29 += k[149] * p;
+      W32 += k[150] * p;
+    }
+    {  // B_1_5
+      const double p = v1 * v5;
+      W1 += k[152] * p;
+      W5 += k[153] * p;
+      W8 += k[154] * p;
+      W11 += k[155] * p;
+      W14 += k[156] * p;
+      W17 += k[157] * p;
+      W20 += k[158] * p;
+      W23 += k[159] * p;
+      W26 += k[160] * p;
+      W29 += k[161] * p;
+      W32 += k[162] * p;
+    }
+    {  // B_1_6
+      const double p = v1 * v6;
+      W1 += k[164] * p;
+      W5 += k[165] * p;
+      W8 += k[166] * p;
+      W11 += k[167] * p;
+      W14 += k[168] * p;
+      W17 += k[169] * p;
+      W20 += k[170] * p;
+      W23 += k[171] * p;
+      W26 += k[172] * p;
+      W29 += k[173] * p;
+      W32 += k[174] * p;
+    }
+    {  // B_2_2
+      const double p = 0.5 * v2 * v2;
+      W1 += k[181] * p;
+      W20 += k[182] * p;
+      W23 += k[183] * p;
+      W26 += k[184] * p;
+      W29 += k[185] * p;
+      W32 += k[186] * p;
+    }
+    {  // B_2_3
+      const double p = v2 * v3;
+      W1 += k[188] * p;
+      W20b += k[189] * p;
+      W23b += k[190] * p;
+      W26b += k[191] * p;
+      W29b += k[192] * p;
+      W32b += k[193] * p;
+    }
+    {  // B_2_4
+      const double p = v2 * v4;
+      W1 += k[195] * p;
+      W20b += k[196] * p;
+      W23b += k[197] * p;
+      W26b += k[198] * p;
+      W29b += k[199] * p;
+      W32b += k[200] * p;
+    }
+    {  // B_2_5
+      const double p = v2 * v5;
+      W1 += k[202] * p;
+      W20b += k[203] * p;
+      W23b += k[204] * p;
+      W26b += k[205] * p;
+      W29b += k[206] * p;
+      W32b += k[207] * p;
+    }
+    {  // B_2_6
+      const double p = v2 * v6;
+      W1 += k[209] * p;
+      W20b += k[210] * p;
+      W23b += k[211] * p;
+      W26b += k[212] * p;
+      W29b += k[213] * p;
+      W32b += k[214] * p;
+    }
+    {  // B_2_7
+      const double p = v2 * v7;
+      W1 += k[216] * p;
+      W5 += k[217] * p;
+      W8 += k[218] * p;
+      W11 += k[219] * p;
+      W14 += k[220] * p;
+      W17 += k[221] * p;
+    }
+    {  // B_2_8
+      const double p = v2 * v8;
+      W1 += k[223] * p;
+      W5 += k[224] * p;
+      W8 += k[225] * p;
+      W11 += k[226] * p;
+      W14 += k[227] * p;
+      W17 += k[228] * p;
+    }
+    {  // B_2_9
+      const double p = v2 * v9;
+      W1 += k[230] * p;
+      W5 += k[231] * p;
+      W8 += k[232] * p;
+      W11 += k[233] * p;
+      W14 += k[234] * p;
+      W17 += k[235] * p;
+    }
+    {  // B_2_10
+      const double p = v2 * v10;
+      W1 += k[237] * p;
+      W5 += k[238] * p;
+      W8 += k[239] * p;
+      W11 += k[240] * p;
+      W14 += k[241] * p;
+      W17 += k[242] * p;
+    }
+    {  // B_2_11
+      const double p = v2 * v11;
+      W1 += k[244] * p;
+      W5b += k[245] * p;
+      W8b += k[246] * p;
+      W11b += k[247] * p;
+      W14b += k[248] * p;
+      W17b += k[249] * p;
+    }
+    {  // B_3_3
+      const double p = 0.5 * v3 * v3;
+      W1 += k[251] * p;
+      W20b += k[252] * p;
+      W23b += k[253] * p;
+      W26b += k[254] * p;
+      W29b += k[255] * p;
+      W32b += k[256] * p;
+    }
+    {  // B_3_4
+      const double p = v3 * v4;
+      W1b += k[258] * p;
+      W20b += k[259] * p;
+      W23b += k[260] * p;
+      W26b += k[261] * p;
+      W29b += k[262] * p;
+      W32b += k[263] * p;
+    }
+    {  // B_3_5
+      const double p = v3 * v5;
+      W1b += k[265] * p;
+      W20b += k[266] * p;
+      W23b += k[267] * p;
+      W26b += k[268] * p;
+      W29b += k[269] * p;
+      W32b += k[270] * p;
+    }
+    {  // B_3_6
+      const double p = v3 * v6;
+      W1b += k[272] * p;
+      W20b += k[273] * p;
+      W23b += k[274] * p;
+      W26b += k[275] * p;
+      W29b += k[276] * p;
+      W32b += k[277] * p;
+    }
+    {  // B_3_7
+      const double p = v3 * v7;
+      W1b += k[279] * p;
+      W5b += k[280] * p;
+      W8b += k[281] * p;
+      W11b += k[282] * p;
+      W14b += k[283] * p;
+      W17b += k[284] * p;
+    }
+    {  // B_3_8
+      const double p = v3 * v8;
+      W1b += k[286] * p;
+      W5b += k[287] * p;
+      W8b += k[288] * p;
+      W11b += k[289] * p;
+      W14b += k[290] * p;
+      W17b += k[291] * p;
+    }
+    {  // B_3_9
+      const double p = v3 * v9;
+      W1b += k[293] * p;
+      W5b += k[294] * p;
+      W8b += k[295] * p;
+      W11b += k[296] * p;
+      W14b += k[297] * p;
+      W17b += k[298] * p;
+    }
+    {  // B_3_10
+      const double p = v3 * v10;
+      W1b += k[300] * p;
+      W5b += k[301] * p;
+      W8b += k[302] * p;
+      W11b += k[303] * p;
+      W14b += k[304] * p;
+      W17b += k[305] * p;
+    }
+    {  // B_3_11
+      const double p = v3 * v11;
+      W1b += k[307] * p;
+      W5b += k[308] * p;
+      W8b += k[309] * p;
+      W11b += k[310] * p;
+      W14b += k[311] * p;
+      W17b += k[312] * p;
+    }
+    {  // B_4_4
+      const double p = 0.5 * v4 * v4;
+      W1b += k[314] * p;
+      W20b += k[315] * p;
+      W23b += k[316] * p;
+      W26b += k[317] * p;
+      W29b += k[318] * p;
+      W32b += k[319] * p;
+    }
+    {  // B_4_5
+      const double p = v4 * v5;
+      W1b += k[321] * p;
+      W20b += k[322] * p;
+      W23b += k[323] * p;
+      W26b += k[324] * p;
+      W29b += k[325] * p;
+      W32b += k[326] * p;
+    }
+    {  // B_4_6
+      const double p = v4 * v6;
+      W1b += k[328] * p;
+      W20b += k[329] * p;
+      W23b += k[330] * p;
+      W26b += k[331] * p;
+      W29b += k[332] * p;
+      W32b += k[333] * p;
+    }
+    {  // B_4_7
+      const double p = v4 * v7;
+      W1b += k[335] * p;
+      W5b += k[336] * p;
+      W8b += k[337] * p;
+      W11b += k[338] * p;
+      W14b += k[339] * p;
+      W17b += k[340] * p;
+    }
+    {  // B_4_8
+      const double p = v4 * v8;
+      W1b += k[342] * p;
+      W5b += k[343] * p;
+      W8b += k[344] * p;
+      W11b += k[345] * p;
+      W14b += k[346] * p;
+      W17b += k[347] * p;
+    }
+    {  // B_4_9
+      const double p = v4 * v9;
+      W1b += k[349] * p;
+      W5b += k[350] * p;
+      W8b += k[351] * p;
+      W11b += k[352] * p;
+      W14b += k[353] * p;
+      W17b += k[354] * p;
+    }
+    {  // B_4_10
+      const double p = v4 * v10;
+      W1b += k[356] * p;
+      W5b += k[357] * p;
+      W8b += k[358] * p;
+      W11b += k[359] * p;
+      W14b += k[360] * p;
+      W17b += k[361] * p;
+    }
+    {  // B_4_11
+      const double p = v4 * v11;
+      W1b += k[363] * p;
+      W5b += k[364] * p;
+      W8b += k[365] * p;
+      W11b += k[366] * p;
+      W14b += k[367] * p;
+      W17b += k[368] * p;
+    }
+    {  // B_5_5
+      const double p = 0.5 * v5 * v5;
+      W1b += k[370] * p;
+      W20b += k[371] * p;
+      W23b += k[372] * p;
+      W26b += k[373] * p;
+      W29b += k[374] * p;
+      W32b += k[375] * p;
+    }
+    {  // B_5_6
+      const double p = v5 * v6;
+      W1b += k[377] * p;
+      W20b += k[378] * p;
+      W23b += k[379] * p;
+      W26b += k[380] * p;
+      W29b += k[381] * p;
+      W32b += k[382] * p;
+    }
+    {  // B_5_7
+      const double p = v5 * v7;
+      W1b += k[384] * p;
+      W5b += k[385] * p;
+      W8b += k[386] * p;
+      W11b += k[387] * p;
+      W14b += k[388] * p;
+      W17b += k[389] * p;
+    }
+    {  // B_5_8
+      const double p = v5 * v8;
+      W1b += k[391] * p;
+      W5b += k[392] * p;
+      W8b += k[393] * p;
+      W11b += k[394] * p;
+      W14b += k[395] * p;
+      W17b += k[396] * p;
+    }
+    {  // B_5_9
+      const double p = v5 * v9;
+      W1b += k[398] * p;
+      W5b += k[399] * p;
+      W8b += k[400] * p;
+      W11b += k[401] * p;
+      W14b += k[402] * p;
+      W17b += k[403] * p;
+    }
+    {  // B_5_10
+      const double p = v5 * v10;
+      W1b += k[405] * p;
+      W5b += k[406] * p;
+      W8b += k[407] * p;
+      W11b += k[408] * p;
+      W14b += k[409] * p;
+      W17b += k[410] * p;
+    }
+    {  // B_5_11
+      const double p = v5 * v11;
+      W1b += k[412] * p;
+      W5b += k[413] * p;
+      W8b += k[414] * p;
+      W11b += k[415] * p;
+      W14b += k[416] * p;
+      W17b += k[417] * p;
+    }
+    {  // B_6_6
+      const double p = 0.5 * v6 * v6;
+      W1b += k[419] * p;
+      W20b += k[420] * p;
+      W23b += k[421] * p;
+      W26b += k[422] * p;
+      W29b += k[423] * p;
+      W32b += k[424] * p;
+    }
+    {  // B_6_7
+      const double p = v6 * v7;
+      W1b += k[426] * p;
+      W5b += k[427] * p;
+      W8b += k[428] * p;
+      W11b += k[429] * p;
+      W14b += k[430] * p;
+      W17b += k[431] * p;
+    }
+    {  // B_6_8
+      const double p = v6 * v8;
+      W1b += k[433] * p;
+      W5b += k[434] * p;
+      W8b += k[435] * p;
+      W11b += k[436] * p;
+      W14b += k[437] * p;
+      W17b += k[438] * p;
+    }
+    {  // B_6_9
+      const double p = v6 * v9;
+      W1b += k[440] * p;
+      W5b += k[441] * p;
+      W8b += k[442] * p;
+      W11b += k[443] * p;
+      W14b += k[444] * p;
+      W17b += k[445] * p;
+    }
+    {  // B_6_10
+      const double p = v6 * v10;
+      W1b += k[447] * p;
+      W5b += k[448] * p;
+      W8b += k[449] * p;
+      W11b += k[450] * p;
+      W14b += k[451] * p;
+      W17b += k[452] * p;
+    }
+    {  // B_6_11
+      const double p = v6 * v11;
+      W1b += k[454] * p;
+      W5b += k[455] * p;
+      W8b += k[456] * p;
+      W11b += k[457] * p;
+      W14b += k[458] * p;
+      W17b += k[459] * p;
+    }
+    W1 += W1b;
+    W5 += W5b;
+    W8 += W8b;
+    W11 += W11b;
+    W14 += W14b;
+    W17 += W17b;
+    W20 += W20b;
+    W23 += W23b;
+    W26 += W26b;
+    W29 += W29b;
+    W32 += W32b;
+    std::atomic_signal_fence(std::memory_order_seq_cst);
     const double r1 = -s0 * w0;
     const double r5 = (c0 * w0 * q2 + s0 * v2);
     const double r8 = (c0 * w0 * q3 + s0 * v3);
@@ -2085,806 +2902,341 @@ struct GeneratedKernel<ArmSizes<2, 5, 5>> {
     double hd9 = 0.0;
     double hd10 = 0.0;
     double hd11 = 0.0;
-    double W1 = 0.0;
-    double W5 = 0.0;
-    double W8 = 0.0;
-    double W11 = 0.0;
-    double W14 = 0.0;
-    double W17 = 0.0;
-    double W20 = 0.0;
-    double W23 = 0.0;
-    double W26 = 0.0;
-    double W29 = 0.0;
-    double W32 = 0.0;
     {  // B_0_0
       const double d = k[1] * r1 + k[2] * r5 + k[3] * r8 + k[4] * r11 + k[5] * r14 + k[6] * r17
         + k[7] * r20 + k[8] * r23 + k[9] * r26 + k[10] * r29 + k[11] * r32;
       hd0 += d * v0;
-      const double p = 0.5 * v0 * v0;
-      W1 += k[1] * p;
-      W5 += k[2] * p;
-      W8 += k[3] * p;
-      W11 += k[4] * p;
-      W14 += k[5] * p;
-      W17 += k[6] * p;
-      W20 += k[7] * p;
-      W23 += k[8] * p;
-      W26 += k[9] * p;
-      W29 += k[10] * p;
-      W32 += k[11] * p;
     }
     {  // B_0_1
       const double d = k[13] * r1 + k[14] * r5 + k[15] * r8 + k[16] * r11 + k[17] * r14
         + k[18] * r17 + k[19] * r20 + k[20] * r23 + k[21] * r26 + k[22] * r29 + k[23] * r32;
       hd0 += d * v1;
       hd1 += d * v0;
-      const double p = v0 * v1;
-      W1 += k[13] * p;
-      W5 += k[14] * p;
-      W8 += k[15] * p;
-      W11 += k[16] * p;
-      W14 += k[17] * p;
-      W17 += k[18] * p;
-      W20 += k[19] * p;
-      W23 += k[20] * p;
-      W26 += k[21] * p;
-      W29 += k[22] * p;
-      W32 += k[23] * p;
     }
     {  // B_0_2
       const double d = k[25] * r1 + k[26] * r8 + k[27] * r11 + k[28] * r14 + k[29] * r17
         + k[30] * r20 + k[31] * r23 + k[32] * r26 + k[33] * r29 + k[34] * r32;
       hd0 += d * v2;
       hd2 += d * v0;
-      const double p = v0 * v2;
-      W1 += k[25] * p;
-      W8 += k[26] * p;
-      W11 += k[27] * p;
-      W14 += k[28] * p;
-      W17 += k[29] * p;
-      W20 += k[30] * p;
-      W23 += k[31] * p;
-      W26 += k[32] * p;
-      W29 += k[33] * p;
-      W32 += k[34] * p;
     }
     {  // B_0_3
       const double d = k[36] * r1 + k[37] * r5 + k[38] * r11 + k[39] * r14 + k[40] * r17
         + k[41] * r20 + k[42] * r23 + k[43] * r26 + k[44] * r29 + k[45] * r32;
       hd0 += d * v3;
       hd3 += d * v0;
-      const double p = v0 * v3;
-      W1 += k[36] * p;
-      W5 += k[37] * p;
-      W11 += k[38] * p;
-      W14 += k[39] * p;
-      W17 += k[40] * p;
-      W20 += k[41] * p;
-      W23 += k[42] * p;
-      W26 += k[43] * p;
-      W29 += k[44] * p;
-      W32 += k[45] * p;
     }
     {  // B_0_4
       const double d = k[47] * r1 + k[48] * r5 + k[49] * r8 + k[50] * r14 + k[51] * r17
         + k[52] * r20 + k[53] * r23 + k[54] * r26 + k[55] * r29 + k[56] * r32;
       hd0 += d * v4;
       hd4 += d * v0;
-      const double p = v0 * v4;
-      W1 += k[47] * p;
-      W5 += k[48] * p;
-      W8 += k[49] * p;
-      W14 += k[50] * p;
-      W17 += k[51] * p;
-      W20 += k[52] * p;
-      W23 += k[53] * p;
-      W26 += k[54] * p;
-      W29 += k[55] * p;
-      W32 += k[56] * p;
     }
     {  // B_0_5
       const double d = k[58] * r1 + k[59] * r5 + k[60] * r8 + k[61] * r11 + k[62] * r17
         + k[63] * r20 + k[64] * r23 + k[65] * r26 + k[66] * r29 + k[67] * r32;
       hd0 += d * v5;
       hd5 += d * v0;
-      const double p = v0 * v5;
-      W1 += k[58] * p;
-      W5 += k[59] * p;
-      W8 += k[60] * p;
-      W11 += k[61] * p;
-      W17 += k[62] * p;
-      W20 += k[63] * p;
-      W23 += k[64] * p;
-      W26 += k[65] * p;
-      W29 += k[66] * p;
-      W32 += k[67] * p;
     }
     {  // B_0_6
       const double d = k[69] * r1 + k[70] * r5 + k[71] * r8 + k[72] * r11 + k[73] * r14
         + k[74] * r20 + k[75] * r23 + k[76] * r26 + k[77] * r29 + k[78] * r32;
       hd0 += d * v6;
       hd6 += d * v0;
-      const double p = v0 * v6;
-      W1 += k[69] * p;
-      W5 += k[70] * p;
-      W8 += k[71] * p;
-      W11 += k[72] * p;
-      W14 += k[73] * p;
-      W20 += k[74] * p;
-      W23 += k[75] * p;
-      W26 += k[76] * p;
-      W29 += k[77] * p;
-      W32 += k[78] * p;
     }
     {  // B_0_7
       const double d = k[80] * r1 + k[81] * r5 + k[82] * r8 + k[83] * r11 + k[84] * r14
         + k[85] * r17;
       hd0 += d * v7;
       hd7 += d * v0;
-      const double p = v0 * v7;
-      W1 += k[80] * p;
-      W5 += k[81] * p;
-      W8 += k[82] * p;
-      W11 += k[83] * p;
-      W14 += k[84] * p;
-      W17 += k[85] * p;
     }
     {  // B_0_8
       const double d = k[87] * r1 + k[88] * r5 + k[89] * r8 + k[90] * r11 + k[91] * r14
         + k[92] * r17;
       hd0 += d * v8;
       hd8 += d * v0;
-      const double p = v0 * v8;
-      W1 += k[87] * p;
-      W5 += k[88] * p;
-      W8 += k[89] * p;
-      W11 += k[90] * p;
-      W14 += k[91] * p;
-      W17 += k[92] * p;
     }
     {  // B_0_9
       const double d = k[94] * r1 + k[95] * r5 + k[96] * r8 + k[97] * r11 + k[98] * r14
         + k[99] * r17;
       hd0 += d * v9;
       hd9 += d * v0;
-      const double p = v0 * v9;
-      W1 += k[94] * p;
-      W5 += k[95] * p;
-      W8 += k[96] * p;
-      W11 += k[97] * p;
-      W14 += k[98] * p;
-      W17 += k[99] * p;
     }
     {  // B_0_10
       const double d = k[101] * r1 + k[102] * r5 + k[103] * r8 + k[104] * r11 + k[105] * r14
         + k[106] * r17;
       hd0 += d * v10;
       hd10 += d * v0;
-      const double p = v0 * v10;
-      W1 += k[101] * p;
-      W5 += k[102] * p;
-      W8 += k[103] * p;
-      W11 += k[104] * p;
-      W14 += k[105] * p;
-      W17 += k[106] * p;
     }
     {  // B_0_11
       const double d = k[108] * r1 + k[109] * r5 + k[110] * r8 + k[111] * r11 + k[112] * r14
         + k[113] * r17;
       hd0 += d * v11;
       hd11 += d * v0;
-      const double p = v0 * v11;
-      W1 += k[108] * p;
-      W5 += k[109] * p;
-      W8 += k[110] * p;
-      W11 += k[111] * p;
-      W14 += k[112] * p;
-      W17 += k[113] * p;
     }
     {  // B_1_2
       const double d = k[116] * r1 + k[117] * r5 + k[118] * r8 + k[119] * r11 + k[120] * r14
         + k[121] * r17 + k[122] * r20 + k[123] * r23 + k[124] * r26 + k[125] * r29 + k[126] * r32;
       hd1 += d * v2;
       hd2 += d * v1;
-      const double p = v1 * v2;
-      W1 += k[116] * p;
-      W5 += k[117] * p;
-      W8 += k[118] * p;
-      W11 += k[119] * p;
-      W14 += k[120] * p;
-      W17 += k[121] * p;
-      W20 += k[122] * p;
-      W23 += k[123] * p;
-      W26 += k[124] * p;
-      W29 += k[125] * p;
-      W32 += k[126] * p;
     }
     {  // B_1_3
       const double d = k[128] * r1 + k[129] * r5 + k[130] * r8 + k[131] * r11 + k[132] * r14
         + k[133] * r17 + k[134] * r20 + k[135] * r23 + k[136] * r26 + k[137] * r29 + k[138] * r32;
       hd1 += d * v3;
       hd3 += d * v1;
-      const double p = v1 * v3;
-      W1 += k[128] * p;
-      W5 += k[129] * p;
-      W8 += k[130] * p;
-      W11 += k[131] * p;
-      W14 += k[132] * p;
-      W17 += k[133] * p;
-      W20 += k[134] * p;
-      W23 += k[135] * p;
-      W26 += k[136] * p;
-      W29 += k[137] * p;
-      W32 += k[138] * p;
     }
     {  // B_1_4
       const double d = k[140] * r1 + k[141] * r5 + k[142] * r8 + k[143] * r11 + k[144] * r14
         + k[145] * r17 + k[146] * r20 + k[147] * r23 + k[148] * r26 + k[149] * r29 + k[150] * r32;
       hd1 += d * v4;
       hd4 += d * v1;
-      const double p = v1 * v4;
-      W1 += k[140] * p;
-      W5 += k[141] * p;
-      W8 += k[142] * p;
-      W11 += k[143] * p;
-      W14 += k[144] * p;
-      W17 += k[145] * p;
-      W20 += k[146] * p;
-      W23 += k[147] * p;
-      W26 += k[148] * p;
-      W29 += k[149] * p;
-      W32 += k[150] * p;
     }
     {  // B_1_5
       const double d = k[152] * r1 + k[153] * r5 + k[154] * r8 + k[155] * r11 + k[156] * r14
         + k[157] * r17 + k[158] * r20 + k[159] * r23 + k[160] * r26 + k[161] * r29 + k[162] * r32;
       hd1 += d * v5;
       hd5 += d * v1;
-      const double p = v1 * v5;
-      W1 += k[152] * p;
-      W5 += k[153] * p;
-      W8 += k[154] * p;
-      W11 += k[155] * p;
-      W14 += k[156] * p;
-      W17 += k[157] * p;
-      W20 += k[158] * p;
-      W23 += k[159] * p;
-      W26 += k[160] * p;
-      W29 += k[161] * p;
-      W32 += k[162] * p;
     }
     {  // B_1_6
       const double d = k[164] * r1 + k[165] * r5 + k[166] * r8 + k[167] * r11 + k[168] * r14
         + k[169] * r17 + k[170] * r20 + k[171] * r23 + k[172] * r26 + k[173] * r29 + k[174] * r32;
       hd1 += d * v6;
       hd6 += d * v1;
-      const double p = v1 * v6;
-      W1 += k[164] * p;
-      W5 += k[165] * p;
-      W8 += k[166] * p;
-      W11 += k[167] * p;
-      W14 += k[168] * p;
-      W17 += k[169] * p;
-      W20 += k[170] * p;
-      W23 += k[171] * p;
-      W26 += k[172] * p;
-      W29 += k[173] * p;
-      W32 += k[174] * p;
     }
     {  // B_2_2
       const double d = k[181] * r1 + k[182] * r20 + k[183] * r23 + k[184] * r26 + k[185] * r29
         + k[186] * r32;
       hd2 += d * v2;
-      const double p = 0.5 * v2 * v2;
-      W1 += k[181] * p;
-      W20 += k[182] * p;
-      W23 += k[183] * p;
-      W26 += k[184] * p;
-      W29 += k[185] * p;
-      W32 += k[186] * p;
     }
     {  // B_2_3
       const double d = k[188] * r1 + k[189] * r20 + k[190] * r23 + k[191] * r26 + k[192] * r29
         + k[193] * r32;
       hd2 += d * v3;
       hd3 += d * v2;
-      const double p = v2 * v3;
-      W1 += k[188] * p;
-      W20 += k[189] * p;
-      W23 += k[190] * p;
-      W26 += k[191] * p;
-      W29 += k[192] * p;
-      W32 += k[193] * p;
     }
     {  // B_2_4
       const double d = k[195] * r1 + k[196] * r20 + k[197] * r23 + k[198] * r26 + k[199] * r29
         + k[200] * r32;
       hd2 += d * v4;
       hd4 += d * v2;
-      const double p = v2 * v4;
-      W1 += k[195] * p;
-      W20 += k[196] * p;
-      W23 += k[197] * p;
-      W26 += k[198] * p;
-      W29 += k[199] * p;
-      W32 += k[200] * p;
     }
     {  // B_2_5
       const double d = k[202] * r1 + k[203] * r20 + k[204] * r23 + k[205] * r26 + k[206] * r29
         + k[207] * r32;
       hd2 += d * v5;
       hd5 += d * v2;
-      const double p = v2 * v5;
-      W1 += k[202] * p;
-      W20 += k[203] * p;
-      W23 += k[204] * p;
-      W26 += k[205] * p;
-      W29 += k[206] * p;
-      W32 += k[207] * p;
     }
     {  // B_2_6
       const double d = k[209] * r1 + k[210] * r20 + k[211] * r23 + k[212] * r26 + k[213] * r29
         + k[214] * r32;
       hd2 += d * v6;
       hd6 += d * v2;
-      const double p = v2 * v6;
-      W1 += k[209] * p;
-      W20 += k[210] * p;
-      W23 += k[211] * p;
-      W26 += k[212] * p;
-      W29 += k[213] * p;
-      W32 += k[214] * p;
     }
     {  // B_2_7
       const double d = k[216] * r1 + k[217] * r5 + k[218] * r8 + k[219] * r11 + k[220] * r14
         + k[221] * r17;
       hd2 += d * v7;
       hd7 += d * v2;
-      const double p = v2 * v7;
-      W1 += k[216] * p;
-      W5 += k[217] * p;
-      W8 += k[218] * p;
-      W11 += k[219] * p;
-      W14 += k[220] * p;
-      W17 += k[221] * p;
     }
     {  // B_2_8
       const double d = k[223] * r1 + k[224] * r5 + k[225] * r8 + k[226] * r11 + k[227] * r14
         + k[228] * r17;
       hd2 += d * v8;
       hd8 += d * v2;
-      const double p = v2 * v8;
-      W1 += k[223] * p;
-      W5 += k[224] * p;
-      W8 += k[225] * p;
-      W11 += k[226] * p;
-      W14 += k[227] * p;
-      W17 += k[228] * p;
     }
     {  // B_2_9
       const double d = k[230] * r1 + k[231] * r5 + k[232] * r8 + k[233] * r11 + k[234] * r14
         + k[235] * r17;
       hd2 += d * v9;
       hd9 += d * v2;
-      const double p = v2 * v9;
-      W1 += k[230] * p;
-      W5 += k[231] * p;
-      W8 += k[232] * p;
-      W11 += k[233] * p;
-      W14 += k[234] * p;
-      W17 += k[235] * p;
     }
     {  // B_2_10
       const double d = k[237] * r1 + k[238] * r5 + k[239] * r8 + k[240] * r11 + k[241] * r14
         + k[242] * r17;
       hd2 += d * v10;
       hd10 += d * v2;
-      const double p = v2 * v10;
-      W1 += k[237] * p;
-      W5 += k[238] * p;
-      W8 += k[239] * p;
-      W11 += k[240] * p;
-      W14 += k[241] * p;
-      W17 += k[242] * p;
     }
     {  // B_2_11
       const double d = k[244] * r1 + k[245] * r5 + k[246] * r8 + k[247] * r11 + k[248] * r14
         + k[249] * r17;
       hd2 += d * v11;
       hd11 += d * v2;
-      const double p = v2 * v11;
-      W1 += k[244] * p;
-      W5 += k[245] * p;
-      W8 += k[246] * p;
-      W11 += k[247] * p;
-      W14 += k[248] * p;
-      W17 += k[249] * p;
     }
     {  // B_3_3
       const double d = k[251] * r1 + k[252] * r20 + k[253] * r23 + k[254] * r26 + k[255] * r29
         + k[256] * r32;
       hd3 += d * v3;
-      const double p = 0.5 * v3 * v3;
-      W1 += k[251] * p;
-      W20 += k[252] * p;
-      W23 += k[253] * p;
-      W26 += k[254] * p;
-      W29 += k[255] * p;
-      W32 += k[256] * p;
     }
     {  // B_3_4
       const double d = k[258] * r1 + k[259] * r20 + k[260] * r23 + k[261] * r26 + k[262] * r29
         + k[263] * r32;
       hd3 += d * v4;
       hd4 += d * v3;
-      const double p = v3 * v4;
-      W1 += k[258] * p;
-      W20 += k[259] * p;
-      W23 += k[260] * p;
-      W26 += k[261] * p;
-      W29 += k[262] * p;
-      W32 += k[263] * p;
     }
     {  // B_3_5
       const double d = k[265] * r1 + k[266] * r20 + k[267] * r23 + k[268] * r26 + k[269] * r29
         + k[270] * r32;
       hd3 += d * v5;
       hd5 += d * v3;
-      const double p = v3 * v5;
-      W1 += k[265] * p;
-      W20 += k[266] * p;
-      W23 += k[267] * p;
-      W26 += k[268] * p;
-      W29 += k[269] * p;
-      W32 += k[270] * p;
     }
     {  // B_3_6
       const double d = k[272] * r1 + k[273] * r20 + k[274] * r23 + k[275] * r26 + k[276] * r29
         + k[277] * r32;
       hd3 += d * v6;
       hd6 += d * v3;
-      const double p = v3 * v6;
-      W1 += k[272] * p;
-      W20 += k[273] * p;
-      W23 += k[274] * p;
-      W26 += k[275] * p;
-      W29 += k[276] * p;
-      W32 += k[277] * p;
     }
     {  // B_3_7
       const double d = k[279] * r1 + k[280] * r5 + k[281] * r8 + k[282] * r11 + k[283] * r14
         + k[284] * r17;
       hd3 += d * v7;
       hd7 += d * v3;
-      const double p = v3 * v7;
-      W1 += k[279] * p;
-      W5 += k[280] * p;
-      W8 += k[281] * p;
-      W11 += k[282] * p;
-      W14 += k[283] * p;
-      W17 += k[284] * p;
     }
     {  // B_3_8
       const double d = k[286] * r1 + k[287] * r5 + k[288] * r8 + k[289] * r11 + k[290] * r14
         + k[291] * r17;
       hd3 += d * v8;
       hd8 += d * v3;
-      const double p = v3 * v8;
-      W1 += k[286] * p;
-      W5 += k[287] * p;
-      W8 += k[288] * p;
-      W11 += k[289] * p;
-      W14 += k[290] * p;
-      W17 += k[291] * p;
     }
     {  // B_3_9
       const double d = k[293] * r1 + k[294] * r5 + k[295] * r8 + k[296] * r11 + k[297] * r14
         + k[298] * r17;
       hd3 += d * v9;
       hd9 += d * v3;
-      const double p = v3 * v9;
-      W1 += k[293] * p;
-      W5 += k[294] * p;
-      W8 += k[295] * p;
-      W11 += k[296] * p;
-      W14 += k[297] * p;
-      W17 += k[298] * p;
     }
     {  // B_3_10
       const double d = k[300] * r1 + k[301] * r5 + k[302] * r8 + k[303] * r11 + k[304] * r14
         + k[305] * r17;
       hd3 += d * v10;
       hd10 += d * v3;
-      const double p = v3 * v10;
-      W1 += k[300] * p;
-      W5 += k[301] * p;
-      W8 += k[302] * p;
-      W11 += k[303] * p;
-      W14 += k[304] * p;
-      W17 += k[305] * p;
     }
     {  // B_3_11
       const double d = k[307] * r1 + k[308] * r5 + k[309] * r8 + k[310] * r11 + k[311] * r14
         + k[312] * r17;
       hd3 += d * v11;
       hd11 += d * v3;
-      const double p = v3 * v11;
-      W1 += k[307] * p;
-      W5 += k[308] * p;
-      W8 += k[309] * p;
-      W11 += k[310] * p;
-      W14 += k[311] * p;
-      W17 += k[312] * p;
     }
     {  // B_4_4
       const double d = k[314] * r1 + k[315] * r20 + k[316] * r23 + k[317] * r26 + k[318] * r29
         + k[319] * r32;
       hd4 += d * v4;
-      const double p = 0.5 * v4 * v4;
-      W1 += k[314] * p;
-      W20 += k[315] * p;
-      W23 += k[316] * p;
-      W26 += k[317] * p;
-      W29 += k[318] * p;
-      W32 += k[319] * p;
     }
     {  // B_4_5
       const double d = k[321] * r1 + k[322] * r20 + k[323] * r23 + k[324] * r26 + k[325] * r29
         + k[326] * r32;
       hd4 += d * v5;
       hd5 += d * v4;
-      const double p = v4 * v5;
-      W1 += k[321] * p;
-      W20 += k[322] * p;
-      W23 += k[323] * p;
-      W26 += k[324] * p;
-      W29 += k[325] * p;
-      W32 += k[326] * p;
     }
     {  // B_4_6
       const double d = k[328] * r1 + k[329] * r20 + k[330] * r23 + k[331] * r26 + k[332] * r29
         + k[333] * r32;
       hd4 += d * v6;
       hd6 += d * v4;
-      const double p = v4 * v6;
-      W1 += k[328] * p;
-      W20 += k[329] * p;
-      W23 += k[330] * p;
-      W26 += k[331] * p;
-      W29 += k[332] * p;
-      W32 += k[333] * p;
     }
     {  // B_4_7
       const double d = k[335] * r1 + k[336] * r5 + k[337] * r8 + k[338] * r11 + k[339] * r14
         + k[340] * r17;
       hd4 += d * v7;
       hd7 += d * v4;
-      const double p = v4 * v7;
-      W1 += k[335] * p;
-      W5 += k[336] * p;
-      W8 += k[337] * p;
-      W11 += k[338] * p;
-      W14 += k[339] * p;
-      W17 += k[340] * p;
     }
     {  // B_4_8
       const double d = k[342] * r1 + k[343] * r5 + k[344] * r8 + k[345] * r11 + k[346] * r14
         + k[347] * r17;
       hd4 += d * v8;
       hd8 += d * v4;
-      const double p = v4 * v8;
-      W1 += k[342] * p;
-      W5 += k[343] * p;
-      W8 += k[344] * p;
-      W11 += k[345] * p;
-      W14 += k[346] * p;
-      W17 += k[347] * p;
     }
     {  // B_4_9
       const double d = k[349] * r1 + k[350] * r5 + k[351] * r8 + k[352] * r11 + k[353] * r14
         + k[354] * r17;
       hd4 += d * v9;
       hd9 += d * v4;
-      const double p = v4 * v9;
-      W1 += k[349] * p;
-      W5 += k[350] * p;
-      W8 += k[351] * p;
-      W11 += k[352] * p;
-      W14 += k[353] * p;
-      W17 += k[354] * p;
     }
     {  // B_4_10
       const double d = k[356] * r1 + k[357] * r5 + k[358] * r8 + k[359] * r11 + k[360] * r14
         + k[361] * r17;
       hd4 += d * v10;
       hd10 += d * v4;
-      const double p = v4 * v10;
-      W1 += k[356] * p;
-      W5 += k[357] * p;
-      W8 += k[358] * p;
-      W11 += k[359] * p;
-      W14 += k[360] * p;
-      W17 += k[361] * p;
     }
     {  // B_4_11
       const double d = k[363] * r1 + k[364] * r5 + k[365] * r8 + k[366] * r11 + k[367] * r14
         + k[368] * r17;
       hd4 += d * v11;
       hd11 += d * v4;
-      const double p = v4 * v11;
-      W1 += k[363] * p;
-      W5 += k[364] * p;
-      W8 += k[365] * p;
-      W11 += k[366] * p;
-      W14 += k[367] * p;
-      W17 += k[368] * p;
     }
     {  // B_5_5
       const double d = k[370] * r1 + k[371] * r20 + k[372] * r23 + k[373] * r26 + k[374] * r29
         + k[375] * r32;
       hd5 += d * v5;
-      const double p = 0.5 * v5 * v5;
-      W1 += k[370] * p;
-      W20 += k[371] * p;
-      W23 += k[372] * p;
-      W26 += k[373] * p;
-      W29 += k[374] * p;
-      W32 += k[375] * p;
     }
     {  // B_5_6
       const double d = k[377] * r1 + k[378] * r20 + k[379] * r23 + k[380] * r26 + k[381] * r29
         + k[382] * r32;
       hd5 += d * v6;
       hd6 += d * v5;
-      const double p = v5 * v6;
-      W1 += k[377] * p;
-      W20 += k[378] * p;
-      W23 += k[379] * p;
-      W26 += k[380] * p;
-      W29 += k[381] * p;
-      W32 += k[382] * p;
     }
     {  // B_5_7
       const double d = k[384] * r1 + k[385] * r5 + k[386] * r8 + k[387] * r11 + k[388] * r14
         + k[389] * r17;
       hd5 += d * v7;
       hd7 += d * v5;
-      const double p = v5 * v7;
-      W1 += k[384] * p;
-      W5 += k[385] * p;
-      W8 += k[386] * p;
-      W11 += k[387] * p;
-      W14 += k[388] * p;
-      W17 += k[389] * p;
     }
     {  // B_5_8
       const double d = k[391] * r1 + k[392] * r5 + k[393] * r8 + k[394] * r11 + k[395] * r14
         + k[396] * r17;
       hd5 += d * v8;
       hd8 += d * v5;
-      const double p = v5 * v8;
-      W1 += k[391] * p;
-      W5 += k[392] * p;
-      W8 += k[393] * p;
-      W11 += k[394] * p;
-      W14 += k[395] * p;
-      W17 += k[396] * p;
     }
     {  // B_5_9
       const double d = k[398] * r1 + k[399] * r5 + k[400] * r8 + k[401] * r11 + k[402] * r14
         + k[403] * r17;
       hd5 += d * v9;
       hd9 += d * v5;
-      const double p = v5 * v9;
-      W1 += k[398] * p;
-      W5 += k[399] * p;
-      W8 += k[400] * p;
-      W11 += k[401] * p;
-      W14 += k[402] * p;
-      W17 += k[403] * p;
     }
     {  // B_5_10
       const double d = k[405] * r1 + k[406] * r5 + k[407] * r8 + k[408] * r11 + k[409] * r14
         + k[410] * r17;
       hd5 += d * v10;
       hd10 += d * v5;
-      const double p = v5 * v10;
-      W1 += k[405] * p;
-      W5 += k[406] * p;
-      W8 += k[407] * p;
-      W11 += k[408] * p;
-      W14 += k[409] * p;
-      W17 += k[410] * p;
     }
     {  // B_5_11
       const double d = k[412] * r1 + k[413] * r5 + k[414] * r8 + k[415] * r11 + k[416] * r14
         + k[417] * r17;
       hd5 += d * v11;
       hd11 += d * v5;
-      const double p = v5 * v11;
-      W1 += k[412] * p;
-      W5 += k[413] * p;
-      W8 += k[414] * p;
-      W11 += k[415] * p;
-      W14 += k[416] * p;
-      W17 += k[417] * p;
     }
     {  // B_6_6
       const double d = k[419] * r1 + k[420] * r20 + k[421] * r23 + k[422] * r26 + k[423] * r29
         + k[424] * r32;
       hd6 += d * v6;
-      const double p = 0.5 * v6 * v6;
-      W1 += k[419] * p;
-      W20 += k[420] * p;
-      W23 += k[421] * p;
-      W26 += k[422] * p;
-      W29 += k[423] * p;
-      W32 += k[424] * p;
     }
     {  // B_6_7
       const double d = k[426] * r1 + k[427] * r5 + k[428] * r8 + k[429] * r11 + k[430] * r14
         + k[431] * r17;
       hd6 += d * v7;
       hd7 += d * v6;
-      const double p = v6 * v7;
-      W1 += k[426] * p;
-      W5 += k[427] * p;
-      W8 += k[428] * p;
-      W11 += k[429] * p;
-      W14 += k[430] * p;
-      W17 += k[431] * p;
     }
     {  // B_6_8
       const double d = k[433] * r1 + k[434] * r5 + k[435] * r8 + k[436] * r11 + k[437] * r14
         + k[438] * r17;
       hd6 += d * v8;
       hd8 += d * v6;
-      const double p = v6 * v8;
-      W1 += k[433] * p;
-      W5 += k[434] * p;
-      W8 += k[435] * p;
-      W11 += k[436] * p;
-      W14 += k[437] * p;
-      W17 += k[438] * p;
     }
     {  // B_6_9
       const double d = k[440] * r1 + k[441] * r5 + k[442] * r8 + k[443] * r11 + k[444] * r14
         + k[445] * r17;
       hd6 += d * v9;
       hd9 += d * v6;
-      const double p = v6 * v9;
-      W1 += k[440] * p;
-      W5 += k[441] * p;
-      W8 += k[442] * p;
-      W11 += k[443] * p;
-      W14 += k[444] * p;
-      W17 += k[445] * p;
     }
     {  // B_6_10
       const double d = k[447] * r1 + k[448] * r5 + k[449] * r8 + k[450] * r11 + k[451] * r14
         + k[452] * r17;
       hd6 += d * v10;
       hd10 += d * v6;
-      const double p = v6 * v10;
-      W1 += k[447] * p;
-      W5 += k[448] * p;
-      W8 += k[449] * p;
-      W11 += k[450] * p;
-      W14 += k[451] * p;
-      W17 += k[452] * p;
     }
     {  // B_6_11
       const double d = k[454] * r1 + k[455] * r5 + k[456] * r8 + k[457] * r11 + k[458] * r14
         + k[459] * r17;
       hd6 += d * v11;
       hd11 += d * v6;
-      const double p = v6 * v11;
-      W1 += k[454] * p;
-      W5 += k[455] * p;
-      W8 += k[456] * p;
-      W11 += k[457] * p;
-      W14 += k[458] * p;
-      W17 += k[459] * p;
     }
     const double G0 = c0 * (W5 * q2 + W8 * q3 + W11 * q4 + W14 * q5 + W17 * q6 + W20 * q7 + W23 * q8
         + W26 * q9 + W29 * q10 + W32 * q11) - s0 * (W1);
@@ -3011,6 +3363,182 @@ struct GeneratedKernel<ArmSizes<3, 1, 1, 1>> {
     const double w0 = v1;
     const double w1 = v1 + v2;
     const double w2 = v2;
+    double W1 = 0.0;
+    double W3 = 0.0;
+    double W5 = 0.0;
+    double W5b = 0.0;
+    double W9 = 0.0;
+    double W11 = 0.0;
+    double W13 = 0.0;
+    double W16 = 0.0;
+    double W18 = 0.0;
+    double W20 = 0.0;
+    double W20b = 0.0;
+    double W25 = 0.0;
+    double W27 = 0.0;
+    double W27b = 0.0;
+    {  // B_0_0
+      const double p = 0.5 * v0 * v0;
+      W1 += k[1] * p;
+      W9 += k[2] * p;
+      W16 += k[3] * p;
+      W3 += k[4] * p;
+      W11 += k[5] * p;
+      W18 += k[6] * p;
+      W25 += k[7] * p;
+      W5 += k[8] * p;
+      W20 += k[9] * p;
+      W27 += k[10] * p;
+    }
+    {  // B_0_1
+      const double p = v0 * v1;
+      W1 += k[12] * p;
+      W9 += k[13] * p;
+      W16 += k[14] * p;
+      W3 += k[15] * p;
+      W11 += k[16] * p;
+      W18 += k[17] * p;
+      W25 += k[18] * p;
+      W5 += k[19] * p;
+      W20 += k[20] * p;
+      W27 += k[21] * p;
+    }
+    {  // B_0_2
+      const double p = v0 * v2;
+      W3 += k[23] * p;
+      W11 += k[24] * p;
+      W18 += k[25] * p;
+      W25 += k[26] * p;
+      W5 += k[27] * p;
+      W20 += k[28] * p;
+      W27 += k[29] * p;
+    }
+    {  // B_0_3
+      const double p = v0 * v3;
+      W1 += k[31] * p;
+      W16 += k[32] * p;
+      W3 += k[33] * p;
+      W18 += k[34] * p;
+      W25 += k[35] * p;
+      W5 += k[36] * p;
+      W20 += k[37] * p;
+      W27 += k[38] * p;
+    }
+    {  // B_0_4
+      const double p = v0 * v4;
+      W1 += k[40] * p;
+      W9 += k[41] * p;
+      W3 += k[42] * p;
+      W11 += k[43] * p;
+      W25 += k[44] * p;
+      W5 += k[45] * p;
+      W27 += k[46] * p;
+    }
+    {  // B_0_5
+      const double p = v0 * v5;
+      W3 += k[48] * p;
+      W11 += k[49] * p;
+      W18 += k[50] * p;
+      W5 += k[51] * p;
+      W20 += k[52] * p;
+    }
+    {  // B_1_1
+      const double p = 0.5 * v1 * v1;
+      W5 += k[54] * p;
+      W20 += k[55] * p;
+      W27 += k[56] * p;
+    }
+    {  // B_1_2
+      const double p = v1 * v2;
+      W5 += k[58] * p;
+      W20 += k[59] * p;
+      W27 += k[60] * p;
+    }
+    {  // B_1_3
+      const double p = v1 * v3;
+      W1 += k[62] * p;
+      W9 += k[63] * p;
+      W16 += k[64] * p;
+      W3 += k[65] * p;
+      W11 += k[66] * p;
+      W18 += k[67] * p;
+      W25 += k[68] * p;
+      W5 += k[69] * p;
+      W20b += k[70] * p;
+      W27b += k[71] * p;
+    }
+    {  // B_1_4
+      const double p = v1 * v4;
+      W5b += k[73] * p;
+      W27b += k[74] * p;
+    }
+    {  // B_1_5
+      const double p = v1 * v5;
+      W5b += k[76] * p;
+      W20b += k[77] * p;
+    }
+    {  // B_2_3
+      const double p = v2 * v3;
+      W3 += k[80] * p;
+      W11 += k[81] * p;
+      W18 += k[82] * p;
+      W25 += k[83] * p;
+      W5b += k[84] * p;
+      W13 += k[85] * p;
+      W20b += k[86] * p;
+      W27b += k[87] * p;
+    }
+    {  // B_2_4
+      const double p = v2 * v4;
+      W5b += k[89] * p;
+      W20b += k[90] * p;
+      W27b += k[91] * p;
+    }
+    {  // B_3_3
+      const double p = 0.5 * v3 * v3;
+      W1 += k[94] * p;
+      W16 += k[95] * p;
+      W3 += k[96] * p;
+      W18 += k[97] * p;
+      W25 += k[98] * p;
+      W5b += k[99] * p;
+      W20b += k[100] * p;
+      W27b += k[101] * p;
+    }
+    {  // B_3_4
+      const double p = v3 * v4;
+      W1 += k[103] * p;
+      W9 += k[104] * p;
+      W3 += k[105] * p;
+      W11 += k[106] * p;
+      W25 += k[107] * p;
+      W5b += k[108] * p;
+      W13 += k[109] * p;
+      W27b += k[110] * p;
+    }
+    {  // B_3_5
+      const double p = v3 * v5;
+      W3 += k[112] * p;
+      W11 += k[113] * p;
+      W18 += k[114] * p;
+      W5b += k[115] * p;
+      W13 += k[116] * p;
+      W20b += k[117] * p;
+    }
+    {  // B_4_4
+      const double p = 0.5 * v4 * v4;
+      W5b += k[119] * p;
+      W27b += k[120] * p;
+    }
+    {  // B_4_5
+      const double p = v4 * v5;
+      W5b += k[122] * p;
+      W20b += k[123] * p;
+    }
+    W5 += W5b;
+    W20 += W20b;
+    W27 += W27b;
+    std::atomic_signal_fence(std::memory_order_seq_cst);
     const double r1 = -s0 * w0;
     const double r3 = -s1 * w1;
     const double r5 = -s2 * w2;
@@ -3028,234 +3556,101 @@ struct GeneratedKernel<ArmSizes<3, 1, 1, 1>> {
     double hd3 = 0.0;
     double hd4 = 0.0;
     double hd5 = 0.0;
-    double W1 = 0.0;
-    double W3 = 0.0;
-    double W5 = 0.0;
-    double W9 = 0.0;
-    double W11 = 0.0;
-    double W13 = 0.0;
-    double W16 = 0.0;
-    double W18 = 0.0;
-    double W20 = 0.0;
-    double W25 = 0.0;
-    double W27 = 0.0;
     {  // B_0_0
       const double d = k[1] * r1 + k[2] * r9 + k[3] * r16 + k[4] * r3 + k[5] * r11 + k[6] * r18
         + k[7] * r25 + k[8] * r5 + k[9] * r20 + k[10] * r27;
       hd0 += d * v0;
-      const double p = 0.5 * v0 * v0;
-      W1 += k[1] * p;
-      W9 += k[2] * p;
-      W16 += k[3] * p;
-      W3 += k[4] * p;
-      W11 += k[5] * p;
-      W18 += k[6] * p;
-      W25 += k[7] * p;
-      W5 += k[8] * p;
-      W20 += k[9] * p;
-      W27 += k[10] * p;
     }
     {  // B_0_1
       const double d = k[12] * r1 + k[13] * r9 + k[14] * r16 + k[15] * r3 + k[16] * r11
         + k[17] * r18 + k[18] * r25 + k[19] * r5 + k[20] * r20 + k[21] * r27;
       hd0 += d * v1;
       hd1 += d * v0;
-      const double p = v0 * v1;
-      W1 += k[12] * p;
-      W9 += k[13] * p;
-      W16 += k[14] * p;
-      W3 += k[15] * p;
-      W11 += k[16] * p;
-      W18 += k[17] * p;
-      W25 += k[18] * p;
-      W5 += k[19] * p;
-      W20 += k[20] * p;
-      W27 += k[21] * p;
     }
     {  // B_0_2
       const double d = k[23] * r3 + k[24] * r11 + k[25] * r18 + k[26] * r25 + k[27] * r5
         + k[28] * r20 + k[29] * r27;
       hd0 += d * v2;
       hd2 += d * v0;
-      const double p = v0 * v2;
-      W3 += k[23] * p;
-      W11 += k[24] * p;
-      W18 += k[25] * p;
-      W25 += k[26] * p;
-      W5 += k[27] * p;
-      W20 += k[28] * p;
-      W27 += k[29] * p;
     }
     {  // B_0_3
       const double d = k[31] * r1 + k[32] * r16 + k[33] * r3 + k[34] * r18 + k[35] * r25
         + k[36] * r5 + k[37] * r20 + k[38] * r27;
       hd0 += d * v3;
       hd3 += d * v0;
-      const double p = v0 * v3;
-      W1 += k[31] * p;
-      W16 += k[32] * p;
-      W3 += k[33] * p;
-      W18 += k[34] * p;
-      W25 += k[35] * p;
-      W5 += k[36] * p;
-      W20 += k[37] * p;
-      W27 += k[38] * p;
     }
     {  // B_0_4
       const double d = k[40] * r1 + k[41] * r9 + k[42] * r3 + k[43] * r11 + k[44] * r25
         + k[45] * r5 + k[46] * r27;
       hd0 += d * v4;
       hd4 += d * v0;
-      const double p = v0 * v4;
-      W1 += k[40] * p;
-      W9 += k[41] * p;
-      W3 += k[42] * p;
-      W11 += k[43] * p;
-      W25 += k[44] * p;
-      W5 += k[45] * p;
-      W27 += k[46] * p;
     }
     {  // B_0_5
       const double d = k[48] * r3 + k[49] * r11 + k[50] * r18 + k[51] * r5 + k[52] * r20;
       hd0 += d * v5;
       hd5 += d * v0;
-      const double p = v0 * v5;
-      W3 += k[48] * p;
-      W11 += k[49] * p;
-      W18 += k[50] * p;
-      W5 += k[51] * p;
-      W20 += k[52] * p;
     }
     {  // B_1_1
       const double d = k[54] * r5 + k[55] * r20 + k[56] * r27;
       hd1 += d * v1;
-      const double p = 0.5 * v1 * v1;
-      W5 += k[54] * p;
-      W20 += k[55] * p;
-      W27 += k[56] * p;
     }
     {  // B_1_2
       const double d = k[58] * r5 + k[59] * r20 + k[60] * r27;
       hd1 += d * v2;
       hd2 += d * v1;
-      const double p = v1 * v2;
-      W5 += k[58] * p;
-      W20 += k[59] * p;
-      W27 += k[60] * p;
     }
     {  // B_1_3
       const double d = k[62] * r1 + k[63] * r9 + k[64] * r16 + k[65] * r3 + k[66] * r11
         + k[67] * r18 + k[68] * r25 + k[69] * r5 + k[70] * r20 + k[71] * r27;
       hd1 += d * v3;
       hd3 += d * v1;
-      const double p = v1 * v3;
-      W1 += k[62] * p;
-      W9 += k[63] * p;
-      W16 += k[64] * p;
-      W3 += k[65] * p;
-      W11 += k[66] * p;
-      W18 += k[67] * p;
-      W25 += k[68] * p;
-      W5 += k[69] * p;
-      W20 += k[70] * p;
-      W27 += k[71] * p;
     }
     {  // B_1_4
       const double d = k[73] * r5 + k[74] * r27;
       hd1 += d * v4;
       hd4 += d * v1;
-      const double p = v1 * v4;
-      W5 += k[73] * p;
-      W27 += k[74] * p;
     }
     {  // B_1_5
       const double d = k[76] * r5 + k[77] * r20;
       hd1 += d * v5;
       hd5 += d * v1;
-      const double p = v1 * v5;
-      W5 += k[76] * p;
-      W20 += k[77] * p;
     }
     {  // B_2_3
       const double d = k[80] * r3 + k[81] * r11 + k[82] * r18 + k[83] * r25 + k[84] * r5
         + k[85] * r13 + k[86] * r20 + k[87] * r27;
       hd2 += d * v3;
       hd3 += d * v2;
-      const double p = v2 * v3;
-      W3 += k[80] * p;
-      W11 += k[81] * p;
-      W18 += k[82] * p;
-      W25 += k[83] * p;
-      W5 += k[84] * p;
-      W13 += k[85] * p;
-      W20 += k[86] * p;
-      W27 += k[87] * p;
     }
     {  // B_2_4
       const double d = k[89] * r5 + k[90] * r20 + k[91] * r27;
       hd2 += d * v4;
       hd4 += d * v2;
-      const double p = v2 * v4;
-      W5 += k[89] * p;
-      W20 += k[90] * p;
-      W27 += k[91] * p;
     }
     {  // B_3_3
       const double d = k[94] * r1 + k[95] * r16 + k[96] * r3 + k[97] * r18 + k[98] * r25
         + k[99] * r5 + k[100] * r20 + k[101] * r27;
       hd3 += d * v3;
-      const double p = 0.5 * v3 * v3;
-      W1 += k[94] * p;
-      W16 += k[95] * p;
-      W3 += k[96] * p;
-      W18 += k[97] * p;
-      W25 += k[98] * p;
-      W5 += k[99] * p;
-      W20 += k[100] * p;
-      W27 += k[101] * p;
     }
     {  // B_3_4
       const double d = k[103] * r1 + k[104] * r9 + k[105] * r3 + k[106] * r11 + k[107] * r25
         + k[108] * r5 + k[109] * r13 + k[110] * r27;
       hd3 += d * v4;
       hd4 += d * v3;
-      const double p = v3 * v4;
-      W1 += k[103] * p;
-      W9 += k[104] * p;
-      W3 += k[105] * p;
-      W11 += k[106] * p;
-      W25 += k[107] * p;
-      W5 += k[108] * p;
-      W13 += k[109] * p;
-      W27 += k[110] * p;
     }
     {  // B_3_5
       const double d = k[112] * r3 + k[113] * r11 + k[114] * r18 + k[115] * r5 + k[116] * r13
         + k[117] * r20;
       hd3 += d * v5;
       hd5 += d * v3;
-      const double p = v3 * v5;
-      W3 += k[112] * p;
-      W11 += k[113] * p;
-      W18 += k[114] * p;
-      W5 += k[115] * p;
-      W13 += k[116] * p;
-      W20 += k[117] * p;
     }
     {  // B_4_4
       const double d = k[119] * r5 + k[120] * r27;
       hd4 += d * v4;
-      const double p = 0.5 * v4 * v4;
-      W5 += k[119] * p;
-      W27 += k[120] * p;
     }
     {  // B_4_5
       const double d = k[122] * r5 + k[123] * r20;
       hd4 += d * v5;
       hd5 += d * v4;
-      const double p = v4 * v5;
-      W5 += k[122] * p;
-      W20 += k[123] * p;
     }
     const double G0 = c0 * (W9 * q3 + W16 * q4) - s0 * (W1);
     const double G1 = c1 * (W11 * q3 + W18 * q4 + W25 * q5) - s1 * (W3);
@@ -3463,6 +3858,537 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
     const double w0 = v1;
     const double w1 = v1 + v2;
     const double w2 = v2;
+    double W1 = 0.0;
+    double W1b = 0.0;
+    double W3 = 0.0;
+    double W3b = 0.0;
+    double W5 = 0.0;
+    double W5b = 0.0;
+    double W9 = 0.0;
+    double W11 = 0.0;
+    double W11b = 0.0;
+    double W13 = 0.0;
+    double W16 = 0.0;
+    double W18 = 0.0;
+    double W18b = 0.0;
+    double W20 = 0.0;
+    double W23 = 0.0;
+    double W25 = 0.0;
+    double W25b = 0.0;
+    double W27 = 0.0;
+    double W27b = 0.0;
+    double W30 = 0.0;
+    double W32 = 0.0;
+    double W32b = 0.0;
+    double W34 = 0.0;
+    double W34b = 0.0;
+    double W39 = 0.0;
+    double W39b = 0.0;
+    double W41 = 0.0;
+    double W41b = 0.0;
+    double W46 = 0.0;
+    double W46b = 0.0;
+    double W48 = 0.0;
+    double W48b = 0.0;
+    {  // B_0_0
+      const double p = 0.5 * v0 * v0;
+      W1 += k[1] * p;
+      W9 += k[2] * p;
+      W16 += k[3] * p;
+      W23 += k[4] * p;
+      W30 += k[5] * p;
+      W3 += k[6] * p;
+      W11 += k[7] * p;
+      W18 += k[8] * p;
+      W25 += k[9] * p;
+      W32 += k[10] * p;
+      W39 += k[11] * p;
+      W46 += k[12] * p;
+      W5 += k[13] * p;
+      W27 += k[14] * p;
+      W34 += k[15] * p;
+      W41 += k[16] * p;
+      W48 += k[17] * p;
+    }
+    {  // B_0_1
+      const double p = v0 * v1;
+      W1 += k[19] * p;
+      W9 += k[20] * p;
+      W16 += k[21] * p;
+      W23 += k[22] * p;
+      W30 += k[23] * p;
+      W3 += k[24] * p;
+      W11 += k[25] * p;
+      W18 += k[26] * p;
+      W25 += k[27] * p;
+      W32 += k[28] * p;
+      W39 += k[29] * p;
+      W46 += k[30] * p;
+      W5 += k[31] * p;
+      W27 += k[32] * p;
+      W34 += k[33] * p;
+      W41 += k[34] * p;
+      W48 += k[35] * p;
+    }
+    {  // B_0_2
+      const double p = v0 * v2;
+      W3 += k[37] * p;
+      W11 += k[38] * p;
+      W18 += k[39] * p;
+      W25 += k[40] * p;
+      W32 += k[41] * p;
+      W39 += k[42] * p;
+      W46 += k[43] * p;
+      W5 += k[44] * p;
+      W27 += k[45] * p;
+      W34 += k[46] * p;
+      W41 += k[47] * p;
+      W48 += k[48] * p;
+    }
+    {  // B_0_3
+      const double p = v0 * v3;
+      W1 += k[50] * p;
+      W16 += k[51] * p;
+      W23 += k[52] * p;
+      W30 += k[53] * p;
+      W3 += k[54] * p;
+      W18 += k[55] * p;
+      W25 += k[56] * p;
+      W32 += k[57] * p;
+      W39 += k[58] * p;
+      W46 += k[59] * p;
+      W5 += k[60] * p;
+      W27 += k[61] * p;
+      W34 += k[62] * p;
+      W41 += k[63] * p;
+      W48 += k[64] * p;
+    }
+    {  // B_0_4
+      const double p = v0 * v4;
+      W1 += k[66] * p;
+      W9 += k[67] * p;
+      W23 += k[68] * p;
+      W30 += k[69] * p;
+      W3 += k[70] * p;
+      W11 += k[71] * p;
+      W25 += k[72] * p;
+      W32 += k[73] * p;
+      W39 += k[74] * p;
+      W46 += k[75] * p;
+      W5 += k[76] * p;
+      W27 += k[77] * p;
+      W34 += k[78] * p;
+      W41 += k[79] * p;
+      W48 += k[80] * p;
+    }
+    {  // B_0_5
+      const double p = v0 * v5;
+      W1 += k[82] * p;
+      W9 += k[83] * p;
+      W16 += k[84] * p;
+      W3 += k[85] * p;
+      W11 += k[86] * p;
+      W18 += k[87] * p;
+      W39 += k[88] * p;
+      W46 += k[89] * p;
+      W5 += k[90] * p;
+      W34 += k[91] * p;
+      W41 += k[92] * p;
+      W48 += k[93] * p;
+    }
+    {  // B_0_6
+      const double p = v0 * v6;
+      W1 += k[95] * p;
+      W9 += k[96] * p;
+      W16 += k[97] * p;
+      W3 += k[98] * p;
+      W11 += k[99] * p;
+      W18 += k[100] * p;
+      W39 += k[101] * p;
+      W46 += k[102] * p;
+      W5 += k[103] * p;
+      W27 += k[104] * p;
+      W41 += k[105] * p;
+      W48 += k[106] * p;
+    }
+    {  // B_0_7
+      const double p = v0 * v7;
+      W3 += k[108] * p;
+      W11 += k[109] * p;
+      W18 += k[110] * p;
+      W25 += k[111] * p;
+      W32 += k[112] * p;
+      W5 += k[113] * p;
+      W27 += k[114] * p;
+      W34 += k[115] * p;
+    }
+    {  // B_0_8
+      const double p = v0 * v8;
+      W3 += k[117] * p;
+      W11 += k[118] * p;
+      W18 += k[119] * p;
+      W25 += k[120] * p;
+      W32 += k[121] * p;
+      W5 += k[122] * p;
+      W27 += k[123] * p;
+      W34 += k[124] * p;
+    }
+    {  // B_1_1
+      const double p = 0.5 * v1 * v1;
+      W5 += k[126] * p;
+      W27 += k[127] * p;
+      W34 += k[128] * p;
+      W41 += k[129] * p;
+      W48 += k[130] * p;
+    }
+    {  // B_1_2
+      const double p = v1 * v2;
+      W5 += k[132] * p;
+      W27 += k[133] * p;
+      W34 += k[134] * p;
+      W41 += k[135] * p;
+      W48 += k[136] * p;
+    }
+    {  // B_1_3
+      const double p = v1 * v3;
+      W1 += k[138] * p;
+      W9 += k[139] * p;
+      W16 += k[140] * p;
+      W23 += k[141] * p;
+      W30 += k[142] * p;
+      W3 += k[143] * p;
+      W11 += k[144] * p;
+      W18 += k[145] * p;
+      W25 += k[146] * p;
+      W32 += k[147] * p;
+      W39 += k[148] * p;
+      W46 += k[149] * p;
+      W5 += k[150] * p;
+      W27 += k[151] * p;
+      W34 += k[152] * p;
+      W41 += k[153] * p;
+      W48 += k[154] * p;
+    }
+    {  // B_1_4
+      const double p = v1 * v4;
+      W1b += k[156] * p;
+      W9 += k[157] * p;
+      W16 += k[158] * p;
+      W23 += k[159] * p;
+      W30 += k[160] * p;
+      W3 += k[161] * p;
+      W11 += k[162] * p;
+      W18 += k[163] * p;
+      W25 += k[164] * p;
+      W32 += k[165] * p;
+      W39 += k[166] * p;
+      W46 += k[167] * p;
+      W5 += k[168] * p;
+      W27 += k[169] * p;
+      W34 += k[170] * p;
+      W41 += k[171] * p;
+      W48 += k[172] * p;
+    }
+    {  // B_1_5
+      const double p = v1 * v5;
+      W5 += k[174] * p;
+      W34 += k[175] * p;
+      W41 += k[176] * p;
+      W48 += k[177] * p;
+    }
+    {  // B_1_6
+      const double p = v1 * v6;
+      W5 += k[179] * p;
+      W27 += k[180] * p;
+      W41 += k[181] * p;
+      W48 += k[182] * p;
+    }
+    {  // B_1_7
+      const double p = v1 * v7;
+      W5 += k[184] * p;
+      W27 += k[185] * p;
+      W34 += k[186] * p;
+    }
+    {  // B_1_8
+      const double p = v1 * v8;
+      W5 += k[188] * p;
+      W27 += k[189] * p;
+      W34 += k[190] * p;
+    }
+    {  // B_2_3
+      const double p = v2 * v3;
+      W3 += k[193] * p;
+      W11b += k[194] * p;
+      W18b += k[195] * p;
+      W25b += k[196] * p;
+      W32b += k[197] * p;
+      W39b += k[198] * p;
+      W46b += k[199] * p;
+      W5 += k[200] * p;
+      W13 += k[201] * p;
+      W20 += k[202] * p;
+      W27 += k[203] * p;
+      W34 += k[204] * p;
+      W41b += k[205] * p;
+      W48b += k[206] * p;
+    }
+    {  // B_2_4
+      const double p = v2 * v4;
+      W3b += k[208] * p;
+      W11b += k[209] * p;
+      W18b += k[210] * p;
+      W25b += k[211] * p;
+      W32b += k[212] * p;
+      W39b += k[213] * p;
+      W46b += k[214] * p;
+      W5 += k[215] * p;
+      W13 += k[216] * p;
+      W20 += k[217] * p;
+      W27b += k[218] * p;
+      W34b += k[219] * p;
+      W41b += k[220] * p;
+      W48b += k[221] * p;
+    }
+    {  // B_2_5
+      const double p = v2 * v5;
+      W5b += k[223] * p;
+      W27b += k[224] * p;
+      W34b += k[225] * p;
+      W41b += k[226] * p;
+      W48b += k[227] * p;
+    }
+    {  // B_2_6
+      const double p = v2 * v6;
+      W5b += k[229] * p;
+      W27b += k[230] * p;
+      W34b += k[231] * p;
+      W41b += k[232] * p;
+      W48b += k[233] * p;
+    }
+    {  // B_3_3
+      const double p = 0.5 * v3 * v3;
+      W1b += k[237] * p;
+      W23 += k[238] * p;
+      W30 += k[239] * p;
+      W3b += k[240] * p;
+      W25b += k[241] * p;
+      W32b += k[242] * p;
+      W39b += k[243] * p;
+      W46b += k[244] * p;
+      W5b += k[245] * p;
+      W27b += k[246] * p;
+      W34b += k[247] * p;
+      W41b += k[248] * p;
+      W48b += k[249] * p;
+    }
+    {  // B_3_4
+      const double p = v3 * v4;
+      W1b += k[251] * p;
+      W23 += k[252] * p;
+      W30 += k[253] * p;
+      W3b += k[254] * p;
+      W25b += k[255] * p;
+      W32b += k[256] * p;
+      W39b += k[257] * p;
+      W46b += k[258] * p;
+      W5b += k[259] * p;
+      W27b += k[260] * p;
+      W34b += k[261] * p;
+      W41b += k[262] * p;
+      W48b += k[263] * p;
+    }
+    {  // B_3_5
+      const double p = v3 * v5;
+      W1b += k[265] * p;
+      W9 += k[266] * p;
+      W16 += k[267] * p;
+      W3b += k[268] * p;
+      W11b += k[269] * p;
+      W18b += k[270] * p;
+      W39b += k[271] * p;
+      W46b += k[272] * p;
+      W5b += k[273] * p;
+      W13 += k[274] * p;
+      W20 += k[275] * p;
+      W34b += k[276] * p;
+      W41b += k[277] * p;
+      W48b += k[278] * p;
+    }
+    {  // B_3_6
+      const double p = v3 * v6;
+      W1b += k[280] * p;
+      W9 += k[281] * p;
+      W16 += k[282] * p;
+      W3b += k[283] * p;
+      W11b += k[284] * p;
+      W18b += k[285] * p;
+      W39b += k[286] * p;
+      W46b += k[287] * p;
+      W5b += k[288] * p;
+      W13 += k[289] * p;
+      W20 += k[290] * p;
+      W27b += k[291] * p;
+      W41b += k[292] * p;
+      W48b += k[293] * p;
+    }
+    {  // B_3_7
+      const double p = v3 * v7;
+      W3b += k[295] * p;
+      W11b += k[296] * p;
+      W18b += k[297] * p;
+      W25b += k[298] * p;
+      W32b += k[299] * p;
+      W5b += k[300] * p;
+      W13 += k[301] * p;
+      W20 += k[302] * p;
+      W27b += k[303] * p;
+      W34b += k[304] * p;
+    }
+    {  // B_3_8
+      const double p = v3 * v8;
+      W3b += k[306] * p;
+      W11b += k[307] * p;
+      W18b += k[308] * p;
+      W25b += k[309] * p;
+      W32b += k[310] * p;
+      W5b += k[311] * p;
+      W13 += k[312] * p;
+      W20 += k[313] * p;
+      W27b += k[314] * p;
+      W34b += k[315] * p;
+    }
+    {  // B_4_4
+      const double p = 0.5 * v4 * v4;
+      W1b += k[317] * p;
+      W23 += k[318] * p;
+      W30 += k[319] * p;
+      W3b += k[320] * p;
+      W25b += k[321] * p;
+      W32b += k[322] * p;
+      W39b += k[323] * p;
+      W46b += k[324] * p;
+      W5b += k[325] * p;
+      W27b += k[326] * p;
+      W34b += k[327] * p;
+      W41b += k[328] * p;
+      W48b += k[329] * p;
+    }
+    {  // B_4_5
+      const double p = v4 * v5;
+      W1b += k[331] * p;
+      W9 += k[332] * p;
+      W16 += k[333] * p;
+      W3b += k[334] * p;
+      W11b += k[335] * p;
+      W18b += k[336] * p;
+      W39b += k[337] * p;
+      W46b += k[338] * p;
+      W5b += k[339] * p;
+      W13 += k[340] * p;
+      W20 += k[341] * p;
+      W34b += k[342] * p;
+      W41b += k[343] * p;
+      W48b += k[344] * p;
+    }
+    {  // B_4_6
+      const double p = v4 * v6;
+      W1b += k[346] * p;
+      W9 += k[347] * p;
+      W16 += k[348] * p;
+      W3b += k[349] * p;
+      W11b += k[350] * p;
+      W18b += k[351] * p;
+      W39b += k[352] * p;
+      W46b += k[353] * p;
+      W5b += k[354] * p;
+      W13 += k[355] * p;
+      W20 += k[356] * p;
+      W27b += k[357] * p;
+      W41b += k[358] * p;
+      W48b += k[359] * p;
+    }
+    {  // B_4_7
+      const double p = v4 * v7;
+      W3b += k[361] * p;
+      W11b += k[362] * p;
+      W18b += k[363] * p;
+      W25b += k[364] * p;
+      W32b += k[365] * p;
+      W5b += k[366] * p;
+      W13 += k[367] * p;
+      W20 += k[368] * p;
+      W27b += k[369] * p;
+      W34b += k[370] * p;
+    }
+    {  // B_4_8
+      const double p = v4 * v8;
+      W3b += k[372] * p;
+      W11b += k[373] * p;
+      W18b += k[374] * p;
+      W25b += k[375] * p;
+      W32b += k[376] * p;
+      W5b += k[377] * p;
+      W13 += k[378] * p;
+      W20 += k[379] * p;
+      W27b += k[380] * p;
+      W34b += k[381] * p;
+    }
+    {  // B_5_5
+      const double p = 0.5 * v5 * v5;
+      W5b += k[383] * p;
+      W41b += k[384] * p;
+      W48b += k[385] * p;
+    }
+    {  // B_5_6
+      const double p = v5 * v6;
+      W5b += k[387] * p;
+      W41b += k[388] * p;
+      W48b += k[389] * p;
+    }
+    {  // B_5_7
+      const double p = v5 * v7;
+      W5b += k[391] * p;
+      W27b += k[392] * p;
+      W34b += k[393] * p;
+    }
+    {  // B_5_8
+      const double p = v5 * v8;
+      W5b += k[395] * p;
+      W27b += k[396] * p;
+      W34b += k[397] * p;
+    }
+    {  // B_6_6
+      const double p = 0.5 * v6 * v6;
+      W5b += k[399] * p;
+      W41b += k[400] * p;
+      W48b += k[401] * p;
+    }
+    {  // B_6_7
+      const double p = v6 * v7;
+      W5b += k[403] * p;
+      W27b += k[404] * p;
+      W34b += k[405] * p;
+    }
+    {  // B_6_8
+      const double p = v6 * v8;
+      W5b += k[407] * p;
+      W27b += k[408] * p;
+      W34b += k[409] * p;
+    }
+    W1 += W1b;
+    W3 += W3b;
+    W5 += W5b;
+    W11 += W11b;
+    W18 += W18b;
+    W25 += W25b;
+    W27 += W27b;
+    W32 += W32b;
+    W34 += W34b;
+    W39 += W39b;
+    W41 += W41b;
+    W46 += W46b;
+    W48 += W48b;
+    std::atomic_signal_fence(std::memory_order_seq_cst);
     const double r1 = -s0 * w0;
     const double r3 = -s1 * w1;
     const double r5 = -s2 * w2;
@@ -3491,48 +4417,11 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
     double hd6 = 0.0;
     double hd7 = 0.0;
     double hd8 = 0.0;
-    double W1 = 0.0;
-    double W3 = 0.0;
-    double W5 = 0.0;
-    double W9 = 0.0;
-    double W11 = 0.0;
-    double W13 = 0.0;
-    double W16 = 0.0;
-    double W18 = 0.0;
-    double W20 = 0.0;
-    double W23 = 0.0;
-    double W25 = 0.0;
-    double W27 = 0.0;
-    double W30 = 0.0;
-    double W32 = 0.0;
-    double W34 = 0.0;
-    double W39 = 0.0;
-    double W41 = 0.0;
-    double W46 = 0.0;
-    double W48 = 0.0;
     {  // B_0_0
       const double d = k[1] * r1 + k[2] * r9 + k[3] * r16 + k[4] * r23 + k[5] * r30 + k[6] * r3
         + k[7] * r11 + k[8] * r18 + k[9] * r25 + k[10] * r32 + k[11] * r39 + k[12] * r46
         + k[13] * r5 + k[14] * r27 + k[15] * r34 + k[16] * r41 + k[17] * r48;
       hd0 += d * v0;
-      const double p = 0.5 * v0 * v0;
-      W1 += k[1] * p;
-      W9 += k[2] * p;
-      W16 += k[3] * p;
-      W23 += k[4] * p;
-      W30 += k[5] * p;
-      W3 += k[6] * p;
-      W11 += k[7] * p;
-      W18 += k[8] * p;
-      W25 += k[9] * p;
-      W32 += k[10] * p;
-      W39 += k[11] * p;
-      W46 += k[12] * p;
-      W5 += k[13] * p;
-      W27 += k[14] * p;
-      W34 += k[15] * p;
-      W41 += k[16] * p;
-      W48 += k[17] * p;
     }
     {  // B_0_1
       const double d = k[19] * r1 + k[20] * r9 + k[21] * r16 + k[22] * r23 + k[23] * r30
@@ -3540,24 +4429,6 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
         + k[30] * r46 + k[31] * r5 + k[32] * r27 + k[33] * r34 + k[34] * r41 + k[35] * r48;
       hd0 += d * v1;
       hd1 += d * v0;
-      const double p = v0 * v1;
-      W1 += k[19] * p;
-      W9 += k[20] * p;
-      W16 += k[21] * p;
-      W23 += k[22] * p;
-      W30 += k[23] * p;
-      W3 += k[24] * p;
-      W11 += k[25] * p;
-      W18 += k[26] * p;
-      W25 += k[27] * p;
-      W32 += k[28] * p;
-      W39 += k[29] * p;
-      W46 += k[30] * p;
-      W5 += k[31] * p;
-      W27 += k[32] * p;
-      W34 += k[33] * p;
-      W41 += k[34] * p;
-      W48 += k[35] * p;
     }
     {  // B_0_2
       const double d = k[37] * r3 + k[38] * r11 + k[39] * r18 + k[40] * r25 + k[41] * r32
@@ -3565,19 +4436,6 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
         + k[48] * r48;
       hd0 += d * v2;
       hd2 += d * v0;
-      const double p = v0 * v2;
-      W3 += k[37] * p;
-      W11 += k[38] * p;
-      W18 += k[39] * p;
-      W25 += k[40] * p;
-      W32 += k[41] * p;
-      W39 += k[42] * p;
-      W46 += k[43] * p;
-      W5 += k[44] * p;
-      W27 += k[45] * p;
-      W34 += k[46] * p;
-      W41 += k[47] * p;
-      W48 += k[48] * p;
     }
     {  // B_0_3
       const double d = k[50] * r1 + k[51] * r16 + k[52] * r23 + k[53] * r30 + k[54] * r3
@@ -3585,22 +4443,6 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
         + k[61] * r27 + k[62] * r34 + k[63] * r41 + k[64] * r48;
       hd0 += d * v3;
       hd3 += d * v0;
-      const double p = v0 * v3;
-      W1 += k[50] * p;
-      W16 += k[51] * p;
-      W23 += k[52] * p;
-      W30 += k[53] * p;
-      W3 += k[54] * p;
-      W18 += k[55] * p;
-      W25 += k[56] * p;
-      W32 += k[57] * p;
-      W39 += k[58] * p;
-      W46 += k[59] * p;
-      W5 += k[60] * p;
-      W27 += k[61] * p;
-      W34 += k[62] * p;
-      W41 += k[63] * p;
-      W48 += k[64] * p;
     }
     {  // B_0_4
       const double d = k[66] * r1 + k[67] * r9 + k[68] * r23 + k[69] * r30 + k[70] * r3
@@ -3608,22 +4450,6 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
         + k[77] * r27 + k[78] * r34 + k[79] * r41 + k[80] * r48;
       hd0 += d * v4;
       hd4 += d * v0;
-      const double p = v0 * v4;
-      W1 += k[66] * p;
-      W9 += k[67] * p;
-      W23 += k[68] * p;
-      W30 += k[69] * p;
-      W3 += k[70] * p;
-      W11 += k[71] * p;
-      W25 += k[72] * p;
-      W32 += k[73] * p;
-      W39 += k[74] * p;
-      W46 += k[75] * p;
-      W5 += k[76] * p;
-      W27 += k[77] * p;
-      W34 += k[78] * p;
-      W41 += k[79] * p;
-      W48 += k[80] * p;
     }
     {  // B_0_5
       const double d = k[82] * r1 + k[83] * r9 + k[84] * r16 + k[85] * r3 + k[86] * r11
@@ -3631,19 +4457,6 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
         + k[93] * r48;
       hd0 += d * v5;
       hd5 += d * v0;
-      const double p = v0 * v5;
-      W1 += k[82] * p;
-      W9 += k[83] * p;
-      W16 += k[84] * p;
-      W3 += k[85] * p;
-      W11 += k[86] * p;
-      W18 += k[87] * p;
-      W39 += k[88] * p;
-      W46 += k[89] * p;
-      W5 += k[90] * p;
-      W34 += k[91] * p;
-      W41 += k[92] * p;
-      W48 += k[93] * p;
     }
     {  // B_0_6
       const double d = k[95] * r1 + k[96] * r9 + k[97] * r16 + k[98] * r3 + k[99] * r11
@@ -3651,70 +4464,27 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
         + k[106] * r48;
       hd0 += d * v6;
       hd6 += d * v0;
-      const double p = v0 * v6;
-      W1 += k[95] * p;
-      W9 += k[96] * p;
-      W16 += k[97] * p;
-      W3 += k[98] * p;
-      W11 += k[99] * p;
-      W18 += k[100] * p;
-      W39 += k[101] * p;
-      W46 += k[102] * p;
-      W5 += k[103] * p;
-      W27 += k[104] * p;
-      W41 += k[105] * p;
-      W48 += k[106] * p;
     }
     {  // B_0_7
       const double d = k[108] * r3 + k[109] * r11 + k[110] * r18 + k[111] * r25 + k[112] * r32
         + k[113] * r5 + k[114] * r27 + k[115] * r34;
       hd0 += d * v7;
       hd7 += d * v0;
-      const double p = v0 * v7;
-      W3 += k[108] * p;
-      W11 += k[109] * p;
-      W18 += k[110] * p;
-      W25 += k[111] * p;
-      W32 += k[112] * p;
-      W5 += k[113] * p;
-      W27 += k[114] * p;
-      W34 += k[115] * p;
     }
     {  // B_0_8
       const double d = k[117] * r3 + k[118] * r11 + k[119] * r18 + k[120] * r25 + k[121] * r32
         + k[122] * r5 + k[123] * r27 + k[124] * r34;
       hd0 += d * v8;
       hd8 += d * v0;
-      const double p = v0 * v8;
-      W3 += k[117] * p;
-      W11 += k[118] * p;
-      W18 += k[119] * p;
-      W25 += k[120] * p;
-      W32 += k[121] * p;
-      W5 += k[122] * p;
-      W27 += k[123] * p;
-      W34 += k[124] * p;
     }
     {  // B_1_1
       const double d = k[126] * r5 + k[127] * r27 + k[128] * r34 + k[129] * r41 + k[130] * r48;
       hd1 += d * v1;
-      const double p = 0.5 * v1 * v1;
-      W5 += k[126] * p;
-      W27 += k[127] * p;
-      W34 += k[128] * p;
-      W41 += k[129] * p;
-      W48 += k[130] * p;
     }
     {  // B_1_2
       const double d = k[132] * r5 + k[133] * r27 + k[134] * r34 + k[135] * r41 + k[136] * r48;
       hd1 += d * v2;
       hd2 += d * v1;
-      const double p = v1 * v2;
-      W5 += k[132] * p;
-      W27 += k[133] * p;
-      W34 += k[134] * p;
-      W41 += k[135] * p;
-      W48 += k[136] * p;
     }
     {  // B_1_3
       const double d = k[138] * r1 + k[139] * r9 + k[140] * r16 + k[141] * r23 + k[142] * r30
@@ -3722,24 +4492,6 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
         + k[149] * r46 + k[150] * r5 + k[151] * r27 + k[152] * r34 + k[153] * r41 + k[154] * r48;
       hd1 += d * v3;
       hd3 += d * v1;
-      const double p = v1 * v3;
-      W1 += k[138] * p;
-      W9 += k[139] * p;
-      W16 += k[140] * p;
-      W23 += k[141] * p;
-      W30 += k[142] * p;
-      W3 += k[143] * p;
-      W11 += k[144] * p;
-      W18 += k[145] * p;
-      W25 += k[146] * p;
-      W32 += k[147] * p;
-      W39 += k[148] * p;
-      W46 += k[149] * p;
-      W5 += k[150] * p;
-      W27 += k[151] * p;
-      W34 += k[152] * p;
-      W41 += k[153] * p;
-      W48 += k[154] * p;
     }
     {  // B_1_4
       const double d = k[156] * r1 + k[157] * r9 + k[158] * r16 + k[159] * r23 + k[160] * r30
@@ -3747,62 +4499,26 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
         + k[167] * r46 + k[168] * r5 + k[169] * r27 + k[170] * r34 + k[171] * r41 + k[172] * r48;
       hd1 += d * v4;
       hd4 += d * v1;
-      const double p = v1 * v4;
-      W1 += k[156] * p;
-      W9 += k[157] * p;
-      W16 += k[158] * p;
-      W23 += k[159] * p;
-      W30 += k[160] * p;
-      W3 += k[161] * p;
-      W11 += k[162] * p;
-      W18 += k[163] * p;
-      W25 += k[164] * p;
-      W32 += k[165] * p;
-      W39 += k[166] * p;
-      W46 += k[167] * p;
-      W5 += k[168] * p;
-      W27 += k[169] * p;
-      W34 += k[170] * p;
-      W41 += k[171] * p;
-      W48 += k[172] * p;
     }
     {  // B_1_5
       const double d = k[174] * r5 + k[175] * r34 + k[176] * r41 + k[177] * r48;
       hd1 += d * v5;
       hd5 += d * v1;
-      const double p = v1 * v5;
-      W5 += k[174] * p;
-      W34 += k[175] * p;
-      W41 += k[176] * p;
-      W48 += k[177] * p;
     }
     {  // B_1_6
       const double d = k[179] * r5 + k[180] * r27 + k[181] * r41 + k[182] * r48;
       hd1 += d * v6;
       hd6 += d * v1;
-      const double p = v1 * v6;
-      W5 += k[179] * p;
-      W27 += k[180] * p;
-      W41 += k[181] * p;
-      W48 += k[182] * p;
     }
     {  // B_1_7
       const double d = k[184] * r5 + k[185] * r27 + k[186] * r34;
       hd1 += d * v7;
       hd7 += d * v1;
-      const double p = v1 * v7;
-      W5 += k[184] * p;
-      W27 += k[185] * p;
-      W34 += k[186] * p;
     }
     {  // B_1_8
       const double d = k[188] * r5 + k[189] * r27 + k[190] * r34;
       hd1 += d * v8;
       hd8 += d * v1;
-      const double p = v1 * v8;
-      W5 += k[188] * p;
-      W27 += k[189] * p;
-      W34 += k[190] * p;
     }
     {  // B_2_3
       const double d = k[193] * r3 + k[194] * r11 + k[195] * r18 + k[196] * r25 + k[197] * r32
@@ -3810,21 +4526,6 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
         + k[204] * r34 + k[205] * r41 + k[206] * r48;
       hd2 += d * v3;
       hd3 += d * v2;
-      const double p = v2 * v3;
-      W3 += k[193] * p;
-      W11 += k[194] * p;
-      W18 += k[195] * p;
-      W25 += k[196] * p;
-      W32 += k[197] * p;
-      W39 += k[198] * p;
-      W46 += k[199] * p;
-      W5 += k[200] * p;
-      W13 += k[201] * p;
-      W20 += k[202] * p;
-      W27 += k[203] * p;
-      W34 += k[204] * p;
-      W41 += k[205] * p;
-      W48 += k[206] * p;
     }
     {  // B_2_4
       const double d = k[208] * r3 + k[209] * r11 + k[210] * r18 + k[211] * r25 + k[212] * r32
@@ -3832,63 +4533,22 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
         + k[219] * r34 + k[220] * r41 + k[221] * r48;
       hd2 += d * v4;
       hd4 += d * v2;
-      const double p = v2 * v4;
-      W3 += k[208] * p;
-      W11 += k[209] * p;
-      W18 += k[210] * p;
-      W25 += k[211] * p;
-      W32 += k[212] * p;
-      W39 += k[213] * p;
-      W46 += k[214] * p;
-      W5 += k[215] * p;
-      W13 += k[216] * p;
-      W20 += k[217] * p;
-      W27 += k[218] * p;
-      W34 += k[219] * p;
-      W41 += k[220] * p;
-      W48 += k[221] * p;
     }
     {  // B_2_5
       const double d = k[223] * r5 + k[224] * r27 + k[225] * r34 + k[226] * r41 + k[227] * r48;
       hd2 += d * v5;
       hd5 += d * v2;
-      const double p = v2 * v5;
-      W5 += k[223] * p;
-      W27 += k[224] * p;
-      W34 += k[225] * p;
-      W41 += k[226] * p;
-      W48 += k[227] * p;
     }
     {  // B_2_6
       const double d = k[229] * r5 + k[230] * r27 + k[231] * r34 + k[232] * r41 + k[233] * r48;
       hd2 += d * v6;
       hd6 += d * v2;
-      const double p = v2 * v6;
-      W5 += k[229] * p;
-      W27 += k[230] * p;
-      W34 += k[231] * p;
-      W41 += k[232] * p;
-      W48 += k[233] * p;
     }
     {  // B_3_3
       const double d = k[237] * r1 + k[238] * r23 + k[239] * r30 + k[240] * r3 + k[241] * r25
         + k[242] * r32 + k[243] * r39 + k[244] * r46 + k[245] * r5 + k[246] * r27 + k[247] * r34
         + k[248] * r41 + k[249] * r48;
       hd3 += d * v3;
-      const double p = 0.5 * v3 * v3;
-      W1 += k[237] * p;
-      W23 += k[238] * p;
-      W30 += k[239] * p;
-      W3 += k[240] * p;
-      W25 += k[241] * p;
-      W32 += k[242] * p;
-      W39 += k[243] * p;
-      W46 += k[244] * p;
-      W5 += k[245] * p;
-      W27 += k[246] * p;
-      W34 += k[247] * p;
-      W41 += k[248] * p;
-      W48 += k[249] * p;
     }
     {  // B_3_4
       const double d = k[251] * r1 + k[252] * r23 + k[253] * r30 + k[254] * r3 + k[255] * r25
@@ -3896,20 +4556,6 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
         + k[262] * r41 + k[263] * r48;
       hd3 += d * v4;
       hd4 += d * v3;
-      const double p = v3 * v4;
-      W1 += k[251] * p;
-      W23 += k[252] * p;
-      W30 += k[253] * p;
-      W3 += k[254] * p;
-      W25 += k[255] * p;
-      W32 += k[256] * p;
-      W39 += k[257] * p;
-      W46 += k[258] * p;
-      W5 += k[259] * p;
-      W27 += k[260] * p;
-      W34 += k[261] * p;
-      W41 += k[262] * p;
-      W48 += k[263] * p;
     }
     {  // B_3_5
       const double d = k[265] * r1 + k[266] * r9 + k[267] * r16 + k[268] * r3 + k[269] * r11
@@ -3917,21 +4563,6 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
         + k[276] * r34 + k[277] * r41 + k[278] * r48;
       hd3 += d * v5;
       hd5 += d * v3;
-      const double p = v3 * v5;
-      W1 += k[265] * p;
-      W9 += k[266] * p;
-      W16 += k[267] * p;
-      W3 += k[268] * p;
-      W11 += k[269] * p;
-      W18 += k[270] * p;
-      W39 += k[271] * p;
-      W46 += k[272] * p;
-      W5 += k[273] * p;
-      W13 += k[274] * p;
-      W20 += k[275] * p;
-      W34 += k[276] * p;
-      W41 += k[277] * p;
-      W48 += k[278] * p;
     }
     {  // B_3_6
       const double d = k[280] * r1 + k[281] * r9 + k[282] * r16 + k[283] * r3 + k[284] * r11
@@ -3939,75 +4570,24 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
         + k[291] * r27 + k[292] * r41 + k[293] * r48;
       hd3 += d * v6;
       hd6 += d * v3;
-      const double p = v3 * v6;
-      W1 += k[280] * p;
-      W9 += k[281] * p;
-      W16 += k[282] * p;
-      W3 += k[283] * p;
-      W11 += k[284] * p;
-      W18 += k[285] * p;
-      W39 += k[286] * p;
-      W46 += k[287] * p;
-      W5 += k[288] * p;
-      W13 += k[289] * p;
-      W20 += k[290] * p;
-      W27 += k[291] * p;
-      W41 += k[292] * p;
-      W48 += k[293] * p;
     }
     {  // B_3_7
       const double d = k[295] * r3 + k[296] * r11 + k[297] * r18 + k[298] * r25 + k[299] * r32
         + k[300] * r5 + k[301] * r13 + k[302] * r20 + k[303] * r27 + k[304] * r34;
       hd3 += d * v7;
       hd7 += d * v3;
-      const double p = v3 * v7;
-      W3 += k[295] * p;
-      W11 += k[296] * p;
-      W18 += k[297] * p;
-      W25 += k[298] * p;
-      W32 += k[299] * p;
-      W5 += k[300] * p;
-      W13 += k[301] * p;
-      W20 += k[302] * p;
-      W27 += k[303] * p;
-      W34 += k[304] * p;
     }
     {  // B_3_8
       const double d = k[306] * r3 + k[307] * r11 + k[308] * r18 + k[309] * r25 + k[310] * r32
         + k[311] * r5 + k[312] * r13 + k[313] * r20 + k[314] * r27 + k[315] * r34;
       hd3 += d * v8;
       hd8 += d * v3;
-      const double p = v3 * v8;
-      W3 += k[306] * p;
-      W11 += k[307] * p;
-      W18 += k[308] * p;
-      W25 += k[309] * p;
-      W32 += k[310] * p;
-      W5 += k[311] * p;
-      W13 += k[312] * p;
-      W20 += k[313] * p;
-      W27 += k[314] * p;
-      W34 += k[315] * p;
     }
     {  // B_4_4
       const double d = k[317] * r1 + k[318] * r23 + k[319] * r30 + k[320] * r3 + k[321] * r25
         + k[322] * r32 + k[323] * r39 + k[324] * r46 + k[325] * r5 + k[326] * r27 + k[327] * r34
         + k[328] * r41 + k[329] * r48;
       hd4 += d * v4;
-      const double p = 0.5 * v4 * v4;
-      W1 += k[317] * p;
-      W23 += k[318] * p;
-      W30 += k[319] * p;
-      W3 += k[320] * p;
-      W25 += k[321] * p;
-      W32 += k[322] * p;
-      W39 += k[323] * p;
-      W46 += k[324] * p;
-      W5 += k[325] * p;
-      W27 += k[326] * p;
-      W34 += k[327] * p;
-      W41 += k[328] * p;
-      W48 += k[329] * p;
     }
     {  // B_4_5
       const double d = k[331] * r1 + k[332] * r9 + k[333] * r16 + k[334] * r3 + k[335] * r11
@@ -4015,21 +4595,6 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
         + k[342] * r34 + k[343] * r41 + k[344] * r48;
       hd4 += d * v5;
       hd5 += d * v4;
-      const double p = v4 * v5;
-      W1 += k[331] * p;
-      W9 += k[332] * p;
-      W16 += k[333] * p;
-      W3 += k[334] * p;
-      W11 += k[335] * p;
-      W18 += k[336] * p;
-      W39 += k[337] * p;
-      W46 += k[338] * p;
-      W5 += k[339] * p;
-      W13 += k[340] * p;
-      W20 += k[341] * p;
-      W34 += k[342] * p;
-      W41 += k[343] * p;
-      W48 += k[344] * p;
     }
     {  // B_4_6
       const double d = k[346] * r1 + k[347] * r9 + k[348] * r16 + k[349] * r3 + k[350] * r11
@@ -4037,116 +4602,51 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
         + k[357] * r27 + k[358] * r41 + k[359] * r48;
       hd4 += d * v6;
       hd6 += d * v4;
-      const double p = v4 * v6;
-      W1 += k[346] * p;
-      W9 += k[347] * p;
-      W16 += k[348] * p;
-      W3 += k[349] * p;
-      W11 += k[350] * p;
-      W18 += k[351] * p;
-      W39 += k[352] * p;
-      W46 += k[353] * p;
-      W5 += k[354] * p;
-      W13 += k[355] * p;
-      W20 += k[356] * p;
-      W27 += k[357] * p;
-      W41 += k[358] * p;
-      W48 += k[359] * p;
     }
     {  // B_4_7
       const double d = k[361] * r3 + k[362] * r11 + k[363] * r18 + k[364] * r25 + k[365] * r32
         + k[366] * r5 + k[367] * r13 + k[368] * r20 + k[369] * r27 + k[370] * r34;
       hd4 += d * v7;
       hd7 += d * v4;
-      const double p = v4 * v7;
-      W3 += k[361] * p;
-      W11 += k[362] * p;
-      W18 += k[363] * p;
-      W25 += k[364] * p;
-      W32 += k[365] * p;
-      W5 += k[366] * p;
-      W13 += k[367] * p;
-      W20 += k[368] * p;
-      W27 += k[369] * p;
-      W34 += k[370] * p;
     }
     {  // B_4_8
       const double d = k[372] * r3 + k[373] * r11 + k[374] * r18 + k[375] * r25 + k[376] * r32
         + k[377] * r5 + k[378] * r13 + k[379] * r20 + k[380] * r27 + k[381] * r34;
       hd4 += d * v8;
       hd8 += d * v4;
-      const double p = v4 * v8;
-      W3 += k[372] * p;
-      W11 += k[373] * p;
-      W18 += k[374] * p;
-      W25 += k[375] * p;
-      W32 += k[376] * p;
-      W5 += k[377] * p;
-      W13 += k[378] * p;
-      W20 += k[379] * p;
-      W27 += k[380] * p;
-      W34 += k[381] * p;
     }
     {  // B_5_5
       const double d = k[383] * r5 + k[384] * r41 + k[385] * r48;
       hd5 += d * v5;
-      const double p = 0.5 * v5 * v5;
-      W5 += k[383] * p;
-      W41 += k[384] * p;
-      W48 += k[385] * p;
     }
     {  // B_5_6
       const double d = k[387] * r5 + k[388] * r41 + k[389] * r48;
       hd5 += d * v6;
       hd6 += d * v5;
-      const double p = v5 * v6;
-      W5 += k[387] * p;
-      W41 += k[388] * p;
-      W48 += k[389] * p;
     }
     {  // B_5_7
       const double d = k[391] * r5 + k[392] * r27 + k[393] * r34;
       hd5 += d * v7;
       hd7 += d * v5;
-      const double p = v5 * v7;
-      W5 += k[391] * p;
-      W27 += k[392] * p;
-      W34 += k[393] * p;
     }
     {  // B_5_8
       const double d = k[395] * r5 + k[396] * r27 + k[397] * r34;
       hd5 += d * v8;
       hd8 += d * v5;
-      const double p = v5 * v8;
-      W5 += k[395] * p;
-      W27 += k[396] * p;
-      W34 += k[397] * p;
     }
     {  // B_6_6
       const double d = k[399] * r5 + k[400] * r41 + k[401] * r48;
       hd6 += d * v6;
-      const double p = 0.5 * v6 * v6;
-      W5 += k[399] * p;
-      W41 += k[400] * p;
-      W48 += k[401] * p;
     }
     {  // B_6_7
       const double d = k[403] * r5 + k[404] * r27 + k[405] * r34;
       hd6 += d * v7;
       hd7 += d * v6;
-      const double p = v6 * v7;
-      W5 += k[403] * p;
-      W27 += k[404] * p;
-      W34 += k[405] * p;
     }
     {  // B_6_8
       const double d = k[407] * r5 + k[408] * r27 + k[409] * r34;
       hd6 += d * v8;
       hd8 += d * v6;
-      const double p = v6 * v8;
-      W5 += k[407] * p;
-      W27 += k[408] * p;
-      W34 += k[409] * p;
     }
     const double G0 = c0 * (W9 * q3 + W16 * q4 + W23 * q5 + W30 * q6) - s0 * (W1);
     const double G1 = c1 * (W11 * q3 + W18 * q4 + W25 * q5 + W32 * q6 + W39 * q7 + W46 * q8) - s1 * (W3);
@@ -4485,6 +4985,1178 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
     const double w0 = v1;
     const double w1 = v1 + v2;
     const double w2 = v2;
+    double W1 = 0.0;
+    double W1b = 0.0;
+    double W3 = 0.0;
+    double W3b = 0.0;
+    double W5 = 0.0;
+    double W5b = 0.0;
+    double W9 = 0.0;
+    double W9b = 0.0;
+    double W11 = 0.0;
+    double W11b = 0.0;
+    double W13 = 0.0;
+    double W13b = 0.0;
+    double W16 = 0.0;
+    double W16b = 0.0;
+    double W18 = 0.0;
+    double W18b = 0.0;
+    double W20 = 0.0;
+    double W20b = 0.0;
+    double W23 = 0.0;
+    double W23b = 0.0;
+    double W25 = 0.0;
+    double W25b = 0.0;
+    double W27 = 0.0;
+    double W27b = 0.0;
+    double W30 = 0.0;
+    double W30b = 0.0;
+    double W32 = 0.0;
+    double W32b = 0.0;
+    double W34 = 0.0;
+    double W34b = 0.0;
+    double W37 = 0.0;
+    double W37b = 0.0;
+    double W39 = 0.0;
+    double W39b = 0.0;
+    double W41 = 0.0;
+    double W41b = 0.0;
+    double W44 = 0.0;
+    double W44b = 0.0;
+    double W46 = 0.0;
+    double W46b = 0.0;
+    double W48 = 0.0;
+    double W48b = 0.0;
+    double W53 = 0.0;
+    double W53b = 0.0;
+    double W55 = 0.0;
+    double W55b = 0.0;
+    double W60 = 0.0;
+    double W60b = 0.0;
+    double W62 = 0.0;
+    double W62b = 0.0;
+    double W67 = 0.0;
+    double W67b = 0.0;
+    double W69 = 0.0;
+    double W69b = 0.0;
+    {  // B_0_0
+      const double p = 0.5 * v0 * v0;
+      W1 += k[1] * p;
+      W9 += k[2] * p;
+      W16 += k[3] * p;
+      W23 += k[4] * p;
+      W30 += k[5] * p;
+      W37 += k[6] * p;
+      W44 += k[7] * p;
+      W3 += k[8] * p;
+      W11 += k[9] * p;
+      W18 += k[10] * p;
+      W25 += k[11] * p;
+      W32 += k[12] * p;
+      W39 += k[13] * p;
+      W46 += k[14] * p;
+      W53 += k[15] * p;
+      W60 += k[16] * p;
+      W67 += k[17] * p;
+      W5 += k[18] * p;
+      W34 += k[19] * p;
+      W41 += k[20] * p;
+      W48 += k[21] * p;
+      W55 += k[22] * p;
+      W62 += k[23] * p;
+      W69 += k[24] * p;
+    }
+    {  // B_0_1
+      const double p = v0 * v1;
+      W1 += k[26] * p;
+      W9 += k[27] * p;
+      W16 += k[28] * p;
+      W23 += k[29] * p;
+      W30 += k[30] * p;
+      W37 += k[31] * p;
+      W44 += k[32] * p;
+      W3 += k[33] * p;
+      W11 += k[34] * p;
+      W18 += k[35] * p;
+      W25 += k[36] * p;
+      W32 += k[37] * p;
+      W39 += k[38] * p;
+      W46 += k[39] * p;
+      W53 += k[40] * p;
+      W60 += k[41] * p;
+      W67 += k[42] * p;
+      W5 += k[43] * p;
+      W34 += k[44] * p;
+      W41 += k[45] * p;
+      W48 += k[46] * p;
+      W55 += k[47] * p;
+      W62 += k[48] * p;
+      W69 += k[49] * p;
+    }
+    {  // B_0_2
+      const double p = v0 * v2;
+      W3 += k[51] * p;
+      W11 += k[52] * p;
+      W18 += k[53] * p;
+      W25 += k[54] * p;
+      W32 += k[55] * p;
+      W39 += k[56] * p;
+      W46 += k[57] * p;
+      W53 += k[58] * p;
+      W60 += k[59] * p;
+      W67 += k[60] * p;
+      W5 += k[61] * p;
+      W34 += k[62] * p;
+      W41 += k[63] * p;
+      W48 += k[64] * p;
+      W55 += k[65] * p;
+      W62 += k[66] * p;
+      W69 += k[67] * p;
+    }
+    {  // B_0_3
+      const double p = v0 * v3;
+      W1 += k[69] * p;
+      W16 += k[70] * p;
+      W23 += k[71] * p;
+      W30 += k[72] * p;
+      W37 += k[73] * p;
+      W44 += k[74] * p;
+      W3 += k[75] * p;
+      W18 += k[76] * p;
+      W25 += k[77] * p;
+      W32 += k[78] * p;
+      W39 += k[79] * p;
+      W46 += k[80] * p;
+      W53 += k[81] * p;
+      W60 += k[82] * p;
+      W67 += k[83] * p;
+      W5 += k[84] * p;
+      W34 += k[85] * p;
+      W41 += k[86] * p;
+      W48 += k[87] * p;
+      W55 += k[88] * p;
+      W62 += k[89] * p;
+      W69 += k[90] * p;
+    }
+    {  // B_0_4
+      const double p = v0 * v4;
+      W1 += k[92] * p;
+      W9 += k[93] * p;
+      W23 += k[94] * p;
+      W30 += k[95] * p;
+      W37 += k[96] * p;
+      W44 += k[97] * p;
+      W3 += k[98] * p;
+      W11 += k[99] * p;
+      W25 += k[100] * p;
+      W32 += k[101] * p;
+      W39 += k[102] * p;
+      W46 += k[103] * p;
+      W53 += k[104] * p;
+      W60 += k[105] * p;
+      W67 += k[106] * p;
+      W5 += k[107] * p;
+      W34 += k[108] * p;
+      W41 += k[109] * p;
+      W48 += k[110] * p;
+      W55 += k[111] * p;
+      W62 += k[112] * p;
+      W69 += k[113] * p;
+    }
+    {  // B_0_5
+      const double p = v0 * v5;
+      W1 += k[115] * p;
+      W9 += k[116] * p;
+      W16 += k[117] * p;
+      W30 += k[118] * p;
+      W37 += k[119] * p;
+      W44 += k[120] * p;
+      W3 += k[121] * p;
+      W11 += k[122] * p;
+      W18 += k[123] * p;
+      W32 += k[124] * p;
+      W39 += k[125] * p;
+      W46 += k[126] * p;
+      W53 += k[127] * p;
+      W60 += k[128] * p;
+      W67 += k[129] * p;
+      W5 += k[130] * p;
+      W34 += k[131] * p;
+      W41 += k[132] * p;
+      W48 += k[133] * p;
+      W55 += k[134] * p;
+      W62 += k[135] * p;
+      W69 += k[136] * p;
+    }
+    {  // B_0_6
+      const double p = v0 * v6;
+      W1 += k[138] * p;
+      W9 += k[139] * p;
+      W16 += k[140] * p;
+      W23 += k[141] * p;
+      W3 += k[142] * p;
+      W11 += k[143] * p;
+      W18 += k[144] * p;
+      W25 += k[145] * p;
+      W53 += k[146] * p;
+      W60 += k[147] * p;
+      W67 += k[148] * p;
+      W5 += k[149] * p;
+      W41 += k[150] * p;
+      W48 += k[151] * p;
+      W55 += k[152] * p;
+      W62 += k[153] * p;
+      W69 += k[154] * p;
+    }
+    {  // B_0_7
+      const double p = v0 * v7;
+      W1 += k[156] * p;
+      W9 += k[157] * p;
+      W16 += k[158] * p;
+      W23 += k[159] * p;
+      W3 += k[160] * p;
+      W11 += k[161] * p;
+      W18 += k[162] * p;
+      W25 += k[163] * p;
+      W53 += k[164] * p;
+      W60 += k[165] * p;
+      W67 += k[166] * p;
+      W5 += k[167] * p;
+      W34 += k[168] * p;
+      W48 += k[169] * p;
+      W55 += k[170] * p;
+      W62 += k[171] * p;
+      W69 += k[172] * p;
+    }
+    {  // B_0_8
+      const double p = v0 * v8;
+      W1 += k[174] * p;
+      W9 += k[175] * p;
+      W16 += k[176] * p;
+      W23 += k[177] * p;
+      W3 += k[178] * p;
+      W11 += k[179] * p;
+      W18 += k[180] * p;
+      W25 += k[181] * p;
+      W53 += k[182] * p;
+      W60 += k[183] * p;
+      W67 += k[184] * p;
+      W5 += k[185] * p;
+      W34 += k[186] * p;
+      W41 += k[187] * p;
+      W55 += k[188] * p;
+      W62 += k[189] * p;
+      W69 += k[190] * p;
+    }
+    {  // B_0_9
+      const double p = v0 * v9;
+      W3 += k[192] * p;
+      W11 += k[193] * p;
+      W18 += k[194] * p;
+      W25 += k[195] * p;
+      W32 += k[196] * p;
+      W39 += k[197] * p;
+      W46 += k[198] * p;
+      W5 += k[199] * p;
+      W34 += k[200] * p;
+      W41 += k[201] * p;
+      W48 += k[202] * p;
+    }
+    {  // B_0_10
+      const double p = v0 * v10;
+      W3 += k[204] * p;
+      W11 += k[205] * p;
+      W18 += k[206] * p;
+      W25 += k[207] * p;
+      W32 += k[208] * p;
+      W39 += k[209] * p;
+      W46 += k[210] * p;
+      W5 += k[211] * p;
+      W34 += k[212] * p;
+      W41 += k[213] * p;
+      W48 += k[214] * p;
+    }
+    {  // B_0_11
+      const double p = v0 * v11;
+      W3 += k[216] * p;
+      W11 += k[217] * p;
+      W18 += k[218] * p;
+      W25 += k[219] * p;
+      W32 += k[220] * p;
+      W39 += k[221] * p;
+      W46 += k[222] * p;
+      W5 += k[223] * p;
+      W34 += k[224] * p;
+      W41 += k[225] * p;
+      W48 += k[226] * p;
+    }
+    {  // B_1_1
+      const double p = 0.5 * v1 * v1;
+      W5 += k[228] * p;
+      W34 += k[229] * p;
+      W41 += k[230] * p;
+      W48 += k[231] * p;
+      W55 += k[232] * p;
+      W62 += k[233] * p;
+      W69 += k[234] * p;
+    }
+    {  // B_1_2
+      const double p = v1 * v2;
+      W5 += k[236] * p;
+      W34 += k[237] * p;
+      W41 += k[238] * p;
+      W48 += k[239] * p;
+      W55 += k[240] * p;
+      W62 += k[241] * p;
+      W69 += k[242] * p;
+    }
+    {  // B_1_3
+      const double p = v1 * v3;
+      W1 += k[244] * p;
+      W9 += k[245] * p;
+      W16 += k[246] * p;
+      W23 += k[247] * p;
+      W30 += k[248] * p;
+      W37 += k[249] * p;
+      W44 += k[250] * p;
+      W3 += k[251] * p;
+      W11 += k[252] * p;
+      W18 += k[253] * p;
+      W25 += k[254] * p;
+      W32 += k[255] * p;
+      W39 += k[256] * p;
+      W46 += k[257] * p;
+      W53 += k[258] * p;
+      W60 += k[259] * p;
+      W67 += k[260] * p;
+      W5 += k[261] * p;
+      W34 += k[262] * p;
+      W41 += k[263] * p;
+      W48 += k[264] * p;
+      W55 += k[265] * p;
+      W62 += k[266] * p;
+      W69 += k[267] * p;
+    }
+    {  // B_1_4
+      const double p = v1 * v4;
+      W1 += k[269] * p;
+      W9 += k[270] * p;
+      W16 += k[271] * p;
+      W23 += k[272] * p;
+      W30 += k[273] * p;
+      W37 += k[274] * p;
+      W44 += k[275] * p;
+      W3 += k[276] * p;
+      W11 += k[277] * p;
+      W18 += k[278] * p;
+      W25 += k[279] * p;
+      W32 += k[280] * p;
+      W39 += k[281] * p;
+      W46 += k[282] * p;
+      W53 += k[283] * p;
+      W60 += k[284] * p;
+      W67 += k[285] * p;
+      W5 += k[286] * p;
+      W34 += k[287] * p;
+      W41 += k[288] * p;
+      W48 += k[289] * p;
+      W55 += k[290] * p;
+      W62 += k[291] * p;
+      W69 += k[292] * p;
+    }
+    {  // B_1_5
+      const double p = v1 * v5;
+      W1 += k[294] * p;
+      W9b += k[295] * p;
+      W16b += k[296] * p;
+      W23b += k[297] * p;
+      W30b += k[298] * p;
+      W37b += k[299] * p;
+      W44b += k[300] * p;
+      W3 += k[301] * p;
+      W11 += k[302] * p;
+      W18 += k[303] * p;
+      W25 += k[304] * p;
+      W32 += k[305] * p;
+      W39 += k[306] * p;
+      W46 += k[307] * p;
+      W53 += k[308] * p;
+      W60 += k[309] * p;
+      W67 += k[310] * p;
+      W5 += k[311] * p;
+      W34 += k[312] * p;
+      W41 += k[313] * p;
+      W48 += k[314] * p;
+      W55 += k[315] * p;
+      W62 += k[316] * p;
+      W69 += k[317] * p;
+    }
+    {  // B_1_6
+      const double p = v1 * v6;
+      W5 += k[319] * p;
+      W41 += k[320] * p;
+      W48 += k[321] * p;
+      W55 += k[322] * p;
+      W62 += k[323] * p;
+      W69 += k[324] * p;
+    }
+    {  // B_1_7
+      const double p = v1 * v7;
+      W5 += k[326] * p;
+      W34 += k[327] * p;
+      W48 += k[328] * p;
+      W55 += k[329] * p;
+      W62 += k[330] * p;
+      W69 += k[331] * p;
+    }
+    {  // B_1_8
+      const double p = v1 * v8;
+      W5 += k[333] * p;
+      W34 += k[334] * p;
+      W41 += k[335] * p;
+      W55 += k[336] * p;
+      W62 += k[337] * p;
+      W69 += k[338] * p;
+    }
+    {  // B_1_9
+      const double p = v1 * v9;
+      W5 += k[340] * p;
+      W34 += k[341] * p;
+      W41 += k[342] * p;
+      W48 += k[343] * p;
+    }
+    {  // B_1_10
+      const double p = v1 * v10;
+      W5 += k[345] * p;
+      W34 += k[346] * p;
+      W41 += k[347] * p;
+      W48 += k[348] * p;
+    }
+    {  // B_1_11
+      const double p = v1 * v11;
+      W5 += k[350] * p;
+      W34 += k[351] * p;
+      W41 += k[352] * p;
+      W48 += k[353] * p;
+    }
+    {  // B_2_3
+      const double p = v2 * v3;
+      W3 += k[356] * p;
+      W11 += k[357] * p;
+      W18 += k[358] * p;
+      W25 += k[359] * p;
+      W32 += k[360] * p;
+      W39 += k[361] * p;
+      W46 += k[362] * p;
+      W53 += k[363] * p;
+      W60 += k[364] * p;
+      W67 += k[365] * p;
+      W5 += k[366] * p;
+      W13 += k[367] * p;
+      W20 += k[368] * p;
+      W27 += k[369] * p;
+      W34 += k[370] * p;
+      W41 += k[371] * p;
+      W48 += k[372] * p;
+      W55 += k[373] * p;
+      W62 += k[374] * p;
+      W69 += k[375] * p;
+    }
+    {  // B_2_4
+      const double p = v2 * v4;
+      W3 += k[377] * p;
+      W11 += k[378] * p;
+      W18 += k[379] * p;
+      W25 += k[380] * p;
+      W32 += k[381] * p;
+      W39 += k[382] * p;
+      W46 += k[383] * p;
+      W53 += k[384] * p;
+      W60 += k[385] * p;
+      W67 += k[386] * p;
+      W5 += k[387] * p;
+      W13 += k[388] * p;
+      W20 += k[389] * p;
+      W27 += k[390] * p;
+      W34 += k[391] * p;
+      W41 += k[392] * p;
+      W48 += k[393] * p;
+      W55 += k[394] * p;
+      W62 += k[395] * p;
+      W69 += k[396] * p;
+    }
+    {  // B_2_5
+      const double p = v2 * v5;
+      W3 += k[398] * p;
+      W11 += k[399] * p;
+      W18 += k[400] * p;
+      W25 += k[401] * p;
+      W32 += k[402] * p;
+      W39 += k[403] * p;
+      W46 += k[404] * p;
+      W53 += k[405] * p;
+      W60 += k[406] * p;
+      W67 += k[407] * p;
+      W5 += k[408] * p;
+      W13 += k[409] * p;
+      W20 += k[410] * p;
+      W27 += k[411] * p;
+      W34 += k[412] * p;
+      W41 += k[413] * p;
+      W48 += k[414] * p;
+      W55 += k[415] * p;
+      W62 += k[416] * p;
+      W69 += k[417] * p;
+    }
+    {  // B_2_6
+      const double p = v2 * v6;
+      W5 += k[419] * p;
+      W34 += k[420] * p;
+      W41 += k[421] * p;
+      W48 += k[422] * p;
+      W55 += k[423] * p;
+      W62 += k[424] * p;
+      W69 += k[425] * p;
+    }
+    {  // B_2_7
+      const double p = v2 * v7;
+      W5 += k[427] * p;
+      W34 += k[428] * p;
+      W41 += k[429] * p;
+      W48 += k[430] * p;
+      W55 += k[431] * p;
+      W62 += k[432] * p;
+      W69 += k[433] * p;
+    }
+    {  // B_2_8
+      const double p = v2 * v8;
+      W5 += k[435] * p;
+      W34 += k[436] * p;
+      W41 += k[437] * p;
+      W48 += k[438] * p;
+      W55b += k[439] * p;
+      W62b += k[440] * p;
+      W69b += k[441] * p;
+    }
+    {  // B_3_3
+      const double p = 0.5 * v3 * v3;
+      W1 += k[446] * p;
+      W30b += k[447] * p;
+      W37b += k[448] * p;
+      W44b += k[449] * p;
+      W3 += k[450] * p;
+      W32b += k[451] * p;
+      W39b += k[452] * p;
+      W46b += k[453] * p;
+      W53b += k[454] * p;
+      W60b += k[455] * p;
+      W67b += k[456] * p;
+      W5 += k[457] * p;
+      W34 += k[458] * p;
+      W41 += k[459] * p;
+      W48 += k[460] * p;
+      W55b += k[461] * p;
+      W62b += k[462] * p;
+      W69b += k[463] * p;
+    }
+    {  // B_3_4
+      const double p = v3 * v4;
+      W1 += k[465] * p;
+      W30b += k[466] * p;
+      W37b += k[467] * p;
+      W44b += k[468] * p;
+      W3 += k[469] * p;
+      W32b += k[470] * p;
+      W39b += k[471] * p;
+      W46b += k[472] * p;
+      W53b += k[473] * p;
+      W60b += k[474] * p;
+      W67b += k[475] * p;
+      W5 += k[476] * p;
+      W34b += k[477] * p;
+      W41b += k[478] * p;
+      W48b += k[479] * p;
+      W55b += k[480] * p;
+      W62b += k[481] * p;
+      W69b += k[482] * p;
+    }
+    {  // B_3_5
+      const double p = v3 * v5;
+      W1b += k[484] * p;
+      W30b += k[485] * p;
+      W37b += k[486] * p;
+      W44b += k[487] * p;
+      W3 += k[488] * p;
+      W32b += k[489] * p;
+      W39b += k[490] * p;
+      W46b += k[491] * p;
+      W53b += k[492] * p;
+      W60b += k[493] * p;
+      W67b += k[494] * p;
+      W5 += k[495] * p;
+      W34b += k[496] * p;
+      W41b += k[497] * p;
+      W48b += k[498] * p;
+      W55b += k[499] * p;
+      W62b += k[500] * p;
+      W69b += k[501] * p;
+    }
+    {  // B_3_6
+      const double p = v3 * v6;
+      W1b += k[503] * p;
+      W9b += k[504] * p;
+      W16b += k[505] * p;
+      W23b += k[506] * p;
+      W3b += k[507] * p;
+      W11b += k[508] * p;
+      W18b += k[509] * p;
+      W25b += k[510] * p;
+      W53b += k[511] * p;
+      W60b += k[512] * p;
+      W67b += k[513] * p;
+      W5 += k[514] * p;
+      W13 += k[515] * p;
+      W20 += k[516] * p;
+      W27 += k[517] * p;
+      W41b += k[518] * p;
+      W48b += k[519] * p;
+      W55b += k[520] * p;
+      W62b += k[521] * p;
+      W69b += k[522] * p;
+    }
+    {  // B_3_7
+      const double p = v3 * v7;
+      W1b += k[524] * p;
+      W9b += k[525] * p;
+      W16b += k[526] * p;
+      W23b += k[527] * p;
+      W3b += k[528] * p;
+      W11b += k[529] * p;
+      W18b += k[530] * p;
+      W25b += k[531] * p;
+      W53b += k[532] * p;
+      W60b += k[533] * p;
+      W67b += k[534] * p;
+      W5 += k[535] * p;
+      W13 += k[536] * p;
+      W20 += k[537] * p;
+      W27 += k[538] * p;
+      W34b += k[539] * p;
+      W48b += k[540] * p;
+      W55b += k[541] * p;
+      W62b += k[542] * p;
+      W69b += k[543] * p;
+    }
+    {  // B_3_8
+      const double p = v3 * v8;
+      W1b += k[545] * p;
+      W9b += k[546] * p;
+      W16b += k[547] * p;
+      W23b += k[548] * p;
+      W3b += k[549] * p;
+      W11b += k[550] * p;
+      W18b += k[551] * p;
+      W25b += k[552] * p;
+      W53b += k[553] * p;
+      W60b += k[554] * p;
+      W67b += k[555] * p;
+      W5b += k[556] * p;
+      W13 += k[557] * p;
+      W20 += k[558] * p;
+      W27 += k[559] * p;
+      W34b += k[560] * p;
+      W41b += k[561] * p;
+      W55b += k[562] * p;
+      W62b += k[563] * p;
+      W69b += k[564] * p;
+    }
+    {  // B_3_9
+      const double p = v3 * v9;
+      W3b += k[566] * p;
+      W11b += k[567] * p;
+      W18b += k[568] * p;
+      W25b += k[569] * p;
+      W32b += k[570] * p;
+      W39b += k[571] * p;
+      W46b += k[572] * p;
+      W5b += k[573] * p;
+      W13 += k[574] * p;
+      W20 += k[575] * p;
+      W27 += k[576] * p;
+      W34b += k[577] * p;
+      W41b += k[578] * p;
+      W48b += k[579] * p;
+    }
+    {  // B_3_10
+      const double p = v3 * v10;
+      W3b += k[581] * p;
+      W11b += k[582] * p;
+      W18b += k[583] * p;
+      W25b += k[584] * p;
+      W32b += k[585] * p;
+      W39b += k[586] * p;
+      W46b += k[587] * p;
+      W5b += k[588] * p;
+      W13 += k[589] * p;
+      W20 += k[590] * p;
+      W27 += k[591] * p;
+      W34b += k[592] * p;
+      W41b += k[593] * p;
+      W48b += k[594] * p;
+    }
+    {  // B_3_11
+      const double p = v3 * v11;
+      W3b += k[596] * p;
+      W11b += k[597] * p;
+      W18b += k[598] * p;
+      W25b += k[599] * p;
+      W32b += k[600] * p;
+      W39b += k[601] * p;
+      W46b += k[602] * p;
+      W5b += k[603] * p;
+      W13 += k[604] * p;
+      W20 += k[605] * p;
+      W27 += k[606] * p;
+      W34b += k[607] * p;
+      W41b += k[608] * p;
+      W48b += k[609] * p;
+    }
+    {  // B_4_4
+      const double p = 0.5 * v4 * v4;
+      W1b += k[611] * p;
+      W30b += k[612] * p;
+      W37b += k[613] * p;
+      W44b += k[614] * p;
+      W3b += k[615] * p;
+      W32b += k[616] * p;
+      W39b += k[617] * p;
+      W46b += k[618] * p;
+      W53b += k[619] * p;
+      W60b += k[620] * p;
+      W67b += k[621] * p;
+      W5b += k[622] * p;
+      W34b += k[623] * p;
+      W41b += k[624] * p;
+      W48b += k[625] * p;
+      W55b += k[626] * p;
+      W62b += k[627] * p;
+      W69b += k[628] * p;
+    }
+    {  // B_4_5
+      const double p = v4 * v5;
+      W1b += k[630] * p;
+      W30b += k[631] * p;
+      W37b += k[632] * p;
+      W44b += k[633] * p;
+      W3b += k[634] * p;
+      W32b += k[635] * p;
+      W39b += k[636] * p;
+      W46b += k[637] * p;
+      W53b += k[638] * p;
+      W60b += k[639] * p;
+      W67b += k[640] * p;
+      W5b += k[641] * p;
+      W34b += k[642] * p;
+      W41b += k[643] * p;
+      W48b += k[644] * p;
+      W55b += k[645] * p;
+      W62b += k[646] * p;
+      W69b += k[647] * p;
+    }
+    {  // B_4_6
+      const double p = v4 * v6;
+      W1b += k[649] * p;
+      W9b += k[650] * p;
+      W16b += k[651] * p;
+      W23b += k[652] * p;
+      W3b += k[653] * p;
+      W11b += k[654] * p;
+      W18b += k[655] * p;
+      W25b += k[656] * p;
+      W53b += k[657] * p;
+      W60b += k[658] * p;
+      W67b += k[659] * p;
+      W5b += k[660] * p;
+      W13 += k[661] * p;
+      W20 += k[662] * p;
+      W27 += k[663] * p;
+      W41b += k[664] * p;
+      W48b += k[665] * p;
+      W55b += k[666] * p;
+      W62b += k[667] * p;
+      W69b += k[668] * p;
+    }
+    {  // B_4_7
+      const double p = v4 * v7;
+      W1b += k[670] * p;
+      W9b += k[671] * p;
+      W16b += k[672] * p;
+      W23b += k[673] * p;
+      W3b += k[674] * p;
+      W11b += k[675] * p;
+      W18b += k[676] * p;
+      W25b += k[677] * p;
+      W53b += k[678] * p;
+      W60b += k[679] * p;
+      W67b += k[680] * p;
+      W5b += k[681] * p;
+      W13b += k[682] * p;
+      W20b += k[683] * p;
+      W27b += k[684] * p;
+      W34b += k[685] * p;
+      W48b += k[686] * p;
+      W55b += k[687] * p;
+      W62b += k[688] * p;
+      W69b += k[689] * p;
+    }
+    {  // B_4_8
+      const double p = v4 * v8;
+      W1b += k[691] * p;
+      W9b += k[692] * p;
+      W16b += k[693] * p;
+      W23b += k[694] * p;
+      W3b += k[695] * p;
+      W11b += k[696] * p;
+      W18b += k[697] * p;
+      W25b += k[698] * p;
+      W53b += k[699] * p;
+      W60b += k[700] * p;
+      W67b += k[701] * p;
+      W5b += k[702] * p;
+      W13b += k[703] * p;
+      W20b += k[704] * p;
+      W27b += k[705] * p;
+      W34b += k[706] * p;
+      W41b += k[707] * p;
+      W55b += k[708] * p;
+      W62b += k[709] * p;
+      W69b += k[710] * p;
+    }
+    {  // B_4_9
+      const double p = v4 * v9;
+      W3b += k[712] * p;
+      W11b += k[713] * p;
+      W18b += k[714] * p;
+      W25b += k[715] * p;
+      W32b += k[716] * p;
+      W39b += k[717] * p;
+      W46b += k[718] * p;
+      W5b += k[719] * p;
+      W13b += k[720] * p;
+      W20b += k[721] * p;
+      W27b += k[722] * p;
+      W34b += k[723] * p;
+      W41b += k[724] * p;
+      W48b += k[725] * p;
+    }
+    {  // B_4_10
+      const double p = v4 * v10;
+      W3b += k[727] * p;
+      W11b += k[728] * p;
+      W18b += k[729] * p;
+      W25b += k[730] * p;
+      W32b += k[731] * p;
+      W39b += k[732] * p;
+      W46b += k[733] * p;
+      W5b += k[734] * p;
+      W13b += k[735] * p;
+      W20b += k[736] * p;
+      W27b += k[737] * p;
+      W34b += k[738] * p;
+      W41b += k[739] * p;
+      W48b += k[740] * p;
+    }
+    {  // B_4_11
+      const double p = v4 * v11;
+      W3b += k[742] * p;
+      W11b += k[743] * p;
+      W18b += k[744] * p;
+      W25b += k[745] * p;
+      W32b += k[746] * p;
+      W39b += k[747] * p;
+      W46b += k[748] * p;
+      W5b += k[749] * p;
+      W13b += k[750] * p;
+      W20b += k[751] * p;
+      W27b += k[752] * p;
+      W34b += k[753] * p;
+      W41b += k[754] * p;
+      W48b += k[755] * p;
+    }
+    {  // B_5_5
+      const double p = 0.5 * v5 * v5;
+      W1b += k[757] * p;
+      W30b += k[758] * p;
+      W37b += k[759] * p;
+      W44b += k[760] * p;
+      W3b += k[761] * p;
+      W32b += k[762] * p;
+      W39b += k[763] * p;
+      W46b += k[764] * p;
+      W53b += k[765] * p;
+      W60b += k[766] * p;
+      W67b += k[767] * p;
+      W5b += k[768] * p;
+      W34b += k[769] * p;
+      W41b += k[770] * p;
+      W48b += k[771] * p;
+      W55b += k[772] * p;
+      W62b += k[773] * p;
+      W69b += k[774] * p;
+    }
+    {  // B_5_6
+      const double p = v5 * v6;
+      W1b += k[776] * p;
+      W9b += k[777] * p;
+      W16b += k[778] * p;
+      W23b += k[779] * p;
+      W3b += k[780] * p;
+      W11b += k[781] * p;
+      W18b += k[782] * p;
+      W25b += k[783] * p;
+      W53b += k[784] * p;
+      W60b += k[785] * p;
+      W67b += k[786] * p;
+      W5b += k[787] * p;
+      W13b += k[788] * p;
+      W20b += k[789] * p;
+      W27b += k[790] * p;
+      W41b += k[791] * p;
+      W48b += k[792] * p;
+      W55b += k[793] * p;
+      W62b += k[794] * p;
+      W69b += k[795] * p;
+    }
+    {  // B_5_7
+      const double p = v5 * v7;
+      W1b += k[797] * p;
+      W9b += k[798] * p;
+      W16b += k[799] * p;
+      W23b += k[800] * p;
+      W3b += k[801] * p;
+      W11b += k[802] * p;
+      W18b += k[803] * p;
+      W25b += k[804] * p;
+      W53b += k[805] * p;
+      W60b += k[806] * p;
+      W67b += k[807] * p;
+      W5b += k[808] * p;
+      W13b += k[809] * p;
+      W20b += k[810] * p;
+      W27b += k[811] * p;
+      W34b += k[812] * p;
+      W48b += k[813] * p;
+      W55b += k[814] * p;
+      W62b += k[815] * p;
+      W69b += k[816] * p;
+    }
+    {  // B_5_8
+      const double p = v5 * v8;
+      W1b += k[818] * p;
+      W9b += k[819] * p;
+      W16b += k[820] * p;
+      W23b += k[821] * p;
+      W3b += k[822] * p;
+      W11b += k[823] * p;
+      W18b += k[824] * p;
+      W25b += k[825] * p;
+      W53b += k[826] * p;
+      W60b += k[827] * p;
+      W67b += k[828] * p;
+      W5b += k[829] * p;
+      W13b += k[830] * p;
+      W20b += k[831] * p;
+      W27b += k[832] * p;
+      W34b += k[833] * p;
+      W41b += k[834] * p;
+      W55b += k[835] * p;
+      W62b += k[836] * p;
+      W69b += k[837] * p;
+    }
+    {  // B_5_9
+      const double p = v5 * v9;
+      W3b += k[839] * p;
+      W11b += k[840] * p;
+      W18b += k[841] * p;
+      W25b += k[842] * p;
+      W32b += k[843] * p;
+      W39b += k[844] * p;
+      W46b += k[845] * p;
+      W5b += k[846] * p;
+      W13b += k[847] * p;
+      W20b += k[848] * p;
+      W27b += k[849] * p;
+      W34b += k[850] * p;
+      W41b += k[851] * p;
+      W48b += k[852] * p;
+    }
+    {  // B_5_10
+      const double p = v5 * v10;
+      W3b += k[854] * p;
+      W11b += k[855] * p;
+      W18b += k[856] * p;
+      W25b += k[857] * p;
+      W32b += k[858] * p;
+      W39b += k[859] * p;
+      W46b += k[860] * p;
+      W5b += k[861] * p;
+      W13b += k[862] * p;
+      W20b += k[863] * p;
+      W27b += k[864] * p;
+      W34b += k[865] * p;
+      W41b += k[866] * p;
+      W48b += k[867] * p;
+    }
+    {  // B_5_11
+      const double p = v5 * v11;
+      W3b += k[869] * p;
+      W11b += k[870] * p;
+      W18b += k[871] * p;
+      W25b += k[872] * p;
+      W32b += k[873] * p;
+      W39b += k[874] * p;
+      W46b += k[875] * p;
+      W5b += k[876] * p;
+      W13b += k[877] * p;
+      W20b += k[878] * p;
+      W27b += k[879] * p;
+      W34b += k[880] * p;
+      W41b += k[881] * p;
+      W48b += k[882] * p;
+    }
+    {  // B_6_6
+      const double p = 0.5 * v6 * v6;
+      W5b += k[884] * p;
+      W55b += k[885] * p;
+      W62b += k[886] * p;
+      W69b += k[887] * p;
+    }
+    {  // B_6_7
+      const double p = v6 * v7;
+      W5b += k[889] * p;
+      W55b += k[890] * p;
+      W62b += k[891] * p;
+      W69b += k[892] * p;
+    }
+    {  // B_6_8
+      const double p = v6 * v8;
+      W5b += k[894] * p;
+      W55b += k[895] * p;
+      W62b += k[896] * p;
+      W69b += k[897] * p;
+    }
+    {  // B_6_9
+      const double p = v6 * v9;
+      W5b += k[899] * p;
+      W34b += k[900] * p;
+      W41b += k[901] * p;
+      W48b += k[902] * p;
+    }
+    {  // B_6_10
+      const double p = v6 * v10;
+      W5b += k[904] * p;
+      W34b += k[905] * p;
+      W41b += k[906] * p;
+      W48b += k[907] * p;
+    }
+    {  // B_6_11
+      const double p = v6 * v11;
+      W5b += k[909] * p;
+      W34b += k[910] * p;
+      W41b += k[911] * p;
+      W48b += k[912] * p;
+    }
+    {  // B_7_7
+      const double p = 0.5 * v7 * v7;
+      W5b += k[914] * p;
+      W55b += k[915] * p;
+      W62b += k[916] * p;
+      W69b += k[917] * p;
+    }
+    {  // B_7_8
+      const double p = v7 * v8;
+      W5b += k[919] * p;
+      W55b += k[920] * p;
+      W62b += k[921] * p;
+      W69b += k[922] * p;
+    }
+    {  // B_7_9
+      const double p = v7 * v9;
+      W5b += k[924] * p;
+      W34b += k[925] * p;
+      W41b += k[926] * p;
+      W48b += k[927] * p;
+    }
+    {  // B_7_10
+      const double p = v7 * v10;
+      W5b += k[929] * p;
+      W34b += k[930] * p;
+      W41b += k[931] * p;
+      W48b += k[932] * p;
+    }
+    {  // B_7_11
+      const double p = v7 * v11;
+      W5b += k[934] * p;
+      W34b += k[935] * p;
+      W41b += k[936] * p;
+      W48b += k[937] * p;
+    }
+    {  // B_8_8
+      const double p = 0.5 * v8 * v8;
+      W5b += k[939] * p;
+      W55b += k[940] * p;
+      W62b += k[941] * p;
+      W69b += k[942] * p;
+    }
+    {  // B_8_9
+      const double p = v8 * v9;
+      W5b += k[944] * p;
+      W34b += k[945] * p;
+      W41b += k[946] * p;
+      W48b += k[947] * p;
+    }
+    {  // B_8_10
+      const double p = v8 * v10;
+      W5b += k[949] * p;
+      W34b += k[950] * p;
+      W41b += k[951] * p;
+      W48b += k[952] * p;
+    }
+    {  // B_8_11
+      const double p = v8 * v11;
+      W5b += k[954] * p;
+      W34b += k[955] * p;
+      W41b += k[956] * p;
+      W48b += k[957] * p;
+    }
+    W1 += W1b;
+    W3 += W3b;
+    W5 += W5b;
+    W9 += W9b;
+    W11 += W11b;
+    W13 += W13b;
+    W16 += W16b;
+    W18 += W18b;
+    W20 += W20b;
+    W23 += W23b;
+    W25 += W25b;
+    W27 += W27b;
+    W30 += W30b;
+    W32 += W32b;
+    W34 += W34b;
+    W37 += W37b;
+    W39 += W39b;
+    W41 += W41b;
+    W44 += W44b;
+    W46 += W46b;
+    W48 += W48b;
+    W53 += W53b;
+    W55 += W55b;
+    W60 += W60b;
+    W62 += W62b;
+    W67 += W67b;
+    W69 += W69b;
+    std::atomic_signal_fence(std::memory_order_seq_cst);
     const double r1 = -s0 * w0;
     const double r3 = -s1 * w1;
     const double r5 = -s2 * w2;
@@ -4524,64 +6196,12 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
     double hd9 = 0.0;
     double hd10 = 0.0;
     double hd11 = 0.0;
-    double W1 = 0.0;
-    double W3 = 0.0;
-    double W5 = 0.0;
-    double W9 = 0.0;
-    double W11 = 0.0;
-    double W13 = 0.0;
-    double W16 = 0.0;
-    double W18 = 0.0;
-    double W20 = 0.0;
-    double W23 = 0.0;
-    double W25 = 0.0;
-    double W27 = 0.0;
-    double W30 = 0.0;
-    double W32 = 0.0;
-    double W34 = 0.0;
-    double W37 = 0.0;
-    double W39 = 0.0;
-    double W41 = 0.0;
-    double W44 = 0.0;
-    double W46 = 0.0;
-    double W48 = 0.0;
-    double W53 = 0.0;
-    double W55 = 0.0;
-    double W60 = 0.0;
-    double W62 = 0.0;
-    double W67 = 0.0;
-    double W69 = 0.0;
     {  // B_0_0
       const double d = k[1] * r1 + k[2] * r9 + k[3] * r16 + k[4] * r23 + k[5] * r30 + k[6] * r37
         + k[7] * r44 + k[8] * r3 + k[9] * r11 + k[10] * r18 + k[11] * r25 + k[12] * r32
         + k[13] * r39 + k[14] * r46 + k[15] * r53 + k[16] * r60 + k[17] * r67 + k[18] * r5
         + k[19] * r34 + k[20] * r41 + k[21] * r48 + k[22] * r55 + k[23] * r62 + k[24] * r69;
       hd0 += d * v0;
-      const double p = 0.5 * v0 * v0;
-      W1 += k[1] * p;
-      W9 += k[2] * p;
-      W16 += k[3] * p;
-      W23 += k[4] * p;
-      W30 += k[5] * p;
-      W37 += k[6] * p;
-      W44 += k[7] * p;
-      W3 += k[8] * p;
-      W11 += k[9] * p;
-      W18 += k[10] * p;
-      W25 += k[11] * p;
-      W32 += k[12] * p;
-      W39 += k[13] * p;
-      W46 += k[14] * p;
-      W53 += k[15] * p;
-      W60 += k[16] * p;
-      W67 += k[17] * p;
-      W5 += k[18] * p;
-      W34 += k[19] * p;
-      W41 += k[20] * p;
-      W48 += k[21] * p;
-      W55 += k[22] * p;
-      W62 += k[23] * p;
-      W69 += k[24] * p;
     }
     {  // B_0_1
       const double d = k[26] * r1 + k[27] * r9 + k[28] * r16 + k[29] * r23 + k[30] * r30
@@ -4591,31 +6211,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[49] * r69;
       hd0 += d * v1;
       hd1 += d * v0;
-      const double p = v0 * v1;
-      W1 += k[26] * p;
-      W9 += k[27] * p;
-      W16 += k[28] * p;
-      W23 += k[29] * p;
-      W30 += k[30] * p;
-      W37 += k[31] * p;
-      W44 += k[32] * p;
-      W3 += k[33] * p;
-      W11 += k[34] * p;
-      W18 += k[35] * p;
-      W25 += k[36] * p;
-      W32 += k[37] * p;
-      W39 += k[38] * p;
-      W46 += k[39] * p;
-      W53 += k[40] * p;
-      W60 += k[41] * p;
-      W67 += k[42] * p;
-      W5 += k[43] * p;
-      W34 += k[44] * p;
-      W41 += k[45] * p;
-      W48 += k[46] * p;
-      W55 += k[47] * p;
-      W62 += k[48] * p;
-      W69 += k[49] * p;
     }
     {  // B_0_2
       const double d = k[51] * r3 + k[52] * r11 + k[53] * r18 + k[54] * r25 + k[55] * r32
@@ -4623,24 +6218,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[62] * r34 + k[63] * r41 + k[64] * r48 + k[65] * r55 + k[66] * r62 + k[67] * r69;
       hd0 += d * v2;
       hd2 += d * v0;
-      const double p = v0 * v2;
-      W3 += k[51] * p;
-      W11 += k[52] * p;
-      W18 += k[53] * p;
-      W25 += k[54] * p;
-      W32 += k[55] * p;
-      W39 += k[56] * p;
-      W46 += k[57] * p;
-      W53 += k[58] * p;
-      W60 += k[59] * p;
-      W67 += k[60] * p;
-      W5 += k[61] * p;
-      W34 += k[62] * p;
-      W41 += k[63] * p;
-      W48 += k[64] * p;
-      W55 += k[65] * p;
-      W62 += k[66] * p;
-      W69 += k[67] * p;
     }
     {  // B_0_3
       const double d = k[69] * r1 + k[70] * r16 + k[71] * r23 + k[72] * r30 + k[73] * r37
@@ -4649,29 +6226,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[86] * r41 + k[87] * r48 + k[88] * r55 + k[89] * r62 + k[90] * r69;
       hd0 += d * v3;
       hd3 += d * v0;
-      const double p = v0 * v3;
-      W1 += k[69] * p;
-      W16 += k[70] * p;
-      W23 += k[71] * p;
-      W30 += k[72] * p;
-      W37 += k[73] * p;
-      W44 += k[74] * p;
-      W3 += k[75] * p;
-      W18 += k[76] * p;
-      W25 += k[77] * p;
-      W32 += k[78] * p;
-      W39 += k[79] * p;
-      W46 += k[80] * p;
-      W53 += k[81] * p;
-      W60 += k[82] * p;
-      W67 += k[83] * p;
-      W5 += k[84] * p;
-      W34 += k[85] * p;
-      W41 += k[86] * p;
-      W48 += k[87] * p;
-      W55 += k[88] * p;
-      W62 += k[89] * p;
-      W69 += k[90] * p;
     }
     {  // B_0_4
       const double d = k[92] * r1 + k[93] * r9 + k[94] * r23 + k[95] * r30 + k[96] * r37
@@ -4680,29 +6234,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[109] * r41 + k[110] * r48 + k[111] * r55 + k[112] * r62 + k[113] * r69;
       hd0 += d * v4;
       hd4 += d * v0;
-      const double p = v0 * v4;
-      W1 += k[92] * p;
-      W9 += k[93] * p;
-      W23 += k[94] * p;
-      W30 += k[95] * p;
-      W37 += k[96] * p;
-      W44 += k[97] * p;
-      W3 += k[98] * p;
-      W11 += k[99] * p;
-      W25 += k[100] * p;
-      W32 += k[101] * p;
-      W39 += k[102] * p;
-      W46 += k[103] * p;
-      W53 += k[104] * p;
-      W60 += k[105] * p;
-      W67 += k[106] * p;
-      W5 += k[107] * p;
-      W34 += k[108] * p;
-      W41 += k[109] * p;
-      W48 += k[110] * p;
-      W55 += k[111] * p;
-      W62 += k[112] * p;
-      W69 += k[113] * p;
     }
     {  // B_0_5
       const double d = k[115] * r1 + k[116] * r9 + k[117] * r16 + k[118] * r30 + k[119] * r37
@@ -4711,29 +6242,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[132] * r41 + k[133] * r48 + k[134] * r55 + k[135] * r62 + k[136] * r69;
       hd0 += d * v5;
       hd5 += d * v0;
-      const double p = v0 * v5;
-      W1 += k[115] * p;
-      W9 += k[116] * p;
-      W16 += k[117] * p;
-      W30 += k[118] * p;
-      W37 += k[119] * p;
-      W44 += k[120] * p;
-      W3 += k[121] * p;
-      W11 += k[122] * p;
-      W18 += k[123] * p;
-      W32 += k[124] * p;
-      W39 += k[125] * p;
-      W46 += k[126] * p;
-      W53 += k[127] * p;
-      W60 += k[128] * p;
-      W67 += k[129] * p;
-      W5 += k[130] * p;
-      W34 += k[131] * p;
-      W41 += k[132] * p;
-      W48 += k[133] * p;
-      W55 += k[134] * p;
-      W62 += k[135] * p;
-      W69 += k[136] * p;
     }
     {  // B_0_6
       const double d = k[138] * r1 + k[139] * r9 + k[140] * r16 + k[141] * r23 + k[142] * r3
@@ -4741,24 +6249,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[149] * r5 + k[150] * r41 + k[151] * r48 + k[152] * r55 + k[153] * r62 + k[154] * r69;
       hd0 += d * v6;
       hd6 += d * v0;
-      const double p = v0 * v6;
-      W1 += k[138] * p;
-      W9 += k[139] * p;
-      W16 += k[140] * p;
-      W23 += k[141] * p;
-      W3 += k[142] * p;
-      W11 += k[143] * p;
-      W18 += k[144] * p;
-      W25 += k[145] * p;
-      W53 += k[146] * p;
-      W60 += k[147] * p;
-      W67 += k[148] * p;
-      W5 += k[149] * p;
-      W41 += k[150] * p;
-      W48 += k[151] * p;
-      W55 += k[152] * p;
-      W62 += k[153] * p;
-      W69 += k[154] * p;
     }
     {  // B_0_7
       const double d = k[156] * r1 + k[157] * r9 + k[158] * r16 + k[159] * r23 + k[160] * r3
@@ -4766,24 +6256,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[167] * r5 + k[168] * r34 + k[169] * r48 + k[170] * r55 + k[171] * r62 + k[172] * r69;
       hd0 += d * v7;
       hd7 += d * v0;
-      const double p = v0 * v7;
-      W1 += k[156] * p;
-      W9 += k[157] * p;
-      W16 += k[158] * p;
-      W23 += k[159] * p;
-      W3 += k[160] * p;
-      W11 += k[161] * p;
-      W18 += k[162] * p;
-      W25 += k[163] * p;
-      W53 += k[164] * p;
-      W60 += k[165] * p;
-      W67 += k[166] * p;
-      W5 += k[167] * p;
-      W34 += k[168] * p;
-      W48 += k[169] * p;
-      W55 += k[170] * p;
-      W62 += k[171] * p;
-      W69 += k[172] * p;
     }
     {  // B_0_8
       const double d = k[174] * r1 + k[175] * r9 + k[176] * r16 + k[177] * r23 + k[178] * r3
@@ -4791,105 +6263,35 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[185] * r5 + k[186] * r34 + k[187] * r41 + k[188] * r55 + k[189] * r62 + k[190] * r69;
       hd0 += d * v8;
       hd8 += d * v0;
-      const double p = v0 * v8;
-      W1 += k[174] * p;
-      W9 += k[175] * p;
-      W16 += k[176] * p;
-      W23 += k[177] * p;
-      W3 += k[178] * p;
-      W11 += k[179] * p;
-      W18 += k[180] * p;
-      W25 += k[181] * p;
-      W53 += k[182] * p;
-      W60 += k[183] * p;
-      W67 += k[184] * p;
-      W5 += k[185] * p;
-      W34 += k[186] * p;
-      W41 += k[187] * p;
-      W55 += k[188] * p;
-      W62 += k[189] * p;
-      W69 += k[190] * p;
     }
     {  // B_0_9
       const double d = k[192] * r3 + k[193] * r11 + k[194] * r18 + k[195] * r25 + k[196] * r32
         + k[197] * r39 + k[198] * r46 + k[199] * r5 + k[200] * r34 + k[201] * r41 + k[202] * r48;
       hd0 += d * v9;
       hd9 += d * v0;
-      const double p = v0 * v9;
-      W3 += k[192] * p;
-      W11 += k[193] * p;
-      W18 += k[194] * p;
-      W25 += k[195] * p;
-      W32 += k[196] * p;
-      W39 += k[197] * p;
-      W46 += k[198] * p;
-      W5 += k[199] * p;
-      W34 += k[200] * p;
-      W41 += k[201] * p;
-      W48 += k[202] * p;
     }
     {  // B_0_10
       const double d = k[204] * r3 + k[205] * r11 + k[206] * r18 + k[207] * r25 + k[208] * r32
         + k[209] * r39 + k[210] * r46 + k[211] * r5 + k[212] * r34 + k[213] * r41 + k[214] * r48;
       hd0 += d * v10;
       hd10 += d * v0;
-      const double p = v0 * v10;
-      W3 += k[204] * p;
-      W11 += k[205] * p;
-      W18 += k[206] * p;
-      W25 += k[207] * p;
-      W32 += k[208] * p;
-      W39 += k[209] * p;
-      W46 += k[210] * p;
-      W5 += k[211] * p;
-      W34 += k[212] * p;
-      W41 += k[213] * p;
-      W48 += k[214] * p;
     }
     {  // B_0_11
       const double d = k[216] * r3 + k[217] * r11 + k[218] * r18 + k[219] * r25 + k[220] * r32
         + k[221] * r39 + k[222] * r46 + k[223] * r5 + k[224] * r34 + k[225] * r41 + k[226] * r48;
       hd0 += d * v11;
       hd11 += d * v0;
-      const double p = v0 * v11;
-      W3 += k[216] * p;
-      W11 += k[217] * p;
-      W18 += k[218] * p;
-      W25 += k[219] * p;
-      W32 += k[220] * p;
-      W39 += k[221] * p;
-      W46 += k[222] * p;
-      W5 += k[223] * p;
-      W34 += k[224] * p;
-      W41 += k[225] * p;
-      W48 += k[226] * p;
     }
     {  // B_1_1
       const double d = k[228] * r5 + k[229] * r34 + k[230] * r41 + k[231] * r48 + k[232] * r55
         + k[233] * r62 + k[234] * r69;
       hd1 += d * v1;
-      const double p = 0.5 * v1 * v1;
-      W5 += k[228] * p;
-      W34 += k[229] * p;
-      W41 += k[230] * p;
-      W48 += k[231] * p;
-      W55 += k[232] * p;
-      W62 += k[233] * p;
-      W69 += k[234] * p;
     }
     {  // B_1_2
       const double d = k[236] * r5 + k[237] * r34 + k[238] * r41 + k[239] * r48 + k[240] * r55
         + k[241] * r62 + k[242] * r69;
       hd1 += d * v2;
       hd2 += d * v1;
-      const double p = v1 * v2;
-      W5 += k[236] * p;
-      W34 += k[237] * p;
-      W41 += k[238] * p;
-      W48 += k[239] * p;
-      W55 += k[240] * p;
-      W62 += k[241] * p;
-      W69 += k[242] * p;
     }
     {  // B_1_3
       const double d = k[244] * r1 + k[245] * r9 + k[246] * r16 + k[247] * r23 + k[248] * r30
@@ -4899,31 +6301,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[267] * r69;
       hd1 += d * v3;
       hd3 += d * v1;
-      const double p = v1 * v3;
-      W1 += k[244] * p;
-      W9 += k[245] * p;
-      W16 += k[246] * p;
-      W23 += k[247] * p;
-      W30 += k[248] * p;
-      W37 += k[249] * p;
-      W44 += k[250] * p;
-      W3 += k[251] * p;
-      W11 += k[252] * p;
-      W18 += k[253] * p;
-      W25 += k[254] * p;
-      W32 += k[255] * p;
-      W39 += k[256] * p;
-      W46 += k[257] * p;
-      W53 += k[258] * p;
-      W60 += k[259] * p;
-      W67 += k[260] * p;
-      W5 += k[261] * p;
-      W34 += k[262] * p;
-      W41 += k[263] * p;
-      W48 += k[264] * p;
-      W55 += k[265] * p;
-      W62 += k[266] * p;
-      W69 += k[267] * p;
     }
     {  // B_1_4
       const double d = k[269] * r1 + k[270] * r9 + k[271] * r16 + k[272] * r23 + k[273] * r30
@@ -4933,31 +6310,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[292] * r69;
       hd1 += d * v4;
       hd4 += d * v1;
-      const double p = v1 * v4;
-      W1 += k[269] * p;
-      W9 += k[270] * p;
-      W16 += k[271] * p;
-      W23 += k[272] * p;
-      W30 += k[273] * p;
-      W37 += k[274] * p;
-      W44 += k[275] * p;
-      W3 += k[276] * p;
-      W11 += k[277] * p;
-      W18 += k[278] * p;
-      W25 += k[279] * p;
-      W32 += k[280] * p;
-      W39 += k[281] * p;
-      W46 += k[282] * p;
-      W53 += k[283] * p;
-      W60 += k[284] * p;
-      W67 += k[285] * p;
-      W5 += k[286] * p;
-      W34 += k[287] * p;
-      W41 += k[288] * p;
-      W48 += k[289] * p;
-      W55 += k[290] * p;
-      W62 += k[291] * p;
-      W69 += k[292] * p;
     }
     {  // B_1_5
       const double d = k[294] * r1 + k[295] * r9 + k[296] * r16 + k[297] * r23 + k[298] * r30
@@ -4967,100 +6319,39 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[317] * r69;
       hd1 += d * v5;
       hd5 += d * v1;
-      const double p = v1 * v5;
-      W1 += k[294] * p;
-      W9 += k[295] * p;
-      W16 += k[296] * p;
-      W23 += k[297] * p;
-      W30 += k[298] * p;
-      W37 += k[299] * p;
-      W44 += k[300] * p;
-      W3 += k[301] * p;
-      W11 += k[302] * p;
-      W18 += k[303] * p;
-      W25 += k[304] * p;
-      W32 += k[305] * p;
-      W39 += k[306] * p;
-      W46 += k[307] * p;
-      W53 += k[308] * p;
-      W60 += k[309] * p;
-      W67 += k[310] * p;
-      W5 += k[311] * p;
-      W34 += k[312] * p;
-      W41 += k[313] * p;
-      W48 += k[314] * p;
-      W55 += k[315] * p;
-      W62 += k[316] * p;
-      W69 += k[317] * p;
     }
     {  // B_1_6
       const double d = k[319] * r5 + k[320] * r41 + k[321] * r48 + k[322] * r55 + k[323] * r62
         + k[324] * r69;
       hd1 += d * v6;
       hd6 += d * v1;
-      const double p = v1 * v6;
-      W5 += k[319] * p;
-      W41 += k[320] * p;
-      W48 += k[321] * p;
-      W55 += k[322] * p;
-      W62 += k[323] * p;
-      W69 += k[324] * p;
     }
     {  // B_1_7
       const double d = k[326] * r5 + k[327] * r34 + k[328] * r48 + k[329] * r55 + k[330] * r62
         + k[331] * r69;
       hd1 += d * v7;
       hd7 += d * v1;
-      const double p = v1 * v7;
-      W5 += k[326] * p;
-      W34 += k[327] * p;
-      W48 += k[328] * p;
-      W55 += k[329] * p;
-      W62 += k[330] * p;
-      W69 += k[331] * p;
     }
     {  // B_1_8
       const double d = k[333] * r5 + k[334] * r34 + k[335] * r41 + k[336] * r55 + k[337] * r62
         + k[338] * r69;
       hd1 += d * v8;
       hd8 += d * v1;
-      const double p = v1 * v8;
-      W5 += k[333] * p;
-      W34 += k[334] * p;
-      W41 += k[335] * p;
-      W55 += k[336] * p;
-      W62 += k[337] * p;
-      W69 += k[338] * p;
     }
     {  // B_1_9
       const double d = k[340] * r5 + k[341] * r34 + k[342] * r41 + k[343] * r48;
       hd1 += d * v9;
       hd9 += d * v1;
-      const double p = v1 * v9;
-      W5 += k[340] * p;
-      W34 += k[341] * p;
-      W41 += k[342] * p;
-      W48 += k[343] * p;
     }
     {  // B_1_10
       const double d = k[345] * r5 + k[346] * r34 + k[347] * r41 + k[348] * r48;
       hd1 += d * v10;
       hd10 += d * v1;
-      const double p = v1 * v10;
-      W5 += k[345] * p;
-      W34 += k[346] * p;
-      W41 += k[347] * p;
-      W48 += k[348] * p;
     }
     {  // B_1_11
       const double d = k[350] * r5 + k[351] * r34 + k[352] * r41 + k[353] * r48;
       hd1 += d * v11;
       hd11 += d * v1;
-      const double p = v1 * v11;
-      W5 += k[350] * p;
-      W34 += k[351] * p;
-      W41 += k[352] * p;
-      W48 += k[353] * p;
     }
     {  // B_2_3
       const double d = k[356] * r3 + k[357] * r11 + k[358] * r18 + k[359] * r25 + k[360] * r32
@@ -5069,27 +6360,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[373] * r55 + k[374] * r62 + k[375] * r69;
       hd2 += d * v3;
       hd3 += d * v2;
-      const double p = v2 * v3;
-      W3 += k[356] * p;
-      W11 += k[357] * p;
-      W18 += k[358] * p;
-      W25 += k[359] * p;
-      W32 += k[360] * p;
-      W39 += k[361] * p;
-      W46 += k[362] * p;
-      W53 += k[363] * p;
-      W60 += k[364] * p;
-      W67 += k[365] * p;
-      W5 += k[366] * p;
-      W13 += k[367] * p;
-      W20 += k[368] * p;
-      W27 += k[369] * p;
-      W34 += k[370] * p;
-      W41 += k[371] * p;
-      W48 += k[372] * p;
-      W55 += k[373] * p;
-      W62 += k[374] * p;
-      W69 += k[375] * p;
     }
     {  // B_2_4
       const double d = k[377] * r3 + k[378] * r11 + k[379] * r18 + k[380] * r25 + k[381] * r32
@@ -5098,27 +6368,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[394] * r55 + k[395] * r62 + k[396] * r69;
       hd2 += d * v4;
       hd4 += d * v2;
-      const double p = v2 * v4;
-      W3 += k[377] * p;
-      W11 += k[378] * p;
-      W18 += k[379] * p;
-      W25 += k[380] * p;
-      W32 += k[381] * p;
-      W39 += k[382] * p;
-      W46 += k[383] * p;
-      W53 += k[384] * p;
-      W60 += k[385] * p;
-      W67 += k[386] * p;
-      W5 += k[387] * p;
-      W13 += k[388] * p;
-      W20 += k[389] * p;
-      W27 += k[390] * p;
-      W34 += k[391] * p;
-      W41 += k[392] * p;
-      W48 += k[393] * p;
-      W55 += k[394] * p;
-      W62 += k[395] * p;
-      W69 += k[396] * p;
     }
     {  // B_2_5
       const double d = k[398] * r3 + k[399] * r11 + k[400] * r18 + k[401] * r25 + k[402] * r32
@@ -5127,69 +6376,24 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[415] * r55 + k[416] * r62 + k[417] * r69;
       hd2 += d * v5;
       hd5 += d * v2;
-      const double p = v2 * v5;
-      W3 += k[398] * p;
-      W11 += k[399] * p;
-      W18 += k[400] * p;
-      W25 += k[401] * p;
-      W32 += k[402] * p;
-      W39 += k[403] * p;
-      W46 += k[404] * p;
-      W53 += k[405] * p;
-      W60 += k[406] * p;
-      W67 += k[407] * p;
-      W5 += k[408] * p;
-      W13 += k[409] * p;
-      W20 += k[410] * p;
-      W27 += k[411] * p;
-      W34 += k[412] * p;
-      W41 += k[413] * p;
-      W48 += k[414] * p;
-      W55 += k[415] * p;
-      W62 += k[416] * p;
-      W69 += k[417] * p;
     }
     {  // B_2_6
       const double d = k[419] * r5 + k[420] * r34 + k[421] * r41 + k[422] * r48 + k[423] * r55
         + k[424] * r62 + k[425] * r69;
       hd2 += d * v6;
       hd6 += d * v2;
-      const double p = v2 * v6;
-      W5 += k[419] * p;
-      W34 += k[420] * p;
-      W41 += k[421] * p;
-      W48 += k[422] * p;
-      W55 += k[423] * p;
-      W62 += k[424] * p;
-      W69 += k[425] * p;
     }
     {  // B_2_7
       const double d = k[427] * r5 + k[428] * r34 + k[429] * r41 + k[430] * r48 + k[431] * r55
         + k[432] * r62 + k[433] * r69;
       hd2 += d * v7;
       hd7 += d * v2;
-      const double p = v2 * v7;
-      W5 += k[427] * p;
-      W34 += k[428] * p;
-      W41 += k[429] * p;
-      W48 += k[430] * p;
-      W55 += k[431] * p;
-      W62 += k[432] * p;
-      W69 += k[433] * p;
     }
     {  // B_2_8
       const double d = k[435] * r5 + k[436] * r34 + k[437] * r41 + k[438] * r48 + k[439] * r55
         + k[440] * r62 + k[441] * r69;
       hd2 += d * v8;
       hd8 += d * v2;
-      const double p = v2 * v8;
-      W5 += k[435] * p;
-      W34 += k[436] * p;
-      W41 += k[437] * p;
-      W48 += k[438] * p;
-      W55 += k[439] * p;
-      W62 += k[440] * p;
-      W69 += k[441] * p;
     }
     {  // B_3_3
       const double d = k[446] * r1 + k[447] * r30 + k[448] * r37 + k[449] * r44 + k[450] * r3
@@ -5197,25 +6401,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[457] * r5 + k[458] * r34 + k[459] * r41 + k[460] * r48 + k[461] * r55 + k[462] * r62
         + k[463] * r69;
       hd3 += d * v3;
-      const double p = 0.5 * v3 * v3;
-      W1 += k[446] * p;
-      W30 += k[447] * p;
-      W37 += k[448] * p;
-      W44 += k[449] * p;
-      W3 += k[450] * p;
-      W32 += k[451] * p;
-      W39 += k[452] * p;
-      W46 += k[453] * p;
-      W53 += k[454] * p;
-      W60 += k[455] * p;
-      W67 += k[456] * p;
-      W5 += k[457] * p;
-      W34 += k[458] * p;
-      W41 += k[459] * p;
-      W48 += k[460] * p;
-      W55 += k[461] * p;
-      W62 += k[462] * p;
-      W69 += k[463] * p;
     }
     {  // B_3_4
       const double d = k[465] * r1 + k[466] * r30 + k[467] * r37 + k[468] * r44 + k[469] * r3
@@ -5224,25 +6409,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[482] * r69;
       hd3 += d * v4;
       hd4 += d * v3;
-      const double p = v3 * v4;
-      W1 += k[465] * p;
-      W30 += k[466] * p;
-      W37 += k[467] * p;
-      W44 += k[468] * p;
-      W3 += k[469] * p;
-      W32 += k[470] * p;
-      W39 += k[471] * p;
-      W46 += k[472] * p;
-      W53 += k[473] * p;
-      W60 += k[474] * p;
-      W67 += k[475] * p;
-      W5 += k[476] * p;
-      W34 += k[477] * p;
-      W41 += k[478] * p;
-      W48 += k[479] * p;
-      W55 += k[480] * p;
-      W62 += k[481] * p;
-      W69 += k[482] * p;
     }
     {  // B_3_5
       const double d = k[484] * r1 + k[485] * r30 + k[486] * r37 + k[487] * r44 + k[488] * r3
@@ -5251,25 +6417,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[501] * r69;
       hd3 += d * v5;
       hd5 += d * v3;
-      const double p = v3 * v5;
-      W1 += k[484] * p;
-      W30 += k[485] * p;
-      W37 += k[486] * p;
-      W44 += k[487] * p;
-      W3 += k[488] * p;
-      W32 += k[489] * p;
-      W39 += k[490] * p;
-      W46 += k[491] * p;
-      W53 += k[492] * p;
-      W60 += k[493] * p;
-      W67 += k[494] * p;
-      W5 += k[495] * p;
-      W34 += k[496] * p;
-      W41 += k[497] * p;
-      W48 += k[498] * p;
-      W55 += k[499] * p;
-      W62 += k[500] * p;
-      W69 += k[501] * p;
     }
     {  // B_3_6
       const double d = k[503] * r1 + k[504] * r9 + k[505] * r16 + k[506] * r23 + k[507] * r3
@@ -5278,27 +6425,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[520] * r55 + k[521] * r62 + k[522] * r69;
       hd3 += d * v6;
       hd6 += d * v3;
-      const double p = v3 * v6;
-      W1 += k[503] * p;
-      W9 += k[504] * p;
-      W16 += k[505] * p;
-      W23 += k[506] * p;
-      W3 += k[507] * p;
-      W11 += k[508] * p;
-      W18 += k[509] * p;
-      W25 += k[510] * p;
-      W53 += k[511] * p;
-      W60 += k[512] * p;
-      W67 += k[513] * p;
-      W5 += k[514] * p;
-      W13 += k[515] * p;
-      W20 += k[516] * p;
-      W27 += k[517] * p;
-      W41 += k[518] * p;
-      W48 += k[519] * p;
-      W55 += k[520] * p;
-      W62 += k[521] * p;
-      W69 += k[522] * p;
     }
     {  // B_3_7
       const double d = k[524] * r1 + k[525] * r9 + k[526] * r16 + k[527] * r23 + k[528] * r3
@@ -5307,27 +6433,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[541] * r55 + k[542] * r62 + k[543] * r69;
       hd3 += d * v7;
       hd7 += d * v3;
-      const double p = v3 * v7;
-      W1 += k[524] * p;
-      W9 += k[525] * p;
-      W16 += k[526] * p;
-      W23 += k[527] * p;
-      W3 += k[528] * p;
-      W11 += k[529] * p;
-      W18 += k[530] * p;
-      W25 += k[531] * p;
-      W53 += k[532] * p;
-      W60 += k[533] * p;
-      W67 += k[534] * p;
-      W5 += k[535] * p;
-      W13 += k[536] * p;
-      W20 += k[537] * p;
-      W27 += k[538] * p;
-      W34 += k[539] * p;
-      W48 += k[540] * p;
-      W55 += k[541] * p;
-      W62 += k[542] * p;
-      W69 += k[543] * p;
     }
     {  // B_3_8
       const double d = k[545] * r1 + k[546] * r9 + k[547] * r16 + k[548] * r23 + k[549] * r3
@@ -5336,27 +6441,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[562] * r55 + k[563] * r62 + k[564] * r69;
       hd3 += d * v8;
       hd8 += d * v3;
-      const double p = v3 * v8;
-      W1 += k[545] * p;
-      W9 += k[546] * p;
-      W16 += k[547] * p;
-      W23 += k[548] * p;
-      W3 += k[549] * p;
-      W11 += k[550] * p;
-      W18 += k[551] * p;
-      W25 += k[552] * p;
-      W53 += k[553] * p;
-      W60 += k[554] * p;
-      W67 += k[555] * p;
-      W5 += k[556] * p;
-      W13 += k[557] * p;
-      W20 += k[558] * p;
-      W27 += k[559] * p;
-      W34 += k[560] * p;
-      W41 += k[561] * p;
-      W55 += k[562] * p;
-      W62 += k[563] * p;
-      W69 += k[564] * p;
     }
     {  // B_3_9
       const double d = k[566] * r3 + k[567] * r11 + k[568] * r18 + k[569] * r25 + k[570] * r32
@@ -5364,21 +6448,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[577] * r34 + k[578] * r41 + k[579] * r48;
       hd3 += d * v9;
       hd9 += d * v3;
-      const double p = v3 * v9;
-      W3 += k[566] * p;
-      W11 += k[567] * p;
-      W18 += k[568] * p;
-      W25 += k[569] * p;
-      W32 += k[570] * p;
-      W39 += k[571] * p;
-      W46 += k[572] * p;
-      W5 += k[573] * p;
-      W13 += k[574] * p;
-      W20 += k[575] * p;
-      W27 += k[576] * p;
-      W34 += k[577] * p;
-      W41 += k[578] * p;
-      W48 += k[579] * p;
     }
     {  // B_3_10
       const double d = k[581] * r3 + k[582] * r11 + k[583] * r18 + k[584] * r25 + k[585] * r32
@@ -5386,21 +6455,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[592] * r34 + k[593] * r41 + k[594] * r48;
       hd3 += d * v10;
       hd10 += d * v3;
-      const double p = v3 * v10;
-      W3 += k[581] * p;
-      W11 += k[582] * p;
-      W18 += k[583] * p;
-      W25 += k[584] * p;
-      W32 += k[585] * p;
-      W39 += k[586] * p;
-      W46 += k[587] * p;
-      W5 += k[588] * p;
-      W13 += k[589] * p;
-      W20 += k[590] * p;
-      W27 += k[591] * p;
-      W34 += k[592] * p;
-      W41 += k[593] * p;
-      W48 += k[594] * p;
     }
     {  // B_3_11
       const double d = k[596] * r3 + k[597] * r11 + k[598] * r18 + k[599] * r25 + k[600] * r32
@@ -5408,21 +6462,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[607] * r34 + k[608] * r41 + k[609] * r48;
       hd3 += d * v11;
       hd11 += d * v3;
-      const double p = v3 * v11;
-      W3 += k[596] * p;
-      W11 += k[597] * p;
-      W18 += k[598] * p;
-      W25 += k[599] * p;
-      W32 += k[600] * p;
-      W39 += k[601] * p;
-      W46 += k[602] * p;
-      W5 += k[603] * p;
-      W13 += k[604] * p;
-      W20 += k[605] * p;
-      W27 += k[606] * p;
-      W34 += k[607] * p;
-      W41 += k[608] * p;
-      W48 += k[609] * p;
     }
     {  // B_4_4
       const double d = k[611] * r1 + k[612] * r30 + k[613] * r37 + k[614] * r44 + k[615] * r3
@@ -5430,25 +6469,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[622] * r5 + k[623] * r34 + k[624] * r41 + k[625] * r48 + k[626] * r55 + k[627] * r62
         + k[628] * r69;
       hd4 += d * v4;
-      const double p = 0.5 * v4 * v4;
-      W1 += k[611] * p;
-      W30 += k[612] * p;
-      W37 += k[613] * p;
-      W44 += k[614] * p;
-      W3 += k[615] * p;
-      W32 += k[616] * p;
-      W39 += k[617] * p;
-      W46 += k[618] * p;
-      W53 += k[619] * p;
-      W60 += k[620] * p;
-      W67 += k[621] * p;
-      W5 += k[622] * p;
-      W34 += k[623] * p;
-      W41 += k[624] * p;
-      W48 += k[625] * p;
-      W55 += k[626] * p;
-      W62 += k[627] * p;
-      W69 += k[628] * p;
     }
     {  // B_4_5
       const double d = k[630] * r1 + k[631] * r30 + k[632] * r37 + k[633] * r44 + k[634] * r3
@@ -5457,25 +6477,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[647] * r69;
       hd4 += d * v5;
       hd5 += d * v4;
-      const double p = v4 * v5;
-      W1 += k[630] * p;
-      W30 += k[631] * p;
-      W37 += k[632] * p;
-      W44 += k[633] * p;
-      W3 += k[634] * p;
-      W32 += k[635] * p;
-      W39 += k[636] * p;
-      W46 += k[637] * p;
-      W53 += k[638] * p;
-      W60 += k[639] * p;
-      W67 += k[640] * p;
-      W5 += k[641] * p;
-      W34 += k[642] * p;
-      W41 += k[643] * p;
-      W48 += k[644] * p;
-      W55 += k[645] * p;
-      W62 += k[646] * p;
-      W69 += k[647] * p;
     }
     {  // B_4_6
       const double d = k[649] * r1 + k[650] * r9 + k[651] * r16 + k[652] * r23 + k[653] * r3
@@ -5484,27 +6485,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[666] * r55 + k[667] * r62 + k[668] * r69;
       hd4 += d * v6;
       hd6 += d * v4;
-      const double p = v4 * v6;
-      W1 += k[649] * p;
-      W9 += k[650] * p;
-      W16 += k[651] * p;
-      W23 += k[652] * p;
-      W3 += k[653] * p;
-      W11 += k[654] * p;
-      W18 += k[655] * p;
-      W25 += k[656] * p;
-      W53 += k[657] * p;
-      W60 += k[658] * p;
-      W67 += k[659] * p;
-      W5 += k[660] * p;
-      W13 += k[661] * p;
-      W20 += k[662] * p;
-      W27 += k[663] * p;
-      W41 += k[664] * p;
-      W48 += k[665] * p;
-      W55 += k[666] * p;
-      W62 += k[667] * p;
-      W69 += k[668] * p;
     }
     {  // B_4_7
       const double d = k[670] * r1 + k[671] * r9 + k[672] * r16 + k[673] * r23 + k[674] * r3
@@ -5513,27 +6493,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[687] * r55 + k[688] * r62 + k[689] * r69;
       hd4 += d * v7;
       hd7 += d * v4;
-      const double p = v4 * v7;
-      W1 += k[670] * p;
-      W9 += k[671] * p;
-      W16 += k[672] * p;
-      W23 += k[673] * p;
-      W3 += k[674] * p;
-      W11 += k[675] * p;
-      W18 += k[676] * p;
-      W25 += k[677] * p;
-      W53 += k[678] * p;
-      W60 += k[679] * p;
-      W67 += k[680] * p;
-      W5 += k[681] * p;
-      W13 += k[682] * p;
-      W20 += k[683] * p;
-      W27 += k[684] * p;
-      W34 += k[685] * p;
-      W48 += k[686] * p;
-      W55 += k[687] * p;
-      W62 += k[688] * p;
-      W69 += k[689] * p;
     }
     {  // B_4_8
       const double d = k[691] * r1 + k[692] * r9 + k[693] * r16 + k[694] * r23 + k[695] * r3
@@ -5542,27 +6501,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[708] * r55 + k[709] * r62 + k[710] * r69;
       hd4 += d * v8;
       hd8 += d * v4;
-      const double p = v4 * v8;
-      W1 += k[691] * p;
-      W9 += k[692] * p;
-      W16 += k[693] * p;
-      W23 += k[694] * p;
-      W3 += k[695] * p;
-      W11 += k[696] * p;
-      W18 += k[697] * p;
-      W25 += k[698] * p;
-      W53 += k[699] * p;
-      W60 += k[700] * p;
-      W67 += k[701] * p;
-      W5 += k[702] * p;
-      W13 += k[703] * p;
-      W20 += k[704] * p;
-      W27 += k[705] * p;
-      W34 += k[706] * p;
-      W41 += k[707] * p;
-      W55 += k[708] * p;
-      W62 += k[709] * p;
-      W69 += k[710] * p;
     }
     {  // B_4_9
       const double d = k[712] * r3 + k[713] * r11 + k[714] * r18 + k[715] * r25 + k[716] * r32
@@ -5570,21 +6508,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[723] * r34 + k[724] * r41 + k[725] * r48;
       hd4 += d * v9;
       hd9 += d * v4;
-      const double p = v4 * v9;
-      W3 += k[712] * p;
-      W11 += k[713] * p;
-      W18 += k[714] * p;
-      W25 += k[715] * p;
-      W32 += k[716] * p;
-      W39 += k[717] * p;
-      W46 += k[718] * p;
-      W5 += k[719] * p;
-      W13 += k[720] * p;
-      W20 += k[721] * p;
-      W27 += k[722] * p;
-      W34 += k[723] * p;
-      W41 += k[724] * p;
-      W48 += k[725] * p;
     }
     {  // B_4_10
       const double d = k[727] * r3 + k[728] * r11 + k[729] * r18 + k[730] * r25 + k[731] * r32
@@ -5592,21 +6515,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[738] * r34 + k[739] * r41 + k[740] * r48;
       hd4 += d * v10;
       hd10 += d * v4;
-      const double p = v4 * v10;
-      W3 += k[727] * p;
-      W11 += k[728] * p;
-      W18 += k[729] * p;
-      W25 += k[730] * p;
-      W32 += k[731] * p;
-      W39 += k[732] * p;
-      W46 += k[733] * p;
-      W5 += k[734] * p;
-      W13 += k[735] * p;
-      W20 += k[736] * p;
-      W27 += k[737] * p;
-      W34 += k[738] * p;
-      W41 += k[739] * p;
-      W48 += k[740] * p;
     }
     {  // B_4_11
       const double d = k[742] * r3 + k[743] * r11 + k[744] * r18 + k[745] * r25 + k[746] * r32
@@ -5614,21 +6522,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[753] * r34 + k[754] * r41 + k[755] * r48;
       hd4 += d * v11;
       hd11 += d * v4;
-      const double p = v4 * v11;
-      W3 += k[742] * p;
-      W11 += k[743] * p;
-      W18 += k[744] * p;
-      W25 += k[745] * p;
-      W32 += k[746] * p;
-      W39 += k[747] * p;
-      W46 += k[748] * p;
-      W5 += k[749] * p;
-      W13 += k[750] * p;
-      W20 += k[751] * p;
-      W27 += k[752] * p;
-      W34 += k[753] * p;
-      W41 += k[754] * p;
-      W48 += k[755] * p;
     }
     {  // B_5_5
       const double d = k[757] * r1 + k[758] * r30 + k[759] * r37 + k[760] * r44 + k[761] * r3
@@ -5636,25 +6529,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[768] * r5 + k[769] * r34 + k[770] * r41 + k[771] * r48 + k[772] * r55 + k[773] * r62
         + k[774] * r69;
       hd5 += d * v5;
-      const double p = 0.5 * v5 * v5;
-      W1 += k[757] * p;
-      W30 += k[758] * p;
-      W37 += k[759] * p;
-      W44 += k[760] * p;
-      W3 += k[761] * p;
-      W32 += k[762] * p;
-      W39 += k[763] * p;
-      W46 += k[764] * p;
-      W53 += k[765] * p;
-      W60 += k[766] * p;
-      W67 += k[767] * p;
-      W5 += k[768] * p;
-      W34 += k[769] * p;
-      W41 += k[770] * p;
-      W48 += k[771] * p;
-      W55 += k[772] * p;
-      W62 += k[773] * p;
-      W69 += k[774] * p;
     }
     {  // B_5_6
       const double d = k[776] * r1 + k[777] * r9 + k[778] * r16 + k[779] * r23 + k[780] * r3
@@ -5663,27 +6537,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[793] * r55 + k[794] * r62 + k[795] * r69;
       hd5 += d * v6;
       hd6 += d * v5;
-      const double p = v5 * v6;
-      W1 += k[776] * p;
-      W9 += k[777] * p;
-      W16 += k[778] * p;
-      W23 += k[779] * p;
-      W3 += k[780] * p;
-      W11 += k[781] * p;
-      W18 += k[782] * p;
-      W25 += k[783] * p;
-      W53 += k[784] * p;
-      W60 += k[785] * p;
-      W67 += k[786] * p;
-      W5 += k[787] * p;
-      W13 += k[788] * p;
-      W20 += k[789] * p;
-      W27 += k[790] * p;
-      W41 += k[791] * p;
-      W48 += k[792] * p;
-      W55 += k[793] * p;
-      W62 += k[794] * p;
-      W69 += k[795] * p;
     }
     {  // B_5_7
       const double d = k[797] * r1 + k[798] * r9 + k[799] * r16 + k[800] * r23 + k[801] * r3
@@ -5692,27 +6545,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[814] * r55 + k[815] * r62 + k[816] * r69;
       hd5 += d * v7;
       hd7 += d * v5;
-      const double p = v5 * v7;
-      W1 += k[797] * p;
-      W9 += k[798] * p;
-      W16 += k[799] * p;
-      W23 += k[800] * p;
-      W3 += k[801] * p;
-      W11 += k[802] * p;
-      W18 += k[803] * p;
-      W25 += k[804] * p;
-      W53 += k[805] * p;
-      W60 += k[806] * p;
-      W67 += k[807] * p;
-      W5 += k[808] * p;
-      W13 += k[809] * p;
-      W20 += k[810] * p;
-      W27 += k[811] * p;
-      W34 += k[812] * p;
-      W48 += k[813] * p;
-      W55 += k[814] * p;
-      W62 += k[815] * p;
-      W69 += k[816] * p;
     }
     {  // B_5_8
       const double d = k[818] * r1 + k[819] * r9 + k[820] * r16 + k[821] * r23 + k[822] * r3
@@ -5721,27 +6553,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[835] * r55 + k[836] * r62 + k[837] * r69;
       hd5 += d * v8;
       hd8 += d * v5;
-      const double p = v5 * v8;
-      W1 += k[818] * p;
-      W9 += k[819] * p;
-      W16 += k[820] * p;
-      W23 += k[821] * p;
-      W3 += k[822] * p;
-      W11 += k[823] * p;
-      W18 += k[824] * p;
-      W25 += k[825] * p;
-      W53 += k[826] * p;
-      W60 += k[827] * p;
-      W67 += k[828] * p;
-      W5 += k[829] * p;
-      W13 += k[830] * p;
-      W20 += k[831] * p;
-      W27 += k[832] * p;
-      W34 += k[833] * p;
-      W41 += k[834] * p;
-      W55 += k[835] * p;
-      W62 += k[836] * p;
-      W69 += k[837] * p;
     }
     {  // B_5_9
       const double d = k[839] * r3 + k[840] * r11 + k[841] * r18 + k[842] * r25 + k[843] * r32
@@ -5749,21 +6560,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[850] * r34 + k[851] * r41 + k[852] * r48;
       hd5 += d * v9;
       hd9 += d * v5;
-      const double p = v5 * v9;
-      W3 += k[839] * p;
-      W11 += k[840] * p;
-      W18 += k[841] * p;
-      W25 += k[842] * p;
-      W32 += k[843] * p;
-      W39 += k[844] * p;
-      W46 += k[845] * p;
-      W5 += k[846] * p;
-      W13 += k[847] * p;
-      W20 += k[848] * p;
-      W27 += k[849] * p;
-      W34 += k[850] * p;
-      W41 += k[851] * p;
-      W48 += k[852] * p;
     }
     {  // B_5_10
       const double d = k[854] * r3 + k[855] * r11 + k[856] * r18 + k[857] * r25 + k[858] * r32
@@ -5771,21 +6567,6 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[865] * r34 + k[866] * r41 + k[867] * r48;
       hd5 += d * v10;
       hd10 += d * v5;
-      const double p = v5 * v10;
-      W3 += k[854] * p;
-      W11 += k[855] * p;
-      W18 += k[856] * p;
-      W25 += k[857] * p;
-      W32 += k[858] * p;
-      W39 += k[859] * p;
-      W46 += k[860] * p;
-      W5 += k[861] * p;
-      W13 += k[862] * p;
-      W20 += k[863] * p;
-      W27 += k[864] * p;
-      W34 += k[865] * p;
-      W41 += k[866] * p;
-      W48 += k[867] * p;
     }
     {  // B_5_11
       const double d = k[869] * r3 + k[870] * r11 + k[871] * r18 + k[872] * r25 + k[873] * r32
@@ -5793,168 +6574,78 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
         + k[880] * r34 + k[881] * r41 + k[882] * r48;
       hd5 += d * v11;
       hd11 += d * v5;
-      const double p = v5 * v11;
-      W3 += k[869] * p;
-      W11 += k[870] * p;
-      W18 += k[871] * p;
-      W25 += k[872] * p;
-      W32 += k[873] * p;
-      W39 += k[874] * p;
-      W46 += k[875] * p;
-      W5 += k[876] * p;
-      W13 += k[877] * p;
-      W20 += k[878] * p;
-      W27 += k[879] * p;
-      W34 += k[880] * p;
-      W41 += k[881] * p;
-      W48 += k[882] * p;
     }
     {  // B_6_6
       const double d = k[884] * r5 + k[885] * r55 + k[886] * r62 + k[887] * r69;
       hd6 += d * v6;
-      const double p = 0.5 * v6 * v6;
-      W5 += k[884] * p;
-      W55 += k[885] * p;
-      W62 += k[886] * p;
-      W69 += k[887] * p;
     }
     {  // B_6_7
       const double d = k[889] * r5 + k[890] * r55 + k[891] * r62 + k[892] * r69;
       hd6 += d * v7;
       hd7 += d * v6;
-      const double p = v6 * v7;
-      W5 += k[889] * p;
-      W55 += k[890] * p;
-      W62 += k[891] * p;
-      W69 += k[892] * p;
     }
     {  // B_6_8
       const double d = k[894] * r5 + k[895] * r55 + k[896] * r62 + k[897] * r69;
       hd6 += d * v8;
       hd8 += d * v6;
-      const double p = v6 * v8;
-      W5 += k[894] * p;
-      W55 += k[895] * p;
-      W62 += k[896] * p;
-      W69 += k[897] * p;
     }
     {  // B_6_9
       const double d = k[899] * r5 + k[900] * r34 + k[901] * r41 + k[902] * r48;
       hd6 += d * v9;
       hd9 += d * v6;
-      const double p = v6 * v9;
-      W5 += k[899] * p;
-      W34 += k[900] * p;
-      W41 += k[901] * p;
-      W48 += k[902] * p;
     }
     {  // B_6_10
       const double d = k[904] * r5 + k[905] * r34 + k[906] * r41 + k[907] * r48;
       hd6 += d * v10;
       hd10 += d * v6;
-      const double p = v6 * v10;
-      W5 += k[904] * p;
-      W34 += k[905] * p;
-      W41 += k[906] * p;
-      W48 += k[907] * p;
     }
     {  // B_6_11
       const double d = k[909] * r5 + k[910] * r34 + k[911] * r41 + k[912] * r48;
       hd6 += d * v11;
       hd11 += d * v6;
-      const double p = v6 * v11;
-      W5 += k[909] * p;
-      W34 += k[910] * p;
-      W41 += k[911] * p;
-      W48 += k[912] * p;
     }
     {  // B_7_7
       const double d = k[914] * r5 + k[915] * r55 + k[916] * r62 + k[917] * r69;
       hd7 += d * v7;
-      const double p = 0.5 * v7 * v7;
-      W5 += k[914] * p;
-      W55 += k[915] * p;
-      W62 += k[916] * p;
-      W69 += k[917] * p;
     }
     {  // B_7_8
       const double d = k[919] * r5 + k[920] * r55 + k[921] * r62 + k[922] * r69;
       hd7 += d * v8;
       hd8 += d * v7;
-      const double p = v7 * v8;
-      W5 += k[919] * p;
-      W55 += k[920] * p;
-      W62 += k[921] * p;
-      W69 += k[922] * p;
     }
     {  // B_7_9
       const double d = k[924] * r5 + k[925] * r34 + k[926] * r41 + k[927] * r48;
       hd7 += d * v9;
       hd9 += d * v7;
-      const double p = v7 * v9;
-      W5 += k[924] * p;
-      W34 += k[925] * p;
-      W41 += k[926] * p;
-      W48 += k[927] * p;
     }
     {  // B_7_10
       const double d = k[929] * r5 + k[930] * r34 + k[931] * r41 + k[932] * r48;
       hd7 += d * v10;
       hd10 += d * v7;
-      const double p = v7 * v10;
-      W5 += k[929] * p;
-      W34 += k[930] * p;
-      W41 += k[931] * p;
-      W48 += k[932] * p;
     }
     {  // B_7_11
       const double d = k[934] * r5 + k[935] * r34 + k[936] * r41 + k[937] * r48;
       hd7 += d * v11;
       hd11 += d * v7;
-      const double p = v7 * v11;
-      W5 += k[934] * p;
-      W34 += k[935] * p;
-      W41 += k[936] * p;
-      W48 += k[937] * p;
     }
     {  // B_8_8
       const double d = k[939] * r5 + k[940] * r55 + k[941] * r62 + k[942] * r69;
       hd8 += d * v8;
-      const double p = 0.5 * v8 * v8;
-      W5 += k[939] * p;
-      W55 += k[940] * p;
-      W62 += k[941] * p;
-      W69 += k[942] * p;
     }
     {  // B_8_9
       const double d = k[944] * r5 + k[945] * r34 + k[946] * r41 + k[947] * r48;
       hd8 += d * v9;
       hd9 += d * v8;
-      const double p = v8 * v9;
-      W5 += k[944] * p;
-      W34 += k[945] * p;
-      W41 += k[946] * p;
-      W48 += k[947] * p;
     }
     {  // B_8_10
       const double d = k[949] * r5 + k[950] * r34 + k[951] * r41 + k[952] * r48;
       hd8 += d * v10;
       hd10 += d * v8;
-      const double p = v8 * v10;
-      W5 += k[949] * p;
-      W34 += k[950] * p;
-      W41 += k[951] * p;
-      W48 += k[952] * p;
     }
     {  // B_8_11
       const double d = k[954] * r5 + k[955] * r34 + k[956] * r41 + k[957] * r48;
       hd8 += d * v11;
       hd11 += d * v8;
-      const double p = v8 * v11;
-      W5 += k[954] * p;
-      W34 += k[955] * p;
-      W41 += k[956] * p;
-      W48 += k[957] * p;
     }
     const double G0 = c0 * (W9 * q3 + W16 * q4 + W23 * q5 + W30 * q6 + W37 * q7 + W44 * q8) - s0 * (W1);
     const double G1 = c1 * (W11 * q3 + W18 * q4 + W25 * q5 + W32 * q6 + W39 * q7 + W46 * q8 + W53 * q9
