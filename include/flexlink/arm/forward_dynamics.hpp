@@ -26,6 +26,21 @@ bool solveInertiaInPlace(const ArmT& arm, const typename ArmT::Matrix& B,
   return factor.ok();
 }
 
+/// out <- Q u - h - K q - D qd, with h holding h + g (the right-hand side of eq. 25).
+template <class ArmT, class DerivedQ, class DerivedV, class DerivedU>
+EIGEN_ALWAYS_INLINE void appliedForces(const ArmT& arm, const typename ArmT::Vector& h,
+                                       const Eigen::MatrixBase<DerivedQ>& q,
+                                       const Eigen::MatrixBase<DerivedV>& qd,
+                                       const Eigen::MatrixBase<DerivedU>& u,
+                                       typename ArmT::Vector& out) noexcept {
+  out = -h - arm.stiffness().cwiseProduct(q) - arm.dampingDiagonal().cwiseProduct(qd);
+  if constexpr (ArmT::Traits::links != Eigen::Dynamic) {
+    out.template head<ArmT::Traits::links>() += u;  // (a run-time length costs a loop here)
+  } else {
+    out.head(arm.links()) += u;
+  }
+}
+
 /// qdd = B^-1 (Q u - h - K q - D qd - g) into data.qdd by the data's plan, leaving B(q), h + g
 /// and the factorisation of B in `data` for further solves; false (and qdd all NaN) if B(q) is
 /// not positive definite. `basis`: as for planTermsInto. Allocates nothing (both models, fixed
@@ -38,14 +53,8 @@ EIGEN_ALWAYS_INLINE bool forwardDynamicsInto(const ArmT& arm, const Eigen::Matri
                                              const InertiaBasis<ArmT>* basis = nullptr) noexcept {
   eigen_assert(u.size() == arm.links() && data.qdd.size() == arm.coordinates());
   const bool factored = planTermsInto<true, true, true>(arm, data, q, qd, basis);
-  // Q u - h - g - K q - D qd
   auto& qdd = data.qdd;
-  qdd = -data.h - arm.stiffness().cwiseProduct(q) - arm.dampingDiagonal().cwiseProduct(qd);
-  if constexpr (ArmT::Traits::links != Eigen::Dynamic) {
-    qdd.template head<ArmT::Traits::links>() += u;  // (a run-time length costs a loop here)
-  } else {
-    qdd.head(arm.links()) += u;
-  }
+  appliedForces(arm, data.h, q, qd, u, qdd);
   // (nonlinear model: B is not positive definite only if the Jacobians lose rank)
   if (!factored) data.factor.factor(arm, data.B);
   data.factor.solveInPlace(arm, qdd);

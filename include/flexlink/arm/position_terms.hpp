@@ -14,6 +14,7 @@
 
 #include "flexlink/arm/arm_data.hpp"
 #include "flexlink/arm/evaluation_plan.hpp"
+#include "flexlink/arm/forward_dynamics.hpp"
 #include "flexlink/arm/gravity.hpp"
 #include "flexlink/arm/inertia_factor.hpp"
 
@@ -79,8 +80,7 @@ EIGEN_ALWAYS_INLINE bool solveFromTerms(const ArmT& arm, const ArmData<ArmT, Pla
                                         const Eigen::MatrixBase<DerivedV>& qd,
                                         const Eigen::MatrixBase<DerivedU>& u,
                                         typename ArmT::Vector& qdd) noexcept {
-  qdd = -data.h - arm.stiffness().cwiseProduct(p.q) - arm.dampingDiagonal().cwiseProduct(qd);
-  qdd.template head<ArmT::Traits::links>() += u;
+  appliedForces(arm, data.h, p.q, qd, u, qdd);
   p.factor.solveInPlace(arm, qdd);
   return p.factor.ok();
 }
