@@ -166,9 +166,17 @@ void BM_Coriolis_2x2(benchmark::State& s) {
     benchmark::DoNotOptimize(coriolisMatrix(paperArm(), qPool()[i], qdPool()[i]));
   });
 }
-// with the derivative workspace's blocks (derivatives.hpp), as a controller would call it
+// through the derivatives' workspace (derivatives.hpp), as a controller would call it: the
+// generated kernel
 void BM_Coriolis_2x2_Workspace(benchmark::State& s) {
   DerivativesData<PaperArm> data = createDerivativesData(paperArm());
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(coriolisMatrix(paperArm(), data, qPool()[i], qdPool()[i]).data());
+  });
+}
+// the same from the workspace's dense blocks of the coefficient table (plan::Table)
+void BM_Coriolis_2x2_Workspace_Table(benchmark::State& s) {
+  DerivativesData<PaperArm, plan::Table> data = createDerivativesData<plan::Table>(paperArm());
   timeLoop(s, 256, [&](std::size_t i) {
     benchmark::DoNotOptimize(coriolisMatrix(paperArm(), data, qPool()[i], qdPool()[i]).data());
   });
@@ -410,6 +418,7 @@ BENCHMARK(BM_CholeskySolve_6x6);
 BENCHMARK(BM_EliminationSolve_6x6);
 BENCHMARK(BM_Coriolis_2x2);
 BENCHMARK(BM_Coriolis_2x2_Workspace);
+BENCHMARK(BM_Coriolis_2x2_Workspace_Table);
 BENCHMARK(BM_ForwardDynamics_2x2);
 BENCHMARK(BM_ForwardDynamics_2x2_Nonlinear);
 BENCHMARK(BM_ForwardDynamics_2x2_Table);

@@ -84,6 +84,7 @@ def main():
     if "BM_CLI_Fig9" in rows:
         print(f"| Fig. 9 through the CLI's runner (BM_CLI_Fig9) / library (BM_RK4_PaperRun) | {ratio('BM_CLI_Fig9', 'BM_RK4_PaperRun'):.2f} | <= 1.3 |")
     print(f"| coriolisMatrix (workspace) / bias, 2x2 | {ratio('BM_Coriolis_2x2_Workspace', 'BM_Bias_2x2'):.2f} | <= 2 |")
+    print(f"| coriolisMatrix 2x2: table blocks / generated kernel | {ratio('BM_Coriolis_2x2_Workspace_Table', 'BM_Coriolis_2x2_Workspace'):.2f} | |")
     if "BM_TipJacobian_2x2" in rows:
         print(f"| tipJacobian 2x2 | {rows['BM_TipJacobian_2x2']['ns']:.1f} ns | <= 100 ns |")
     if "BM_Setup_3x5" in rows:

@@ -309,10 +309,30 @@ TEST_CASE("one factorisation of B serves every solve", "[derivatives][solver]") 
   checkInertiaFactor(Arm<2, 2>(deLucaSiciliano1991Arm()), rng, true);  // Schur 3x3, cofactors
   checkInertiaFactor(Arm<3, 3>(test::randomArm(rng, {3, 3, 3})), rng, true);  // Schur 8x8, LDL^T
   checkInertiaFactor(Arm<1, 3>(test::randomArm(rng, {3})), rng, true);        // B constant
-  checkInertiaFactor(DynamicArm(deLucaSiciliano1991Arm()), rng, false);       // LLT
+  // run-time sizes: the fixed-size elimination of their sizes where GeneratedKernelSizes has
+  // them, else L D L^T of all of B
+  checkInertiaFactor(DynamicArm(deLucaSiciliano1991Arm()), rng, true);
+  checkInertiaFactor(DynamicArm(test::randomArm(rng, {3, 3, 3})), rng, true);
+  checkInertiaFactor(DynamicArm(test::randomArm(rng, {2, 1, 3})), rng, false);
+  checkInertiaFactor(DynamicArm(test::randomArm(rng, {1, 1, 1, 1})), rng, false);
   ArmParameters nonlinear = deLucaSiciliano1991Arm();
   nonlinear.model = ArmModel::Nonlinear;
   checkInertiaFactor(Arm<2, 2>(nonlinear), rng, false);  // L D L^T of all of B
+  checkInertiaFactor(DynamicArm(nonlinear), rng, false);
+  // one factor object for arms of different run-time sizes in turn (each call chooses)
+  const DynamicArm paper(deLucaSiciliano1991Arm()), three(test::randomArm(rng, {3, 2, 2})),
+      other(test::randomArm(rng, {2, 1, 3}));
+  InertiaFactor<DynamicArm> factor;
+  for (const DynamicArm* arm : {&paper, &three, &other, &paper}) {
+    const int N = arm->coordinates();
+    const Eigen::VectorXd q = test::randomCoordinates<Eigen::VectorXd>(rng, arm->links(), N, 0.005);
+    const Eigen::MatrixXd B = inertia(*arm, q);
+    REQUIRE(factor.factor(*arm, B));
+    const Eigen::VectorXd b = Eigen::VectorXd::Random(N);
+    Eigen::VectorXd x = b;
+    factor.solveInPlace(*arm, x);
+    CHECK((B * x - b).norm() / (B.norm() * x.norm() + b.norm()) < 1e-14);
+  }
 }
 
 TEST_CASE("the workspace's Coriolis matrix is coriolisMatrix's", "[derivatives][coriolis]") {

@@ -48,11 +48,13 @@ TEMPLATE_TEST_CASE("generated kernels equal the coefficient table", "[kernel]", 
   STATIC_REQUIRE(ArmT::Kernel::available);
   STATIC_REQUIRE(ArmT::Kernel::coordinates == N);
   std::mt19937 rng(17 + N);
-  double worstB = 0.0, worstH = 0.0, worstF = 0.0;
+  double worstB = 0.0, worstH = 0.0, worstF = 0.0, worstC = 0.0;
   for (const ArmParameters& p : armVariants<ArmT>(rng)) {
     const ArmT arm(p);
     REQUIRE(arm.usesGeneratedKernel());  // every coefficient of this arm has a slot
     ArmData<ArmT, plan::Table> table = createData<plan::Table>(arm);
+    DerivativesData<ArmT> derivatives = createDerivativesData(arm);
+    DerivativesData<ArmT, plan::Table> tableDerivatives = createDerivativesData<plan::Table>(arm);
     for (int s = 0; s < 40; ++s) {
       const V q = randomCoordinates<V>(rng, n, N, 0.1), qd = randomCoordinates<V>(rng, n, N, 2.0);
       const typename ArmT::JointVector u = ArmT::JointVector::Random();
@@ -72,16 +74,27 @@ TEMPLATE_TEST_CASE("generated kernels equal the coefficient table", "[kernel]", 
       if (definite) worstF = std::max(worstF, relativeError(qdd, table.qdd) / condition);
       CHECK(relativeError(inverseDynamics(arm, q, qd, qd), inverseDynamics(arm, table, q, qd, qd)) <
             1e-12);
-      // C qd = h with C from the table path, h from the kernel
-      const V Cqd = coriolisMatrix(arm, q, qd) * qd;
+      // C by the kernel (by value and through the derivatives' workspace) against the table's
+      // blocks; C qd = h, and Bdot - 2 C skew with Bdot from the table
+      const typename ArmT::Matrix C = coriolisMatrix(arm, q, qd);
+      const typename ArmT::Matrix& Ct = coriolisMatrix(arm, tableDerivatives, q, qd);
+      // (one link: B is constant and C = 0)
+      const double scale = std::max(1.0, Ct.cwiseAbs().maxCoeff());
+      worstC = std::max(worstC, (C - Ct).cwiseAbs().maxCoeff() / scale);
+      worstC = std::max(
+          worstC, (coriolisMatrix(arm, derivatives, q, qd) - Ct).cwiseAbs().maxCoeff() / scale);
+      const V Cqd = C * qd;
       CHECK(relativeError(Cqd, bias(arm, q, qd)) < 1e-12);
+      const typename ArmT::Matrix S = inertiaRate(arm, q, qd) - 2.0 * C;
+      CHECK((S + S.transpose()).cwiseAbs().maxCoeff() < 1e-12 * scale);
     }
   }
   INFO("max relative kernel - table: B " << worstB << ", h " << worstH << ", qdd / cond(B) "
-                                         << worstF);
+                                         << worstF << ", C " << worstC);
   CHECK(worstB < 1e-14);
   CHECK(worstH < 1e-13);
   CHECK(worstF < 1e-14);
+  CHECK(worstC < 1e-13);
 }
 
 TEST_CASE("kernels exist only for the generated sizes; the table is the fallback", "[kernel]") {
@@ -148,7 +161,7 @@ TEST_CASE("arms with run-time sizes find the kernel of their sizes at setup", "[
   const std::vector<std::vector<int>> sizes = generatedSizes(GeneratedKernelSizes{});
   REQUIRE(sizes.size() == 13);
   std::mt19937 rng(29);
-  double worstB = 0.0, worstH = 0.0, worstF = 0.0;
+  double worstB = 0.0, worstH = 0.0, worstF = 0.0, worstC = 0.0;
   for (std::size_t index = 0; index < sizes.size(); ++index) {
     const ArmParameters p = randomArm(rng, sizes[index]);
     const DynamicArm arm(p);
@@ -156,10 +169,13 @@ TEST_CASE("arms with run-time sizes find the kernel of their sizes at setup", "[
     CHECK(generatedKernelIndex(sizes[index]) == static_cast<int>(index));
     REQUIRE(arm.runTimeKernelIndex() == static_cast<int>(index));
     REQUIRE(arm.usesGeneratedKernel());
+    CHECK(arm.eliminatesLastLink());  // (InertiaFactor: the fixed-size elimination of the sizes)
     const int n = arm.links(), N = arm.coordinates();
     ArmData<DynamicArm> automatic(arm);
     ArmData<DynamicArm, plan::Kernel> kernel(arm);
     ArmData<DynamicArm, plan::Table> table(arm);
+    DerivativesData<DynamicArm> derivatives(arm);
+    DerivativesData<DynamicArm, plan::Table> tableDerivatives(arm);
     for (int s = 0; s < 20; ++s) {
       // (deflections of realistic size: larger ones make B of some random arms indefinite)
       const Eigen::VectorXd q = randomCoordinates<Eigen::VectorXd>(rng, n, N, 0.01),
@@ -177,18 +193,39 @@ TEST_CASE("arms with run-time sizes find the kernel of their sizes at setup", "[
       const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(table.B);
       const double condition = eigen.eigenvalues().maxCoeff() / eigen.eigenvalues().minCoeff();
       worstF = std::max(worstF, relativeError(kernel.qdd, table.qdd) / condition);
+      const Eigen::MatrixXd& Ct = coriolisMatrix(arm, tableDerivatives, q, qd);
+      const double scale = std::max(1.0, Ct.cwiseAbs().maxCoeff());
+      worstC = std::max(
+          worstC, (coriolisMatrix(arm, derivatives, q, qd) - Ct).cwiseAbs().maxCoeff() / scale);
+      worstC = std::max(worstC, (coriolisMatrix(arm, q, qd) - Ct).cwiseAbs().maxCoeff() / scale);
     }
   }
-  INFO("max relative run-time kernel - table: B " << worstB << ", h " << worstH
-                                                  << ", qdd / cond(B) " << worstF);
+  INFO("max relative run-time kernel - table: B "
+       << worstB << ", h " << worstH << ", qdd / cond(B) " << worstF << ", C " << worstC);
   CHECK(worstB < 1e-14);
   CHECK(worstH < 1e-12);
   CHECK(worstF < 1e-14);
+  CHECK(worstC < 1e-13);
   // The same coefficients as the fixed-size arm's kernel, slot by slot.
   const Arm<2, 2> fixed(deLucaSiciliano1991Arm());
   const DynamicArm dynamic(deLucaSiciliano1991Arm());
   REQUIRE(dynamic.runTimeKernelCoefficients().size() == fixed.kernelCoefficients().size());
   for (std::size_t t = 0; t < fixed.kernelCoefficients().size(); ++t) {
     CHECK(dynamic.runTimeKernelCoefficients()[t] == fixed.kernelCoefficients()[t]);
+  }
+  // and the same forward dynamics: kernel and elimination of the last link's block (whose
+  // inverse the two arms form by different factorisations: equal to rounding)
+  CHECK(relativeError(Eigen::MatrixXd(fixed.lastLinkBlockInverse()),
+                      dynamic.lastLinkBlockInverse()) < 1e-14);
+  for (int s = 0; s < 20; ++s) {
+    const Arm<2, 2>::Vector q = randomCoordinates<Arm<2, 2>::Vector>(rng, 2, 6, 0.05),
+                            qd = randomCoordinates<Arm<2, 2>::Vector>(rng, 2, 6, 2.0);
+    const Eigen::Vector2d u = Eigen::Vector2d::Random();
+    const Eigen::VectorXd qdd =
+        forwardDynamics(dynamic, Eigen::VectorXd(q), Eigen::VectorXd(qd), Eigen::VectorXd(u));
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(Eigen::MatrixXd(inertia(fixed, q)));
+    const double condition = eigen.eigenvalues().maxCoeff() / eigen.eigenvalues().minCoeff();
+    CHECK(relativeError(qdd, Eigen::VectorXd(forwardDynamics(fixed, q, qd, u))) / condition <
+          1e-14);
   }
 }

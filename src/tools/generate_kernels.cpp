@@ -381,6 +381,110 @@ void writeKernel(std::ostream& out, const std::vector<int>& sizes) {
            "h) noexcept {\n"
         << body.text({"k", "t", "q", "qd"}) << "  }\n";
   }
+
+  // C(q, qd) = (Bdot + X - X^T) / 2 with X = d(B qd)/dq (the Christoffel symbols of eq. 26):
+  //   z<idx>_<a> = (d B / d beta_idx qd)_a, from the entries holding basis function idx;
+  //   X(:, theta_l) = sum over the pairs p whose angle holds theta_l of y<p>, y<p> the
+  //   derivative along phi_p: sum over j of d_j (c_p z(sin p, j) - s_p z(cos p, j));
+  //   X(:, delta_j) = sum over i of trig_i z(i, j); Bdot_ac = sum of k r<idx>.
+  {
+    Body body;
+    declareInputs(body, true);
+    std::map<std::pair<int, int>, std::vector<std::string>> zParts;  // (idx, a) -> terms
+    for (int e = 0; e < t.entries(); ++e) {
+      const int a = at(t.entryRow, e), c = at(t.entryCol, e);
+      for (int s = at(t.entryStart, e); s < at(t.entryStart, e + 1); ++s) {
+        const int idx = at(t.basisIndex, s);
+        if (idx == 0) continue;
+        zParts[{idx, a}].push_back("k[" + I(s) + "] * v" + I(c));
+        if (a != c) zParts[{idx, c}].push_back("k[" + I(s) + "] * v" + I(a));
+      }
+    }
+    const auto z = [&](int idx, int a) {
+      return zParts.count({idx, a}) ? "z" + I(idx) + "_" + I(a) : std::string();
+    };
+    for (const auto& [key, parts] : zParts)
+      body.local("z" + I(key.first) + "_" + I(key.second), joinSum(parts, 24));
+    std::map<std::pair<int, int>, std::string> rate;  // (a, c), a <= c -> Bdot_ac
+    for (int e = 0; e < t.entries(); ++e) {
+      const int a = at(t.entryRow, e), c = at(t.entryCol, e);
+      std::vector<std::string> parts;
+      for (int s = at(t.entryStart, e); s < at(t.entryStart, e + 1); ++s) {
+        const int idx = at(t.basisIndex, s);
+        if (idx == 0) continue;
+        body.local("r" + I(idx), rateOf(idx));
+        parts.push_back("k[" + I(s) + "] * r" + I(idx));
+      }
+      if (parts.empty()) continue;
+      const std::string name = "d" + I(std::min(a, c)) + "_" + I(std::max(a, c));
+      body.local(name, joinSum(parts, 24));
+      rate[{std::min(a, c), std::max(a, c)}] = name;
+    }
+    const int deflectionSlots = t.basisSize / T;
+    for (int p = 0; p < P; ++p) {
+      for (int a = 0; a < N; ++a) {
+        std::vector<std::string> sinParts, cosParts;
+        for (int j = 0; j < deflectionSlots; ++j) {
+          const std::string zs = z(j * T + 2 + 2 * p, a), zc = z(j * T + 1 + 2 * p, a);
+          if (!zs.empty()) sinParts.push_back(times(zs, deltaName(j)));
+          if (!zc.empty()) cosParts.push_back(times(zc, deltaName(j)));
+        }
+        std::string value;
+        if (!sinParts.empty()) value = "c" + I(p) + " * (" + joinSum(sinParts, 24) + ")";
+        if (!cosParts.empty()) value += " - s" + I(p) + " * (" + joinSum(cosParts, 24) + ")";
+        if (!value.empty()) body.local("y" + I(p) + "_" + I(a), value);
+      }
+    }
+    std::vector<std::vector<std::string>> X(static_cast<std::size_t>(N),
+                                            std::vector<std::string>(static_cast<std::size_t>(N)));
+    for (int a = 0; a < N; ++a) {
+      for (int l = 0; l < N; ++l) {
+        std::vector<std::string> parts;
+        if (l < n) {
+          for (int p = 0; p < P; ++p) {
+            if (at(t.pairU, p) <= l && l < at(t.pairV, p)) {
+              // (y<p>_<a> is declared only if it has terms)
+              bool has = false;
+              for (int j = 0; j < deflectionSlots && !has; ++j)
+                has = !z(j * T + 1 + 2 * p, a).empty() || !z(j * T + 2 + 2 * p, a).empty();
+              if (has) parts.push_back("y" + I(p) + "_" + I(a));
+            }
+          }
+        } else {
+          const int j = l - n + 1;
+          for (int i = 0; i < T; ++i) {
+            const std::string zi = z(j * T + i, a);
+            if (!zi.empty()) parts.push_back(times(zi, trigName(i)));
+          }
+        }
+        if (parts.empty()) continue;
+        const std::string name = "x" + I(a) + "_" + I(l);
+        body.local(name, joinSum(parts, 24));
+        X[static_cast<std::size_t>(a)][static_cast<std::size_t>(l)] = name;
+      }
+    }
+    for (int b = 0; b < N; ++b) {
+      for (int a = 0; a < N; ++a) {
+        std::string value;
+        const auto it = rate.find({std::min(a, b), std::max(a, b)});
+        if (it != rate.end()) value = it->second;
+        const std::string& xab = X[static_cast<std::size_t>(a)][static_cast<std::size_t>(b)];
+        const std::string& xba = X[static_cast<std::size_t>(b)][static_cast<std::size_t>(a)];
+        if (a != b) {
+          if (!xab.empty()) value += (value.empty() ? "" : " + ") + xab;
+          if (!xba.empty()) value += " - " + xba;
+        }
+        body.statement("C(" + I(a) + ", " + I(b) + ") = " +
+                       (value.empty() ? std::string("0.0") : "0.5 * (" + value + ")") + ";");
+      }
+    }
+    out << "\n  template <class DerivedQ, class DerivedV, class DerivedC>\n"
+        << "  static void coriolis(const double* k, const double* t, const "
+           "Eigen::MatrixBase<DerivedQ>& q,\n"
+        << "                       const Eigen::MatrixBase<DerivedV>& qd, "
+           "Eigen::MatrixBase<DerivedC>& C) noexcept {\n"
+        << body.text({"k", "t", "q", "qd"}) << "  }\n";
+  }
   out << "};\n";
 }
 

@@ -148,8 +148,9 @@ class Arm {
   }
 
   /// Inverse of the constant block of B over the last link's coordinates (theta_n, then
-  /// delta_n1..delta_nm; Traits::lastLinkBlock), and whether forward dynamics uses it (fixed
-  /// sizes with a positive definite block; always for a valid arm).
+  /// delta_n1..delta_nm; Traits::lastLinkBlock), and whether forward dynamics uses it (first-order
+  /// model, fixed sizes or run-time sizes of GeneratedKernelSizes, a positive definite block:
+  /// always for a valid arm of those sizes).
   const typename Traits::LastLinkBlock& lastLinkBlockInverse() const noexcept {
     return lastBlockInverse_;
   }
@@ -282,36 +283,41 @@ class Arm {
 
   /// The block of B over theta_n and delta_n*: constant if every term of its entries is on the
   /// basis function 1 (inertia_table.hpp); then its inverse is formed once here.
+  // Arms sized at run time eliminate the block only for the sizes of GeneratedKernelSizes, for
+  // which InertiaFactor has the fixed-size elimination.
   void buildLastLinkBlock() {
-    if constexpr (Traits::lastLinkBlock != Eigen::Dynamic) {
-      constexpr int S = Traits::lastLinkBlock;
-      const auto blockIndex = [&](int coordinate) {  // position in (theta_n, delta_n*), or -1
-        if (coordinate == n_ - 1) return 0;
-        return coordinate >= N_ - (S - 1) ? coordinate - (N_ - S) : -1;
-      };
-      typename Traits::LastLinkBlock block = Traits::LastLinkBlock::Zero();
-      bool constant = true;
-      for (int e = 0; e < table_.entries(); ++e) {
-        const int r = blockIndex(table_.entryRow[static_cast<std::size_t>(e)]),
-                  c = blockIndex(table_.entryCol[static_cast<std::size_t>(e)]);
-        if (r < 0 || c < 0) continue;
-        for (int t = table_.entryStart[static_cast<std::size_t>(e)];
-             t < table_.entryStart[static_cast<std::size_t>(e) + 1]; ++t) {
-          if (table_.basisIndex[static_cast<std::size_t>(t)] != 0) constant = false;
-          block(r, c) += table_.coefficient[static_cast<std::size_t>(t)];
-        }
-        block(c, r) = block(r, c);
+    constexpr int FixedS = Traits::lastLinkBlock;
+    if constexpr (FixedS == Eigen::Dynamic) {
+      if (runTimeKernel_ < 0) return;
+    }
+    const int S = FixedS != Eigen::Dynamic ? FixedS : 1 + modes_.back();
+    const auto blockIndex = [&](int coordinate) {  // position in (theta_n, delta_n*), or -1
+      if (coordinate == n_ - 1) return 0;
+      return coordinate >= N_ - (S - 1) ? coordinate - (N_ - S) : -1;
+    };
+    typename Traits::LastLinkBlock block = Traits::LastLinkBlock::Zero(S, S);
+    bool constant = true;
+    for (int e = 0; e < table_.entries(); ++e) {
+      const int r = blockIndex(table_.entryRow[static_cast<std::size_t>(e)]),
+                c = blockIndex(table_.entryCol[static_cast<std::size_t>(e)]);
+      if (r < 0 || c < 0) continue;
+      for (int t = table_.entryStart[static_cast<std::size_t>(e)];
+           t < table_.entryStart[static_cast<std::size_t>(e) + 1]; ++t) {
+        if (table_.basisIndex[static_cast<std::size_t>(t)] != 0) constant = false;
+        block(r, c) += table_.coefficient[static_cast<std::size_t>(t)];
       }
-      SpdFactor<S> factor;  // (the unrolled factorisation: Eigen's LLT compiles far slower)
-      eliminateLastLink_ = constant && factor.factor(block);
-      if (eliminateLastLink_) {  // column by column (g++ 12 -O1 warns on the many-column solve)
-        Eigen::Matrix<double, S, 1> column;
-        for (int c = 0; c < S; ++c) {
-          column.setZero();
-          column(c) = 1.0;
-          factor.solveInPlace(column);
-          lastBlockInverse_.col(c) = column;
-        }
+      block(c, r) = block(r, c);
+    }
+    SpdFactor<FixedS> factor(S);  // (the unrolled factorisation: Eigen's LLT compiles far slower)
+    eliminateLastLink_ = constant && factor.factor(block);
+    if (eliminateLastLink_) {  // column by column (g++ 12 -O1 warns on the many-column solve)
+      lastBlockInverse_.resize(S, S);
+      Eigen::Matrix<double, FixedS, 1> column(S);
+      for (int c = 0; c < S; ++c) {
+        column.setZero();
+        column(c) = 1.0;
+        factor.solveInPlace(column);
+        lastBlockInverse_.col(c) = column;
       }
     }
   }

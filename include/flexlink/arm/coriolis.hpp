@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <type_traits>
 
 #include "flexlink/arm/inertia.hpp"
 #include "flexlink/arm/inertia_basis.hpp"
@@ -52,6 +53,31 @@ typename ArmT::Matrix nonlinearCoriolis(
   return C;
 }
 
+/// C(q, qd) of a first-order arm by its generated kernel (GeneratedKernel::coriolis) into C
+/// (N x N); false, C untouched, for an arm that does not evaluate by one.
+template <class ArmT, class DerivedQ, class DerivedV>
+bool kernelCoriolis(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
+                    const Eigen::MatrixBase<DerivedV>& qd, typename ArmT::Matrix& C) noexcept {
+  if constexpr (ArmT::Kernel::available || !ArmT::Traits::fixedSize) {
+    if (!arm.usesGeneratedKernel()) return false;
+    visitKernel(arm, [&](auto* kernel, const double* k) {
+      using K = std::remove_pointer_t<decltype(kernel)>;
+      eigen_assert(C.rows() == K::coordinates && C.cols() == K::coordinates);
+      double trig[K::trigSize];
+      K::angles(q, trig);
+      Eigen::Map<Eigen::Matrix<double, K::coordinates, K::coordinates>> fixedC(C.data());
+      K::coriolis(k, trig, q, qd, fixedC);
+    });
+    return true;
+  } else {
+    static_cast<void>(arm);
+    static_cast<void>(q);
+    static_cast<void>(qd);
+    static_cast<void>(C);
+    return false;
+  }
+}
+
 }  // namespace detail
 
 /// h(q, qd): Coriolis and centrifugal terms by the Christoffel formula (26).
@@ -78,25 +104,28 @@ const typename ArmT::Vector& nonlinearEffects(const ArmT& arm, ArmData<ArmT, Pla
 
 /// Coriolis matrix of the Christoffel symbols, C_ij = sum_k Gamma_ijk qd_k: C qd = h and
 /// Bdot - 2 C is skew-symmetric. First-order model: C = (Bdot + X - X^T) / 2 with
-/// X = d(B qd)/dq, from one pass over the table: each entry of B gathers its terms' rows of
-/// d f / d(q, t) (detail::basisJacobian), so d B_ab / dq_l and Bdot_ab come out together.
-/// Nonlinear model: by polarisation of h.
+/// X = d(B qd)/dq, by the generated kernel where the arm has one, else from one pass over the
+/// table: each entry of B gathers its terms' rows of d f / d(q, t) (detail::basisJacobian), so
+/// d B_ab / dq_l and Bdot_ab come out together. Nonlinear model: by polarisation of h.
 template <class ArmT, class DerivedQ, class DerivedV>
 typename ArmT::Matrix coriolisMatrix(
     const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
     const Eigen::MatrixBase<DerivedV>& qd) noexcept(ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
   if (arm.isNonlinear()) return detail::nonlinearCoriolis(arm, q, qd);
+  const int N = arm.coordinates();
+  typename ArmT::Matrix C(N, N);
+  if (detail::kernelCoriolis(arm, q, qd, C)) return C;
   using Row =
       Eigen::Matrix<double, 1,
                     ArmT::Traits::coordinates == Eigen::Dynamic ? Eigen::Dynamic
                                                                 : ArmT::Traits::coordinates + 1>;
-  const int N = arm.coordinates();
   const InertiaTable& table = arm.inertiaTable();
   const detail::InertiaBasis<ArmT> basis(arm, q);
   detail::BasisJacobian<ArmT> G;
   detail::basisJacobian(arm, basis, q, qd, G);
-  typename ArmT::Matrix X = ArmT::Matrix::Zero(N, N), C = ArmT::Matrix::Zero(N, N);
+  typename ArmT::Matrix X = ArmT::Matrix::Zero(N, N);
+  C.setZero();
   const int* index = table.basisIndex.data();
   const double* coefficient = table.coefficient.data();
   for (int e = 0; e < table.entries(); ++e) {

@@ -27,6 +27,7 @@
 #include <algorithm>
 #include <limits>
 #include <memory>
+#include <type_traits>
 #include <unsupported/Eigen/AutoDiff>
 #include <utility>
 #include <vector>
@@ -513,8 +514,9 @@ void inverseDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT, Plan>& da
   detail::firstOrderInverseDerivatives(arm, data, q, qd, qdd);
 }
 
-/// The Coriolis matrix of the Christoffel symbols (as coriolisMatrix(arm, q, qd)) into data.C,
-/// from the workspace's blocks: C = (Bdot + X - X^T) / 2 = (d tau / d qd - D) / 2.
+/// The Coriolis matrix of the Christoffel symbols (as coriolisMatrix(arm, q, qd)) into data.C:
+/// by the generated kernel where the automatic plan evaluates by one (or Plan is plan::Kernel),
+/// else from the workspace's blocks: C = (Bdot + X - X^T) / 2 = (d tau / d qd - D) / 2.
 template <class ArmT, class Plan, class DerivedQ, class DerivedV>
 const typename ArmT::Matrix& coriolisMatrix(const ArmT& arm, DerivativesData<ArmT, Plan>& data,
                                             const Eigen::MatrixBase<DerivedQ>& q,
@@ -524,6 +526,9 @@ const typename ArmT::Matrix& coriolisMatrix(const ArmT& arm, DerivativesData<Arm
     auto& s = data.nonlinearScratch();
     detail::nonlinearCoriolisInto(arm, s.recursion, q, qd, s.v, s.plus, s.minus, data.C);
     return data.C;
+  }
+  if constexpr (std::is_same_v<Plan, plan::Automatic> || std::is_same_v<Plan, plan::Kernel>) {
+    if (detail::kernelCoriolis(arm, q, qd, data.C)) return data.C;
   }
   data.basis.compute(arm, q);
   detail::firstOrderDynamicsDerivatives<false>(arm, data, q, qd, qd);

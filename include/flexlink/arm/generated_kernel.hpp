@@ -37,7 +37,9 @@ struct ArmSizeList {};
 ///   angles(q, t)          the trigonometric part of the basis (1, cos, sin of the relative
 ///                         angle sums) into t[0..trigSize);
 ///   inertia(k, t, q, B)   B(q) from the coefficients k (Arm::kernelCoefficients()) and t;
-///   bias(k, t, q, qd, h)  h(q, qd) = Bdot qd - 1/2 d(qd^T B qd)/dq (eq. 26) from k and t.
+///   bias(k, t, q, qd, h)  h(q, qd) = Bdot qd - 1/2 d(qd^T B qd)/dq (eq. 26) from k and t;
+///   coriolis(k, t, q, qd, C)  the Coriolis matrix C = (Bdot + X - X^T) / 2, X = d(B qd)/dq
+///                         (the Christoffel symbols of eq. 26 contracted with qd: C qd = h).
 template <class Sizes>
 struct GeneratedKernel {
   static constexpr bool available = false;

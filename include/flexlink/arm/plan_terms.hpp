@@ -144,12 +144,18 @@ EIGEN_ALWAYS_INLINE bool planTermsInto(const ArmT& arm, ArmData<ArmT, Plan>& dat
         double angles[K::trigSize];  // (the basis's trig has the kernel's layout)
         const double* trig = basis ? basis->trig.data() : angles;
         if (!basis) K::angles(q, angles);
-        if constexpr (WithInertia) K::inertia(k, trig, q, B);
+        // run-time storage written as the kernel's fixed size
+        eigen_assert(B.rows() == K::coordinates && h.size() == K::coordinates);
+        using FixedB = Eigen::Matrix<double, K::coordinates, K::coordinates>;
+        using FixedH = Eigen::Matrix<double, K::coordinates, 1>;
+        Eigen::Map<FixedB> fixedB(B.data());
+        Eigen::Map<FixedH> fixedH(h.data());
+        if constexpr (WithInertia) K::inertia(k, trig, q, fixedB);
         if constexpr (WithInertia && Factor) {
           data.factor.factor(arm, B);  // B only: its divisions overlap h
           factored = true;
         }
-        if constexpr (WithBias) K::bias(k, trig, q, qd, h);
+        if constexpr (WithBias) K::bias(k, trig, q, qd, fixedH);
       });
     } else if constexpr (std::is_same_v<P, plan::Composite>) {
       auto& composite = dependentOn<P>(data).composite;

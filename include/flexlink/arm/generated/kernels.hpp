@@ -54,6 +54,19 @@ struct GeneratedKernel<ArmSizes<1, 1>> {
     h(0) = hd0;
     h(1) = hd1;
   }
+
+  template <class DerivedQ, class DerivedV, class DerivedC>
+  static void coriolis(const double* k, const double* t, const Eigen::MatrixBase<DerivedQ>& q,
+                       const Eigen::MatrixBase<DerivedV>& qd, Eigen::MatrixBase<DerivedC>& C) noexcept {
+    static_cast<void>(k);
+    static_cast<void>(t);
+    static_cast<void>(q);
+    static_cast<void>(qd);
+    C(0, 0) = 0.0;
+    C(1, 0) = 0.0;
+    C(0, 1) = 0.0;
+    C(1, 1) = 0.0;
+  }
 };
 
 // 1 links, modes 2: N = 3, 6 entries, 6 coefficients, basis of 3.
@@ -100,6 +113,24 @@ struct GeneratedKernel<ArmSizes<1, 2>> {
     h(0) = hd0;
     h(1) = hd1;
     h(2) = hd2;
+  }
+
+  template <class DerivedQ, class DerivedV, class DerivedC>
+  static void coriolis(const double* k, const double* t, const Eigen::MatrixBase<DerivedQ>& q,
+                       const Eigen::MatrixBase<DerivedV>& qd, Eigen::MatrixBase<DerivedC>& C) noexcept {
+    static_cast<void>(k);
+    static_cast<void>(t);
+    static_cast<void>(q);
+    static_cast<void>(qd);
+    C(0, 0) = 0.0;
+    C(1, 0) = 0.0;
+    C(2, 0) = 0.0;
+    C(0, 1) = 0.0;
+    C(1, 1) = 0.0;
+    C(2, 1) = 0.0;
+    C(0, 2) = 0.0;
+    C(1, 2) = 0.0;
+    C(2, 2) = 0.0;
   }
 };
 
@@ -153,6 +184,31 @@ struct GeneratedKernel<ArmSizes<1, 3>> {
     h(1) = hd1;
     h(2) = hd2;
     h(3) = hd3;
+  }
+
+  template <class DerivedQ, class DerivedV, class DerivedC>
+  static void coriolis(const double* k, const double* t, const Eigen::MatrixBase<DerivedQ>& q,
+                       const Eigen::MatrixBase<DerivedV>& qd, Eigen::MatrixBase<DerivedC>& C) noexcept {
+    static_cast<void>(k);
+    static_cast<void>(t);
+    static_cast<void>(q);
+    static_cast<void>(qd);
+    C(0, 0) = 0.0;
+    C(1, 0) = 0.0;
+    C(2, 0) = 0.0;
+    C(3, 0) = 0.0;
+    C(0, 1) = 0.0;
+    C(1, 1) = 0.0;
+    C(2, 1) = 0.0;
+    C(3, 1) = 0.0;
+    C(0, 2) = 0.0;
+    C(1, 2) = 0.0;
+    C(2, 2) = 0.0;
+    C(3, 2) = 0.0;
+    C(0, 3) = 0.0;
+    C(1, 3) = 0.0;
+    C(2, 3) = 0.0;
+    C(3, 3) = 0.0;
   }
 };
 
@@ -213,6 +269,40 @@ struct GeneratedKernel<ArmSizes<1, 4>> {
     h(2) = hd2;
     h(3) = hd3;
     h(4) = hd4;
+  }
+
+  template <class DerivedQ, class DerivedV, class DerivedC>
+  static void coriolis(const double* k, const double* t, const Eigen::MatrixBase<DerivedQ>& q,
+                       const Eigen::MatrixBase<DerivedV>& qd, Eigen::MatrixBase<DerivedC>& C) noexcept {
+    static_cast<void>(k);
+    static_cast<void>(t);
+    static_cast<void>(q);
+    static_cast<void>(qd);
+    C(0, 0) = 0.0;
+    C(1, 0) = 0.0;
+    C(2, 0) = 0.0;
+    C(3, 0) = 0.0;
+    C(4, 0) = 0.0;
+    C(0, 1) = 0.0;
+    C(1, 1) = 0.0;
+    C(2, 1) = 0.0;
+    C(3, 1) = 0.0;
+    C(4, 1) = 0.0;
+    C(0, 2) = 0.0;
+    C(1, 2) = 0.0;
+    C(2, 2) = 0.0;
+    C(3, 2) = 0.0;
+    C(4, 2) = 0.0;
+    C(0, 3) = 0.0;
+    C(1, 3) = 0.0;
+    C(2, 3) = 0.0;
+    C(3, 3) = 0.0;
+    C(4, 3) = 0.0;
+    C(0, 4) = 0.0;
+    C(1, 4) = 0.0;
+    C(2, 4) = 0.0;
+    C(3, 4) = 0.0;
+    C(4, 4) = 0.0;
   }
 };
 
@@ -283,6 +373,51 @@ struct GeneratedKernel<ArmSizes<1, 5>> {
     h(3) = hd3;
     h(4) = hd4;
     h(5) = hd5;
+  }
+
+  template <class DerivedQ, class DerivedV, class DerivedC>
+  static void coriolis(const double* k, const double* t, const Eigen::MatrixBase<DerivedQ>& q,
+                       const Eigen::MatrixBase<DerivedV>& qd, Eigen::MatrixBase<DerivedC>& C) noexcept {
+    static_cast<void>(k);
+    static_cast<void>(t);
+    static_cast<void>(q);
+    static_cast<void>(qd);
+    C(0, 0) = 0.0;
+    C(1, 0) = 0.0;
+    C(2, 0) = 0.0;
+    C(3, 0) = 0.0;
+    C(4, 0) = 0.0;
+    C(5, 0) = 0.0;
+    C(0, 1) = 0.0;
+    C(1, 1) = 0.0;
+    C(2, 1) = 0.0;
+    C(3, 1) = 0.0;
+    C(4, 1) = 0.0;
+    C(5, 1) = 0.0;
+    C(0, 2) = 0.0;
+    C(1, 2) = 0.0;
+    C(2, 2) = 0.0;
+    C(3, 2) = 0.0;
+    C(4, 2) = 0.0;
+    C(5, 2) = 0.0;
+    C(0, 3) = 0.0;
+    C(1, 3) = 0.0;
+    C(2, 3) = 0.0;
+    C(3, 3) = 0.0;
+    C(4, 3) = 0.0;
+    C(5, 3) = 0.0;
+    C(0, 4) = 0.0;
+    C(1, 4) = 0.0;
+    C(2, 4) = 0.0;
+    C(3, 4) = 0.0;
+    C(4, 4) = 0.0;
+    C(5, 4) = 0.0;
+    C(0, 5) = 0.0;
+    C(1, 5) = 0.0;
+    C(2, 5) = 0.0;
+    C(3, 5) = 0.0;
+    C(4, 5) = 0.0;
+    C(5, 5) = 0.0;
   }
 };
 
@@ -426,6 +561,68 @@ struct GeneratedKernel<ArmSizes<2, 1, 1>> {
     h(1) = hd1 - (G0);
     h(2) = hd2 - (W5 * s0);
     h(3) = hd3 - (W8 * s0);
+  }
+
+  template <class DerivedQ, class DerivedV, class DerivedC>
+  static void coriolis(const double* k, const double* t, const Eigen::MatrixBase<DerivedQ>& q,
+                       const Eigen::MatrixBase<DerivedV>& qd, Eigen::MatrixBase<DerivedC>& C) noexcept {
+    const double c0 = t[1];
+    const double s0 = t[2];
+    const double q2 = q(2);
+    const double q3 = q(3);
+    const double v0 = qd(0);
+    const double v1 = qd(1);
+    const double v2 = qd(2);
+    const double v3 = qd(3);
+    const double w0 = v1;
+    const double z1_0 = k[1] * v0 + k[5] * v1 + k[9] * v2 + k[12] * v3;
+    const double z1_2 = k[9] * v0 + k[16] * v1 + k[21] * v2 + k[24] * v3;
+    const double z1_3 = k[12] * v0 + k[24] * v2;
+    const double z5_0 = k[2] * v0 + k[6] * v1 + k[13] * v3;
+    const double z5_1 = k[6] * v0 + k[17] * v2;
+    const double z5_2 = k[17] * v1 + k[25] * v3;
+    const double z5_3 = k[13] * v0 + k[25] * v2;
+    const double z8_0 = k[3] * v0 + k[7] * v1 + k[10] * v2;
+    const double z8_1 = k[7] * v0 + k[18] * v2;
+    const double z8_2 = k[10] * v0 + k[18] * v1 + k[22] * v2;
+    const double r1 = -s0 * w0;
+    const double r5 = (c0 * w0 * q2 + s0 * v2);
+    const double r8 = (c0 * w0 * q3 + s0 * v3);
+    const double d0_0 = k[1] * r1 + k[2] * r5 + k[3] * r8;
+    const double d0_1 = k[5] * r1 + k[6] * r5 + k[7] * r8;
+    const double d0_2 = k[9] * r1 + k[10] * r8;
+    const double d0_3 = k[12] * r1 + k[13] * r5;
+    const double d1_2 = k[16] * r1 + k[17] * r5 + k[18] * r8;
+    const double d2_2 = k[21] * r1 + k[22] * r8;
+    const double d2_3 = k[24] * r1 + k[25] * r5;
+    const double y0_0 = c0 * (z5_0 * q2 + z8_0 * q3) - s0 * (z1_0);
+    const double y0_2 = c0 * (z5_2 * q2 + z8_2 * q3) - s0 * (z1_2);
+    const double y0_3 = c0 * (z5_3 * q2) - s0 * (z1_3);
+    const double x0_1 = y0_0;
+    const double x0_2 = z5_0 * s0;
+    const double x0_3 = z8_0 * s0;
+    const double x1_2 = z5_1 * s0;
+    const double x1_3 = z8_1 * s0;
+    const double x2_1 = y0_2;
+    const double x2_3 = z8_2 * s0;
+    const double x3_1 = y0_3;
+    const double x3_2 = z5_3 * s0;
+    C(0, 0) = 0.5 * (d0_0);
+    C(1, 0) = 0.5 * (d0_1 - x0_1);
+    C(2, 0) = 0.5 * (d0_2 - x0_2);
+    C(3, 0) = 0.5 * (d0_3 - x0_3);
+    C(0, 1) = 0.5 * (d0_1 + x0_1);
+    C(1, 1) = 0.0;
+    C(2, 1) = 0.5 * (d1_2 + x2_1 - x1_2);
+    C(3, 1) = 0.5 * (x3_1 - x1_3);
+    C(0, 2) = 0.5 * (d0_2 + x0_2);
+    C(1, 2) = 0.5 * (d1_2 + x1_2 - x2_1);
+    C(2, 2) = 0.5 * (d2_2);
+    C(3, 2) = 0.5 * (d2_3 + x3_2 - x2_3);
+    C(0, 3) = 0.5 * (d0_3 + x0_3);
+    C(1, 3) = 0.5 * (x1_3 - x3_1);
+    C(2, 3) = 0.5 * (d2_3 + x2_3 - x3_2);
+    C(3, 3) = 0.0;
   }
 };
 
@@ -706,6 +903,135 @@ struct GeneratedKernel<ArmSizes<2, 2, 2>> {
     h(3) = hd3 - (W8 * s0);
     h(4) = hd4 - (W11 * s0);
     h(5) = hd5 - (W14 * s0);
+  }
+
+  template <class DerivedQ, class DerivedV, class DerivedC>
+  static void coriolis(const double* k, const double* t, const Eigen::MatrixBase<DerivedQ>& q,
+                       const Eigen::MatrixBase<DerivedV>& qd, Eigen::MatrixBase<DerivedC>& C) noexcept {
+    const double c0 = t[1];
+    const double s0 = t[2];
+    const double q2 = q(2);
+    const double q3 = q(3);
+    const double q4 = q(4);
+    const double q5 = q(5);
+    const double v0 = qd(0);
+    const double v1 = qd(1);
+    const double v2 = qd(2);
+    const double v3 = qd(3);
+    const double v4 = qd(4);
+    const double v5 = qd(5);
+    const double w0 = v1;
+    const double z1_0 = k[1] * v0 + k[7] * v1 + k[13] * v2 + k[18] * v3 + k[23] * v4 + k[27] * v5;
+    const double z1_2 = k[13] * v0 + k[32] * v1 + k[46] * v2 + k[50] * v3 + k[54] * v4
+        + k[58] * v5;
+    const double z1_3 = k[18] * v0 + k[38] * v1 + k[50] * v2 + k[62] * v3 + k[66] * v4
+        + k[70] * v5;
+    const double z1_4 = k[23] * v0 + k[54] * v2 + k[66] * v3;
+    const double z1_5 = k[27] * v0 + k[58] * v2 + k[70] * v3;
+    const double z5_0 = k[2] * v0 + k[8] * v1 + k[19] * v3 + k[24] * v4 + k[28] * v5;
+    const double z5_1 = k[8] * v0 + k[33] * v2 + k[39] * v3;
+    const double z5_2 = k[33] * v1 + k[55] * v4 + k[59] * v5;
+    const double z5_3 = k[19] * v0 + k[39] * v1 + k[67] * v4 + k[71] * v5;
+    const double z5_4 = k[24] * v0 + k[55] * v2 + k[67] * v3;
+    const double z5_5 = k[28] * v0 + k[59] * v2 + k[71] * v3;
+    const double z8_0 = k[3] * v0 + k[9] * v1 + k[14] * v2 + k[25] * v4 + k[29] * v5;
+    const double z8_1 = k[9] * v0 + k[34] * v2 + k[40] * v3;
+    const double z8_2 = k[14] * v0 + k[34] * v1 + k[56] * v4 + k[60] * v5;
+    const double z8_3 = k[40] * v1 + k[68] * v4 + k[72] * v5;
+    const double z8_4 = k[25] * v0 + k[56] * v2 + k[68] * v3;
+    const double z8_5 = k[29] * v0 + k[60] * v2 + k[72] * v3;
+    const double z11_0 = k[4] * v0 + k[10] * v1 + k[15] * v2 + k[20] * v3;
+    const double z11_1 = k[10] * v0 + k[35] * v2 + k[41] * v3;
+    const double z11_2 = k[15] * v0 + k[35] * v1 + k[47] * v2 + k[51] * v3;
+    const double z11_3 = k[20] * v0 + k[41] * v1 + k[51] * v2 + k[63] * v3;
+    const double z14_0 = k[5] * v0 + k[11] * v1 + k[16] * v2 + k[21] * v3;
+    const double z14_1 = k[11] * v0 + k[36] * v2 + k[42] * v3;
+    const double z14_2 = k[16] * v0 + k[36] * v1 + k[48] * v2 + k[52] * v3;
+    const double z14_3 = k[21] * v0 + k[42] * v1 + k[52] * v2 + k[64] * v3;
+    const double r1 = -s0 * w0;
+    const double r5 = (c0 * w0 * q2 + s0 * v2);
+    const double r8 = (c0 * w0 * q3 + s0 * v3);
+    const double r11 = (c0 * w0 * q4 + s0 * v4);
+    const double r14 = (c0 * w0 * q5 + s0 * v5);
+    const double d0_0 = k[1] * r1 + k[2] * r5 + k[3] * r8 + k[4] * r11 + k[5] * r14;
+    const double d0_1 = k[7] * r1 + k[8] * r5 + k[9] * r8 + k[10] * r11 + k[11] * r14;
+    const double d0_2 = k[13] * r1 + k[14] * r8 + k[15] * r11 + k[16] * r14;
+    const double d0_3 = k[18] * r1 + k[19] * r5 + k[20] * r11 + k[21] * r14;
+    const double d0_4 = k[23] * r1 + k[24] * r5 + k[25] * r8;
+    const double d0_5 = k[27] * r1 + k[28] * r5 + k[29] * r8;
+    const double d1_2 = k[32] * r1 + k[33] * r5 + k[34] * r8 + k[35] * r11 + k[36] * r14;
+    const double d1_3 = k[38] * r1 + k[39] * r5 + k[40] * r8 + k[41] * r11 + k[42] * r14;
+    const double d2_2 = k[46] * r1 + k[47] * r11 + k[48] * r14;
+    const double d2_3 = k[50] * r1 + k[51] * r11 + k[52] * r14;
+    const double d2_4 = k[54] * r1 + k[55] * r5 + k[56] * r8;
+    const double d2_5 = k[58] * r1 + k[59] * r5 + k[60] * r8;
+    const double d3_3 = k[62] * r1 + k[63] * r11 + k[64] * r14;
+    const double d3_4 = k[66] * r1 + k[67] * r5 + k[68] * r8;
+    const double d3_5 = k[70] * r1 + k[71] * r5 + k[72] * r8;
+    const double y0_0 = c0 * (z5_0 * q2 + z8_0 * q3 + z11_0 * q4 + z14_0 * q5) - s0 * (z1_0);
+    const double y0_2 = c0 * (z5_2 * q2 + z8_2 * q3 + z11_2 * q4 + z14_2 * q5) - s0 * (z1_2);
+    const double y0_3 = c0 * (z5_3 * q2 + z8_3 * q3 + z11_3 * q4 + z14_3 * q5) - s0 * (z1_3);
+    const double y0_4 = c0 * (z5_4 * q2 + z8_4 * q3) - s0 * (z1_4);
+    const double y0_5 = c0 * (z5_5 * q2 + z8_5 * q3) - s0 * (z1_5);
+    const double x0_1 = y0_0;
+    const double x0_2 = z5_0 * s0;
+    const double x0_3 = z8_0 * s0;
+    const double x0_4 = z11_0 * s0;
+    const double x0_5 = z14_0 * s0;
+    const double x1_2 = z5_1 * s0;
+    const double x1_3 = z8_1 * s0;
+    const double x1_4 = z11_1 * s0;
+    const double x1_5 = z14_1 * s0;
+    const double x2_1 = y0_2;
+    const double x2_3 = z8_2 * s0;
+    const double x2_4 = z11_2 * s0;
+    const double x2_5 = z14_2 * s0;
+    const double x3_1 = y0_3;
+    const double x3_2 = z5_3 * s0;
+    const double x3_4 = z11_3 * s0;
+    const double x3_5 = z14_3 * s0;
+    const double x4_1 = y0_4;
+    const double x4_2 = z5_4 * s0;
+    const double x4_3 = z8_4 * s0;
+    const double x5_1 = y0_5;
+    const double x5_2 = z5_5 * s0;
+    const double x5_3 = z8_5 * s0;
+    C(0, 0) = 0.5 * (d0_0);
+    C(1, 0) = 0.5 * (d0_1 - x0_1);
+    C(2, 0) = 0.5 * (d0_2 - x0_2);
+    C(3, 0) = 0.5 * (d0_3 - x0_3);
+    C(4, 0) = 0.5 * (d0_4 - x0_4);
+    C(5, 0) = 0.5 * (d0_5 - x0_5);
+    C(0, 1) = 0.5 * (d0_1 + x0_1);
+    C(1, 1) = 0.0;
+    C(2, 1) = 0.5 * (d1_2 + x2_1 - x1_2);
+    C(3, 1) = 0.5 * (d1_3 + x3_1 - x1_3);
+    C(4, 1) = 0.5 * (x4_1 - x1_4);
+    C(5, 1) = 0.5 * (x5_1 - x1_5);
+    C(0, 2) = 0.5 * (d0_2 + x0_2);
+    C(1, 2) = 0.5 * (d1_2 + x1_2 - x2_1);
+    C(2, 2) = 0.5 * (d2_2);
+    C(3, 2) = 0.5 * (d2_3 + x3_2 - x2_3);
+    C(4, 2) = 0.5 * (d2_4 + x4_2 - x2_4);
+    C(5, 2) = 0.5 * (d2_5 + x5_2 - x2_5);
+    C(0, 3) = 0.5 * (d0_3 + x0_3);
+    C(1, 3) = 0.5 * (d1_3 + x1_3 - x3_1);
+    C(2, 3) = 0.5 * (d2_3 + x2_3 - x3_2);
+    C(3, 3) = 0.5 * (d3_3);
+    C(4, 3) = 0.5 * (d3_4 + x4_3 - x3_4);
+    C(5, 3) = 0.5 * (d3_5 + x5_3 - x3_5);
+    C(0, 4) = 0.5 * (d0_4 + x0_4);
+    C(1, 4) = 0.5 * (x1_4 - x4_1);
+    C(2, 4) = 0.5 * (d2_4 + x2_4 - x4_2);
+    C(3, 4) = 0.5 * (d3_4 + x3_4 - x4_3);
+    C(4, 4) = 0.0;
+    C(5, 4) = 0.0;
+    C(0, 5) = 0.5 * (d0_5 + x0_5);
+    C(1, 5) = 0.5 * (x1_5 - x5_1);
+    C(2, 5) = 0.5 * (d2_5 + x2_5 - x5_2);
+    C(3, 5) = 0.5 * (d3_5 + x3_5 - x5_3);
+    C(4, 5) = 0.0;
+    C(5, 5) = 0.0;
   }
 };
 
@@ -1209,6 +1535,236 @@ struct GeneratedKernel<ArmSizes<2, 3, 3>> {
     h(5) = hd5 - (W14 * s0);
     h(6) = hd6 - (W17 * s0);
     h(7) = hd7 - (W20 * s0);
+  }
+
+  template <class DerivedQ, class DerivedV, class DerivedC>
+  static void coriolis(const double* k, const double* t, const Eigen::MatrixBase<DerivedQ>& q,
+                       const Eigen::MatrixBase<DerivedV>& qd, Eigen::MatrixBase<DerivedC>& C) noexcept {
+    const double c0 = t[1];
+    const double s0 = t[2];
+    const double q2 = q(2);
+    const double q3 = q(3);
+    const double q4 = q(4);
+    const double q5 = q(5);
+    const double q6 = q(6);
+    const double q7 = q(7);
+    const double v0 = qd(0);
+    const double v1 = qd(1);
+    const double v2 = qd(2);
+    const double v3 = qd(3);
+    const double v4 = qd(4);
+    const double v5 = qd(5);
+    const double v6 = qd(6);
+    const double v7 = qd(7);
+    const double w0 = v1;
+    const double z1_0 = k[1] * v0 + k[9] * v1 + k[17] * v2 + k[24] * v3 + k[31] * v4 + k[38] * v5
+        + k[43] * v6 + k[48] * v7;
+    const double z1_2 = k[17] * v0 + k[54] * v1 + k[81] * v2 + k[86] * v3 + k[91] * v4
+        + k[96] * v5 + k[101] * v6 + k[106] * v7;
+    const double z1_3 = k[24] * v0 + k[62] * v1 + k[86] * v2 + k[111] * v3 + k[116] * v4
+        + k[121] * v5 + k[126] * v6 + k[131] * v7;
+    const double z1_4 = k[31] * v0 + k[70] * v1 + k[91] * v2 + k[116] * v3 + k[136] * v4
+        + k[141] * v5 + k[146] * v6 + k[151] * v7;
+    const double z1_5 = k[38] * v0 + k[96] * v2 + k[121] * v3 + k[141] * v4;
+    const double z1_6 = k[43] * v0 + k[101] * v2 + k[126] * v3 + k[146] * v4;
+    const double z1_7 = k[48] * v0 + k[106] * v2 + k[131] * v3 + k[151] * v4;
+    const double z5_0 = k[2] * v0 + k[10] * v1 + k[25] * v3 + k[32] * v4 + k[39] * v5 + k[44] * v6
+        + k[49] * v7;
+    const double z5_1 = k[10] * v0 + k[55] * v2 + k[63] * v3 + k[71] * v4;
+    const double z5_2 = k[55] * v1 + k[97] * v5 + k[102] * v6 + k[107] * v7;
+    const double z5_3 = k[25] * v0 + k[63] * v1 + k[122] * v5 + k[127] * v6 + k[132] * v7;
+    const double z5_4 = k[32] * v0 + k[71] * v1 + k[142] * v5 + k[147] * v6 + k[152] * v7;
+    const double z5_5 = k[39] * v0 + k[97] * v2 + k[122] * v3 + k[142] * v4;
+    const double z5_6 = k[44] * v0 + k[102] * v2 + k[127] * v3 + k[147] * v4;
+    const double z5_7 = k[49] * v0 + k[107] * v2 + k[132] * v3 + k[152] * v4;
+    const double z8_0 = k[3] * v0 + k[11] * v1 + k[18] * v2 + k[33] * v4 + k[40] * v5 + k[45] * v6
+        + k[50] * v7;
+    const double z8_1 = k[11] * v0 + k[56] * v2 + k[64] * v3 + k[72] * v4;
+    const double z8_2 = k[18] * v0 + k[56] * v1 + k[98] * v5 + k[103] * v6 + k[108] * v7;
+    const double z8_3 = k[64] * v1 + k[123] * v5 + k[128] * v6 + k[133] * v7;
+    const double z8_4 = k[33] * v0 + k[72] * v1 + k[143] * v5 + k[148] * v6 + k[153] * v7;
+    const double z8_5 = k[40] * v0 + k[98] * v2 + k[123] * v3 + k[143] * v4;
+    const double z8_6 = k[45] * v0 + k[103] * v2 + k[128] * v3 + k[148] * v4;
+    const double z8_7 = k[50] * v0 + k[108] * v2 + k[133] * v3 + k[153] * v4;
+    const double z11_0 = k[4] * v0 + k[12] * v1 + k[19] * v2 + k[26] * v3 + k[41] * v5 + k[46] * v6
+        + k[51] * v7;
+    const double z11_1 = k[12] * v0 + k[57] * v2 + k[65] * v3 + k[73] * v4;
+    const double z11_2 = k[19] * v0 + k[57] * v1 + k[99] * v5 + k[104] * v6 + k[109] * v7;
+    const double z11_3 = k[26] * v0 + k[65] * v1 + k[124] * v5 + k[129] * v6 + k[134] * v7;
+    const double z11_4 = k[73] * v1 + k[144] * v5 + k[149] * v6 + k[154] * v7;
+    const double z11_5 = k[41] * v0 + k[99] * v2 + k[124] * v3 + k[144] * v4;
+    const double z11_6 = k[46] * v0 + k[104] * v2 + k[129] * v3 + k[149] * v4;
+    const double z11_7 = k[51] * v0 + k[109] * v2 + k[134] * v3 + k[154] * v4;
+    const double z14_0 = k[5] * v0 + k[13] * v1 + k[20] * v2 + k[27] * v3 + k[34] * v4;
+    const double z14_1 = k[13] * v0 + k[58] * v2 + k[66] * v3 + k[74] * v4;
+    const double z14_2 = k[20] * v0 + k[58] * v1 + k[82] * v2 + k[87] * v3 + k[92] * v4;
+    const double z14_3 = k[27] * v0 + k[66] * v1 + k[87] * v2 + k[112] * v3 + k[117] * v4;
+    const double z14_4 = k[34] * v0 + k[74] * v1 + k[92] * v2 + k[117] * v3 + k[137] * v4;
+    const double z17_0 = k[6] * v0 + k[14] * v1 + k[21] * v2 + k[28] * v3 + k[35] * v4;
+    const double z17_1 = k[14] * v0 + k[59] * v2 + k[67] * v3 + k[75] * v4;
+    const double z17_2 = k[21] * v0 + k[59] * v1 + k[83] * v2 + k[88] * v3 + k[93] * v4;
+    const double z17_3 = k[28] * v0 + k[67] * v1 + k[88] * v2 + k[113] * v3 + k[118] * v4;
+    const double z17_4 = k[35] * v0 + k[75] * v1 + k[93] * v2 + k[118] * v3 + k[138] * v4;
+    const double z20_0 = k[7] * v0 + k[15] * v1 + k[22] * v2 + k[29] * v3 + k[36] * v4;
+    const double z20_1 = k[15] * v0 + k[60] * v2 + k[68] * v3 + k[76] * v4;
+    const double z20_2 = k[22] * v0 + k[60] * v1 + k[84] * v2 + k[89] * v3 + k[94] * v4;
+    const double z20_3 = k[29] * v0 + k[68] * v1 + k[89] * v2 + k[114] * v3 + k[119] * v4;
+    const double z20_4 = k[36] * v0 + k[76] * v1 + k[94] * v2 + k[119] * v3 + k[139] * v4;
+    const double r1 = -s0 * w0;
+    const double r5 = (c0 * w0 * q2 + s0 * v2);
+    const double r8 = (c0 * w0 * q3 + s0 * v3);
+    const double r11 = (c0 * w0 * q4 + s0 * v4);
+    const double r14 = (c0 * w0 * q5 + s0 * v5);
+    const double r17 = (c0 * w0 * q6 + s0 * v6);
+    const double r20 = (c0 * w0 * q7 + s0 * v7);
+    const double d0_0 = k[1] * r1 + k[2] * r5 + k[3] * r8 + k[4] * r11 + k[5] * r14 + k[6] * r17
+        + k[7] * r20;
+    const double d0_1 = k[9] * r1 + k[10] * r5 + k[11] * r8 + k[12] * r11 + k[13] * r14
+        + k[14] * r17 + k[15] * r20;
+    const double d0_2 = k[17] * r1 + k[18] * r8 + k[19] * r11 + k[20] * r14 + k[21] * r17
+        + k[22] * r20;
+    const double d0_3 = k[24] * r1 + k[25] * r5 + k[26] * r11 + k[27] * r14 + k[28] * r17
+        + k[29] * r20;
+    const double d0_4 = k[31] * r1 + k[32] * r5 + k[33] * r8 + k[34] * r14 + k[35] * r17
+        + k[36] * r20;
+    const double d0_5 = k[38] * r1 + k[39] * r5 + k[40] * r8 + k[41] * r11;
+    const double d0_6 = k[43] * r1 + k[44] * r5 + k[45] * r8 + k[46] * r11;
+    const double d0_7 = k[48] * r1 + k[49] * r5 + k[50] * r8 + k[51] * r11;
+    const double d1_2 = k[54] * r1 + k[55] * r5 + k[56] * r8 + k[57] * r11 + k[58] * r14
+        + k[59] * r17 + k[60] * r20;
+    const double d1_3 = k[62] * r1 + k[63] * r5 + k[64] * r8 + k[65] * r11 + k[66] * r14
+        + k[67] * r17 + k[68] * r20;
+    const double d1_4 = k[70] * r1 + k[71] * r5 + k[72] * r8 + k[73] * r11 + k[74] * r14
+        + k[75] * r17 + k[76] * r20;
+    const double d2_2 = k[81] * r1 + k[82] * r14 + k[83] * r17 + k[84] * r20;
+    const double d2_3 = k[86] * r1 + k[87] * r14 + k[88] * r17 + k[89] * r20;
+    const double d2_4 = k[91] * r1 + k[92] * r14 + k[93] * r17 + k[94] * r20;
+    const double d2_5 = k[96] * r1 + k[97] * r5 + k[98] * r8 + k[99] * r11;
+    const double d2_6 = k[101] * r1 + k[102] * r5 + k[103] * r8 + k[104] * r11;
+    const double d2_7 = k[106] * r1 + k[107] * r5 + k[108] * r8 + k[109] * r11;
+    const double d3_3 = k[111] * r1 + k[112] * r14 + k[113] * r17 + k[114] * r20;
+    const double d3_4 = k[116] * r1 + k[117] * r14 + k[118] * r17 + k[119] * r20;
+    const double d3_5 = k[121] * r1 + k[122] * r5 + k[123] * r8 + k[124] * r11;
+    const double d3_6 = k[126] * r1 + k[127] * r5 + k[128] * r8 + k[129] * r11;
+    const double d3_7 = k[131] * r1 + k[132] * r5 + k[133] * r8 + k[134] * r11;
+    const double d4_4 = k[136] * r1 + k[137] * r14 + k[138] * r17 + k[139] * r20;
+    const double d4_5 = k[141] * r1 + k[142] * r5 + k[143] * r8 + k[144] * r11;
+    const double d4_6 = k[146] * r1 + k[147] * r5 + k[148] * r8 + k[149] * r11;
+    const double d4_7 = k[151] * r1 + k[152] * r5 + k[153] * r8 + k[154] * r11;
+    const double y0_0 = c0 * (z5_0 * q2 + z8_0 * q3 + z11_0 * q4 + z14_0 * q5 + z17_0 * q6 + z20_0 * q7) - s0 * (z1_0);
+    const double y0_2 = c0 * (z5_2 * q2 + z8_2 * q3 + z11_2 * q4 + z14_2 * q5 + z17_2 * q6 + z20_2 * q7) - s0 * (z1_2);
+    const double y0_3 = c0 * (z5_3 * q2 + z8_3 * q3 + z11_3 * q4 + z14_3 * q5 + z17_3 * q6 + z20_3 * q7) - s0 * (z1_3);
+    const double y0_4 = c0 * (z5_4 * q2 + z8_4 * q3 + z11_4 * q4 + z14_4 * q5 + z17_4 * q6 + z20_4 * q7) - s0 * (z1_4);
+    const double y0_5 = c0 * (z5_5 * q2 + z8_5 * q3 + z11_5 * q4) - s0 * (z1_5);
+    const double y0_6 = c0 * (z5_6 * q2 + z8_6 * q3 + z11_6 * q4) - s0 * (z1_6);
+    const double y0_7 = c0 * (z5_7 * q2 + z8_7 * q3 + z11_7 * q4) - s0 * (z1_7);
+    const double x0_1 = y0_0;
+    const double x0_2 = z5_0 * s0;
+    const double x0_3 = z8_0 * s0;
+    const double x0_4 = z11_0 * s0;
+    const double x0_5 = z14_0 * s0;
+    const double x0_6 = z17_0 * s0;
+    const double x0_7 = z20_0 * s0;
+    const double x1_2 = z5_1 * s0;
+    const double x1_3 = z8_1 * s0;
+    const double x1_4 = z11_1 * s0;
+    const double x1_5 = z14_1 * s0;
+    const double x1_6 = z17_1 * s0;
+    const double x1_7 = z20_1 * s0;
+    const double x2_1 = y0_2;
+    const double x2_3 = z8_2 * s0;
+    const double x2_4 = z11_2 * s0;
+    const double x2_5 = z14_2 * s0;
+    const double x2_6 = z17_2 * s0;
+    const double x2_7 = z20_2 * s0;
+    const double x3_1 = y0_3;
+    const double x3_2 = z5_3 * s0;
+    const double x3_4 = z11_3 * s0;
+    const double x3_5 = z14_3 * s0;
+    const double x3_6 = z17_3 * s0;
+    const double x3_7 = z20_3 * s0;
+    const double x4_1 = y0_4;
+    const double x4_2 = z5_4 * s0;
+    const double x4_3 = z8_4 * s0;
+    const double x4_5 = z14_4 * s0;
+    const double x4_6 = z17_4 * s0;
+    const double x4_7 = z20_4 * s0;
+    const double x5_1 = y0_5;
+    const double x5_2 = z5_5 * s0;
+    const double x5_3 = z8_5 * s0;
+    const double x5_4 = z11_5 * s0;
+    const double x6_1 = y0_6;
+    const double x6_2 = z5_6 * s0;
+    const double x6_3 = z8_6 * s0;
+    const double x6_4 = z11_6 * s0;
+    const double x7_1 = y0_7;
+    const double x7_2 = z5_7 * s0;
+    const double x7_3 = z8_7 * s0;
+    const double x7_4 = z11_7 * s0;
+    C(0, 0) = 0.5 * (d0_0);
+    C(1, 0) = 0.5 * (d0_1 - x0_1);
+    C(2, 0) = 0.5 * (d0_2 - x0_2);
+    C(3, 0) = 0.5 * (d0_3 - x0_3);
+    C(4, 0) = 0.5 * (d0_4 - x0_4);
+    C(5, 0) = 0.5 * (d0_5 - x0_5);
+    C(6, 0) = 0.5 * (d0_6 - x0_6);
+    C(7, 0) = 0.5 * (d0_7 - x0_7);
+    C(0, 1) = 0.5 * (d0_1 + x0_1);
+    C(1, 1) = 0.0;
+    C(2, 1) = 0.5 * (d1_2 + x2_1 - x1_2);
+    C(3, 1) = 0.5 * (d1_3 + x3_1 - x1_3);
+    C(4, 1) = 0.5 * (d1_4 + x4_1 - x1_4);
+    C(5, 1) = 0.5 * (x5_1 - x1_5);
+    C(6, 1) = 0.5 * (x6_1 - x1_6);
+    C(7, 1) = 0.5 * (x7_1 - x1_7);
+    C(0, 2) = 0.5 * (d0_2 + x0_2);
+    C(1, 2) = 0.5 * (d1_2 + x1_2 - x2_1);
+    C(2, 2) = 0.5 * (d2_2);
+    C(3, 2) = 0.5 * (d2_3 + x3_2 - x2_3);
+    C(4, 2) = 0.5 * (d2_4 + x4_2 - x2_4);
+    C(5, 2) = 0.5 * (d2_5 + x5_2 - x2_5);
+    C(6, 2) = 0.5 * (d2_6 + x6_2 - x2_6);
+    C(7, 2) = 0.5 * (d2_7 + x7_2 - x2_7);
+    C(0, 3) = 0.5 * (d0_3 + x0_3);
+    C(1, 3) = 0.5 * (d1_3 + x1_3 - x3_1);
+    C(2, 3) = 0.5 * (d2_3 + x2_3 - x3_2);
+    C(3, 3) = 0.5 * (d3_3);
+    C(4, 3) = 0.5 * (d3_4 + x4_3 - x3_4);
+    C(5, 3) = 0.5 * (d3_5 + x5_3 - x3_5);
+    C(6, 3) = 0.5 * (d3_6 + x6_3 - x3_6);
+    C(7, 3) = 0.5 * (d3_7 + x7_3 - x3_7);
+    C(0, 4) = 0.5 * (d0_4 + x0_4);
+    C(1, 4) = 0.5 * (d1_4 + x1_4 - x4_1);
+    C(2, 4) = 0.5 * (d2_4 + x2_4 - x4_2);
+    C(3, 4) = 0.5 * (d3_4 + x3_4 - x4_3);
+    C(4, 4) = 0.5 * (d4_4);
+    C(5, 4) = 0.5 * (d4_5 + x5_4 - x4_5);
+    C(6, 4) = 0.5 * (d4_6 + x6_4 - x4_6);
+    C(7, 4) = 0.5 * (d4_7 + x7_4 - x4_7);
+    C(0, 5) = 0.5 * (d0_5 + x0_5);
+    C(1, 5) = 0.5 * (x1_5 - x5_1);
+    C(2, 5) = 0.5 * (d2_5 + x2_5 - x5_2);
+    C(3, 5) = 0.5 * (d3_5 + x3_5 - x5_3);
+    C(4, 5) = 0.5 * (d4_5 + x4_5 - x5_4);
+    C(5, 5) = 0.0;
+    C(6, 5) = 0.0;
+    C(7, 5) = 0.0;
+    C(0, 6) = 0.5 * (d0_6 + x0_6);
+    C(1, 6) = 0.5 * (x1_6 - x6_1);
+    C(2, 6) = 0.5 * (d2_6 + x2_6 - x6_2);
+    C(3, 6) = 0.5 * (d3_6 + x3_6 - x6_3);
+    C(4, 6) = 0.5 * (d4_6 + x4_6 - x6_4);
+    C(5, 6) = 0.0;
+    C(6, 6) = 0.0;
+    C(7, 6) = 0.0;
+    C(0, 7) = 0.5 * (d0_7 + x0_7);
+    C(1, 7) = 0.5 * (x1_7 - x7_1);
+    C(2, 7) = 0.5 * (d2_7 + x2_7 - x7_2);
+    C(3, 7) = 0.5 * (d3_7 + x3_7 - x7_3);
+    C(4, 7) = 0.5 * (d4_7 + x4_7 - x7_4);
+    C(5, 7) = 0.0;
+    C(6, 7) = 0.0;
+    C(7, 7) = 0.0;
   }
 };
 
@@ -2020,6 +2576,384 @@ struct GeneratedKernel<ArmSizes<2, 4, 4>> {
     h(7) = hd7 - (W20 * s0);
     h(8) = hd8 - (W23 * s0);
     h(9) = hd9 - (W26 * s0);
+  }
+
+  template <class DerivedQ, class DerivedV, class DerivedC>
+  static void coriolis(const double* k, const double* t, const Eigen::MatrixBase<DerivedQ>& q,
+                       const Eigen::MatrixBase<DerivedV>& qd, Eigen::MatrixBase<DerivedC>& C) noexcept {
+    const double c0 = t[1];
+    const double s0 = t[2];
+    const double q2 = q(2);
+    const double q3 = q(3);
+    const double q4 = q(4);
+    const double q5 = q(5);
+    const double q6 = q(6);
+    const double q7 = q(7);
+    const double q8 = q(8);
+    const double q9 = q(9);
+    const double v0 = qd(0);
+    const double v1 = qd(1);
+    const double v2 = qd(2);
+    const double v3 = qd(3);
+    const double v4 = qd(4);
+    const double v5 = qd(5);
+    const double v6 = qd(6);
+    const double v7 = qd(7);
+    const double v8 = qd(8);
+    const double v9 = qd(9);
+    const double w0 = v1;
+    const double z1_0 = k[1] * v0 + k[11] * v1 + k[21] * v2 + k[30] * v3 + k[39] * v4 + k[48] * v5
+        + k[57] * v6 + k[63] * v7 + k[69] * v8 + k[75] * v9;
+    const double z1_2 = k[21] * v0 + k[82] * v1 + k[126] * v2 + k[132] * v3 + k[138] * v4
+        + k[144] * v5 + k[150] * v6 + k[156] * v7 + k[162] * v8 + k[168] * v9;
+    const double z1_3 = k[30] * v0 + k[92] * v1 + k[132] * v2 + k[174] * v3 + k[180] * v4
+        + k[186] * v5 + k[192] * v6 + k[198] * v7 + k[204] * v8 + k[210] * v9;
+    const double z1_4 = k[39] * v0 + k[102] * v1 + k[138] * v2 + k[180] * v3 + k[216] * v4
+        + k[222] * v5 + k[228] * v6 + k[234] * v7 + k[240] * v8 + k[246] * v9;
+    const double z1_5 = k[48] * v0 + k[112] * v1 + k[144] * v2 + k[186] * v3 + k[222] * v4
+        + k[252] * v5 + k[258] * v6 + k[264] * v7 + k[270] * v8 + k[276] * v9;
+    const double z1_6 = k[57] * v0 + k[150] * v2 + k[192] * v3 + k[228] * v4 + k[258] * v5;
+    const double z1_7 = k[63] * v0 + k[156] * v2 + k[198] * v3 + k[234] * v4 + k[264] * v5;
+    const double z1_8 = k[69] * v0 + k[162] * v2 + k[204] * v3 + k[240] * v4 + k[270] * v5;
+    const double z1_9 = k[75] * v0 + k[168] * v2 + k[210] * v3 + k[246] * v4 + k[276] * v5;
+    const double z5_0 = k[2] * v0 + k[12] * v1 + k[31] * v3 + k[40] * v4 + k[49] * v5 + k[58] * v6
+        + k[64] * v7 + k[70] * v8 + k[76] * v9;
+    const double z5_1 = k[12] * v0 + k[83] * v2 + k[93] * v3 + k[103] * v4 + k[113] * v5;
+    const double z5_2 = k[83] * v1 + k[151] * v6 + k[157] * v7 + k[163] * v8 + k[169] * v9;
+    const double z5_3 = k[31] * v0 + k[93] * v1 + k[193] * v6 + k[199] * v7 + k[205] * v8
+        + k[211] * v9;
+    const double z5_4 = k[40] * v0 + k[103] * v1 + k[229] * v6 + k[235] * v7 + k[241] * v8
+        + k[247] * v9;
+    const double z5_5 = k[49] * v0 + k[113] * v1 + k[259] * v6 + k[265] * v7 + k[271] * v8
+        + k[277] * v9;
+    const double z5_6 = k[58] * v0 + k[151] * v2 + k[193] * v3 + k[229] * v4 + k[259] * v5;
+    const double z5_7 = k[64] * v0 + k[157] * v2 + k[199] * v3 + k[235] * v4 + k[265] * v5;
+    const double z5_8 = k[70] * v0 + k[163] * v2 + k[205] * v3 + k[241] * v4 + k[271] * v5;
+    const double z5_9 = k[76] * v0 + k[169] * v2 + k[211] * v3 + k[247] * v4 + k[277] * v5;
+    const double z8_0 = k[3] * v0 + k[13] * v1 + k[22] * v2 + k[41] * v4 + k[50] * v5 + k[59] * v6
+        + k[65] * v7 + k[71] * v8 + k[77] * v9;
+    const double z8_1 = k[13] * v0 + k[84] * v2 + k[94] * v3 + k[104] * v4 + k[114] * v5;
+    const double z8_2 = k[22] * v0 + k[84] * v1 + k[152] * v6 + k[158] * v7 + k[164] * v8
+        + k[170] * v9;
+    const double z8_3 = k[94] * v1 + k[194] * v6 + k[200] * v7 + k[206] * v8 + k[212] * v9;
+    const double z8_4 = k[41] * v0 + k[104] * v1 + k[230] * v6 + k[236] * v7 + k[242] * v8
+        + k[248] * v9;
+    const double z8_5 = k[50] * v0 + k[114] * v1 + k[260] * v6 + k[266] * v7 + k[272] * v8
+        + k[278] * v9;
+    const double z8_6 = k[59] * v0 + k[152] * v2 + k[194] * v3 + k[230] * v4 + k[260] * v5;
+    const double z8_7 = k[65] * v0 + k[158] * v2 + k[200] * v3 + k[236] * v4 + k[266] * v5;
+    const double z8_8 = k[71] * v0 + k[164] * v2 + k[206] * v3 + k[242] * v4 + k[272] * v5;
+    const double z8_9 = k[77] * v0 + k[170] * v2 + k[212] * v3 + k[248] * v4 + k[278] * v5;
+    const double z11_0 = k[4] * v0 + k[14] * v1 + k[23] * v2 + k[32] * v3 + k[51] * v5 + k[60] * v6
+        + k[66] * v7 + k[72] * v8 + k[78] * v9;
+    const double z11_1 = k[14] * v0 + k[85] * v2 + k[95] * v3 + k[105] * v4 + k[115] * v5;
+    const double z11_2 = k[23] * v0 + k[85] * v1 + k[153] * v6 + k[159] * v7 + k[165] * v8
+        + k[171] * v9;
+    const double z11_3 = k[32] * v0 + k[95] * v1 + k[195] * v6 + k[201] * v7 + k[207] * v8
+        + k[213] * v9;
+    const double z11_4 = k[105] * v1 + k[231] * v6 + k[237] * v7 + k[243] * v8 + k[249] * v9;
+    const double z11_5 = k[51] * v0 + k[115] * v1 + k[261] * v6 + k[267] * v7 + k[273] * v8
+        + k[279] * v9;
+    const double z11_6 = k[60] * v0 + k[153] * v2 + k[195] * v3 + k[231] * v4 + k[261] * v5;
+    const double z11_7 = k[66] * v0 + k[159] * v2 + k[201] * v3 + k[237] * v4 + k[267] * v5;
+    const double z11_8 = k[72] * v0 + k[165] * v2 + k[207] * v3 + k[243] * v4 + k[273] * v5;
+    const double z11_9 = k[78] * v0 + k[171] * v2 + k[213] * v3 + k[249] * v4 + k[279] * v5;
+    const double z14_0 = k[5] * v0 + k[15] * v1 + k[24] * v2 + k[33] * v3 + k[42] * v4 + k[61] * v6
+        + k[67] * v7 + k[73] * v8 + k[79] * v9;
+    const double z14_1 = k[15] * v0 + k[86] * v2 + k[96] * v3 + k[106] * v4 + k[116] * v5;
+    const double z14_2 = k[24] * v0 + k[86] * v1 + k[154] * v6 + k[160] * v7 + k[166] * v8
+        + k[172] * v9;
+    const double z14_3 = k[33] * v0 + k[96] * v1 + k[196] * v6 + k[202] * v7 + k[208] * v8
+        + k[214] * v9;
+    const double z14_4 = k[42] * v0 + k[106] * v1 + k[232] * v6 + k[238] * v7 + k[244] * v8
+        + k[250] * v9;
+    const double z14_5 = k[116] * v1 + k[262] * v6 + k[268] * v7 + k[274] * v8 + k[280] * v9;
+    const double z14_6 = k[61] * v0 + k[154] * v2 + k[196] * v3 + k[232] * v4 + k[262] * v5;
+    const double z14_7 = k[67] * v0 + k[160] * v2 + k[202] * v3 + k[238] * v4 + k[268] * v5;
+    const double z14_8 = k[73] * v0 + k[166] * v2 + k[208] * v3 + k[244] * v4 + k[274] * v5;
+    const double z14_9 = k[79] * v0 + k[172] * v2 + k[214] * v3 + k[250] * v4 + k[280] * v5;
+    const double z17_0 = k[6] * v0 + k[16] * v1 + k[25] * v2 + k[34] * v3 + k[43] * v4 + k[52] * v5;
+    const double z17_1 = k[16] * v0 + k[87] * v2 + k[97] * v3 + k[107] * v4 + k[117] * v5;
+    const double z17_2 = k[25] * v0 + k[87] * v1 + k[127] * v2 + k[133] * v3 + k[139] * v4
+        + k[145] * v5;
+    const double z17_3 = k[34] * v0 + k[97] * v1 + k[133] * v2 + k[175] * v3 + k[181] * v4
+        + k[187] * v5;
+    const double z17_4 = k[43] * v0 + k[107] * v1 + k[139] * v2 + k[181] * v3 + k[217] * v4
+        + k[223] * v5;
+    const double z17_5 = k[52] * v0 + k[117] * v1 + k[145] * v2 + k[187] * v3 + k[223] * v4
+        + k[253] * v5;
+    const double z20_0 = k[7] * v0 + k[17] * v1 + k[26] * v2 + k[35] * v3 + k[44] * v4 + k[53] * v5;
+    const double z20_1 = k[17] * v0 + k[88] * v2 + k[98] * v3 + k[108] * v4 + k[118] * v5;
+    const double z20_2 = k[26] * v0 + k[88] * v1 + k[128] * v2 + k[134] * v3 + k[140] * v4
+        + k[146] * v5;
+    const double z20_3 = k[35] * v0 + k[98] * v1 + k[134] * v2 + k[176] * v3 + k[182] * v4
+        + k[188] * v5;
+    const double z20_4 = k[44] * v0 + k[108] * v1 + k[140] * v2 + k[182] * v3 + k[218] * v4
+        + k[224] * v5;
+    const double z20_5 = k[53] * v0 + k[118] * v1 + k[146] * v2 + k[188] * v3 + k[224] * v4
+        + k[254] * v5;
+    const double z23_0 = k[8] * v0 + k[18] * v1 + k[27] * v2 + k[36] * v3 + k[45] * v4 + k[54] * v5;
+    const double z23_1 = k[18] * v0 + k[89] * v2 + k[99] * v3 + k[109] * v4 + k[119] * v5;
+    const double z23_2 = k[27] * v0 + k[89] * v1 + k[129] * v2 + k[135] * v3 + k[141] * v4
+        + k[147] * v5;
+    const double z23_3 = k[36] * v0 + k[99] * v1 + k[135] * v2 + k[177] * v3 + k[183] * v4
+        + k[189] * v5;
+    const double z23_4 = k[45] * v0 + k[109] * v1 + k[141] * v2 + k[183] * v3 + k[219] * v4
+        + k[225] * v5;
+    const double z23_5 = k[54] * v0 + k[119] * v1 + k[147] * v2 + k[189] * v3 + k[225] * v4
+        + k[255] * v5;
+    const double z26_0 = k[9] * v0 + k[19] * v1 + k[28] * v2 + k[37] * v3 + k[46] * v4 + k[55] * v5;
+    const double z26_1 = k[19] * v0 + k[90] * v2 + k[100] * v3 + k[110] * v4 + k[120] * v5;
+    const double z26_2 = k[28] * v0 + k[90] * v1 + k[130] * v2 + k[136] * v3 + k[142] * v4
+        + k[148] * v5;
+    const double z26_3 = k[37] * v0 + k[100] * v1 + k[136] * v2 + k[178] * v3 + k[184] * v4
+        + k[190] * v5;
+    const double z26_4 = k[46] * v0 + k[110] * v1 + k[142] * v2 + k[184] * v3 + k[220] * v4
+        + k[226] * v5;
+    const double z26_5 = k[55] * v0 + k[120] * v1 + k[148] * v2 + k[190] * v3 + k[226] * v4
+        + k[256] * v5;
+    const double r1 = -s0 * w0;
+    const double r5 = (c0 * w0 * q2 + s0 * v2);
+    const double r8 = (c0 * w0 * q3 + s0 * v3);
+    const double r11 = (c0 * w0 * q4 + s0 * v4);
+    const double r14 = (c0 * w0 * q5 + s0 * v5);
+    const double r17 = (c0 * w0 * q6 + s0 * v6);
+    const double r20 = (c0 * w0 * q7 + s0 * v7);
+    const double r23 = (c0 * w0 * q8 + s0 * v8);
+    const double r26 = (c0 * w0 * q9 + s0 * v9);
+    const double d0_0 = k[1] * r1 + k[2] * r5 + k[3] * r8 + k[4] * r11 + k[5] * r14 + k[6] * r17
+        + k[7] * r20 + k[8] * r23 + k[9] * r26;
+    const double d0_1 = k[11] * r1 + k[12] * r5 + k[13] * r8 + k[14] * r11 + k[15] * r14
+        + k[16] * r17 + k[17] * r20 + k[18] * r23 + k[19] * r26;
+    const double d0_2 = k[21] * r1 + k[22] * r8 + k[23] * r11 + k[24] * r14 + k[25] * r17
+        + k[26] * r20 + k[27] * r23 + k[28] * r26;
+    const double d0_3 = k[30] * r1 + k[31] * r5 + k[32] * r11 + k[33] * r14 + k[34] * r17
+        + k[35] * r20 + k[36] * r23 + k[37] * r26;
+    const double d0_4 = k[39] * r1 + k[40] * r5 + k[41] * r8 + k[42] * r14 + k[43] * r17
+        + k[44] * r20 + k[45] * r23 + k[46] * r26;
+    const double d0_5 = k[48] * r1 + k[49] * r5 + k[50] * r8 + k[51] * r11 + k[52] * r17
+        + k[53] * r20 + k[54] * r23 + k[55] * r26;
+    const double d0_6 = k[57] * r1 + k[58] * r5 + k[59] * r8 + k[60] * r11 + k[61] * r14;
+    const double d0_7 = k[63] * r1 + k[64] * r5 + k[65] * r8 + k[66] * r11 + k[67] * r14;
+    const double d0_8 = k[69] * r1 + k[70] * r5 + k[71] * r8 + k[72] * r11 + k[73] * r14;
+    const double d0_9 = k[75] * r1 + k[76] * r5 + k[77] * r8 + k[78] * r11 + k[79] * r14;
+    const double d1_2 = k[82] * r1 + k[83] * r5 + k[84] * r8 + k[85] * r11 + k[86] * r14
+        + k[87] * r17 + k[88] * r20 + k[89] * r23 + k[90] * r26;
+    const double d1_3 = k[92] * r1 + k[93] * r5 + k[94] * r8 + k[95] * r11 + k[96] * r14
+        + k[97] * r17 + k[98] * r20 + k[99] * r23 + k[100] * r26;
+    const double d1_4 = k[102] * r1 + k[103] * r5 + k[104] * r8 + k[105] * r11 + k[106] * r14
+        + k[107] * r17 + k[108] * r20 + k[109] * r23 + k[110] * r26;
+    const double d1_5 = k[112] * r1 + k[113] * r5 + k[114] * r8 + k[115] * r11 + k[116] * r14
+        + k[117] * r17 + k[118] * r20 + k[119] * r23 + k[120] * r26;
+    const double d2_2 = k[126] * r1 + k[127] * r17 + k[128] * r20 + k[129] * r23 + k[130] * r26;
+    const double d2_3 = k[132] * r1 + k[133] * r17 + k[134] * r20 + k[135] * r23 + k[136] * r26;
+    const double d2_4 = k[138] * r1 + k[139] * r17 + k[140] * r20 + k[141] * r23 + k[142] * r26;
+    const double d2_5 = k[144] * r1 + k[145] * r17 + k[146] * r20 + k[147] * r23 + k[148] * r26;
+    const double d2_6 = k[150] * r1 + k[151] * r5 + k[152] * r8 + k[153] * r11 + k[154] * r14;
+    const double d2_7 = k[156] * r1 + k[157] * r5 + k[158] * r8 + k[159] * r11 + k[160] * r14;
+    const double d2_8 = k[162] * r1 + k[163] * r5 + k[164] * r8 + k[165] * r11 + k[166] * r14;
+    const double d2_9 = k[168] * r1 + k[169] * r5 + k[170] * r8 + k[171] * r11 + k[172] * r14;
+    const double d3_3 = k[174] * r1 + k[175] * r17 + k[176] * r20 + k[177] * r23 + k[178] * r26;
+    const double d3_4 = k[180] * r1 + k[181] * r17 + k[182] * r20 + k[183] * r23 + k[184] * r26;
+    const double d3_5 = k[186] * r1 + k[187] * r17 + k[188] * r20 + k[189] * r23 + k[190] * r26;
+    const double d3_6 = k[192] * r1 + k[193] * r5 + k[194] * r8 + k[195] * r11 + k[196] * r14;
+    const double d3_7 = k[198] * r1 + k[199] * r5 + k[200] * r8 + k[201] * r11 + k[202] * r14;
+    const double d3_8 = k[204] * r1 + k[205] * r5 + k[206] * r8 + k[207] * r11 + k[208] * r14;
+    const double d3_9 = k[210] * r1 + k[211] * r5 + k[212] * r8 + k[213] * r11 + k[214] * r14;
+    const double d4_4 = k[216] * r1 + k[217] * r17 + k[218] * r20 + k[219] * r23 + k[220] * r26;
+    const double d4_5 = k[222] * r1 + k[223] * r17 + k[224] * r20 + k[225] * r23 + k[226] * r26;
+    const double d4_6 = k[228] * r1 + k[229] * r5 + k[230] * r8 + k[231] * r11 + k[232] * r14;
+    const double d4_7 = k[234] * r1 + k[235] * r5 + k[236] * r8 + k[237] * r11 + k[238] * r14;
+    const double d4_8 = k[240] * r1 + k[241] * r5 + k[242] * r8 + k[243] * r11 + k[244] * r14;
+    const double d4_9 = k[246] * r1 + k[247] * r5 + k[248] * r8 + k[249] * r11 + k[250] * r14;
+    const double d5_5 = k[252] * r1 + k[253] * r17 + k[254] * r20 + k[255] * r23 + k[256] * r26;
+    const double d5_6 = k[258] * r1 + k[259] * r5 + k[260] * r8 + k[261] * r11 + k[262] * r14;
+    const double d5_7 = k[264] * r1 + k[265] * r5 + k[266] * r8 + k[267] * r11 + k[268] * r14;
+    const double d5_8 = k[270] * r1 + k[271] * r5 + k[272] * r8 + k[273] * r11 + k[274] * r14;
+    const double d5_9 = k[276] * r1 + k[277] * r5 + k[278] * r8 + k[279] * r11 + k[280] * r14;
+    const double y0_0 = c0 * (z5_0 * q2 + z8_0 * q3 + z11_0 * q4 + z14_0 * q5 + z17_0 * q6 + z20_0 * q7
+        + z23_0 * q8 + z26_0 * q9) - s0 * (z1_0);
+    const double y0_2 = c0 * (z5_2 * q2 + z8_2 * q3 + z11_2 * q4 + z14_2 * q5 + z17_2 * q6 + z20_2 * q7
+        + z23_2 * q8 + z26_2 * q9) - s0 * (z1_2);
+    const double y0_3 = c0 * (z5_3 * q2 + z8_3 * q3 + z11_3 * q4 + z14_3 * q5 + z17_3 * q6 + z20_3 * q7
+        + z23_3 * q8 + z26_3 * q9) - s0 * (z1_3);
+    const double y0_4 = c0 * (z5_4 * q2 + z8_4 * q3 + z11_4 * q4 + z14_4 * q5 + z17_4 * q6 + z20_4 * q7
+        + z23_4 * q8 + z26_4 * q9) - s0 * (z1_4);
+    const double y0_5 = c0 * (z5_5 * q2 + z8_5 * q3 + z11_5 * q4 + z14_5 * q5 + z17_5 * q6 + z20_5 * q7
+        + z23_5 * q8 + z26_5 * q9) - s0 * (z1_5);
+    const double y0_6 = c0 * (z5_6 * q2 + z8_6 * q3 + z11_6 * q4 + z14_6 * q5) - s0 * (z1_6);
+    const double y0_7 = c0 * (z5_7 * q2 + z8_7 * q3 + z11_7 * q4 + z14_7 * q5) - s0 * (z1_7);
+    const double y0_8 = c0 * (z5_8 * q2 + z8_8 * q3 + z11_8 * q4 + z14_8 * q5) - s0 * (z1_8);
+    const double y0_9 = c0 * (z5_9 * q2 + z8_9 * q3 + z11_9 * q4 + z14_9 * q5) - s0 * (z1_9);
+    const double x0_1 = y0_0;
+    const double x0_2 = z5_0 * s0;
+    const double x0_3 = z8_0 * s0;
+    const double x0_4 = z11_0 * s0;
+    const double x0_5 = z14_0 * s0;
+    const double x0_6 = z17_0 * s0;
+    const double x0_7 = z20_0 * s0;
+    const double x0_8 = z23_0 * s0;
+    const double x0_9 = z26_0 * s0;
+    const double x1_2 = z5_1 * s0;
+    const double x1_3 = z8_1 * s0;
+    const double x1_4 = z11_1 * s0;
+    const double x1_5 = z14_1 * s0;
+    const double x1_6 = z17_1 * s0;
+    const double x1_7 = z20_1 * s0;
+    const double x1_8 = z23_1 * s0;
+    const double x1_9 = z26_1 * s0;
+    const double x2_1 = y0_2;
+    const double x2_3 = z8_2 * s0;
+    const double x2_4 = z11_2 * s0;
+    const double x2_5 = z14_2 * s0;
+    const double x2_6 = z17_2 * s0;
+    const double x2_7 = z20_2 * s0;
+    const double x2_8 = z23_2 * s0;
+    const double x2_9 = z26_2 * s0;
+    const double x3_1 = y0_3;
+    const double x3_2 = z5_3 * s0;
+    const double x3_4 = z11_3 * s0;
+    const double x3_5 = z14_3 * s0;
+    const double x3_6 = z17_3 * s0;
+    const double x3_7 = z20_3 * s0;
+    const double x3_8 = z23_3 * s0;
+    const double x3_9 = z26_3 * s0;
+    const double x4_1 = y0_4;
+    const double x4_2 = z5_4 * s0;
+    const double x4_3 = z8_4 * s0;
+    const double x4_5 = z14_4 * s0;
+    const double x4_6 = z17_4 * s0;
+    const double x4_7 = z20_4 * s0;
+    const double x4_8 = z23_4 * s0;
+    const double x4_9 = z26_4 * s0;
+    const double x5_1 = y0_5;
+    const double x5_2 = z5_5 * s0;
+    const double x5_3 = z8_5 * s0;
+    const double x5_4 = z11_5 * s0;
+    const double x5_6 = z17_5 * s0;
+    const double x5_7 = z20_5 * s0;
+    const double x5_8 = z23_5 * s0;
+    const double x5_9 = z26_5 * s0;
+    const double x6_1 = y0_6;
+    const double x6_2 = z5_6 * s0;
+    const double x6_3 = z8_6 * s0;
+    const double x6_4 = z11_6 * s0;
+    const double x6_5 = z14_6 * s0;
+    const double x7_1 = y0_7;
+    const double x7_2 = z5_7 * s0;
+    const double x7_3 = z8_7 * s0;
+    const double x7_4 = z11_7 * s0;
+    const double x7_5 = z14_7 * s0;
+    const double x8_1 = y0_8;
+    const double x8_2 = z5_8 * s0;
+    const double x8_3 = z8_8 * s0;
+    const double x8_4 = z11_8 * s0;
+    const double x8_5 = z14_8 * s0;
+    const double x9_1 = y0_9;
+    const double x9_2 = z5_9 * s0;
+    const double x9_3 = z8_9 * s0;
+    const double x9_4 = z11_9 * s0;
+    const double x9_5 = z14_9 * s0;
+    C(0, 0) = 0.5 * (d0_0);
+    C(1, 0) = 0.5 * (d0_1 - x0_1);
+    C(2, 0) = 0.5 * (d0_2 - x0_2);
+    C(3, 0) = 0.5 * (d0_3 - x0_3);
+    C(4, 0) = 0.5 * (d0_4 - x0_4);
+    C(5, 0) = 0.5 * (d0_5 - x0_5);
+    C(6, 0) = 0.5 * (d0_6 - x0_6);
+    C(7, 0) = 0.5 * (d0_7 - x0_7);
+    C(8, 0) = 0.5 * (d0_8 - x0_8);
+    C(9, 0) = 0.5 * (d0_9 - x0_9);
+    C(0, 1) = 0.5 * (d0_1 + x0_1);
+    C(1, 1) = 0.0;
+    C(2, 1) = 0.5 * (d1_2 + x2_1 - x1_2);
+    C(3, 1) = 0.5 * (d1_3 + x3_1 - x1_3);
+    C(4, 1) = 0.5 * (d1_4 + x4_1 - x1_4);
+    C(5, 1) = 0.5 * (d1_5 + x5_1 - x1_5);
+    C(6, 1) = 0.5 * (x6_1 - x1_6);
+    C(7, 1) = 0.5 * (x7_1 - x1_7);
+    C(8, 1) = 0.5 * (x8_1 - x1_8);
+    C(9, 1) = 0.5 * (x9_1 - x1_9);
+    C(0, 2) = 0.5 * (d0_2 + x0_2);
+    C(1, 2) = 0.5 * (d1_2 + x1_2 - x2_1);
+    C(2, 2) = 0.5 * (d2_2);
+    C(3, 2) = 0.5 * (d2_3 + x3_2 - x2_3);
+    C(4, 2) = 0.5 * (d2_4 + x4_2 - x2_4);
+    C(5, 2) = 0.5 * (d2_5 + x5_2 - x2_5);
+    C(6, 2) = 0.5 * (d2_6 + x6_2 - x2_6);
+    C(7, 2) = 0.5 * (d2_7 + x7_2 - x2_7);
+    C(8, 2) = 0.5 * (d2_8 + x8_2 - x2_8);
+    C(9, 2) = 0.5 * (d2_9 + x9_2 - x2_9);
+    C(0, 3) = 0.5 * (d0_3 + x0_3);
+    C(1, 3) = 0.5 * (d1_3 + x1_3 - x3_1);
+    C(2, 3) = 0.5 * (d2_3 + x2_3 - x3_2);
+    C(3, 3) = 0.5 * (d3_3);
+    C(4, 3) = 0.5 * (d3_4 + x4_3 - x3_4);
+    C(5, 3) = 0.5 * (d3_5 + x5_3 - x3_5);
+    C(6, 3) = 0.5 * (d3_6 + x6_3 - x3_6);
+    C(7, 3) = 0.5 * (d3_7 + x7_3 - x3_7);
+    C(8, 3) = 0.5 * (d3_8 + x8_3 - x3_8);
+    C(9, 3) = 0.5 * (d3_9 + x9_3 - x3_9);
+    C(0, 4) = 0.5 * (d0_4 + x0_4);
+    C(1, 4) = 0.5 * (d1_4 + x1_4 - x4_1);
+    C(2, 4) = 0.5 * (d2_4 + x2_4 - x4_2);
+    C(3, 4) = 0.5 * (d3_4 + x3_4 - x4_3);
+    C(4, 4) = 0.5 * (d4_4);
+    C(5, 4) = 0.5 * (d4_5 + x5_4 - x4_5);
+    C(6, 4) = 0.5 * (d4_6 + x6_4 - x4_6);
+    C(7, 4) = 0.5 * (d4_7 + x7_4 - x4_7);
+    C(8, 4) = 0.5 * (d4_8 + x8_4 - x4_8);
+    C(9, 4) = 0.5 * (d4_9 + x9_4 - x4_9);
+    C(0, 5) = 0.5 * (d0_5 + x0_5);
+    C(1, 5) = 0.5 * (d1_5 + x1_5 - x5_1);
+    C(2, 5) = 0.5 * (d2_5 + x2_5 - x5_2);
+    C(3, 5) = 0.5 * (d3_5 + x3_5 - x5_3);
+    C(4, 5) = 0.5 * (d4_5 + x4_5 - x5_4);
+    C(5, 5) = 0.5 * (d5_5);
+    C(6, 5) = 0.5 * (d5_6 + x6_5 - x5_6);
+    C(7, 5) = 0.5 * (d5_7 + x7_5 - x5_7);
+    C(8, 5) = 0.5 * (d5_8 + x8_5 - x5_8);
+    C(9, 5) = 0.5 * (d5_9 + x9_5 - x5_9);
+    C(0, 6) = 0.5 * (d0_6 + x0_6);
+    C(1, 6) = 0.5 * (x1_6 - x6_1);
+    C(2, 6) = 0.5 * (d2_6 + x2_6 - x6_2);
+    C(3, 6) = 0.5 * (d3_6 + x3_6 - x6_3);
+    C(4, 6) = 0.5 * (d4_6 + x4_6 - x6_4);
+    C(5, 6) = 0.5 * (d5_6 + x5_6 - x6_5);
+    C(6, 6) = 0.0;
+    C(7, 6) = 0.0;
+    C(8, 6) = 0.0;
+    C(9, 6) = 0.0;
+    C(0, 7) = 0.5 * (d0_7 + x0_7);
+    C(1, 7) = 0.5 * (x1_7 - x7_1);
+    C(2, 7) = 0.5 * (d2_7 + x2_7 - x7_2);
+    C(3, 7) = 0.5 * (d3_7 + x3_7 - x7_3);
+    C(4, 7) = 0.5 * (d4_7 + x4_7 - x7_4);
+    C(5, 7) = 0.5 * (d5_7 + x5_7 - x7_5);
+    C(6, 7) = 0.0;
+    C(7, 7) = 0.0;
+    C(8, 7) = 0.0;
+    C(9, 7) = 0.0;
+    C(0, 8) = 0.5 * (d0_8 + x0_8);
+    C(1, 8) = 0.5 * (x1_8 - x8_1);
+    C(2, 8) = 0.5 * (d2_8 + x2_8 - x8_2);
+    C(3, 8) = 0.5 * (d3_8 + x3_8 - x8_3);
+    C(4, 8) = 0.5 * (d4_8 + x4_8 - x8_4);
+    C(5, 8) = 0.5 * (d5_8 + x5_8 - x8_5);
+    C(6, 8) = 0.0;
+    C(7, 8) = 0.0;
+    C(8, 8) = 0.0;
+    C(9, 8) = 0.0;
+    C(0, 9) = 0.5 * (d0_9 + x0_9);
+    C(1, 9) = 0.5 * (x1_9 - x9_1);
+    C(2, 9) = 0.5 * (d2_9 + x2_9 - x9_2);
+    C(3, 9) = 0.5 * (d3_9 + x3_9 - x9_3);
+    C(4, 9) = 0.5 * (d4_9 + x4_9 - x9_4);
+    C(5, 9) = 0.5 * (d5_9 + x5_9 - x9_5);
+    C(6, 9) = 0.0;
+    C(7, 9) = 0.0;
+    C(8, 9) = 0.0;
+    C(9, 9) = 0.0;
   }
 };
 
@@ -3253,6 +4187,640 @@ struct GeneratedKernel<ArmSizes<2, 5, 5>> {
     h(10) = hd10 - (W29 * s0);
     h(11) = hd11 - (W32 * s0);
   }
+
+  template <class DerivedQ, class DerivedV, class DerivedC>
+  static void coriolis(const double* k, const double* t, const Eigen::MatrixBase<DerivedQ>& q,
+                       const Eigen::MatrixBase<DerivedV>& qd, Eigen::MatrixBase<DerivedC>& C) noexcept {
+    const double c0 = t[1];
+    const double s0 = t[2];
+    const double q2 = q(2);
+    const double q3 = q(3);
+    const double q4 = q(4);
+    const double q5 = q(5);
+    const double q6 = q(6);
+    const double q7 = q(7);
+    const double q8 = q(8);
+    const double q9 = q(9);
+    const double q10 = q(10);
+    const double q11 = q(11);
+    const double v0 = qd(0);
+    const double v1 = qd(1);
+    const double v2 = qd(2);
+    const double v3 = qd(3);
+    const double v4 = qd(4);
+    const double v5 = qd(5);
+    const double v6 = qd(6);
+    const double v7 = qd(7);
+    const double v8 = qd(8);
+    const double v9 = qd(9);
+    const double v10 = qd(10);
+    const double v11 = qd(11);
+    const double w0 = v1;
+    const double z1_0 = k[1] * v0 + k[13] * v1 + k[25] * v2 + k[36] * v3 + k[47] * v4 + k[58] * v5
+        + k[69] * v6 + k[80] * v7 + k[87] * v8 + k[94] * v9 + k[101] * v10 + k[108] * v11;
+    const double z1_2 = k[25] * v0 + k[116] * v1 + k[181] * v2 + k[188] * v3 + k[195] * v4
+        + k[202] * v5 + k[209] * v6 + k[216] * v7 + k[223] * v8 + k[230] * v9 + k[237] * v10
+        + k[244] * v11;
+    const double z1_3 = k[36] * v0 + k[128] * v1 + k[188] * v2 + k[251] * v3 + k[258] * v4
+        + k[265] * v5 + k[272] * v6 + k[279] * v7 + k[286] * v8 + k[293] * v9 + k[300] * v10
+        + k[307] * v11;
+    const double z1_4 = k[47] * v0 + k[140] * v1 + k[195] * v2 + k[258] * v3 + k[314] * v4
+        + k[321] * v5 + k[328] * v6 + k[335] * v7 + k[342] * v8 + k[349] * v9 + k[356] * v10
+        + k[363] * v11;
+    const double z1_5 = k[58] * v0 + k[152] * v1 + k[202] * v2 + k[265] * v3 + k[321] * v4
+        + k[370] * v5 + k[377] * v6 + k[384] * v7 + k[391] * v8 + k[398] * v9 + k[405] * v10
+        + k[412] * v11;
+    const double z1_6 = k[69] * v0 + k[164] * v1 + k[209] * v2 + k[272] * v3 + k[328] * v4
+        + k[377] * v5 + k[419] * v6 + k[426] * v7 + k[433] * v8 + k[440] * v9 + k[447] * v10
+        + k[454] * v11;
+    const double z1_7 = k[80] * v0 + k[216] * v2 + k[279] * v3 + k[335] * v4 + k[384] * v5
+        + k[426] * v6;
+    const double z1_8 = k[87] * v0 + k[223] * v2 + k[286] * v3 + k[342] * v4 + k[391] * v5
+        + k[433] * v6;
+    const double z1_9 = k[94] * v0 + k[230] * v2 + k[293] * v3 + k[349] * v4 + k[398] * v5
+        + k[440] * v6;
+    const double z1_10 = k[101] * v0 + k[237] * v2 + k[300] * v3 + k[356] * v4 + k[405] * v5
+        + k[447] * v6;
+    const double z1_11 = k[108] * v0 + k[244] * v2 + k[307] * v3 + k[363] * v4 + k[412] * v5
+        + k[454] * v6;
+    const double z5_0 = k[2] * v0 + k[14] * v1 + k[37] * v3 + k[48] * v4 + k[59] * v5 + k[70] * v6
+        + k[81] * v7 + k[88] * v8 + k[95] * v9 + k[102] * v10 + k[109] * v11;
+    const double z5_1 = k[14] * v0 + k[117] * v2 + k[129] * v3 + k[141] * v4 + k[153] * v5
+        + k[165] * v6;
+    const double z5_2 = k[117] * v1 + k[217] * v7 + k[224] * v8 + k[231] * v9 + k[238] * v10
+        + k[245] * v11;
+    const double z5_3 = k[37] * v0 + k[129] * v1 + k[280] * v7 + k[287] * v8 + k[294] * v9
+        + k[301] * v10 + k[308] * v11;
+    const double z5_4 = k[48] * v0 + k[141] * v1 + k[336] * v7 + k[343] * v8 + k[350] * v9
+        + k[357] * v10 + k[364] * v11;
+    const double z5_5 = k[59] * v0 + k[153] * v1 + k[385] * v7 + k[392] * v8 + k[399] * v9
+        + k[406] * v10 + k[413] * v11;
+    const double z5_6 = k[70] * v0 + k[165] * v1 + k[427] * v7 + k[434] * v8 + k[441] * v9
+        + k[448] * v10 + k[455] * v11;
+    const double z5_7 = k[81] * v0 + k[217] * v2 + k[280] * v3 + k[336] * v4 + k[385] * v5
+        + k[427] * v6;
+    const double z5_8 = k[88] * v0 + k[224] * v2 + k[287] * v3 + k[343] * v4 + k[392] * v5
+        + k[434] * v6;
+    const double z5_9 = k[95] * v0 + k[231] * v2 + k[294] * v3 + k[350] * v4 + k[399] * v5
+        + k[441] * v6;
+    const double z5_10 = k[102] * v0 + k[238] * v2 + k[301] * v3 + k[357] * v4 + k[406] * v5
+        + k[448] * v6;
+    const double z5_11 = k[109] * v0 + k[245] * v2 + k[308] * v3 + k[364] * v4 + k[413] * v5
+        + k[455] * v6;
+    const double z8_0 = k[3] * v0 + k[15] * v1 + k[26] * v2 + k[49] * v4 + k[60] * v5 + k[71] * v6
+        + k[82] * v7 + k[89] * v8 + k[96] * v9 + k[103] * v10 + k[110] * v11;
+    const double z8_1 = k[15] * v0 + k[118] * v2 + k[130] * v3 + k[142] * v4 + k[154] * v5
+        + k[166] * v6;
+    const double z8_2 = k[26] * v0 + k[118] * v1 + k[218] * v7 + k[225] * v8 + k[232] * v9
+        + k[239] * v10 + k[246] * v11;
+    const double z8_3 = k[130] * v1 + k[281] * v7 + k[288] * v8 + k[295] * v9 + k[302] * v10
+        + k[309] * v11;
+    const double z8_4 = k[49] * v0 + k[142] * v1 + k[337] * v7 + k[344] * v8 + k[351] * v9
+        + k[358] * v10 + k[365] * v11;
+    const double z8_5 = k[60] * v0 + k[154] * v1 + k[386] * v7 + k[393] * v8 + k[400] * v9
+        + k[407] * v10 + k[414] * v11;
+    const double z8_6 = k[71] * v0 + k[166] * v1 + k[428] * v7 + k[435] * v8 + k[442] * v9
+        + k[449] * v10 + k[456] * v11;
+    const double z8_7 = k[82] * v0 + k[218] * v2 + k[281] * v3 + k[337] * v4 + k[386] * v5
+        + k[428] * v6;
+    const double z8_8 = k[89] * v0 + k[225] * v2 + k[288] * v3 + k[344] * v4 + k[393] * v5
+        + k[435] * v6;
+    const double z8_9 = k[96] * v0 + k[232] * v2 + k[295] * v3 + k[351] * v4 + k[400] * v5
+        + k[442] * v6;
+    const double z8_10 = k[103] * v0 + k[239] * v2 + k[302] * v3 + k[358] * v4 + k[407] * v5
+        + k[449] * v6;
+    const double z8_11 = k[110] * v0 + k[246] * v2 + k[309] * v3 + k[365] * v4 + k[414] * v5
+        + k[456] * v6;
+    const double z11_0 = k[4] * v0 + k[16] * v1 + k[27] * v2 + k[38] * v3 + k[61] * v5 + k[72] * v6
+        + k[83] * v7 + k[90] * v8 + k[97] * v9 + k[104] * v10 + k[111] * v11;
+    const double z11_1 = k[16] * v0 + k[119] * v2 + k[131] * v3 + k[143] * v4 + k[155] * v5
+        + k[167] * v6;
+    const double z11_2 = k[27] * v0 + k[119] * v1 + k[219] * v7 + k[226] * v8 + k[233] * v9
+        + k[240] * v10 + k[247] * v11;
+    const double z11_3 = k[38] * v0 + k[131] * v1 + k[282] * v7 + k[289] * v8 + k[296] * v9
+        + k[303] * v10 + k[310] * v11;
+    const double z11_4 = k[143] * v1 + k[338] * v7 + k[345] * v8 + k[352] * v9 + k[359] * v10
+        + k[366] * v11;
+    const double z11_5 = k[61] * v0 + k[155] * v1 + k[387] * v7 + k[394] * v8 + k[401] * v9
+        + k[408] * v10 + k[415] * v11;
+    const double z11_6 = k[72] * v0 + k[167] * v1 + k[429] * v7 + k[436] * v8 + k[443] * v9
+        + k[450] * v10 + k[457] * v11;
+    const double z11_7 = k[83] * v0 + k[219] * v2 + k[282] * v3 + k[338] * v4 + k[387] * v5
+        + k[429] * v6;
+    const double z11_8 = k[90] * v0 + k[226] * v2 + k[289] * v3 + k[345] * v4 + k[394] * v5
+        + k[436] * v6;
+    const double z11_9 = k[97] * v0 + k[233] * v2 + k[296] * v3 + k[352] * v4 + k[401] * v5
+        + k[443] * v6;
+    const double z11_10 = k[104] * v0 + k[240] * v2 + k[303] * v3 + k[359] * v4 + k[408] * v5
+        + k[450] * v6;
+    const double z11_11 = k[111] * v0 + k[247] * v2 + k[310] * v3 + k[366] * v4 + k[415] * v5
+        + k[457] * v6;
+    const double z14_0 = k[5] * v0 + k[17] * v1 + k[28] * v2 + k[39] * v3 + k[50] * v4 + k[73] * v6
+        + k[84] * v7 + k[91] * v8 + k[98] * v9 + k[105] * v10 + k[112] * v11;
+    const double z14_1 = k[17] * v0 + k[120] * v2 + k[132] * v3 + k[144] * v4 + k[156] * v5
+        + k[168] * v6;
+    const double z14_2 = k[28] * v0 + k[120] * v1 + k[220] * v7 + k[227] * v8 + k[234] * v9
+        + k[241] * v10 + k[248] * v11;
+    const double z14_3 = k[39] * v0 + k[132] * v1 + k[283] * v7 + k[290] * v8 + k[297] * v9
+        + k[304] * v10 + k[311] * v11;
+    const double z14_4 = k[50] * v0 + k[144] * v1 + k[339] * v7 + k[346] * v8 + k[353] * v9
+        + k[360] * v10 + k[367] * v11;
+    const double z14_5 = k[156] * v1 + k[388] * v7 + k[395] * v8 + k[402] * v9 + k[409] * v10
+        + k[416] * v11;
+    const double z14_6 = k[73] * v0 + k[168] * v1 + k[430] * v7 + k[437] * v8 + k[444] * v9
+        + k[451] * v10 + k[458] * v11;
+    const double z14_7 = k[84] * v0 + k[220] * v2 + k[283] * v3 + k[339] * v4 + k[388] * v5
+        + k[430] * v6;
+    const double z14_8 = k[91] * v0 + k[227] * v2 + k[290] * v3 + k[346] * v4 + k[395] * v5
+        + k[437] * v6;
+    const double z14_9 = k[98] * v0 + k[234] * v2 + k[297] * v3 + k[353] * v4 + k[402] * v5
+        + k[444] * v6;
+    const double z14_10 = k[105] * v0 + k[241] * v2 + k[304] * v3 + k[360] * v4 + k[409] * v5
+        + k[451] * v6;
+    const double z14_11 = k[112] * v0 + k[248] * v2 + k[311] * v3 + k[367] * v4 + k[416] * v5
+        + k[458] * v6;
+    const double z17_0 = k[6] * v0 + k[18] * v1 + k[29] * v2 + k[40] * v3 + k[51] * v4 + k[62] * v5
+        + k[85] * v7 + k[92] * v8 + k[99] * v9 + k[106] * v10 + k[113] * v11;
+    const double z17_1 = k[18] * v0 + k[121] * v2 + k[133] * v3 + k[145] * v4 + k[157] * v5
+        + k[169] * v6;
+    const double z17_2 = k[29] * v0 + k[121] * v1 + k[221] * v7 + k[228] * v8 + k[235] * v9
+        + k[242] * v10 + k[249] * v11;
+    const double z17_3 = k[40] * v0 + k[133] * v1 + k[284] * v7 + k[291] * v8 + k[298] * v9
+        + k[305] * v10 + k[312] * v11;
+    const double z17_4 = k[51] * v0 + k[145] * v1 + k[340] * v7 + k[347] * v8 + k[354] * v9
+        + k[361] * v10 + k[368] * v11;
+    const double z17_5 = k[62] * v0 + k[157] * v1 + k[389] * v7 + k[396] * v8 + k[403] * v9
+        + k[410] * v10 + k[417] * v11;
+    const double z17_6 = k[169] * v1 + k[431] * v7 + k[438] * v8 + k[445] * v9 + k[452] * v10
+        + k[459] * v11;
+    const double z17_7 = k[85] * v0 + k[221] * v2 + k[284] * v3 + k[340] * v4 + k[389] * v5
+        + k[431] * v6;
+    const double z17_8 = k[92] * v0 + k[228] * v2 + k[291] * v3 + k[347] * v4 + k[396] * v5
+        + k[438] * v6;
+    const double z17_9 = k[99] * v0 + k[235] * v2 + k[298] * v3 + k[354] * v4 + k[403] * v5
+        + k[445] * v6;
+    const double z17_10 = k[106] * v0 + k[242] * v2 + k[305] * v3 + k[361] * v4 + k[410] * v5
+        + k[452] * v6;
+    const double z17_11 = k[113] * v0 + k[249] * v2 + k[312] * v3 + k[368] * v4 + k[417] * v5
+        + k[459] * v6;
+    const double z20_0 = k[7] * v0 + k[19] * v1 + k[30] * v2 + k[41] * v3 + k[52] * v4 + k[63] * v5
+        + k[74] * v6;
+    const double z20_1 = k[19] * v0 + k[122] * v2 + k[134] * v3 + k[146] * v4 + k[158] * v5
+        + k[170] * v6;
+    const double z20_2 = k[30] * v0 + k[122] * v1 + k[182] * v2 + k[189] * v3 + k[196] * v4
+        + k[203] * v5 + k[210] * v6;
+    const double z20_3 = k[41] * v0 + k[134] * v1 + k[189] * v2 + k[252] * v3 + k[259] * v4
+        + k[266] * v5 + k[273] * v6;
+    const double z20_4 = k[52] * v0 + k[146] * v1 + k[196] * v2 + k[259] * v3 + k[315] * v4
+        + k[322] * v5 + k[329] * v6;
+    const double z20_5 = k[63] * v0 + k[158] * v1 + k[203] * v2 + k[266] * v3 + k[322] * v4
+        + k[371] * v5 + k[378] * v6;
+    const double z20_6 = k[74] * v0 + k[170] * v1 + k[210] * v2 + k[273] * v3 + k[329] * v4
+        + k[378] * v5 + k[420] * v6;
+    const double z23_0 = k[8] * v0 + k[20] * v1 + k[31] * v2 + k[42] * v3 + k[53] * v4 + k[64] * v5
+        + k[75] * v6;
+    const double z23_1 = k[20] * v0 + k[123] * v2 + k[135] * v3 + k[147] * v4 + k[159] * v5
+        + k[171] * v6;
+    const double z23_2 = k[31] * v0 + k[123] * v1 + k[183] * v2 + k[190] * v3 + k[197] * v4
+        + k[204] * v5 + k[211] * v6;
+    const double z23_3 = k[42] * v0 + k[135] * v1 + k[190] * v2 + k[253] * v3 + k[260] * v4
+        + k[267] * v5 + k[274] * v6;
+    const double z23_4 = k[53] * v0 + k[147] * v1 + k[197] * v2 + k[260] * v3 + k[316] * v4
+        + k[323] * v5 + k[330] * v6;
+    const double z23_5 = k[64] * v0 + k[159] * v1 + k[204] * v2 + k[267] * v3 + k[323] * v4
+        + k[372] * v5 + k[379] * v6;
+    const double z23_6 = k[75] * v0 + k[171] * v1 + k[211] * v2 + k[274] * v3 + k[330] * v4
+        + k[379] * v5 + k[421] * v6;
+    const double z26_0 = k[9] * v0 + k[21] * v1 + k[32] * v2 + k[43] * v3 + k[54] * v4 + k[65] * v5
+        + k[76] * v6;
+    const double z26_1 = k[21] * v0 + k[124] * v2 + k[136] * v3 + k[148] * v4 + k[160] * v5
+        + k[172] * v6;
+    const double z26_2 = k[32] * v0 + k[124] * v1 + k[184] * v2 + k[191] * v3 + k[198] * v4
+        + k[205] * v5 + k[212] * v6;
+    const double z26_3 = k[43] * v0 + k[136] * v1 + k[191] * v2 + k[254] * v3 + k[261] * v4
+        + k[268] * v5 + k[275] * v6;
+    const double z26_4 = k[54] * v0 + k[148] * v1 + k[198] * v2 + k[261] * v3 + k[317] * v4
+        + k[324] * v5 + k[331] * v6;
+    const double z26_5 = k[65] * v0 + k[160] * v1 + k[205] * v2 + k[268] * v3 + k[324] * v4
+        + k[373] * v5 + k[380] * v6;
+    const double z26_6 = k[76] * v0 + k[172] * v1 + k[212] * v2 + k[275] * v3 + k[331] * v4
+        + k[380] * v5 + k[422] * v6;
+    const double z29_0 = k[10] * v0 + k[22] * v1 + k[33] * v2 + k[44] * v3 + k[55] * v4
+        + k[66] * v5 + k[77] * v6;
+    const double z29_1 = k[22] * v0 + k[125] * v2 + k[137] * v3 + k[149] * v4 + k[161] * v5
+        + k[173] * v6;
+    const double z29_2 = k[33] * v0 + k[125] * v1 + k[185] * v2 + k[192] * v3 + k[199] * v4
+        + k[206] * v5 + k[213] * v6;
+    const double z29_3 = k[44] * v0 + k[137] * v1 + k[192] * v2 + k[255] * v3 + k[262] * v4
+        + k[269] * v5 + k[276] * v6;
+    const double z29_4 = k[55] * v0 + k[149] * v1 + k[199] * v2 + k[262] * v3 + k[318] * v4
+        + k[325] * v5 + k[332] * v6;
+    const double z29_5 = k[66] * v0 + k[161] * v1 + k[206] * v2 + k[269] * v3 + k[325] * v4
+        + k[374] * v5 + k[381] * v6;
+    const double z29_6 = k[77] * v0 + k[173] * v1 + k[213] * v2 + k[276] * v3 + k[332] * v4
+        + k[381] * v5 + k[423] * v6;
+    const double z32_0 = k[11] * v0 + k[23] * v1 + k[34] * v2 + k[45] * v3 + k[56] * v4
+        + k[67] * v5 + k[78] * v6;
+    const double z32_1 = k[23] * v0 + k[126] * v2 + k[138] * v3 + k[150] * v4 + k[162] * v5
+        + k[174] * v6;
+    const double z32_2 = k[34] * v0 + k[126] * v1 + k[186] * v2 + k[193] * v3 + k[200] * v4
+        + k[207] * v5 + k[214] * v6;
+    const double z32_3 = k[45] * v0 + k[138] * v1 + k[193] * v2 + k[256] * v3 + k[263] * v4
+        + k[270] * v5 + k[277] * v6;
+    const double z32_4 = k[56] * v0 + k[150] * v1 + k[200] * v2 + k[263] * v3 + k[319] * v4
+        + k[326] * v5 + k[333] * v6;
+    const double z32_5 = k[67] * v0 + k[162] * v1 + k[207] * v2 + k[270] * v3 + k[326] * v4
+        + k[375] * v5 + k[382] * v6;
+    const double z32_6 = k[78] * v0 + k[174] * v1 + k[214] * v2 + k[277] * v3 + k[333] * v4
+        + k[382] * v5 + k[424] * v6;
+    const double r1 = -s0 * w0;
+    const double r5 = (c0 * w0 * q2 + s0 * v2);
+    const double r8 = (c0 * w0 * q3 + s0 * v3);
+    const double r11 = (c0 * w0 * q4 + s0 * v4);
+    const double r14 = (c0 * w0 * q5 + s0 * v5);
+    const double r17 = (c0 * w0 * q6 + s0 * v6);
+    const double r20 = (c0 * w0 * q7 + s0 * v7);
+    const double r23 = (c0 * w0 * q8 + s0 * v8);
+    const double r26 = (c0 * w0 * q9 + s0 * v9);
+    const double r29 = (c0 * w0 * q10 + s0 * v10);
+    const double r32 = (c0 * w0 * q11 + s0 * v11);
+    const double d0_0 = k[1] * r1 + k[2] * r5 + k[3] * r8 + k[4] * r11 + k[5] * r14 + k[6] * r17
+        + k[7] * r20 + k[8] * r23 + k[9] * r26 + k[10] * r29 + k[11] * r32;
+    const double d0_1 = k[13] * r1 + k[14] * r5 + k[15] * r8 + k[16] * r11 + k[17] * r14
+        + k[18] * r17 + k[19] * r20 + k[20] * r23 + k[21] * r26 + k[22] * r29 + k[23] * r32;
+    const double d0_2 = k[25] * r1 + k[26] * r8 + k[27] * r11 + k[28] * r14 + k[29] * r17
+        + k[30] * r20 + k[31] * r23 + k[32] * r26 + k[33] * r29 + k[34] * r32;
+    const double d0_3 = k[36] * r1 + k[37] * r5 + k[38] * r11 + k[39] * r14 + k[40] * r17
+        + k[41] * r20 + k[42] * r23 + k[43] * r26 + k[44] * r29 + k[45] * r32;
+    const double d0_4 = k[47] * r1 + k[48] * r5 + k[49] * r8 + k[50] * r14 + k[51] * r17
+        + k[52] * r20 + k[53] * r23 + k[54] * r26 + k[55] * r29 + k[56] * r32;
+    const double d0_5 = k[58] * r1 + k[59] * r5 + k[60] * r8 + k[61] * r11 + k[62] * r17
+        + k[63] * r20 + k[64] * r23 + k[65] * r26 + k[66] * r29 + k[67] * r32;
+    const double d0_6 = k[69] * r1 + k[70] * r5 + k[71] * r8 + k[72] * r11 + k[73] * r14
+        + k[74] * r20 + k[75] * r23 + k[76] * r26 + k[77] * r29 + k[78] * r32;
+    const double d0_7 = k[80] * r1 + k[81] * r5 + k[82] * r8 + k[83] * r11 + k[84] * r14
+        + k[85] * r17;
+    const double d0_8 = k[87] * r1 + k[88] * r5 + k[89] * r8 + k[90] * r11 + k[91] * r14
+        + k[92] * r17;
+    const double d0_9 = k[94] * r1 + k[95] * r5 + k[96] * r8 + k[97] * r11 + k[98] * r14
+        + k[99] * r17;
+    const double d0_10 = k[101] * r1 + k[102] * r5 + k[103] * r8 + k[104] * r11 + k[105] * r14
+        + k[106] * r17;
+    const double d0_11 = k[108] * r1 + k[109] * r5 + k[110] * r8 + k[111] * r11 + k[112] * r14
+        + k[113] * r17;
+    const double d1_2 = k[116] * r1 + k[117] * r5 + k[118] * r8 + k[119] * r11 + k[120] * r14
+        + k[121] * r17 + k[122] * r20 + k[123] * r23 + k[124] * r26 + k[125] * r29 + k[126] * r32;
+    const double d1_3 = k[128] * r1 + k[129] * r5 + k[130] * r8 + k[131] * r11 + k[132] * r14
+        + k[133] * r17 + k[134] * r20 + k[135] * r23 + k[136] * r26 + k[137] * r29 + k[138] * r32;
+    const double d1_4 = k[140] * r1 + k[141] * r5 + k[142] * r8 + k[143] * r11 + k[144] * r14
+        + k[145] * r17 + k[146] * r20 + k[147] * r23 + k[148] * r26 + k[149] * r29 + k[150] * r32;
+    const double d1_5 = k[152] * r1 + k[153] * r5 + k[154] * r8 + k[155] * r11 + k[156] * r14
+        + k[157] * r17 + k[158] * r20 + k[159] * r23 + k[160] * r26 + k[161] * r29 + k[162] * r32;
+    const double d1_6 = k[164] * r1 + k[165] * r5 + k[166] * r8 + k[167] * r11 + k[168] * r14
+        + k[169] * r17 + k[170] * r20 + k[171] * r23 + k[172] * r26 + k[173] * r29 + k[174] * r32;
+    const double d2_2 = k[181] * r1 + k[182] * r20 + k[183] * r23 + k[184] * r26 + k[185] * r29
+        + k[186] * r32;
+    const double d2_3 = k[188] * r1 + k[189] * r20 + k[190] * r23 + k[191] * r26 + k[192] * r29
+        + k[193] * r32;
+    const double d2_4 = k[195] * r1 + k[196] * r20 + k[197] * r23 + k[198] * r26 + k[199] * r29
+        + k[200] * r32;
+    const double d2_5 = k[202] * r1 + k[203] * r20 + k[204] * r23 + k[205] * r26 + k[206] * r29
+        + k[207] * r32;
+    const double d2_6 = k[209] * r1 + k[210] * r20 + k[211] * r23 + k[212] * r26 + k[213] * r29
+        + k[214] * r32;
+    const double d2_7 = k[216] * r1 + k[217] * r5 + k[218] * r8 + k[219] * r11 + k[220] * r14
+        + k[221] * r17;
+    const double d2_8 = k[223] * r1 + k[224] * r5 + k[225] * r8 + k[226] * r11 + k[227] * r14
+        + k[228] * r17;
+    const double d2_9 = k[230] * r1 + k[231] * r5 + k[232] * r8 + k[233] * r11 + k[234] * r14
+        + k[235] * r17;
+    const double d2_10 = k[237] * r1 + k[238] * r5 + k[239] * r8 + k[240] * r11 + k[241] * r14
+        + k[242] * r17;
+    const double d2_11 = k[244] * r1 + k[245] * r5 + k[246] * r8 + k[247] * r11 + k[248] * r14
+        + k[249] * r17;
+    const double d3_3 = k[251] * r1 + k[252] * r20 + k[253] * r23 + k[254] * r26 + k[255] * r29
+        + k[256] * r32;
+    const double d3_4 = k[258] * r1 + k[259] * r20 + k[260] * r23 + k[261] * r26 + k[262] * r29
+        + k[263] * r32;
+    const double d3_5 = k[265] * r1 + k[266] * r20 + k[267] * r23 + k[268] * r26 + k[269] * r29
+        + k[270] * r32;
+    const double d3_6 = k[272] * r1 + k[273] * r20 + k[274] * r23 + k[275] * r26 + k[276] * r29
+        + k[277] * r32;
+    const double d3_7 = k[279] * r1 + k[280] * r5 + k[281] * r8 + k[282] * r11 + k[283] * r14
+        + k[284] * r17;
+    const double d3_8 = k[286] * r1 + k[287] * r5 + k[288] * r8 + k[289] * r11 + k[290] * r14
+        + k[291] * r17;
+    const double d3_9 = k[293] * r1 + k[294] * r5 + k[295] * r8 + k[296] * r11 + k[297] * r14
+        + k[298] * r17;
+    const double d3_10 = k[300] * r1 + k[301] * r5 + k[302] * r8 + k[303] * r11 + k[304] * r14
+        + k[305] * r17;
+    const double d3_11 = k[307] * r1 + k[308] * r5 + k[309] * r8 + k[310] * r11 + k[311] * r14
+        + k[312] * r17;
+    const double d4_4 = k[314] * r1 + k[315] * r20 + k[316] * r23 + k[317] * r26 + k[318] * r29
+        + k[319] * r32;
+    const double d4_5 = k[321] * r1 + k[322] * r20 + k[323] * r23 + k[324] * r26 + k[325] * r29
+        + k[326] * r32;
+    const double d4_6 = k[328] * r1 + k[329] * r20 + k[330] * r23 + k[331] * r26 + k[332] * r29
+        + k[333] * r32;
+    const double d4_7 = k[335] * r1 + k[336] * r5 + k[337] * r8 + k[338] * r11 + k[339] * r14
+        + k[340] * r17;
+    const double d4_8 = k[342] * r1 + k[343] * r5 + k[344] * r8 + k[345] * r11 + k[346] * r14
+        + k[347] * r17;
+    const double d4_9 = k[349] * r1 + k[350] * r5 + k[351] * r8 + k[352] * r11 + k[353] * r14
+        + k[354] * r17;
+    const double d4_10 = k[356] * r1 + k[357] * r5 + k[358] * r8 + k[359] * r11 + k[360] * r14
+        + k[361] * r17;
+    const double d4_11 = k[363] * r1 + k[364] * r5 + k[365] * r8 + k[366] * r11 + k[367] * r14
+        + k[368] * r17;
+    const double d5_5 = k[370] * r1 + k[371] * r20 + k[372] * r23 + k[373] * r26 + k[374] * r29
+        + k[375] * r32;
+    const double d5_6 = k[377] * r1 + k[378] * r20 + k[379] * r23 + k[380] * r26 + k[381] * r29
+        + k[382] * r32;
+    const double d5_7 = k[384] * r1 + k[385] * r5 + k[386] * r8 + k[387] * r11 + k[388] * r14
+        + k[389] * r17;
+    const double d5_8 = k[391] * r1 + k[392] * r5 + k[393] * r8 + k[394] * r11 + k[395] * r14
+        + k[396] * r17;
+    const double d5_9 = k[398] * r1 + k[399] * r5 + k[400] * r8 + k[401] * r11 + k[402] * r14
+        + k[403] * r17;
+    const double d5_10 = k[405] * r1 + k[406] * r5 + k[407] * r8 + k[408] * r11 + k[409] * r14
+        + k[410] * r17;
+    const double d5_11 = k[412] * r1 + k[413] * r5 + k[414] * r8 + k[415] * r11 + k[416] * r14
+        + k[417] * r17;
+    const double d6_6 = k[419] * r1 + k[420] * r20 + k[421] * r23 + k[422] * r26 + k[423] * r29
+        + k[424] * r32;
+    const double d6_7 = k[426] * r1 + k[427] * r5 + k[428] * r8 + k[429] * r11 + k[430] * r14
+        + k[431] * r17;
+    const double d6_8 = k[433] * r1 + k[434] * r5 + k[435] * r8 + k[436] * r11 + k[437] * r14
+        + k[438] * r17;
+    const double d6_9 = k[440] * r1 + k[441] * r5 + k[442] * r8 + k[443] * r11 + k[444] * r14
+        + k[445] * r17;
+    const double d6_10 = k[447] * r1 + k[448] * r5 + k[449] * r8 + k[450] * r11 + k[451] * r14
+        + k[452] * r17;
+    const double d6_11 = k[454] * r1 + k[455] * r5 + k[456] * r8 + k[457] * r11 + k[458] * r14
+        + k[459] * r17;
+    const double y0_0 = c0 * (z5_0 * q2 + z8_0 * q3 + z11_0 * q4 + z14_0 * q5 + z17_0 * q6 + z20_0 * q7
+        + z23_0 * q8 + z26_0 * q9 + z29_0 * q10 + z32_0 * q11) - s0 * (z1_0);
+    const double y0_2 = c0 * (z5_2 * q2 + z8_2 * q3 + z11_2 * q4 + z14_2 * q5 + z17_2 * q6 + z20_2 * q7
+        + z23_2 * q8 + z26_2 * q9 + z29_2 * q10 + z32_2 * q11) - s0 * (z1_2);
+    const double y0_3 = c0 * (z5_3 * q2 + z8_3 * q3 + z11_3 * q4 + z14_3 * q5 + z17_3 * q6 + z20_3 * q7
+        + z23_3 * q8 + z26_3 * q9 + z29_3 * q10 + z32_3 * q11) - s0 * (z1_3);
+    const double y0_4 = c0 * (z5_4 * q2 + z8_4 * q3 + z11_4 * q4 + z14_4 * q5 + z17_4 * q6 + z20_4 * q7
+        + z23_4 * q8 + z26_4 * q9 + z29_4 * q10 + z32_4 * q11) - s0 * (z1_4);
+    const double y0_5 = c0 * (z5_5 * q2 + z8_5 * q3 + z11_5 * q4 + z14_5 * q5 + z17_5 * q6 + z20_5 * q7
+        + z23_5 * q8 + z26_5 * q9 + z29_5 * q10 + z32_5 * q11) - s0 * (z1_5);
+    const double y0_6 = c0 * (z5_6 * q2 + z8_6 * q3 + z11_6 * q4 + z14_6 * q5 + z17_6 * q6 + z20_6 * q7
+        + z23_6 * q8 + z26_6 * q9 + z29_6 * q10 + z32_6 * q11) - s0 * (z1_6);
+    const double y0_7 = c0 * (z5_7 * q2 + z8_7 * q3 + z11_7 * q4 + z14_7 * q5 + z17_7 * q6) - s0 * (z1_7);
+    const double y0_8 = c0 * (z5_8 * q2 + z8_8 * q3 + z11_8 * q4 + z14_8 * q5 + z17_8 * q6) - s0 * (z1_8);
+    const double y0_9 = c0 * (z5_9 * q2 + z8_9 * q3 + z11_9 * q4 + z14_9 * q5 + z17_9 * q6) - s0 * (z1_9);
+    const double y0_10 = c0 * (z5_10 * q2 + z8_10 * q3 + z11_10 * q4 + z14_10 * q5 + z17_10 * q6) - s0 * (z1_10);
+    const double y0_11 = c0 * (z5_11 * q2 + z8_11 * q3 + z11_11 * q4 + z14_11 * q5 + z17_11 * q6) - s0 * (z1_11);
+    const double x0_1 = y0_0;
+    const double x0_2 = z5_0 * s0;
+    const double x0_3 = z8_0 * s0;
+    const double x0_4 = z11_0 * s0;
+    const double x0_5 = z14_0 * s0;
+    const double x0_6 = z17_0 * s0;
+    const double x0_7 = z20_0 * s0;
+    const double x0_8 = z23_0 * s0;
+    const double x0_9 = z26_0 * s0;
+    const double x0_10 = z29_0 * s0;
+    const double x0_11 = z32_0 * s0;
+    const double x1_2 = z5_1 * s0;
+    const double x1_3 = z8_1 * s0;
+    const double x1_4 = z11_1 * s0;
+    const double x1_5 = z14_1 * s0;
+    const double x1_6 = z17_1 * s0;
+    const double x1_7 = z20_1 * s0;
+    const double x1_8 = z23_1 * s0;
+    const double x1_9 = z26_1 * s0;
+    const double x1_10 = z29_1 * s0;
+    const double x1_11 = z32_1 * s0;
+    const double x2_1 = y0_2;
+    const double x2_3 = z8_2 * s0;
+    const double x2_4 = z11_2 * s0;
+    const double x2_5 = z14_2 * s0;
+    const double x2_6 = z17_2 * s0;
+    const double x2_7 = z20_2 * s0;
+    const double x2_8 = z23_2 * s0;
+    const double x2_9 = z26_2 * s0;
+    const double x2_10 = z29_2 * s0;
+    const double x2_11 = z32_2 * s0;
+    const double x3_1 = y0_3;
+    const double x3_2 = z5_3 * s0;
+    const double x3_4 = z11_3 * s0;
+    const double x3_5 = z14_3 * s0;
+    const double x3_6 = z17_3 * s0;
+    const double x3_7 = z20_3 * s0;
+    const double x3_8 = z23_3 * s0;
+    const double x3_9 = z26_3 * s0;
+    const double x3_10 = z29_3 * s0;
+    const double x3_11 = z32_3 * s0;
+    const double x4_1 = y0_4;
+    const double x4_2 = z5_4 * s0;
+    const double x4_3 = z8_4 * s0;
+    const double x4_5 = z14_4 * s0;
+    const double x4_6 = z17_4 * s0;
+    const double x4_7 = z20_4 * s0;
+    const double x4_8 = z23_4 * s0;
+    const double x4_9 = z26_4 * s0;
+    const double x4_10 = z29_4 * s0;
+    const double x4_11 = z32_4 * s0;
+    const double x5_1 = y0_5;
+    const double x5_2 = z5_5 * s0;
+    const double x5_3 = z8_5 * s0;
+    const double x5_4 = z11_5 * s0;
+    const double x5_6 = z17_5 * s0;
+    const double x5_7 = z20_5 * s0;
+    const double x5_8 = z23_5 * s0;
+    const double x5_9 = z26_5 * s0;
+    const double x5_10 = z29_5 * s0;
+    const double x5_11 = z32_5 * s0;
+    const double x6_1 = y0_6;
+    const double x6_2 = z5_6 * s0;
+    const double x6_3 = z8_6 * s0;
+    const double x6_4 = z11_6 * s0;
+    const double x6_5 = z14_6 * s0;
+    const double x6_7 = z20_6 * s0;
+    const double x6_8 = z23_6 * s0;
+    const double x6_9 = z26_6 * s0;
+    const double x6_10 = z29_6 * s0;
+    const double x6_11 = z32_6 * s0;
+    const double x7_1 = y0_7;
+    const double x7_2 = z5_7 * s0;
+    const double x7_3 = z8_7 * s0;
+    const double x7_4 = z11_7 * s0;
+    const double x7_5 = z14_7 * s0;
+    const double x7_6 = z17_7 * s0;
+    const double x8_1 = y0_8;
+    const double x8_2 = z5_8 * s0;
+    const double x8_3 = z8_8 * s0;
+    const double x8_4 = z11_8 * s0;
+    const double x8_5 = z14_8 * s0;
+    const double x8_6 = z17_8 * s0;
+    const double x9_1 = y0_9;
+    const double x9_2 = z5_9 * s0;
+    const double x9_3 = z8_9 * s0;
+    const double x9_4 = z11_9 * s0;
+    const double x9_5 = z14_9 * s0;
+    const double x9_6 = z17_9 * s0;
+    const double x10_1 = y0_10;
+    const double x10_2 = z5_10 * s0;
+    const double x10_3 = z8_10 * s0;
+    const double x10_4 = z11_10 * s0;
+    const double x10_5 = z14_10 * s0;
+    const double x10_6 = z17_10 * s0;
+    const double x11_1 = y0_11;
+    const double x11_2 = z5_11 * s0;
+    const double x11_3 = z8_11 * s0;
+    const double x11_4 = z11_11 * s0;
+    const double x11_5 = z14_11 * s0;
+    const double x11_6 = z17_11 * s0;
+    C(0, 0) = 0.5 * (d0_0);
+    C(1, 0) = 0.5 * (d0_1 - x0_1);
+    C(2, 0) = 0.5 * (d0_2 - x0_2);
+    C(3, 0) = 0.5 * (d0_3 - x0_3);
+    C(4, 0) = 0.5 * (d0_4 - x0_4);
+    C(5, 0) = 0.5 * (d0_5 - x0_5);
+    C(6, 0) = 0.5 * (d0_6 - x0_6);
+    C(7, 0) = 0.5 * (d0_7 - x0_7);
+    C(8, 0) = 0.5 * (d0_8 - x0_8);
+    C(9, 0) = 0.5 * (d0_9 - x0_9);
+    C(10, 0) = 0.5 * (d0_10 - x0_10);
+    C(11, 0) = 0.5 * (d0_11 - x0_11);
+    C(0, 1) = 0.5 * (d0_1 + x0_1);
+    C(1, 1) = 0.0;
+    C(2, 1) = 0.5 * (d1_2 + x2_1 - x1_2);
+    C(3, 1) = 0.5 * (d1_3 + x3_1 - x1_3);
+    C(4, 1) = 0.5 * (d1_4 + x4_1 - x1_4);
+    C(5, 1) = 0.5 * (d1_5 + x5_1 - x1_5);
+    C(6, 1) = 0.5 * (d1_6 + x6_1 - x1_6);
+    C(7, 1) = 0.5 * (x7_1 - x1_7);
+    C(8, 1) = 0.5 * (x8_1 - x1_8);
+    C(9, 1) = 0.5 * (x9_1 - x1_9);
+    C(10, 1) = 0.5 * (x10_1 - x1_10);
+    C(11, 1) = 0.5 * (x11_1 - x1_11);
+    C(0, 2) = 0.5 * (d0_2 + x0_2);
+    C(1, 2) = 0.5 * (d1_2 + x1_2 - x2_1);
+    C(2, 2) = 0.5 * (d2_2);
+    C(3, 2) = 0.5 * (d2_3 + x3_2 - x2_3);
+    C(4, 2) = 0.5 * (d2_4 + x4_2 - x2_4);
+    C(5, 2) = 0.5 * (d2_5 + x5_2 - x2_5);
+    C(6, 2) = 0.5 * (d2_6 + x6_2 - x2_6);
+    C(7, 2) = 0.5 * (d2_7 + x7_2 - x2_7);
+    C(8, 2) = 0.5 * (d2_8 + x8_2 - x2_8);
+    C(9, 2) = 0.5 * (d2_9 + x9_2 - x2_9);
+    C(10, 2) = 0.5 * (d2_10 + x10_2 - x2_10);
+    C(11, 2) = 0.5 * (d2_11 + x11_2 - x2_11);
+    C(0, 3) = 0.5 * (d0_3 + x0_3);
+    C(1, 3) = 0.5 * (d1_3 + x1_3 - x3_1);
+    C(2, 3) = 0.5 * (d2_3 + x2_3 - x3_2);
+    C(3, 3) = 0.5 * (d3_3);
+    C(4, 3) = 0.5 * (d3_4 + x4_3 - x3_4);
+    C(5, 3) = 0.5 * (d3_5 + x5_3 - x3_5);
+    C(6, 3) = 0.5 * (d3_6 + x6_3 - x3_6);
+    C(7, 3) = 0.5 * (d3_7 + x7_3 - x3_7);
+    C(8, 3) = 0.5 * (d3_8 + x8_3 - x3_8);
+    C(9, 3) = 0.5 * (d3_9 + x9_3 - x3_9);
+    C(10, 3) = 0.5 * (d3_10 + x10_3 - x3_10);
+    C(11, 3) = 0.5 * (d3_11 + x11_3 - x3_11);
+    C(0, 4) = 0.5 * (d0_4 + x0_4);
+    C(1, 4) = 0.5 * (d1_4 + x1_4 - x4_1);
+    C(2, 4) = 0.5 * (d2_4 + x2_4 - x4_2);
+    C(3, 4) = 0.5 * (d3_4 + x3_4 - x4_3);
+    C(4, 4) = 0.5 * (d4_4);
+    C(5, 4) = 0.5 * (d4_5 + x5_4 - x4_5);
+    C(6, 4) = 0.5 * (d4_6 + x6_4 - x4_6);
+    C(7, 4) = 0.5 * (d4_7 + x7_4 - x4_7);
+    C(8, 4) = 0.5 * (d4_8 + x8_4 - x4_8);
+    C(9, 4) = 0.5 * (d4_9 + x9_4 - x4_9);
+    C(10, 4) = 0.5 * (d4_10 + x10_4 - x4_10);
+    C(11, 4) = 0.5 * (d4_11 + x11_4 - x4_11);
+    C(0, 5) = 0.5 * (d0_5 + x0_5);
+    C(1, 5) = 0.5 * (d1_5 + x1_5 - x5_1);
+    C(2, 5) = 0.5 * (d2_5 + x2_5 - x5_2);
+    C(3, 5) = 0.5 * (d3_5 + x3_5 - x5_3);
+    C(4, 5) = 0.5 * (d4_5 + x4_5 - x5_4);
+    C(5, 5) = 0.5 * (d5_5);
+    C(6, 5) = 0.5 * (d5_6 + x6_5 - x5_6);
+    C(7, 5) = 0.5 * (d5_7 + x7_5 - x5_7);
+    C(8, 5) = 0.5 * (d5_8 + x8_5 - x5_8);
+    C(9, 5) = 0.5 * (d5_9 + x9_5 - x5_9);
+    C(10, 5) = 0.5 * (d5_10 + x10_5 - x5_10);
+    C(11, 5) = 0.5 * (d5_11 + x11_5 - x5_11);
+    C(0, 6) = 0.5 * (d0_6 + x0_6);
+    C(1, 6) = 0.5 * (d1_6 + x1_6 - x6_1);
+    C(2, 6) = 0.5 * (d2_6 + x2_6 - x6_2);
+    C(3, 6) = 0.5 * (d3_6 + x3_6 - x6_3);
+    C(4, 6) = 0.5 * (d4_6 + x4_6 - x6_4);
+    C(5, 6) = 0.5 * (d5_6 + x5_6 - x6_5);
+    C(6, 6) = 0.5 * (d6_6);
+    C(7, 6) = 0.5 * (d6_7 + x7_6 - x6_7);
+    C(8, 6) = 0.5 * (d6_8 + x8_6 - x6_8);
+    C(9, 6) = 0.5 * (d6_9 + x9_6 - x6_9);
+    C(10, 6) = 0.5 * (d6_10 + x10_6 - x6_10);
+    C(11, 6) = 0.5 * (d6_11 + x11_6 - x6_11);
+    C(0, 7) = 0.5 * (d0_7 + x0_7);
+    C(1, 7) = 0.5 * (x1_7 - x7_1);
+    C(2, 7) = 0.5 * (d2_7 + x2_7 - x7_2);
+    C(3, 7) = 0.5 * (d3_7 + x3_7 - x7_3);
+    C(4, 7) = 0.5 * (d4_7 + x4_7 - x7_4);
+    C(5, 7) = 0.5 * (d5_7 + x5_7 - x7_5);
+    C(6, 7) = 0.5 * (d6_7 + x6_7 - x7_6);
+    C(7, 7) = 0.0;
+    C(8, 7) = 0.0;
+    C(9, 7) = 0.0;
+    C(10, 7) = 0.0;
+    C(11, 7) = 0.0;
+    C(0, 8) = 0.5 * (d0_8 + x0_8);
+    C(1, 8) = 0.5 * (x1_8 - x8_1);
+    C(2, 8) = 0.5 * (d2_8 + x2_8 - x8_2);
+    C(3, 8) = 0.5 * (d3_8 + x3_8 - x8_3);
+    C(4, 8) = 0.5 * (d4_8 + x4_8 - x8_4);
+    C(5, 8) = 0.5 * (d5_8 + x5_8 - x8_5);
+    C(6, 8) = 0.5 * (d6_8 + x6_8 - x8_6);
+    C(7, 8) = 0.0;
+    C(8, 8) = 0.0;
+    C(9, 8) = 0.0;
+    C(10, 8) = 0.0;
+    C(11, 8) = 0.0;
+    C(0, 9) = 0.5 * (d0_9 + x0_9);
+    C(1, 9) = 0.5 * (x1_9 - x9_1);
+    C(2, 9) = 0.5 * (d2_9 + x2_9 - x9_2);
+    C(3, 9) = 0.5 * (d3_9 + x3_9 - x9_3);
+    C(4, 9) = 0.5 * (d4_9 + x4_9 - x9_4);
+    C(5, 9) = 0.5 * (d5_9 + x5_9 - x9_5);
+    C(6, 9) = 0.5 * (d6_9 + x6_9 - x9_6);
+    C(7, 9) = 0.0;
+    C(8, 9) = 0.0;
+    C(9, 9) = 0.0;
+    C(10, 9) = 0.0;
+    C(11, 9) = 0.0;
+    C(0, 10) = 0.5 * (d0_10 + x0_10);
+    C(1, 10) = 0.5 * (x1_10 - x10_1);
+    C(2, 10) = 0.5 * (d2_10 + x2_10 - x10_2);
+    C(3, 10) = 0.5 * (d3_10 + x3_10 - x10_3);
+    C(4, 10) = 0.5 * (d4_10 + x4_10 - x10_4);
+    C(5, 10) = 0.5 * (d5_10 + x5_10 - x10_5);
+    C(6, 10) = 0.5 * (d6_10 + x6_10 - x10_6);
+    C(7, 10) = 0.0;
+    C(8, 10) = 0.0;
+    C(9, 10) = 0.0;
+    C(10, 10) = 0.0;
+    C(11, 10) = 0.0;
+    C(0, 11) = 0.5 * (d0_11 + x0_11);
+    C(1, 11) = 0.5 * (x1_11 - x11_1);
+    C(2, 11) = 0.5 * (d2_11 + x2_11 - x11_2);
+    C(3, 11) = 0.5 * (d3_11 + x3_11 - x11_3);
+    C(4, 11) = 0.5 * (d4_11 + x4_11 - x11_4);
+    C(5, 11) = 0.5 * (d5_11 + x5_11 - x11_5);
+    C(6, 11) = 0.5 * (d6_11 + x6_11 - x11_6);
+    C(7, 11) = 0.0;
+    C(8, 11) = 0.0;
+    C(9, 11) = 0.0;
+    C(10, 11) = 0.0;
+    C(11, 11) = 0.0;
+  }
 };
 
 // 3 links, modes 1 1 1: N = 6, 21 entries, 125 coefficients, basis of 28.
@@ -3661,6 +5229,199 @@ struct GeneratedKernel<ArmSizes<3, 1, 1, 1>> {
     h(3) = hd3 - (W9 * s0 + W11 * s1 + W13 * s2);
     h(4) = hd4 - (W16 * s0 + W18 * s1 + W20 * s2);
     h(5) = hd5 - (W25 * s1 + W27 * s2);
+  }
+
+  template <class DerivedQ, class DerivedV, class DerivedC>
+  static void coriolis(const double* k, const double* t, const Eigen::MatrixBase<DerivedQ>& q,
+                       const Eigen::MatrixBase<DerivedV>& qd, Eigen::MatrixBase<DerivedC>& C) noexcept {
+    const double c0 = t[1];
+    const double s0 = t[2];
+    const double c1 = t[3];
+    const double s1 = t[4];
+    const double c2 = t[5];
+    const double s2 = t[6];
+    const double q3 = q(3);
+    const double q4 = q(4);
+    const double q5 = q(5);
+    const double v0 = qd(0);
+    const double v1 = qd(1);
+    const double v2 = qd(2);
+    const double v3 = qd(3);
+    const double v4 = qd(4);
+    const double v5 = qd(5);
+    const double w0 = v1;
+    const double w1 = v1 + v2;
+    const double w2 = v2;
+    const double z1_0 = k[1] * v0 + k[12] * v1 + k[31] * v3 + k[40] * v4;
+    const double z1_3 = k[31] * v0 + k[62] * v1 + k[94] * v3 + k[103] * v4;
+    const double z1_4 = k[40] * v0 + k[103] * v3;
+    const double z3_0 = k[4] * v0 + k[15] * v1 + k[23] * v2 + k[33] * v3 + k[42] * v4 + k[48] * v5;
+    const double z3_1 = k[15] * v0 + k[65] * v3;
+    const double z3_2 = k[23] * v0 + k[80] * v3;
+    const double z3_3 = k[33] * v0 + k[65] * v1 + k[80] * v2 + k[96] * v3 + k[105] * v4
+        + k[112] * v5;
+    const double z3_4 = k[42] * v0 + k[105] * v3;
+    const double z3_5 = k[48] * v0 + k[112] * v3;
+    const double z5_0 = k[8] * v0 + k[19] * v1 + k[27] * v2 + k[36] * v3 + k[45] * v4 + k[51] * v5;
+    const double z5_1 = k[19] * v0 + k[54] * v1 + k[58] * v2 + k[69] * v3 + k[73] * v4
+        + k[76] * v5;
+    const double z5_3 = k[36] * v0 + k[69] * v1 + k[84] * v2 + k[99] * v3 + k[108] * v4
+        + k[115] * v5;
+    const double z5_4 = k[45] * v0 + k[73] * v1 + k[89] * v2 + k[108] * v3 + k[119] * v4
+        + k[122] * v5;
+    const double z5_5 = k[51] * v0 + k[76] * v1 + k[115] * v3 + k[122] * v4;
+    const double z9_0 = k[2] * v0 + k[13] * v1 + k[41] * v4;
+    const double z9_1 = k[13] * v0 + k[63] * v3;
+    const double z9_3 = k[63] * v1 + k[104] * v4;
+    const double z9_4 = k[41] * v0 + k[104] * v3;
+    const double z11_0 = k[5] * v0 + k[16] * v1 + k[24] * v2 + k[43] * v4 + k[49] * v5;
+    const double z11_1 = k[16] * v0 + k[66] * v3;
+    const double z11_2 = k[24] * v0 + k[81] * v3;
+    const double z11_3 = k[66] * v1 + k[81] * v2 + k[106] * v4 + k[113] * v5;
+    const double z11_4 = k[43] * v0 + k[106] * v3;
+    const double z11_5 = k[49] * v0 + k[113] * v3;
+    const double z13_2 = k[85] * v3;
+    const double z13_3 = k[85] * v2 + k[109] * v4 + k[116] * v5;
+    const double z13_4 = k[109] * v3;
+    const double z13_5 = k[116] * v3;
+    const double z16_0 = k[3] * v0 + k[14] * v1 + k[32] * v3;
+    const double z16_1 = k[14] * v0 + k[64] * v3;
+    const double z16_3 = k[32] * v0 + k[64] * v1 + k[95] * v3;
+    const double z18_0 = k[6] * v0 + k[17] * v1 + k[25] * v2 + k[34] * v3 + k[50] * v5;
+    const double z18_1 = k[17] * v0 + k[67] * v3;
+    const double z18_2 = k[25] * v0 + k[82] * v3;
+    const double z18_3 = k[34] * v0 + k[67] * v1 + k[82] * v2 + k[97] * v3 + k[114] * v5;
+    const double z18_5 = k[50] * v0 + k[114] * v3;
+    const double z20_0 = k[9] * v0 + k[20] * v1 + k[28] * v2 + k[37] * v3 + k[52] * v5;
+    const double z20_1 = k[20] * v0 + k[55] * v1 + k[59] * v2 + k[70] * v3 + k[77] * v5;
+    const double z20_2 = k[28] * v0 + k[59] * v1 + k[86] * v3 + k[90] * v4;
+    const double z20_3 = k[37] * v0 + k[70] * v1 + k[86] * v2 + k[100] * v3 + k[117] * v5;
+    const double z20_4 = k[90] * v2 + k[123] * v5;
+    const double z20_5 = k[52] * v0 + k[77] * v1 + k[117] * v3 + k[123] * v4;
+    const double z25_0 = k[7] * v0 + k[18] * v1 + k[26] * v2 + k[35] * v3 + k[44] * v4;
+    const double z25_1 = k[18] * v0 + k[68] * v3;
+    const double z25_2 = k[26] * v0 + k[83] * v3;
+    const double z25_3 = k[35] * v0 + k[68] * v1 + k[83] * v2 + k[98] * v3 + k[107] * v4;
+    const double z25_4 = k[44] * v0 + k[107] * v3;
+    const double z27_0 = k[10] * v0 + k[21] * v1 + k[29] * v2 + k[38] * v3 + k[46] * v4;
+    const double z27_1 = k[21] * v0 + k[56] * v1 + k[60] * v2 + k[71] * v3 + k[74] * v4;
+    const double z27_2 = k[29] * v0 + k[60] * v1 + k[87] * v3 + k[91] * v4;
+    const double z27_3 = k[38] * v0 + k[71] * v1 + k[87] * v2 + k[101] * v3 + k[110] * v4;
+    const double z27_4 = k[46] * v0 + k[74] * v1 + k[91] * v2 + k[110] * v3 + k[120] * v4;
+    const double r1 = -s0 * w0;
+    const double r9 = (c0 * w0 * q3 + s0 * v3);
+    const double r16 = (c0 * w0 * q4 + s0 * v4);
+    const double r3 = -s1 * w1;
+    const double r11 = (c1 * w1 * q3 + s1 * v3);
+    const double r18 = (c1 * w1 * q4 + s1 * v4);
+    const double r25 = (c1 * w1 * q5 + s1 * v5);
+    const double r5 = -s2 * w2;
+    const double r20 = (c2 * w2 * q4 + s2 * v4);
+    const double r27 = (c2 * w2 * q5 + s2 * v5);
+    const double d0_0 = k[1] * r1 + k[2] * r9 + k[3] * r16 + k[4] * r3 + k[5] * r11 + k[6] * r18
+        + k[7] * r25 + k[8] * r5 + k[9] * r20 + k[10] * r27;
+    const double d0_1 = k[12] * r1 + k[13] * r9 + k[14] * r16 + k[15] * r3 + k[16] * r11
+        + k[17] * r18 + k[18] * r25 + k[19] * r5 + k[20] * r20 + k[21] * r27;
+    const double d0_2 = k[23] * r3 + k[24] * r11 + k[25] * r18 + k[26] * r25 + k[27] * r5
+        + k[28] * r20 + k[29] * r27;
+    const double d0_3 = k[31] * r1 + k[32] * r16 + k[33] * r3 + k[34] * r18 + k[35] * r25
+        + k[36] * r5 + k[37] * r20 + k[38] * r27;
+    const double d0_4 = k[40] * r1 + k[41] * r9 + k[42] * r3 + k[43] * r11 + k[44] * r25
+        + k[45] * r5 + k[46] * r27;
+    const double d0_5 = k[48] * r3 + k[49] * r11 + k[50] * r18 + k[51] * r5 + k[52] * r20;
+    const double d1_1 = k[54] * r5 + k[55] * r20 + k[56] * r27;
+    const double d1_2 = k[58] * r5 + k[59] * r20 + k[60] * r27;
+    const double d1_3 = k[62] * r1 + k[63] * r9 + k[64] * r16 + k[65] * r3 + k[66] * r11
+        + k[67] * r18 + k[68] * r25 + k[69] * r5 + k[70] * r20 + k[71] * r27;
+    const double d1_4 = k[73] * r5 + k[74] * r27;
+    const double d1_5 = k[76] * r5 + k[77] * r20;
+    const double r13 = (c2 * w2 * q3 + s2 * v3);
+    const double d2_3 = k[80] * r3 + k[81] * r11 + k[82] * r18 + k[83] * r25 + k[84] * r5
+        + k[85] * r13 + k[86] * r20 + k[87] * r27;
+    const double d2_4 = k[89] * r5 + k[90] * r20 + k[91] * r27;
+    const double d3_3 = k[94] * r1 + k[95] * r16 + k[96] * r3 + k[97] * r18 + k[98] * r25
+        + k[99] * r5 + k[100] * r20 + k[101] * r27;
+    const double d3_4 = k[103] * r1 + k[104] * r9 + k[105] * r3 + k[106] * r11 + k[107] * r25
+        + k[108] * r5 + k[109] * r13 + k[110] * r27;
+    const double d3_5 = k[112] * r3 + k[113] * r11 + k[114] * r18 + k[115] * r5 + k[116] * r13
+        + k[117] * r20;
+    const double d4_4 = k[119] * r5 + k[120] * r27;
+    const double d4_5 = k[122] * r5 + k[123] * r20;
+    const double y0_0 = c0 * (z9_0 * q3 + z16_0 * q4) - s0 * (z1_0);
+    const double y0_3 = c0 * (z9_3 * q3 + z16_3 * q4) - s0 * (z1_3);
+    const double y0_4 = c0 * (z9_4 * q3) - s0 * (z1_4);
+    const double y1_0 = c1 * (z11_0 * q3 + z18_0 * q4 + z25_0 * q5) - s1 * (z3_0);
+    const double y1_1 = c1 * (z11_1 * q3 + z18_1 * q4 + z25_1 * q5) - s1 * (z3_1);
+    const double y1_2 = c1 * (z11_2 * q3 + z18_2 * q4 + z25_2 * q5) - s1 * (z3_2);
+    const double y1_3 = c1 * (z11_3 * q3 + z18_3 * q4 + z25_3 * q5) - s1 * (z3_3);
+    const double y1_4 = c1 * (z11_4 * q3 + z25_4 * q5) - s1 * (z3_4);
+    const double y1_5 = c1 * (z11_5 * q3 + z18_5 * q4) - s1 * (z3_5);
+    const double y2_0 = c2 * (z20_0 * q4 + z27_0 * q5) - s2 * (z5_0);
+    const double y2_1 = c2 * (z20_1 * q4 + z27_1 * q5) - s2 * (z5_1);
+    const double y2_3 = c2 * (z13_3 * q3 + z20_3 * q4 + z27_3 * q5) - s2 * (z5_3);
+    const double y2_4 = c2 * (z13_4 * q3 + z20_4 * q4 + z27_4 * q5) - s2 * (z5_4);
+    const double y2_5 = c2 * (z13_5 * q3 + z20_5 * q4) - s2 * (z5_5);
+    const double x0_1 = y0_0 + y1_0;
+    const double x0_2 = y1_0 + y2_0;
+    const double x0_3 = z9_0 * s0 + z11_0 * s1;
+    const double x0_4 = z16_0 * s0 + z18_0 * s1 + z20_0 * s2;
+    const double x0_5 = z25_0 * s1 + z27_0 * s2;
+    const double x1_2 = y1_1 + y2_1;
+    const double x1_3 = z9_1 * s0 + z11_1 * s1;
+    const double x1_4 = z16_1 * s0 + z18_1 * s1 + z20_1 * s2;
+    const double x1_5 = z25_1 * s1 + z27_1 * s2;
+    const double x2_1 = y1_2;
+    const double x2_3 = z11_2 * s1 + z13_2 * s2;
+    const double x2_4 = z18_2 * s1 + z20_2 * s2;
+    const double x2_5 = z25_2 * s1 + z27_2 * s2;
+    const double x3_1 = y0_3 + y1_3;
+    const double x3_2 = y1_3 + y2_3;
+    const double x3_4 = z16_3 * s0 + z18_3 * s1 + z20_3 * s2;
+    const double x3_5 = z25_3 * s1 + z27_3 * s2;
+    const double x4_1 = y0_4 + y1_4;
+    const double x4_2 = y1_4 + y2_4;
+    const double x4_3 = z9_4 * s0 + z11_4 * s1 + z13_4 * s2;
+    const double x4_5 = z25_4 * s1 + z27_4 * s2;
+    const double x5_1 = y1_5;
+    const double x5_2 = y1_5 + y2_5;
+    const double x5_3 = z11_5 * s1 + z13_5 * s2;
+    const double x5_4 = z18_5 * s1 + z20_5 * s2;
+    C(0, 0) = 0.5 * (d0_0);
+    C(1, 0) = 0.5 * (d0_1 - x0_1);
+    C(2, 0) = 0.5 * (d0_2 - x0_2);
+    C(3, 0) = 0.5 * (d0_3 - x0_3);
+    C(4, 0) = 0.5 * (d0_4 - x0_4);
+    C(5, 0) = 0.5 * (d0_5 - x0_5);
+    C(0, 1) = 0.5 * (d0_1 + x0_1);
+    C(1, 1) = 0.5 * (d1_1);
+    C(2, 1) = 0.5 * (d1_2 + x2_1 - x1_2);
+    C(3, 1) = 0.5 * (d1_3 + x3_1 - x1_3);
+    C(4, 1) = 0.5 * (d1_4 + x4_1 - x1_4);
+    C(5, 1) = 0.5 * (d1_5 + x5_1 - x1_5);
+    C(0, 2) = 0.5 * (d0_2 + x0_2);
+    C(1, 2) = 0.5 * (d1_2 + x1_2 - x2_1);
+    C(2, 2) = 0.0;
+    C(3, 2) = 0.5 * (d2_3 + x3_2 - x2_3);
+    C(4, 2) = 0.5 * (d2_4 + x4_2 - x2_4);
+    C(5, 2) = 0.5 * (x5_2 - x2_5);
+    C(0, 3) = 0.5 * (d0_3 + x0_3);
+    C(1, 3) = 0.5 * (d1_3 + x1_3 - x3_1);
+    C(2, 3) = 0.5 * (d2_3 + x2_3 - x3_2);
+    C(3, 3) = 0.5 * (d3_3);
+    C(4, 3) = 0.5 * (d3_4 + x4_3 - x3_4);
+    C(5, 3) = 0.5 * (d3_5 + x5_3 - x3_5);
+    C(0, 4) = 0.5 * (d0_4 + x0_4);
+    C(1, 4) = 0.5 * (d1_4 + x1_4 - x4_1);
+    C(2, 4) = 0.5 * (d2_4 + x2_4 - x4_2);
+    C(3, 4) = 0.5 * (d3_4 + x3_4 - x4_3);
+    C(4, 4) = 0.5 * (d4_4);
+    C(5, 4) = 0.5 * (d4_5 + x5_4 - x4_5);
+    C(0, 5) = 0.5 * (d0_5 + x0_5);
+    C(1, 5) = 0.5 * (d1_5 + x1_5 - x5_1);
+    C(2, 5) = 0.5 * (x2_5 - x5_2);
+    C(3, 5) = 0.5 * (d3_5 + x3_5 - x5_3);
+    C(4, 5) = 0.5 * (d4_5 + x4_5 - x5_4);
+    C(5, 5) = 0.0;
   }
 };
 
@@ -4660,6 +6421,504 @@ struct GeneratedKernel<ArmSizes<3, 2, 2, 2>> {
     h(6) = hd6 - (W30 * s0 + W32 * s1 + W34 * s2);
     h(7) = hd7 - (W39 * s1 + W41 * s2);
     h(8) = hd8 - (W46 * s1 + W48 * s2);
+  }
+
+  template <class DerivedQ, class DerivedV, class DerivedC>
+  static void coriolis(const double* k, const double* t, const Eigen::MatrixBase<DerivedQ>& q,
+                       const Eigen::MatrixBase<DerivedV>& qd, Eigen::MatrixBase<DerivedC>& C) noexcept {
+    const double c0 = t[1];
+    const double s0 = t[2];
+    const double c1 = t[3];
+    const double s1 = t[4];
+    const double c2 = t[5];
+    const double s2 = t[6];
+    const double q3 = q(3);
+    const double q4 = q(4);
+    const double q5 = q(5);
+    const double q6 = q(6);
+    const double q7 = q(7);
+    const double q8 = q(8);
+    const double v0 = qd(0);
+    const double v1 = qd(1);
+    const double v2 = qd(2);
+    const double v3 = qd(3);
+    const double v4 = qd(4);
+    const double v5 = qd(5);
+    const double v6 = qd(6);
+    const double v7 = qd(7);
+    const double v8 = qd(8);
+    const double w0 = v1;
+    const double w1 = v1 + v2;
+    const double w2 = v2;
+    const double z1_0 = k[1] * v0 + k[19] * v1 + k[50] * v3 + k[66] * v4 + k[82] * v5 + k[95] * v6;
+    const double z1_3 = k[50] * v0 + k[138] * v1 + k[237] * v3 + k[251] * v4 + k[265] * v5
+        + k[280] * v6;
+    const double z1_4 = k[66] * v0 + k[156] * v1 + k[251] * v3 + k[317] * v4 + k[331] * v5
+        + k[346] * v6;
+    const double z1_5 = k[82] * v0 + k[265] * v3 + k[331] * v4;
+    const double z1_6 = k[95] * v0 + k[280] * v3 + k[346] * v4;
+    const double z3_0 = k[6] * v0 + k[24] * v1 + k[37] * v2 + k[54] * v3 + k[70] * v4 + k[85] * v5
+        + k[98] * v6 + k[108] * v7 + k[117] * v8;
+    const double z3_1 = k[24] * v0 + k[143] * v3 + k[161] * v4;
+    const double z3_2 = k[37] * v0 + k[193] * v3 + k[208] * v4;
+    const double z3_3 = k[54] * v0 + k[143] * v1 + k[193] * v2 + k[240] * v3 + k[254] * v4
+        + k[268] * v5 + k[283] * v6 + k[295] * v7 + k[306] * v8;
+    const double z3_4 = k[70] * v0 + k[161] * v1 + k[208] * v2 + k[254] * v3 + k[320] * v4
+        + k[334] * v5 + k[349] * v6 + k[361] * v7 + k[372] * v8;
+    const double z3_5 = k[85] * v0 + k[268] * v3 + k[334] * v4;
+    const double z3_6 = k[98] * v0 + k[283] * v3 + k[349] * v4;
+    const double z3_7 = k[108] * v0 + k[295] * v3 + k[361] * v4;
+    const double z3_8 = k[117] * v0 + k[306] * v3 + k[372] * v4;
+    const double z5_0 = k[13] * v0 + k[31] * v1 + k[44] * v2 + k[60] * v3 + k[76] * v4
+        + k[90] * v5 + k[103] * v6 + k[113] * v7 + k[122] * v8;
+    const double z5_1 = k[31] * v0 + k[126] * v1 + k[132] * v2 + k[150] * v3 + k[168] * v4
+        + k[174] * v5 + k[179] * v6 + k[184] * v7 + k[188] * v8;
+    const double z5_3 = k[60] * v0 + k[150] * v1 + k[200] * v2 + k[245] * v3 + k[259] * v4
+        + k[273] * v5 + k[288] * v6 + k[300] * v7 + k[311] * v8;
+    const double z5_4 = k[76] * v0 + k[168] * v1 + k[215] * v2 + k[259] * v3 + k[325] * v4
+        + k[339] * v5 + k[354] * v6 + k[366] * v7 + k[377] * v8;
+    const double z5_5 = k[90] * v0 + k[174] * v1 + k[223] * v2 + k[273] * v3 + k[339] * v4
+        + k[383] * v5 + k[387] * v6 + k[391] * v7 + k[395] * v8;
+    const double z5_6 = k[103] * v0 + k[179] * v1 + k[229] * v2 + k[288] * v3 + k[354] * v4
+        + k[387] * v5 + k[399] * v6 + k[403] * v7 + k[407] * v8;
+    const double z5_7 = k[113] * v0 + k[184] * v1 + k[300] * v3 + k[366] * v4 + k[391] * v5
+        + k[403] * v6;
+    const double z5_8 = k[122] * v0 + k[188] * v1 + k[311] * v3 + k[377] * v4 + k[395] * v5
+        + k[407] * v6;
+    const double z9_0 = k[2] * v0 + k[20] * v1 + k[67] * v4 + k[83] * v5 + k[96] * v6;
+    const double z9_1 = k[20] * v0 + k[139] * v3 + k[157] * v4;
+    const double z9_3 = k[139] * v1 + k[266] * v5 + k[281] * v6;
+    const double z9_4 = k[67] * v0 + k[157] * v1 + k[332] * v5 + k[347] * v6;
+    const double z9_5 = k[83] * v0 + k[266] * v3 + k[332] * v4;
+    const double z9_6 = k[96] * v0 + k[281] * v3 + k[347] * v4;
+    const double z11_0 = k[7] * v0 + k[25] * v1 + k[38] * v2 + k[71] * v4 + k[86] * v5 + k[99] * v6
+        + k[109] * v7 + k[118] * v8;
+    const double z11_1 = k[25] * v0 + k[144] * v3 + k[162] * v4;
+    const double z11_2 = k[38] * v0 + k[194] * v3 + k[209] * v4;
+    const double z11_3 = k[144] * v1 + k[194] * v2 + k[269] * v5 + k[284] * v6 + k[296] * v7
+        + k[307] * v8;
+    const double z11_4 = k[71] * v0 + k[162] * v1 + k[209] * v2 + k[335] * v5 + k[350] * v6
+        + k[362] * v7 + k[373] * v8;
+    const double z11_5 = k[86] * v0 + k[269] * v3 + k[335] * v4;
+    const double z11_6 = k[99] * v0 + k[284] * v3 + k[350] * v4;
+    const double z11_7 = k[109] * v0 + k[296] * v3 + k[362] * v4;
+    const double z11_8 = k[118] * v0 + k[307] * v3 + k[373] * v4;
+    const double z13_2 = k[201] * v3 + k[216] * v4;
+    const double z13_3 = k[201] * v2 + k[274] * v5 + k[289] * v6 + k[301] * v7 + k[312] * v8;
+    const double z13_4 = k[216] * v2 + k[340] * v5 + k[355] * v6 + k[367] * v7 + k[378] * v8;
+    const double z13_5 = k[274] * v3 + k[340] * v4;
+    const double z13_6 = k[289] * v3 + k[355] * v4;
+    const double z13_7 = k[301] * v3 + k[367] * v4;
+    const double z13_8 = k[312] * v3 + k[378] * v4;
+    const double z16_0 = k[3] * v0 + k[21] * v1 + k[51] * v3 + k[84] * v5 + k[97] * v6;
+    const double z16_1 = k[21] * v0 + k[140] * v3 + k[158] * v4;
+    const double z16_3 = k[51] * v0 + k[140] * v1 + k[267] * v5 + k[282] * v6;
+    const double z16_4 = k[158] * v1 + k[333] * v5 + k[348] * v6;
+    const double z16_5 = k[84] * v0 + k[267] * v3 + k[333] * v4;
+    const double z16_6 = k[97] * v0 + k[282] * v3 + k[348] * v4;
+    const double z18_0 = k[8] * v0 + k[26] * v1 + k[39] * v2 + k[55] * v3 + k[87] * v5
+        + k[100] * v6 + k[110] * v7 + k[119] * v8;
+    const double z18_1 = k[26] * v0 + k[145] * v3 + k[163] * v4;
+    const double z18_2 = k[39] * v0 + k[195] * v3 + k[210] * v4;
+    const double z18_3 = k[55] * v0 + k[145] * v1 + k[195] * v2 + k[270] * v5 + k[285] * v6
+        + k[297] * v7 + k[308] * v8;
+    const double z18_4 = k[163] * v1 + k[210] * v2 + k[336] * v5 + k[351] * v6 + k[363] * v7
+        + k[374] * v8;
+    const double z18_5 = k[87] * v0 + k[270] * v3 + k[336] * v4;
+    const double z18_6 = k[100] * v0 + k[285] * v3 + k[351] * v4;
+    const double z18_7 = k[110] * v0 + k[297] * v3 + k[363] * v4;
+    const double z18_8 = k[119] * v0 + k[308] * v3 + k[374] * v4;
+    const double z20_2 = k[202] * v3 + k[217] * v4;
+    const double z20_3 = k[202] * v2 + k[275] * v5 + k[290] * v6 + k[302] * v7 + k[313] * v8;
+    const double z20_4 = k[217] * v2 + k[341] * v5 + k[356] * v6 + k[368] * v7 + k[379] * v8;
+    const double z20_5 = k[275] * v3 + k[341] * v4;
+    const double z20_6 = k[290] * v3 + k[356] * v4;
+    const double z20_7 = k[302] * v3 + k[368] * v4;
+    const double z20_8 = k[313] * v3 + k[379] * v4;
+    const double z23_0 = k[4] * v0 + k[22] * v1 + k[52] * v3 + k[68] * v4;
+    const double z23_1 = k[22] * v0 + k[141] * v3 + k[159] * v4;
+    const double z23_3 = k[52] * v0 + k[141] * v1 + k[238] * v3 + k[252] * v4;
+    const double z23_4 = k[68] * v0 + k[159] * v1 + k[252] * v3 + k[318] * v4;
+    const double z25_0 = k[9] * v0 + k[27] * v1 + k[40] * v2 + k[56] * v3 + k[72] * v4
+        + k[111] * v7 + k[120] * v8;
+    const double z25_1 = k[27] * v0 + k[146] * v3 + k[164] * v4;
+    const double z25_2 = k[40] * v0 + k[196] * v3 + k[211] * v4;
+    const double z25_3 = k[56] * v0 + k[146] * v1 + k[196] * v2 + k[241] * v3 + k[255] * v4
+        + k[298] * v7 + k[309] * v8;
+    const double z25_4 = k[72] * v0 + k[164] * v1 + k[211] * v2 + k[255] * v3 + k[321] * v4
+        + k[364] * v7 + k[375] * v8;
+    const double z25_7 = k[111] * v0 + k[298] * v3 + k[364] * v4;
+    const double z25_8 = k[120] * v0 + k[309] * v3 + k[375] * v4;
+    const double z27_0 = k[14] * v0 + k[32] * v1 + k[45] * v2 + k[61] * v3 + k[77] * v4
+        + k[104] * v6 + k[114] * v7 + k[123] * v8;
+    const double z27_1 = k[32] * v0 + k[127] * v1 + k[133] * v2 + k[151] * v3 + k[169] * v4
+        + k[180] * v6 + k[185] * v7 + k[189] * v8;
+    const double z27_2 = k[45] * v0 + k[133] * v1 + k[203] * v3 + k[218] * v4 + k[224] * v5
+        + k[230] * v6;
+    const double z27_3 = k[61] * v0 + k[151] * v1 + k[203] * v2 + k[246] * v3 + k[260] * v4
+        + k[291] * v6 + k[303] * v7 + k[314] * v8;
+    const double z27_4 = k[77] * v0 + k[169] * v1 + k[218] * v2 + k[260] * v3 + k[326] * v4
+        + k[357] * v6 + k[369] * v7 + k[380] * v8;
+    const double z27_5 = k[224] * v2 + k[392] * v7 + k[396] * v8;
+    const double z27_6 = k[104] * v0 + k[180] * v1 + k[230] * v2 + k[291] * v3 + k[357] * v4
+        + k[404] * v7 + k[408] * v8;
+    const double z27_7 = k[114] * v0 + k[185] * v1 + k[303] * v3 + k[369] * v4 + k[392] * v5
+        + k[404] * v6;
+    const double z27_8 = k[123] * v0 + k[189] * v1 + k[314] * v3 + k[380] * v4 + k[396] * v5
+        + k[408] * v6;
+    const double z30_0 = k[5] * v0 + k[23] * v1 + k[53] * v3 + k[69] * v4;
+    const double z30_1 = k[23] * v0 + k[142] * v3 + k[160] * v4;
+    const double z30_3 = k[53] * v0 + k[142] * v1 + k[239] * v3 + k[253] * v4;
+    const double z30_4 = k[69] * v0 + k[160] * v1 + k[253] * v3 + k[319] * v4;
+    const double z32_0 = k[10] * v0 + k[28] * v1 + k[41] * v2 + k[57] * v3 + k[73] * v4
+        + k[112] * v7 + k[121] * v8;
+    const double z32_1 = k[28] * v0 + k[147] * v3 + k[165] * v4;
+    const double z32_2 = k[41] * v0 + k[197] * v3 + k[212] * v4;
+    const double z32_3 = k[57] * v0 + k[147] * v1 + k[197] * v2 + k[242] * v3 + k[256] * v4
+        + k[299] * v7 + k[310] * v8;
+    const double z32_4 = k[73] * v0 + k[165] * v1 + k[212] * v2 + k[256] * v3 + k[322] * v4
+        + k[365] * v7 + k[376] * v8;
+    const double z32_7 = k[112] * v0 + k[299] * v3 + k[365] * v4;
+    const double z32_8 = k[121] * v0 + k[310] * v3 + k[376] * v4;
+    const double z34_0 = k[15] * v0 + k[33] * v1 + k[46] * v2 + k[62] * v3 + k[78] * v4
+        + k[91] * v5 + k[115] * v7 + k[124] * v8;
+    const double z34_1 = k[33] * v0 + k[128] * v1 + k[134] * v2 + k[152] * v3 + k[170] * v4
+        + k[175] * v5 + k[186] * v7 + k[190] * v8;
+    const double z34_2 = k[46] * v0 + k[134] * v1 + k[204] * v3 + k[219] * v4 + k[225] * v5
+        + k[231] * v6;
+    const double z34_3 = k[62] * v0 + k[152] * v1 + k[204] * v2 + k[247] * v3 + k[261] * v4
+        + k[276] * v5 + k[304] * v7 + k[315] * v8;
+    const double z34_4 = k[78] * v0 + k[170] * v1 + k[219] * v2 + k[261] * v3 + k[327] * v4
+        + k[342] * v5 + k[370] * v7 + k[381] * v8;
+    const double z34_5 = k[91] * v0 + k[175] * v1 + k[225] * v2 + k[276] * v3 + k[342] * v4
+        + k[393] * v7 + k[397] * v8;
+    const double z34_6 = k[231] * v2 + k[405] * v7 + k[409] * v8;
+    const double z34_7 = k[115] * v0 + k[186] * v1 + k[304] * v3 + k[370] * v4 + k[393] * v5
+        + k[405] * v6;
+    const double z34_8 = k[124] * v0 + k[190] * v1 + k[315] * v3 + k[381] * v4 + k[397] * v5
+        + k[409] * v6;
+    const double z39_0 = k[11] * v0 + k[29] * v1 + k[42] * v2 + k[58] * v3 + k[74] * v4
+        + k[88] * v5 + k[101] * v6;
+    const double z39_1 = k[29] * v0 + k[148] * v3 + k[166] * v4;
+    const double z39_2 = k[42] * v0 + k[198] * v3 + k[213] * v4;
+    const double z39_3 = k[58] * v0 + k[148] * v1 + k[198] * v2 + k[243] * v3 + k[257] * v4
+        + k[271] * v5 + k[286] * v6;
+    const double z39_4 = k[74] * v0 + k[166] * v1 + k[213] * v2 + k[257] * v3 + k[323] * v4
+        + k[337] * v5 + k[352] * v6;
+    const double z39_5 = k[88] * v0 + k[271] * v3 + k[337] * v4;
+    const double z39_6 = k[101] * v0 + k[286] * v3 + k[352] * v4;
+    const double z41_0 = k[16] * v0 + k[34] * v1 + k[47] * v2 + k[63] * v3 + k[79] * v4
+        + k[92] * v5 + k[105] * v6;
+    const double z41_1 = k[34] * v0 + k[129] * v1 + k[135] * v2 + k[153] * v3 + k[171] * v4
+        + k[176] * v5 + k[181] * v6;
+    const double z41_2 = k[47] * v0 + k[135] * v1 + k[205] * v3 + k[220] * v4 + k[226] * v5
+        + k[232] * v6;
+    const double z41_3 = k[63] * v0 + k[153] * v1 + k[205] * v2 + k[248] * v3 + k[262] * v4
+        + k[277] * v5 + k[292] * v6;
+    const double z41_4 = k[79] * v0 + k[171] * v1 + k[220] * v2 + k[262] * v3 + k[328] * v4
+        + k[343] * v5 + k[358] * v6;
+    const double z41_5 = k[92] * v0 + k[176] * v1 + k[226] * v2 + k[277] * v3 + k[343] * v4
+        + k[384] * v5 + k[388] * v6;
+    const double z41_6 = k[105] * v0 + k[181] * v1 + k[232] * v2 + k[292] * v3 + k[358] * v4
+        + k[388] * v5 + k[400] * v6;
+    const double z46_0 = k[12] * v0 + k[30] * v1 + k[43] * v2 + k[59] * v3 + k[75] * v4
+        + k[89] * v5 + k[102] * v6;
+    const double z46_1 = k[30] * v0 + k[149] * v3 + k[167] * v4;
+    const double z46_2 = k[43] * v0 + k[199] * v3 + k[214] * v4;
+    const double z46_3 = k[59] * v0 + k[149] * v1 + k[199] * v2 + k[244] * v3 + k[258] * v4
+        + k[272] * v5 + k[287] * v6;
+    const double z46_4 = k[75] * v0 + k[167] * v1 + k[214] * v2 + k[258] * v3 + k[324] * v4
+        + k[338] * v5 + k[353] * v6;
+    const double z46_5 = k[89] * v0 + k[272] * v3 + k[338] * v4;
+    const double z46_6 = k[102] * v0 + k[287] * v3 + k[353] * v4;
+    const double z48_0 = k[17] * v0 + k[35] * v1 + k[48] * v2 + k[64] * v3 + k[80] * v4
+        + k[93] * v5 + k[106] * v6;
+    const double z48_1 = k[35] * v0 + k[130] * v1 + k[136] * v2 + k[154] * v3 + k[172] * v4
+        + k[177] * v5 + k[182] * v6;
+    const double z48_2 = k[48] * v0 + k[136] * v1 + k[206] * v3 + k[221] * v4 + k[227] * v5
+        + k[233] * v6;
+    const double z48_3 = k[64] * v0 + k[154] * v1 + k[206] * v2 + k[249] * v3 + k[263] * v4
+        + k[278] * v5 + k[293] * v6;
+    const double z48_4 = k[80] * v0 + k[172] * v1 + k[221] * v2 + k[263] * v3 + k[329] * v4
+        + k[344] * v5 + k[359] * v6;
+    const double z48_5 = k[93] * v0 + k[177] * v1 + k[227] * v2 + k[278] * v3 + k[344] * v4
+        + k[385] * v5 + k[389] * v6;
+    const double z48_6 = k[106] * v0 + k[182] * v1 + k[233] * v2 + k[293] * v3 + k[359] * v4
+        + k[389] * v5 + k[401] * v6;
+    const double r1 = -s0 * w0;
+    const double r9 = (c0 * w0 * q3 + s0 * v3);
+    const double r16 = (c0 * w0 * q4 + s0 * v4);
+    const double r23 = (c0 * w0 * q5 + s0 * v5);
+    const double r30 = (c0 * w0 * q6 + s0 * v6);
+    const double r3 = -s1 * w1;
+    const double r11 = (c1 * w1 * q3 + s1 * v3);
+    const double r18 = (c1 * w1 * q4 + s1 * v4);
+    const double r25 = (c1 * w1 * q5 + s1 * v5);
+    const double r32 = (c1 * w1 * q6 + s1 * v6);
+    const double r39 = (c1 * w1 * q7 + s1 * v7);
+    const double r46 = (c1 * w1 * q8 + s1 * v8);
+    const double r5 = -s2 * w2;
+    const double r27 = (c2 * w2 * q5 + s2 * v5);
+    const double r34 = (c2 * w2 * q6 + s2 * v6);
+    const double r41 = (c2 * w2 * q7 + s2 * v7);
+    const double r48 = (c2 * w2 * q8 + s2 * v8);
+    const double d0_0 = k[1] * r1 + k[2] * r9 + k[3] * r16 + k[4] * r23 + k[5] * r30 + k[6] * r3
+        + k[7] * r11 + k[8] * r18 + k[9] * r25 + k[10] * r32 + k[11] * r39 + k[12] * r46
+        + k[13] * r5 + k[14] * r27 + k[15] * r34 + k[16] * r41 + k[17] * r48;
+    const double d0_1 = k[19] * r1 + k[20] * r9 + k[21] * r16 + k[22] * r23 + k[23] * r30
+        + k[24] * r3 + k[25] * r11 + k[26] * r18 + k[27] * r25 + k[28] * r32 + k[29] * r39
+        + k[30] * r46 + k[31] * r5 + k[32] * r27 + k[33] * r34 + k[34] * r41 + k[35] * r48;
+    const double d0_2 = k[37] * r3 + k[38] * r11 + k[39] * r18 + k[40] * r25 + k[41] * r32
+        + k[42] * r39 + k[43] * r46 + k[44] * r5 + k[45] * r27 + k[46] * r34 + k[47] * r41
+        + k[48] * r48;
+    const double d0_3 = k[50] * r1 + k[51] * r16 + k[52] * r23 + k[53] * r30 + k[54] * r3
+        + k[55] * r18 + k[56] * r25 + k[57] * r32 + k[58] * r39 + k[59] * r46 + k[60] * r5
+        + k[61] * r27 + k[62] * r34 + k[63] * r41 + k[64] * r48;
+    const double d0_4 = k[66] * r1 + k[67] * r9 + k[68] * r23 + k[69] * r30 + k[70] * r3
+        + k[71] * r11 + k[72] * r25 + k[73] * r32 + k[74] * r39 + k[75] * r46 + k[76] * r5
+        + k[77] * r27 + k[78] * r34 + k[79] * r41 + k[80] * r48;
+    const double d0_5 = k[82] * r1 + k[83] * r9 + k[84] * r16 + k[85] * r3 + k[86] * r11
+        + k[87] * r18 + k[88] * r39 + k[89] * r46 + k[90] * r5 + k[91] * r34 + k[92] * r41
+        + k[93] * r48;
+    const double d0_6 = k[95] * r1 + k[96] * r9 + k[97] * r16 + k[98] * r3 + k[99] * r11
+        + k[100] * r18 + k[101] * r39 + k[102] * r46 + k[103] * r5 + k[104] * r27 + k[105] * r41
+        + k[106] * r48;
+    const double d0_7 = k[108] * r3 + k[109] * r11 + k[110] * r18 + k[111] * r25 + k[112] * r32
+        + k[113] * r5 + k[114] * r27 + k[115] * r34;
+    const double d0_8 = k[117] * r3 + k[118] * r11 + k[119] * r18 + k[120] * r25 + k[121] * r32
+        + k[122] * r5 + k[123] * r27 + k[124] * r34;
+    const double d1_1 = k[126] * r5 + k[127] * r27 + k[128] * r34 + k[129] * r41 + k[130] * r48;
+    const double d1_2 = k[132] * r5 + k[133] * r27 + k[134] * r34 + k[135] * r41 + k[136] * r48;
+    const double d1_3 = k[138] * r1 + k[139] * r9 + k[140] * r16 + k[141] * r23 + k[142] * r30
+        + k[143] * r3 + k[144] * r11 + k[145] * r18 + k[146] * r25 + k[147] * r32 + k[148] * r39
+        + k[149] * r46 + k[150] * r5 + k[151] * r27 + k[152] * r34 + k[153] * r41 + k[154] * r48;
+    const double d1_4 = k[156] * r1 + k[157] * r9 + k[158] * r16 + k[159] * r23 + k[160] * r30
+        + k[161] * r3 + k[162] * r11 + k[163] * r18 + k[164] * r25 + k[165] * r32 + k[166] * r39
+        + k[167] * r46 + k[168] * r5 + k[169] * r27 + k[170] * r34 + k[171] * r41 + k[172] * r48;
+    const double d1_5 = k[174] * r5 + k[175] * r34 + k[176] * r41 + k[177] * r48;
+    const double d1_6 = k[179] * r5 + k[180] * r27 + k[181] * r41 + k[182] * r48;
+    const double d1_7 = k[184] * r5 + k[185] * r27 + k[186] * r34;
+    const double d1_8 = k[188] * r5 + k[189] * r27 + k[190] * r34;
+    const double r13 = (c2 * w2 * q3 + s2 * v3);
+    const double r20 = (c2 * w2 * q4 + s2 * v4);
+    const double d2_3 = k[193] * r3 + k[194] * r11 + k[195] * r18 + k[196] * r25 + k[197] * r32
+        + k[198] * r39 + k[199] * r46 + k[200] * r5 + k[201] * r13 + k[202] * r20 + k[203] * r27
+        + k[204] * r34 + k[205] * r41 + k[206] * r48;
+    const double d2_4 = k[208] * r3 + k[209] * r11 + k[210] * r18 + k[211] * r25 + k[212] * r32
+        + k[213] * r39 + k[214] * r46 + k[215] * r5 + k[216] * r13 + k[217] * r20 + k[218] * r27
+        + k[219] * r34 + k[220] * r41 + k[221] * r48;
+    const double d2_5 = k[223] * r5 + k[224] * r27 + k[225] * r34 + k[226] * r41 + k[227] * r48;
+    const double d2_6 = k[229] * r5 + k[230] * r27 + k[231] * r34 + k[232] * r41 + k[233] * r48;
+    const double d3_3 = k[237] * r1 + k[238] * r23 + k[239] * r30 + k[240] * r3 + k[241] * r25
+        + k[242] * r32 + k[243] * r39 + k[244] * r46 + k[245] * r5 + k[246] * r27 + k[247] * r34
+        + k[248] * r41 + k[249] * r48;
+    const double d3_4 = k[251] * r1 + k[252] * r23 + k[253] * r30 + k[254] * r3 + k[255] * r25
+        + k[256] * r32 + k[257] * r39 + k[258] * r46 + k[259] * r5 + k[260] * r27 + k[261] * r34
+        + k[262] * r41 + k[263] * r48;
+    const double d3_5 = k[265] * r1 + k[266] * r9 + k[267] * r16 + k[268] * r3 + k[269] * r11
+        + k[270] * r18 + k[271] * r39 + k[272] * r46 + k[273] * r5 + k[274] * r13 + k[275] * r20
+        + k[276] * r34 + k[277] * r41 + k[278] * r48;
+    const double d3_6 = k[280] * r1 + k[281] * r9 + k[282] * r16 + k[283] * r3 + k[284] * r11
+        + k[285] * r18 + k[286] * r39 + k[287] * r46 + k[288] * r5 + k[289] * r13 + k[290] * r20
+        + k[291] * r27 + k[292] * r41 + k[293] * r48;
+    const double d3_7 = k[295] * r3 + k[296] * r11 + k[297] * r18 + k[298] * r25 + k[299] * r32
+        + k[300] * r5 + k[301] * r13 + k[302] * r20 + k[303] * r27 + k[304] * r34;
+    const double d3_8 = k[306] * r3 + k[307] * r11 + k[308] * r18 + k[309] * r25 + k[310] * r32
+        + k[311] * r5 + k[312] * r13 + k[313] * r20 + k[314] * r27 + k[315] * r34;
+    const double d4_4 = k[317] * r1 + k[318] * r23 + k[319] * r30 + k[320] * r3 + k[321] * r25
+        + k[322] * r32 + k[323] * r39 + k[324] * r46 + k[325] * r5 + k[326] * r27 + k[327] * r34
+        + k[328] * r41 + k[329] * r48;
+    const double d4_5 = k[331] * r1 + k[332] * r9 + k[333] * r16 + k[334] * r3 + k[335] * r11
+        + k[336] * r18 + k[337] * r39 + k[338] * r46 + k[339] * r5 + k[340] * r13 + k[341] * r20
+        + k[342] * r34 + k[343] * r41 + k[344] * r48;
+    const double d4_6 = k[346] * r1 + k[347] * r9 + k[348] * r16 + k[349] * r3 + k[350] * r11
+        + k[351] * r18 + k[352] * r39 + k[353] * r46 + k[354] * r5 + k[355] * r13 + k[356] * r20
+        + k[357] * r27 + k[358] * r41 + k[359] * r48;
+    const double d4_7 = k[361] * r3 + k[362] * r11 + k[363] * r18 + k[364] * r25 + k[365] * r32
+        + k[366] * r5 + k[367] * r13 + k[368] * r20 + k[369] * r27 + k[370] * r34;
+    const double d4_8 = k[372] * r3 + k[373] * r11 + k[374] * r18 + k[375] * r25 + k[376] * r32
+        + k[377] * r5 + k[378] * r13 + k[379] * r20 + k[380] * r27 + k[381] * r34;
+    const double d5_5 = k[383] * r5 + k[384] * r41 + k[385] * r48;
+    const double d5_6 = k[387] * r5 + k[388] * r41 + k[389] * r48;
+    const double d5_7 = k[391] * r5 + k[392] * r27 + k[393] * r34;
+    const double d5_8 = k[395] * r5 + k[396] * r27 + k[397] * r34;
+    const double d6_6 = k[399] * r5 + k[400] * r41 + k[401] * r48;
+    const double d6_7 = k[403] * r5 + k[404] * r27 + k[405] * r34;
+    const double d6_8 = k[407] * r5 + k[408] * r27 + k[409] * r34;
+    const double y0_0 = c0 * (z9_0 * q3 + z16_0 * q4 + z23_0 * q5 + z30_0 * q6) - s0 * (z1_0);
+    const double y0_3 = c0 * (z9_3 * q3 + z16_3 * q4 + z23_3 * q5 + z30_3 * q6) - s0 * (z1_3);
+    const double y0_4 = c0 * (z9_4 * q3 + z16_4 * q4 + z23_4 * q5 + z30_4 * q6) - s0 * (z1_4);
+    const double y0_5 = c0 * (z9_5 * q3 + z16_5 * q4) - s0 * (z1_5);
+    const double y0_6 = c0 * (z9_6 * q3 + z16_6 * q4) - s0 * (z1_6);
+    const double y1_0 = c1 * (z11_0 * q3 + z18_0 * q4 + z25_0 * q5 + z32_0 * q6 + z39_0 * q7
+        + z46_0 * q8) - s1 * (z3_0);
+    const double y1_1 = c1 * (z11_1 * q3 + z18_1 * q4 + z25_1 * q5 + z32_1 * q6 + z39_1 * q7
+        + z46_1 * q8) - s1 * (z3_1);
+    const double y1_2 = c1 * (z11_2 * q3 + z18_2 * q4 + z25_2 * q5 + z32_2 * q6 + z39_2 * q7
+        + z46_2 * q8) - s1 * (z3_2);
+    const double y1_3 = c1 * (z11_3 * q3 + z18_3 * q4 + z25_3 * q5 + z32_3 * q6 + z39_3 * q7
+        + z46_3 * q8) - s1 * (z3_3);
+    const double y1_4 = c1 * (z11_4 * q3 + z18_4 * q4 + z25_4 * q5 + z32_4 * q6 + z39_4 * q7
+        + z46_4 * q8) - s1 * (z3_4);
+    const double y1_5 = c1 * (z11_5 * q3 + z18_5 * q4 + z39_5 * q7 + z46_5 * q8) - s1 * (z3_5);
+    const double y1_6 = c1 * (z11_6 * q3 + z18_6 * q4 + z39_6 * q7 + z46_6 * q8) - s1 * (z3_6);
+    const double y1_7 = c1 * (z11_7 * q3 + z18_7 * q4 + z25_7 * q5 + z32_7 * q6) - s1 * (z3_7);
+    const double y1_8 = c1 * (z11_8 * q3 + z18_8 * q4 + z25_8 * q5 + z32_8 * q6) - s1 * (z3_8);
+    const double y2_0 = c2 * (z27_0 * q5 + z34_0 * q6 + z41_0 * q7 + z48_0 * q8) - s2 * (z5_0);
+    const double y2_1 = c2 * (z27_1 * q5 + z34_1 * q6 + z41_1 * q7 + z48_1 * q8) - s2 * (z5_1);
+    const double y2_3 = c2 * (z13_3 * q3 + z20_3 * q4 + z27_3 * q5 + z34_3 * q6 + z41_3 * q7
+        + z48_3 * q8) - s2 * (z5_3);
+    const double y2_4 = c2 * (z13_4 * q3 + z20_4 * q4 + z27_4 * q5 + z34_4 * q6 + z41_4 * q7
+        + z48_4 * q8) - s2 * (z5_4);
+    const double y2_5 = c2 * (z13_5 * q3 + z20_5 * q4 + z27_5 * q5 + z34_5 * q6 + z41_5 * q7
+        + z48_5 * q8) - s2 * (z5_5);
+    const double y2_6 = c2 * (z13_6 * q3 + z20_6 * q4 + z27_6 * q5 + z34_6 * q6 + z41_6 * q7
+        + z48_6 * q8) - s2 * (z5_6);
+    const double y2_7 = c2 * (z13_7 * q3 + z20_7 * q4 + z27_7 * q5 + z34_7 * q6) - s2 * (z5_7);
+    const double y2_8 = c2 * (z13_8 * q3 + z20_8 * q4 + z27_8 * q5 + z34_8 * q6) - s2 * (z5_8);
+    const double x0_1 = y0_0 + y1_0;
+    const double x0_2 = y1_0 + y2_0;
+    const double x0_3 = z9_0 * s0 + z11_0 * s1;
+    const double x0_4 = z16_0 * s0 + z18_0 * s1;
+    const double x0_5 = z23_0 * s0 + z25_0 * s1 + z27_0 * s2;
+    const double x0_6 = z30_0 * s0 + z32_0 * s1 + z34_0 * s2;
+    const double x0_7 = z39_0 * s1 + z41_0 * s2;
+    const double x0_8 = z46_0 * s1 + z48_0 * s2;
+    const double x1_2 = y1_1 + y2_1;
+    const double x1_3 = z9_1 * s0 + z11_1 * s1;
+    const double x1_4 = z16_1 * s0 + z18_1 * s1;
+    const double x1_5 = z23_1 * s0 + z25_1 * s1 + z27_1 * s2;
+    const double x1_6 = z30_1 * s0 + z32_1 * s1 + z34_1 * s2;
+    const double x1_7 = z39_1 * s1 + z41_1 * s2;
+    const double x1_8 = z46_1 * s1 + z48_1 * s2;
+    const double x2_1 = y1_2;
+    const double x2_3 = z11_2 * s1 + z13_2 * s2;
+    const double x2_4 = z18_2 * s1 + z20_2 * s2;
+    const double x2_5 = z25_2 * s1 + z27_2 * s2;
+    const double x2_6 = z32_2 * s1 + z34_2 * s2;
+    const double x2_7 = z39_2 * s1 + z41_2 * s2;
+    const double x2_8 = z46_2 * s1 + z48_2 * s2;
+    const double x3_1 = y0_3 + y1_3;
+    const double x3_2 = y1_3 + y2_3;
+    const double x3_4 = z16_3 * s0 + z18_3 * s1 + z20_3 * s2;
+    const double x3_5 = z23_3 * s0 + z25_3 * s1 + z27_3 * s2;
+    const double x3_6 = z30_3 * s0 + z32_3 * s1 + z34_3 * s2;
+    const double x3_7 = z39_3 * s1 + z41_3 * s2;
+    const double x3_8 = z46_3 * s1 + z48_3 * s2;
+    const double x4_1 = y0_4 + y1_4;
+    const double x4_2 = y1_4 + y2_4;
+    const double x4_3 = z9_4 * s0 + z11_4 * s1 + z13_4 * s2;
+    const double x4_5 = z23_4 * s0 + z25_4 * s1 + z27_4 * s2;
+    const double x4_6 = z30_4 * s0 + z32_4 * s1 + z34_4 * s2;
+    const double x4_7 = z39_4 * s1 + z41_4 * s2;
+    const double x4_8 = z46_4 * s1 + z48_4 * s2;
+    const double x5_1 = y0_5 + y1_5;
+    const double x5_2 = y1_5 + y2_5;
+    const double x5_3 = z9_5 * s0 + z11_5 * s1 + z13_5 * s2;
+    const double x5_4 = z16_5 * s0 + z18_5 * s1 + z20_5 * s2;
+    const double x5_6 = z34_5 * s2;
+    const double x5_7 = z39_5 * s1 + z41_5 * s2;
+    const double x5_8 = z46_5 * s1 + z48_5 * s2;
+    const double x6_1 = y0_6 + y1_6;
+    const double x6_2 = y1_6 + y2_6;
+    const double x6_3 = z9_6 * s0 + z11_6 * s1 + z13_6 * s2;
+    const double x6_4 = z16_6 * s0 + z18_6 * s1 + z20_6 * s2;
+    const double x6_5 = z27_6 * s2;
+    const double x6_7 = z39_6 * s1 + z41_6 * s2;
+    const double x6_8 = z46_6 * s1 + z48_6 * s2;
+    const double x7_1 = y1_7;
+    const double x7_2 = y1_7 + y2_7;
+    const double x7_3 = z11_7 * s1 + z13_7 * s2;
+    const double x7_4 = z18_7 * s1 + z20_7 * s2;
+    const double x7_5 = z25_7 * s1 + z27_7 * s2;
+    const double x7_6 = z32_7 * s1 + z34_7 * s2;
+    const double x8_1 = y1_8;
+    const double x8_2 = y1_8 + y2_8;
+    const double x8_3 = z11_8 * s1 + z13_8 * s2;
+    const double x8_4 = z18_8 * s1 + z20_8 * s2;
+    const double x8_5 = z25_8 * s1 + z27_8 * s2;
+    const double x8_6 = z32_8 * s1 + z34_8 * s2;
+    C(0, 0) = 0.5 * (d0_0);
+    C(1, 0) = 0.5 * (d0_1 - x0_1);
+    C(2, 0) = 0.5 * (d0_2 - x0_2);
+    C(3, 0) = 0.5 * (d0_3 - x0_3);
+    C(4, 0) = 0.5 * (d0_4 - x0_4);
+    C(5, 0) = 0.5 * (d0_5 - x0_5);
+    C(6, 0) = 0.5 * (d0_6 - x0_6);
+    C(7, 0) = 0.5 * (d0_7 - x0_7);
+    C(8, 0) = 0.5 * (d0_8 - x0_8);
+    C(0, 1) = 0.5 * (d0_1 + x0_1);
+    C(1, 1) = 0.5 * (d1_1);
+    C(2, 1) = 0.5 * (d1_2 + x2_1 - x1_2);
+    C(3, 1) = 0.5 * (d1_3 + x3_1 - x1_3);
+    C(4, 1) = 0.5 * (d1_4 + x4_1 - x1_4);
+    C(5, 1) = 0.5 * (d1_5 + x5_1 - x1_5);
+    C(6, 1) = 0.5 * (d1_6 + x6_1 - x1_6);
+    C(7, 1) = 0.5 * (d1_7 + x7_1 - x1_7);
+    C(8, 1) = 0.5 * (d1_8 + x8_1 - x1_8);
+    C(0, 2) = 0.5 * (d0_2 + x0_2);
+    C(1, 2) = 0.5 * (d1_2 + x1_2 - x2_1);
+    C(2, 2) = 0.0;
+    C(3, 2) = 0.5 * (d2_3 + x3_2 - x2_3);
+    C(4, 2) = 0.5 * (d2_4 + x4_2 - x2_4);
+    C(5, 2) = 0.5 * (d2_5 + x5_2 - x2_5);
+    C(6, 2) = 0.5 * (d2_6 + x6_2 - x2_6);
+    C(7, 2) = 0.5 * (x7_2 - x2_7);
+    C(8, 2) = 0.5 * (x8_2 - x2_8);
+    C(0, 3) = 0.5 * (d0_3 + x0_3);
+    C(1, 3) = 0.5 * (d1_3 + x1_3 - x3_1);
+    C(2, 3) = 0.5 * (d2_3 + x2_3 - x3_2);
+    C(3, 3) = 0.5 * (d3_3);
+    C(4, 3) = 0.5 * (d3_4 + x4_3 - x3_4);
+    C(5, 3) = 0.5 * (d3_5 + x5_3 - x3_5);
+    C(6, 3) = 0.5 * (d3_6 + x6_3 - x3_6);
+    C(7, 3) = 0.5 * (d3_7 + x7_3 - x3_7);
+    C(8, 3) = 0.5 * (d3_8 + x8_3 - x3_8);
+    C(0, 4) = 0.5 * (d0_4 + x0_4);
+    C(1, 4) = 0.5 * (d1_4 + x1_4 - x4_1);
+    C(2, 4) = 0.5 * (d2_4 + x2_4 - x4_2);
+    C(3, 4) = 0.5 * (d3_4 + x3_4 - x4_3);
+    C(4, 4) = 0.5 * (d4_4);
+    C(5, 4) = 0.5 * (d4_5 + x5_4 - x4_5);
+    C(6, 4) = 0.5 * (d4_6 + x6_4 - x4_6);
+    C(7, 4) = 0.5 * (d4_7 + x7_4 - x4_7);
+    C(8, 4) = 0.5 * (d4_8 + x8_4 - x4_8);
+    C(0, 5) = 0.5 * (d0_5 + x0_5);
+    C(1, 5) = 0.5 * (d1_5 + x1_5 - x5_1);
+    C(2, 5) = 0.5 * (d2_5 + x2_5 - x5_2);
+    C(3, 5) = 0.5 * (d3_5 + x3_5 - x5_3);
+    C(4, 5) = 0.5 * (d4_5 + x4_5 - x5_4);
+    C(5, 5) = 0.5 * (d5_5);
+    C(6, 5) = 0.5 * (d5_6 + x6_5 - x5_6);
+    C(7, 5) = 0.5 * (d5_7 + x7_5 - x5_7);
+    C(8, 5) = 0.5 * (d5_8 + x8_5 - x5_8);
+    C(0, 6) = 0.5 * (d0_6 + x0_6);
+    C(1, 6) = 0.5 * (d1_6 + x1_6 - x6_1);
+    C(2, 6) = 0.5 * (d2_6 + x2_6 - x6_2);
+    C(3, 6) = 0.5 * (d3_6 + x3_6 - x6_3);
+    C(4, 6) = 0.5 * (d4_6 + x4_6 - x6_4);
+    C(5, 6) = 0.5 * (d5_6 + x5_6 - x6_5);
+    C(6, 6) = 0.5 * (d6_6);
+    C(7, 6) = 0.5 * (d6_7 + x7_6 - x6_7);
+    C(8, 6) = 0.5 * (d6_8 + x8_6 - x6_8);
+    C(0, 7) = 0.5 * (d0_7 + x0_7);
+    C(1, 7) = 0.5 * (d1_7 + x1_7 - x7_1);
+    C(2, 7) = 0.5 * (x2_7 - x7_2);
+    C(3, 7) = 0.5 * (d3_7 + x3_7 - x7_3);
+    C(4, 7) = 0.5 * (d4_7 + x4_7 - x7_4);
+    C(5, 7) = 0.5 * (d5_7 + x5_7 - x7_5);
+    C(6, 7) = 0.5 * (d6_7 + x6_7 - x7_6);
+    C(7, 7) = 0.0;
+    C(8, 7) = 0.0;
+    C(0, 8) = 0.5 * (d0_8 + x0_8);
+    C(1, 8) = 0.5 * (d1_8 + x1_8 - x8_1);
+    C(2, 8) = 0.5 * (x2_8 - x8_2);
+    C(3, 8) = 0.5 * (d3_8 + x3_8 - x8_3);
+    C(4, 8) = 0.5 * (d4_8 + x4_8 - x8_4);
+    C(5, 8) = 0.5 * (d5_8 + x5_8 - x8_5);
+    C(6, 8) = 0.5 * (d6_8 + x6_8 - x8_6);
+    C(7, 8) = 0.0;
+    C(8, 8) = 0.0;
   }
 };
 
@@ -6664,6 +8923,958 @@ struct GeneratedKernel<ArmSizes<3, 3, 3, 3>> {
     h(9) = hd9 - (W53 * s1 + W55 * s2);
     h(10) = hd10 - (W60 * s1 + W62 * s2);
     h(11) = hd11 - (W67 * s1 + W69 * s2);
+  }
+
+  template <class DerivedQ, class DerivedV, class DerivedC>
+  static void coriolis(const double* k, const double* t, const Eigen::MatrixBase<DerivedQ>& q,
+                       const Eigen::MatrixBase<DerivedV>& qd, Eigen::MatrixBase<DerivedC>& C) noexcept {
+    const double c0 = t[1];
+    const double s0 = t[2];
+    const double c1 = t[3];
+    const double s1 = t[4];
+    const double c2 = t[5];
+    const double s2 = t[6];
+    const double q3 = q(3);
+    const double q4 = q(4);
+    const double q5 = q(5);
+    const double q6 = q(6);
+    const double q7 = q(7);
+    const double q8 = q(8);
+    const double q9 = q(9);
+    const double q10 = q(10);
+    const double q11 = q(11);
+    const double v0 = qd(0);
+    const double v1 = qd(1);
+    const double v2 = qd(2);
+    const double v3 = qd(3);
+    const double v4 = qd(4);
+    const double v5 = qd(5);
+    const double v6 = qd(6);
+    const double v7 = qd(7);
+    const double v8 = qd(8);
+    const double v9 = qd(9);
+    const double v10 = qd(10);
+    const double v11 = qd(11);
+    const double w0 = v1;
+    const double w1 = v1 + v2;
+    const double w2 = v2;
+    const double z1_0 = k[1] * v0 + k[26] * v1 + k[69] * v3 + k[92] * v4 + k[115] * v5
+        + k[138] * v6 + k[156] * v7 + k[174] * v8;
+    const double z1_3 = k[69] * v0 + k[244] * v1 + k[446] * v3 + k[465] * v4 + k[484] * v5
+        + k[503] * v6 + k[524] * v7 + k[545] * v8;
+    const double z1_4 = k[92] * v0 + k[269] * v1 + k[465] * v3 + k[611] * v4 + k[630] * v5
+        + k[649] * v6 + k[670] * v7 + k[691] * v8;
+    const double z1_5 = k[115] * v0 + k[294] * v1 + k[484] * v3 + k[630] * v4 + k[757] * v5
+        + k[776] * v6 + k[797] * v7 + k[818] * v8;
+    const double z1_6 = k[138] * v0 + k[503] * v3 + k[649] * v4 + k[776] * v5;
+    const double z1_7 = k[156] * v0 + k[524] * v3 + k[670] * v4 + k[797] * v5;
+    const double z1_8 = k[174] * v0 + k[545] * v3 + k[691] * v4 + k[818] * v5;
+    const double z3_0 = k[8] * v0 + k[33] * v1 + k[51] * v2 + k[75] * v3 + k[98] * v4
+        + k[121] * v5 + k[142] * v6 + k[160] * v7 + k[178] * v8 + k[192] * v9 + k[204] * v10
+        + k[216] * v11;
+    const double z3_1 = k[33] * v0 + k[251] * v3 + k[276] * v4 + k[301] * v5;
+    const double z3_2 = k[51] * v0 + k[356] * v3 + k[377] * v4 + k[398] * v5;
+    const double z3_3 = k[75] * v0 + k[251] * v1 + k[356] * v2 + k[450] * v3 + k[469] * v4
+        + k[488] * v5 + k[507] * v6 + k[528] * v7 + k[549] * v8 + k[566] * v9 + k[581] * v10
+        + k[596] * v11;
+    const double z3_4 = k[98] * v0 + k[276] * v1 + k[377] * v2 + k[469] * v3 + k[615] * v4
+        + k[634] * v5 + k[653] * v6 + k[674] * v7 + k[695] * v8 + k[712] * v9 + k[727] * v10
+        + k[742] * v11;
+    const double z3_5 = k[121] * v0 + k[301] * v1 + k[398] * v2 + k[488] * v3 + k[634] * v4
+        + k[761] * v5 + k[780] * v6 + k[801] * v7 + k[822] * v8 + k[839] * v9 + k[854] * v10
+        + k[869] * v11;
+    const double z3_6 = k[142] * v0 + k[507] * v3 + k[653] * v4 + k[780] * v5;
+    const double z3_7 = k[160] * v0 + k[528] * v3 + k[674] * v4 + k[801] * v5;
+    const double z3_8 = k[178] * v0 + k[549] * v3 + k[695] * v4 + k[822] * v5;
+    const double z3_9 = k[192] * v0 + k[566] * v3 + k[712] * v4 + k[839] * v5;
+    const double z3_10 = k[204] * v0 + k[581] * v3 + k[727] * v4 + k[854] * v5;
+    const double z3_11 = k[216] * v0 + k[596] * v3 + k[742] * v4 + k[869] * v5;
+    const double z5_0 = k[18] * v0 + k[43] * v1 + k[61] * v2 + k[84] * v3 + k[107] * v4
+        + k[130] * v5 + k[149] * v6 + k[167] * v7 + k[185] * v8 + k[199] * v9 + k[211] * v10
+        + k[223] * v11;
+    const double z5_1 = k[43] * v0 + k[228] * v1 + k[236] * v2 + k[261] * v3 + k[286] * v4
+        + k[311] * v5 + k[319] * v6 + k[326] * v7 + k[333] * v8 + k[340] * v9 + k[345] * v10
+        + k[350] * v11;
+    const double z5_3 = k[84] * v0 + k[261] * v1 + k[366] * v2 + k[457] * v3 + k[476] * v4
+        + k[495] * v5 + k[514] * v6 + k[535] * v7 + k[556] * v8 + k[573] * v9 + k[588] * v10
+        + k[603] * v11;
+    const double z5_4 = k[107] * v0 + k[286] * v1 + k[387] * v2 + k[476] * v3 + k[622] * v4
+        + k[641] * v5 + k[660] * v6 + k[681] * v7 + k[702] * v8 + k[719] * v9 + k[734] * v10
+        + k[749] * v11;
+    const double z5_5 = k[130] * v0 + k[311] * v1 + k[408] * v2 + k[495] * v3 + k[641] * v4
+        + k[768] * v5 + k[787] * v6 + k[808] * v7 + k[829] * v8 + k[846] * v9 + k[861] * v10
+        + k[876] * v11;
+    const double z5_6 = k[149] * v0 + k[319] * v1 + k[419] * v2 + k[514] * v3 + k[660] * v4
+        + k[787] * v5 + k[884] * v6 + k[889] * v7 + k[894] * v8 + k[899] * v9 + k[904] * v10
+        + k[909] * v11;
+    const double z5_7 = k[167] * v0 + k[326] * v1 + k[427] * v2 + k[535] * v3 + k[681] * v4
+        + k[808] * v5 + k[889] * v6 + k[914] * v7 + k[919] * v8 + k[924] * v9 + k[929] * v10
+        + k[934] * v11;
+    const double z5_8 = k[185] * v0 + k[333] * v1 + k[435] * v2 + k[556] * v3 + k[702] * v4
+        + k[829] * v5 + k[894] * v6 + k[919] * v7 + k[939] * v8 + k[944] * v9 + k[949] * v10
+        + k[954] * v11;
+    const double z5_9 = k[199] * v0 + k[340] * v1 + k[573] * v3 + k[719] * v4 + k[846] * v5
+        + k[899] * v6 + k[924] * v7 + k[944] * v8;
+    const double z5_10 = k[211] * v0 + k[345] * v1 + k[588] * v3 + k[734] * v4 + k[861] * v5
+        + k[904] * v6 + k[929] * v7 + k[949] * v8;
+    const double z5_11 = k[223] * v0 + k[350] * v1 + k[603] * v3 + k[749] * v4 + k[876] * v5
+        + k[909] * v6 + k[934] * v7 + k[954] * v8;
+    const double z9_0 = k[2] * v0 + k[27] * v1 + k[93] * v4 + k[116] * v5 + k[139] * v6
+        + k[157] * v7 + k[175] * v8;
+    const double z9_1 = k[27] * v0 + k[245] * v3 + k[270] * v4 + k[295] * v5;
+    const double z9_3 = k[245] * v1 + k[504] * v6 + k[525] * v7 + k[546] * v8;
+    const double z9_4 = k[93] * v0 + k[270] * v1 + k[650] * v6 + k[671] * v7 + k[692] * v8;
+    const double z9_5 = k[116] * v0 + k[295] * v1 + k[777] * v6 + k[798] * v7 + k[819] * v8;
+    const double z9_6 = k[139] * v0 + k[504] * v3 + k[650] * v4 + k[777] * v5;
+    const double z9_7 = k[157] * v0 + k[525] * v3 + k[671] * v4 + k[798] * v5;
+    const double z9_8 = k[175] * v0 + k[546] * v3 + k[692] * v4 + k[819] * v5;
+    const double z11_0 = k[9] * v0 + k[34] * v1 + k[52] * v2 + k[99] * v4 + k[122] * v5
+        + k[143] * v6 + k[161] * v7 + k[179] * v8 + k[193] * v9 + k[205] * v10 + k[217] * v11;
+    const double z11_1 = k[34] * v0 + k[252] * v3 + k[277] * v4 + k[302] * v5;
+    const double z11_2 = k[52] * v0 + k[357] * v3 + k[378] * v4 + k[399] * v5;
+    const double z11_3 = k[252] * v1 + k[357] * v2 + k[508] * v6 + k[529] * v7 + k[550] * v8
+        + k[567] * v9 + k[582] * v10 + k[597] * v11;
+    const double z11_4 = k[99] * v0 + k[277] * v1 + k[378] * v2 + k[654] * v6 + k[675] * v7
+        + k[696] * v8 + k[713] * v9 + k[728] * v10 + k[743] * v11;
+    const double z11_5 = k[122] * v0 + k[302] * v1 + k[399] * v2 + k[781] * v6 + k[802] * v7
+        + k[823] * v8 + k[840] * v9 + k[855] * v10 + k[870] * v11;
+    const double z11_6 = k[143] * v0 + k[508] * v3 + k[654] * v4 + k[781] * v5;
+    const double z11_7 = k[161] * v0 + k[529] * v3 + k[675] * v4 + k[802] * v5;
+    const double z11_8 = k[179] * v0 + k[550] * v3 + k[696] * v4 + k[823] * v5;
+    const double z11_9 = k[193] * v0 + k[567] * v3 + k[713] * v4 + k[840] * v5;
+    const double z11_10 = k[205] * v0 + k[582] * v3 + k[728] * v4 + k[855] * v5;
+    const double z11_11 = k[217] * v0 + k[597] * v3 + k[743] * v4 + k[870] * v5;
+    const double z13_2 = k[367] * v3 + k[388] * v4 + k[409] * v5;
+    const double z13_3 = k[367] * v2 + k[515] * v6 + k[536] * v7 + k[557] * v8 + k[574] * v9
+        + k[589] * v10 + k[604] * v11;
+    const double z13_4 = k[388] * v2 + k[661] * v6 + k[682] * v7 + k[703] * v8 + k[720] * v9
+        + k[735] * v10 + k[750] * v11;
+    const double z13_5 = k[409] * v2 + k[788] * v6 + k[809] * v7 + k[830] * v8 + k[847] * v9
+        + k[862] * v10 + k[877] * v11;
+    const double z13_6 = k[515] * v3 + k[661] * v4 + k[788] * v5;
+    const double z13_7 = k[536] * v3 + k[682] * v4 + k[809] * v5;
+    const double z13_8 = k[557] * v3 + k[703] * v4 + k[830] * v5;
+    const double z13_9 = k[574] * v3 + k[720] * v4 + k[847] * v5;
+    const double z13_10 = k[589] * v3 + k[735] * v4 + k[862] * v5;
+    const double z13_11 = k[604] * v3 + k[750] * v4 + k[877] * v5;
+    const double z16_0 = k[3] * v0 + k[28] * v1 + k[70] * v3 + k[117] * v5 + k[140] * v6
+        + k[158] * v7 + k[176] * v8;
+    const double z16_1 = k[28] * v0 + k[246] * v3 + k[271] * v4 + k[296] * v5;
+    const double z16_3 = k[70] * v0 + k[246] * v1 + k[505] * v6 + k[526] * v7 + k[547] * v8;
+    const double z16_4 = k[271] * v1 + k[651] * v6 + k[672] * v7 + k[693] * v8;
+    const double z16_5 = k[117] * v0 + k[296] * v1 + k[778] * v6 + k[799] * v7 + k[820] * v8;
+    const double z16_6 = k[140] * v0 + k[505] * v3 + k[651] * v4 + k[778] * v5;
+    const double z16_7 = k[158] * v0 + k[526] * v3 + k[672] * v4 + k[799] * v5;
+    const double z16_8 = k[176] * v0 + k[547] * v3 + k[693] * v4 + k[820] * v5;
+    const double z18_0 = k[10] * v0 + k[35] * v1 + k[53] * v2 + k[76] * v3 + k[123] * v5
+        + k[144] * v6 + k[162] * v7 + k[180] * v8 + k[194] * v9 + k[206] * v10 + k[218] * v11;
+    const double z18_1 = k[35] * v0 + k[253] * v3 + k[278] * v4 + k[303] * v5;
+    const double z18_2 = k[53] * v0 + k[358] * v3 + k[379] * v4 + k[400] * v5;
+    const double z18_3 = k[76] * v0 + k[253] * v1 + k[358] * v2 + k[509] * v6 + k[530] * v7
+        + k[551] * v8 + k[568] * v9 + k[583] * v10 + k[598] * v11;
+    const double z18_4 = k[278] * v1 + k[379] * v2 + k[655] * v6 + k[676] * v7 + k[697] * v8
+        + k[714] * v9 + k[729] * v10 + k[744] * v11;
+    const double z18_5 = k[123] * v0 + k[303] * v1 + k[400] * v2 + k[782] * v6 + k[803] * v7
+        + k[824] * v8 + k[841] * v9 + k[856] * v10 + k[871] * v11;
+    const double z18_6 = k[144] * v0 + k[509] * v3 + k[655] * v4 + k[782] * v5;
+    const double z18_7 = k[162] * v0 + k[530] * v3 + k[676] * v4 + k[803] * v5;
+    const double z18_8 = k[180] * v0 + k[551] * v3 + k[697] * v4 + k[824] * v5;
+    const double z18_9 = k[194] * v0 + k[568] * v3 + k[714] * v4 + k[841] * v5;
+    const double z18_10 = k[206] * v0 + k[583] * v3 + k[729] * v4 + k[856] * v5;
+    const double z18_11 = k[218] * v0 + k[598] * v3 + k[744] * v4 + k[871] * v5;
+    const double z20_2 = k[368] * v3 + k[389] * v4 + k[410] * v5;
+    const double z20_3 = k[368] * v2 + k[516] * v6 + k[537] * v7 + k[558] * v8 + k[575] * v9
+        + k[590] * v10 + k[605] * v11;
+    const double z20_4 = k[389] * v2 + k[662] * v6 + k[683] * v7 + k[704] * v8 + k[721] * v9
+        + k[736] * v10 + k[751] * v11;
+    const double z20_5 = k[410] * v2 + k[789] * v6 + k[810] * v7 + k[831] * v8 + k[848] * v9
+        + k[863] * v10 + k[878] * v11;
+    const double z20_6 = k[516] * v3 + k[662] * v4 + k[789] * v5;
+    const double z20_7 = k[537] * v3 + k[683] * v4 + k[810] * v5;
+    const double z20_8 = k[558] * v3 + k[704] * v4 + k[831] * v5;
+    const double z20_9 = k[575] * v3 + k[721] * v4 + k[848] * v5;
+    const double z20_10 = k[590] * v3 + k[736] * v4 + k[863] * v5;
+    const double z20_11 = k[605] * v3 + k[751] * v4 + k[878] * v5;
+    const double z23_0 = k[4] * v0 + k[29] * v1 + k[71] * v3 + k[94] * v4 + k[141] * v6
+        + k[159] * v7 + k[177] * v8;
+    const double z23_1 = k[29] * v0 + k[247] * v3 + k[272] * v4 + k[297] * v5;
+    const double z23_3 = k[71] * v0 + k[247] * v1 + k[506] * v6 + k[527] * v7 + k[548] * v8;
+    const double z23_4 = k[94] * v0 + k[272] * v1 + k[652] * v6 + k[673] * v7 + k[694] * v8;
+    const double z23_5 = k[297] * v1 + k[779] * v6 + k[800] * v7 + k[821] * v8;
+    const double z23_6 = k[141] * v0 + k[506] * v3 + k[652] * v4 + k[779] * v5;
+    const double z23_7 = k[159] * v0 + k[527] * v3 + k[673] * v4 + k[800] * v5;
+    const double z23_8 = k[177] * v0 + k[548] * v3 + k[694] * v4 + k[821] * v5;
+    const double z25_0 = k[11] * v0 + k[36] * v1 + k[54] * v2 + k[77] * v3 + k[100] * v4
+        + k[145] * v6 + k[163] * v7 + k[181] * v8 + k[195] * v9 + k[207] * v10 + k[219] * v11;
+    const double z25_1 = k[36] * v0 + k[254] * v3 + k[279] * v4 + k[304] * v5;
+    const double z25_2 = k[54] * v0 + k[359] * v3 + k[380] * v4 + k[401] * v5;
+    const double z25_3 = k[77] * v0 + k[254] * v1 + k[359] * v2 + k[510] * v6 + k[531] * v7
+        + k[552] * v8 + k[569] * v9 + k[584] * v10 + k[599] * v11;
+    const double z25_4 = k[100] * v0 + k[279] * v1 + k[380] * v2 + k[656] * v6 + k[677] * v7
+        + k[698] * v8 + k[715] * v9 + k[730] * v10 + k[745] * v11;
+    const double z25_5 = k[304] * v1 + k[401] * v2 + k[783] * v6 + k[804] * v7 + k[825] * v8
+        + k[842] * v9 + k[857] * v10 + k[872] * v11;
+    const double z25_6 = k[145] * v0 + k[510] * v3 + k[656] * v4 + k[783] * v5;
+    const double z25_7 = k[163] * v0 + k[531] * v3 + k[677] * v4 + k[804] * v5;
+    const double z25_8 = k[181] * v0 + k[552] * v3 + k[698] * v4 + k[825] * v5;
+    const double z25_9 = k[195] * v0 + k[569] * v3 + k[715] * v4 + k[842] * v5;
+    const double z25_10 = k[207] * v0 + k[584] * v3 + k[730] * v4 + k[857] * v5;
+    const double z25_11 = k[219] * v0 + k[599] * v3 + k[745] * v4 + k[872] * v5;
+    const double z27_2 = k[369] * v3 + k[390] * v4 + k[411] * v5;
+    const double z27_3 = k[369] * v2 + k[517] * v6 + k[538] * v7 + k[559] * v8 + k[576] * v9
+        + k[591] * v10 + k[606] * v11;
+    const double z27_4 = k[390] * v2 + k[663] * v6 + k[684] * v7 + k[705] * v8 + k[722] * v9
+        + k[737] * v10 + k[752] * v11;
+    const double z27_5 = k[411] * v2 + k[790] * v6 + k[811] * v7 + k[832] * v8 + k[849] * v9
+        + k[864] * v10 + k[879] * v11;
+    const double z27_6 = k[517] * v3 + k[663] * v4 + k[790] * v5;
+    const double z27_7 = k[538] * v3 + k[684] * v4 + k[811] * v5;
+    const double z27_8 = k[559] * v3 + k[705] * v4 + k[832] * v5;
+    const double z27_9 = k[576] * v3 + k[722] * v4 + k[849] * v5;
+    const double z27_10 = k[591] * v3 + k[737] * v4 + k[864] * v5;
+    const double z27_11 = k[606] * v3 + k[752] * v4 + k[879] * v5;
+    const double z30_0 = k[5] * v0 + k[30] * v1 + k[72] * v3 + k[95] * v4 + k[118] * v5;
+    const double z30_1 = k[30] * v0 + k[248] * v3 + k[273] * v4 + k[298] * v5;
+    const double z30_3 = k[72] * v0 + k[248] * v1 + k[447] * v3 + k[466] * v4 + k[485] * v5;
+    const double z30_4 = k[95] * v0 + k[273] * v1 + k[466] * v3 + k[612] * v4 + k[631] * v5;
+    const double z30_5 = k[118] * v0 + k[298] * v1 + k[485] * v3 + k[631] * v4 + k[758] * v5;
+    const double z32_0 = k[12] * v0 + k[37] * v1 + k[55] * v2 + k[78] * v3 + k[101] * v4
+        + k[124] * v5 + k[196] * v9 + k[208] * v10 + k[220] * v11;
+    const double z32_1 = k[37] * v0 + k[255] * v3 + k[280] * v4 + k[305] * v5;
+    const double z32_2 = k[55] * v0 + k[360] * v3 + k[381] * v4 + k[402] * v5;
+    const double z32_3 = k[78] * v0 + k[255] * v1 + k[360] * v2 + k[451] * v3 + k[470] * v4
+        + k[489] * v5 + k[570] * v9 + k[585] * v10 + k[600] * v11;
+    const double z32_4 = k[101] * v0 + k[280] * v1 + k[381] * v2 + k[470] * v3 + k[616] * v4
+        + k[635] * v5 + k[716] * v9 + k[731] * v10 + k[746] * v11;
+    const double z32_5 = k[124] * v0 + k[305] * v1 + k[402] * v2 + k[489] * v3 + k[635] * v4
+        + k[762] * v5 + k[843] * v9 + k[858] * v10 + k[873] * v11;
+    const double z32_9 = k[196] * v0 + k[570] * v3 + k[716] * v4 + k[843] * v5;
+    const double z32_10 = k[208] * v0 + k[585] * v3 + k[731] * v4 + k[858] * v5;
+    const double z32_11 = k[220] * v0 + k[600] * v3 + k[746] * v4 + k[873] * v5;
+    const double z34_0 = k[19] * v0 + k[44] * v1 + k[62] * v2 + k[85] * v3 + k[108] * v4
+        + k[131] * v5 + k[168] * v7 + k[186] * v8 + k[200] * v9 + k[212] * v10 + k[224] * v11;
+    const double z34_1 = k[44] * v0 + k[229] * v1 + k[237] * v2 + k[262] * v3 + k[287] * v4
+        + k[312] * v5 + k[327] * v7 + k[334] * v8 + k[341] * v9 + k[346] * v10 + k[351] * v11;
+    const double z34_2 = k[62] * v0 + k[237] * v1 + k[370] * v3 + k[391] * v4 + k[412] * v5
+        + k[420] * v6 + k[428] * v7 + k[436] * v8;
+    const double z34_3 = k[85] * v0 + k[262] * v1 + k[370] * v2 + k[458] * v3 + k[477] * v4
+        + k[496] * v5 + k[539] * v7 + k[560] * v8 + k[577] * v9 + k[592] * v10 + k[607] * v11;
+    const double z34_4 = k[108] * v0 + k[287] * v1 + k[391] * v2 + k[477] * v3 + k[623] * v4
+        + k[642] * v5 + k[685] * v7 + k[706] * v8 + k[723] * v9 + k[738] * v10 + k[753] * v11;
+    const double z34_5 = k[131] * v0 + k[312] * v1 + k[412] * v2 + k[496] * v3 + k[642] * v4
+        + k[769] * v5 + k[812] * v7 + k[833] * v8 + k[850] * v9 + k[865] * v10 + k[880] * v11;
+    const double z34_6 = k[420] * v2 + k[900] * v9 + k[905] * v10 + k[910] * v11;
+    const double z34_7 = k[168] * v0 + k[327] * v1 + k[428] * v2 + k[539] * v3 + k[685] * v4
+        + k[812] * v5 + k[925] * v9 + k[930] * v10 + k[935] * v11;
+    const double z34_8 = k[186] * v0 + k[334] * v1 + k[436] * v2 + k[560] * v3 + k[706] * v4
+        + k[833] * v5 + k[945] * v9 + k[950] * v10 + k[955] * v11;
+    const double z34_9 = k[200] * v0 + k[341] * v1 + k[577] * v3 + k[723] * v4 + k[850] * v5
+        + k[900] * v6 + k[925] * v7 + k[945] * v8;
+    const double z34_10 = k[212] * v0 + k[346] * v1 + k[592] * v3 + k[738] * v4 + k[865] * v5
+        + k[905] * v6 + k[930] * v7 + k[950] * v8;
+    const double z34_11 = k[224] * v0 + k[351] * v1 + k[607] * v3 + k[753] * v4 + k[880] * v5
+        + k[910] * v6 + k[935] * v7 + k[955] * v8;
+    const double z37_0 = k[6] * v0 + k[31] * v1 + k[73] * v3 + k[96] * v4 + k[119] * v5;
+    const double z37_1 = k[31] * v0 + k[249] * v3 + k[274] * v4 + k[299] * v5;
+    const double z37_3 = k[73] * v0 + k[249] * v1 + k[448] * v3 + k[467] * v4 + k[486] * v5;
+    const double z37_4 = k[96] * v0 + k[274] * v1 + k[467] * v3 + k[613] * v4 + k[632] * v5;
+    const double z37_5 = k[119] * v0 + k[299] * v1 + k[486] * v3 + k[632] * v4 + k[759] * v5;
+    const double z39_0 = k[13] * v0 + k[38] * v1 + k[56] * v2 + k[79] * v3 + k[102] * v4
+        + k[125] * v5 + k[197] * v9 + k[209] * v10 + k[221] * v11;
+    const double z39_1 = k[38] * v0 + k[256] * v3 + k[281] * v4 + k[306] * v5;
+    const double z39_2 = k[56] * v0 + k[361] * v3 + k[382] * v4 + k[403] * v5;
+    const double z39_3 = k[79] * v0 + k[256] * v1 + k[361] * v2 + k[452] * v3 + k[471] * v4
+        + k[490] * v5 + k[571] * v9 + k[586] * v10 + k[601] * v11;
+    const double z39_4 = k[102] * v0 + k[281] * v1 + k[382] * v2 + k[471] * v3 + k[617] * v4
+        + k[636] * v5 + k[717] * v9 + k[732] * v10 + k[747] * v11;
+    const double z39_5 = k[125] * v0 + k[306] * v1 + k[403] * v2 + k[490] * v3 + k[636] * v4
+        + k[763] * v5 + k[844] * v9 + k[859] * v10 + k[874] * v11;
+    const double z39_9 = k[197] * v0 + k[571] * v3 + k[717] * v4 + k[844] * v5;
+    const double z39_10 = k[209] * v0 + k[586] * v3 + k[732] * v4 + k[859] * v5;
+    const double z39_11 = k[221] * v0 + k[601] * v3 + k[747] * v4 + k[874] * v5;
+    const double z41_0 = k[20] * v0 + k[45] * v1 + k[63] * v2 + k[86] * v3 + k[109] * v4
+        + k[132] * v5 + k[150] * v6 + k[187] * v8 + k[201] * v9 + k[213] * v10 + k[225] * v11;
+    const double z41_1 = k[45] * v0 + k[230] * v1 + k[238] * v2 + k[263] * v3 + k[288] * v4
+        + k[313] * v5 + k[320] * v6 + k[335] * v8 + k[342] * v9 + k[347] * v10 + k[352] * v11;
+    const double z41_2 = k[63] * v0 + k[238] * v1 + k[371] * v3 + k[392] * v4 + k[413] * v5
+        + k[421] * v6 + k[429] * v7 + k[437] * v8;
+    const double z41_3 = k[86] * v0 + k[263] * v1 + k[371] * v2 + k[459] * v3 + k[478] * v4
+        + k[497] * v5 + k[518] * v6 + k[561] * v8 + k[578] * v9 + k[593] * v10 + k[608] * v11;
+    const double z41_4 = k[109] * v0 + k[288] * v1 + k[392] * v2 + k[478] * v3 + k[624] * v4
+        + k[643] * v5 + k[664] * v6 + k[707] * v8 + k[724] * v9 + k[739] * v10 + k[754] * v11;
+    const double z41_5 = k[132] * v0 + k[313] * v1 + k[413] * v2 + k[497] * v3 + k[643] * v4
+        + k[770] * v5 + k[791] * v6 + k[834] * v8 + k[851] * v9 + k[866] * v10 + k[881] * v11;
+    const double z41_6 = k[150] * v0 + k[320] * v1 + k[421] * v2 + k[518] * v3 + k[664] * v4
+        + k[791] * v5 + k[901] * v9 + k[906] * v10 + k[911] * v11;
+    const double z41_7 = k[429] * v2 + k[926] * v9 + k[931] * v10 + k[936] * v11;
+    const double z41_8 = k[187] * v0 + k[335] * v1 + k[437] * v2 + k[561] * v3 + k[707] * v4
+        + k[834] * v5 + k[946] * v9 + k[951] * v10 + k[956] * v11;
+    const double z41_9 = k[201] * v0 + k[342] * v1 + k[578] * v3 + k[724] * v4 + k[851] * v5
+        + k[901] * v6 + k[926] * v7 + k[946] * v8;
+    const double z41_10 = k[213] * v0 + k[347] * v1 + k[593] * v3 + k[739] * v4 + k[866] * v5
+        + k[906] * v6 + k[931] * v7 + k[951] * v8;
+    const double z41_11 = k[225] * v0 + k[352] * v1 + k[608] * v3 + k[754] * v4 + k[881] * v5
+        + k[911] * v6 + k[936] * v7 + k[956] * v8;
+    const double z44_0 = k[7] * v0 + k[32] * v1 + k[74] * v3 + k[97] * v4 + k[120] * v5;
+    const double z44_1 = k[32] * v0 + k[250] * v3 + k[275] * v4 + k[300] * v5;
+    const double z44_3 = k[74] * v0 + k[250] * v1 + k[449] * v3 + k[468] * v4 + k[487] * v5;
+    const double z44_4 = k[97] * v0 + k[275] * v1 + k[468] * v3 + k[614] * v4 + k[633] * v5;
+    const double z44_5 = k[120] * v0 + k[300] * v1 + k[487] * v3 + k[633] * v4 + k[760] * v5;
+    const double z46_0 = k[14] * v0 + k[39] * v1 + k[57] * v2 + k[80] * v3 + k[103] * v4
+        + k[126] * v5 + k[198] * v9 + k[210] * v10 + k[222] * v11;
+    const double z46_1 = k[39] * v0 + k[257] * v3 + k[282] * v4 + k[307] * v5;
+    const double z46_2 = k[57] * v0 + k[362] * v3 + k[383] * v4 + k[404] * v5;
+    const double z46_3 = k[80] * v0 + k[257] * v1 + k[362] * v2 + k[453] * v3 + k[472] * v4
+        + k[491] * v5 + k[572] * v9 + k[587] * v10 + k[602] * v11;
+    const double z46_4 = k[103] * v0 + k[282] * v1 + k[383] * v2 + k[472] * v3 + k[618] * v4
+        + k[637] * v5 + k[718] * v9 + k[733] * v10 + k[748] * v11;
+    const double z46_5 = k[126] * v0 + k[307] * v1 + k[404] * v2 + k[491] * v3 + k[637] * v4
+        + k[764] * v5 + k[845] * v9 + k[860] * v10 + k[875] * v11;
+    const double z46_9 = k[198] * v0 + k[572] * v3 + k[718] * v4 + k[845] * v5;
+    const double z46_10 = k[210] * v0 + k[587] * v3 + k[733] * v4 + k[860] * v5;
+    const double z46_11 = k[222] * v0 + k[602] * v3 + k[748] * v4 + k[875] * v5;
+    const double z48_0 = k[21] * v0 + k[46] * v1 + k[64] * v2 + k[87] * v3 + k[110] * v4
+        + k[133] * v5 + k[151] * v6 + k[169] * v7 + k[202] * v9 + k[214] * v10 + k[226] * v11;
+    const double z48_1 = k[46] * v0 + k[231] * v1 + k[239] * v2 + k[264] * v3 + k[289] * v4
+        + k[314] * v5 + k[321] * v6 + k[328] * v7 + k[343] * v9 + k[348] * v10 + k[353] * v11;
+    const double z48_2 = k[64] * v0 + k[239] * v1 + k[372] * v3 + k[393] * v4 + k[414] * v5
+        + k[422] * v6 + k[430] * v7 + k[438] * v8;
+    const double z48_3 = k[87] * v0 + k[264] * v1 + k[372] * v2 + k[460] * v3 + k[479] * v4
+        + k[498] * v5 + k[519] * v6 + k[540] * v7 + k[579] * v9 + k[594] * v10 + k[609] * v11;
+    const double z48_4 = k[110] * v0 + k[289] * v1 + k[393] * v2 + k[479] * v3 + k[625] * v4
+        + k[644] * v5 + k[665] * v6 + k[686] * v7 + k[725] * v9 + k[740] * v10 + k[755] * v11;
+    const double z48_5 = k[133] * v0 + k[314] * v1 + k[414] * v2 + k[498] * v3 + k[644] * v4
+        + k[771] * v5 + k[792] * v6 + k[813] * v7 + k[852] * v9 + k[867] * v10 + k[882] * v11;
+    const double z48_6 = k[151] * v0 + k[321] * v1 + k[422] * v2 + k[519] * v3 + k[665] * v4
+        + k[792] * v5 + k[902] * v9 + k[907] * v10 + k[912] * v11;
+    const double z48_7 = k[169] * v0 + k[328] * v1 + k[430] * v2 + k[540] * v3 + k[686] * v4
+        + k[813] * v5 + k[927] * v9 + k[932] * v10 + k[937] * v11;
+    const double z48_8 = k[438] * v2 + k[947] * v9 + k[952] * v10 + k[957] * v11;
+    const double z48_9 = k[202] * v0 + k[343] * v1 + k[579] * v3 + k[725] * v4 + k[852] * v5
+        + k[902] * v6 + k[927] * v7 + k[947] * v8;
+    const double z48_10 = k[214] * v0 + k[348] * v1 + k[594] * v3 + k[740] * v4 + k[867] * v5
+        + k[907] * v6 + k[932] * v7 + k[952] * v8;
+    const double z48_11 = k[226] * v0 + k[353] * v1 + k[609] * v3 + k[755] * v4 + k[882] * v5
+        + k[912] * v6 + k[937] * v7 + k[957] * v8;
+    const double z53_0 = k[15] * v0 + k[40] * v1 + k[58] * v2 + k[81] * v3 + k[104] * v4
+        + k[127] * v5 + k[146] * v6 + k[164] * v7 + k[182] * v8;
+    const double z53_1 = k[40] * v0 + k[258] * v3 + k[283] * v4 + k[308] * v5;
+    const double z53_2 = k[58] * v0 + k[363] * v3 + k[384] * v4 + k[405] * v5;
+    const double z53_3 = k[81] * v0 + k[258] * v1 + k[363] * v2 + k[454] * v3 + k[473] * v4
+        + k[492] * v5 + k[511] * v6 + k[532] * v7 + k[553] * v8;
+    const double z53_4 = k[104] * v0 + k[283] * v1 + k[384] * v2 + k[473] * v3 + k[619] * v4
+        + k[638] * v5 + k[657] * v6 + k[678] * v7 + k[699] * v8;
+    const double z53_5 = k[127] * v0 + k[308] * v1 + k[405] * v2 + k[492] * v3 + k[638] * v4
+        + k[765] * v5 + k[784] * v6 + k[805] * v7 + k[826] * v8;
+    const double z53_6 = k[146] * v0 + k[511] * v3 + k[657] * v4 + k[784] * v5;
+    const double z53_7 = k[164] * v0 + k[532] * v3 + k[678] * v4 + k[805] * v5;
+    const double z53_8 = k[182] * v0 + k[553] * v3 + k[699] * v4 + k[826] * v5;
+    const double z55_0 = k[22] * v0 + k[47] * v1 + k[65] * v2 + k[88] * v3 + k[111] * v4
+        + k[134] * v5 + k[152] * v6 + k[170] * v7 + k[188] * v8;
+    const double z55_1 = k[47] * v0 + k[232] * v1 + k[240] * v2 + k[265] * v3 + k[290] * v4
+        + k[315] * v5 + k[322] * v6 + k[329] * v7 + k[336] * v8;
+    const double z55_2 = k[65] * v0 + k[240] * v1 + k[373] * v3 + k[394] * v4 + k[415] * v5
+        + k[423] * v6 + k[431] * v7 + k[439] * v8;
+    const double z55_3 = k[88] * v0 + k[265] * v1 + k[373] * v2 + k[461] * v3 + k[480] * v4
+        + k[499] * v5 + k[520] * v6 + k[541] * v7 + k[562] * v8;
+    const double z55_4 = k[111] * v0 + k[290] * v1 + k[394] * v2 + k[480] * v3 + k[626] * v4
+        + k[645] * v5 + k[666] * v6 + k[687] * v7 + k[708] * v8;
+    const double z55_5 = k[134] * v0 + k[315] * v1 + k[415] * v2 + k[499] * v3 + k[645] * v4
+        + k[772] * v5 + k[793] * v6 + k[814] * v7 + k[835] * v8;
+    const double z55_6 = k[152] * v0 + k[322] * v1 + k[423] * v2 + k[520] * v3 + k[666] * v4
+        + k[793] * v5 + k[885] * v6 + k[890] * v7 + k[895] * v8;
+    const double z55_7 = k[170] * v0 + k[329] * v1 + k[431] * v2 + k[541] * v3 + k[687] * v4
+        + k[814] * v5 + k[890] * v6 + k[915] * v7 + k[920] * v8;
+    const double z55_8 = k[188] * v0 + k[336] * v1 + k[439] * v2 + k[562] * v3 + k[708] * v4
+        + k[835] * v5 + k[895] * v6 + k[920] * v7 + k[940] * v8;
+    const double z60_0 = k[16] * v0 + k[41] * v1 + k[59] * v2 + k[82] * v3 + k[105] * v4
+        + k[128] * v5 + k[147] * v6 + k[165] * v7 + k[183] * v8;
+    const double z60_1 = k[41] * v0 + k[259] * v3 + k[284] * v4 + k[309] * v5;
+    const double z60_2 = k[59] * v0 + k[364] * v3 + k[385] * v4 + k[406] * v5;
+    const double z60_3 = k[82] * v0 + k[259] * v1 + k[364] * v2 + k[455] * v3 + k[474] * v4
+        + k[493] * v5 + k[512] * v6 + k[533] * v7 + k[554] * v8;
+    const double z60_4 = k[105] * v0 + k[284] * v1 + k[385] * v2 + k[474] * v3 + k[620] * v4
+        + k[639] * v5 + k[658] * v6 + k[679] * v7 + k[700] * v8;
+    const double z60_5 = k[128] * v0 + k[309] * v1 + k[406] * v2 + k[493] * v3 + k[639] * v4
+        + k[766] * v5 + k[785] * v6 + k[806] * v7 + k[827] * v8;
+    const double z60_6 = k[147] * v0 + k[512] * v3 + k[658] * v4 + k[785] * v5;
+    const double z60_7 = k[165] * v0 + k[533] * v3 + k[679] * v4 + k[806] * v5;
+    const double z60_8 = k[183] * v0 + k[554] * v3 + k[700] * v4 + k[827] * v5;
+    const double z62_0 = k[23] * v0 + k[48] * v1 + k[66] * v2 + k[89] * v3 + k[112] * v4
+        + k[135] * v5 + k[153] * v6 + k[171] * v7 + k[189] * v8;
+    const double z62_1 = k[48] * v0 + k[233] * v1 + k[241] * v2 + k[266] * v3 + k[291] * v4
+        + k[316] * v5 + k[323] * v6 + k[330] * v7 + k[337] * v8;
+    const double z62_2 = k[66] * v0 + k[241] * v1 + k[374] * v3 + k[395] * v4 + k[416] * v5
+        + k[424] * v6 + k[432] * v7 + k[440] * v8;
+    const double z62_3 = k[89] * v0 + k[266] * v1 + k[374] * v2 + k[462] * v3 + k[481] * v4
+        + k[500] * v5 + k[521] * v6 + k[542] * v7 + k[563] * v8;
+    const double z62_4 = k[112] * v0 + k[291] * v1 + k[395] * v2 + k[481] * v3 + k[627] * v4
+        + k[646] * v5 + k[667] * v6 + k[688] * v7 + k[709] * v8;
+    const double z62_5 = k[135] * v0 + k[316] * v1 + k[416] * v2 + k[500] * v3 + k[646] * v4
+        + k[773] * v5 + k[794] * v6 + k[815] * v7 + k[836] * v8;
+    const double z62_6 = k[153] * v0 + k[323] * v1 + k[424] * v2 + k[521] * v3 + k[667] * v4
+        + k[794] * v5 + k[886] * v6 + k[891] * v7 + k[896] * v8;
+    const double z62_7 = k[171] * v0 + k[330] * v1 + k[432] * v2 + k[542] * v3 + k[688] * v4
+        + k[815] * v5 + k[891] * v6 + k[916] * v7 + k[921] * v8;
+    const double z62_8 = k[189] * v0 + k[337] * v1 + k[440] * v2 + k[563] * v3 + k[709] * v4
+        + k[836] * v5 + k[896] * v6 + k[921] * v7 + k[941] * v8;
+    const double z67_0 = k[17] * v0 + k[42] * v1 + k[60] * v2 + k[83] * v3 + k[106] * v4
+        + k[129] * v5 + k[148] * v6 + k[166] * v7 + k[184] * v8;
+    const double z67_1 = k[42] * v0 + k[260] * v3 + k[285] * v4 + k[310] * v5;
+    const double z67_2 = k[60] * v0 + k[365] * v3 + k[386] * v4 + k[407] * v5;
+    const double z67_3 = k[83] * v0 + k[260] * v1 + k[365] * v2 + k[456] * v3 + k[475] * v4
+        + k[494] * v5 + k[513] * v6 + k[534] * v7 + k[555] * v8;
+    const double z67_4 = k[106] * v0 + k[285] * v1 + k[386] * v2 + k[475] * v3 + k[621] * v4
+        + k[640] * v5 + k[659] * v6 + k[680] * v7 + k[701] * v8;
+    const double z67_5 = k[129] * v0 + k[310] * v1 + k[407] * v2 + k[494] * v3 + k[640] * v4
+        + k[767] * v5 + k[786] * v6 + k[807] * v7 + k[828] * v8;
+    const double z67_6 = k[148] * v0 + k[513] * v3 + k[659] * v4 + k[786] * v5;
+    const double z67_7 = k[166] * v0 + k[534] * v3 + k[680] * v4 + k[807] * v5;
+    const double z67_8 = k[184] * v0 + k[555] * v3 + k[701] * v4 + k[828] * v5;
+    const double z69_0 = k[24] * v0 + k[49] * v1 + k[67] * v2 + k[90] * v3 + k[113] * v4
+        + k[136] * v5 + k[154] * v6 + k[172] * v7 + k[190] * v8;
+    const double z69_1 = k[49] * v0 + k[234] * v1 + k[242] * v2 + k[267] * v3 + k[292] * v4
+        + k[317] * v5 + k[324] * v6 + k[331] * v7 + k[338] * v8;
+    const double z69_2 = k[67] * v0 + k[242] * v1 + k[375] * v3 + k[396] * v4 + k[417] * v5
+        + k[425] * v6 + k[433] * v7 + k[441] * v8;
+    const double z69_3 = k[90] * v0 + k[267] * v1 + k[375] * v2 + k[463] * v3 + k[482] * v4
+        + k[501] * v5 + k[522] * v6 + k[543] * v7 + k[564] * v8;
+    const double z69_4 = k[113] * v0 + k[292] * v1 + k[396] * v2 + k[482] * v3 + k[628] * v4
+        + k[647] * v5 + k[668] * v6 + k[689] * v7 + k[710] * v8;
+    const double z69_5 = k[136] * v0 + k[317] * v1 + k[417] * v2 + k[501] * v3 + k[647] * v4
+        + k[774] * v5 + k[795] * v6 + k[816] * v7 + k[837] * v8;
+    const double z69_6 = k[154] * v0 + k[324] * v1 + k[425] * v2 + k[522] * v3 + k[668] * v4
+        + k[795] * v5 + k[887] * v6 + k[892] * v7 + k[897] * v8;
+    const double z69_7 = k[172] * v0 + k[331] * v1 + k[433] * v2 + k[543] * v3 + k[689] * v4
+        + k[816] * v5 + k[892] * v6 + k[917] * v7 + k[922] * v8;
+    const double z69_8 = k[190] * v0 + k[338] * v1 + k[441] * v2 + k[564] * v3 + k[710] * v4
+        + k[837] * v5 + k[897] * v6 + k[922] * v7 + k[942] * v8;
+    const double r1 = -s0 * w0;
+    const double r9 = (c0 * w0 * q3 + s0 * v3);
+    const double r16 = (c0 * w0 * q4 + s0 * v4);
+    const double r23 = (c0 * w0 * q5 + s0 * v5);
+    const double r30 = (c0 * w0 * q6 + s0 * v6);
+    const double r37 = (c0 * w0 * q7 + s0 * v7);
+    const double r44 = (c0 * w0 * q8 + s0 * v8);
+    const double r3 = -s1 * w1;
+    const double r11 = (c1 * w1 * q3 + s1 * v3);
+    const double r18 = (c1 * w1 * q4 + s1 * v4);
+    const double r25 = (c1 * w1 * q5 + s1 * v5);
+    const double r32 = (c1 * w1 * q6 + s1 * v6);
+    const double r39 = (c1 * w1 * q7 + s1 * v7);
+    const double r46 = (c1 * w1 * q8 + s1 * v8);
+    const double r53 = (c1 * w1 * q9 + s1 * v9);
+    const double r60 = (c1 * w1 * q10 + s1 * v10);
+    const double r67 = (c1 * w1 * q11 + s1 * v11);
+    const double r5 = -s2 * w2;
+    const double r34 = (c2 * w2 * q6 + s2 * v6);
+    const double r41 = (c2 * w2 * q7 + s2 * v7);
+    const double r48 = (c2 * w2 * q8 + s2 * v8);
+    const double r55 = (c2 * w2 * q9 + s2 * v9);
+    const double r62 = (c2 * w2 * q10 + s2 * v10);
+    const double r69 = (c2 * w2 * q11 + s2 * v11);
+    const double d0_0 = k[1] * r1 + k[2] * r9 + k[3] * r16 + k[4] * r23 + k[5] * r30 + k[6] * r37
+        + k[7] * r44 + k[8] * r3 + k[9] * r11 + k[10] * r18 + k[11] * r25 + k[12] * r32
+        + k[13] * r39 + k[14] * r46 + k[15] * r53 + k[16] * r60 + k[17] * r67 + k[18] * r5
+        + k[19] * r34 + k[20] * r41 + k[21] * r48 + k[22] * r55 + k[23] * r62 + k[24] * r69;
+    const double d0_1 = k[26] * r1 + k[27] * r9 + k[28] * r16 + k[29] * r23 + k[30] * r30
+        + k[31] * r37 + k[32] * r44 + k[33] * r3 + k[34] * r11 + k[35] * r18 + k[36] * r25
+        + k[37] * r32 + k[38] * r39 + k[39] * r46 + k[40] * r53 + k[41] * r60 + k[42] * r67
+        + k[43] * r5 + k[44] * r34 + k[45] * r41 + k[46] * r48 + k[47] * r55 + k[48] * r62
+        + k[49] * r69;
+    const double d0_2 = k[51] * r3 + k[52] * r11 + k[53] * r18 + k[54] * r25 + k[55] * r32
+        + k[56] * r39 + k[57] * r46 + k[58] * r53 + k[59] * r60 + k[60] * r67 + k[61] * r5
+        + k[62] * r34 + k[63] * r41 + k[64] * r48 + k[65] * r55 + k[66] * r62 + k[67] * r69;
+    const double d0_3 = k[69] * r1 + k[70] * r16 + k[71] * r23 + k[72] * r30 + k[73] * r37
+        + k[74] * r44 + k[75] * r3 + k[76] * r18 + k[77] * r25 + k[78] * r32 + k[79] * r39
+        + k[80] * r46 + k[81] * r53 + k[82] * r60 + k[83] * r67 + k[84] * r5 + k[85] * r34
+        + k[86] * r41 + k[87] * r48 + k[88] * r55 + k[89] * r62 + k[90] * r69;
+    const double d0_4 = k[92] * r1 + k[93] * r9 + k[94] * r23 + k[95] * r30 + k[96] * r37
+        + k[97] * r44 + k[98] * r3 + k[99] * r11 + k[100] * r25 + k[101] * r32 + k[102] * r39
+        + k[103] * r46 + k[104] * r53 + k[105] * r60 + k[106] * r67 + k[107] * r5 + k[108] * r34
+        + k[109] * r41 + k[110] * r48 + k[111] * r55 + k[112] * r62 + k[113] * r69;
+    const double d0_5 = k[115] * r1 + k[116] * r9 + k[117] * r16 + k[118] * r30 + k[119] * r37
+        + k[120] * r44 + k[121] * r3 + k[122] * r11 + k[123] * r18 + k[124] * r32 + k[125] * r39
+        + k[126] * r46 + k[127] * r53 + k[128] * r60 + k[129] * r67 + k[130] * r5 + k[131] * r34
+        + k[132] * r41 + k[133] * r48 + k[134] * r55 + k[135] * r62 + k[136] * r69;
+    const double d0_6 = k[138] * r1 + k[139] * r9 + k[140] * r16 + k[141] * r23 + k[142] * r3
+        + k[143] * r11 + k[144] * r18 + k[145] * r25 + k[146] * r53 + k[147] * r60 + k[148] * r67
+        + k[149] * r5 + k[150] * r41 + k[151] * r48 + k[152] * r55 + k[153] * r62 + k[154] * r69;
+    const double d0_7 = k[156] * r1 + k[157] * r9 + k[158] * r16 + k[159] * r23 + k[160] * r3
+        + k[161] * r11 + k[162] * r18 + k[163] * r25 + k[164] * r53 + k[165] * r60 + k[166] * r67
+        + k[167] * r5 + k[168] * r34 + k[169] * r48 + k[170] * r55 + k[171] * r62 + k[172] * r69;
+    const double d0_8 = k[174] * r1 + k[175] * r9 + k[176] * r16 + k[177] * r23 + k[178] * r3
+        + k[179] * r11 + k[180] * r18 + k[181] * r25 + k[182] * r53 + k[183] * r60 + k[184] * r67
+        + k[185] * r5 + k[186] * r34 + k[187] * r41 + k[188] * r55 + k[189] * r62 + k[190] * r69;
+    const double d0_9 = k[192] * r3 + k[193] * r11 + k[194] * r18 + k[195] * r25 + k[196] * r32
+        + k[197] * r39 + k[198] * r46 + k[199] * r5 + k[200] * r34 + k[201] * r41 + k[202] * r48;
+    const double d0_10 = k[204] * r3 + k[205] * r11 + k[206] * r18 + k[207] * r25 + k[208] * r32
+        + k[209] * r39 + k[210] * r46 + k[211] * r5 + k[212] * r34 + k[213] * r41 + k[214] * r48;
+    const double d0_11 = k[216] * r3 + k[217] * r11 + k[218] * r18 + k[219] * r25 + k[220] * r32
+        + k[221] * r39 + k[222] * r46 + k[223] * r5 + k[224] * r34 + k[225] * r41 + k[226] * r48;
+    const double d1_1 = k[228] * r5 + k[229] * r34 + k[230] * r41 + k[231] * r48 + k[232] * r55
+        + k[233] * r62 + k[234] * r69;
+    const double d1_2 = k[236] * r5 + k[237] * r34 + k[238] * r41 + k[239] * r48 + k[240] * r55
+        + k[241] * r62 + k[242] * r69;
+    const double d1_3 = k[244] * r1 + k[245] * r9 + k[246] * r16 + k[247] * r23 + k[248] * r30
+        + k[249] * r37 + k[250] * r44 + k[251] * r3 + k[252] * r11 + k[253] * r18 + k[254] * r25
+        + k[255] * r32 + k[256] * r39 + k[257] * r46 + k[258] * r53 + k[259] * r60 + k[260] * r67
+        + k[261] * r5 + k[262] * r34 + k[263] * r41 + k[264] * r48 + k[265] * r55 + k[266] * r62
+        + k[267] * r69;
+    const double d1_4 = k[269] * r1 + k[270] * r9 + k[271] * r16 + k[272] * r23 + k[273] * r30
+        + k[274] * r37 + k[275] * r44 + k[276] * r3 + k[277] * r11 + k[278] * r18 + k[279] * r25
+        + k[280] * r32 + k[281] * r39 + k[282] * r46 + k[283] * r53 + k[284] * r60 + k[285] * r67
+        + k[286] * r5 + k[287] * r34 + k[288] * r41 + k[289] * r48 + k[290] * r55 + k[291] * r62
+        + k[292] * r69;
+    const double d1_5 = k[294] * r1 + k[295] * r9 + k[296] * r16 + k[297] * r23 + k[298] * r30
+        + k[299] * r37 + k[300] * r44 + k[301] * r3 + k[302] * r11 + k[303] * r18 + k[304] * r25
+        + k[305] * r32 + k[306] * r39 + k[307] * r46 + k[308] * r53 + k[309] * r60 + k[310] * r67
+        + k[311] * r5 + k[312] * r34 + k[313] * r41 + k[314] * r48 + k[315] * r55 + k[316] * r62
+        + k[317] * r69;
+    const double d1_6 = k[319] * r5 + k[320] * r41 + k[321] * r48 + k[322] * r55 + k[323] * r62
+        + k[324] * r69;
+    const double d1_7 = k[326] * r5 + k[327] * r34 + k[328] * r48 + k[329] * r55 + k[330] * r62
+        + k[331] * r69;
+    const double d1_8 = k[333] * r5 + k[334] * r34 + k[335] * r41 + k[336] * r55 + k[337] * r62
+        + k[338] * r69;
+    const double d1_9 = k[340] * r5 + k[341] * r34 + k[342] * r41 + k[343] * r48;
+    const double d1_10 = k[345] * r5 + k[346] * r34 + k[347] * r41 + k[348] * r48;
+    const double d1_11 = k[350] * r5 + k[351] * r34 + k[352] * r41 + k[353] * r48;
+    const double r13 = (c2 * w2 * q3 + s2 * v3);
+    const double r20 = (c2 * w2 * q4 + s2 * v4);
+    const double r27 = (c2 * w2 * q5 + s2 * v5);
+    const double d2_3 = k[356] * r3 + k[357] * r11 + k[358] * r18 + k[359] * r25 + k[360] * r32
+        + k[361] * r39 + k[362] * r46 + k[363] * r53 + k[364] * r60 + k[365] * r67 + k[366] * r5
+        + k[367] * r13 + k[368] * r20 + k[369] * r27 + k[370] * r34 + k[371] * r41 + k[372] * r48
+        + k[373] * r55 + k[374] * r62 + k[375] * r69;
+    const double d2_4 = k[377] * r3 + k[378] * r11 + k[379] * r18 + k[380] * r25 + k[381] * r32
+        + k[382] * r39 + k[383] * r46 + k[384] * r53 + k[385] * r60 + k[386] * r67 + k[387] * r5
+        + k[388] * r13 + k[389] * r20 + k[390] * r27 + k[391] * r34 + k[392] * r41 + k[393] * r48
+        + k[394] * r55 + k[395] * r62 + k[396] * r69;
+    const double d2_5 = k[398] * r3 + k[399] * r11 + k[400] * r18 + k[401] * r25 + k[402] * r32
+        + k[403] * r39 + k[404] * r46 + k[405] * r53 + k[406] * r60 + k[407] * r67 + k[408] * r5
+        + k[409] * r13 + k[410] * r20 + k[411] * r27 + k[412] * r34 + k[413] * r41 + k[414] * r48
+        + k[415] * r55 + k[416] * r62 + k[417] * r69;
+    const double d2_6 = k[419] * r5 + k[420] * r34 + k[421] * r41 + k[422] * r48 + k[423] * r55
+        + k[424] * r62 + k[425] * r69;
+    const double d2_7 = k[427] * r5 + k[428] * r34 + k[429] * r41 + k[430] * r48 + k[431] * r55
+        + k[432] * r62 + k[433] * r69;
+    const double d2_8 = k[435] * r5 + k[436] * r34 + k[437] * r41 + k[438] * r48 + k[439] * r55
+        + k[440] * r62 + k[441] * r69;
+    const double d3_3 = k[446] * r1 + k[447] * r30 + k[448] * r37 + k[449] * r44 + k[450] * r3
+        + k[451] * r32 + k[452] * r39 + k[453] * r46 + k[454] * r53 + k[455] * r60 + k[456] * r67
+        + k[457] * r5 + k[458] * r34 + k[459] * r41 + k[460] * r48 + k[461] * r55 + k[462] * r62
+        + k[463] * r69;
+    const double d3_4 = k[465] * r1 + k[466] * r30 + k[467] * r37 + k[468] * r44 + k[469] * r3
+        + k[470] * r32 + k[471] * r39 + k[472] * r46 + k[473] * r53 + k[474] * r60 + k[475] * r67
+        + k[476] * r5 + k[477] * r34 + k[478] * r41 + k[479] * r48 + k[480] * r55 + k[481] * r62
+        + k[482] * r69;
+    const double d3_5 = k[484] * r1 + k[485] * r30 + k[486] * r37 + k[487] * r44 + k[488] * r3
+        + k[489] * r32 + k[490] * r39 + k[491] * r46 + k[492] * r53 + k[493] * r60 + k[494] * r67
+        + k[495] * r5 + k[496] * r34 + k[497] * r41 + k[498] * r48 + k[499] * r55 + k[500] * r62
+        + k[501] * r69;
+    const double d3_6 = k[503] * r1 + k[504] * r9 + k[505] * r16 + k[506] * r23 + k[507] * r3
+        + k[508] * r11 + k[509] * r18 + k[510] * r25 + k[511] * r53 + k[512] * r60 + k[513] * r67
+        + k[514] * r5 + k[515] * r13 + k[516] * r20 + k[517] * r27 + k[518] * r41 + k[519] * r48
+        + k[520] * r55 + k[521] * r62 + k[522] * r69;
+    const double d3_7 = k[524] * r1 + k[525] * r9 + k[526] * r16 + k[527] * r23 + k[528] * r3
+        + k[529] * r11 + k[530] * r18 + k[531] * r25 + k[532] * r53 + k[533] * r60 + k[534] * r67
+        + k[535] * r5 + k[536] * r13 + k[537] * r20 + k[538] * r27 + k[539] * r34 + k[540] * r48
+        + k[541] * r55 + k[542] * r62 + k[543] * r69;
+    const double d3_8 = k[545] * r1 + k[546] * r9 + k[547] * r16 + k[548] * r23 + k[549] * r3
+        + k[550] * r11 + k[551] * r18 + k[552] * r25 + k[553] * r53 + k[554] * r60 + k[555] * r67
+        + k[556] * r5 + k[557] * r13 + k[558] * r20 + k[559] * r27 + k[560] * r34 + k[561] * r41
+        + k[562] * r55 + k[563] * r62 + k[564] * r69;
+    const double d3_9 = k[566] * r3 + k[567] * r11 + k[568] * r18 + k[569] * r25 + k[570] * r32
+        + k[571] * r39 + k[572] * r46 + k[573] * r5 + k[574] * r13 + k[575] * r20 + k[576] * r27
+        + k[577] * r34 + k[578] * r41 + k[579] * r48;
+    const double d3_10 = k[581] * r3 + k[582] * r11 + k[583] * r18 + k[584] * r25 + k[585] * r32
+        + k[586] * r39 + k[587] * r46 + k[588] * r5 + k[589] * r13 + k[590] * r20 + k[591] * r27
+        + k[592] * r34 + k[593] * r41 + k[594] * r48;
+    const double d3_11 = k[596] * r3 + k[597] * r11 + k[598] * r18 + k[599] * r25 + k[600] * r32
+        + k[601] * r39 + k[602] * r46 + k[603] * r5 + k[604] * r13 + k[605] * r20 + k[606] * r27
+        + k[607] * r34 + k[608] * r41 + k[609] * r48;
+    const double d4_4 = k[611] * r1 + k[612] * r30 + k[613] * r37 + k[614] * r44 + k[615] * r3
+        + k[616] * r32 + k[617] * r39 + k[618] * r46 + k[619] * r53 + k[620] * r60 + k[621] * r67
+        + k[622] * r5 + k[623] * r34 + k[624] * r41 + k[625] * r48 + k[626] * r55 + k[627] * r62
+        + k[628] * r69;
+    const double d4_5 = k[630] * r1 + k[631] * r30 + k[632] * r37 + k[633] * r44 + k[634] * r3
+        + k[635] * r32 + k[636] * r39 + k[637] * r46 + k[638] * r53 + k[639] * r60 + k[640] * r67
+        + k[641] * r5 + k[642] * r34 + k[643] * r41 + k[644] * r48 + k[645] * r55 + k[646] * r62
+        + k[647] * r69;
+    const double d4_6 = k[649] * r1 + k[650] * r9 + k[651] * r16 + k[652] * r23 + k[653] * r3
+        + k[654] * r11 + k[655] * r18 + k[656] * r25 + k[657] * r53 + k[658] * r60 + k[659] * r67
+        + k[660] * r5 + k[661] * r13 + k[662] * r20 + k[663] * r27 + k[664] * r41 + k[665] * r48
+        + k[666] * r55 + k[667] * r62 + k[668] * r69;
+    const double d4_7 = k[670] * r1 + k[671] * r9 + k[672] * r16 + k[673] * r23 + k[674] * r3
+        + k[675] * r11 + k[676] * r18 + k[677] * r25 + k[678] * r53 + k[679] * r60 + k[680] * r67
+        + k[681] * r5 + k[682] * r13 + k[683] * r20 + k[684] * r27 + k[685] * r34 + k[686] * r48
+        + k[687] * r55 + k[688] * r62 + k[689] * r69;
+    const double d4_8 = k[691] * r1 + k[692] * r9 + k[693] * r16 + k[694] * r23 + k[695] * r3
+        + k[696] * r11 + k[697] * r18 + k[698] * r25 + k[699] * r53 + k[700] * r60 + k[701] * r67
+        + k[702] * r5 + k[703] * r13 + k[704] * r20 + k[705] * r27 + k[706] * r34 + k[707] * r41
+        + k[708] * r55 + k[709] * r62 + k[710] * r69;
+    const double d4_9 = k[712] * r3 + k[713] * r11 + k[714] * r18 + k[715] * r25 + k[716] * r32
+        + k[717] * r39 + k[718] * r46 + k[719] * r5 + k[720] * r13 + k[721] * r20 + k[722] * r27
+        + k[723] * r34 + k[724] * r41 + k[725] * r48;
+    const double d4_10 = k[727] * r3 + k[728] * r11 + k[729] * r18 + k[730] * r25 + k[731] * r32
+        + k[732] * r39 + k[733] * r46 + k[734] * r5 + k[735] * r13 + k[736] * r20 + k[737] * r27
+        + k[738] * r34 + k[739] * r41 + k[740] * r48;
+    const double d4_11 = k[742] * r3 + k[743] * r11 + k[744] * r18 + k[745] * r25 + k[746] * r32
+        + k[747] * r39 + k[748] * r46 + k[749] * r5 + k[750] * r13 + k[751] * r20 + k[752] * r27
+        + k[753] * r34 + k[754] * r41 + k[755] * r48;
+    const double d5_5 = k[757] * r1 + k[758] * r30 + k[759] * r37 + k[760] * r44 + k[761] * r3
+        + k[762] * r32 + k[763] * r39 + k[764] * r46 + k[765] * r53 + k[766] * r60 + k[767] * r67
+        + k[768] * r5 + k[769] * r34 + k[770] * r41 + k[771] * r48 + k[772] * r55 + k[773] * r62
+        + k[774] * r69;
+    const double d5_6 = k[776] * r1 + k[777] * r9 + k[778] * r16 + k[779] * r23 + k[780] * r3
+        + k[781] * r11 + k[782] * r18 + k[783] * r25 + k[784] * r53 + k[785] * r60 + k[786] * r67
+        + k[787] * r5 + k[788] * r13 + k[789] * r20 + k[790] * r27 + k[791] * r41 + k[792] * r48
+        + k[793] * r55 + k[794] * r62 + k[795] * r69;
+    const double d5_7 = k[797] * r1 + k[798] * r9 + k[799] * r16 + k[800] * r23 + k[801] * r3
+        + k[802] * r11 + k[803] * r18 + k[804] * r25 + k[805] * r53 + k[806] * r60 + k[807] * r67
+        + k[808] * r5 + k[809] * r13 + k[810] * r20 + k[811] * r27 + k[812] * r34 + k[813] * r48
+        + k[814] * r55 + k[815] * r62 + k[816] * r69;
+    const double d5_8 = k[818] * r1 + k[819] * r9 + k[820] * r16 + k[821] * r23 + k[822] * r3
+        + k[823] * r11 + k[824] * r18 + k[825] * r25 + k[826] * r53 + k[827] * r60 + k[828] * r67
+        + k[829] * r5 + k[830] * r13 + k[831] * r20 + k[832] * r27 + k[833] * r34 + k[834] * r41
+        + k[835] * r55 + k[836] * r62 + k[837] * r69;
+    const double d5_9 = k[839] * r3 + k[840] * r11 + k[841] * r18 + k[842] * r25 + k[843] * r32
+        + k[844] * r39 + k[845] * r46 + k[846] * r5 + k[847] * r13 + k[848] * r20 + k[849] * r27
+        + k[850] * r34 + k[851] * r41 + k[852] * r48;
+    const double d5_10 = k[854] * r3 + k[855] * r11 + k[856] * r18 + k[857] * r25 + k[858] * r32
+        + k[859] * r39 + k[860] * r46 + k[861] * r5 + k[862] * r13 + k[863] * r20 + k[864] * r27
+        + k[865] * r34 + k[866] * r41 + k[867] * r48;
+    const double d5_11 = k[869] * r3 + k[870] * r11 + k[871] * r18 + k[872] * r25 + k[873] * r32
+        + k[874] * r39 + k[875] * r46 + k[876] * r5 + k[877] * r13 + k[878] * r20 + k[879] * r27
+        + k[880] * r34 + k[881] * r41 + k[882] * r48;
+    const double d6_6 = k[884] * r5 + k[885] * r55 + k[886] * r62 + k[887] * r69;
+    const double d6_7 = k[889] * r5 + k[890] * r55 + k[891] * r62 + k[892] * r69;
+    const double d6_8 = k[894] * r5 + k[895] * r55 + k[896] * r62 + k[897] * r69;
+    const double d6_9 = k[899] * r5 + k[900] * r34 + k[901] * r41 + k[902] * r48;
+    const double d6_10 = k[904] * r5 + k[905] * r34 + k[906] * r41 + k[907] * r48;
+    const double d6_11 = k[909] * r5 + k[910] * r34 + k[911] * r41 + k[912] * r48;
+    const double d7_7 = k[914] * r5 + k[915] * r55 + k[916] * r62 + k[917] * r69;
+    const double d7_8 = k[919] * r5 + k[920] * r55 + k[921] * r62 + k[922] * r69;
+    const double d7_9 = k[924] * r5 + k[925] * r34 + k[926] * r41 + k[927] * r48;
+    const double d7_10 = k[929] * r5 + k[930] * r34 + k[931] * r41 + k[932] * r48;
+    const double d7_11 = k[934] * r5 + k[935] * r34 + k[936] * r41 + k[937] * r48;
+    const double d8_8 = k[939] * r5 + k[940] * r55 + k[941] * r62 + k[942] * r69;
+    const double d8_9 = k[944] * r5 + k[945] * r34 + k[946] * r41 + k[947] * r48;
+    const double d8_10 = k[949] * r5 + k[950] * r34 + k[951] * r41 + k[952] * r48;
+    const double d8_11 = k[954] * r5 + k[955] * r34 + k[956] * r41 + k[957] * r48;
+    const double y0_0 = c0 * (z9_0 * q3 + z16_0 * q4 + z23_0 * q5 + z30_0 * q6 + z37_0 * q7 + z44_0 * q8) - s0 * (z1_0);
+    const double y0_3 = c0 * (z9_3 * q3 + z16_3 * q4 + z23_3 * q5 + z30_3 * q6 + z37_3 * q7 + z44_3 * q8) - s0 * (z1_3);
+    const double y0_4 = c0 * (z9_4 * q3 + z16_4 * q4 + z23_4 * q5 + z30_4 * q6 + z37_4 * q7 + z44_4 * q8) - s0 * (z1_4);
+    const double y0_5 = c0 * (z9_5 * q3 + z16_5 * q4 + z23_5 * q5 + z30_5 * q6 + z37_5 * q7 + z44_5 * q8) - s0 * (z1_5);
+    const double y0_6 = c0 * (z9_6 * q3 + z16_6 * q4 + z23_6 * q5) - s0 * (z1_6);
+    const double y0_7 = c0 * (z9_7 * q3 + z16_7 * q4 + z23_7 * q5) - s0 * (z1_7);
+    const double y0_8 = c0 * (z9_8 * q3 + z16_8 * q4 + z23_8 * q5) - s0 * (z1_8);
+    const double y1_0 = c1 * (z11_0 * q3 + z18_0 * q4 + z25_0 * q5 + z32_0 * q6 + z39_0 * q7
+        + z46_0 * q8 + z53_0 * q9 + z60_0 * q10 + z67_0 * q11) - s1 * (z3_0);
+    const double y1_1 = c1 * (z11_1 * q3 + z18_1 * q4 + z25_1 * q5 + z32_1 * q6 + z39_1 * q7
+        + z46_1 * q8 + z53_1 * q9 + z60_1 * q10 + z67_1 * q11) - s1 * (z3_1);
+    const double y1_2 = c1 * (z11_2 * q3 + z18_2 * q4 + z25_2 * q5 + z32_2 * q6 + z39_2 * q7
+        + z46_2 * q8 + z53_2 * q9 + z60_2 * q10 + z67_2 * q11) - s1 * (z3_2);
+    const double y1_3 = c1 * (z11_3 * q3 + z18_3 * q4 + z25_3 * q5 + z32_3 * q6 + z39_3 * q7
+        + z46_3 * q8 + z53_3 * q9 + z60_3 * q10 + z67_3 * q11) - s1 * (z3_3);
+    const double y1_4 = c1 * (z11_4 * q3 + z18_4 * q4 + z25_4 * q5 + z32_4 * q6 + z39_4 * q7
+        + z46_4 * q8 + z53_4 * q9 + z60_4 * q10 + z67_4 * q11) - s1 * (z3_4);
+    const double y1_5 = c1 * (z11_5 * q3 + z18_5 * q4 + z25_5 * q5 + z32_5 * q6 + z39_5 * q7
+        + z46_5 * q8 + z53_5 * q9 + z60_5 * q10 + z67_5 * q11) - s1 * (z3_5);
+    const double y1_6 = c1 * (z11_6 * q3 + z18_6 * q4 + z25_6 * q5 + z53_6 * q9 + z60_6 * q10
+        + z67_6 * q11) - s1 * (z3_6);
+    const double y1_7 = c1 * (z11_7 * q3 + z18_7 * q4 + z25_7 * q5 + z53_7 * q9 + z60_7 * q10
+        + z67_7 * q11) - s1 * (z3_7);
+    const double y1_8 = c1 * (z11_8 * q3 + z18_8 * q4 + z25_8 * q5 + z53_8 * q9 + z60_8 * q10
+        + z67_8 * q11) - s1 * (z3_8);
+    const double y1_9 = c1 * (z11_9 * q3 + z18_9 * q4 + z25_9 * q5 + z32_9 * q6 + z39_9 * q7
+        + z46_9 * q8) - s1 * (z3_9);
+    const double y1_10 = c1 * (z11_10 * q3 + z18_10 * q4 + z25_10 * q5 + z32_10 * q6 + z39_10 * q7
+        + z46_10 * q8) - s1 * (z3_10);
+    const double y1_11 = c1 * (z11_11 * q3 + z18_11 * q4 + z25_11 * q5 + z32_11 * q6 + z39_11 * q7
+        + z46_11 * q8) - s1 * (z3_11);
+    const double y2_0 = c2 * (z34_0 * q6 + z41_0 * q7 + z48_0 * q8 + z55_0 * q9 + z62_0 * q10
+        + z69_0 * q11) - s2 * (z5_0);
+    const double y2_1 = c2 * (z34_1 * q6 + z41_1 * q7 + z48_1 * q8 + z55_1 * q9 + z62_1 * q10
+        + z69_1 * q11) - s2 * (z5_1);
+    const double y2_3 = c2 * (z13_3 * q3 + z20_3 * q4 + z27_3 * q5 + z34_3 * q6 + z41_3 * q7
+        + z48_3 * q8 + z55_3 * q9 + z62_3 * q10 + z69_3 * q11) - s2 * (z5_3);
+    const double y2_4 = c2 * (z13_4 * q3 + z20_4 * q4 + z27_4 * q5 + z34_4 * q6 + z41_4 * q7
+        + z48_4 * q8 + z55_4 * q9 + z62_4 * q10 + z69_4 * q11) - s2 * (z5_4);
+    const double y2_5 = c2 * (z13_5 * q3 + z20_5 * q4 + z27_5 * q5 + z34_5 * q6 + z41_5 * q7
+        + z48_5 * q8 + z55_5 * q9 + z62_5 * q10 + z69_5 * q11) - s2 * (z5_5);
+    const double y2_6 = c2 * (z13_6 * q3 + z20_6 * q4 + z27_6 * q5 + z34_6 * q6 + z41_6 * q7
+        + z48_6 * q8 + z55_6 * q9 + z62_6 * q10 + z69_6 * q11) - s2 * (z5_6);
+    const double y2_7 = c2 * (z13_7 * q3 + z20_7 * q4 + z27_7 * q5 + z34_7 * q6 + z41_7 * q7
+        + z48_7 * q8 + z55_7 * q9 + z62_7 * q10 + z69_7 * q11) - s2 * (z5_7);
+    const double y2_8 = c2 * (z13_8 * q3 + z20_8 * q4 + z27_8 * q5 + z34_8 * q6 + z41_8 * q7
+        + z48_8 * q8 + z55_8 * q9 + z62_8 * q10 + z69_8 * q11) - s2 * (z5_8);
+    const double y2_9 = c2 * (z13_9 * q3 + z20_9 * q4 + z27_9 * q5 + z34_9 * q6 + z41_9 * q7
+        + z48_9 * q8) - s2 * (z5_9);
+    const double y2_10 = c2 * (z13_10 * q3 + z20_10 * q4 + z27_10 * q5 + z34_10 * q6 + z41_10 * q7
+        + z48_10 * q8) - s2 * (z5_10);
+    const double y2_11 = c2 * (z13_11 * q3 + z20_11 * q4 + z27_11 * q5 + z34_11 * q6 + z41_11 * q7
+        + z48_11 * q8) - s2 * (z5_11);
+    const double x0_1 = y0_0 + y1_0;
+    const double x0_2 = y1_0 + y2_0;
+    const double x0_3 = z9_0 * s0 + z11_0 * s1;
+    const double x0_4 = z16_0 * s0 + z18_0 * s1;
+    const double x0_5 = z23_0 * s0 + z25_0 * s1;
+    const double x0_6 = z30_0 * s0 + z32_0 * s1 + z34_0 * s2;
+    const double x0_7 = z37_0 * s0 + z39_0 * s1 + z41_0 * s2;
+    const double x0_8 = z44_0 * s0 + z46_0 * s1 + z48_0 * s2;
+    const double x0_9 = z53_0 * s1 + z55_0 * s2;
+    const double x0_10 = z60_0 * s1 + z62_0 * s2;
+    const double x0_11 = z67_0 * s1 + z69_0 * s2;
+    const double x1_2 = y1_1 + y2_1;
+    const double x1_3 = z9_1 * s0 + z11_1 * s1;
+    const double x1_4 = z16_1 * s0 + z18_1 * s1;
+    const double x1_5 = z23_1 * s0 + z25_1 * s1;
+    const double x1_6 = z30_1 * s0 + z32_1 * s1 + z34_1 * s2;
+    const double x1_7 = z37_1 * s0 + z39_1 * s1 + z41_1 * s2;
+    const double x1_8 = z44_1 * s0 + z46_1 * s1 + z48_1 * s2;
+    const double x1_9 = z53_1 * s1 + z55_1 * s2;
+    const double x1_10 = z60_1 * s1 + z62_1 * s2;
+    const double x1_11 = z67_1 * s1 + z69_1 * s2;
+    const double x2_1 = y1_2;
+    const double x2_3 = z11_2 * s1 + z13_2 * s2;
+    const double x2_4 = z18_2 * s1 + z20_2 * s2;
+    const double x2_5 = z25_2 * s1 + z27_2 * s2;
+    const double x2_6 = z32_2 * s1 + z34_2 * s2;
+    const double x2_7 = z39_2 * s1 + z41_2 * s2;
+    const double x2_8 = z46_2 * s1 + z48_2 * s2;
+    const double x2_9 = z53_2 * s1 + z55_2 * s2;
+    const double x2_10 = z60_2 * s1 + z62_2 * s2;
+    const double x2_11 = z67_2 * s1 + z69_2 * s2;
+    const double x3_1 = y0_3 + y1_3;
+    const double x3_2 = y1_3 + y2_3;
+    const double x3_4 = z16_3 * s0 + z18_3 * s1 + z20_3 * s2;
+    const double x3_5 = z23_3 * s0 + z25_3 * s1 + z27_3 * s2;
+    const double x3_6 = z30_3 * s0 + z32_3 * s1 + z34_3 * s2;
+    const double x3_7 = z37_3 * s0 + z39_3 * s1 + z41_3 * s2;
+    const double x3_8 = z44_3 * s0 + z46_3 * s1 + z48_3 * s2;
+    const double x3_9 = z53_3 * s1 + z55_3 * s2;
+    const double x3_10 = z60_3 * s1 + z62_3 * s2;
+    const double x3_11 = z67_3 * s1 + z69_3 * s2;
+    const double x4_1 = y0_4 + y1_4;
+    const double x4_2 = y1_4 + y2_4;
+    const double x4_3 = z9_4 * s0 + z11_4 * s1 + z13_4 * s2;
+    const double x4_5 = z23_4 * s0 + z25_4 * s1 + z27_4 * s2;
+    const double x4_6 = z30_4 * s0 + z32_4 * s1 + z34_4 * s2;
+    const double x4_7 = z37_4 * s0 + z39_4 * s1 + z41_4 * s2;
+    const double x4_8 = z44_4 * s0 + z46_4 * s1 + z48_4 * s2;
+    const double x4_9 = z53_4 * s1 + z55_4 * s2;
+    const double x4_10 = z60_4 * s1 + z62_4 * s2;
+    const double x4_11 = z67_4 * s1 + z69_4 * s2;
+    const double x5_1 = y0_5 + y1_5;
+    const double x5_2 = y1_5 + y2_5;
+    const double x5_3 = z9_5 * s0 + z11_5 * s1 + z13_5 * s2;
+    const double x5_4 = z16_5 * s0 + z18_5 * s1 + z20_5 * s2;
+    const double x5_6 = z30_5 * s0 + z32_5 * s1 + z34_5 * s2;
+    const double x5_7 = z37_5 * s0 + z39_5 * s1 + z41_5 * s2;
+    const double x5_8 = z44_5 * s0 + z46_5 * s1 + z48_5 * s2;
+    const double x5_9 = z53_5 * s1 + z55_5 * s2;
+    const double x5_10 = z60_5 * s1 + z62_5 * s2;
+    const double x5_11 = z67_5 * s1 + z69_5 * s2;
+    const double x6_1 = y0_6 + y1_6;
+    const double x6_2 = y1_6 + y2_6;
+    const double x6_3 = z9_6 * s0 + z11_6 * s1 + z13_6 * s2;
+    const double x6_4 = z16_6 * s0 + z18_6 * s1 + z20_6 * s2;
+    const double x6_5 = z23_6 * s0 + z25_6 * s1 + z27_6 * s2;
+    const double x6_7 = z41_6 * s2;
+    const double x6_8 = z48_6 * s2;
+    const double x6_9 = z53_6 * s1 + z55_6 * s2;
+    const double x6_10 = z60_6 * s1 + z62_6 * s2;
+    const double x6_11 = z67_6 * s1 + z69_6 * s2;
+    const double x7_1 = y0_7 + y1_7;
+    const double x7_2 = y1_7 + y2_7;
+    const double x7_3 = z9_7 * s0 + z11_7 * s1 + z13_7 * s2;
+    const double x7_4 = z16_7 * s0 + z18_7 * s1 + z20_7 * s2;
+    const double x7_5 = z23_7 * s0 + z25_7 * s1 + z27_7 * s2;
+    const double x7_6 = z34_7 * s2;
+    const double x7_8 = z48_7 * s2;
+    const double x7_9 = z53_7 * s1 + z55_7 * s2;
+    const double x7_10 = z60_7 * s1 + z62_7 * s2;
+    const double x7_11 = z67_7 * s1 + z69_7 * s2;
+    const double x8_1 = y0_8 + y1_8;
+    const double x8_2 = y1_8 + y2_8;
+    const double x8_3 = z9_8 * s0 + z11_8 * s1 + z13_8 * s2;
+    const double x8_4 = z16_8 * s0 + z18_8 * s1 + z20_8 * s2;
+    const double x8_5 = z23_8 * s0 + z25_8 * s1 + z27_8 * s2;
+    const double x8_6 = z34_8 * s2;
+    const double x8_7 = z41_8 * s2;
+    const double x8_9 = z53_8 * s1 + z55_8 * s2;
+    const double x8_10 = z60_8 * s1 + z62_8 * s2;
+    const double x8_11 = z67_8 * s1 + z69_8 * s2;
+    const double x9_1 = y1_9;
+    const double x9_2 = y1_9 + y2_9;
+    const double x9_3 = z11_9 * s1 + z13_9 * s2;
+    const double x9_4 = z18_9 * s1 + z20_9 * s2;
+    const double x9_5 = z25_9 * s1 + z27_9 * s2;
+    const double x9_6 = z32_9 * s1 + z34_9 * s2;
+    const double x9_7 = z39_9 * s1 + z41_9 * s2;
+    const double x9_8 = z46_9 * s1 + z48_9 * s2;
+    const double x10_1 = y1_10;
+    const double x10_2 = y1_10 + y2_10;
+    const double x10_3 = z11_10 * s1 + z13_10 * s2;
+    const double x10_4 = z18_10 * s1 + z20_10 * s2;
+    const double x10_5 = z25_10 * s1 + z27_10 * s2;
+    const double x10_6 = z32_10 * s1 + z34_10 * s2;
+    const double x10_7 = z39_10 * s1 + z41_10 * s2;
+    const double x10_8 = z46_10 * s1 + z48_10 * s2;
+    const double x11_1 = y1_11;
+    const double x11_2 = y1_11 + y2_11;
+    const double x11_3 = z11_11 * s1 + z13_11 * s2;
+    const double x11_4 = z18_11 * s1 + z20_11 * s2;
+    const double x11_5 = z25_11 * s1 + z27_11 * s2;
+    const double x11_6 = z32_11 * s1 + z34_11 * s2;
+    const double x11_7 = z39_11 * s1 + z41_11 * s2;
+    const double x11_8 = z46_11 * s1 + z48_11 * s2;
+    C(0, 0) = 0.5 * (d0_0);
+    C(1, 0) = 0.5 * (d0_1 - x0_1);
+    C(2, 0) = 0.5 * (d0_2 - x0_2);
+    C(3, 0) = 0.5 * (d0_3 - x0_3);
+    C(4, 0) = 0.5 * (d0_4 - x0_4);
+    C(5, 0) = 0.5 * (d0_5 - x0_5);
+    C(6, 0) = 0.5 * (d0_6 - x0_6);
+    C(7, 0) = 0.5 * (d0_7 - x0_7);
+    C(8, 0) = 0.5 * (d0_8 - x0_8);
+    C(9, 0) = 0.5 * (d0_9 - x0_9);
+    C(10, 0) = 0.5 * (d0_10 - x0_10);
+    C(11, 0) = 0.5 * (d0_11 - x0_11);
+    C(0, 1) = 0.5 * (d0_1 + x0_1);
+    C(1, 1) = 0.5 * (d1_1);
+    C(2, 1) = 0.5 * (d1_2 + x2_1 - x1_2);
+    C(3, 1) = 0.5 * (d1_3 + x3_1 - x1_3);
+    C(4, 1) = 0.5 * (d1_4 + x4_1 - x1_4);
+    C(5, 1) = 0.5 * (d1_5 + x5_1 - x1_5);
+    C(6, 1) = 0.5 * (d1_6 + x6_1 - x1_6);
+    C(7, 1) = 0.5 * (d1_7 + x7_1 - x1_7);
+    C(8, 1) = 0.5 * (d1_8 + x8_1 - x1_8);
+    C(9, 1) = 0.5 * (d1_9 + x9_1 - x1_9);
+    C(10, 1) = 0.5 * (d1_10 + x10_1 - x1_10);
+    C(11, 1) = 0.5 * (d1_11 + x11_1 - x1_11);
+    C(0, 2) = 0.5 * (d0_2 + x0_2);
+    C(1, 2) = 0.5 * (d1_2 + x1_2 - x2_1);
+    C(2, 2) = 0.0;
+    C(3, 2) = 0.5 * (d2_3 + x3_2 - x2_3);
+    C(4, 2) = 0.5 * (d2_4 + x4_2 - x2_4);
+    C(5, 2) = 0.5 * (d2_5 + x5_2 - x2_5);
+    C(6, 2) = 0.5 * (d2_6 + x6_2 - x2_6);
+    C(7, 2) = 0.5 * (d2_7 + x7_2 - x2_7);
+    C(8, 2) = 0.5 * (d2_8 + x8_2 - x2_8);
+    C(9, 2) = 0.5 * (x9_2 - x2_9);
+    C(10, 2) = 0.5 * (x10_2 - x2_10);
+    C(11, 2) = 0.5 * (x11_2 - x2_11);
+    C(0, 3) = 0.5 * (d0_3 + x0_3);
+    C(1, 3) = 0.5 * (d1_3 + x1_3 - x3_1);
+    C(2, 3) = 0.5 * (d2_3 + x2_3 - x3_2);
+    C(3, 3) = 0.5 * (d3_3);
+    C(4, 3) = 0.5 * (d3_4 + x4_3 - x3_4);
+    C(5, 3) = 0.5 * (d3_5 + x5_3 - x3_5);
+    C(6, 3) = 0.5 * (d3_6 + x6_3 - x3_6);
+    C(7, 3) = 0.5 * (d3_7 + x7_3 - x3_7);
+    C(8, 3) = 0.5 * (d3_8 + x8_3 - x3_8);
+    C(9, 3) = 0.5 * (d3_9 + x9_3 - x3_9);
+    C(10, 3) = 0.5 * (d3_10 + x10_3 - x3_10);
+    C(11, 3) = 0.5 * (d3_11 + x11_3 - x3_11);
+    C(0, 4) = 0.5 * (d0_4 + x0_4);
+    C(1, 4) = 0.5 * (d1_4 + x1_4 - x4_1);
+    C(2, 4) = 0.5 * (d2_4 + x2_4 - x4_2);
+    C(3, 4) = 0.5 * (d3_4 + x3_4 - x4_3);
+    C(4, 4) = 0.5 * (d4_4);
+    C(5, 4) = 0.5 * (d4_5 + x5_4 - x4_5);
+    C(6, 4) = 0.5 * (d4_6 + x6_4 - x4_6);
+    C(7, 4) = 0.5 * (d4_7 + x7_4 - x4_7);
+    C(8, 4) = 0.5 * (d4_8 + x8_4 - x4_8);
+    C(9, 4) = 0.5 * (d4_9 + x9_4 - x4_9);
+    C(10, 4) = 0.5 * (d4_10 + x10_4 - x4_10);
+    C(11, 4) = 0.5 * (d4_11 + x11_4 - x4_11);
+    C(0, 5) = 0.5 * (d0_5 + x0_5);
+    C(1, 5) = 0.5 * (d1_5 + x1_5 - x5_1);
+    C(2, 5) = 0.5 * (d2_5 + x2_5 - x5_2);
+    C(3, 5) = 0.5 * (d3_5 + x3_5 - x5_3);
+    C(4, 5) = 0.5 * (d4_5 + x4_5 - x5_4);
+    C(5, 5) = 0.5 * (d5_5);
+    C(6, 5) = 0.5 * (d5_6 + x6_5 - x5_6);
+    C(7, 5) = 0.5 * (d5_7 + x7_5 - x5_7);
+    C(8, 5) = 0.5 * (d5_8 + x8_5 - x5_8);
+    C(9, 5) = 0.5 * (d5_9 + x9_5 - x5_9);
+    C(10, 5) = 0.5 * (d5_10 + x10_5 - x5_10);
+    C(11, 5) = 0.5 * (d5_11 + x11_5 - x5_11);
+    C(0, 6) = 0.5 * (d0_6 + x0_6);
+    C(1, 6) = 0.5 * (d1_6 + x1_6 - x6_1);
+    C(2, 6) = 0.5 * (d2_6 + x2_6 - x6_2);
+    C(3, 6) = 0.5 * (d3_6 + x3_6 - x6_3);
+    C(4, 6) = 0.5 * (d4_6 + x4_6 - x6_4);
+    C(5, 6) = 0.5 * (d5_6 + x5_6 - x6_5);
+    C(6, 6) = 0.5 * (d6_6);
+    C(7, 6) = 0.5 * (d6_7 + x7_6 - x6_7);
+    C(8, 6) = 0.5 * (d6_8 + x8_6 - x6_8);
+    C(9, 6) = 0.5 * (d6_9 + x9_6 - x6_9);
+    C(10, 6) = 0.5 * (d6_10 + x10_6 - x6_10);
+    C(11, 6) = 0.5 * (d6_11 + x11_6 - x6_11);
+    C(0, 7) = 0.5 * (d0_7 + x0_7);
+    C(1, 7) = 0.5 * (d1_7 + x1_7 - x7_1);
+    C(2, 7) = 0.5 * (d2_7 + x2_7 - x7_2);
+    C(3, 7) = 0.5 * (d3_7 + x3_7 - x7_3);
+    C(4, 7) = 0.5 * (d4_7 + x4_7 - x7_4);
+    C(5, 7) = 0.5 * (d5_7 + x5_7 - x7_5);
+    C(6, 7) = 0.5 * (d6_7 + x6_7 - x7_6);
+    C(7, 7) = 0.5 * (d7_7);
+    C(8, 7) = 0.5 * (d7_8 + x8_7 - x7_8);
+    C(9, 7) = 0.5 * (d7_9 + x9_7 - x7_9);
+    C(10, 7) = 0.5 * (d7_10 + x10_7 - x7_10);
+    C(11, 7) = 0.5 * (d7_11 + x11_7 - x7_11);
+    C(0, 8) = 0.5 * (d0_8 + x0_8);
+    C(1, 8) = 0.5 * (d1_8 + x1_8 - x8_1);
+    C(2, 8) = 0.5 * (d2_8 + x2_8 - x8_2);
+    C(3, 8) = 0.5 * (d3_8 + x3_8 - x8_3);
+    C(4, 8) = 0.5 * (d4_8 + x4_8 - x8_4);
+    C(5, 8) = 0.5 * (d5_8 + x5_8 - x8_5);
+    C(6, 8) = 0.5 * (d6_8 + x6_8 - x8_6);
+    C(7, 8) = 0.5 * (d7_8 + x7_8 - x8_7);
+    C(8, 8) = 0.5 * (d8_8);
+    C(9, 8) = 0.5 * (d8_9 + x9_8 - x8_9);
+    C(10, 8) = 0.5 * (d8_10 + x10_8 - x8_10);
+    C(11, 8) = 0.5 * (d8_11 + x11_8 - x8_11);
+    C(0, 9) = 0.5 * (d0_9 + x0_9);
+    C(1, 9) = 0.5 * (d1_9 + x1_9 - x9_1);
+    C(2, 9) = 0.5 * (x2_9 - x9_2);
+    C(3, 9) = 0.5 * (d3_9 + x3_9 - x9_3);
+    C(4, 9) = 0.5 * (d4_9 + x4_9 - x9_4);
+    C(5, 9) = 0.5 * (d5_9 + x5_9 - x9_5);
+    C(6, 9) = 0.5 * (d6_9 + x6_9 - x9_6);
+    C(7, 9) = 0.5 * (d7_9 + x7_9 - x9_7);
+    C(8, 9) = 0.5 * (d8_9 + x8_9 - x9_8);
+    C(9, 9) = 0.0;
+    C(10, 9) = 0.0;
+    C(11, 9) = 0.0;
+    C(0, 10) = 0.5 * (d0_10 + x0_10);
+    C(1, 10) = 0.5 * (d1_10 + x1_10 - x10_1);
+    C(2, 10) = 0.5 * (x2_10 - x10_2);
+    C(3, 10) = 0.5 * (d3_10 + x3_10 - x10_3);
+    C(4, 10) = 0.5 * (d4_10 + x4_10 - x10_4);
+    C(5, 10) = 0.5 * (d5_10 + x5_10 - x10_5);
+    C(6, 10) = 0.5 * (d6_10 + x6_10 - x10_6);
+    C(7, 10) = 0.5 * (d7_10 + x7_10 - x10_7);
+    C(8, 10) = 0.5 * (d8_10 + x8_10 - x10_8);
+    C(9, 10) = 0.0;
+    C(10, 10) = 0.0;
+    C(11, 10) = 0.0;
+    C(0, 11) = 0.5 * (d0_11 + x0_11);
+    C(1, 11) = 0.5 * (d1_11 + x1_11 - x11_1);
+    C(2, 11) = 0.5 * (x2_11 - x11_2);
+    C(3, 11) = 0.5 * (d3_11 + x3_11 - x11_3);
+    C(4, 11) = 0.5 * (d4_11 + x4_11 - x11_4);
+    C(5, 11) = 0.5 * (d5_11 + x5_11 - x11_5);
+    C(6, 11) = 0.5 * (d6_11 + x6_11 - x11_6);
+    C(7, 11) = 0.5 * (d7_11 + x7_11 - x11_7);
+    C(8, 11) = 0.5 * (d8_11 + x8_11 - x11_8);
+    C(9, 11) = 0.0;
+    C(10, 11) = 0.0;
+    C(11, 11) = 0.0;
   }
 };
 
