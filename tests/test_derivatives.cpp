@@ -332,6 +332,11 @@ TEST_CASE("one factorisation of B serves every solve", "[derivatives][solver]") 
     Eigen::VectorXd x = b;
     factor.solveInPlace(*arm, x);
     CHECK((B * x - b).norm() / (B.norm() * x.norm() + b.norm()) < 1e-14);
+    Eigen::MatrixXd inverse;  // (unsized: inverse() sizes it)
+    factor.inverse(*arm, inverse);
+    REQUIRE(inverse.rows() == N);
+    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(N, N);
+    CHECK((B * inverse - I).norm() / (B.norm() * inverse.norm() + I.norm()) < 1e-14);
   }
 }
 

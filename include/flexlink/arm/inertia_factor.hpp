@@ -255,6 +255,7 @@ class InertiaFactor {
         elimination_.inverse(arm.lastLinkBlockInverse(), out);
         return;
       } else if constexpr (runTimeSizes) {
+        out.resize(N, N);  // (as setIdentity below: allocates only if `out` is not N x N)
         visitElimination(arm, [&](const auto& e, const auto& Ainv) {
           using E = std::remove_const_t<std::remove_reference_t<decltype(e)>>;
           Eigen::Map<Eigen::Matrix<double, E::coordinates, E::coordinates>> fixed(out.data());
