@@ -67,7 +67,7 @@ struct ArmData {
       if (!automatic || arm.usesCompositeBodies()) composite.emplace(arm);
     }
     if constexpr (detail::mayUseNonlinear<Plan>) {
-      if (!automatic || arm.isNonlinear()) nonlinear.emplace(arm);
+      if (!automatic || arm.usesRecursion()) nonlinear.emplace(arm);
     }
   }
 

@@ -74,6 +74,16 @@ class Arm {
   /// The equations of motion this arm evaluates (ArmParameters::model).
   ArmModel model() const noexcept { return parameters_.model; }
   bool isNonlinear() const noexcept { return parameters_.model == ArmModel::Nonlinear; }
+  bool isGeometricallyExact() const noexcept {
+    return parameters_.model == ArmModel::GeometricallyExact;
+  }
+  /// True if B and h come from the recursion over the links (nonlinear_dynamics.hpp): the
+  /// nonlinear and the geometrically exact models; false for the first-order model.
+  bool usesRecursion() const noexcept { return parameters_.model != ArmModel::FirstOrder; }
+  /// Quadrature and mode slopes of link i for the geometrically exact model (else empty).
+  const ExactLinkTerms& exactTerms(int i) const noexcept {
+    return exact_[static_cast<std::size_t>(i)];
+  }
   /// Modal tensors of link i for the nonlinear model (empty for the first-order model).
   const NonlinearLinkTerms& nonlinearTerms(int i) const noexcept {
     return nonlinear_[static_cast<std::size_t>(i)];
@@ -201,6 +211,7 @@ class Arm {
     constantInertia_ = std::move(setup.constantInertia);
     firstMoment_ = setup.firstMoment;
     nonlinear_ = std::move(setup.nonlinear);
+    exact_ = std::move(setup.exact);
     compositeEnabled_ = static_cast<long>(table_.coefficient.size()) >
                         static_cast<long>(compositeTermsPerCoordinate) * N_;
     if constexpr (Traits::denseTable) {
@@ -224,7 +235,7 @@ class Arm {
     }
     buildKernelCoefficients();
     buildLastLinkBlock();
-    if (isNonlinear()) {  // B varies over the last link too, and the kernel is first-order
+    if (usesRecursion()) {  // B varies over the last link too, and the kernel is first-order
       kernelEnabled_ = false;
       compositeEnabled_ = false;
       eliminateLastLink_ = false;
@@ -366,6 +377,7 @@ class Arm {
   bool eliminateLastLink_ = false;
   typename Traits::FirstMomentTable firstMoment_;
   std::vector<NonlinearLinkTerms> nonlinear_;
+  std::vector<ExactLinkTerms> exact_;
   std::vector<CompositeLinkTerms> composite_;
   Eigen::MatrixXd constantInertia_;
 };

@@ -16,6 +16,7 @@
 
 #include "flexlink/arm/composite_terms.hpp"
 #include "flexlink/arm/inertia_table.hpp"
+#include "flexlink/arm/exact_terms.hpp"
 #include "flexlink/arm/nonlinear_terms.hpp"
 #include "flexlink/arm/parameters.hpp"
 #include "flexlink/beam/mode_set.hpp"
@@ -36,6 +37,7 @@ struct ArmSetup {
   Eigen::MatrixXd constantInertia;  ///< constant part of B: rotational inertias, modal masses
   Eigen::MatrixXcd firstMoment;     ///< rows Theta_k, columns (1, delta)
   std::vector<NonlinearLinkTerms> nonlinear;  ///< nonlinear model's tensors (else empty)
+  std::vector<ExactLinkTerms> exact;  ///< geometrically exact model's quadrature (else empty)
 };
 
 namespace detail {

@@ -112,7 +112,7 @@ typename ArmT::Matrix coriolisMatrix(
     const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
     const Eigen::MatrixBase<DerivedV>& qd) noexcept(ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
-  if (arm.isNonlinear()) return detail::nonlinearCoriolis(arm, q, qd);
+  if (arm.usesRecursion()) return detail::nonlinearCoriolis(arm, q, qd);
   const int N = arm.coordinates();
   typename ArmT::Matrix C(N, N);
   if (detail::kernelCoriolis(arm, q, qd, C)) return C;
@@ -154,7 +154,7 @@ typename ArmT::Matrix inertiaRate(
     const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
     const Eigen::MatrixBase<DerivedV>& qd) noexcept(ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
-  if (arm.isNonlinear()) {
+  if (arm.usesRecursion()) {
     const typename ArmT::Matrix C = detail::nonlinearCoriolis(arm, q, qd);
     typename ArmT::Matrix Bdot = C + C.transpose();
     return Bdot;

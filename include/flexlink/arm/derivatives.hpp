@@ -251,7 +251,7 @@ void inverseDynamicsDerivatives(const ArmT& arm, const Eigen::MatrixBase<Derived
   const int N = arm.coordinates();
   dTauDq.resize(N, N);
   dTauDqd.resize(N, N);
-  if (arm.isNonlinear()) {
+  if (arm.usesRecursion()) {
     detail::NonlinearDerivativeScratch<ArmT> scratch(arm);
     detail::nonlinearInverseDerivatives(arm, scratch, q, qd, qdd, dTauDq, dTauDqd);
     return;
@@ -297,7 +297,7 @@ struct DerivativesData : ArmData<ArmT, Plan> {
     C.setZero(N, N);
     inverse.setZero(N, N);
     rhs.setZero(2 * N + n, N);
-    if (arm.isNonlinear()) {
+    if (arm.usesRecursion()) {
       nonlinearDerivatives = std::make_unique<detail::NonlinearDerivativeScratch<ArmT>>(arm);
       return;
     }
@@ -505,7 +505,7 @@ void inverseDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT, Plan>& da
                                 const Eigen::MatrixBase<DerivedA>& qdd) noexcept {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates() &&
                qdd.size() == arm.coordinates());
-  if (arm.isNonlinear()) {
+  if (arm.usesRecursion()) {
     detail::nonlinearInverseDerivatives(arm, data.nonlinearScratch(), q, qd, qdd, data.dtauDq,
                                         data.dtauDqd);
     return;
@@ -522,7 +522,7 @@ const typename ArmT::Matrix& coriolisMatrix(const ArmT& arm, DerivativesData<Arm
                                             const Eigen::MatrixBase<DerivedQ>& q,
                                             const Eigen::MatrixBase<DerivedV>& qd) noexcept {
   eigen_assert(q.size() == arm.coordinates() && qd.size() == arm.coordinates());
-  if (arm.isNonlinear()) {
+  if (arm.usesRecursion()) {
     auto& s = data.nonlinearScratch();
     detail::nonlinearCoriolisInto(arm, s.recursion, q, qd, s.v, s.plus, s.minus, data.C);
     return data.C;
@@ -563,7 +563,7 @@ bool forwardDerivativesFrom(const ArmT& arm, ArmData<ArmT, Plan>& work,
   eigen_assert(q.size() == N && qd.size() == N && u.size() == n);
   eigen_assert(dqddDq.rows() == N && dqddDqd.rows() == N && dqddDu.rows() == N);
   const InertiaBasis<ArmT>* basis = nullptr;  // (first-order model)
-  if (!arm.isNonlinear()) {
+  if (!arm.usesRecursion()) {
     work.basis.compute(arm, q);
     basis = &work.basis;
   }
@@ -630,7 +630,7 @@ bool forwardDynamicsDerivatives(const ArmT& arm, DerivativesData<ArmT, Plan>& da
   return detail::forwardDerivativesFrom(
       arm, data, q, qd, u, data.dqddDq, data.dqddDqd, data.dqddDu, data.inverse, data.rhs,
       [&](const typename ArmT::Vector& qdd) {
-        if (arm.isNonlinear()) {
+        if (arm.usesRecursion()) {
           detail::nonlinearInverseDerivatives(arm, data.nonlinearScratch(), q, qd, qdd, data.dtauDq,
                                               data.dtauDqd);
         } else {

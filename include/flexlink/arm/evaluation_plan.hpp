@@ -52,9 +52,9 @@ template <class Plan, class ArmT>
 std::string planMismatch(const ArmT& arm) {
   static_assert(isEvaluationPlan<Plan>, "Plan: one of the types in flexlink::plan");
   if constexpr (std::is_same_v<Plan, plan::Nonlinear>) {
-    return arm.isNonlinear() ? "" : "the arm's model is first order (ArmParameters::model)";
+    return arm.usesRecursion() ? "" : "the arm's model is first order (ArmParameters::model)";
   } else if constexpr (!std::is_same_v<Plan, plan::Automatic>) {
-    if (arm.isNonlinear()) return "it evaluates the first-order model only";
+    if (arm.usesRecursion()) return "it evaluates the first-order model only";
     if constexpr (std::is_same_v<Plan, plan::Kernel>) {
       if (!arm.usesGeneratedKernel()) return "no generated kernel for an arm of these sizes";
     }

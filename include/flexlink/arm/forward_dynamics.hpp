@@ -5,6 +5,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <string>
 #include <type_traits>
 
 #include "flexlink/arm/arm_data.hpp"
@@ -101,9 +104,33 @@ namespace detail {
 /// The reason appended to an integration failure at a state where B is not positive definite.
 template <class ArmT>
 const char* indefiniteInertiaReason(const ArmT& arm) noexcept {
-  return arm.isNonlinear() ? ": B(q) is singular there (a link Jacobian lost rank)"
-                           : ": deflections too large for the first-order model (try model: "
-                             "nonlinear)";
+  return arm.usesRecursion() ? ": B(q) is singular there (a link Jacobian lost rank)"
+                             : ": deflections too large for the first-order model (try model: "
+                               "nonlinear for moderate deflections, geometrically_exact for "
+                               "large ones)";
+}
+/// Largest tip deflection relative to the link length, max |y_i(l_i)| / l_i, beyond which the
+/// first-order model's failure message suggests the geometrically exact model rather than the
+/// nonlinear one (docs/models.md: the nonlinear model is within millimetres of the exact one
+/// on the paper's arm below about a tenth of the length).
+inline constexpr double nonlinearModelDeflectionLimit = 0.1;
+/// The same reason at the state q where B lost definiteness: the first-order model's names the
+/// model that fits the deflections there.
+template <class ArmT, class DerivedQ>
+std::string indefiniteInertiaReason(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) {
+  if (arm.usesRecursion()) return indefiniteInertiaReason(arm);
+  double largest = 0.0;
+  for (int i = 0; i < arm.links(); ++i) {
+    double y = 0.0;
+    for (int j = 0; j < arm.modes(i); ++j) {
+      y += arm.tipValues()(arm.offset(i) + j) * q(arm.offset(i) + j);
+    }
+    largest = std::max(largest, std::abs(y) / arm.link(i).length);
+  }
+  std::string out = ": deflections too large for the first-order model (largest tip deflection " +
+                    std::to_string(largest) + " of its link's length; try model: ";
+  out += largest <= nonlinearModelDeflectionLimit ? "nonlinear)" : "geometrically_exact)";
+  return out;
 }
 }  // namespace detail
 

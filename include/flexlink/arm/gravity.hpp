@@ -65,7 +65,7 @@ template <class ArmT, class DerivedQ>
 Eigen::Vector2d firstMoment(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept(
     ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates());
-  if (arm.isNonlinear()) {
+  if (arm.usesRecursion()) {
     const std::complex<double> P = detail::nonlinearFirstMoment(arm, q);
     return {P.real(), P.imag()};
   }
@@ -80,7 +80,7 @@ double gravitationalEnergy(const ArmT& arm,
                            const Eigen::MatrixBase<DerivedQ>& q) noexcept(ArmT::Traits::fixedSize) {
   eigen_assert(q.size() == arm.coordinates());
   if (!arm.hasGravity()) return 0.0;
-  if (arm.isNonlinear()) {
+  if (arm.usesRecursion()) {
     return -std::real(std::conj(arm.gravity()) * detail::nonlinearFirstMoment(arm, q));
   }
   const detail::FirstMomentTerms<ArmT> terms(arm, q);
@@ -111,7 +111,7 @@ void generalizedGravity(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
   eigen_assert(q.size() == arm.coordinates());
   g.derived().setZero(arm.coordinates());
   if (!arm.hasGravity()) return;
-  if (arm.isNonlinear()) {
+  if (arm.usesRecursion()) {
     detail::nonlinearGravity(arm, q, g);
     return;
   }
@@ -167,7 +167,7 @@ typename ArmT::Matrix gravityStiffness(
   const int N = arm.coordinates();
   typename ArmT::Matrix H = ArmT::Matrix::Zero(N, N);
   if (!arm.hasGravity()) return H;
-  if (arm.isNonlinear()) {
+  if (arm.usesRecursion()) {
     constexpr double step = 1e-3;
     typename ArmT::Vector x = q, g1(N), g2(N), g3(N), g4(N);
     for (int k = 0; k < N; ++k) {

@@ -1,7 +1,9 @@
 /// \file
 /// Direct and differential kinematics of the planar flexible arm (eqs. 1-7). First-order
 /// model: the linearised end rotation E_i = I + y'_ie S; nonlinear model: E_i = e^{i y'_ie} and
-/// the axial foreshortening u_i(x) = -1/2 integral_0^x y_i'^2 (nonlinear_dynamics.hpp). Planar
+/// the axial foreshortening u_i(x) = -1/2 integral_0^x y_i'^2 (nonlinear_dynamics.hpp);
+/// geometrically exact model: E_i = e^{i psi_i(l_i)} and the points
+/// w_i(x) = integral_0^x e^{i psi_i} (exact_dynamics.hpp). Planar
 /// vectors are complex numbers here: A_i, E_i and S = i all commute, so
 /// W_k = e^{i Theta_k} prod_{l<k} E_l.
 #pragma once
@@ -17,6 +19,61 @@
 namespace flexlink {
 
 namespace detail {
+
+/// The tip w_i(l_i) of link i in its base frame (geometrically exact model), and
+/// dw_i(l_i)/d delta_ij in `derivative` (m entries) if not null.
+template <class ArmT, class DerivedQ>
+std::complex<double> exactLinkTip(const ArmT& arm, int link, const Eigen::MatrixBase<DerivedQ>& q,
+                                  std::complex<double>* derivative = nullptr) noexcept {
+  const ExactLinkTerms& L = arm.exactTerms(link);
+  typename NonlinearWorkspace<ArmT>::ExactScratch s(L.modes);
+  const Eigen::VectorXd none;
+  exactLinkSums<false, false>(L, s, q.segment(L.offset, L.modes), none, 0.0, {0.0, 0.0});
+  if (derivative) {
+    for (int j = 0; j < L.modes; ++j) {
+      derivative[j] = {s.tipDerivative(j).x, s.tipDerivative(j).y};
+    }
+  }
+  return {s.wTip.x, s.wTip.y};
+}
+
+/// The point w_i(x) = integral_0^x e^{i psi_i} of link i in its base frame (geometrically exact
+/// model), by the link's panel rule on [0, x] (the last panel shortened), and
+/// dw_i(x)/d delta_ij = i integral_0^x e^{i psi_i} phi_ij' in `derivative` if not null.
+template <class ArmT, class DerivedQ>
+std::complex<double> exactLinkPoint(const ArmT& arm, int link, double x,
+                                    const Eigen::MatrixBase<DerivedQ>& q,
+                                    std::complex<double>* derivative = nullptr) noexcept {
+  using Complex = std::complex<double>;
+  const ExactLinkTerms& L = arm.exactTerms(link);
+  const int m = L.modes;
+  x = std::min(std::max(x, 0.0), L.length);
+  if (x >= L.length) return exactLinkTip(arm, link, q, derivative);
+  for (int j = 0; j < m; ++j) {
+    if (derivative) derivative[j] = 0.0;
+  }
+  const PanelRule& rule = PanelRule::rule();
+  Complex w(0.0, 0.0);
+  for (double a = 0.0; a < x; a += L.panelLength) {
+    const double h = std::min(L.panelLength, x - a);
+    for (int k = 0; k < PanelRule::nodes; ++k) {
+      const double s = a + h * rule.node[static_cast<std::size_t>(k)];
+      const double weight = h * rule.weight[static_cast<std::size_t>(k)];
+      double psi = 0.0;
+      for (int j = 0; j < m; ++j) {
+        psi += arm.modeSet(link).shape(j).derivative(1, s) * q(L.offset + j);
+      }
+      const Complex e = std::polar(1.0, psi);
+      w += weight * e;
+      if (derivative) {
+        for (int j = 0; j < m; ++j) {
+          derivative[j] += weight * arm.modeSet(link).shape(j).derivative(1, s) * Complex(0.0, 1.0) * e;
+        }
+      }
+    }
+  }
+  return w;
+}
 
 /// Frames W_k and joint positions r_k, k = 1..n+1 (index k-1), from q.
 template <class ArmT, class DerivedQ>
@@ -44,7 +101,12 @@ struct ChainKinematics {
         slope += arm.tipSlopes()(k) * q(k);
       }
       double axial = arm.link(i).length;
-      if (arm.isNonlinear()) {
+      if (arm.isGeometricallyExact()) {
+        const Complex w = exactLinkTip(arm, i, q);
+        axial = w.real();
+        y = w.imag();
+        E(i) = std::polar(1.0, slope);
+      } else if (arm.isNonlinear()) {
         const NonlinearLinkTerms& L = arm.nonlinearTerms(i);
         for (int j = 0; j < L.modes; ++j) {
           for (int k = 0; k < L.modes; ++k) {
@@ -122,10 +184,15 @@ double tipOrientation(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noe
   return alpha;
 }
 
-/// Deflection y_i(x) of link i (0-based) at abscissa x (eq. 17).
+/// Deflection y_i(x) of link i (0-based) at abscissa x (eq. 17): the point's displacement
+/// normal to the link's base frame (geometrically exact model: Im w_i(x), no longer the sum of
+/// the modes).
 template <class ArmT, class DerivedQ>
 double linkDeflection(const ArmT& arm, int link, double x,
                       const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  if (arm.isGeometricallyExact()) {
+    return arm.isFlexible(link) ? detail::exactLinkPoint(arm, link, x, q).imag() : 0.0;
+  }
   double y = 0.0;
   if (arm.isFlexible(link)) {
     const DynamicModeSet& set = arm.modeSet(link);
@@ -140,6 +207,10 @@ typename ArmT::JointVector tipDeflections(const ArmT& arm,
                                           const Eigen::MatrixBase<DerivedQ>& q) noexcept {
   typename ArmT::JointVector y(arm.links());
   for (int i = 0; i < arm.links(); ++i) {
+    if (arm.isGeometricallyExact()) {
+      y(i) = arm.isFlexible(i) ? detail::exactLinkTip(arm, i, q).imag() : 0.0;
+      continue;
+    }
     y(i) = arm.tipValues()
                .segment(arm.offset(i), arm.modes(i))
                .dot(q.segment(arm.offset(i), arm.modes(i)));
@@ -161,6 +232,7 @@ namespace detail {
 template <class ArmT, class DerivedQ>
 std::complex<double> linkPoint(const ArmT& arm, int link, double x,
                                const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  if (arm.isGeometricallyExact()) return exactLinkPoint(arm, link, x, q);
   double axial = x;
   if (arm.isNonlinear()) {
     typename NonlinearScratch<ArmT>::template Local<double> Gd;
@@ -187,7 +259,15 @@ void chainJacobian(const ArmT& arm, const Chain& chain, int link, std::complex<d
   J.derived().setZero(2, arm.coordinates());
   for (int k = 0; k <= link; ++k) J.col(k) = toVector(I * (p - chain.r(k)));
   for (int k = 0; k < link; ++k) {
-    if (arm.isNonlinear()) {
+    if (arm.isGeometricallyExact()) {
+      const ExactLinkTerms& L = arm.exactTerms(k);
+      Eigen::Matrix<Complex, NonlinearScratch<ArmT>::Capacity, 1> tip(arm.coordinates());
+      exactLinkTip(arm, k, q, tip.data());
+      for (int j = 0; j < L.modes; ++j) {
+        const Complex col = chain.W(k) * tip(j) + L.tipSlope(j) * I * (p - chain.r(k + 1));
+        J.col(L.offset + j) = toVector(col);
+      }
+    } else if (arm.isNonlinear()) {
       const NonlinearLinkTerms& L = arm.nonlinearTerms(k);
       for (int j = 0; j < L.modes; ++j) {
         double gd = 0.0;  // (G_k(l_k) delta_k)_j
@@ -222,8 +302,13 @@ void pointJacobian(const ArmT& arm, int link, double x, const Eigen::MatrixBase<
       Gd;  // (G_i(x) delta_i), nonlinear model
   Gd.setZero(arm.modes(link));
   if (arm.isNonlinear()) detail::slopeMoments(arm, link, x, q, Gd);
+  Eigen::Matrix<Complex, detail::NonlinearScratch<ArmT>::Capacity, 1> own(arm.coordinates());
+  if (arm.isGeometricallyExact() && arm.isFlexible(link)) {
+    detail::exactLinkPoint(arm, link, x, q, own.data());
+  }
   // (the column function is called for the link's modes only: never for a rigid link)
   detail::chainJacobian(arm, chain, link, p, q, J, [&](int j) {
+    if (arm.isGeometricallyExact()) return own(j);
     return Complex(-Gd(j), arm.modeSet(link).shape(j).value(x));
   });
 }
@@ -237,7 +322,10 @@ typename ArmT::Traits::TipJacobian tipJacobian(
   typename ArmT::Traits::TipJacobian J(2, arm.coordinates());
   const detail::ChainKinematics<ArmT, DerivedQ> chain(arm, q);
   const int last = arm.links() - 1, o = arm.offset(last);
+  Eigen::Matrix<Complex, detail::NonlinearScratch<ArmT>::Capacity, 1> own(arm.coordinates());
+  if (arm.isGeometricallyExact()) detail::exactLinkTip(arm, last, q, own.data());
   detail::chainJacobian(arm, chain, last, chain.r(last + 1), q, J, [&](int j) {
+    if (arm.isGeometricallyExact()) return own(j);
     double gd = 0.0;  // (G_n(l_n) delta_n)_j of the nonlinear model
     if (arm.isNonlinear()) {
       const NonlinearLinkTerms& L = arm.nonlinearTerms(last);

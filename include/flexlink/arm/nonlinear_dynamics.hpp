@@ -23,6 +23,7 @@
 #include <utility>
 
 #include "flexlink/arm/arm_model.hpp"
+#include "flexlink/arm/exact_terms.hpp"
 #include "flexlink/core/planar.hpp"
 
 namespace flexlink {
@@ -54,14 +55,17 @@ struct NonlinearScratch {
                          Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, 0, Capacity, Capacity>>;
 };
 
-/// The recursion's working storage, sized once for an arm (ArmData holds one for a nonlinear
-/// arm): per-link vectors and matrices for the largest mode count, used through views of the
-/// link's size, so that a call allocates nothing, also for run-time sizes.
+/// The recursion's working storage, sized once for an arm (ArmData holds one for a nonlinear or
+/// geometrically exact arm): per-link vectors and matrices for the largest mode count, used
+/// through views of the link's size, so that a call allocates nothing, also for run-time sizes.
 template <class ArmT, class Scalar = double>
 struct NonlinearWorkspace {
   using Types = NonlinearScratch<ArmT>;
   static constexpr int NC = ArmT::Traits::coordinates;
   using Vector = Eigen::Matrix<Scalar, NC, 1>;
+  /// the geometrically exact model's link integrals (exact_terms.hpp)
+  using ExactScratch = ExactLinkScratch<Scalar, Types::Modes, Types::Capacity>;
+  ExactScratch exact;
   typename Types::template Local<Scalar> d, Gd, GxD, MphiD, tipGd, Ydd, Pd, Rdd, RTdd;
   typename Types::template Local<double> dd, GdRate;
   typename Types::template LocalMatrix<Scalar> P, R, Y;
@@ -82,6 +86,7 @@ struct NonlinearWorkspace {
     for (auto* x : {&d, &Gd, &GxD, &MphiD, &tipGd, &Ydd, &Pd, &Rdd, &RTdd}) x->resize(m);
     for (auto* x : {&dd, &GdRate}) x->resize(m);
     for (auto* x : {&P, &R, &Y}) x->resize(m, m);
+    exact.resize(m);
   }
 };
 
@@ -203,8 +208,15 @@ struct InertiaTimes {
   }
 };
 
+template <bool WithInertia, bool WithBias, class ArmT, class DerivedQ, class DerivedV,
+          class Inertia, class DerivedH>
+void exactTermsInto(const ArmT& arm, NonlinearWorkspace<ArmT, typename DerivedQ::Scalar>& w,
+                    const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
+                    std::complex<double> baseAcceleration, Inertia&& B,
+                    Eigen::MatrixBase<DerivedH>& h) noexcept;
+
 /// Evaluates B (if `B`) and h + generalised forces of a base acceleration (if `h`), for the
-/// nonlinear model, in the storage of `w` (allocates nothing). qd is read only when h is
+/// nonlinear model (the geometrically exact model: exact_dynamics.hpp), in the storage of `w` (allocates nothing). qd is read only when h is
 /// requested. The scalar type of q, B and h is double, or a forward-mode differentiation scalar
 /// (derivatives.hpp: d tau / d q); qd stays double.
 template <bool WithInertia, bool WithBias, class ArmT, class DerivedQ, class DerivedV,
@@ -213,6 +225,11 @@ void nonlinearTermsInto(const ArmT& arm, NonlinearWorkspace<ArmT, typename Deriv
                         const Eigen::MatrixBase<DerivedQ>& q, const Eigen::MatrixBase<DerivedV>& qd,
                         std::complex<double> baseAcceleration, Inertia&& B,
                         Eigen::MatrixBase<DerivedH>& h) noexcept {
+  if (arm.isGeometricallyExact()) {
+    exactTermsInto<WithInertia, WithBias>(arm, w, q, qd, baseAcceleration,
+                                          std::forward<Inertia>(B), h);
+    return;
+  }
   using Scalar = typename DerivedQ::Scalar;
   using Complex = Planar<Scalar>;
   using Vector = typename NonlinearWorkspace<ArmT, Scalar>::Vector;
@@ -477,10 +494,15 @@ void nonlinearGravity(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
   nonlinearTerms<false, true>(arm, q, rest, -arm.gravity(), unused, g);
 }
 
-/// First moment integral(p dm) of the nonlinear arm (links, hubs 2..n, payload), base frame.
+template <class ArmT, class DerivedQ>
+std::complex<double> exactFirstMoment(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept;
+
+/// First moment integral(p dm) of the nonlinear or geometrically exact arm (links, hubs 2..n,
+/// payload), base frame.
 template <class ArmT, class DerivedQ>
 std::complex<double> nonlinearFirstMoment(const ArmT& arm,
                                           const Eigen::MatrixBase<DerivedQ>& q) noexcept {
+  if (arm.isGeometricallyExact()) return exactFirstMoment(arm, q);
   using Complex = std::complex<double>;
   Complex r(0.0, 0.0), P(0.0, 0.0);
   double alpha = 0.0;
@@ -508,3 +530,5 @@ std::complex<double> nonlinearFirstMoment(const ArmT& arm,
 
 }  // namespace detail
 }  // namespace flexlink
+
+#include "flexlink/arm/exact_dynamics.hpp"

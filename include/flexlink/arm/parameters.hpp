@@ -72,6 +72,8 @@ struct Damping {
 enum class ArmModel {
   FirstOrder,  ///< the paper's model: kinematics and B(q) to first order in the deflections
   Nonlinear,   ///< exact end rotations, axial foreshortening, the full kinetic energy
+  /// links as inextensible rods described by their rotation field: valid at any deflection
+  GeometricallyExact,
 };
 
 /// Everything needed to build an arm model.
@@ -84,6 +86,9 @@ struct ArmParameters {
   /// Acceleration of gravity in the base frame [m/s^2], acting in the plane of motion; the
   /// default {0, 0} is the paper's horizontal plane. {0, -9.81}: vertical plane, y up.
   std::array<double, 2> gravity{0.0, 0.0};
+  /// Geometrically exact model: each link's panel count, as setup chooses it, is multiplied by
+  /// this (1..64; 1: as chosen, whose doubling changes B and h by less than 1e-10 relative).
+  int quadratureRefinement = 1;
 
   bool hasGravity() const noexcept { return gravity[0] != 0.0 || gravity[1] != 0.0; }
 
@@ -112,6 +117,10 @@ struct ArmParameters {
     detail::requireNonNegative("damping.value", damping.value);
     detail::requireFinite("gravity[0]", gravity[0]);
     detail::requireFinite("gravity[1]", gravity[1]);
+    if (quadratureRefinement < 1 || quadratureRefinement > 64) {
+      throw InvalidParameter("quadrature_refinement must be in 1..64, got " +
+                             std::to_string(quadratureRefinement));
+    }
   }
 };
 

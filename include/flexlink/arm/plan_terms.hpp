@@ -28,7 +28,7 @@ template <class Plan, class ArmT, class F>
 EIGEN_ALWAYS_INLINE void visitPlan(const ArmT& arm, F&& f) {
   if constexpr (!std::is_same_v<Plan, plan::Automatic>) {
     f(Plan{});
-  } else if (arm.isNonlinear()) {
+  } else if (arm.usesRecursion()) {
     f(plan::Nonlinear{});
   } else if constexpr (ArmT::Kernel::available) {
     f(plan::Kernel{});  // (the kernel holds every coefficient of an arm of its sizes: Arm)

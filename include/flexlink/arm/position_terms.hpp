@@ -32,7 +32,7 @@ inline constexpr bool hasPositionTerms = ArmT::Traits::fixedSize&& ArmT::Kernel:
 template <class Plan, class ArmT>
 bool splitsForwardDynamics(const ArmT& arm) noexcept {
   if constexpr (hasPositionTerms<ArmT, Plan>) {
-    return std::is_same_v<Plan, plan::Kernel> || !arm.isNonlinear();
+    return std::is_same_v<Plan, plan::Kernel> || !arm.usesRecursion();
   } else {
     return false;
   }

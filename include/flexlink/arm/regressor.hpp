@@ -75,9 +75,9 @@ std::string basisName(const ArmT& arm, int index) {
 template <class ArmT>
 std::vector<RegressorParameter> regressorLayout(const ArmT& arm) {
   using Kind = RegressorParameter::Kind;
-  if (arm.isNonlinear()) {
+  if (arm.usesRecursion()) {
     throw InvalidParameter(
-        "regressor: model is nonlinear; the regressor is that of the first-order model "
+        "regressor: model is not first order; the regressor is that of the first-order model "
         "(its table's coefficients are the parameters)");
   }
   std::vector<RegressorParameter> layout;

@@ -1,6 +1,7 @@
 /// \file
-/// The 20-point Gauss-Legendre rule on [-1, 1], computed once by Newton's method on the
-/// Legendre polynomial P_20 (three-term recurrence; Abramowitz & Stegun 25.4.29 for the
+/// Gauss-Legendre rules on [-1, 1] (20 points for the modal integrals, 8 for the panels of the
+/// geometrically exact model), computed once by Newton's method on the Legendre polynomial
+/// (three-term recurrence; Abramowitz & Stegun 25.4.29 for the
 /// weights). It replaces Boost.Math's tabulated rule, whose header alone added about 5.7 s of
 /// parsing to every translation unit that includes a mode set (docs/architecture.md, "Compile
 /// time"); tests/test_mode_set.cpp checks the two rules agree to 1e-15.
@@ -11,24 +12,27 @@
 
 namespace flexlink {
 
-/// Nodes and weights of the 20-point rule: the positive half of the symmetric rule, ascending
-/// (each node x stands for +x and -x with the same weight; 20 is even, so no node is 0).
-struct GaussLegendre20 {
-  static constexpr int points = 20;
+/// Nodes and weights of the Points-point rule: the positive half of the symmetric rule,
+/// ascending (each node x stands for +x and -x with the same weight; Points is even, so no node
+/// is 0).
+template <int Points>
+struct GaussLegendre {
+  static_assert(Points >= 2 && Points % 2 == 0, "an even number of points");
+  static constexpr int points = Points;
   static constexpr int half = points / 2;
   std::array<double, half> abscissa{};
   std::array<double, half> weight{};
 
   /// The rule (computed on first use, then shared).
-  static const GaussLegendre20& rule() {
-    static const GaussLegendre20 computed = compute();
+  static const GaussLegendre& rule() {
+    static const GaussLegendre computed = compute();
     return computed;
   }
 
  private:
   // (in long double, so the weights round correctly to double)
-  static GaussLegendre20 compute() {
-    GaussLegendre20 r;
+  static GaussLegendre compute() {
+    GaussLegendre r;
     const long double pi = std::acos(-1.0L);
     for (int i = 0; i < half; ++i) {  // the (i+1)-th largest root, stored at half - 1 - i
       long double x = std::cos(pi * (i + 0.75L) / (points + 0.5L));
@@ -52,5 +56,7 @@ struct GaussLegendre20 {
     return r;
   }
 };
+
+using GaussLegendre20 = GaussLegendre<20>;
 
 }  // namespace flexlink

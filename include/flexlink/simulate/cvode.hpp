@@ -286,7 +286,8 @@ void integrateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
     if (!problem.lastError.empty()) what += " - " + problem.lastError;
     if (problem.indefinite) {
       throw IntegrationError("CVODE: B(q) is not positive definite", problem.indefiniteTime,
-                             std::string(detail::indefiniteInertiaReason(arm)) + " (" + what + ")");
+                             detail::indefiniteInertiaReason(arm, state.head(arm.coordinates())) + " (" +
+                                 what + ")");
     }
     throw IntegrationError(what, problem.nonFinite ? problem.nonFiniteTime : t);
   };

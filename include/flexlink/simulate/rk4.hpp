@@ -260,7 +260,7 @@ void simulateRk4(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
       const double stage = detail::rk4IndefiniteStage(arm, dt0, qPrevious, qdPrevious, u);
       if (stage >= 0.0) {
         throw IntegrationError("RK4: B(q) is not positive definite", t + stage,
-                               detail::indefiniteInertiaReason(arm));
+                               detail::indefiniteInertiaReason(arm, qPrevious));
       }
       throw IntegrationError(detail::allFinite(u) ? "RK4: the state became non-finite"
                                                   : "RK4: the input became non-finite",

@@ -83,6 +83,14 @@ inline ArmSetup buildArmSetup(const ArmParameters& parameters) {
                                                set ? &*set : nullptr));
     }
   }
+  if (parameters.model == ArmModel::GeometricallyExact) {
+    for (int i = 0; i < n; ++i) {
+      const auto& set = s.modeSets[static_cast<std::size_t>(i)];
+      s.exact.push_back(exactLinkTerms(parameters.links[static_cast<std::size_t>(i)],
+                                       s.offsets[static_cast<std::size_t>(i)],
+                                       set ? &*set : nullptr, parameters.quadratureRefinement));
+    }
+  }
   return s;
 }
 
