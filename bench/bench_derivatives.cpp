@@ -23,7 +23,13 @@ const PaperArm& arm(ArmModel model) {
     p.model = ArmModel::Nonlinear;
     return PaperArm(p);
   }();
-  return model == ArmModel::Nonlinear ? nonlinear : first;
+  static const PaperArm exact = [] {
+    ArmParameters p = deLucaSiciliano1991Arm();
+    p.model = ArmModel::GeometricallyExact;
+    return PaperArm(p);
+  }();
+  return model == ArmModel::Nonlinear ? nonlinear
+                                      : (model == ArmModel::GeometricallyExact ? exact : first);
 }
 const std::vector<V6>& qPool() {
   static const auto pool = randomStates<V6>(2, 6, 0.05, 1.0, 1);
@@ -67,6 +73,9 @@ void BM_ForwardDynamicsDerivatives_2x2_Table(benchmark::State& s) {
 }
 void BM_ForwardDynamicsDerivatives_2x2_Nonlinear(benchmark::State& s) {
   forwardDerivatives(s, ArmModel::Nonlinear);
+}
+void BM_ForwardDynamicsDerivatives_2x2_GeometricallyExact(benchmark::State& s) {
+  forwardDerivatives(s, ArmModel::GeometricallyExact);
 }
 // What a user without derivatives computes: forward differences in q, qd and u (2N + n + 1 =
 // 15 calls of forwardDynamics, accurate to about 1e-8 at best).
@@ -128,6 +137,7 @@ BENCHMARK(BM_ForwardDynamicsDerivatives_2x2);
 BENCHMARK(BM_ForwardDynamicsDerivatives_2x2_Table);
 BENCHMARK(BM_ForwardDynamicsDerivatives_2x2_FiniteDifference);
 BENCHMARK(BM_ForwardDynamicsDerivatives_2x2_Nonlinear);
+BENCHMARK(BM_ForwardDynamicsDerivatives_2x2_GeometricallyExact);
 BENCHMARK(BM_InverseDynamicsDerivatives_2x2);
 BENCHMARK(BM_InverseDynamicsDerivatives_2x2_Workspace);
 BENCHMARK(BM_Rk4Linearization_2x2);

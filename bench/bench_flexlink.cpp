@@ -44,6 +44,15 @@ const PaperArm& paperArmNonlinear() {
   }();
   return arm;
 }
+// The paper's arm under the geometrically exact model (docs/models.md).
+const PaperArm& paperArmExact() {
+  static const PaperArm arm = [] {
+    ArmParameters p = deLucaSiciliano1991Arm();
+    p.model = ArmModel::GeometricallyExact;
+    return PaperArm(p);
+  }();
+  return arm;
+}
 const TwoLinkExplicitModel& paperExplicit() {
   static const TwoLinkExplicitModel model(paperArm());
   return model;
@@ -192,6 +201,28 @@ void BM_ForwardDynamics_2x2_Nonlinear(benchmark::State& s) {
   const Eigen::Vector2d u(0.1, -0.05);
   timeLoop(s, 256, [&](std::size_t i) {
     benchmark::DoNotOptimize(forwardDynamics(paperArmNonlinear(), qPool()[i], qdPool()[i], u));
+  });
+}
+void BM_ForwardDynamics_2x2_GeometricallyExact(benchmark::State& s) {
+  const Eigen::Vector2d u(0.1, -0.05);
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(forwardDynamics(paperArmExact(), qPool()[i], qdPool()[i], u));
+  });
+}
+// The quadrature alone: both links' integrals (exact_terms.hpp) with rates, as one forward
+// dynamics call of BM_ForwardDynamics_2x2_GeometricallyExact evaluates them (its share).
+void BM_ExactLinkSums_2x2(benchmark::State& s) {
+  using Scratch = detail::NonlinearWorkspace<PaperArm>::ExactScratch;
+  Scratch sums(2);
+  const PaperArm& arm = paperArmExact();
+  timeLoop(s, 256, [&](std::size_t i) {
+    for (int link = 0; link < 2; ++link) {
+      const ExactLinkTerms& L = arm.exactTerms(link);
+      exactLinkSums<true, true>(L, sums, qPool()[i].segment<2>(L.offset),
+                                qdPool()[i].segment<2>(L.offset), qdPool()[i](0),
+                                Planar<double>(0.1, 0.2));
+      benchmark::DoNotOptimize(sums.F);
+    }
   });
 }
 void BM_ForwardDynamics_2x2_Table(benchmark::State& s) {
@@ -354,6 +385,14 @@ void BM_RK4_PaperRun_Nonlinear(benchmark::State& s) {
   o.outputStep = 1e-2;
   timeRuns(s, out, [&] { simulateRk4(paperArmNonlinear(), run.q0, V6::Zero(), input, o, out); });
 }
+void BM_RK4_PaperRun_GeometricallyExact(benchmark::State& s) {
+  const PaperRun run = paperRuns()[4];
+  const auto input = run.input();
+  Trajectory<PaperArm> out;
+  Rk4Options o;
+  o.outputStep = 1e-2;
+  timeRuns(s, out, [&] { simulateRk4(paperArmExact(), run.q0, V6::Zero(), input, o, out); });
+}
 void BM_CVODE_PaperRun(benchmark::State& s) {
   const PaperRun run = paperRuns()[4];
   const auto input = run.input();
@@ -421,6 +460,8 @@ BENCHMARK(BM_Coriolis_2x2_Workspace);
 BENCHMARK(BM_Coriolis_2x2_Workspace_Table);
 BENCHMARK(BM_ForwardDynamics_2x2);
 BENCHMARK(BM_ForwardDynamics_2x2_Nonlinear);
+BENCHMARK(BM_ForwardDynamics_2x2_GeometricallyExact);
+BENCHMARK(BM_ExactLinkSums_2x2);
 BENCHMARK(BM_ForwardDynamics_2x2_Table);
 BENCHMARK(BM_ForwardDynamics_2x2_Explicit);
 BENCHMARK(BM_InverseDynamics_2x2);
@@ -472,6 +513,7 @@ BENCHMARK(BM_ForwardDynamicsDynamicWorkspace)
 BENCHMARK(BM_RK4_PaperRun)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RK4_PaperRun_DynamicArm)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RK4_PaperRun_Nonlinear)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RK4_PaperRun_GeometricallyExact)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CVODE_PaperRun)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RK4_Stiff2x10)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CVODE_Stiff2x10)->Unit(benchmark::kMillisecond);

@@ -5,14 +5,16 @@
 #include <benchmark/benchmark.h>
 
 #include <string>
+#include <vector>
 
 #include "loaded_arm.hpp"
 
 namespace {
 
-void BM_CLI_Fig9(benchmark::State& s) {
+void runFig9(benchmark::State& s, const std::vector<flexlink::tools::Override>& overrides) {
   const auto arm = flexlink::tools::LoadedArm::fromFile(
-      std::string(FLEXLINK_SOURCE_DIR) + "/examples/de_luca_siciliano_1991.yaml", true, "fig9", {});
+      std::string(FLEXLINK_SOURCE_DIR) + "/examples/de_luca_siciliano_1991.yaml", true, "fig9",
+      overrides);
   flexlink::tools::RunRequest request;
   request.scenario = "fig9";
   request.outputStep = 1e-2;
@@ -31,6 +33,14 @@ void BM_CLI_Fig9(benchmark::State& s) {
   // the integration wall time the CLI reports, per run
   s.counters["integration_ms"] = 1e3 * wall / static_cast<double>(s.iterations());
 }
+void BM_CLI_Fig9(benchmark::State& s) { runFig9(s, {}); }
+// The same paper-length run (RK4, 2 modes per link) under the other two models.
+void BM_CLI_Fig9_Nonlinear(benchmark::State& s) { runFig9(s, {{"model", "nonlinear"}}); }
+void BM_CLI_Fig9_GeometricallyExact(benchmark::State& s) {
+  runFig9(s, {{"model", "geometrically_exact"}});
+}
 BENCHMARK(BM_CLI_Fig9)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CLI_Fig9_Nonlinear)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CLI_Fig9_GeometricallyExact)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

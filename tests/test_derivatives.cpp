@@ -106,16 +106,16 @@ void checkDerivatives(const ArmT& arm, std::mt19937& rng, double deflection) {
 
 TEST_CASE("inverse and forward dynamics derivatives equal central differences", "[derivatives]") {
   std::mt19937 rng(1717);
-  for (ArmModel model : {ArmModel::FirstOrder, ArmModel::Nonlinear}) {
+  for (ArmModel model :
+       {ArmModel::FirstOrder, ArmModel::Nonlinear, ArmModel::GeometricallyExact}) {
     for (int links = 1; links <= 3; ++links) {
       for (int modes = 1; modes <= 4; ++modes) {
         for (bool gravity : {false, true}) {
           const DynamicArm arm(
               randomDampedArm(rng, std::vector<int>(links, modes), model, gravity));
-          INFO((model == ArmModel::Nonlinear ? "nonlinear" : "first order")
-               << ", " << modes << " modes, gravity " << gravity);
-          // the nonlinear model at deflections where the first-order one no longer applies
-          checkDerivatives(arm, rng, model == ArmModel::Nonlinear ? 0.2 : 0.02);
+          INFO(modelName(model) << ", " << modes << " modes, gravity " << gravity);
+          // the nonlinear models at deflections where the first-order one no longer applies
+          checkDerivatives(arm, rng, model != ArmModel::FirstOrder ? 0.2 : 0.02);
         }
       }
     }
@@ -125,7 +125,8 @@ TEST_CASE("inverse and forward dynamics derivatives equal central differences", 
 TEST_CASE("fixed-size derivatives equal the run-time sizes (generated-kernel arm included)",
           "[derivatives]") {
   std::mt19937 rng(29);
-  for (ArmModel model : {ArmModel::FirstOrder, ArmModel::Nonlinear}) {
+  for (ArmModel model :
+       {ArmModel::FirstOrder, ArmModel::Nonlinear, ArmModel::GeometricallyExact}) {
     ArmParameters p = deLucaSiciliano1991Arm();
     p.model = model;
     p.damping = Damping{{0.01, 0.02}, Damping::Structural::SqrtStiffness, 0.1};
@@ -218,7 +219,8 @@ TEST_CASE("forward dynamics derivatives report an indefinite B", "[derivatives]"
 
 TEST_CASE("the linearised RK4 step equals differences of rk4Step, both models", "[derivatives]") {
   std::mt19937 rng(5);
-  for (ArmModel model : {ArmModel::FirstOrder, ArmModel::Nonlinear}) {
+  for (ArmModel model :
+       {ArmModel::FirstOrder, ArmModel::Nonlinear, ArmModel::GeometricallyExact}) {
     for (int links = 1; links <= 3; ++links) {
       const DynamicArm arm(randomDampedArm(rng, std::vector<int>(links, 2), model, links == 2));
       const int n = links, N = arm.coordinates();
@@ -319,6 +321,9 @@ TEST_CASE("one factorisation of B serves every solve", "[derivatives][solver]") 
   nonlinear.model = ArmModel::Nonlinear;
   checkInertiaFactor(Arm<2, 2>(nonlinear), rng, false);  // L D L^T of all of B
   checkInertiaFactor(DynamicArm(nonlinear), rng, false);
+  nonlinear.model = ArmModel::GeometricallyExact;
+  checkInertiaFactor(Arm<2, 2>(nonlinear), rng, false);
+  checkInertiaFactor(DynamicArm(nonlinear), rng, false);
   // one factor object for arms of different run-time sizes in turn (each call chooses)
   const DynamicArm paper(deLucaSiciliano1991Arm()), three(test::randomArm(rng, {3, 2, 2})),
       other(test::randomArm(rng, {2, 1, 3}));
@@ -361,6 +366,8 @@ TEST_CASE("the workspace's Coriolis matrix is coriolisMatrix's", "[derivatives][
   check(DynamicArm(test::randomArm(rng, {3, 2})));
   ArmParameters nonlinear = deLucaSiciliano1991Arm();
   nonlinear.model = ArmModel::Nonlinear;
+  check(Arm<2, 2>(nonlinear));
+  nonlinear.model = ArmModel::GeometricallyExact;
   check(Arm<2, 2>(nonlinear));
   check(DynamicArm(nonlinear));
 }

@@ -1,10 +1,13 @@
-// An independent check of the nonlinear model: the paper's arm as a finite-segment model (each
+// An independent check of the nonlinear and geometrically exact models: the paper's arm as a
+// finite-segment model (each
 // link a chain of rigid pieces joined by rotational springs EI / dx, Huston's finite segment
 // method), which is geometrically exact and exactly inextensible, and shares no code with the
 // modal model but the rigid-chain kinematics (links with 0 modes, for which the closed form has
 // no truncation). Pieces: a half piece clamped to the hub, K - 1 whole pieces, a half piece at the
 // tip, with the K springs at the midpoints of K equal lengths (second-order lumping).
 #include <catch2/catch.hpp>
+#include <tuple>
+#include <utility>
 
 #include "flexlink/simulate/cvode.hpp"
 #include "flexlink/simulate/inputs.hpp"
@@ -108,4 +111,60 @@ TEST_CASE("at 1.0 N m the nonlinear model leaves the exact segment model (its li
   const double off = (nonlinear[1].tip - reference[1].tip).norm();
   INFO("t = 1 s: tip off by " << off << " m");
   CHECK(off > 0.05);
+}
+
+namespace {
+/// theta1 and tip of two runs at t = 1 s and 2 s: the largest differences.
+std::pair<double, double> apart(const std::vector<Sample>& a, const std::vector<Sample>& b) {
+  double theta = 0.0, tip = 0.0;
+  for (std::size_t k = 1; k < 3; ++k) {
+    theta = std::max(theta, std::abs(a[k].theta1 - b[k].theta1));
+    tip = std::max(tip, (a[k].tip - b[k].tip).norm());
+  }
+  return {theta, tip};
+}
+}  // namespace
+
+TEST_CASE("geometrically exact Fig. 9 converges in the modes at 0.2 and 1.0 N m",
+          "[geometrically_exact][reference][slow]") {
+  for (double amplitude : {0.2, 1.0}) {
+    std::vector<std::vector<Sample>> runs;
+    for (int modes : {2, 4, 6, 8}) {
+      runs.push_back(modalRun(modes, ArmModel::GeometricallyExact, amplitude));
+      REQUIRE(runs.back().size() == 3);
+    }
+    for (std::size_t r = 1; r < runs.size(); ++r) {
+      const auto [theta, tip] = apart(runs[r], runs[r - 1]);
+      INFO(amplitude << " N m, " << 2 * r << " -> " << 2 * r + 2 << " modes: theta1 moves "
+                     << theta << " rad, the tip " << tip * 1e3 << " mm");
+      CHECK(std::isfinite(theta));
+      if (r == 3) {
+        CHECK(theta < 1e-3);
+        CHECK(tip < 1e-3);
+      }
+    }
+  }
+}
+
+TEST_CASE("geometrically exact Fig. 9 against the refined finite-segment model",
+          "[geometrically_exact][reference][slow]") {
+  // The segment model refined from 12 to 24 pieces per link moves less than the tolerance
+  // itself; the modal model with 8 modes per link is within 2e-3 rad / 2 mm of the finer one at
+  // 0.2 N m and 5e-3 rad / 5 mm at 1.0 N m.
+  for (auto [amplitude, thetaTolerance, tipTolerance] :
+       {std::tuple{0.2, 2e-3, 2e-3}, std::tuple{1.0, 5e-3, 5e-3}}) {
+    const auto coarse = segmentRun(12, amplitude), fine = segmentRun(24, amplitude);
+    const auto modal = modalRun(8, ArmModel::GeometricallyExact, amplitude);
+    REQUIRE(fine.size() == 3);
+    REQUIRE(modal.size() == 3);
+    const auto [refTheta, refTip] = apart(coarse, fine);
+    const auto [theta, tip] = apart(modal, fine);
+    INFO(amplitude << " N m: segment model 12 -> 24 pieces moves theta1 " << refTheta
+                   << " rad, the tip " << refTip * 1e3 << " mm; geometrically exact (8 modes) "
+                   << "off by " << theta << " rad, " << tip * 1e3 << " mm");
+    CHECK(refTheta < thetaTolerance);
+    CHECK(refTip < tipTolerance);
+    CHECK(theta < thetaTolerance);
+    CHECK(tip < tipTolerance);
+  }
 }

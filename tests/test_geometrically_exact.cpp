@@ -261,8 +261,7 @@ TEST_CASE("geometrically exact model meets the others to second order at small d
   // h and the tip; O(s) in B's deflection columns and h's deflection rows (the foreshortening).
   // Against the nonlinear model, exact to second order in the slopes (w differs by
   // -i integral psi^3 / 6 + O(psi^4)): the joint block of B, the joint rows of h and the tip by
-  // O(s^3) (measured 2.8-3.0: the smallest scales reach rounding), the deflection columns and
-  // rows by O(s^2).
+  // O(s^3), the deflection columns and rows by O(s^2).
   std::mt19937 rng(25);
   for (const std::vector<int>& modes : {std::vector<int>{2, 2}, {3, 1}, {1, 2, 2}}) {
     const ArmParameters base = test::randomArm(rng, modes);
@@ -276,7 +275,7 @@ TEST_CASE("geometrically exact model meets the others to second order at small d
       std::vector<double> joint, deflection, hJoint, hDeflection, tip;
     } first, second;
     std::vector<double> scales;
-    for (double s = 1e-2; s > 1e-4; s /= 2) {
+    for (double s = 1e-2; s > 1e-3; s /= 2) {  // (the O(s^3) differences stay above rounding)
       Eigen::VectorXd q = q0, qd = qd0;
       q.tail(M) *= s;
       qd.tail(M) *= s;
@@ -307,11 +306,11 @@ TEST_CASE("geometrically exact model meets the others to second order at small d
     CHECK(std::abs(fittedSlope(scales, first.hJoint) - 2.0) < 0.1);
     CHECK(std::abs(fittedSlope(scales, first.hDeflection) - 1.0) < 0.1);
     CHECK(std::abs(fittedSlope(scales, first.tip) - 2.0) < 0.1);
-    CHECK(fittedSlope(scales, second.joint) > 2.7);
+    CHECK(fittedSlope(scales, second.joint) > 2.8);
     CHECK(std::abs(fittedSlope(scales, second.deflection) - 2.0) < 0.1);
-    CHECK(fittedSlope(scales, second.hJoint) > 2.7);
+    CHECK(fittedSlope(scales, second.hJoint) > 2.8);
     CHECK(std::abs(fittedSlope(scales, second.hDeflection) - 2.0) < 0.1);
-    CHECK(fittedSlope(scales, second.tip) > 2.7);
+    CHECK(fittedSlope(scales, second.tip) > 2.8);
     Eigen::VectorXd q = q0;
     q.tail(M).setZero();
     CHECK(relativeError(inertia(ge, q), inertia(fo, q)) < 1e-13);
@@ -332,7 +331,7 @@ TEST_CASE("geometrically exact quadrature: doubling the panels changes B and h b
     for (int i = 0; i < arm.links(); ++i) {
       if (modes[static_cast<std::size_t>(i)] == 0) continue;
       CHECK(doubled.exactTerms(i).panels == 2 * arm.exactTerms(i).panels);
-      CHECK(arm.exactTerms(i).quadratureChange <= 1e-13);
+      CHECK(arm.exactTerms(i).quadratureChange <= 1e-11);
     }
     for (int trial = 0; trial < 4; ++trial) {
       const Eigen::VectorXd q = withSlope(arm, randomState(rng, arm, 1.0), 1.5);
@@ -494,4 +493,21 @@ TEST_CASE("geometrically exact fixed-size and dynamic arms agree", "[geometrical
   CHECK(relativeError(data.qdd, forwardDynamics(dynamic, q, qd, u)) < 1e-12);
   CHECK(relativeError(Eigen::VectorXd(forwardDynamics(fixed, qf, qdf, Eigen::Vector2d(u))),
                       data.qdd) < 1e-12);
+}
+
+TEST_CASE("the first-order model's failure names the model for the deflections",
+          "[geometrically_exact]") {
+  const DynamicArm arm(deLucaSiciliano1991Arm(2));
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(arm.coordinates());
+  const double tip = arm.tipValues()(2);  // phi_11(l_1): q(2) = y / tip gives y_1(l_1) = y
+  q(2) = 0.05 / tip;                      // a tenth of the 0.5 m link
+  CHECK(detail::indefiniteInertiaReason(arm, q).find("try model: nonlinear") != std::string::npos);
+  q(2) = 0.3 / tip;  // 0.6 of it
+  const std::string far = detail::indefiniteInertiaReason(arm, q);
+  INFO(far);
+  CHECK(far.find("try model: geometrically_exact") != std::string::npos);
+  CHECK(far.find("0.600000") != std::string::npos);
+  ArmParameters p = deLucaSiciliano1991Arm(2);
+  p.model = ArmModel::GeometricallyExact;
+  CHECK(detail::indefiniteInertiaReason(DynamicArm(p), q).find("lost rank") != std::string::npos);
 }

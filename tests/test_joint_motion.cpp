@@ -89,11 +89,13 @@ TEST_CASE("prescribed joint motion: the joints follow it, the torques' work is t
   }
 }
 
-TEST_CASE("spin-up beam (Kane, Ryan and Banerjee 1987): both models, converged in the modes",
+TEST_CASE("spin-up beam (Kane, Ryan and Banerjee 1987): the models, converged in the modes",
           "[joint_motion][nonlinear]") {
   // 10 m, rho A = 1.2 kg/m, EI = 14000 N m^2, spun up to 6 rad/s in 15 s, then 15 s at 6 rad/s.
   std::vector<double> peak;
-  for (ArmModel model : {ArmModel::FirstOrder, ArmModel::Nonlinear}) {
+  std::vector<Eigen::VectorXd> converged;  // each model's tip history with 6 modes
+  for (ArmModel model :
+       {ArmModel::FirstOrder, ArmModel::Nonlinear, ArmModel::GeometricallyExact}) {
     std::vector<Eigen::VectorXd> tips;
     for (int modes : {4, 6}) {
       ArmParameters p;
@@ -128,9 +130,14 @@ TEST_CASE("spin-up beam (Kane, Ryan and Banerjee 1987): both models, converged i
     CHECK((tips[1] - tips[0]).cwiseAbs().maxCoeff() < 1e-3);
     CHECK(tips[1].minCoeff() < -0.5);  // the beam lags the hub by about half a metre
     peak.push_back(tips[1].minCoeff());
+    converged.push_back(tips[1]);
   }
   // the centrifugal stiffening reduces the lag (first-order 0.569 m, nonlinear 0.545 m here)
   CHECK(peak[1] > peak[0] + 0.01);
+  // the geometrically exact model carries the stiffening too: the nonlinear model's answer
+  const double apart = (converged[2] - converged[1]).cwiseAbs().maxCoeff();
+  INFO("geometrically exact and nonlinear tip deflections differ by " << apart << " m");
+  CHECK(apart < 1e-3);
 }
 
 namespace {

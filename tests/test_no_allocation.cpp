@@ -74,7 +74,7 @@ void checkArm(const ArmT& arm) {
           pointJacobian(arm, arm.links() - 1, 0.3, q, J);
           sink += J.sum();
         }) == 0);
-  if (!arm.isNonlinear()) {  // (the regressor is the first-order model's)
+  if (!arm.usesRecursion()) {  // (the regressor is the first-order model's)
     RegressorMatrix<ArmT> Y(arm.coordinates(),
                             static_cast<Eigen::Index>(regressorLayout(arm).size()));
     CHECK(allocationsDuring([&] {
@@ -166,6 +166,11 @@ TEST_CASE("evaluation functions allocate nothing for fixed sizes", "[realtime]")
   ArmParameters mixed = test::randomArm(rng, {0, 3});
   mixed.model = ArmModel::Nonlinear;
   checkArm(Arm<2, 0, 3>(mixed));
+  // the geometrically exact model likewise
+  for (ArmParameters* p : {&nonlinear, &vertical, &mixed}) p->model = ArmModel::GeometricallyExact;
+  checkArm(Arm<2, 2>(nonlinear));
+  checkArm(Arm<2, 2>(vertical));
+  checkArm(Arm<2, 0, 3>(mixed));
   const Arm<2, 2> arm(deLucaSiciliano1991Arm());
   const TwoLinkExplicitModel paper(arm);
   const Arm<2, 2>::Vector q = Arm<2, 2>::Vector::Constant(0.05);
@@ -231,7 +236,7 @@ void checkWorkspace(const ArmT& arm) {
                       checkPlan<plan::Table>(arm, state) + checkPlan<plan::Nonlinear>(arm, state);
   // every plan that serves the arm: the recursion of a nonlinear arm, else composite bodies,
   // the table and the kernel where the sizes have one
-  CHECK(checked == (arm.isNonlinear() ? 1 : (arm.usesGeneratedKernel() ? 3 : 2)));
+  CHECK(checked == (arm.usesRecursion() ? 1 : (arm.usesGeneratedKernel() ? 3 : 2)));
   ArmData<ArmT> data = createData(arm);
   bool ok = false;
   CHECK(allocationsDuring([&] { ok = forwardDynamics(arm, data, q, qd, u); }) == 0);
@@ -308,5 +313,15 @@ TEST_CASE("forward dynamics and RK4 through workspaces allocate nothing, also fo
   // 11 coordinates: the derivatives' dual numbers in two passes of 8 directions
   ArmParameters larger = test::randomArm(rng, {3, 3, 2});
   larger.model = ArmModel::Nonlinear;
+  checkWorkspace(DynamicArm(larger));
+  // the geometrically exact model: its panel storage in the workspace for run-time sizes
+  for (ArmParameters* p : {&nonlinear, &vertical, &mixed, &larger}) {
+    p->model = ArmModel::GeometricallyExact;
+  }
+  checkWorkspace(Arm<2, 2>(nonlinear));
+  checkWorkspace(DynamicArm(nonlinear));
+  checkWorkspace(DynamicArm(vertical));
+  checkWorkspace(DynamicArm(mixed));
+  checkWorkspace(Arm<3, 3, 0, 1>(mixed));
   checkWorkspace(DynamicArm(larger));
 }

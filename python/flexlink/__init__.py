@@ -6,8 +6,9 @@ motion (eq. 25)
 
     B(q) qdd + h(q, qd) + K q + D qd + g(q) = Q u,   q = (theta_1..theta_n, delta_11..delta_nm),
 
-in the paper's first-order form (model "first_order", the default) or with exact end rotations,
-axial foreshortening and the full kinetic energy (model "nonlinear"). SI units throughout:
+in the paper's first-order form (model "first_order", the default), with exact end rotations,
+axial foreshortening and the full kinetic energy (model "nonlinear"), or as geometrically exact
+inextensible rods valid at any deflection (model "geometrically_exact"). SI units throughout:
 angles in rad, deflection coordinates in m (mode shapes normalised as in the paper), torques in
 N m, times in s.
 

@@ -679,9 +679,11 @@ ArmFile readArmText(const std::string& text, const std::string& path,
                "scenarios", "default_scenario"});
   if (root["name"]) file.name = r.text(root["name"], "name");
   if (root["model"]) {
-    file.arm.model = r.choice(root["model"], "model", {"first_order", "nonlinear"}) == "nonlinear"
-                         ? ArmModel::Nonlinear
-                         : ArmModel::FirstOrder;
+    const std::string model =
+        r.choice(root["model"], "model", {"first_order", "nonlinear", "geometrically_exact"});
+    for (ArmModel m : {ArmModel::FirstOrder, ArmModel::Nonlinear, ArmModel::GeometricallyExact}) {
+      if (model == modelName(m)) file.arm.model = m;
+    }
   }
   if (root["description"]) file.description = r.text(root["description"], "description");
   const YAML::Node links = r.require(root, "", "links");

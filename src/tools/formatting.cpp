@@ -13,7 +13,7 @@ void appendNumber(std::string& out, double value) {
 }
 
 const char* modelName(const DynamicArm& arm) {
-  return arm.isNonlinear() ? "nonlinear" : "first_order";
+  return flexlink::modelName(arm.model());
 }
 
 std::string columnName(const DynamicArm& arm, int k, bool rate) {

@@ -20,7 +20,7 @@ using Json = nlohmann::ordered_json;
 
 /// Shortest text that reads back as the same double.
 void appendNumber(std::string& out, double value);
-/// "first_order" or "nonlinear" (the YAML key's values).
+/// "first_order", "nonlinear" or "geometrically_exact" (the YAML key's values).
 const char* modelName(const DynamicArm& arm);
 /// The CSV column of coordinate k or of its rate ("theta1", "ddelta1_2").
 std::string columnName(const DynamicArm& arm, int k, bool rate);

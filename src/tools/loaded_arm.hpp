@@ -374,7 +374,7 @@ class LoadedArm {
     for (int i = 0; i < links(); ++i) m.push_back(dynamic_.modes(i));
     return m;
   }
-  std::string modelName() const { return dynamic_.isNonlinear() ? "nonlinear" : "first_order"; }
+  std::string modelName() const { return flexlink::modelName(dynamic_.model()); }
   std::vector<std::string> coordinateNames() const {
     std::vector<std::string> names;
     for (int k = 0; k < coordinates(); ++k) names.push_back(coordinateName(dynamic_, k));

@@ -49,7 +49,7 @@ void exactTermsInto(const ArmT& arm, NonlinearWorkspace<ArmT, typename DerivedQ:
   auto& Ar = locals ? ownAr : w.Ar;
   auto& Ai = locals ? ownAi : w.Ai;
   auto& sums = locals ? ownSums : w.exact;
-  if constexpr (locals) ownSums.resize(w.exact.startX.size());
+  if constexpr (locals) ownSums.resize(w.exact.Wx.size());
   a.setZero(N);
   Ar.setZero(N);
   Ai.setZero(N);
@@ -73,8 +73,9 @@ void exactTermsInto(const ArmT& arm, NonlinearWorkspace<ArmT, typename DerivedQ:
     const Complex frame = i == 0 ? Complex(Scalar(1.0), Scalar(0.0)) : Complex::polar(alpha);
     const Complex local = frame.conj() * acceleration;
     const double hubMass = i > 0 ? link.hubMass : 0.0, baseMass = L.density * L.length + hubMass;
-    exactLinkSums<WithInertia, WithBias>(L, sums, q.segment(o, m), qd.segment(o, m), omega,
-                                         local);
+    constexpr int Modes = NonlinearScratch<ArmT>::Modes;  // (fixed where every link has it)
+    exactLinkSums<WithInertia, WithBias>(L, sums, q.template segment<Modes>(o, m),
+                                         qd.template segment<Modes>(o, m), omega, local);
     if constexpr (WithInertia) {
       const Scalar second = sums.second + link.hubInertia;
       const Complex Z = frame * sums.c.turned();
@@ -95,7 +96,12 @@ void exactTermsInto(const ArmT& arm, NonlinearWorkspace<ArmT, typename DerivedQ:
         column = W.real() * Ar + W.imag() * Ai + sums.v(l) * U.col(2);
         B.addColumnAndRow(o + l, column);
       }
-      B.addBlock(o, m, sums.M.topLeftCorner(m, m));
+      // (as a sum expression, as the nonlinear recursion's: InertiaTimes' product of a plain or
+      // scaled block of dual numbers with doubles would take Eigen's matrix-vector kernel,
+      // which does not mix scalar types)
+      using Block = decltype(sums.M.topLeftCorner(m, m));
+      B.addBlock(o, m,
+                 sums.M.topLeftCorner(m, m) + Eigen::DenseBase<Block>::Constant(m, m, Scalar(0.0)));
     }
     if constexpr (WithBias) {
       const Complex Fb = frame * (sums.F + hubMass * local);

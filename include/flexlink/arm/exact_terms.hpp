@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <type_traits>
 
 #include "flexlink/arm/parameters.hpp"
 #include "flexlink/beam/mode_set.hpp"
@@ -18,6 +19,7 @@
 #include "flexlink/core/panel_rule.hpp"
 #include "flexlink/core/planar.hpp"
 #include "flexlink/core/setup_linkage.hpp"
+#include "flexlink/core/sincos.hpp"
 
 namespace flexlink {
 
@@ -31,6 +33,9 @@ struct ExactLinkTerms {
   /// phi_j'(x_k) at the K = 8 panels nodes, row k (panel by panel, ascending x)
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> slope;
   Eigen::VectorXd tipSlope;  ///< phi_j'(l)
+  /// the panel rule scaled to this link: h S (running integrals), h w (weights), rho h w
+  Eigen::Matrix<double, nodesPerPanel, nodesPerPanel> running;
+  Eigen::Matrix<double, nodesPerPanel, 1> weight, mass;
   /// max relative change of the link's integrals when the panels are doubled, at the setup's
   /// test states (slopes up to 1.5 rad): the quadrature's error estimate
   double quadratureChange = 0.0;
@@ -48,143 +53,200 @@ template <class Scalar, int Modes = Eigen::Dynamic, int MaxModes = Eigen::Dynami
 struct ExactLinkScratch {
   static constexpr int Nodes = PanelRule::nodes;
   static constexpr int Max = Modes != Eigen::Dynamic ? Modes : MaxModes;
+  /// the integrands at a panel's nodes, as columns: e^{i psi} (x, y), i e^{i psi} phi_l'
+  /// (x: m, y: m), -e^{i psi} psidot^2 (x, y); their running integrals are w, dw/d delta_l and
+  /// wddot (wdot is dw/d delta times the rates)
+  static constexpr int Columns = Modes != Eigen::Dynamic ? 4 + 2 * Modes : Eigen::Dynamic;
+  static constexpr int MaxColumns = Max != Eigen::Dynamic ? 4 + 2 * Max : Eigen::Dynamic;
   using Vector = Eigen::Matrix<Scalar, Modes, 1, 0, Max, 1>;
   using Matrix = Eigen::Matrix<Scalar, Modes, Modes, 0, Max, Max>;
-  using NodeModes = Eigen::Matrix<Scalar, Nodes, Modes, 0, Nodes, Max>;
+  using Panel = Eigen::Matrix<Scalar, Nodes, Columns, 0, Nodes, MaxColumns>;
+  using Row = Eigen::Matrix<Scalar, 1, Columns, Eigen::RowMajor, 1, MaxColumns>;
+  using NodeVector = Eigen::Matrix<Scalar, Nodes, 1>;
   using C = Planar<Scalar>;
 
-  Vector startX, startY, aX, aY;   // dw/d delta at the panel's start (the tip at the end), node
+  Panel integrand, running;  // at the nodes: the integrands and their integrals from 0
+  Row start;                 // the integrals from 0 to the panel's start (the tip at the end)
   Vector Wx, Wy, v, f;
   Matrix M;
-  NodeModes Gx, Gy;  // i e^{i psi_j} phi_l'(x_j) at the panel's nodes
   C c, wTip, wTipRate, wTipAcceleration, F;
   Scalar second, torque;
+  int modes = 0;
 
   ExactLinkScratch() = default;
   explicit ExactLinkScratch(int m) { resize(m); }
   void resize(int m) {
-    for (Vector* x : {&startX, &startY, &aX, &aY, &Wx, &Wy, &v, &f}) x->resize(m);
+    modes = m;
+    for (Vector* x : {&Wx, &Wy, &v, &f}) x->resize(m);
     M.resize(m, m);
-    Gx.resize(Nodes, m);
-    Gy.resize(Nodes, m);
+    integrand.resize(Nodes, 4 + 2 * m);
+    running.resize(Nodes, 4 + 2 * m);
+    start.resize(4 + 2 * m);
   }
   /// dw(l)/d delta_l (after exactLinkSums)
-  C tipDerivative(int l) const { return C(startX(l), startY(l)); }
+  C tipDerivative(int l) const { return C(start(2 + l), start(2 + modes + l)); }
 };
+
+namespace detail {
+/// e^{i psi}: the inline sinCos for doubles, the scalar's own sin and cos otherwise.
+template <class S>
+Planar<S> unitPhase(const S& psi) {
+  return Planar<S>::polar(psi);
+}
+inline Planar<double> unitPhase(double psi) noexcept {
+  double s, c;
+  sinCos(psi, s, c);
+  return Planar<double>(c, s);
+}
+/// cos psi and sin psi of a panel's nodes into x and y: while every |psi| <= pi/2 (the usual
+/// case) one branch-free loop over plain arrays (measured: g++ 12 evaluates forward dynamics of
+/// the paper's arm in 510 instead of 625 ns with it), else node by node.
+template <class Psi, class X, class Y>
+void unitPhases(const Psi& psi, X&& x, Y&& y) {
+  using S = typename Psi::Scalar;
+  if constexpr (std::is_same_v<S, double>) {
+    constexpr int n = Psi::SizeAtCompileTime;
+    static_assert(n != Eigen::Dynamic, "a panel's nodes");
+    if (psi.cwiseAbs().maxCoeff() <= 1.5707963267948966) {
+      alignas(64) double angle[n], sine[n], cosine[n];
+      for (int j = 0; j < n; ++j) angle[j] = psi(j);
+      for (int j = 0; j < n; ++j) sinCosNear(angle[j], sine[j], cosine[j]);
+      for (int j = 0; j < n; ++j) {
+        x(j) = cosine[j];
+        y(j) = sine[j];
+      }
+      return;
+    }
+  }
+  for (Eigen::Index j = 0; j < psi.size(); ++j) {
+    const Planar<S> e = unitPhase(psi(j));
+    x(j) = e.x;
+    y(j) = e.y;
+  }
+}
+}  // namespace detail
 
 /// The integrals of ExactLinkScratch for the link `L` at deflections d (m entries), rates dd
 /// (read with WithBias), the base frame's angular rate omega and the acceleration of the base
 /// point r_i in the base frame `local` (at qdd = 0). Scalar: double or a differentiation scalar
-/// (d only); allocates nothing. Cost: 8 K (m + 3) products for the running integrals and K m^2
-/// for M, K = 8 panels.
+/// (d only); allocates nothing. Per panel: the running integrals of the 4 + 2m integrands as one
+/// 8 x 8 by 8 x (4 + 2m) product with the panel's integration matrix, the sums over its nodes
+/// as products with the node masses.
 template <bool WithInertia, bool WithBias, class Scalar, int Modes, int MaxModes, class DerivedD,
           class DerivedDD>
 void exactLinkSums(const ExactLinkTerms& L, ExactLinkScratch<Scalar, Modes, MaxModes>& s,
                    const Eigen::MatrixBase<DerivedD>& d, const Eigen::MatrixBase<DerivedDD>& dd,
                    double omega, const Planar<Scalar>& local) noexcept {
+  using Scratch = ExactLinkScratch<Scalar, Modes, MaxModes>;
   using C = Planar<Scalar>;
+  using NodeVector = typename Scratch::NodeVector;
   constexpr int Nodes = PanelRule::nodes;
-  const PanelRule& rule = PanelRule::rule();
+  constexpr int Max = Scratch::Max;
+  // (row-major like ExactLinkTerms::slope; a single column is the same storage column-major)
+  using Slopes = Eigen::Matrix<double, Nodes, Modes, Modes == 1 ? Eigen::ColMajor : Eigen::RowMajor,
+                               Nodes, Max>;
   const int m = Modes != Eigen::Dynamic ? Modes : L.modes;
-  const double h = L.panelLength, rho = L.density, omega2 = omega * omega;
+  const int columns = WithBias ? 4 + 2 * m : 2 + 2 * m;
+  // (compile-time sizes where the mode count is fixed: Eigen's small fixed products)
+  constexpr int Used =
+      Modes != Eigen::Dynamic ? (WithBias ? 4 + 2 * Modes : 2 + 2 * Modes) : Eigen::Dynamic;
+  const double omega2 = omega * omega;
   const Scalar zero(0.0);
-  C w(zero, zero), wd(zero, zero), wdd(zero, zero);
-  for (int l = 0; l < m; ++l) s.startX(l) = s.startY(l) = zero;
+  auto Q = s.integrand.template leftCols<Used>(columns);
+  auto R = s.running.template leftCols<Used>(columns);
+  auto start = s.start.template head<Used>(columns);
+  // (views of the link's size: the storage is sized for the arm's largest link)
+  auto Wx = s.Wx.template head<Modes>(m), Wy = s.Wy.template head<Modes>(m);
+  auto v = s.v.template head<Modes>(m), f = s.f.template head<Modes>(m);
+  auto M = s.M.template topLeftCorner<Modes, Modes>(m, m);
+  s.modes = m;
+  start.setConstant(zero);
   s.c = s.F = C(zero, zero);
   s.second = s.torque = zero;
   if constexpr (WithInertia) {
-    for (int l = 0; l < m; ++l) {
-      s.Wx(l) = s.Wy(l) = s.v(l) = zero;
-      for (int k = 0; k < m; ++k) s.M(l, k) = zero;
-    }
+    Wx.setConstant(zero);
+    Wy.setConstant(zero);
+    v.setConstant(zero);
+    M.setConstant(zero);
   }
-  if constexpr (WithBias) {
-    for (int l = 0; l < m; ++l) s.f(l) = zero;
-  }
-  std::array<C, Nodes> E, Ed, Edd;  // e^{i psi}, i e^{i psi} psidot, -e^{i psi} psidot^2
+  if constexpr (WithBias) f.setConstant(zero);
+  const auto running = L.running.template cast<Scalar>();
+  const auto weight = L.weight.template cast<Scalar>();
   for (int p = 0; p < L.panels; ++p) {
-    for (int j = 0; j < Nodes; ++j) {
-      const double* phi = L.slope.data() + static_cast<Eigen::Index>(p * Nodes + j) * m;
-      Scalar psi = zero;
-      for (int l = 0; l < m; ++l) psi += phi[l] * d(l);
-      E[static_cast<std::size_t>(j)] = C::polar(psi);
-      const C& e = E[static_cast<std::size_t>(j)];
-      for (int l = 0; l < m; ++l) {
-        s.Gx(j, l) = Scalar(-phi[l] * e.y);
-        s.Gy(j, l) = Scalar(phi[l] * e.x);
-      }
-      if constexpr (WithBias) {
-        double rate = 0.0;
-        for (int l = 0; l < m; ++l) rate += phi[l] * dd(l);
-        Ed[static_cast<std::size_t>(j)] = rate * e.turned();
-        Edd[static_cast<std::size_t>(j)] = (-rate * rate) * e;
+    const Eigen::Map<const Slopes> phi(L.slope.data() + static_cast<Eigen::Index>(p) * Nodes * m,
+                                       Nodes, m);
+    // (column by column: products with a cast of a run-time-sized operand would evaluate it
+    // into a temporary, on the heap)
+    NodeVector psi = NodeVector::Constant(zero);
+    for (int l = 0; l < m; ++l) psi += phi.col(l).template cast<Scalar>() * d(l);
+    detail::unitPhases(psi, Q.col(0), Q.col(1));
+    for (int l = 0; l < m; ++l) {
+      Q.col(2 + l) = -Q.col(1).cwiseProduct(phi.col(l).template cast<Scalar>());
+      Q.col(2 + m + l) = Q.col(0).cwiseProduct(phi.col(l).template cast<Scalar>());
+    }
+    if constexpr (WithBias) {
+      const Eigen::Matrix<double, Nodes, 1> rate = phi.lazyProduct(dd);
+      const NodeVector r2 = rate.cwiseAbs2().template cast<Scalar>();
+      Q.col(2 + 2 * m) = -r2.cwiseProduct(Q.col(0));
+      Q.col(3 + 2 * m) = -r2.cwiseProduct(Q.col(1));
+    }
+    // R = start + (h S) Q as sums of columns of h S (whole packets; Eigen's blocked kernels
+    // cost more than this work at these sizes)
+    for (int c = 0; c < columns; ++c) {
+      auto column = R.col(c);
+      column.setConstant(start(c));
+      for (int j = 0; j < Nodes; ++j) column += running.col(j) * Q(j, c);
+    }
+    const auto mass = L.mass.template cast<Scalar>();
+    const auto wx = R.col(0), wy = R.col(1);
+    const auto Ax = R.template middleCols<Modes>(2, m);
+    const auto Ay = R.template middleCols<Modes>(2 + m, m);
+    s.c += C(mass.dot(wx), mass.dot(wy));
+    s.second += mass.dot(wx.cwiseAbs2() + wy.cwiseAbs2());
+    if constexpr (WithInertia) {
+      const NodeVector mx = mass.cwiseProduct(wx), my = mass.cwiseProduct(wy);
+      for (int l = 0; l < m; ++l) {  // (column by column: whole packets over the nodes)
+        const NodeVector ax = mass.cwiseProduct(Ax.col(l)), ay = mass.cwiseProduct(Ay.col(l));
+        Wx(l) += ax.sum();
+        Wy(l) += ay.sum();
+        v(l) += Ay.col(l).dot(mx) - Ax.col(l).dot(my);
+        for (int k = 0; k <= l; ++k) M(k, l) += ax.dot(Ax.col(k)) + ay.dot(Ay.col(k));
       }
     }
-    for (int k = 0; k < Nodes; ++k) {
-      const auto& S = rule.running[static_cast<std::size_t>(k)];
-      C wk = w;
-      for (int j = 0; j < Nodes; ++j) wk += (h * S[static_cast<std::size_t>(j)]) * E[static_cast<std::size_t>(j)];
+    if constexpr (WithBias) {
+      NodeVector wdx = NodeVector::Constant(zero), wdy = wdx;  // wdot = (dw/d delta) ddelta
       for (int l = 0; l < m; ++l) {
-        Scalar x = s.startX(l), y = s.startY(l);
-        for (int j = 0; j < Nodes; ++j) {
-          const double hs = h * S[static_cast<std::size_t>(j)];
-          x += hs * s.Gx(j, l);
-          y += hs * s.Gy(j, l);
-        }
-        s.aX(l) = x;
-        s.aY(l) = y;
+        wdx += Ax.col(l) * dd(l);
+        wdy += Ay.col(l) * dd(l);
       }
-      const double mu = rho * h * rule.weight[static_cast<std::size_t>(k)];
-      s.c += mu * wk;
-      s.second += mu * (wk.x * wk.x + wk.y * wk.y);
-      if constexpr (WithInertia) {
-        for (int l = 0; l < m; ++l) {
-          s.Wx(l) += mu * s.aX(l);
-          s.Wy(l) += mu * s.aY(l);
-          s.v(l) += mu * (wk.x * s.aY(l) - wk.y * s.aX(l));
-          for (int r = 0; r <= l; ++r) s.M(r, l) += mu * (s.aX(r) * s.aX(l) + s.aY(r) * s.aY(l));
-        }
-      }
-      if constexpr (WithBias) {
-        C wdk = wd, wddk = wdd;
-        for (int j = 0; j < Nodes; ++j) {
-          const double hs = h * S[static_cast<std::size_t>(j)];
-          wdk += hs * Ed[static_cast<std::size_t>(j)];
-          wddk += hs * Edd[static_cast<std::size_t>(j)];
-        }
-        const C b = local - omega2 * wk + (2.0 * omega) * wdk.turned() + wddk;
-        s.F += mu * b;
-        s.torque += mu * (wk.x * b.y - wk.y * b.x);
-        for (int l = 0; l < m; ++l) s.f(l) += mu * (s.aX(l) * b.x + s.aY(l) * b.y);
-      }
+      const auto wddx = R.col(2 + 2 * m), wddy = R.col(3 + 2 * m);
+      const NodeVector bx = (-omega2 * wx - (2.0 * omega) * wdy + wddx).array() + local.x;
+      const NodeVector by = (-omega2 * wy + (2.0 * omega) * wdx + wddy).array() + local.y;
+      const NodeVector mbx = mass.cwiseProduct(bx), mby = mass.cwiseProduct(by);
+      s.F += C(mbx.sum(), mby.sum());
+      s.torque += wx.dot(mby) - wy.dot(mbx);
+      f.noalias() += Ax.transpose().lazyProduct(mbx) + Ay.transpose().lazyProduct(mby);
     }
-    for (int j = 0; j < Nodes; ++j) {
-      const double hw = h * rule.weight[static_cast<std::size_t>(j)];
-      w += hw * E[static_cast<std::size_t>(j)];
-      for (int l = 0; l < m; ++l) {
-        s.startX(l) += hw * s.Gx(j, l);
-        s.startY(l) += hw * s.Gy(j, l);
-      }
-      if constexpr (WithBias) {
-        wd += hw * Ed[static_cast<std::size_t>(j)];
-        wdd += hw * Edd[static_cast<std::size_t>(j)];
-      }
-    }
+    start.noalias() += weight.transpose().lazyProduct(Q);
   }
   if constexpr (WithInertia) {
     for (int l = 0; l < m; ++l) {
-      for (int r = 0; r < l; ++r) s.M(l, r) = s.M(r, l);
+      for (int k = 0; k < l; ++k) M(l, k) = M(k, l);
     }
   }
-  s.wTip = w;
-  s.wTipRate = wd;
-  s.wTipAcceleration = wdd;
+  s.wTip = C(start(0), start(1));
+  if constexpr (WithBias) {
+    C rate(zero, zero);
+    for (int l = 0; l < m; ++l) rate += dd(l) * s.tipDerivative(l);
+    s.wTipRate = rate;
+    s.wTipAcceleration = C(start(2 + 2 * m), start(3 + 2 * m));
+  }
 }
 
-/// The constants of link `link` (nullptr set: a rigid link, one panel, exact) with the panel
-/// count chosen so that doubling it changes the link's integrals by at most 1e-13 relative at
-/// test states with slopes up to 1.5 rad (ExactLinkTerms::quadratureChange), then multiplied by
-/// `refinement`. Throws NumericalFailure if 256 panels do not reach that.
+/// The constants of link `link` (nullptr set: a rigid link, one panel, exact) with the fewest
+/// panels whose doubling changes the link's integrals by at most 1e-11 relative at two test
+/// states with slopes up to 1.5 rad and rates (ExactLinkTerms::quadratureChange), then
+/// multiplied by `refinement`. Throws NumericalFailure if 256 panels do not reach that.
 FLEXLINK_SETUP_INLINE ExactLinkTerms exactLinkTerms(const LinkParameters& link, int offset,
                                                     const DynamicModeSet* set, int refinement = 1)
 #if FLEXLINK_SETUP_DEFINITIONS
@@ -198,6 +260,15 @@ FLEXLINK_SETUP_INLINE ExactLinkTerms exactLinkTerms(const LinkParameters& link, 
     t.density = link.density;
     t.panels = panels;
     t.panelLength = link.length / panels;
+    const PanelRule& rule = PanelRule::rule();
+    for (int k = 0; k < PanelRule::nodes; ++k) {
+      const auto kk = static_cast<std::size_t>(k);
+      t.weight(k) = t.panelLength * rule.weight[kk];
+      t.mass(k) = link.density * t.weight(k);
+      for (int j = 0; j < PanelRule::nodes; ++j) {
+        t.running(k, j) = t.panelLength * rule.running[kk][static_cast<std::size_t>(j)];
+      }
+    }
     t.slope.resize(static_cast<Eigen::Index>(panels) * PanelRule::nodes, m);
     t.tipSlope = set ? Eigen::VectorXd(set->tipSlope()) : Eigen::VectorXd::Zero(0);
     for (int p = 0; p < panels; ++p) {
@@ -225,7 +296,10 @@ FLEXLINK_SETUP_INLINE ExactLinkTerms exactLinkTerms(const LinkParameters& link, 
     out(k++) = s.second;
     out(k++) = s.torque;
     for (int l = 0; l < m; ++l) {
-      for (double x : {s.Wx(l), s.Wy(l), s.v(l), s.f(l), s.startX(l), s.startY(l)}) out(k++) = x;
+      for (double x : {s.Wx(l), s.Wy(l), s.v(l), s.f(l), s.tipDerivative(l).x,
+                       s.tipDerivative(l).y}) {
+        out(k++) = x;
+      }
       for (int r = 0; r < m; ++r) out(k++) = s.M(l, r);
     }
     return out;
@@ -240,15 +314,15 @@ FLEXLINK_SETUP_INLINE ExactLinkTerms exactLinkTerms(const LinkParameters& link, 
   }
   const Eigen::VectorXd rate = Eigen::VectorXd::LinSpaced(m, 1.0, -0.5);
   const double sMax = set->beta()(m - 1) * link.length;
-  int panels = std::max(1, static_cast<int>(std::ceil(sMax / 4.0)));
-  for (; panels <= 256; panels *= 2) {
+  int panels = std::max(1, static_cast<int>(std::ceil(sMax / 8.0)));
+  for (; panels <= 256; ++panels) {
     const ExactLinkTerms t = build(panels), doubled = build(2 * panels);
     double change = 0.0;
     for (const Eigen::VectorXd& d : deflection) {
       const Eigen::VectorXd a = flatten(t, d, rate), b = flatten(doubled, d, rate);
       change = std::max(change, (a - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff());
     }
-    if (change <= 1e-13) {
+    if (change <= 1e-11) {
       ExactLinkTerms chosen = refinement == 1 ? t : build(refinement * panels);
       chosen.quadratureChange = change;
       return chosen;

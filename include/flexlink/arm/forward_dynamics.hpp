@@ -111,9 +111,10 @@ const char* indefiniteInertiaReason(const ArmT& arm) noexcept {
 }
 /// Largest tip deflection relative to the link length, max |y_i(l_i)| / l_i, beyond which the
 /// first-order model's failure message suggests the geometrically exact model rather than the
-/// nonlinear one (docs/models.md: the nonlinear model is within millimetres of the exact one
-/// on the paper's arm below about a tenth of the length).
-inline constexpr double nonlinearModelDeflectionLimit = 0.1;
+/// nonlinear one (docs/models.md, "Which model": on the paper's arm the nonlinear model is
+/// within millimetres of the exact one where link 1's tip deflection stays below about a
+/// quarter of its length, Fig. 9 at 0.2 N m, and decimetres off at 1.0 N m).
+inline constexpr double nonlinearModelDeflectionLimit = 0.25;
 /// The same reason at the state q where B lost definiteness: the first-order model's names the
 /// model that fits the deflections there.
 template <class ArmT, class DerivedQ>

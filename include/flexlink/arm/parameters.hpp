@@ -76,6 +76,19 @@ enum class ArmModel {
   GeometricallyExact,
 };
 
+/// The arm file's name of a model: "first_order", "nonlinear" or "geometrically_exact".
+inline const char* modelName(ArmModel model) noexcept {
+  switch (model) {
+    case ArmModel::Nonlinear:
+      return "nonlinear";
+    case ArmModel::GeometricallyExact:
+      return "geometrically_exact";
+    case ArmModel::FirstOrder:
+      break;
+  }
+  return "first_order";
+}
+
 /// Everything needed to build an arm model.
 struct ArmParameters {
   std::vector<LinkParameters> links;
