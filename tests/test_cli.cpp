@@ -327,7 +327,7 @@ TEST_CASE("model: nonlinear, joint_motion and the u columns from YAML", "[cli][n
   INFO(f.err);
   CHECK(f.status == 1);
   CHECK(f.err.find("B(q) is not positive definite at t = ") != std::string::npos);
-  CHECK(f.err.find("try model: nonlinear") != std::string::npos);
+  CHECK(f.err.find("try model: geometrically_exact") != std::string::npos);
   // joint_motion refuses a torque beside it; a table names its bad row
   std::string both = slurp(file);
   both.replace(both.find("    joint_motion:"), 0,

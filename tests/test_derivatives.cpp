@@ -106,8 +106,7 @@ void checkDerivatives(const ArmT& arm, std::mt19937& rng, double deflection) {
 
 TEST_CASE("inverse and forward dynamics derivatives equal central differences", "[derivatives]") {
   std::mt19937 rng(1717);
-  for (ArmModel model :
-       {ArmModel::FirstOrder, ArmModel::Nonlinear, ArmModel::GeometricallyExact}) {
+  for (ArmModel model : {ArmModel::FirstOrder, ArmModel::Nonlinear, ArmModel::GeometricallyExact}) {
     for (int links = 1; links <= 3; ++links) {
       for (int modes = 1; modes <= 4; ++modes) {
         for (bool gravity : {false, true}) {
@@ -125,8 +124,7 @@ TEST_CASE("inverse and forward dynamics derivatives equal central differences", 
 TEST_CASE("fixed-size derivatives equal the run-time sizes (generated-kernel arm included)",
           "[derivatives]") {
   std::mt19937 rng(29);
-  for (ArmModel model :
-       {ArmModel::FirstOrder, ArmModel::Nonlinear, ArmModel::GeometricallyExact}) {
+  for (ArmModel model : {ArmModel::FirstOrder, ArmModel::Nonlinear, ArmModel::GeometricallyExact}) {
     ArmParameters p = deLucaSiciliano1991Arm();
     p.model = model;
     p.damping = Damping{{0.01, 0.02}, Damping::Structural::SqrtStiffness, 0.1};
@@ -219,8 +217,7 @@ TEST_CASE("forward dynamics derivatives report an indefinite B", "[derivatives]"
 
 TEST_CASE("the linearised RK4 step equals differences of rk4Step, both models", "[derivatives]") {
   std::mt19937 rng(5);
-  for (ArmModel model :
-       {ArmModel::FirstOrder, ArmModel::Nonlinear, ArmModel::GeometricallyExact}) {
+  for (ArmModel model : {ArmModel::FirstOrder, ArmModel::Nonlinear, ArmModel::GeometricallyExact}) {
     for (int links = 1; links <= 3; ++links) {
       const DynamicArm arm(randomDampedArm(rng, std::vector<int>(links, 2), model, links == 2));
       const int n = links, N = arm.coordinates();

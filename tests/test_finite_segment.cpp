@@ -48,7 +48,7 @@ std::vector<Sample> segmentRun(int K, double amplitude) {
   };
   CvodeOptions options;
   options.outputStep = 1.0;
-  options.maxSteps = 1000000;
+  options.maxSteps = 10000000;
   Trajectory<DynamicArm> out;
   simulateCvode(arm, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n), input, options, out,
                 {0.5, 1.0});
@@ -57,14 +57,17 @@ std::vector<Sample> segmentRun(int K, double amplitude) {
   return samples;
 }
 
-std::vector<Sample> modalRun(int modes, ArmModel model, double amplitude = 0.2) {
+std::vector<Sample> modalRun(int modes, ArmModel model, double amplitude = 0.2,
+                             int quadratureRefinement = 1) {
   ArmParameters p = deLucaSiciliano1991Arm(modes);
   p.model = model;
+  p.quadratureRefinement = quadratureRefinement;
   const DynamicArm arm(p);
   const auto torque =
       TorqueProfile<Eigen::Dynamic>::bangBang(Eigen::VectorXd::Constant(2, amplitude), 0.5, 1.0);
   CvodeOptions options;
   options.outputStep = 1.0;
+  options.maxSteps = 2000000;  // (the undamped high modes at 1.0 N m: about 10^5 steps a second)
   Trajectory<DynamicArm> out;
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(arm.coordinates());
   simulateCvode(arm, zero, zero, torque, options, out, torque.discontinuities());
@@ -114,10 +117,12 @@ TEST_CASE("at 1.0 N m the nonlinear model leaves the exact segment model (its li
 }
 
 namespace {
-/// theta1 and tip of two runs at t = 1 s and 2 s: the largest differences.
-std::pair<double, double> apart(const std::vector<Sample>& a, const std::vector<Sample>& b) {
+/// theta1 and tip of two runs at the samples [first, 3) (1: t = 1 s and 2 s; 2: 2 s only):
+/// the largest differences.
+std::pair<double, double> apart(const std::vector<Sample>& a, const std::vector<Sample>& b,
+                                std::size_t first = 1, std::size_t last = 3) {
   double theta = 0.0, tip = 0.0;
-  for (std::size_t k = 1; k < 3; ++k) {
+  for (std::size_t k = first; k < last; ++k) {
     theta = std::max(theta, std::abs(a[k].theta1 - b[k].theta1));
     tip = std::max(tip, (a[k].tip - b[k].tip).norm());
   }
@@ -127,44 +132,71 @@ std::pair<double, double> apart(const std::vector<Sample>& a, const std::vector<
 
 TEST_CASE("geometrically exact Fig. 9 converges in the modes at 0.2 and 1.0 N m",
           "[geometrically_exact][reference][slow]") {
+  // At 1.0 N m the comparison is at t = 1 s, the end of the torque: in the free motion after it
+  // the 8-mode arm amplifies perturbations by about 10^7 in a second (below), so that no model
+  // of it is determined to 1e-3 rad at 2 s.
   for (double amplitude : {0.2, 1.0}) {
+    const std::size_t last = amplitude < 0.5 ? 3 : 2;
     std::vector<std::vector<Sample>> runs;
     for (int modes : {2, 4, 6, 8}) {
       runs.push_back(modalRun(modes, ArmModel::GeometricallyExact, amplitude));
       REQUIRE(runs.back().size() == 3);
     }
     for (std::size_t r = 1; r < runs.size(); ++r) {
-      const auto [theta, tip] = apart(runs[r], runs[r - 1]);
-      INFO(amplitude << " N m, " << 2 * r << " -> " << 2 * r + 2 << " modes: theta1 moves "
-                     << theta << " rad, the tip " << tip * 1e3 << " mm");
+      const auto [theta, tip] = apart(runs[r], runs[r - 1], 1, last);
+      INFO(amplitude << " N m, " << 2 * r << " -> " << 2 * r + 2 << " modes: theta1 moves " << theta
+                     << " rad, the tip " << tip * 1e3 << " mm");
       CHECK(std::isfinite(theta));
       if (r == 3) {
         CHECK(theta < 1e-3);
         CHECK(tip < 1e-3);
       }
     }
+    if (amplitude > 0.5) {
+      // the sensitivity: doubling the quadrature's panels changes B and h by < 1e-10
+      // (test_geometrically_exact), which moves nothing at 1 s and more than the tolerance at 2 s
+      const auto refined = modalRun(8, ArmModel::GeometricallyExact, amplitude, 2);
+      const auto [theta1, tip1] = apart(refined, runs[3], 1, 2);
+      const auto [theta2, tip2] = apart(refined, runs[3], 2, 3);
+      INFO("1.0 N m, 8 modes, panels doubled: theta1 moves " << theta1 << " rad at 1 s, " << theta2
+                                                             << " rad at 2 s");
+      CHECK(theta1 < 1e-5);
+      CHECK(tip1 < 1e-5);
+      CHECK(theta2 > 1e-3);
+    }
   }
 }
 
-TEST_CASE("geometrically exact Fig. 9 against the refined finite-segment model",
+namespace {
+/// The modal model with 8 modes per link against the segment model refined from 12 to 16
+/// pieces per link, which moves less than the tolerance itself, at the samples [1, last).
+void checkAgainstSegments(double amplitude, double thetaTolerance, double tipTolerance,
+                          std::size_t last) {
+  const auto coarse = segmentRun(12, amplitude), fine = segmentRun(16, amplitude);
+  const auto modal = modalRun(8, ArmModel::GeometricallyExact, amplitude);
+  REQUIRE(coarse.size() == 3);
+  REQUIRE(fine.size() == 3);
+  REQUIRE(modal.size() == 3);
+  const auto [refTheta, refTip] = apart(coarse, fine, 1, last);
+  const auto [theta, tip] = apart(modal, fine, 1, last);
+  INFO(amplitude << " N m: segment model 12 -> 16 pieces moves theta1 " << refTheta
+                 << " rad, the tip " << refTip * 1e3 << " mm; geometrically exact (8 modes) off "
+                 << "by " << theta << " rad, " << tip * 1e3 << " mm");
+  CHECK(refTheta < thetaTolerance);
+  CHECK(refTip < tipTolerance);
+  CHECK(theta < thetaTolerance);
+  CHECK(tip < tipTolerance);
+}
+}  // namespace
+
+// (K = 24 pieces take 4 and 11 minutes here; measured once, docs/models.md: the modal model is
+// closer to it still, 2.7e-4 rad / 0.07 mm at 0.2 N m and 3.6e-4 rad / 0.27 mm at 1.0 N m.)
+TEST_CASE("geometrically exact Fig. 9 at 0.2 N m against the refined finite-segment model",
           "[geometrically_exact][reference][slow]") {
-  // The segment model refined from 12 to 24 pieces per link moves less than the tolerance
-  // itself; the modal model with 8 modes per link is within 2e-3 rad / 2 mm of the finer one at
-  // 0.2 N m and 5e-3 rad / 5 mm at 1.0 N m.
-  for (auto [amplitude, thetaTolerance, tipTolerance] :
-       {std::tuple{0.2, 2e-3, 2e-3}, std::tuple{1.0, 5e-3, 5e-3}}) {
-    const auto coarse = segmentRun(12, amplitude), fine = segmentRun(24, amplitude);
-    const auto modal = modalRun(8, ArmModel::GeometricallyExact, amplitude);
-    REQUIRE(fine.size() == 3);
-    REQUIRE(modal.size() == 3);
-    const auto [refTheta, refTip] = apart(coarse, fine);
-    const auto [theta, tip] = apart(modal, fine);
-    INFO(amplitude << " N m: segment model 12 -> 24 pieces moves theta1 " << refTheta
-                   << " rad, the tip " << refTip * 1e3 << " mm; geometrically exact (8 modes) "
-                   << "off by " << theta << " rad, " << tip * 1e3 << " mm");
-    CHECK(refTheta < thetaTolerance);
-    CHECK(refTip < tipTolerance);
-    CHECK(theta < thetaTolerance);
-    CHECK(tip < tipTolerance);
-  }
+  checkAgainstSegments(0.2, 2e-3, 2e-3, 3);  // t = 1 s and 2 s
+}
+
+TEST_CASE("geometrically exact Fig. 9 at 1.0 N m against the refined finite-segment model",
+          "[geometrically_exact][reference][slow]") {
+  checkAgainstSegments(1.0, 5e-3, 5e-3, 2);  // t = 1 s (2 s: see the convergence test above)
 }

@@ -144,9 +144,9 @@ Eigen::Vector2d elasticaTip(double L, double EI, double w, double P, int steps =
   };
   const double linear = -(0.5 * w * L * L + P * L) / EI;
   boost::uintmax_t iterations = 200;
-  const auto root = boost::math::tools::toms748_solve(
-      [&](double k) { return shoot(k, nullptr); }, linear, 0.0,
-      boost::math::tools::eps_tolerance<double>(50), iterations);
+  const auto root =
+      boost::math::tools::toms748_solve([&](double k) { return shoot(k, nullptr); }, linear, 0.0,
+                                        boost::math::tools::eps_tolerance<double>(50), iterations);
   Eigen::Vector2d tip;
   shoot(0.5 * (root.first + root.second), &tip);
   return tip;
@@ -168,12 +168,11 @@ Eigen::Vector2d ellipticTip(double L, double EI, double P) {
   };
   boost::uintmax_t iterations = 200;
   const auto root = boost::math::tools::toms748_solve(
-      residual, 1e-9, M_PI / 2 - 1e-4, boost::math::tools::eps_tolerance<double>(50),
-      iterations);
+      residual, 1e-9, M_PI / 2 - 1e-4, boost::math::tools::eps_tolerance<double>(50), iterations);
   const double phi0 = 0.5 * (root.first + root.second), k = modulus(phi0), p1 = phi1(k);
-  return {std::sqrt(2.0 * EI * std::sin(phi0) / P),
-          -std::sqrt(EI / P) *
-              (ellint_1(k) - ellint_1(k, p1) - 2.0 * (ellint_2(k) - ellint_2(k, p1)))};
+  return {
+      std::sqrt(2.0 * EI * std::sin(phi0) / P),
+      -std::sqrt(EI / P) * (ellint_1(k) - ellint_1(k, p1) - 2.0 * (ellint_2(k) - ellint_2(k, p1)))};
 }
 
 }  // namespace
@@ -237,8 +236,7 @@ TEST_CASE("geometrically exact h is the Christoffel form of its B; C qd = h, Bdo
   }
 }
 
-TEST_CASE("geometrically exact gravity is the gradient of its potential",
-          "[geometrically_exact]") {
+TEST_CASE("geometrically exact gravity is the gradient of its potential", "[geometrically_exact]") {
   std::mt19937 rng(24);
   ArmParameters p = exact(test::randomArm(rng, {3, 2}));
   p.gravity = {1.5, -9.81};
@@ -345,8 +343,7 @@ TEST_CASE("geometrically exact quadrature: doubling the panels changes B and h b
   }
 }
 
-TEST_CASE("geometrically exact links are inextensible at any deflection",
-          "[geometrically_exact]") {
+TEST_CASE("geometrically exact links are inextensible at any deflection", "[geometrically_exact]") {
   // The arc length of each half of every link, from its points (chord sums over 1000 and 2000
   // pieces, Richardson-extrapolated: error O(N^-4)), is half the link's length.
   std::mt19937 rng(27);
@@ -389,7 +386,8 @@ TEST_CASE("geometrically exact B is positive definite on 10^4 states, slopes up 
     for (int trial = 0; trial < 250; ++trial, ++states) {
       const Eigen::VectorXd q = randomState(rng, arm, M_PI / 2);
       const Eigen::LLT<Eigen::MatrixXd> llt(inertia(arm, q));
-      if (llt.info() == Eigen::Success && llt.matrixL().toDenseMatrix().diagonal().minCoeff() > 0.0) {
+      if (llt.info() == Eigen::Success &&
+          llt.matrixL().toDenseMatrix().diagonal().minCoeff() > 0.0) {
         ++definite;
       }
     }
@@ -465,8 +463,7 @@ TEST_CASE("geometrically exact statics: a cantilever under gravity is the exact 
       const auto eq = holdingEquilibrium(arm, Eigen::VectorXd::Zero(1));
       errors.push_back((tipPosition(arm, eq.q) - reference).norm() / L);
       INFO("load " << load << ", " << modes << " modes: tip " << tipPosition(arm, eq.q).transpose()
-                   << " (elastica " << reference.transpose() << "), error / L "
-                   << errors.back());
+                   << " (elastica " << reference.transpose() << "), error / L " << errors.back());
       CHECK(eq.residual < 1e-9);
     }
     INFO("load " << load << ": errors / L " << errors[0] << " " << errors[1] << " " << errors[2]
@@ -501,7 +498,9 @@ TEST_CASE("the first-order model's failure names the model for the deflections",
   Eigen::VectorXd q = Eigen::VectorXd::Zero(arm.coordinates());
   const double tip = arm.tipValues()(2);  // phi_11(l_1): q(2) = y / tip gives y_1(l_1) = y
   q(2) = 0.05 / tip;                      // a tenth of the 0.5 m link
-  CHECK(detail::indefiniteInertiaReason(arm, q).find("try model: nonlinear") != std::string::npos);
+  q(2) = 0.04 / tip;                      // 0.08 of it
+  CHECK(detail::indefiniteInertiaReason(arm, q).find("try model: nonlinear, or") !=
+        std::string::npos);
   q(2) = 0.3 / tip;  // 0.6 of it
   const std::string far = detail::indefiniteInertiaReason(arm, q);
   INFO(far);

@@ -418,7 +418,7 @@ TEST_CASE("nonlinear Fig. 9 converges in the number of modes where the first-ord
     const std::string what = e.what();
     INFO(what);
     CHECK(what.find("B(q) is not positive definite at t = ") != std::string::npos);
-    CHECK(what.find("try model: nonlinear") != std::string::npos);
+    CHECK(what.find("try model: geometrically_exact") != std::string::npos);  // (0.103 of l)
     CHECK(e.time() < 2.0);
   }
 }

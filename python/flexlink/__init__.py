@@ -299,8 +299,9 @@ def linearize(arm: Arm, q0, u0=None):
 
 def inverse_dynamics_derivatives(arm: Arm, q, qd, qdd):
     """(dtau/dq, dtau/dqd, dtau/dqdd = B) of tau = B qdd + h + K q + D qd + g at any state
-    (N x N each). First-order model in closed form; nonlinear model dtau/dq by sixth-order
-    differences of its exact recursion (about 1e-12 relative), dtau/dqd = 2 C + D."""
+    (N x N each). First-order model in closed form; nonlinear and geometrically exact models
+    dtau/dq exact, by forward-mode automatic differentiation of their recursion; dtau/dqd =
+    2 C + D."""
     return _core.inverse_dynamics_derivatives(arm, q, qd, qdd)
 
 

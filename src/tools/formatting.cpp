@@ -12,9 +12,7 @@ void appendNumber(std::string& out, double value) {
   out.append(buffer, result.ptr);
 }
 
-const char* modelName(const DynamicArm& arm) {
-  return flexlink::modelName(arm.model());
-}
+const char* modelName(const DynamicArm& arm) { return flexlink::modelName(arm.model()); }
 
 std::string columnName(const DynamicArm& arm, int k, bool rate) {
   return (rate ? "d" : "") + coordinateName(arm, k);

@@ -16,6 +16,7 @@ CLI = os.environ.get("FLEXLINK_CLI", "")
 
 PAPER = EXAMPLES / "de_luca_siciliano_1991.yaml"
 NONLINEAR = EXAMPLES / "nonlinear_two_link.yaml"
+EXACT = EXAMPLES / "geometrically_exact_two_link.yaml"
 THREE_LINK = EXAMPLES / "three_link.yaml"
 VERTICAL = EXAMPLES / "vertical_two_link.yaml"
 ONE_LINK = EXAMPLES / "one_link.yaml"

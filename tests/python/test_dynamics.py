@@ -1,11 +1,11 @@
-"""Every model binding against the C++ CLI's numbers and against each other (both models)."""
+"""Every model binding against the C++ CLI's numbers and against each other (all three models)."""
 import numpy as np
 import pytest
 
 import flexlink
-from conftest import NONLINEAR, PAPER, THREE_LINK, VERTICAL, cli_eval, close, random_states
+from conftest import EXACT, NONLINEAR, PAPER, THREE_LINK, VERTICAL, cli_eval, close, random_states
 
-ARMS = [PAPER, NONLINEAR, THREE_LINK, VERTICAL]
+ARMS = [PAPER, NONLINEAR, EXACT, THREE_LINK, VERTICAL]
 
 
 @pytest.fixture(scope="module", params=ARMS, ids=lambda p: p.stem)
@@ -200,8 +200,10 @@ def test_validity_and_indefinite_rows():
     bad = flexlink.model_validity(arm, q[~definite][0])
     assert bad["min_eigenvalue"] <= 0 and bad["eigenvalue_ratio"] == 0
     assert bad["max_relative_deflection"] > 0.1 and bad["worst_link"] in (0, 1)
-    nonlinear = flexlink.load_arm(PAPER, overrides={"model": "nonlinear"})
-    assert all(flexlink.model_validity(nonlinear, x)["positive_definite"] for x in q)
+    for model in ("nonlinear", "geometrically_exact"):
+        other = flexlink.load_arm(PAPER, overrides={"model": model})
+        assert other.model == model
+        assert all(flexlink.model_validity(other, x)["positive_definite"] for x in q)
 
 
 def test_regressor():
@@ -217,6 +219,8 @@ def test_regressor():
         close(Y @ pi, flexlink.inverse_dynamics(arm, q[k], qd[k], qdd), 1e-11)
     with pytest.raises(flexlink.InvalidParameter, match="nonlinear"):
         flexlink.regressor(flexlink.load_arm(NONLINEAR), np.zeros(10), np.zeros(10), np.zeros(10))
+    with pytest.raises(flexlink.InvalidParameter, match="geometrically_exact"):
+        flexlink.regressor(flexlink.load_arm(EXACT), np.zeros(14), np.zeros(14), np.zeros(14))
 
 
 def test_argument_errors(paper_arm):

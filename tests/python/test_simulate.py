@@ -114,7 +114,8 @@ def test_a_failing_run_keeps_its_samples():
     with pytest.raises(flexlink.IntegrationError) as error:
         flexlink.simulate(four, "fig9", integrator="rk4", dt=1e-3)
     message = str(error.value)
-    assert "B(q) is not positive definite" in message and "try model: nonlinear" in message
+    assert "B(q) is not positive definite" in message and "try model: " in message
+    assert "geometrically_exact" in message
     run = error.value.trajectory
     assert 0.2 < error.value.time < 0.5 and run.t[-1] <= error.value.time
     assert np.all(np.isfinite(run.q))

@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "flexlink/arm/composite_terms.hpp"
-#include "flexlink/arm/inertia_table.hpp"
 #include "flexlink/arm/exact_terms.hpp"
+#include "flexlink/arm/inertia_table.hpp"
 #include "flexlink/arm/nonlinear_terms.hpp"
 #include "flexlink/arm/parameters.hpp"
 #include "flexlink/beam/mode_set.hpp"

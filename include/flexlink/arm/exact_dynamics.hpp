@@ -59,10 +59,9 @@ void exactTermsInto(const ArmT& arm, NonlinearWorkspace<ArmT, typename DerivedQ:
   Scalar alpha = -q(0);
   double omega = 0.0;
   const bool base = baseAcceleration != std::complex<double>(0.0, 0.0);
-  Complex acceleration =
-      base ? Complex::polar(alpha) *
-                 Complex(Scalar(baseAcceleration.real()), Scalar(baseAcceleration.imag()))
-           : Complex(Scalar(0.0), Scalar(0.0));
+  Complex acceleration = base ? Complex::polar(alpha) * Complex(Scalar(baseAcceleration.real()),
+                                                                Scalar(baseAcceleration.imag()))
+                              : Complex(Scalar(0.0), Scalar(0.0));
   for (int i = 0; i < n; ++i) {
     const ExactLinkTerms& L = arm.exactTerms(i);
     const LinkParameters& link = arm.link(i);

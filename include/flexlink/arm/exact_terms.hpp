@@ -296,8 +296,8 @@ FLEXLINK_SETUP_INLINE ExactLinkTerms exactLinkTerms(const LinkParameters& link, 
     out(k++) = s.second;
     out(k++) = s.torque;
     for (int l = 0; l < m; ++l) {
-      for (double x : {s.Wx(l), s.Wy(l), s.v(l), s.f(l), s.tipDerivative(l).x,
-                       s.tipDerivative(l).y}) {
+      for (double x :
+           {s.Wx(l), s.Wy(l), s.v(l), s.f(l), s.tipDerivative(l).x, s.tipDerivative(l).y}) {
         out(k++) = x;
       }
       for (int r = 0; r < m; ++r) out(k++) = s.M(l, r);

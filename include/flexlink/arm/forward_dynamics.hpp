@@ -110,11 +110,12 @@ const char* indefiniteInertiaReason(const ArmT& arm) noexcept {
                                "large ones)";
 }
 /// Largest tip deflection relative to the link length, max |y_i(l_i)| / l_i, beyond which the
-/// first-order model's failure message suggests the geometrically exact model rather than the
-/// nonlinear one (docs/models.md, "Which model": on the paper's arm the nonlinear model is
-/// within millimetres of the exact one where link 1's tip deflection stays below about a
-/// quarter of its length, Fig. 9 at 0.2 N m, and decimetres off at 1.0 N m).
-inline constexpr double nonlinearModelDeflectionLimit = 0.25;
+/// first-order model's failure message suggests only the geometrically exact model, not the
+/// nonlinear one first (docs/models.md, "Which model"). Where the first-order model fails the
+/// deflections are still growing (Fig. 9: 0.10 of the length at 0.2 N m, where the nonlinear
+/// model stays within millimetres of the exact one; 0.12 at 1.0 N m, where it ends decimetres
+/// off), so the limit is low.
+inline constexpr double nonlinearModelDeflectionLimit = 0.1;
 /// The same reason at the state q where B lost definiteness: the first-order model's names the
 /// model that fits the deflections there.
 template <class ArmT, class DerivedQ>
@@ -130,7 +131,8 @@ std::string indefiniteInertiaReason(const ArmT& arm, const Eigen::MatrixBase<Der
   }
   std::string out = ": deflections too large for the first-order model (largest tip deflection " +
                     std::to_string(largest) + " of its link's length; try model: ";
-  out += largest <= nonlinearModelDeflectionLimit ? "nonlinear)" : "geometrically_exact)";
+  out += largest <= nonlinearModelDeflectionLimit ? "nonlinear, or geometrically_exact)"
+                                                  : "geometrically_exact)";
   return out;
 }
 }  // namespace detail

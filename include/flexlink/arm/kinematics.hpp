@@ -67,7 +67,8 @@ std::complex<double> exactLinkPoint(const ArmT& arm, int link, double x,
       w += weight * e;
       if (derivative) {
         for (int j = 0; j < m; ++j) {
-          derivative[j] += weight * arm.modeSet(link).shape(j).derivative(1, s) * Complex(0.0, 1.0) * e;
+          derivative[j] +=
+              weight * arm.modeSet(link).shape(j).derivative(1, s) * Complex(0.0, 1.0) * e;
         }
       }
     }

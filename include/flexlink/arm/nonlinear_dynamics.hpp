@@ -216,9 +216,10 @@ void exactTermsInto(const ArmT& arm, NonlinearWorkspace<ArmT, typename DerivedQ:
                     Eigen::MatrixBase<DerivedH>& h) noexcept;
 
 /// Evaluates B (if `B`) and h + generalised forces of a base acceleration (if `h`), for the
-/// nonlinear model (the geometrically exact model: exact_dynamics.hpp), in the storage of `w` (allocates nothing). qd is read only when h is
-/// requested. The scalar type of q, B and h is double, or a forward-mode differentiation scalar
-/// (derivatives.hpp: d tau / d q); qd stays double.
+/// nonlinear model (the geometrically exact model: exact_dynamics.hpp), in the storage of `w`
+/// (allocates nothing). qd is read only when h is requested. The scalar type of q, B and h is
+/// double, or a forward-mode differentiation scalar (derivatives.hpp: d tau / d q); qd stays
+/// double.
 template <bool WithInertia, bool WithBias, class ArmT, class DerivedQ, class DerivedV,
           class Inertia, class DerivedH>
 void nonlinearTermsInto(const ArmT& arm, NonlinearWorkspace<ArmT, typename DerivedQ::Scalar>& w,
@@ -226,8 +227,8 @@ void nonlinearTermsInto(const ArmT& arm, NonlinearWorkspace<ArmT, typename Deriv
                         std::complex<double> baseAcceleration, Inertia&& B,
                         Eigen::MatrixBase<DerivedH>& h) noexcept {
   if (arm.isGeometricallyExact()) {
-    exactTermsInto<WithInertia, WithBias>(arm, w, q, qd, baseAcceleration,
-                                          std::forward<Inertia>(B), h);
+    exactTermsInto<WithInertia, WithBias>(arm, w, q, qd, baseAcceleration, std::forward<Inertia>(B),
+                                          h);
     return;
   }
   using Scalar = typename DerivedQ::Scalar;
@@ -495,7 +496,8 @@ void nonlinearGravity(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q,
 }
 
 template <class ArmT, class DerivedQ>
-std::complex<double> exactFirstMoment(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q) noexcept;
+std::complex<double> exactFirstMoment(const ArmT& arm,
+                                      const Eigen::MatrixBase<DerivedQ>& q) noexcept;
 
 /// First moment integral(p dm) of the nonlinear or geometrically exact arm (links, hubs 2..n,
 /// payload), base frame.

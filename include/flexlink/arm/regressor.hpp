@@ -76,9 +76,9 @@ template <class ArmT>
 std::vector<RegressorParameter> regressorLayout(const ArmT& arm) {
   using Kind = RegressorParameter::Kind;
   if (arm.usesRecursion()) {
-    throw InvalidParameter(
-        "regressor: model is not first order; the regressor is that of the first-order model "
-        "(its table's coefficients are the parameters)");
+    throw InvalidParameter(std::string("regressor: model is ") + modelName(arm.model()) +
+                           "; the regressor is that of the first-order model (its table's "
+                           "coefficients are the parameters)");
   }
   std::vector<RegressorParameter> layout;
   const InertiaTable& table = arm.inertiaTable();

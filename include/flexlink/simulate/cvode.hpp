@@ -285,9 +285,9 @@ void integrateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
     }
     if (!problem.lastError.empty()) what += " - " + problem.lastError;
     if (problem.indefinite) {
-      throw IntegrationError("CVODE: B(q) is not positive definite", problem.indefiniteTime,
-                             detail::indefiniteInertiaReason(arm, state.head(arm.coordinates())) + " (" +
-                                 what + ")");
+      throw IntegrationError(
+          "CVODE: B(q) is not positive definite", problem.indefiniteTime,
+          detail::indefiniteInertiaReason(arm, state.head(arm.coordinates())) + " (" + what + ")");
     }
     throw IntegrationError(what, problem.nonFinite ? problem.nonFiniteTime : t);
   };
