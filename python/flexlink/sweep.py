@@ -70,6 +70,21 @@ def _text_of(source: Any, kind: str) -> Tuple[str, str]:
         return f.read(), path
 
 
+#: The largest worker count `sweep` starts a LocalCluster with (README "Limits of arm files").
+MAX_WORKERS = 256
+
+
+def _count(value: Any, name: str, largest: Optional[int] = None) -> Optional[int]:
+    """None, or a whole number >= 1 (and <= largest); ValueError naming the argument otherwise."""
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1 or (
+            largest is not None and value > largest):
+        bound = f"1..{largest}" if largest is not None else ">= 1"
+        raise ValueError(f"{name}: expected None or a whole number {bound}, got {value!r}")
+    return int(value)
+
+
 def _run_chunk(arm_text: str, arm_path: str, spec_text: str, spec_path: str, base: list,
                indices: Sequence[int], links: int) -> list:
     """A worker's task: the rows of `indices` (the spec is re-read: plain text travels)."""
@@ -91,12 +106,16 @@ def sweep(arm: Any, spec: Any, *, scheduler: str = "local", workers: Optional[in
                number of cores), closed afterwards; "serial": this process, no dask; or a
                scheduler address ("tcp://host:8786") of a running cluster.
     client:    an existing dask.distributed Client (overrides scheduler).
+    workers:   the LocalCluster's processes, 1..MAX_WORKERS (256); None: the number of cores.
     shard:     (i, n): only the i-th of n contiguous slices, as `flexlink sweep --shard i/n`.
     overrides: {key path: value} applied to every case first (the CLI's --set).
+    chunk_size: cases per dask task, >= 1 (None: about four tasks per worker).
     A case that fails is a row with status "failed" or "invalid" and its message, never an
     exception of the sweep.
     """
     from . import _override_pairs
+    workers = _count(workers, "workers", MAX_WORKERS)
+    chunk_size = _count(chunk_size, "chunk_size")
     arm_text, arm_path = _text_of(arm, "arm")
     spec_text, spec_path = _text_of(spec, "sweep")
     pairs = _override_pairs(overrides)

@@ -134,3 +134,13 @@ def test_example_sweep_file(tmp_path):
     status, model = table.column("status"), table.column("model")
     assert "failed" in set(status[model == "first_order"])
     assert set(status[model == "nonlinear"]) == {"ok"}
+
+
+@pytest.mark.parametrize("argument, value", [
+    ("workers", 0), ("workers", -1), ("workers", 2.5), ("workers", "2"), ("workers", True),
+    ("workers", 10**6), ("chunk_size", 0), ("chunk_size", -1), ("chunk_size", 1.5)])
+def test_nonsensical_worker_counts_and_chunk_sizes_are_refused(argument, value):
+    # (workers=-1 never returned; chunk_size=-1 gave an empty table)
+    spec = {"grid": {"payload.mass": [0.0, 0.1]}, "outputs": ["frequencies"]}
+    with pytest.raises(ValueError, match=argument):
+        flexlink.sweep(PAPER, spec, scheduler="local", **{argument: value})
