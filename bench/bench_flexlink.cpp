@@ -35,22 +35,18 @@ ArmData<PaperArm, plan::Table>& paperTable() {
   static ArmData<PaperArm, plan::Table> data = createData<plan::Table>(paperArm());
   return data;
 }
-// The paper's arm under the nonlinear model (docs/models.md).
+// The paper's arm under another model (docs/models.md).
+PaperArm paperArmUnder(ArmModel model) {
+  ArmParameters p = deLucaSiciliano1991Arm();
+  p.model = model;
+  return PaperArm(p);
+}
 const PaperArm& paperArmNonlinear() {
-  static const PaperArm arm = [] {
-    ArmParameters p = deLucaSiciliano1991Arm();
-    p.model = ArmModel::Nonlinear;
-    return PaperArm(p);
-  }();
+  static const PaperArm arm = paperArmUnder(ArmModel::Nonlinear);
   return arm;
 }
-// The paper's arm under the geometrically exact model (docs/models.md).
 const PaperArm& paperArmExact() {
-  static const PaperArm arm = [] {
-    ArmParameters p = deLucaSiciliano1991Arm();
-    p.model = ArmModel::GeometricallyExact;
-    return PaperArm(p);
-  }();
+  static const PaperArm arm = paperArmUnder(ArmModel::GeometricallyExact);
   return arm;
 }
 const TwoLinkExplicitModel& paperExplicit() {

@@ -13,9 +13,13 @@
 #include "flexlink/simulate/cvode.hpp"
 #include "flexlink/simulate/paper_runs.hpp"
 #include "flexlink/simulate/rk4.hpp"
+#include "reference_models.hpp"
 #include "support.hpp"
 
 using namespace flexlink;
+using test::bruteForceInertia;
+using test::christoffelBias;
+using test::fittedSlope;
 using test::relativeError;
 
 namespace {
@@ -40,74 +44,6 @@ Eigen::VectorXd randomState(std::mt19937& rng, const DynamicArm& arm, double fra
     if (m > 0) q.segment(o, m) *= fraction * std::abs(unit(rng)) * arm.link(i).length / tip;
   }
   return q;
-}
-
-/// B by brute force: sum over Gauss points of rho w J^T J with the point Jacobians of
-/// kinematics.hpp (exact slope rotation, foreshortening), plus hubs and payload.
-Eigen::MatrixXd bruteForceInertia(const DynamicArm& arm, const Eigen::VectorXd& q) {
-  using Rule = boost::math::quadrature::gauss<double, 30>;
-  const int n = arm.links(), N = arm.coordinates();
-  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(N, N), J(2, N);
-  Eigen::RowVectorXd angular = Eigen::RowVectorXd::Zero(N);  // d alpha_i / dq
-  for (int i = 0; i < n; ++i) {
-    const LinkParameters& L = arm.link(i);
-    angular(i) = 1.0;
-    B += L.hubInertia * angular.transpose() * angular;
-    if (i > 0) {
-      pointJacobian(arm, i, 0.0, q, J);
-      B += L.hubMass * J.transpose() * J;
-    }
-    const int panels = 24;
-    const double h = L.length / panels;
-    for (int p = 0; p < panels; ++p) {
-      for (std::size_t k = 0; k < Rule::abscissa().size(); ++k) {
-        for (int sign : {1, -1}) {
-          if (sign < 0 && Rule::abscissa()[k] == 0.0) continue;
-          const double x = (p + 0.5) * h + sign * 0.5 * h * Rule::abscissa()[k];
-          pointJacobian(arm, i, x, q, J);
-          B += L.density * 0.5 * h * Rule::weights()[k] * J.transpose() * J;
-        }
-      }
-    }
-    for (int j = 0; j < arm.modes(i); ++j)
-      angular(arm.offset(i) + j) = arm.tipSlopes()(arm.offset(i) + j);
-  }
-  pointJacobian(arm, n - 1, arm.link(n - 1).length, q, J);
-  B += arm.parameters().payload.mass * J.transpose() * J;
-  B += arm.parameters().payload.inertia * angular.transpose() * angular;
-  return B;
-}
-
-/// h = Bdot qd - 1/2 d(qd^T B qd)/dq (eq. 26) with dB/dq_k by central differences.
-Eigen::VectorXd christoffelBias(const DynamicArm& arm, const Eigen::VectorXd& q,
-                                const Eigen::VectorXd& qd) {
-  const int N = arm.coordinates();
-  Eigen::VectorXd h = Eigen::VectorXd::Zero(N);
-  const double step = 1e-5;
-  for (int k = 0; k < N; ++k) {
-    Eigen::VectorXd qp = q, qm = q;
-    qp(k) += step;
-    qm(k) -= step;
-    const Eigen::MatrixXd dB = (inertia(arm, qp) - inertia(arm, qm)) / (2 * step);
-    const Eigen::VectorXd dBqd = dB * qd;
-    h += dBqd * qd(k);
-    h(k) -= 0.5 * qd.dot(dBqd);
-  }
-  return h;
-}
-
-double slope(const std::vector<double>& x, const std::vector<double>& y) {
-  // least-squares slope of log y over log x
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double n = static_cast<double>(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double lx = std::log(x[i]), ly = std::log(y[i]);
-    sx += lx;
-    sy += ly;
-    sxx += lx * lx;
-    sxy += lx * ly;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
 }  // namespace
@@ -203,10 +139,10 @@ TEST_CASE("nonlinear model meets the first-order model in the small-deflection l
       dhDeflection.push_back(dh.tail(M).cwiseAbs().maxCoeff());
     }
     INFO("links " << modes.size());
-    CHECK(std::abs(slope(scales, dBJoint) - 2.0) < 0.1);
-    CHECK(std::abs(slope(scales, dBDeflection) - 1.0) < 0.1);
-    CHECK(std::abs(slope(scales, dhJoint) - 2.0) < 0.1);
-    CHECK(std::abs(slope(scales, dhDeflection) - 1.0) < 0.1);
+    CHECK(std::abs(fittedSlope(scales, dBJoint) - 2.0) < 0.1);
+    CHECK(std::abs(fittedSlope(scales, dBDeflection) - 1.0) < 0.1);
+    CHECK(std::abs(fittedSlope(scales, dhJoint) - 2.0) < 0.1);
+    CHECK(std::abs(fittedSlope(scales, dhDeflection) - 1.0) < 0.1);
     // and at zero deflection the models agree to rounding
     Eigen::VectorXd q = q0;
     q.tail(M).setZero();

@@ -86,7 +86,7 @@ def load_arm(path: PathLike, *, overrides: Overrides = None, scenario: str = "",
     """The arm of a YAML arm file (README "Arm files"), validated as `flexlink simulate` does.
 
     overrides:  {key path: value} applied to the file before it is read, e.g.
-                {"links[1].payload.mass": 0.2, "scenarios.fig9.duration": 1.0} (the CLI's
+                {"payload.mass": 0.2, "links[1].rigidity": 2.0} (the CLI's
                 --set); the changed file is validated as a whole.
     scenario:   whose damping D the arm gets (default: the file's default scenario, as
                 `flexlink eval`); simulate() always uses the damping of the scenario it runs.

@@ -467,6 +467,13 @@ void applyOverride(YAML::Node& root, const Override& o, const std::string& path)
     if (end == std::string::npos) end = o.key.size();
     const std::string name = o.key.substr(i, end - i);
     if (name.empty()) fail("empty key name");
+    if (node.IsSequence()) {  // (e.g. links.0.modes: lists take [index])
+      const bool index = name.find_first_not_of("0123456789") == std::string::npos;
+      const std::string rest = o.key.substr(end);
+      fail(done + " is a list: write " + done + "[" + (index ? name : "i") + "]" +
+           (index ? rest : "." + name + rest) + " (lists take [index], " + done + " has " +
+           std::to_string(node.size()) + " entries)");
+    }
     if (!node.IsMap()) fail((done.empty() ? "the file" : done) + " is not a mapping");
     done += (done.empty() ? "" : ".") + name;
     i = end;

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import flexlink
-from conftest import NONLINEAR, PAPER, THREE_LINK, close, run_cli
+from conftest import EXAMPLES, NONLINEAR, PAPER, THREE_LINK, close, run_cli
 
 
 def test_paper_arm_properties(paper_arm):
@@ -123,6 +123,9 @@ def test_overrides():
     ({"links[0].modes": 0.5}, "(override): links[0].modes: expected a whole number"),
     ({"links[7].modes": 1}, "override links[7].modes: links has 2 entries, no [7]"),
     ({"name.first": 1}, "override name.first: name is not a mapping"),
+    ({"links.0.modes": 4}, "override links.0.modes: links is a list: write links[0].modes "
+                           "(lists take [index], links has 2 entries)"),
+    ({"links.modes": 4}, "links is a list: write links[i].modes (lists take [index]"),
     ({"links[x]": 1}, "expected a list index in [], got 'x'"),
     ({"payload.colour": "red"}, "payload.colour: unknown key"),
     ({"links[0].modes": 4}, "scenarios.fig5.initial.q: expected 8 numbers, got 6"),
@@ -143,3 +146,14 @@ def test_scenario_damping():
                           flexlink.damping(damped))
     with pytest.raises(flexlink.InputError, match=r"unknown scenario 'nope' \(the file defines: fig5, fig6"):
         flexlink.load_arm(PAPER, scenario="nope")
+
+
+def test_the_readme_set_example_runs():
+    # the README's own --set example (it once named links[1].payload, which does not exist)
+    import re
+    import shlex
+    readme = (EXAMPLES.parent / "README.md").read_text(encoding="utf-8")
+    line = next(m.group(1) for m in re.finditer(r"`(--set [^`]*)`", readme)
+                if "--set" in m.group(1).split()[0] and m.group(1).count("--set") > 1)
+    code, _, err = run_cli("modes", PAPER, *shlex.split(line), check=False)
+    assert code == 0, err
