@@ -9,6 +9,8 @@
 #include <set>
 #include <sstream>
 
+#include "yaml_document.hpp"
+
 namespace flexlink::tools {
 namespace {
 
@@ -645,15 +647,12 @@ ArmFile readArmFile(const std::string& path, const std::vector<Override>& overri
   return readArmText(readBoundedFile(path, "a YAML arm file"), path, overrides);
 }
 
-ArmFile readArmText(const std::string& text, const std::string& path,
-                    const std::vector<Override>& overrides) {
-  using L = FileLimits;
-  const Reader r(path);
+YAML::Node loadSingleDocument(const std::string& text, const std::string& path,
+                              const std::string& kind) {
   if (const Location bad = firstInvalidUtf8(text); bad.line > 0) {
     throw InputError(path + ":" + std::to_string(bad.line) + ":" + std::to_string(bad.column) +
                      ": the file is not UTF-8 text (YAML requires it)");
   }
-  YAML::Node root;
   try {
     std::istringstream in(text);
     YAML::Parser parser(in);
@@ -665,16 +664,23 @@ ArmFile readArmText(const std::string& text, const std::string& path,
         throw InputError(path + ":" + std::to_string(probe.start.line + 1) + ":" +
                          std::to_string(probe.start.column + 1) +
                          (stuck ? ": malformed YAML: unexpected text where a document should start"
-                                : ": a second YAML document; an arm file holds exactly one"));
+                                : ": a second YAML document; " + kind + " holds exactly one"));
       }
     }
-    root = YAML::Load(text);
+    return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
                      std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
   } catch (const YAML::Exception& e) {
     throw InputError(path + ": malformed YAML: " + e.what());
   }
+}
+
+ArmFile readArmText(const std::string& text, const std::string& path,
+                    const std::vector<Override>& overrides) {
+  using L = FileLimits;
+  const Reader r(path);
+  YAML::Node root = loadSingleDocument(text, path, "an arm file");
   if (root.IsNull())
     throw InputError(path + ":1:1: the file is empty (expected a mapping with at least 'links:')");
   for (const Override& o : overrides) applyOverride(root, o, path);

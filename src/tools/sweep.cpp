@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "loaded_arm.hpp"
+#include "yaml_document.hpp"
 
 namespace flexlink::tools {
 namespace {
@@ -120,23 +121,18 @@ SweepSpec readSweepFile(const std::string& path) {
 }
 
 SweepSpec readSweepText(const std::string& text, const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
-                     std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
-  } catch (const YAML::Exception& e) {
-    throw InputError(path + ": malformed YAML: " + e.what());
-  }
+  // (one document, UTF-8, as an arm file: a second document was read without a word)
+  const YAML::Node root = loadSingleDocument(text, path, "a sweep file");
   if (!root.IsMap())
     throw InputError(path + ":1:1: expected a mapping with grid: and/or runs: (README: Sweeps)");
   SweepSpec spec;
   spec.path = path;
+  std::set<std::string> seen;
   for (const auto& kv : root) {
     const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "";
     if (key != "scenario" && key != "grid" && key != "runs" && key != "outputs")
       fail(path, kv.first, key, "unknown key (expected one of: grid, outputs, runs, scenario)");
+    if (!seen.insert(key).second) fail(path, kv.first, key, "duplicate key");
   }
   if (const YAML::Node s = root["scenario"]) {
     if (!s.IsScalar()) fail(path, s, "scenario", "expected a scenario name");

@@ -118,6 +118,12 @@ def test_invalid_cases_and_bad_sweep_files(tmp_path):
         ("colour: red\n", "bad.yaml:1:1: colour: unknown key"),
         ("scenario: fig9\n", "a sweep needs grid: or runs:"),
         ("grid: {a: [1], b: [1]}\nruns: [{a: 2}]\n", "grid.a: also set by runs"),
+        # (read without complaint before: the second grid replaced the first, the second
+        # document was dropped)
+        ("grid: {payload.mass: [0.1]}\ngrid: {payload.mass: [0.2]}\n",
+         "bad.yaml:2:1: grid: duplicate key"),
+        ("grid: {payload.mass: [0.1]}\n---\ngrid: {payload.mass: [0.2]}\n",
+         "bad.yaml:2:1: a second YAML document; a sweep file holds exactly one"),
     ]:
         bad.write_text(text)
         with pytest.raises(flexlink.InputError) as error:
