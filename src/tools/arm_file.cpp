@@ -241,21 +241,29 @@ TorqueProfile<Eigen::Dynamic> readTorqueCsv(const Reader& r, const YAML::Node& f
       start = comma + 1;
     }
     std::vector<double> row;
-    bool numeric = true;
-    for (const auto& [column, text] : cells) {
+    const auto parse = [](const std::string& text, double& v) {
       std::size_t used = 0;
-      double v = 0.0;
       try {
         v = std::stod(text, &used);
       } catch (const std::exception&) {
         used = 0;
       }
-      if (used == 0 || text.find_first_not_of(" \t", used) != std::string::npos) {
-        if (times.empty() && values.empty() && lineNumber == 1) {
-          numeric = false;  // a header row
-          break;
-        }
-        bad(column, "expected a number, got '" + shortened(text) + "'");
+      return used > 0 && text.find_first_not_of(" \t", used) == std::string::npos;
+    };
+    // Line 1 is a header if none of its cells is a number; a row with some numbers is data
+    // (a typo in the first data row was taken for a header and the row dropped without a word).
+    bool numeric = true;
+    if (lineNumber == 1) {
+      double ignored = 0.0;
+      numeric = false;
+      for (const auto& cell : cells) numeric = numeric || parse(cell.second, ignored);
+    }
+    for (const auto& [column, text] : cells) {
+      if (!numeric) break;
+      double v = 0.0;
+      if (!parse(text, v)) {
+        bad(column, "expected a number, got '" + shortened(text) + "'" +
+                        (lineNumber == 1 ? " (a header row holds names only)" : ""));
       }
       if (!std::isfinite(v)) bad(column, "expected a finite number, got '" + shortened(text) + "'");
       row.push_back(v);

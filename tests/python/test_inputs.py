@@ -78,6 +78,9 @@ def test_pd_block_equals_a_python_pd(arm_file):
     ("0,1,2\n1,1\n", "torques.csv:2:1: expected 3 numbers (t, u1..u2), got 2"),
     ("0,1,nan\n", "torques.csv:1:5: expected a finite number, got 'nan'"),
     ("t,u1,u2\n", "holds no torque rows"),
+    # a first data row with a typo was taken for a header and dropped without a word
+    ("0,0.2,0.2x\n0.5,-0.2,-0.2\n",
+     "torques.csv:1:7: expected a number, got '0.2x' (a header row holds names only)"),
 ])
 def test_csv_errors(tmp_path, csv, message):
     (tmp_path / "torques.csv").write_text(csv)
