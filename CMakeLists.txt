@@ -73,7 +73,7 @@ endif()
 # units then declare that code instead of compiling it (a unit with Arm<2, 2> and forward
 # dynamics: docs/architecture.md, "Compile time"). Without it the library stays header-only.
 # Used by this project's CLI, Python module and tests; a user of the installed headers does the
-# same with one source file of their own (README, "Compile time").
+# same with one source file of their own (docs/cpp.md, "Compile time").
 add_library(flexlink_setup STATIC EXCLUDE_FROM_ALL src/setup/arm_setup.cpp)
 add_library(flexlink::setup ALIAS flexlink_setup)
 set_target_properties(flexlink_setup PROPERTIES EXPORT_NAME setup POSITION_INDEPENDENT_CODE ON)

@@ -33,7 +33,7 @@ run("${CMAKE_COMMAND}" --build "${WORK}/core")
 run("${WORK}/core/core_consumer")
 run("${WORK}/core/core_consumer_separate")
 
-# README: cmake -S . -B build-install -DCMAKE_BUILD_TYPE=Release -DFLEXLINK_BUILD_TESTS=OFF
+# docs/cpp.md ("From CMake"): cmake -S . -B build-install -DCMAKE_BUILD_TYPE=Release -DFLEXLINK_BUILD_TESTS=OFF
 #         cmake --build build-install --target flexlink_arm_file   (the reader without the CLI)
 #         cmake --install build-install --prefix /your/prefix
 run("${CMAKE_COMMAND}" -S "${ROOT}" -B "${WORK}/build-reader" -G "${GENERATOR}"

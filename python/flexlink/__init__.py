@@ -12,7 +12,7 @@ inextensible rods valid at any deflection (model "geometrically_exact"). SI unit
 angles in rad, deflection coordinates in m (mode shapes normalised as in the paper), torques in
 N m, times in s.
 
-Arms come from YAML arm files (the CLI's schema, README "Arm files") or Python dicts::
+Arms come from YAML arm files (the CLI's schema, docs/cli.md "YAML arm files") or Python dicts::
 
     import flexlink
     arm = flexlink.load_arm("examples/de_luca_siciliano_1991.yaml")
@@ -83,7 +83,7 @@ def _override_pairs(overrides: Overrides):
 
 def load_arm(path: PathLike, *, overrides: Overrides = None, scenario: str = "",
              fixed_size: bool = True) -> Arm:
-    """The arm of a YAML arm file (README "Arm files"), validated as `flexlink simulate` does.
+    """The arm of a YAML arm file (docs/cli.md "YAML arm files"), validated as `flexlink simulate` does.
 
     overrides:  {key path: value} applied to the file before it is read, e.g.
                 {"payload.mass": 0.2, "links[1].rigidity": 2.0} (the CLI's

@@ -1,7 +1,7 @@
 """Parameter sweeps of an arm file, on this process or on dask.distributed.
 
 A sweep is a grid or list of key-path overrides of an arm file and the scalar results wanted
-(README "Sweeps"; the same file as `flexlink sweep ARM.yaml SWEEP.yaml`). Each case runs in
+(docs/cli.md "Sweeps"; the same file as `flexlink sweep ARM.yaml SWEEP.yaml`). Each case runs in
 C++ (flexlink._flexlink.sweep_cases) and gives one row; the table is the CLI's, byte for byte.
 """
 
@@ -70,7 +70,7 @@ def _text_of(source: Any, kind: str) -> Tuple[str, str]:
         return f.read(), path
 
 
-#: The largest worker count `sweep` starts a LocalCluster with (README "Limits of arm files").
+#: The largest worker count `sweep` starts a LocalCluster with (docs/cli.md "Limits of arm files").
 MAX_WORKERS = 256
 
 

@@ -110,7 +110,7 @@ class Reader {
     if (!(v >= low && v <= high)) {
       fail(node, path,
            "expected a number in [" + formatLimit(low) + ", " + formatLimit(high) +
-               "] (README: limits of arm files), got " + node.Scalar());
+               "] (docs/cli.md: limits of arm files), got " + node.Scalar());
     }
     return v;
   }
@@ -714,7 +714,7 @@ ArmFile readArmText(const std::string& text, const std::string& path,
     r.fail(links, "links",
            "at most " + std::to_string(L::maxLinks) +
                " links (the closed form's table grows "
-               "combinatorially with the links; README: limits of arm files), got " +
+               "combinatorially with the links; docs/cli.md: limits of arm files), got " +
                std::to_string(links.size()));
   }
   int coordinates = 0;
@@ -737,7 +737,7 @@ ArmFile readArmText(const std::string& text, const std::string& path,
     if (coordinates > L::maxCoordinates) {
       r.fail(l["modes"], p + ".modes",
              "the arm has more than " + std::to_string(L::maxCoordinates) +
-                 " coordinates n + sum m_i (README: limits of arm files)");
+                 " coordinates n + sum m_i (docs/cli.md: limits of arm files)");
     }
     file.arm.links.push_back(link);
   }

@@ -76,7 +76,7 @@ B, h, K (its diagonal), D, the tip position and the energy. D is the scenario's 
 constexpr const char* kSweepHelp =
     R"(flexlink sweep ARM.yaml SWEEP.yaml [-o RESULTS.csv] [--jobs K] [--shard I/N]
 
-Runs every case of a sweep (README "Sweeps": a grid or list of key-path overrides of the arm
+Runs every case of a sweep (docs/cli.md "Sweeps": a grid or list of key-path overrides of the arm
 file and the outputs wanted) and writes one CSV row per case:
   index,<keys>,status,<outputs>,message
 status: ok, failed (the run stopped: its outputs up to then, the reason in message) or
@@ -176,7 +176,7 @@ double rangedOption(const Arguments& a, const std::string& name, double fallback
   const double v = numberOption(a, name, fallback);
   if (!(v >= low && v <= high)) {
     throw InputError("option " + name + ": expected a number in [" + formatLimit(low) + ", " +
-                     formatLimit(high) + "] (README: limits of arm files), got '" +
+                     formatLimit(high) + "] (docs/cli.md: limits of arm files), got '" +
                      a.options.at(name) + "'");
   }
   return v;

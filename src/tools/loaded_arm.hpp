@@ -100,7 +100,7 @@ class RunResult : public SampleSink {
   }
 };
 
-/// What a sweep keeps of a run (README "Sweeps"): the peak and settling of the link tip
+/// What a sweep keeps of a run (docs/cli.md "Sweeps"): the peak and settling of the link tip
 /// deflections, the final state, the energy change; no samples (the settling time from a
 /// staircase of later maxima).
 class RunSummary : public SampleSink {

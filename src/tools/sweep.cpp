@@ -124,7 +124,7 @@ SweepSpec readSweepText(const std::string& text, const std::string& path) {
   // (one document, UTF-8, as an arm file: a second document was read without a word)
   const YAML::Node root = loadSingleDocument(text, path, "a sweep file");
   if (!root.IsMap())
-    throw InputError(path + ":1:1: expected a mapping with grid: and/or runs: (README: Sweeps)");
+    throw InputError(path + ":1:1: expected a mapping with grid: and/or runs: (docs/cli.md: Sweeps)");
   SweepSpec spec;
   spec.path = path;
   std::set<std::string> seen;
@@ -173,7 +173,7 @@ SweepSpec readSweepText(const std::string& text, const std::string& path) {
     }
   }
   if (!root["grid"] && !root["runs"])
-    throw InputError(path + ":1:1: a sweep needs grid: or runs: (README: Sweeps)");
+    throw InputError(path + ":1:1: a sweep needs grid: or runs: (docs/cli.md: Sweeps)");
   spec.keys = runKeys;
   spec.keys.insert(spec.keys.end(), spec.gridKeys.begin(), spec.gridKeys.end());
   if (spec.keys.size() > SweepLimits::maxKeys)

@@ -1,4 +1,4 @@
-// Parameter sweeps (README "Sweeps"): a sweep file lists variations of an arm file as key-path
+// Parameter sweeps (docs/cli.md "Sweeps"): a sweep file lists variations of an arm file as key-path
 // overrides (a grid or a list of runs) and the scalar results wanted; each case runs on its own
 // and becomes one row of a table. Shared by `flexlink sweep` and the Python flexlink.sweep.
 #pragma once

@@ -7,7 +7,7 @@ int main() {
   const flexlink::Arm<2, 2> arm(flexlink::deLucaSiciliano1991Arm());
   using V = flexlink::Arm<2, 2>::Vector;
   const V qdd = flexlink::forwardDynamics(arm, V::Zero(), V::Zero(), Eigen::Vector2d(0.1, 0.0));
-  // the same through a workspace of the kernel plan (README, "Compile time")
+  // the same through a workspace of the kernel plan (docs/cpp.md, "Compile time")
   auto data = flexlink::createData<flexlink::plan::Kernel>(arm);
   const bool ok =
       flexlink::forwardDynamics(arm, data, V::Zero(), V::Zero(), Eigen::Vector2d(0.1, 0.0));

@@ -1,5 +1,5 @@
 /// \file
-/// Reading a YAML arm file (schema in README.md) into validated library types, as the CLI does.
+/// Reading a YAML arm file (schema in docs/cli.md) into validated library types, as the CLI does.
 /// Every error names the file, line, column and key path, and what was expected. Compiled code:
 /// link the `flexlink::arm_file` component (yaml-cpp, and CVODE for the scenarios' options).
 #pragma once
@@ -25,7 +25,7 @@ class InputError : public Error {
   using Error::Error;
 };
 
-/// Bounds on what an arm file may ask for (README "Limits of arm files"): each keeps one run
+/// Bounds on what an arm file may ask for (docs/cli.md "Limits of arm files"): each keeps one run
 /// within seconds of setup and a bounded amount of memory and disk.
 struct FileLimits {
   static constexpr std::size_t maxFileBytes = 1 << 20;  ///< 1 MiB of YAML
