@@ -124,7 +124,8 @@ SweepSpec readSweepText(const std::string& text, const std::string& path) {
   // (one document, UTF-8, as an arm file: a second document was read without a word)
   const YAML::Node root = loadSingleDocument(text, path, "a sweep file");
   if (!root.IsMap())
-    throw InputError(path + ":1:1: expected a mapping with grid: and/or runs: (docs/cli.md: Sweeps)");
+    throw InputError(path +
+                     ":1:1: expected a mapping with grid: and/or runs: (docs/cli.md: Sweeps)");
   SweepSpec spec;
   spec.path = path;
   std::set<std::string> seen;
