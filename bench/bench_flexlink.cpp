@@ -373,22 +373,17 @@ void BM_RK4_PaperRun_DynamicArm(benchmark::State& s) {
   const Eigen::VectorXd q0 = run.q0;
   timeRuns(s, out, [&] { simulateRk4(arm, q0, Eigen::VectorXd::Zero(6), input, o, out); });
 }
-void BM_RK4_PaperRun_Nonlinear(benchmark::State& s) {
+// The paper run (fig9) of `arm` by RK4 at the paper's step.
+void timePaperRun(benchmark::State& s, const PaperArm& arm) {
   const PaperRun run = paperRuns()[4];
   const auto input = run.input();
   Trajectory<PaperArm> out;
   Rk4Options o;
   o.outputStep = 1e-2;
-  timeRuns(s, out, [&] { simulateRk4(paperArmNonlinear(), run.q0, V6::Zero(), input, o, out); });
+  timeRuns(s, out, [&] { simulateRk4(arm, run.q0, V6::Zero(), input, o, out); });
 }
-void BM_RK4_PaperRun_GeometricallyExact(benchmark::State& s) {
-  const PaperRun run = paperRuns()[4];
-  const auto input = run.input();
-  Trajectory<PaperArm> out;
-  Rk4Options o;
-  o.outputStep = 1e-2;
-  timeRuns(s, out, [&] { simulateRk4(paperArmExact(), run.q0, V6::Zero(), input, o, out); });
-}
+void BM_RK4_PaperRun_Nonlinear(benchmark::State& s) { timePaperRun(s, paperArmNonlinear()); }
+void BM_RK4_PaperRun_GeometricallyExact(benchmark::State& s) { timePaperRun(s, paperArmExact()); }
 void BM_CVODE_PaperRun(benchmark::State& s) {
   const PaperRun run = paperRuns()[4];
   const auto input = run.input();
