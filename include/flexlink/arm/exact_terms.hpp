@@ -30,7 +30,7 @@ struct ExactLinkTerms {
   int offset = 0;  ///< index of delta_i1 in q
   int panels = 0;
   double length = 0.0, density = 0.0, panelLength = 0.0;
-  /// phi_j'(x_k) at the K = 8 panels nodes, row k (panel by panel, ascending x)
+  /// phi_j'(x_k) at the K = 8 P nodes of the P panels, row k (panel by panel, ascending x)
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> slope;
   Eigen::VectorXd tipSlope;  ///< phi_j'(l)
   /// the panel rule scaled to this link: h S (running integrals), h w (weights), rho h w
