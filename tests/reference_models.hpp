@@ -1,6 +1,6 @@
 // Independent computations shared by the tests of the nonlinear and geometrically exact models:
-// B by brute-force quadrature of the point Jacobians, h from finite differences of B, and the
-// fitted order of a power law.
+// B by brute-force quadrature of the point Jacobians, h from finite differences of B, point
+// Jacobians by differences of the positions, and the fitted order of a power law.
 #pragma once
 
 #include <Eigen/Core>
@@ -64,6 +64,20 @@ inline Eigen::VectorXd christoffelBias(const DynamicArm& arm, const Eigen::Vecto
     h(k) -= 0.5 * qd.dot(dBqd);
   }
   return h;
+}
+
+/// d p / d q (2 x N) of the point at abscissa x on `link` by central differences of its
+/// position (step 1e-6).
+inline Eigen::MatrixXd pointJacobianByDifferences(const DynamicArm& arm, int link, double x,
+                                                  const Eigen::VectorXd& q) {
+  Eigen::MatrixXd fd(2, arm.coordinates());
+  for (int k = 0; k < arm.coordinates(); ++k) {
+    Eigen::VectorXd qp = q, qm = q;
+    qp(k) += 1e-6;
+    qm(k) -= 1e-6;
+    fd.col(k) = (pointPosition(arm, link, x, qp) - pointPosition(arm, link, x, qm)) / 2e-6;
+  }
+  return fd;
 }
 
 /// The least-squares slope of log y over log x.

@@ -135,15 +135,9 @@ TEST_CASE("geometrically exact point Jacobians are the derivatives of the positi
   for (int link = 0; link < arm.links(); ++link) {
     for (double fraction : {0.37, 1.0}) {
       const double x = fraction * arm.link(link).length;
-      Eigen::MatrixXd J(2, arm.coordinates()), fd(2, arm.coordinates());
+      Eigen::MatrixXd J(2, arm.coordinates());
       pointJacobian(arm, link, x, q, J);
-      for (int k = 0; k < arm.coordinates(); ++k) {
-        Eigen::VectorXd qp = q, qm = q;
-        qp(k) += 1e-6;
-        qm(k) -= 1e-6;
-        fd.col(k) = (pointPosition(arm, link, x, qp) - pointPosition(arm, link, x, qm)) / 2e-6;
-      }
-      CHECK(relativeError(J, fd) < 1e-8);
+      CHECK(relativeError(J, test::pointJacobianByDifferences(arm, link, x, q)) < 1e-8);
     }
   }
   const int last = arm.links() - 1;

@@ -66,15 +66,9 @@ TEST_CASE("nonlinear point Jacobians are the derivatives of the positions", "[no
   const Eigen::VectorXd q = randomState(rng, arm, 0.6);
   for (int link = 0; link < arm.links(); ++link) {
     const double x = 0.7 * arm.link(link).length;
-    Eigen::MatrixXd J(2, arm.coordinates()), fd(2, arm.coordinates());
+    Eigen::MatrixXd J(2, arm.coordinates());
     pointJacobian(arm, link, x, q, J);
-    for (int k = 0; k < arm.coordinates(); ++k) {
-      Eigen::VectorXd qp = q, qm = q;
-      qp(k) += 1e-6;
-      qm(k) -= 1e-6;
-      fd.col(k) = (pointPosition(arm, link, x, qp) - pointPosition(arm, link, x, qm)) / 2e-6;
-    }
-    CHECK(relativeError(J, fd) < 1e-8);
+    CHECK(relativeError(J, test::pointJacobianByDifferences(arm, link, x, q)) < 1e-8);
   }
   // the tip is the end of the last link's points
   CHECK(relativeError(tipPosition(arm, q),
