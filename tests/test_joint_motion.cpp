@@ -135,8 +135,8 @@ TEST_CASE("spin-up beam (Kane, Ryan and Banerjee 1987): the models, converged in
   CHECK(peak[1] > peak[0] + 0.01);
   // the geometrically exact model carries the stiffening too: the nonlinear model's answer to
   // within its third-order kinematics (measured 2.2 mm over the run, peak lags 0.5712 and
-  // 0.5734 m; the nonlinear model's distance to an independent exact reference of this beam,
-  // docs/models.md)
+  // 0.5734 m; as large as the distance reported between the nonlinear model and an independent
+  // exact reference of this beam, docs/models.md)
   const double apart = (converged[2] - converged[1]).cwiseAbs().maxCoeff();
   INFO("geometrically exact and nonlinear tip deflections differ by " << apart << " m");
   CHECK(apart < 3e-3);
