@@ -120,19 +120,36 @@ if(FLEXLINK_BUILD_TOOLS)
   target_compile_definitions(test_cli_safety PRIVATE FLEXLINK_CLI="$<TARGET_FILE:flexlink_cli>"
                                                      FLEXLINK_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
   add_dependencies(test_cli_safety flexlink_cli)
-  # Inputs the fuzzer found (and hand-written hostile ones): each must load or be an InputError.
-  add_executable(fuzz_replay fuzz/fuzz_arm_file.cpp fuzz/replay_main.cpp)
-  target_link_libraries(fuzz_replay PRIVATE flexlink_arm_file)
-  target_compile_options(fuzz_replay PRIVATE ${FLEXLINK_WARNING_FLAGS})
-  if(FLEXLINK_FUZZ)  # clang only: scripts/sanitize builds and runs it for a bounded time
-    add_executable(fuzz_arm_file fuzz/fuzz_arm_file.cpp)
-    target_link_libraries(fuzz_arm_file PRIVATE flexlink_arm_file)
-    target_compile_options(fuzz_arm_file PRIVATE -fsanitize=fuzzer)
-    target_link_options(fuzz_arm_file PRIVATE -fsanitize=fuzzer)
-  endif()
+  # The libFuzzer targets (tests/fuzz/fuzz_NAME.cpp): the arm-file reader, the override parser,
+  # the sweep-file reader and the torque CSV reader. Each has a replay executable of the inputs
+  # the fuzzer found and hand-written hostile ones (each must load or be an InputError), run by
+  # ctest; with FLEXLINK_FUZZ (clang only) also the fuzzer, which scripts/sanitize runs for a
+  # bounded time.
+  function(flexlink_fuzz_target name lib)
+    add_executable(fuzz_replay_${name} fuzz/fuzz_${name}.cpp fuzz/replay_main.cpp)
+    target_link_libraries(fuzz_replay_${name} PRIVATE ${lib})
+    target_compile_options(fuzz_replay_${name} PRIVATE ${FLEXLINK_WARNING_FLAGS})
+    if(FLEXLINK_FUZZ)
+      add_executable(fuzz_${name} fuzz/fuzz_${name}.cpp)
+      target_link_libraries(fuzz_${name} PRIVATE ${lib})
+      target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+      target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    endif()
+  endfunction()
+  flexlink_fuzz_target(arm_file flexlink_arm_file)
+  flexlink_fuzz_target(override flexlink_arm_file)
+  flexlink_fuzz_target(sweep flexlink_sweep_file)
+  flexlink_fuzz_target(csv flexlink_arm_file)
   add_test(NAME fuzz_regressions
-           COMMAND fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions
+           COMMAND fuzz_replay_arm_file ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions
                    ${PROJECT_SOURCE_DIR}/examples)
+  add_test(NAME fuzz_regressions_override
+           COMMAND fuzz_replay_override ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/overrides)
+  add_test(NAME fuzz_regressions_sweep
+           COMMAND fuzz_replay_sweep ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/sweeps
+                   ${PROJECT_SOURCE_DIR}/examples/sweeps)
+  add_test(NAME fuzz_regressions_csv
+           COMMAND fuzz_replay_csv ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/csv)
 endif()
 
 if(FLEXLINK_BUILD_TOOLS)

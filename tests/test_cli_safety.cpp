@@ -440,3 +440,358 @@ TEST_CASE("SIGINT and SIGTERM keep the samples so far and leave no temporaries",
   CHECK(fs::is_empty(tmp));
   CHECK(noTemporaries(scratch()));
 }
+
+#if defined(__SANITIZE_ADDRESS__)
+#define FLEXLINK_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FLEXLINK_TEST_ASAN 1
+#endif
+#endif
+
+// ---- The second audit (overrides, tables, sweeps, joint motion, signals): one case per class of
+// defect it found. Each failed before the fix (the comment says how).
+
+namespace {
+
+/// Nested aliases: 9^7 = 4782969 nodes once expanded, from about 240 bytes.
+std::string aliasBomb(bool flow) {
+  std::string text = flow ? "{" : "";
+  const std::string names = "abcdefg";
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const std::string item = k == 0 ? "x" : std::string("*") + names[k - 1];
+    std::string list = "[";
+    for (int i = 0; i < 9; ++i) list += (i ? "," : "") + item;
+    list += "]";
+    const std::string anchor = k + 1 < names.size() ? std::string("&") + names[k] + " " : "";
+    text += flow ? (k ? ", " : "") + std::string(1, names[k]) + ": " + anchor + list
+                 : std::string(1, names[k]) + ": " + anchor + list + "\n";
+  }
+  return text + (flow ? "}" : "");
+}
+
+/// Runs the CLI with its address space limited to `megabytes` (fork, setrlimit, exec).
+Run runLimited(const std::vector<std::string>& arguments, long megabytes) {
+  const fs::path out = scratch() / "stdout.txt", err = scratch() / "stderr.txt";
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    const struct rlimit limit = {static_cast<rlim_t>(megabytes) << 20,
+                                 static_cast<rlim_t>(megabytes) << 20};
+    ::setrlimit(RLIMIT_AS, &limit);
+    const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644),
+              e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(o, 1);
+    ::dup2(e, 2);
+    std::vector<std::string> words = {FLEXLINK_CLI};
+    words.insert(words.end(), arguments.begin(), arguments.end());
+    std::vector<char*> argv;
+    for (auto& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    ::execv(FLEXLINK_CLI, argv.data());
+    ::_exit(127);
+  }
+  int raw = 0;
+  struct rusage usage {};
+  ::wait4(child, &raw, 0, &usage);
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -WTERMSIG(raw), slurp(out), slurp(err), 0.0,
+          usage.ru_maxrss};
+}
+
+/// A torque CSV of `rows` rows t,u1 (one link).
+fs::path torqueCsv(const std::string& name, int rows) {
+  std::string text = "t,u1\n";
+  text.reserve(static_cast<std::size_t>(rows) * 12);
+  for (int k = 0; k < rows; ++k) text += std::to_string(k) + ",0.1\n";
+  return write(name, text);
+}
+
+const std::string kOneLinkArm =
+    "links:\n  - {length: 0.5, density: 0.2, rigidity: 1.0, modes: 2, hub_mass: 1.0, "
+    "hub_inertia: 0.1}\n";
+
+}  // namespace
+
+TEST_CASE("YAML aliases are counted wherever YAML is read: --set values and sweep files",
+          "[cli][safety][limits]") {
+  // before: the --set value expanded to gigabytes (bad_alloc, exit 1) and so did the sweep file
+  const Run set = run({"simulate", kPaper, "--set", "payload.mass=" + aliasBomb(true)});
+  INFO(set.err);
+  CHECK(aliasBomb(true).size() < 260);
+  CHECK(set.status == 2);
+  CHECK(contains(set.err, "(override payload.mass):1:"));
+  CHECK(contains(set.err, "expands to more than 65536 YAML nodes"));
+  CHECK(set.seconds < 10);
+  CHECK(set.maxResidentKb < 400000);
+  const fs::path sweep =
+      write("bomb.sweep.yaml", aliasBomb(false) + "runs:\n  - {payload.mass: *f}\n");
+  const Run s = run({"sweep", kPaper, sweep.string()});
+  INFO(s.err);
+  CHECK(s.status == 2);
+  CHECK(contains(s.err, sweep.string() + ":"));
+  CHECK(contains(s.err, "expands to more than"));
+  CHECK(s.maxResidentKb < 400000);
+  // within the file's bound, but a value longer than an override may be
+  std::string inner = "[1,1,1,1,1,1,1,1,1,1]";
+  for (int k = 0; k < 4; ++k) {
+    std::string next = "[";
+    for (int i = 0; i < 10; ++i) next += (i ? "," : "") + inner;
+    inner = next + "]";
+  }
+  const fs::path wide = write("wide.sweep.yaml", "runs:\n  - {payload.mass: " + inner + "}\n");
+  const Run w = run({"sweep", kPaper, wide.string()});
+  INFO(w.err);
+  CHECK(w.status == 2);
+  CHECK(contains(w.err,
+                 "wide.sweep.yaml:2:20: runs[0].payload.mass: the value is longer than 65536"));
+}
+
+TEST_CASE("setup is bounded: a table named again is shared, rows count over all scenarios",
+          "[cli][safety][limits]") {
+  torqueCsv("rows.csv", 200000);
+  const auto arm = [&](int scenarios) {
+    std::string text = kOneLinkArm + "scenarios:\n";
+    for (int k = 0; k < scenarios; ++k)
+      text += "  s" + std::to_string(k) +
+              ": {torque: {type: csv, file: " + (k % 2 ? "./rows.csv" : "rows.csv") +
+              "}, duration: 0.1, output_step: 0.01}\n";
+    return write("rows" + std::to_string(scenarios) + ".yaml", text);
+  };
+  // 9 x 200000 rows: read once (one file, two names), within the budget of 2000000 rows
+  const Run within = run({"modes", arm(9).string()});
+  INFO(within.err);
+  CHECK(within.status == 0);
+  CHECK(within.maxResidentKb < 1500000);
+  // 11 x 200000: beyond it (before: accepted, each scenario parsing and holding its copy)
+  const Run beyond = run({"modes", arm(11).string()});
+  INFO(beyond.err);
+  CHECK(beyond.status == 2);
+  CHECK(contains(beyond.err, "scenarios.s10.torque.file"));
+  CHECK(contains(beyond.err, "more than 2000000 rows in all"));
+}
+
+TEST_CASE("a signal during setup stops it at once", "[cli][safety][signals]") {
+  torqueCsv("setup.csv", 1000000);
+  const fs::path arm =
+      write("setup.yaml", kOneLinkArm +
+                              "scenarios:\n  s: {torque: {type: csv, file: setup.csv}, "
+                              "duration: 1000, output_step: 0.01}\n");
+  const fs::path out = write("setup-out.csv", "previous\n");
+  const auto start = std::chrono::steady_clock::now();
+  const Run r = run({"simulate", arm.string(), "-o", out.string()}, SIGINT, [&] {
+    return std::chrono::steady_clock::now() - start > std::chrono::milliseconds(100);
+  });
+  INFO(r.err);
+  CHECK(r.status == 130);
+  // before: the setup went on, then the run stopped at its first sample
+  CHECK(contains(r.err, "interrupted during setup"));
+  CHECK(slurp(out) == "previous\n");
+  CHECK(noTemporaries(scratch()));
+}
+
+TEST_CASE("every failure of a sweep case is a row, out of memory included",
+          "[cli][safety][sweep]") {
+#ifdef FLEXLINK_TEST_ASAN
+  WARN("skipped under AddressSanitizer (its shadow memory needs an unlimited address space)");
+  return;
+#endif
+  // case 1 reads a table of 1000000 rows, more than the address space allows; cases 0 and 2 fit
+  torqueCsv("big.csv", 1000000);
+  const fs::path arm =
+      write("oom.yaml", kOneLinkArm +
+                            "scenarios:\n  s: {torque: {type: constant, value: [0.1]}, "
+                            "duration: 0.05, output_step: 0.01}\n");
+  const fs::path sweep =
+      write("oom.sweep.yaml",
+            "runs:\n  - {}\n  - {scenarios.s.torque: {type: csv, file: big.csv}}\n  - {}\n");
+  for (const std::string jobs : {"1", "2"}) {
+    const fs::path table = scratch() / ("oom" + jobs + ".csv");
+    const Run r = runLimited(
+        {"sweep", arm.string(), sweep.string(), "--jobs", jobs, "-o", table.string()}, 160);
+    INFO(r.err);
+    // before: --jobs 2 aborted (SIGABRT, no table), --jobs 1 lost every row (exit 1)
+    CHECK(r.status == 0);
+    const std::string csv = slurp(table);
+    INFO(csv);
+    CHECK(std::count(csv.begin(), csv.end(), '\n') == 4);
+    CHECK(contains(csv, "\n1,\"{type: csv, file: big.csv}\",failed,"));
+    CHECK(contains(csv, "out of memory"));
+    CHECK(contains(csv, "\n0,,ok,"));
+    CHECK(contains(csv, "\n2,,ok,"));
+  }
+  CHECK(noTemporaries(scratch()));
+}
+
+TEST_CASE("-o never replaces an input of the run: torque CSVs and sweep files",
+          "[cli][safety][outputs]") {
+  const fs::path csv = write("inputs-torque.csv", "t,u1\n0,0.1\n");
+  const fs::path arm =
+      write("inputs.yaml", kOneLinkArm +
+                               "scenarios:\n  s: {torque: {type: csv, file: inputs-torque.csv}, "
+                               "duration: 0.05, output_step: 0.01}\n");
+  const fs::path sweep = write("inputs.sweep.yaml", "grid:\n  payload.mass: [0.0, 0.1]\n");
+  // before: the torque CSV was replaced by the run's samples
+  for (const auto& args : std::vector<std::vector<std::string>>{
+           {"simulate", arm.string(), "-o", csv.string()},
+           {"simulate", arm.string(), "-o", (scratch() / "." / "inputs-torque.csv").string()},
+           {"simulate", arm.string(), "--plot", csv.string()},
+           {"sweep", arm.string(), sweep.string(), "-o", csv.string()},
+           {"sweep", arm.string(), sweep.string(), "-o", sweep.string()}}) {
+    const Run r = run(args);
+    INFO(r.err);
+    CHECK(r.status == 2);
+    CHECK(contains(r.err, "is the input file"));
+  }
+  CHECK(slurp(csv) == "t,u1\n0,0.1\n");
+  CHECK(slurp(sweep) == "grid:\n  payload.mass: [0.0, 0.1]\n");
+}
+
+TEST_CASE("signals and progress are seen inside the integration, between samples far apart",
+          "[cli][safety][signals]") {
+  const fs::path out = scratch() / "far.csv";
+  const auto start = std::chrono::steady_clock::now();
+  const auto after = [&](int ms) {
+    return [&start, ms] {
+      return std::chrono::steady_clock::now() - start > std::chrono::milliseconds(ms);
+    };
+  };
+  // 20000 s of Fig. 9 in one output step: minutes of RK4 (before: neither stopped nor reported)
+  const Run r = run({"simulate", kPaper, "--scenario", "fig9", "--duration", "20000",
+                     "--output-step", "20000", "-o", out.string()},
+                    SIGINT, after(5600));
+  INFO(r.err);
+  CHECK(r.status == 130);
+  CHECK(contains(r.err, "flexlink: t = "));  // the progress line, every 5 s of wall time
+  CHECK(contains(r.err, "partial run"));
+  CHECK(r.seconds < 8);
+  CHECK(slurp(out).rfind("t,theta1", 0) == 0);  // the sample at t = 0, kept
+  // a sweep of such cases stops too, and its summary says what is missing
+  const fs::path sweep = write("far.sweep.yaml",
+                               "grid:\n  scenarios.fig9.duration: [20000, 20001, 20002]\n"
+                               "  scenarios.fig9.output_step: [1]\n");
+  const auto sweepStart = std::chrono::steady_clock::now();
+  const Run s =
+      run({"sweep", kPaper, sweep.string(), "--jobs", "1", "-o",
+           (scratch() / "far-table.csv").string()},
+          SIGINT, [&] {
+            return std::chrono::steady_clock::now() - sweepStart > std::chrono::milliseconds(1500);
+          });
+  INFO(s.err);
+  CHECK(s.status == 130);
+  CHECK(contains(s.err, "interrupted by SIGINT: 3 of the shard's cases not in the table"));
+  CHECK(s.seconds < 5);
+  CHECK(noTemporaries(scratch()));
+}
+
+TEST_CASE("an override of a node shared through an alias changes only its own place",
+          "[cli][safety][overrides]") {
+  using flexlink::tools::readArmText;
+  const std::string yaml =
+      "links:\n  - &link {length: 0.5, density: 0.2, rigidity: 1.0, modes: 2}\n  - *link\n"
+      "scenarios:\n  a: &s {duration: 0.5, output_step: 0.1}\n  b: *s\n";
+  // before: links[0].modes=3 also gave the second link (written *link) 3 modes
+  const auto file = readArmText(yaml, "shared.yaml", {{"links[0].modes", "3"}});
+  CHECK(file.arm.links[0].modes == 3);
+  CHECK(file.arm.links[1].modes == 2);
+  const auto second = readArmText(yaml, "shared.yaml",
+                                  {{"links[1].rigidity", "2.0"}, {"scenarios.b.duration", "1.0"}});
+  CHECK(second.arm.links[0].rigidity == 1.0);
+  CHECK(second.arm.links[1].rigidity == 2.0);
+  CHECK(second.scenario("a").duration == 0.5);
+  CHECK(second.scenario("b").duration == 1.0);
+  // the file's own places are still named in an error outside the override
+  try {
+    (void)readArmText(yaml + "gravity: [0, 1e9]\n", "shared.yaml", {{"links[0].modes", "3"}});
+    FAIL("accepted");
+  } catch (const flexlink::tools::InputError& e) {
+    CHECK(contains(e.what(), "shared.yaml:7:"));
+  }
+}
+
+TEST_CASE("runs far outside their model say so; the paper's runs do not",
+          "[cli][safety][validity]") {
+  // a soft link thrown 20 rad in 0.1 s: tip deflections of metres on a 0.5 m link, where the
+  // first-order B stays definite (before: exit 0, sweep status ok, not a word)
+  const fs::path arm =
+      write("thrown.yaml",
+            "links:\n  - {length: 0.5, density: 0.2, rigidity: 0.001, modes: 2, hub_mass: 1.0, "
+            "hub_inertia: 0.1}\nscenarios:\n  throw:\n    joint_motion: {type: rest_to_rest, "
+            "amplitude: [20.0], duration: 0.1}\n    duration: 0.5\n    output_step: 0.01\n");
+  const Run r = run({"simulate", arm.string(), "-o", (scratch() / "thrown.csv").string()});
+  INFO(r.err);
+  CHECK(r.status == 0);
+  CHECK(contains(r.err, "warning: outside the first_order model: the tip deflection of link 1"));
+  CHECK(contains(r.err, "try model: geometrically_exact"));
+  const fs::path sweep = write(
+      "thrown.sweep.yaml", "grid:\n  scenarios.throw.joint_motion.amplitude: [[20.0], [0.01]]\n");
+  const Run s = run({"sweep", arm.string(), sweep.string()});
+  INFO(s.err);
+  CHECK(s.status == 0);
+  CHECK(contains(s.out, "\n0,[20.0],outside_model,"));
+  CHECK(contains(s.out, "\n1,[0.01],ok,"));
+  CHECK(contains(s.err, "1 outside the model"));
+  const Run paper = run({"simulate", kPaper, "--scenario", "fig9", "-o", "/dev/null"});
+  CHECK(paper.status == 0);
+  CHECK_FALSE(contains(paper.err, "warning"));
+}
+
+TEST_CASE("the contract: exit 2, located messages, the documented rules hold",
+          "[cli][safety][contract]") {
+  // a non-UTF-8 --set value with --format json (before: exit 1 from the JSON writer)
+  const Run utf = run({"simulate", kPaper, "--format", "json", "--set", "name=caf\xe9"});
+  INFO(utf.err);
+  CHECK(utf.status == 2);
+  CHECK(contains(utf.err, "(override name):1:4: not UTF-8"));
+  const Run located = run({"simulate", kPaper, "--set", "payload.mass=-1"});
+  CHECK(located.status == 2);
+  CHECK(contains(located.err, "(override)"));
+  CHECK_FALSE(contains(located.err, ":0:0"));
+  // a joint-motion table that starts moving (before: refused, qd must be 0)
+  const fs::path table =
+      write("moving.yaml", kOneLinkArm +
+                               "scenarios:\n  m:\n    joint_motion: {type: table, times: [0, 1], "
+                               "positions: [[0], [0.5]], rates: [[0.5], [0.5]], "
+                               "accelerations: [[0], [0]]}\n    duration: 1\n"
+                               "    output_step: 0.1\n");
+  const Run moving = run({"simulate", table.string(), "-o", "-"});
+  INFO(moving.err);
+  CHECK(moving.status == 0);
+  const Run wrongStart = run({"simulate", table.string(), "--qd0", "0,0,0"});
+  CHECK(wrongStart.status == 2);
+  CHECK(contains(wrongStart.err, "position and rate at t = 0 (q[0] = 0, qd[0] = 0.5)"));
+  // the README's --set example, and deg on the joints of --q0
+  const Run readme = run({"simulate", kPaper, "--scenario", "fig9", "--duration", "0.1", "--set",
+                          "payload.mass=0.2", "--set", "links[1].rigidity=2.0", "--set",
+                          "scenarios.fig9.torque.amplitude=[0.1, 0.1]", "-o", "/dev/null"});
+  INFO(readme.err);
+  CHECK(readme.status == 0);
+  const fs::path one = write("deg.yaml", kOneLinkArm);
+  const Run deg = run({"simulate", one.string(), "--q0", "30deg,0,0", "--duration", "0.01",
+                       "--output-step", "0.01", "-o", "-"});
+  INFO(deg.err);
+  CHECK(deg.status == 0);
+  CHECK(contains(deg.out, "\n0,0.52359877559829"));
+  const Run degDeflection = run({"simulate", one.string(), "--q0", "0,1deg,0"});
+  CHECK(degDeflection.status == 2);
+  CHECK(contains(degDeflection.err, "entry 2 ('1deg') is not a joint angle"));
+  // shards: the message states the rule
+  const fs::path sweep = write("shard.sweep.yaml", "grid:\n  payload.mass: [0.0, 0.1]\n");
+  for (const std::string shard : {"2/2", "1/0", "1234567/9", "a/b"}) {
+    const Run r = run({"sweep", kPaper, sweep.string(), "--shard", shard});
+    CHECK(r.status == 2);
+    CHECK(contains(r.err, "whole numbers of at most 6 digits with 0 <= I < N"));
+  }
+  // a sweep file: one document, no repeated key
+  const Run twice = run({"sweep", kPaper,
+                         write("twice.sweep.yaml",
+                               "grid:\n  payload.mass: [0]\n"
+                               "grid:\n  payload.mass: [1]\n")
+                             .string()});
+  CHECK(twice.status == 2);
+  CHECK(contains(twice.err, ":3:1: grid: duplicate key"));
+  const Run documents =
+      run({"sweep", kPaper,
+           write("docs.sweep.yaml", "grid:\n  payload.mass: [0]\n---\nruns: [{}]\n").string()});
+  CHECK(documents.status == 2);
+  CHECK(contains(documents.err, "second YAML document"));
+}

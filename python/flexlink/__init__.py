@@ -28,12 +28,21 @@ from __future__ import annotations
 
 import json
 import os
+import warnings
 from dataclasses import dataclass, field
 from typing import Any, Callable, Mapping, Optional, Sequence, Union
 
 import numpy as np
 
 from . import _flexlink as _core
+
+if int(np.__version__.split(".")[0]) > _core._numpy_major_supported:
+    # (arrays would be read with the wrong layout: wrong numbers, then a crash)
+    raise ImportError(
+        f"flexlink's extension was built with pybind11 {_core._pybind11_version}, which reads "
+        f"NumPy {_core._numpy_major_supported}.x arrays only, but this interpreter has NumPy "
+        f"{np.__version__} ({np.__file__}). Use the interpreter it was built for (Debian's "
+        "/usr/bin/python3 with python3-numpy), or rebuild it with pybind11 >= 2.12.")
 from ._flexlink import (  # noqa: F401  (re-exported)
     Arm,
     DimensionMismatch,
@@ -47,7 +56,7 @@ __version__ = _core.__version__
 
 __all__ = [
     "Arm", "Error", "InputError", "InvalidParameter", "DimensionMismatch", "NumericalFailure",
-    "IntegrationError", "Trajectory",
+    "IntegrationError", "OutsideModelWarning", "Trajectory",
     "load_arm", "arm_from_yaml", "arm_from_dict",
     "inertia", "bias", "coriolis_matrix", "inertia_rate", "stiffness", "damping",
     "input_matrix", "generalized_gravity", "gravity_stiffness",
@@ -355,7 +364,9 @@ class Trajectory:
 
     t (S,) [s]; q, qd (S, N); u (S, n) the joint torques applied from each sample on; tip (S, 2)
     [m]; tip_deflection (S, n) [m]; energy (S,) [J]. `failure` is None for a completed run, else
-    the reason (the samples up to `failure_time` are kept).
+    the reason (the samples up to `failure_time` are kept). `outside_model` is None, or what the
+    run reached beyond its model's deflection limit (docs/models.md "Where each model holds";
+    simulate also warns with OutsideModelWarning).
     """
     t: np.ndarray
     q: np.ndarray
@@ -373,6 +384,7 @@ class Trajectory:
     failure: Optional[str] = None
     failure_time: Optional[float] = None
     coordinate_names: Sequence[str] = field(default_factory=list)
+    outside_model: Optional[str] = None
 
     @property
     def theta(self) -> np.ndarray:
@@ -390,6 +402,10 @@ class Trajectory:
             return 0.0
         worst = float(np.max(np.abs(self.energy - self.energy[0])))
         return worst / abs(self.energy[0]) if self.energy[0] != 0 else worst
+
+
+class OutsideModelWarning(UserWarning):
+    """A run went beyond the deflections its model is meant for (Trajectory.outside_model)."""
 
 
 class IntegrationError(Error):
@@ -421,7 +437,8 @@ def simulate(arm: Arm, scenario: str = "", *, integrator: Optional[str] = None,
                  default, or at every stage). An exception in it ends the run and is re-raised.
     check:       True: raise IntegrationError if the run fails; False: return the samples so
                  far with `failure` set.
-    The run uses the damping of its scenario; Ctrl-C stops it (KeyboardInterrupt).
+    The run uses the damping of its scenario; Ctrl-C stops it (KeyboardInterrupt), also between
+    samples far apart.
     """
     request = _core.RunRequest()
     request.scenario = scenario or ""
@@ -439,8 +456,11 @@ def simulate(arm: Arm, scenario: str = "", *, integrator: Optional[str] = None,
     failure = raw.pop("failure") or None
     failure_time = raw.pop("failure_time")
     failure_time = failure_time if failure else None
+    outside = raw.pop("outside_model") or None
     run = Trajectory(**raw, failure=failure, failure_time=failure_time,
-                     coordinate_names=list(arm.coordinate_names))
+                     coordinate_names=list(arm.coordinate_names), outside_model=outside)
+    if outside:
+        warnings.warn(outside, OutsideModelWarning, stacklevel=2)
     if failure and check:
         raise IntegrationError(failure, run)
     return run

@@ -23,8 +23,10 @@ class SweepTable:
     """The rows of a sweep, in case order.
 
     columns: index, the override keys, status, the result columns, message.
-    rows:    one dict per case: {"index", "values" (the keys' YAML text), "status" ("ok",
-             "failed": the run stopped, outputs up to then; "invalid": the case was refused),
+    rows:    one dict per case: {"index", "values" (the keys' YAML text), "status" ("ok";
+             "outside_model": completed beyond the model's deflection limit, docs/models.md;
+             "failed": the run stopped, outputs up to then, or the case failed otherwise, e.g.
+             out of memory; "invalid": the case was refused),
              "message", "results" (floats, NaN where not available)}.
     csv:     the table as `flexlink sweep` writes it (the header only for shard 0).
     """
@@ -57,14 +59,11 @@ class SweepTable:
 
 
 def _text_of(source: Any, kind: str) -> Tuple[str, str]:
-    """(YAML text, name for messages) of a path, an Arm read from a file, or a dict."""
+    """(YAML text, name for messages) of a path, an Arm (the text it was read from), or a dict."""
     if isinstance(source, Mapping):
         return json.dumps(source, indent=1), f"<{kind} dict>"
     if isinstance(source, _core.Arm):
-        if not source.path or source.path.startswith("<"):
-            raise ValueError(f"{kind}: an Arm made from text or a dict has no file; pass the "
-                             "path or the dict instead")
-        source = source.path
+        return source.text, source.path
     path = os.fspath(source)
     with open(path, "r", encoding="utf-8") as f:
         return f.read(), path
@@ -98,7 +97,8 @@ def sweep(arm: Any, spec: Any, *, scheduler: str = "local", workers: Optional[in
           chunk_size: Optional[int] = None) -> SweepTable:
     """Runs every case of a sweep and gathers one row per case.
 
-    arm:       the arm file (a path, an Arm loaded from a file, or a dict in the arm schema).
+    arm:       the arm file (a path, an Arm with the overrides it was loaded with, or a dict in
+               the arm schema).
     spec:      the sweep (a path to SWEEP.yaml or a dict), e.g.
                {"scenario": "fig9", "grid": {"payload.mass": [0.0, 0.1, 0.2]},
                 "outputs": ["peak_tip_deflection", "frequencies"]}.
@@ -118,16 +118,22 @@ def sweep(arm: Any, spec: Any, *, scheduler: str = "local", workers: Optional[in
     chunk_size = _count(chunk_size, "chunk_size")
     arm_text, arm_path = _text_of(arm, "arm")
     spec_text, spec_path = _text_of(spec, "sweep")
-    pairs = _override_pairs(overrides)
+    # an Arm's own overrides first (the arm as it was loaded), then the sweep's
+    pairs = (list(arm.overrides) if isinstance(arm, _core.Arm) else []) + \
+        _override_pairs(overrides)
     parsed = _core.read_sweep_text(spec_text, spec_path, pairs)
     base = _core.arm_from_text(arm_text, arm_path, False, "", pairs)
     if parsed.scenario and parsed.scenario not in base.scenarios:
         base.with_scenario_damping(parsed.scenario)  # raises the CLI's "unknown scenario"
     links = base.links
     count = parsed.cases
-    shard_index, shards = (0, 1) if shard is None else shard
-    if not (isinstance(shards, int) and isinstance(shard_index, int) and 0 <= shard_index < shards):
-        raise ValueError(f"shard: expected (i, n) with 0 <= i < n, got {shard!r}")
+    pair = (0, 1) if shard is None else shard
+    if not (isinstance(pair, (tuple, list)) and len(pair) == 2 and
+            all(isinstance(v, (int, np.integer)) and not isinstance(v, bool) for v in pair) and
+            0 <= pair[0] < pair[1] < 10**6):
+        raise ValueError(f"shard: expected (i, n), whole numbers with 0 <= i < n <= 999999 (the "
+                         f"CLI's --shard I/N), got {shard!r}")
+    shard_index, shards = int(pair[0]), int(pair[1])
     first, last = _core.shard_range(count, shard_index, shards)
     indices = list(range(first, last))
 

@@ -34,12 +34,18 @@ struct Rows {
   py::array_t<double, py::array::c_style | py::array::forcecast> array;
   Eigen::Map<const RowMatrix> data{nullptr, 0, 0};
   bool batch = false;
+  /// Row r of the batch (batchRows): one row, 1-D or 2-D, serves every r.
+  auto row(long r) const { return data.row(data.rows() == 1 ? 0 : r).transpose(); }
 };
 
 Rows asRows(const py::handle& value, long width, const char* name) {
   Rows r;
   r.array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
-  if (!r.array) throw DimensionMismatch(std::string(name) + ": expected an array of numbers");
+  if (!r.array) {
+    if (PyErr_ExceptionMatches(PyExc_MemoryError)) throw py::error_already_set();
+    PyErr_Clear();
+    throw DimensionMismatch(std::string(name) + ": expected an array of numbers");
+  }
   const auto& a = r.array;
   if (a.ndim() == 1) {
     flexlink::detail::requireSize(name, static_cast<long>(a.shape(0)), width);
@@ -62,16 +68,20 @@ Eigen::VectorXd asVector(const py::handle& value, long size, const char* name) {
   return r.data.row(0).transpose();
 }
 
-/// The row count shared by the arguments (1-D arguments broadcast over the rows).
+/// The row count of a row-wise call, NumPy's broadcasting over the rows: a 1-D argument and a
+/// 2-D one of one row serve every row; the other 2-D arguments have the same number of rows R
+/// (0 included), whatever their order. The result is 2-D if any argument is.
 long batchRows(std::initializer_list<const Rows*> args) {
   long rows = 1;
   for (const Rows* a : args) {
-    if (!a->batch) continue;
-    if (rows != 1 && a->data.rows() != rows) {
-      throw DimensionMismatch("batch arguments have " + std::to_string(rows) + " and " +
-                              std::to_string(a->data.rows()) + " rows");
+    const long r = a->data.rows();
+    if (!a->batch || r == 1) continue;
+    if (rows != 1 && r != rows) {
+      throw DimensionMismatch("row-wise arguments have " + std::to_string(rows) + " and " +
+                              std::to_string(r) +
+                              " rows (each is 1-D, one row, or the same number of rows)");
     }
-    rows = a->data.rows();
+    rows = r;
   }
   return rows;
 }
@@ -125,6 +135,23 @@ struct PythonController {
     }
   }
 };
+
+/// A keepRunning poll for runs with the GIL released: checks Python's signals (on the main
+/// thread; elsewhere a no-op), keeping the exception a handler raised (KeyboardInterrupt) in
+/// `error` and saying stop. Never throws.
+std::function<bool()> signalPoll(std::exception_ptr& error) {
+  return [&error]() noexcept {
+    if (error) return false;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() == 0) return true;
+    try {
+      throw py::error_already_set();
+    } catch (...) {
+      error = std::current_exception();
+    }
+    return false;
+  };
+}
 
 py::dict trajectoryDict(RunResult&& r) {
   const long rows = static_cast<long>(r.time.size());
@@ -218,6 +245,15 @@ PYBIND11_MODULE(_flexlink, m) {
   });
 
   m.attr("__version__") = kVersion;
+  // The NumPy major versions this build's pybind11 reads arrays of (NumPy 2 changed the array
+  // descriptor's layout; pybind11 before 2.12 then reads garbage): the package checks it first.
+  m.attr("_pybind11_version") = std::to_string(PYBIND11_VERSION_MAJOR) + "." +
+                                std::to_string(PYBIND11_VERSION_MINOR) + "." +
+                                std::to_string(PYBIND11_VERSION_PATCH);
+  m.attr("_numpy_major_supported") =
+      (PYBIND11_VERSION_MAJOR > 2 || (PYBIND11_VERSION_MAJOR == 2 && PYBIND11_VERSION_MINOR >= 12))
+          ? 2
+          : 1;
 
   py::class_<LoadedArm, std::shared_ptr<LoadedArm>>(m, "Arm")
       .def_property_readonly("links", &LoadedArm::links)
@@ -227,6 +263,14 @@ PYBIND11_MODULE(_flexlink, m) {
       .def_property_readonly("name", [](const LoadedArm& a) { return a.file().name; })
       .def_property_readonly("description", [](const LoadedArm& a) { return a.file().description; })
       .def_property_readonly("path", [](const LoadedArm& a) { return a.file().path; })
+      .def_property_readonly("text", [](const LoadedArm& a) { return a.file().text; })
+      .def_property_readonly("overrides",
+                             [](const LoadedArm& a) {
+                               std::vector<std::pair<std::string, std::string>> out;
+                               for (const auto& o : a.file().overrides)
+                                 out.emplace_back(o.key, o.value);
+                               return out;
+                             })
       .def_property_readonly("scenarios",
                              [](const LoadedArm& a) {
                                std::vector<std::string> names;
@@ -338,19 +382,15 @@ PYBIND11_MODULE(_flexlink, m) {
                            a.forwardDynamicsRows(Q.data, V.data, U.data, out);
                          });
         });
-  m.def("inverse_dynamics",
-        [](const LoadedArm& a, const py::handle& q, const py::handle& qd, const py::handle& qdd) {
-          return rowwise(
-              a, q, qd, qdd, a.coordinates(), "qdd", a.coordinates(),
-              [&](const Rows& Q, const Rows& V, const Rows& A, long rows, RowMatrix& out) {
-                for (long r = 0; r < rows; ++r) {
-                  out.row(r) = inverseDynamics(a.dynamic(), Q.data.row(Q.batch ? r : 0).transpose(),
-                                               V.data.row(V.batch ? r : 0).transpose(),
-                                               A.data.row(A.batch ? r : 0).transpose())
-                                   .transpose();
-                }
-              });
-        });
+  m.def("inverse_dynamics", [](const LoadedArm& a, const py::handle& q, const py::handle& qd,
+                               const py::handle& qdd) {
+    return rowwise(a, q, qd, qdd, a.coordinates(), "qdd", a.coordinates(),
+                   [&](const Rows& Q, const Rows& V, const Rows& A, long rows, RowMatrix& out) {
+                     for (long r = 0; r < rows; ++r)
+                       out.row(r) =
+                           inverseDynamics(a.dynamic(), Q.row(r), V.row(r), A.row(r)).transpose();
+                   });
+  });
   m.def("joint_space_inverse_dynamics", [](const LoadedArm& a, const py::handle& q,
                                            const py::handle& qd, const py::handle& thetaDDot) {
     const Eigen::VectorXd qv = asVector(q, a.coordinates(), "q"),
@@ -392,9 +432,7 @@ PYBIND11_MODULE(_flexlink, m) {
       const Rows Q = asRows(q, N, "q"), V = asRows(qd, N, "qd");
       const long rows = batchRows({&Q, &V});
       Eigen::VectorXd out(rows);
-      for (long r = 0; r < rows; ++r)
-        out(r) = f(a.dynamic(), Q.data.row(Q.batch ? r : 0).transpose(),
-                   V.data.row(V.batch ? r : 0).transpose());
+      for (long r = 0; r < rows; ++r) out(r) = f(a.dynamic(), Q.row(r), V.row(r));
       if (anyBatch({&Q, &V})) return py::cast(out);
       return py::float_(out(0));
     });
@@ -511,15 +549,17 @@ PYBIND11_MODULE(_flexlink, m) {
           };
         }
         RunResult result;
+        std::exception_ptr signal;  // e.g. KeyboardInterrupt, raised after the run stopped
         {
           py::gil_scoped_release release;
-          result = a.simulate(r, [] {  // lets Ctrl-C stop a long run
-            py::gil_scoped_acquire gil;
-            if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-          });
+          result = a.simulate(r, signalPoll(signal));  // lets Ctrl-C stop a long run
         }
+        if (signal) std::rethrow_exception(signal);
         if (callback && *callback->error) std::rethrow_exception(*callback->error);
-        return trajectoryDict(std::move(result));
+        const std::string outside = runner::validityWarning(a.dynamic().model(), result);
+        py::dict d = trajectoryDict(std::move(result));
+        d["outside_model"] = outside;
+        return d;
       },
       py::arg("arm"), py::arg("request"), py::arg("controller") = py::none());
 
@@ -556,11 +596,16 @@ PYBIND11_MODULE(_flexlink, m) {
         for (std::size_t i : indices)
           if (i >= spec.cases()) throw InvalidParameter("case index out of range");
         std::vector<SweepRow> rows;
+        std::exception_ptr signal;
         {
           py::gil_scoped_release release;
-          for (std::size_t i : indices)
-            rows.push_back(runSweepCase(armText, armPath, spec, i, links));
+          const std::function<bool()> poll = signalPoll(signal);
+          for (std::size_t i : indices) {
+            rows.push_back(runSweepCase(armText, armPath, spec, i, links, poll));
+            if (signal || !poll()) break;
+          }
         }
+        if (signal) std::rethrow_exception(signal);
         py::list out;
         for (const SweepRow& r : rows) {
           py::dict d;

@@ -6,8 +6,10 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "yaml_document.hpp"
 
@@ -201,11 +203,32 @@ std::string shortened(const std::string& text) {
   return text.size() <= 32 ? text : text.substr(0, 32) + "...";
 }
 
+/// The tables of one arm file's scenarios: each CSV file is read once (a file named again, by
+/// the same or another name, is the same table), the rows of all scenarios' tables are counted
+/// against FileLimits::maxTableRows, and the files read are listed (ArmFile::inputs).
+struct Tables {
+  std::map<std::tuple<dev_t, ino_t, int>, std::pair<TorqueProfile<Eigen::Dynamic>, std::size_t>>
+      csv;
+  std::size_t rows = 0;
+  std::vector<std::string> files;
+
+  void count(const Reader& r, const YAML::Node& at, const std::string& path, std::size_t more) {
+    rows += more;
+    if (rows > FileLimits::maxTableRows) {
+      r.fail(at, path,
+             "the tables of the file's scenarios hold more than " +
+                 std::to_string(FileLimits::maxTableRows) +
+                 " rows in all, each scenario's counted (docs/cli.md: limits of arm files)");
+    }
+  }
+};
+
 /// Torque samples from a CSV file: an optional header row, then rows t,u1..un (t strictly
 /// increasing). `armPath` locates a relative file name; errors name the CSV's line and column.
 TorqueProfile<Eigen::Dynamic> readTorqueCsv(const Reader& r, const YAML::Node& fileNode,
                                             const std::string& path, const std::string& armPath,
-                                            int links, TorqueInterpolation interpolation) {
+                                            int links, TorqueInterpolation interpolation,
+                                            Tables& tables) {
   constexpr std::size_t kMaxBytes = 16u << 20, kMaxRows = 1000000;
   std::string name = r.text(fileNode, path);
   if (name.empty()) r.fail(fileNode, path, "expected the name of a CSV file");
@@ -218,6 +241,12 @@ TorqueProfile<Eigen::Dynamic> readTorqueCsv(const Reader& r, const YAML::Node& f
   if (!S_ISREG(info.st_mode)) r.fail(fileNode, path, name + " is not a regular file");
   if (static_cast<std::size_t>(info.st_size) > kMaxBytes)
     r.fail(fileNode, path, name + " is larger than 16 MiB");
+  const auto key = std::make_tuple(info.st_dev, info.st_ino, static_cast<int>(interpolation));
+  if (const auto seen = tables.csv.find(key); seen != tables.csv.end()) {
+    tables.count(r, fileNode, path, seen->second.second);
+    return seen->second.first;
+  }
+  tables.files.push_back(name);
   std::ifstream in(name, std::ios::binary);
   if (!in) r.fail(fileNode, path, "cannot open " + name);
   std::vector<double> times;
@@ -284,12 +313,14 @@ TorqueProfile<Eigen::Dynamic> readTorqueCsv(const Reader& r, const YAML::Node& f
     values.push_back(Eigen::Map<const Eigen::VectorXd>(row.data() + 1, links));
   }
   if (times.empty()) r.fail(fileNode, path, name + " holds no torque rows");
-  return TorqueProfile<Eigen::Dynamic>::table(times, values, interpolation);
+  tables.count(r, fileNode, path, times.size());
+  const auto table = TorqueProfile<Eigen::Dynamic>::table(times, values, interpolation);
+  return tables.csv.emplace(key, std::make_pair(table, times.size())).first->second.first;
 }
 
 TorqueProfile<Eigen::Dynamic> readTorque(const Reader& r, const YAML::Node& node,
                                          const std::string& path, int links,
-                                         const std::string& armPath) {
+                                         const std::string& armPath, Tables& tables) {
   r.requireMap(node, path);
   const std::string type = r.choice(r.require(node, path, "type"), path + ".type",
                                     {"zero", "constant", "table", "csv", "bang_bang", "sinusoid"});
@@ -297,7 +328,7 @@ TorqueProfile<Eigen::Dynamic> readTorque(const Reader& r, const YAML::Node& node
   if (type == "csv") {
     r.checkKeys(node, path, {"type", "file", "interpolation"});
     return readTorqueCsv(r, r.require(node, path, "file"), path + ".file", armPath, links,
-                         readInterpolation(r, node, path));
+                         readInterpolation(r, node, path), tables);
   }
   if (type == "zero") {
     r.checkKeys(node, path, {"type"});
@@ -317,6 +348,7 @@ TorqueProfile<Eigen::Dynamic> readTorque(const Reader& r, const YAML::Node& node
       r.fail(values, path + ".values",
              "expected one torque vector per time (" + std::to_string(times.size()) + ")");
     }
+    tables.count(r, times, path + ".times", times.size());
     std::vector<double> t;
     std::vector<Eigen::VectorXd> v;
     for (std::size_t k = 0; k < times.size(); ++k) {
@@ -348,7 +380,7 @@ TorqueProfile<Eigen::Dynamic> readTorque(const Reader& r, const YAML::Node& node
 }
 
 JointMotion<Eigen::Dynamic> readJointMotion(const Reader& r, const YAML::Node& node,
-                                            const std::string& path, int links) {
+                                            const std::string& path, int links, Tables& tables) {
   r.requireMap(node, path);
   const std::string type =
       r.choice(r.require(node, path, "type"), path + ".type", {"rest_to_rest", "spin_up", "table"});
@@ -359,6 +391,7 @@ JointMotion<Eigen::Dynamic> readJointMotion(const Reader& r, const YAML::Node& n
     if (!times.IsSequence() || times.size() < 2)
       r.fail(times, path + ".times", "expected a list of at least 2 times [s], from 0");
     const std::size_t rows = times.size();
+    tables.count(r, times, path + ".times", rows);
     std::vector<double> t;
     for (std::size_t k = 0; k < rows; ++k) {
       const std::string tp = path + ".times[" + std::to_string(k) + "]";
@@ -419,6 +452,8 @@ void readIntegrator(const Reader& r, const YAML::Node& node, const std::string& 
                                "CVODE steps per output interval");
 }
 
+Location firstInvalidUtf8(const std::string& text);  // (below)
+
 /// A copy of `node` without places in the text (so that errors in it name the override).
 YAML::Node withoutMarks(const YAML::Node& node) {
   if (node.IsScalar()) return YAML::Node(node.Scalar());
@@ -433,20 +468,58 @@ YAML::Node withoutMarks(const YAML::Node& node) {
   return copy;  // null
 }
 
-/// Sets the value at `o.key` (mapping keys may be new; list indices must exist).
-void applyOverride(YAML::Node& root, const Override& o, const std::string& path) {
+/// One step of an override's key path: a mapping key or a list index.
+struct KeyStep {
+  std::string name;  // empty: a list index
+  std::size_t index = 0;
+};
+
+/// A copy of the container `node` whose entry at `step` is `entry` (added at the end if a
+/// mapping lacks the key); every other entry is the same node as in `node`.
+YAML::Node replacedEntry(const YAML::Node& node, const KeyStep& step, const YAML::Node& entry) {
+  if (step.name.empty()) {
+    YAML::Node copy(YAML::NodeType::Sequence);
+    for (std::size_t k = 0; k < node.size(); ++k) copy.push_back(k == step.index ? entry : node[k]);
+    return copy;
+  }
+  YAML::Node copy(YAML::NodeType::Map);
+  bool found = false;
+  for (const auto& kv : node) {
+    const bool here = kv.first.IsScalar() && kv.first.Scalar() == step.name;
+    found = found || here;
+    copy.force_insert(kv.first, here ? entry : kv.second);
+  }
+  if (!found) copy.force_insert(step.name, entry);
+  return copy;
+}
+
+/// `node` with the value at steps[k..] set to `value`, the containers on the way copied
+/// (replacedEntry), so that a node the file shares through an alias changes only here.
+YAML::Node withValueAt(const YAML::Node& node, const std::vector<KeyStep>& steps, std::size_t k,
+                       const YAML::Node& value) {
+  if (k == steps.size()) return value;
+  const KeyStep& step = steps[k];
+  const YAML::Node child = !step.name.empty() && !node[step.name]
+                               ? YAML::Node(YAML::NodeType::Map)
+                               : (step.name.empty() ? node[step.index] : node[step.name]);
+  return replacedEntry(node, step, withValueAt(child, steps, k + 1, value));
+}
+
+/// Sets the value at `o.key` (mapping keys may be new; list indices must exist). `aliases`: the
+/// file has aliases, so a node on the key's path may be shared by several places of the file.
+void applyOverride(YAML::Node& root, const Override& o, const std::string& path, bool aliases) {
   const std::string where = path + ": override " + o.key;
   if (o.key.size() > 256) throw InputError(path + ": override key longer than 256 characters");
-  if (o.value.size() > 65536) throw InputError(where + ": value longer than 65536 characters");
-  YAML::Node value;
-  try {
-    const YAML::Node parsed = YAML::Load(o.value);
-    value = withoutMarks(parsed);
-  } catch (const YAML::Exception& e) {
-    throw InputError(where + ": the value is not YAML: " + e.what());
-  }
-  // Segments: names separated by '.', each followed by any number of [index].
-  YAML::Node node = root;
+  if (firstInvalidUtf8(o.key).line > 0) throw InputError(path + ": override key: not UTF-8 text");
+  if (o.value.size() > FileLimits::maxValueBytes)
+    throw InputError(where + ": value longer than " + std::to_string(FileLimits::maxValueBytes) +
+                     " characters");
+  // (UTF-8, one document, bounded expansion: as a file's text, to as many nodes as characters)
+  const YAML::Node value = withoutMarks(loadSingleDocument(
+      o.value, path + " (override " + o.key + ")", "a value", nullptr, FileLimits::maxValueBytes));
+  // Steps: names separated by '.', each followed by any number of [index].
+  std::vector<KeyStep> steps;
+  YAML::Node node = root;  // where steps lead (null: a mapping key the file lacks)
   std::string done;
   std::size_t i = 0;
   const auto fail = [&](const std::string& why) { throw InputError(where + ": " + why); };
@@ -463,14 +536,11 @@ void applyOverride(YAML::Node& root, const Override& o, const std::string& path)
       if (index >= node.size())
         fail(done + " has " + std::to_string(node.size()) + " entries, no [" + digits + "]");
       done += "[" + digits + "]";
+      steps.push_back({"", index});
       i = close + 1;
-      if (i == o.key.size()) {
-        node[index] = value;
-        return;
-      }
-      YAML::Node next = node[index];
+      const YAML::Node next = node[index];
       node.reset(next);
-      if (o.key[i] == '.') ++i;
+      if (i < o.key.size() && o.key[i] == '.') ++i;
       continue;
     }
     std::size_t end = o.key.find_first_of(".[", i);
@@ -484,42 +554,100 @@ void applyOverride(YAML::Node& root, const Override& o, const std::string& path)
            (index ? rest : "." + name + rest) + " (lists take [index], " + done + " has " +
            std::to_string(node.size()) + " entries)");
     }
-    if (!node.IsMap()) fail((done.empty() ? "the file" : done) + " is not a mapping");
+    if (!node.IsMap() && !(node.IsNull() && !steps.empty() && !steps.back().name.empty()))
+      fail((done.empty() ? "the file" : done) + " is not a mapping");
     done += (done.empty() ? "" : ".") + name;
+    steps.push_back({name, 0});
     i = end;
-    if (i == o.key.size()) {
-      node[name] = value;
-      return;
-    }
-    if (!node[name]) {
-      if (o.key[i] == '[') fail(done + " does not exist");
-      node[name] = YAML::Node(YAML::NodeType::Map);
-    }
-    YAML::Node next = node[name];
+    const YAML::Node next = node.IsMap() ? node[name] : YAML::Node();
+    if (i < o.key.size() && o.key[i] == '[' && !next) fail(done + " does not exist");
     node.reset(next);
-    if (o.key[i] == '.') ++i;
+    if (i < o.key.size() && o.key[i] == '.') ++i;
   }
-  fail("empty key");
+  if (steps.empty()) fail("empty key");
+  if (!o.key.empty() && o.key.back() == '.') fail("empty key name");
+  if (aliases) {  // copy the path: the file may share its nodes through aliases
+    root.reset(withValueAt(root, steps, 0, value));
+    return;
+  }
+  YAML::Node at = root;  // no aliases: change the file in place (its nodes keep their lines)
+  for (std::size_t k = 0; k + 1 < steps.size(); ++k) {
+    const KeyStep& step = steps[k];
+    if (!step.name.empty() && !at[step.name]) at[step.name] = YAML::Node(YAML::NodeType::Map);
+    const YAML::Node next = step.name.empty() ? at[step.index] : at[step.name];
+    at.reset(next);
+  }
+  if (steps.back().name.empty())
+    at[steps.back().index] = value;
+  else
+    at[steps.back().name] = value;
 }
 
-/// Counts the events of one YAML document and records where it starts (a first pass that finds
-/// a second document without building it: YAML::LoadAll never returns on some inputs, e.g.
-/// a lone ',', which yaml-cpp 0.7 reads as endless empty documents).
-class DocumentProbe : public YAML::EventHandler {
+/// A first pass over one YAML document's events, before any node is built: where it starts,
+/// how many aliases it has, and how many nodes it holds with every alias expanded, which it
+/// refuses beyond FileLimits::maxExpandedNodes at the event that crosses the limit. (It also
+/// finds a second document without building it: YAML::LoadAll never returns on some inputs,
+/// e.g. a lone ',', which yaml-cpp 0.7 reads as endless empty documents.)
+class ExpansionCounter : public YAML::EventHandler {
  public:
+  ExpansionCounter(std::string path, std::size_t limit) : path_(std::move(path)), limit_(limit) {}
   YAML::Mark start;
+  std::size_t aliases = 0;
+
   void OnDocumentStart(const YAML::Mark& mark) override { start = mark; }
   void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {}
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                  YAML::EmitterStyle::value) override {}
-  void OnMapEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    ++aliases;
+    const auto named = sizes_.find(anchor);
+    add(mark, named == sizes_.end() ? 1 : named->second);
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                const std::string&) override {
+    leaf(mark, anchor);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    open(mark, anchor);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
+    open(mark, anchor);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  void add(const YAML::Mark& mark, std::size_t nodes) {
+    expanded_ += nodes;  // each term <= the limit, so no overflow
+    if (expanded_ > limit_) {
+      throw InputError(path_ + ":" + std::to_string(mark.line + 1) + ":" +
+                       std::to_string(mark.column + 1) + ": the YAML expands to more than " +
+                       std::to_string(limit_) +
+                       " YAML nodes with its aliases counted as copies (docs/cli.md: limits of "
+                       "arm files)");
+    }
+  }
+  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    add(mark, 1);
+    if (anchor != YAML::NullAnchor) sizes_[anchor] = 1;
+  }
+  void open(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    open_.emplace_back(anchor, expanded_);
+    add(mark, 1);
+  }
+  void close() {
+    if (open_.empty()) return;
+    const auto [anchor, before] = open_.back();
+    open_.pop_back();
+    if (anchor != YAML::NullAnchor) sizes_[anchor] = expanded_ - before;
+  }
+
+  std::string path_;
+  std::size_t limit_;
+  std::size_t expanded_ = 0;
+  std::vector<std::pair<YAML::anchor_t, std::size_t>> open_;  // (anchor, expanded_ at start)
+  std::map<YAML::anchor_t, std::size_t> sizes_;               // anchor -> expanded nodes
 };
 
 /// The first byte of `text` that is not valid UTF-8, as a location; line 0 if all valid.
@@ -656,21 +784,22 @@ ArmFile readArmFile(const std::string& path, const std::vector<Override>& overri
 }
 
 YAML::Node loadSingleDocument(const std::string& text, const std::string& path,
-                              const std::string& kind) {
+                              const std::string& kind, std::size_t* aliases, std::size_t maxNodes) {
   if (const Location bad = firstInvalidUtf8(text); bad.line > 0) {
     throw InputError(path + ":" + std::to_string(bad.line) + ":" + std::to_string(bad.column) +
-                     ": the file is not UTF-8 text (YAML requires it)");
+                     ": not UTF-8 text (YAML requires it)");
   }
   try {
     std::istringstream in(text);
     YAML::Parser parser(in);
-    DocumentProbe probe;
-    if (parser.HandleNextDocument(probe)) {
-      const YAML::Mark first = probe.start;
-      if (parser.HandleNextDocument(probe)) {
-        const bool stuck = probe.start.pos == first.pos;
-        throw InputError(path + ":" + std::to_string(probe.start.line + 1) + ":" +
-                         std::to_string(probe.start.column + 1) +
+    ExpansionCounter counter(path, maxNodes);
+    if (parser.HandleNextDocument(counter)) {
+      const YAML::Mark first = counter.start;
+      if (aliases) *aliases = counter.aliases;
+      if (parser.HandleNextDocument(counter)) {
+        const bool stuck = counter.start.pos == first.pos;
+        throw InputError(path + ":" + std::to_string(counter.start.line + 1) + ":" +
+                         std::to_string(counter.start.column + 1) +
                          (stuck ? ": malformed YAML: unexpected text where a document should start"
                                 : ": a second YAML document; " + kind + " holds exactly one"));
       }
@@ -688,12 +817,15 @@ ArmFile readArmText(const std::string& text, const std::string& path,
                     const std::vector<Override>& overrides) {
   using L = FileLimits;
   const Reader r(path);
-  YAML::Node root = loadSingleDocument(text, path, "an arm file");
+  std::size_t aliases = 0;
+  YAML::Node root = loadSingleDocument(text, path, "an arm file", &aliases);
   if (root.IsNull())
     throw InputError(path + ":1:1: the file is empty (expected a mapping with at least 'links:')");
-  for (const Override& o : overrides) applyOverride(root, o, path);
+  for (const Override& o : overrides) applyOverride(root, o, path, aliases > 0);
   ArmFile file;
   file.path = path;
+  file.text = text;
+  file.overrides = overrides;
   file.rootLocation = {root.Mark().line + 1, root.Mark().column + 1};
   r.checkKeys(root, "",
               {"name", "description", "model", "links", "payload", "boundary_conditions", "gravity",
@@ -773,6 +905,8 @@ ArmFile readArmText(const std::string& text, const std::string& path,
     file.arm.gravity = {g(0), g(1)};
   }
   const int N = file.coordinates();
+  Tables tables;
+  if (path.empty() || path.front() != '<') file.inputs.push_back(path);
   if (const YAML::Node scenarios = root["scenarios"]) {
     r.keys(scenarios, "scenarios");
     for (const auto& kv : scenarios) {
@@ -796,7 +930,7 @@ ArmFile readArmText(const std::string& text, const std::string& path,
       if (node["damping"]) s.damping = readDamping(r, node["damping"], p + ".damping", n);
       if (node["torque"]) {
         try {
-          s.torque = readTorque(r, node["torque"], p + ".torque", n, path);
+          s.torque = readTorque(r, node["torque"], p + ".torque", n, path, tables);
         } catch (const InvalidParameter& e) {
           r.fail(node["torque"], p + ".torque", e.what());
         }
@@ -806,15 +940,20 @@ ArmFile readArmText(const std::string& text, const std::string& path,
         if (node["torque"])
           r.fail(motion, p + ".joint_motion",
                  "a scenario has a torque or a joint_motion, not both");
-        s.motion = readJointMotion(r, motion, p + ".joint_motion", n);
+        s.motion = readJointMotion(r, motion, p + ".joint_motion", n, tables);
         const auto start = (*s.motion)(0.0);
-        if (!node["initial"]) s.q0.head(n) = start.position;
+        const YAML::Node init = node["initial"];
+        if (!init || !init["q"]) s.q0.head(n) = start.position;
+        if (!init || !init["qd"]) s.qd0.head(n) = start.velocity;
         for (int i = 0; i < n; ++i) {
-          if (s.q0(i) != start.position(i) || s.qd0(i) != 0.0) {
-            r.fail(node["initial"], p + ".initial",
-                   "with joint_motion the joints start where the motion starts (q[" +
+          if (s.q0(i) != start.position(i) || s.qd0(i) != start.velocity(i)) {
+            r.fail(init, p + ".initial",
+                   "with joint_motion the joints start at the motion's position and rate at "
+                   "t = 0 (q[" +
                        std::to_string(i) + "] = " + detail::formatValue(start.position(i)) +
-                       ", qd[" + std::to_string(i) + "] = 0); give only the deflections");
+                       ", qd[" + std::to_string(i) +
+                       "] = " + detail::formatValue(start.velocity(i)) +
+                       "); give the deflections, or leave q and qd out");
           }
         }
       }
@@ -854,6 +993,7 @@ ArmFile readArmText(const std::string& text, const std::string& path,
   } else if (!file.scenarios.empty()) {
     file.defaultScenario = file.scenarios.front().name;
   }
+  file.inputs.insert(file.inputs.end(), tables.files.begin(), tables.files.end());
   try {
     file.arm.validate();
   } catch (const Error& e) {

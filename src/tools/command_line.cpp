@@ -188,17 +188,22 @@ std::string option(const Arguments& a, const std::string& name, const std::strin
 }
 
 Eigen::VectorXd vectorOption(const Arguments& a, const std::string& name, int size, char separator,
-                             bool angles) {
+                             int angles) {
   const auto it = a.options.find(name);
   if (it == a.options.end()) throw InputError("flexlink " + a.command + ": missing " + name);
   std::vector<double> values;
   std::stringstream in(it->second);
   std::string item;
   while (std::getline(in, item, separator)) {
+    const bool degrees = item.size() > 3 && item.compare(item.size() - 3, 3, "deg") == 0;
+    const int k = static_cast<int>(values.size());
+    if (degrees && angles >= 0 && k >= angles) {
+      throw InputError("option " + name + ": entry " + std::to_string(k + 1) + " ('" + item +
+                       "') is not a joint angle: 'deg' is for the first " + std::to_string(angles) +
+                       " entries (the joints), deflections are in m");
+    }
     try {
       std::size_t used = 0;
-      const bool degrees =
-          angles && item.size() > 3 && item.compare(item.size() - 3, 3, "deg") == 0;
       const std::string number = degrees ? item.substr(0, item.size() - 3) : item;
       values.push_back(std::stod(number, &used) * (degrees ? M_PI / 180.0 : 1.0));
       if (used != number.size() || !std::isfinite(values.back())) throw std::invalid_argument("");

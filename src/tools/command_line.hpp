@@ -29,9 +29,9 @@ double numberOption(const Arguments& a, const std::string& name, double fallback
 double rangedOption(const Arguments& a, const std::string& name, double fallback, double low,
                     double high);
 std::string option(const Arguments& a, const std::string& name, const std::string& fallback = "");
-/// `separator`-separated finite numbers; with `angles`, an item ending in "deg" is in degrees
-/// (returned in radians).
+/// `separator`-separated finite numbers; an item among the first `angles` (-1: any) ending in
+/// "deg" is in degrees (returned in radians; for rates, deg/s in rad/s), elsewhere refused.
 Eigen::VectorXd vectorOption(const Arguments& a, const std::string& name, int size,
-                             char separator = ',', bool angles = false);
+                             char separator = ',', int angles = 0);
 
 }  // namespace flexlink::tools

@@ -15,8 +15,8 @@ int evalCommand(const Arguments& a) {
   Damping damping;
   if (!file.scenarios.empty()) damping = file.scenario(option(a, "--scenario")).damping;
   const DynamicArm arm = LoadedArm::build(file, damping);
-  const Eigen::VectorXd q = vectorOption(a, "--q", arm.coordinates());
-  const Eigen::VectorXd qd = vectorOption(a, "--qd", arm.coordinates());
+  const Eigen::VectorXd q = vectorOption(a, "--q", arm.coordinates(), ',', arm.links());
+  const Eigen::VectorXd qd = vectorOption(a, "--qd", arm.coordinates(), ',', arm.links());
   const std::string format = option(a, "--format", "json");
   if (format != "json" && format != "table")
     throw InputError("--format: expected json or table, got '" + format + "'");
@@ -40,7 +40,8 @@ int evalCommand(const Arguments& a) {
                       {"D", matrixJson(arm.damping())},
                       {"tip", vectorJson(tip)},
                       {"energy", energy}};
-    std::cout << std::setprecision(17) << out.dump(2) << "\n";
+    std::cout << std::setprecision(17) << out.dump(2, ' ', false, Json::error_handler_t::replace)
+              << "\n";
   } else {
     const Eigen::IOFormat fmt(8, 0, "  ", "\n", "  ");
     std::cout << "B =\n"

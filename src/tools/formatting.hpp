@@ -34,6 +34,12 @@ class SampleWriter : public SampleSink {
  public:
   SampleWriter(std::ostream& out, bool json, std::ostream* plot, long plotEvery, double endTime)
       : out_(out), json_(json), plot_(plot), plotEvery_(std::max(1L, plotEvery)), end_(endTime) {}
+  /// Between samples: a signal stops the run, and the progress line comes on wall time.
+  bool keepRunning(double t) noexcept override {
+    if (interrupted()) return false;
+    progress(t);
+    return true;
+  }
   void sample(const Sample& s) override {
     throwIfInterrupted();
     row_.clear();
@@ -58,7 +64,7 @@ class SampleWriter : public SampleSink {
     drift_ = std::max(drift_, std::abs(s.energy - firstEnergy_));
     lastTime_ = s.t;
     ++count_;
-    if (count_ % 1024 == 0) progress();
+    if (count_ % 1024 == 0) progress(lastTime_);
   }
   /// Writes the last sample to the plot data if the decimation skipped it.
   void finish() {
@@ -72,12 +78,13 @@ class SampleWriter : public SampleSink {
   }
 
  private:
-  void progress() {
+  /// Every 5 s of wall time: where the integration is (t), and the samples written.
+  void progress(double t) noexcept {
     const auto now = std::chrono::steady_clock::now();
     if (now - lastProgress_ < std::chrono::seconds(5)) return;
     lastProgress_ = now;
-    std::fprintf(stderr, "flexlink: t = %.6g of %.6g s (%.0f%%), %zu samples, %.1f s wall\n",
-                 lastTime_, end_, end_ > 0 ? 100.0 * lastTime_ / end_ : 100.0, count_,
+    std::fprintf(stderr, "flexlink: t = %.6g of %.6g s (%.0f%%), %zu samples, %.1f s wall\n", t,
+                 end_, end_ > 0 ? 100.0 * t / end_ : 100.0, count_,
                  std::chrono::duration<double>(now - start_).count());
   }
 

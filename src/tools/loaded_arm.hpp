@@ -5,7 +5,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdio>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -56,8 +58,19 @@ class SampleSink {
   virtual void begin(std::size_t expectedSamples) { (void)expectedSamples; }
   /// May throw to end the run (e.g. an interrupt).
   virtual void sample(const Sample& s) = 0;
+  /// Polled from inside the integration, at every 64th evaluation of the input or the joint
+  /// motion (so also between samples far apart): false stops the run there, and `stopped` is
+  /// then set (a signal; the place for a progress line on wall time). Must not throw.
+  virtual bool keepRunning(double t) noexcept {
+    (void)t;
+    return true;
+  }
 
   IntegratorStats stats;
+  /// max over the samples and links of |y_i(l_i)| / l_i, its link and time (validityWarning).
+  double peakRelativeDeflection = 0.0, peakRelativeTime = 0.0;
+  int peakLink = -1;
+  bool stopped = false;  ///< keepRunning said false: the run ended early, failure is empty
   double wallSeconds = 0.0;
   std::string failure;  ///< empty: the run completed
   double failureTime = 0.0;
@@ -69,9 +82,10 @@ class RunResult : public SampleSink {
  public:
   int links = 0, coordinates = 0;
   std::vector<double> time, q, qd, u, tip, tipDeflection, energy;
-  /// Called every 256 samples (e.g. to let Python raise KeyboardInterrupt); may throw.
-  std::function<void()> poll;
+  /// keepRunning (e.g. Python's signal check): false stops the run; must not throw.
+  std::function<bool()> poll;
 
+  bool keepRunning(double) noexcept override { return !poll || poll(); }
   void begin(std::size_t n) override {
     time.clear(), q.clear(), qd.clear(), u.clear(), tip.clear(), tipDeflection.clear();
     energy.clear();
@@ -83,7 +97,6 @@ class RunResult : public SampleSink {
     tip.reserve(2 * n);
   }
   void sample(const Sample& s) override {
-    if (poll && time.size() % 256 == 255) poll();
     time.push_back(s.t);
     append(q, s.q);
     append(qd, s.qd);
@@ -106,6 +119,9 @@ class RunResult : public SampleSink {
 class RunSummary : public SampleSink {
  public:
   static constexpr double settleBand = 0.05;  ///< of the peak tip deflection
+  /// keepRunning: false stops the run (a sweep's interrupt); must not throw.
+  std::function<bool()> poll;
+  bool keepRunning(double) noexcept override { return !poll || poll(); }
 
   std::size_t samples = 0;
   double peakTipDeflection = 0.0;  ///< max over samples and links of |y_i(l_i)| [m]
@@ -170,14 +186,20 @@ inline Scenario resolveScenario(const ArmFile& file, int links, int coordinates,
   if (r.dt) s.step = *r.dt;
   if (r.duration) s.duration = *r.duration;
   if (r.outputStep) s.outputStep = *r.outputStep;
-  if (r.rtol) {
-    flexlink::detail::requirePositive("rtol", *r.rtol);
-    s.cvode.relativeTolerance = *r.rtol;
-  }
-  if (r.atol) {
-    flexlink::detail::requirePositive("atol", *r.atol);
-    s.cvode.absoluteTolerance = *r.atol;
-  }
+  // (the arm file's and the CLI's bounds: FileLimits)
+  const auto within = [](const char* name, double v, double low, double high) {
+    if (!(v >= low && v <= high))
+      throw InvalidParameter(std::string(name) + " = " + flexlink::detail::formatValue(v) +
+                             ": expected a number in [" + formatLimit(low) + ", " +
+                             formatLimit(high) + "] (docs/cli.md: limits of arm files)");
+    return v;
+  };
+  if (r.rtol)
+    s.cvode.relativeTolerance =
+        within("rtol", *r.rtol, FileLimits::minRelativeTolerance, FileLimits::maxRelativeTolerance);
+  if (r.atol)
+    s.cvode.absoluteTolerance =
+        within("atol", *r.atol, FileLimits::minAbsoluteTolerance, FileLimits::maxAbsoluteTolerance);
   if (r.q0) {
     flexlink::detail::requireSize("q0", static_cast<long>(r.q0->size()), coordinates);
     s.q0 = *r.q0;
@@ -193,10 +215,13 @@ inline Scenario resolveScenario(const ArmFile& file, int links, int coordinates,
   if (s.motion) {
     const auto start = (*s.motion)(0.0);
     for (int i = 0; i < links; ++i) {
-      if (s.q0(i) != start.position(i) || s.qd0(i) != 0.0)
-        throw InvalidParameter("scenario " + s.name +
-                               ": with joint_motion the joints start where the motion starts; "
-                               "give only the deflections");
+      if (s.q0(i) != start.position(i) || s.qd0(i) != start.velocity(i))
+        throw InvalidParameter(
+            "scenario " + s.name +
+            ": with joint_motion the joints start at the motion's position and rate at t = 0 (q[" +
+            std::to_string(i) + "] = " + flexlink::detail::formatValue(start.position(i)) +
+            ", qd[" + std::to_string(i) +
+            "] = " + flexlink::detail::formatValue(start.velocity(i)) + "); give the deflections");
     }
   }
   checkScenarioTimes(s, "scenario " + s.name);
@@ -212,13 +237,25 @@ class SinkRecorder {
       : stats(sink.stats), wallSeconds(sink.wallSeconds), sink_(sink) {}
   IntegratorStats& stats;
   double& wallSeconds;
-  void clear() { stats = {}; }
+  void clear() {
+    stats = {};
+    sink_.peakRelativeDeflection = sink_.peakRelativeTime = 0.0;
+    sink_.peakLink = -1;
+  }
   void reserve(std::size_t n) { sink_.begin(n); }
   template <class Q, class V, class U>
   void record(const ArmT& arm, double t, const Eigen::MatrixBase<Q>& q,
               const Eigen::MatrixBase<V>& qd, const Eigen::MatrixBase<U>& u) {
     const typename ArmT::Vector qs = q, qds = qd;
     const typename ArmT::JointVector us = u, y = tipDeflections(arm, qs);
+    for (int i = 0; i < arm.links(); ++i) {
+      const double relative = std::abs(y(i)) / arm.link(i).length;
+      if (arm.modes(i) > 0 && (sink_.peakLink < 0 || relative > sink_.peakRelativeDeflection)) {
+        sink_.peakRelativeDeflection = relative;
+        sink_.peakRelativeTime = t;
+        sink_.peakLink = i;
+      }
+    }
     sink_.sample({t, qs, qds, us, y, tipPosition(arm, qs), totalEnergy(arm, qs, qds)});
   }
 
@@ -226,7 +263,23 @@ class SinkRecorder {
   SampleSink& sink_;
 };
 
-/// Runs scenario `s` on `arm` into `sink`; an IntegrationError ends it with sink.failure set.
+/// A joint motion that stops the run when `running(t)` is false (NaN accelerations: the
+/// integrators end on the non-finite state).
+template <class Running>
+struct PolledMotion {
+  const JointMotion<Eigen::Dynamic>& motion;
+  const Running& running;
+  int joints() const noexcept { return motion.joints(); }
+  double duration() const noexcept { return motion.duration(); }
+  JointMotion<Eigen::Dynamic>::Sample operator()(double t) const noexcept {
+    JointMotion<Eigen::Dynamic>::Sample s = motion(t);
+    if (!running(t)) s.acceleration.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return s;
+  }
+};
+
+/// Runs scenario `s` on `arm` into `sink`; an IntegrationError ends it with sink.failure set,
+/// sink.keepRunning saying false with sink.stopped set.
 template <class ArmT>
 void runScenario(const ArmT& arm, const Scenario& s, const RunRequest& r, SampleSink& sink) {
   SinkRecorder<ArmT> out(sink);
@@ -239,14 +292,21 @@ void runScenario(const ArmT& arm, const Scenario& s, const RunRequest& r, Sample
   using JointVector = typename ArmT::JointVector;
   Rk4Options rk4Options = s.rk4Options();
   if (r.holdInput) rk4Options.holdInput = *r.holdInput;
+  sink.stopped = false;
+  unsigned polls = 0;
+  const auto running = [&](double t) noexcept {
+    if (!sink.stopped && (++polls & 63u) == 0 && !sink.keepRunning(t)) sink.stopped = true;
+    return !sink.stopped;
+  };
   try {
     if (s.motion) {
       // JointMotion has run-time sizes: prescribed joint motion runs on DynamicArm only
       if constexpr (ArmT::Traits::links == Eigen::Dynamic) {
+        const PolledMotion<decltype(running)> motion{*s.motion, running};
         if (rk4) {
-          simulateJointMotion(arm, *s.motion, s.q0.tail(N - n), s.qd0.tail(N - n), rk4Options, out);
+          simulateJointMotion(arm, motion, s.q0.tail(N - n), s.qd0.tail(N - n), rk4Options, out);
         } else {
-          simulateJointMotionCvode(arm, *s.motion, s.q0.tail(N - n), s.qd0.tail(N - n),
+          simulateJointMotionCvode(arm, motion, s.q0.tail(N - n), s.qd0.tail(N - n),
                                    s.cvodeOptions(), out);
         }
       } else
@@ -259,6 +319,7 @@ void runScenario(const ArmT& arm, const Scenario& s, const RunRequest& r, Sample
       if (block) target = block->target, kp = block->kp, kd = block->kd;
       const bool pd = block && block->kind == ControllerBlock::Kind::Pd;
       const auto input = [&](double t, const auto& q, const auto& qd) -> JointVector {
+        if (!running(t)) return JointVector::Constant(n, std::numeric_limits<double>::quiet_NaN());
         if (r.controller) return r.controller(t, q, qd);
         if (!block) return torque(t);
         const JointVector law = kp.cwiseProduct(target - q.head(n)) - kd.cwiseProduct(qd.head(n));
@@ -274,9 +335,44 @@ void runScenario(const ArmT& arm, const Scenario& s, const RunRequest& r, Sample
                       profile ? torque.discontinuities() : std::vector<double>{});
     }
   } catch (const IntegrationError& e) {
-    sink.failure = e.what();
+    sink.failure = sink.stopped ? "" : e.what();
     sink.failureTime = e.time();
   }
+}
+
+/// The largest relative tip deflection max_i |y_i(l_i)| / l_i a run of `model` may reach before
+/// it is said to be outside the model (docs/models.md "Where each model holds"), from the
+/// models' errors against the finite-segment reference on the paper's arm: Fig. 9 at 0.2 N m
+/// peaks at 0.18, where the first-order model's tip is 14.6 mm off and the nonlinear one's
+/// 2.8 mm; at 1.0 N m it peaks at 0.72, where the nonlinear model is 0.12 m off. The
+/// geometrically exact model has no such limit.
+inline double deflectionLimit(ArmModel model) noexcept {
+  switch (model) {
+    case ArmModel::FirstOrder:
+      return 0.2;
+    case ArmModel::Nonlinear:
+      return 0.3;
+    default:
+      return std::numeric_limits<double>::infinity();
+  }
+}
+
+/// "" or what a run that went beyond deflectionLimit reached, and the model to use instead.
+inline std::string validityWarning(ArmModel model, const SampleSink& run) {
+  const double limit = deflectionLimit(model);
+  if (run.peakLink < 0 || !(run.peakRelativeDeflection > limit)) return "";
+  const auto format = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", v);
+    return std::string(text);
+  };
+  const bool nonlinearFits = model == ArmModel::FirstOrder &&
+                             run.peakRelativeDeflection <= deflectionLimit(ArmModel::Nonlinear);
+  return "outside the " + std::string(modelName(model)) + " model: the tip deflection of link " +
+         std::to_string(run.peakLink + 1) + " reached " + format(run.peakRelativeDeflection) +
+         " of its length at t = " + format(run.peakRelativeTime) + " s, beyond the model's " +
+         format(limit) + " (docs/models.md: where each model holds); try model: " +
+         (nonlinearFits ? "nonlinear" : "geometrically_exact");
 }
 
 /// Row r of a row-broadcast argument (a single row serves every r).
@@ -408,7 +504,7 @@ class LoadedArm {
   /// in sink.failure, a bad request thrown (InvalidParameter, InputError).
   void run(const RunRequest& r, SampleSink& sink) const;
   /// The run's samples as arrays.
-  RunResult simulate(const RunRequest& r, std::function<void()> poll = {}) const {
+  RunResult simulate(const RunRequest& r, std::function<bool()> poll = {}) const {
     RunResult out;
     out.links = links();
     out.coordinates = coordinates();
@@ -417,8 +513,9 @@ class LoadedArm {
     return out;
   }
   /// The run's summary (for sweeps).
-  RunSummary summarize(const RunRequest& r) const {
+  RunSummary summarize(const RunRequest& r, std::function<bool()> poll = {}) const {
     RunSummary out;
+    out.poll = std::move(poll);
     run(r, out);
     return out;
   }

@@ -11,6 +11,7 @@
 // formatting in formatting.cpp and output.cpp.
 #include <exception>
 #include <iostream>
+#include <new>
 
 #include "commands.hpp"
 #include "flexlink/version.hpp"
@@ -45,6 +46,9 @@ int main(int argc, char** argv) {
   } catch (const Interrupted& e) {
     std::cerr << "flexlink: " << e.what() << "\n";
     return 128 + interruptSignal();
+  } catch (const std::bad_alloc&) {
+    std::cerr << "flexlink: failed: out of memory\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "flexlink: failed: " << e.what() << "\n";
     return 1;

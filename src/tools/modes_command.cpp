@@ -25,9 +25,9 @@ int armModesReport(const Arguments& a, const ArmFile& file, const DynamicArm& ar
   if (a.options.count("--arm-at") && a.options.count("--arm-sweep"))
     throw InputError("flexlink modes: give --arm-at or --arm-sweep, not both");
   if (a.options.count("--arm-at")) {
-    configurations.push_back(vectorOption(a, "--arm-at", n, ',', true));
+    configurations.push_back(vectorOption(a, "--arm-at", n, ',', -1));
   } else {
-    const Eigen::VectorXd sweep = vectorOption(a, "--arm-sweep", 4, ':', true);
+    const Eigen::VectorXd sweep = vectorOption(a, "--arm-sweep", 4, ':', -1);
     const int joint = static_cast<int>(sweep(0)), count = static_cast<int>(sweep(3));
     if (sweep(0) != joint || joint < 1 || joint > n)
       throw InputError("--arm-sweep: joint must be a whole number in 1.." + std::to_string(n));
@@ -50,7 +50,9 @@ int armModesReport(const Arguments& a, const ArmFile& file, const DynamicArm& ar
                     {"free_hz", vectorJson(held.free.frequencyHz)}});
   }
   if (format == "json") {
-    std::cout << Json{{"arm", file.name}, {"configurations", rows}}.dump(2) << "\n";
+    std::cout << Json{{"arm", file.name}, {"configurations", rows}}.dump(
+                     2, ' ', false, Json::error_handler_t::replace)
+              << "\n";
     return 0;
   }
   const int clampedCount = arm.coordinates() - n, freeCount = arm.coordinates();
@@ -139,7 +141,9 @@ int modesCommand(const Arguments& a) {
       }
       links.push_back(link);
     }
-    std::cout << Json{{"model", modelName(arm)}, {"links", links}}.dump(2) << "\n";
+    std::cout << Json{{"model", modelName(arm)}, {"links", links}}.dump(
+                     2, ' ', false, Json::error_handler_t::replace)
+              << "\n";
   } else if (format == "csv") {
     std::cout << "link,mode,beta,omega,frequency_hz,phi_tip,dphi_tip,v,w,stiffness,boundary_mass,"
                  "boundary_inertia,boundary_first_moment\n";

@@ -28,6 +28,7 @@ constexpr std::size_t kPathMax = 4096;
 char slotPath[kSlots][kPathMax];
 volatile std::sig_atomic_t slotKind[kSlots];  // 0 free, 1 file, 2 directory
 volatile std::sig_atomic_t signalSeen = 0;
+volatile std::sig_atomic_t inSetup = 1;  // nothing polls yet: a signal ends the process at once
 
 void removeRegistered() noexcept {
   for (int k = 0; k < kSlots; ++k) {
@@ -39,6 +40,12 @@ void removeRegistered() noexcept {
 }
 
 extern "C" void onSignal(int number) {
+  if (inSetup != 0) {
+    static const char message[] = "flexlink: interrupted during setup\n";
+    removeRegistered();
+    [[maybe_unused]] const ssize_t ignored = ::write(2, message, sizeof message - 1);
+    ::_exit(128 + number);
+  }
   if (signalSeen != 0) {
     removeRegistered();
     ::_exit(128 + number);
@@ -79,6 +86,8 @@ void installInterruptHandlers() {
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
 }
+
+void endSetup() noexcept { inSetup = 0; }
 
 bool interrupted() noexcept { return signalSeen != 0; }
 int interruptSignal() noexcept { return static_cast<int>(signalSeen); }

@@ -12,9 +12,13 @@
 
 namespace flexlink::tools {
 
-/// Installs the SIGINT / SIGTERM handlers: the first signal sets interrupted(), which long loops
-/// poll to stop cleanly; a second one removes the registered temporaries and exits with 128 + sig.
+/// Installs the SIGINT / SIGTERM handlers. During setup (reading and building, until endSetup())
+/// a signal removes the registered temporaries and exits with 128 + sig at once. After it the
+/// first signal sets interrupted(), which the runs poll to stop cleanly (their output so far
+/// kept); a second one removes the registered temporaries and exits with 128 + sig.
 void installInterruptHandlers();
+/// The run starts: from now on a first signal stops it cleanly (interrupted()).
+void endSetup() noexcept;
 /// True once SIGINT or SIGTERM arrived; interruptSignal() is its number (0 if none).
 bool interrupted() noexcept;
 int interruptSignal() noexcept;

@@ -57,8 +57,8 @@ int simulateCommand(const Arguments& a) {
   if (a.options.count("--atol"))
     request.atol = rangedOption(a, "--atol", 0.0, FileLimits::minAbsoluteTolerance,
                                 FileLimits::maxAbsoluteTolerance);
-  if (a.options.count("--q0")) request.q0 = vectorOption(a, "--q0", N);
-  if (a.options.count("--qd0")) request.qd0 = vectorOption(a, "--qd0", N);
+  if (a.options.count("--q0")) request.q0 = vectorOption(a, "--q0", N, ',', n);
+  if (a.options.count("--qd0")) request.qd0 = vectorOption(a, "--qd0", N, ',', n);
   const std::string format = option(a, "--format", "csv");
   if (format != "csv" && format != "json")
     throw InputError("--format: expected csv or json, got '" + format + "'");
@@ -82,13 +82,13 @@ int simulateCommand(const Arguments& a) {
   const double rows = std::round(s.duration / s.outputStep) + 1;
   checkOutputSize(output, rows, 2 * N + 4 + 2 * n);
   // Opened before the run: a place that cannot be written is an input error, not a lost run.
-  OutputFile csv(output.empty() ? "-" : output, {file.path}, "-o");
+  OutputFile csv(output.empty() ? "-" : output, file.inputs, "-o");
   std::unique_ptr<OutputFile> plotFile;
   std::unique_ptr<PrivateDirectory> plotDirectory;
   std::unique_ptr<TemporaryPath> plotData;
   std::ofstream plotStream;
   if (!plotPath.empty()) {
-    std::vector<std::string> inputs = {file.path};
+    std::vector<std::string> inputs = file.inputs;
     if (!output.empty() && output != "-") inputs.push_back(output);
     plotFile = std::make_unique<OutputFile>(plotPath, inputs, "--plot");
     plotDirectory = std::make_unique<PrivateDirectory>();
@@ -107,7 +107,7 @@ int simulateCommand(const Arguments& a) {
   if (format == "json") {
     const Json meta = {
         {"arm", file.name}, {"scenario", s.name}, {"model", modelName(arm)}, {"columns", columns}};
-    const std::string text = meta.dump();
+    const std::string text = meta.dump(-1, ' ', false, Json::error_handler_t::replace);
     csv.stream() << text.substr(0, text.size() - 1) << ",\"data\": [";
   } else {
     csv.stream() << header;
@@ -119,9 +119,11 @@ int simulateCommand(const Arguments& a) {
                         s.cvode.startTime + s.duration);
   int status = 0;
   std::string failure;
+  endSetup();  // from here a signal stops the run cleanly, its samples so far kept
   const auto start = std::chrono::steady_clock::now();
   try {
     loaded.run(request, recorder);
+    if (recorder.stopped) throwIfInterrupted();  // (stopped inside the integration)
     if (!recorder.failure.empty()) {
       failure = recorder.failure;
       status = 1;
@@ -151,13 +153,17 @@ int simulateCommand(const Arguments& a) {
       conservative ? "relative energy drift" : "relative energy change (damped or forced)",
       recorder.relativeEnergyDrift(), recorder.size(), csv.toStdout() ? "" : " written to ",
       csv.toStdout() ? "" : output.c_str());
+  if (const std::string outside = runner::validityWarning(arm.model(), recorder);
+      !outside.empty() && status != 128 + interruptSignal())
+    std::fprintf(stderr, "flexlink: warning: %s\n", outside.c_str());
   if (status == 1) {
     std::fprintf(stderr, "flexlink: the run failed: %s (samples up to then were written)\n",
                  failure.c_str());
   } else if (status != 0) {
     std::fprintf(stderr,
                  "flexlink: %s at t = %.6g s: partial run, the %zu samples so far were written\n",
-                 failure.c_str(), recorder.lastTime(), recorder.size());
+                 failure.c_str(), recorder.stopped ? recorder.failureTime : recorder.lastTime(),
+                 recorder.size());
     return status;
   }
   if (plotFile && recorder.size() > 1) {

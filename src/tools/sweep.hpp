@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -48,8 +49,10 @@ SweepSpec readSweepText(const std::string& text, const std::string& path);
 /// The names of every output a sweep may ask for, in table order.
 const std::vector<std::string>& sweepOutputNames();
 
-/// One case's row: its overrides' values, "ok" / "failed" (the run stopped: the outputs up to
-/// then) / "invalid" (the case's arm or scenario was refused), the outputs, and a message.
+/// One case's row: its overrides' values, "ok" / "outside_model" (completed, beyond the model's
+/// deflection limit: docs/models.md) / "failed" (the run stopped: the outputs up to then; or the
+/// case failed otherwise, e.g. out of memory) / "invalid" (the case's arm or scenario was
+/// refused), the outputs, and a message.
 struct SweepRow {
   std::size_t index = 0;
   std::vector<std::string> values;
@@ -64,11 +67,13 @@ std::string sweepCsvHeader(const SweepSpec& spec, int links);
 /// A row as CSV (numbers in shortest round-trip form, text quoted when needed).
 std::string sweepCsvRow(const SweepRow& row);
 
-/// Runs case `index` on the arm file text `armText` (named `armPath` in messages); never throws
-/// for a bad case (status "invalid"). `links` fixes the columns: a case with another link count
-/// is invalid.
+/// Runs case `index` on the arm file text `armText` (named `armPath` in messages); never throws:
+/// every failure of a case is its row ("invalid": refused; "failed": the run stopped, or out of
+/// memory, or any other error; "outside_model": it completed beyond the model's deflection
+/// limit, runner::validityWarning; "interrupted": `keepRunning` said false, the row is not one
+/// of the table's). `links` fixes the columns: a case with another link count is invalid.
 SweepRow runSweepCase(const std::string& armText, const std::string& armPath, const SweepSpec& spec,
-                      std::size_t index, int links);
+                      std::size_t index, int links, const std::function<bool()>& keepRunning = {});
 
 /// Cases [first, last) of `count` for shard `shard` of `shards` (contiguous blocks, so the shard
 /// tables concatenated in order are the whole table).

@@ -35,14 +35,21 @@ def test_serial_table(serial):
     # a diverging run is a row, not a crash: the first-order model fails on the larger loads
     failed = (status == "failed")
     assert failed.any() and np.all(model[failed] == "first_order")
-    assert np.all(status[model == "nonlinear"] == "ok")
+    assert set(status[model == "nonlinear"]) <= {"ok", "outside_model"}
+    # outside_model: completed beyond the model's limit of 0.2 (first order) / 0.3 (nonlinear)
+    # of the 0.5 m links (docs/models.md "Where each model holds")
+    peak = serial.column("peak_tip_deflection")
+    limit = np.where(model == "first_order", 0.2, 0.3) * 0.5
+    assert np.all(peak[status == "outside_model"] > limit[status == "outside_model"])
+    assert np.all(peak[status == "ok"] <= limit[status == "ok"])
+    assert "outside_model" in set(status)
     for row in np.flatnonzero(failed):
         assert "B(q) is not positive definite" in serial.rows[row]["message"]
         assert np.isnan(serial.column("final_theta1")[row])
         assert serial.column("end_time")[row] < duration_of(serial)[row]  # where it stopped
     # the last grid key varies fastest; values are the overrides' YAML text
     assert list(serial.column("scenarios.fig9.duration")[:2]) == ["1.0", "2.0"]
-    ok = status == "ok"
+    ok = np.isin(status, ["ok", "outside_model"])  # completed
     end = serial.column("end_time")[ok]
     duration = serial.column("scenarios.fig9.duration")[ok].astype(float)
     assert np.allclose(end, duration, rtol=0, atol=1e-12)
@@ -139,7 +146,7 @@ def test_example_sweep_file(tmp_path):
     assert len(table) == 32
     status, model = table.column("status"), table.column("model")
     assert "failed" in set(status[model == "first_order"])
-    assert set(status[model == "nonlinear"]) == {"ok"}
+    assert set(status[model == "nonlinear"]) <= {"ok", "outside_model"}
 
 
 @pytest.mark.parametrize("argument, value", [

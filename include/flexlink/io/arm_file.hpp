@@ -29,12 +29,21 @@ class InputError : public Error {
 /// within seconds of setup and a bounded amount of memory and disk.
 struct FileLimits {
   static constexpr std::size_t maxFileBytes = 1 << 20;  ///< 1 MiB of YAML
-  static constexpr int maxLinks = 6;                    ///< table of 6x5: 73378 terms
-  static constexpr int maxModesPerLink = 20;            ///< orthogonality verified to 20 modes
-  static constexpr int maxCoordinates = 36;             ///< N = n + sum m_i
-  static constexpr double maxSamples = 1e7;             ///< rows of one run's output
-  static constexpr double maxSteps = 1e8;               ///< RK4 steps of one run
-  static constexpr long maxCvodeSteps = 10000000;       ///< CVODE steps per output interval
+  /// Nodes of one YAML text (a file, a --set value, a sweep file) with every alias counted as a
+  /// copy of what it names: a few hundred bytes of nested aliases otherwise expand to gigabytes.
+  static constexpr std::size_t maxExpandedNodes = 1000000;
+  /// Characters of one override's value (`--set`, a sweep key), and its YAML nodes with its
+  /// aliases expanded (an override never needs more nodes than characters).
+  static constexpr std::size_t maxValueBytes = 65536;
+  /// Rows of torque tables (CSV and inline) over all scenarios of a file, a CSV named by several
+  /// scenarios counted for each (each holds its own table): bounds the setup's time and memory.
+  static constexpr std::size_t maxTableRows = 2000000;
+  static constexpr int maxLinks = 6;               ///< table of 6x5: 73378 terms
+  static constexpr int maxModesPerLink = 20;       ///< orthogonality verified to 20 modes
+  static constexpr int maxCoordinates = 36;        ///< N = n + sum m_i
+  static constexpr double maxSamples = 1e7;        ///< rows of one run's output
+  static constexpr double maxSteps = 1e8;          ///< RK4 steps of one run
+  static constexpr long maxCvodeSteps = 10000000;  ///< CVODE steps per output interval
   static constexpr double minLength = 1e-4, maxLength = 1e3;       ///< [m]
   static constexpr double minDensity = 1e-6, maxDensity = 1e6;     ///< [kg/m]
   static constexpr double minRigidity = 1e-6, maxRigidity = 1e12;  ///< [N m^2]
@@ -102,6 +111,16 @@ struct Scenario {
   }
 };
 
+/// One change to an arm file before it is read (the CLI's --set, Python, sweeps): `key` a path
+/// of mapping keys and list indices (links[0].payload.mass, scenarios.fig9.duration), `value`
+/// YAML text (0.2, [0, 0.1], {type: rk4}). The changed file is validated as a whole; errors in
+/// a changed value are located "FILE (override KEY)".
+struct Override {
+  std::string key, value;
+};
+/// "KEY=VALUE" as an Override; throws InputError naming `text` if there is no '=' or no key.
+Override parseOverride(const std::string& text);
+
 struct ArmFile {
   std::string path;
   std::string name, description;
@@ -121,19 +140,15 @@ struct ArmFile {
   std::vector<Location> linkLocations;
   Location rootLocation{1, 1};
   std::map<std::string, Location> scenarioLocations;
+  /// The files this one read: the arm file (unless it came as text) and every torque CSV, which
+  /// an output must never replace.
+  std::vector<std::string> inputs;
+  /// The YAML text and the overrides it was read with (a sweep of this arm starts from them).
+  std::string text;
+  std::vector<Override> overrides;
   /// "FILE:LINE:COL: message", at the link the message names ("links[i]...") or the file's start.
   std::string located(const std::string& message) const;
 };
-
-/// One change to an arm file before it is read (the CLI's --set, Python, sweeps): `key` a path
-/// of mapping keys and list indices (links[0].payload.mass, scenarios.fig9.duration), `value`
-/// YAML text (0.2, [0, 0.1], {type: rk4}). The changed file is validated as a whole; errors in
-/// a changed value are located "FILE (override KEY)".
-struct Override {
-  std::string key, value;
-};
-/// "KEY=VALUE" as an Override; throws InputError naming `text` if there is no '=' or no key.
-Override parseOverride(const std::string& text);
 
 /// The text of a file the user named (`what` names its kind in messages, e.g. "a sweep file"):
 /// a regular file, FIFO or character device of at most FileLimits::maxFileBytes; InputError

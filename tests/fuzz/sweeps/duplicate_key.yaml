@@ -1,0 +1,4 @@
+grid:
+  payload.mass: [0.1]
+grid:
+  payload.mass: [0.2]

@@ -1,0 +1,4 @@
+grid:
+  payload.mass: [0.1]
+---
+runs: [{}]
