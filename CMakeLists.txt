@@ -1,5 +1,18 @@
 cmake_minimum_required(VERSION 3.16)
-project(flexlink VERSION 0.1.0 LANGUAGES CXX
+# The version's only source is include/flexlink/version.hpp (the headers work without a build).
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/flexlink/version.hpp flexlink_version_lines
+     REGEX "^#define FLEXLINK_VERSION_")
+foreach(part MAJOR MINOR PATCH STRING)
+  string(REGEX MATCH "FLEXLINK_VERSION_${part} \"?([0-9.]+)\"?" _ "${flexlink_version_lines}")
+  set(flexlink_version_${part} "${CMAKE_MATCH_1}")
+endforeach()
+set(flexlink_version
+    "${flexlink_version_MAJOR}.${flexlink_version_MINOR}.${flexlink_version_PATCH}")
+if(NOT flexlink_version STREQUAL flexlink_version_STRING)
+  message(FATAL_ERROR "include/flexlink/version.hpp: FLEXLINK_VERSION_STRING "
+                      "\"${flexlink_version_STRING}\" is not ${flexlink_version}")
+endif()
+project(flexlink VERSION ${flexlink_version} LANGUAGES CXX
         DESCRIPTION "Closed-form dynamics of planar multilink flexible robot arms")
 
 if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
@@ -40,11 +53,8 @@ find_package(Boost 1.74 REQUIRED)
 # Header-only core: beam modes, arm model, dynamics, kinematics, RK4.
 add_library(flexlink INTERFACE)
 add_library(flexlink::flexlink ALIAS flexlink)
-# The version lives in project() only: version.hpp is generated from it.
-configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/flexlink/version.hpp @ONLY)
 target_include_directories(flexlink INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(flexlink INTERFACE Eigen3::Eigen Boost::headers)
 target_compile_features(flexlink INTERFACE cxx_std_17)
@@ -132,8 +142,6 @@ endif()
 
 if(FLEXLINK_INSTALL)
   install(DIRECTORY include/flexlink DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/flexlink/version.hpp
-          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/flexlink)
   # The core and the CVODE component in separate export sets, so that a core-only
   # find_package(flexlink) works on a machine without SUNDIALS.
   install(TARGETS flexlink EXPORT flexlinkTargets)

@@ -100,6 +100,10 @@ set_target_properties(test_instantiation_cxx20 PROPERTIES CXX_STANDARD 20 CXX_ST
 target_compile_definitions(test_instantiation_cxx20 PRIVATE FLEXLINK_PROJECT_VERSION="${PROJECT_VERSION}")
 catch_discover_tests(test_instantiation_cxx20 TEST_PREFIX "test_instantiation_cxx20: ")
 
+add_test(NAME headers_from_source_tree
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DCXX=${CMAKE_CXX_COMPILER}
+                 -DEIGEN=${EIGEN3_INCLUDE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/source_tree
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/source_tree_test.cmake)
 if(FLEXLINK_INSTALL AND FLEXLINK_WITH_CVODE)
   add_test(NAME find_package_consumer
            COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
@@ -173,6 +177,6 @@ if(FLEXLINK_HAVE_PYTHON)
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
                    ${PROJECT_SOURCE_DIR}/tests/python)
   set_tests_properties(python PROPERTIES ENVIRONMENT
-    "PYTHONPATH=${FLEXLINK_PYTHON_BUILD_DIR};PYTHONDONTWRITEBYTECODE=1;FLEXLINK_CLI=$<TARGET_FILE:flexlink_cli>;FLEXLINK_EXAMPLES=${PROJECT_SOURCE_DIR}/examples"
+    "PYTHONPATH=${FLEXLINK_PYTHON_BUILD_DIR};PYTHONDONTWRITEBYTECODE=1;FLEXLINK_CLI=$<TARGET_FILE:flexlink_cli>;FLEXLINK_EXAMPLES=${PROJECT_SOURCE_DIR}/examples;FLEXLINK_EXPECTED_BUILD_TYPE=$<IF:$<CONFIG:>,none,$<CONFIG>>"
     TIMEOUT 900)
 endif()

@@ -634,7 +634,6 @@ TEST_CASE("-o never replaces an input of the run: torque CSVs and sweep files",
   for (const auto& args : std::vector<std::vector<std::string>>{
            {"simulate", arm.string(), "-o", csv.string()},
            {"simulate", arm.string(), "-o", (scratch() / "." / "inputs-torque.csv").string()},
-           {"simulate", arm.string(), "--plot", csv.string()},
            {"sweep", arm.string(), sweep.string(), "-o", csv.string()},
            {"sweep", arm.string(), sweep.string(), "-o", sweep.string()}}) {
     const Run r = run(args);
@@ -644,6 +643,17 @@ TEST_CASE("-o never replaces an input of the run: torque CSVs and sweep files",
   }
   CHECK(slurp(csv) == "t,u1\n0,0.1\n");
   CHECK(slurp(sweep) == "grid:\n  payload.mass: [0.0, 0.1]\n");
+  // a plot named as a table the run reads (a CSV may have any name)
+  const fs::path svg = write("table.svg", "t,u1\n0,0.1\n");
+  const fs::path plotted =
+      write("plotted.yaml", kOneLinkArm +
+                                "scenarios:\n  s: {torque: {type: csv, file: table.svg}, "
+                                "duration: 0.05, output_step: 0.01}\n");
+  const Run plot = run({"simulate", plotted.string(), "--plot", svg.string()});
+  INFO(plot.err);
+  CHECK(plot.status == 2);
+  CHECK(contains(plot.err, "is the input file"));
+  CHECK(slurp(svg) == "t,u1\n0,0.1\n");
 }
 
 TEST_CASE("signals and progress are seen inside the integration, between samples far apart",
@@ -794,4 +804,45 @@ TEST_CASE("the contract: exit 2, located messages, the documented rules hold",
            write("docs.sweep.yaml", "grid:\n  payload.mass: [0]\n---\nruns: [{}]\n").string()});
   CHECK(documents.status == 2);
   CHECK(contains(documents.err, "second YAML document"));
+}
+
+TEST_CASE("a mistyped name is answered with the nearest valid one", "[cli][messages]") {
+  const Run key = run({"simulate", kPaper, "--set", "links[0].mdoes=3"});
+  INFO(key.err);
+  CHECK(key.status == 2);
+  CHECK(contains(key.err, "links[0].mdoes: unknown key; did you mean 'modes'?"));
+  const Run dotted = run({"simulate", kPaper, "--set", "links.0.modes=3"});
+  CHECK(dotted.status == 2);
+  CHECK(contains(dotted.err, "links is a list: write links[0].modes"));
+  const Run scenario = run({"simulate", kPaper, "--scenario", "fgi9"});
+  CHECK(scenario.status == 2);
+  CHECK(contains(scenario.err, "unknown scenario 'fgi9'; did you mean 'fig9'?"));
+  const Run option = run({"simulate", kPaper, "--duartion", "1"});
+  CHECK(option.status == 2);
+  CHECK(contains(option.err, "unknown option --duartion; did you mean '--duration'?"));
+  const Run command = run({"simualte", kPaper});
+  CHECK(command.status == 2);
+  CHECK(contains(command.err, "unknown command 'simualte'; did you mean 'simulate'?"));
+  const Run choice = run({"simulate", kPaper, "--set", "model=nonlinaer"});
+  CHECK(choice.status == 2);
+  CHECK(contains(choice.err, "did you mean 'nonlinear'?"));
+  const Run output = run(
+      {"sweep", kPaper,
+       write("typo.sweep.yaml", "grid:\n  payload.mass: [0]\noutputs: [final_tpi]\n").string()});
+  CHECK(output.status == 2);
+  CHECK(contains(output.err, "unknown output; did you mean 'final_tip'?"));
+  // nothing close: no guess
+  const Run far = run({"simulate", kPaper, "--set", "links[0].zzzzzzzz=3"});
+  CHECK(far.status == 2);
+  CHECK_FALSE(contains(far.err, "did you mean"));
+}
+
+TEST_CASE("an override path through a value says what the path should look like",
+          "[cli][messages]") {
+  const Run r = run({"simulate", kPaper, "--set", "payload.mass.value=3"});
+  INFO(r.err);
+  CHECK(r.status == 2);
+  CHECK(contains(r.err,
+                 "payload.mass is a value, not a mapping: it has no key 'value' "
+                 "(write payload.mass=VALUE to change it)"));
 }

@@ -54,9 +54,31 @@ from ._flexlink import (  # noqa: F401  (re-exported)
 
 __version__ = _core.__version__
 
+
+class SlowBuildWarning(RuntimeWarning):
+    """The extension is not a Release build: evaluations are many times slower than measured."""
+
+
+def build_info() -> dict:
+    """How the extension was built: version, build_type (CMake's: "Release" for `pip install .`
+    and the README's CMake install), optimized (-O1 or more), assertions, compiler, pybind11,
+    numpy_major (the NumPy major version its arrays are read for)."""
+    return {"version": _core.__version__, "build_type": _core._build_type,
+            "optimized": bool(_core._optimized), "assertions": bool(_core._assertions),
+            "compiler": _core._compiler, "pybind11": _core._pybind11_version,
+            "numpy_major": int(_core._numpy_major_supported)}
+
+
+if _core._build_type != "Release":  # (once: a module's body runs at its first import only)
+    warnings.warn(
+        f"flexlink's extension is a {_core._build_type} build ({os.path.dirname(_core.__file__)}"
+        "), many times slower than the Release build the docs measure; install with "
+        "`pip install .` or the README's CMake route for a Release build", SlowBuildWarning,
+        stacklevel=2)
+
 __all__ = [
     "Arm", "Error", "InputError", "InvalidParameter", "DimensionMismatch", "NumericalFailure",
-    "IntegrationError", "OutsideModelWarning", "Trajectory",
+    "IntegrationError", "OutsideModelWarning", "SlowBuildWarning", "Trajectory", "build_info",
     "load_arm", "arm_from_yaml", "arm_from_dict",
     "inertia", "bias", "coriolis_matrix", "inertia_rate", "stiffness", "damping",
     "input_matrix", "generalized_gravity", "gravity_stiffness",

@@ -7,6 +7,9 @@ set_target_properties(flexlink_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${FLEXLINK_PYTHON_BUILD_DIR}/flexlink)
 target_link_libraries(flexlink_python PRIVATE flexlink_runner)
 target_compile_options(flexlink_python PRIVATE ${FLEXLINK_WARNING_FLAGS})
+target_compile_definitions(flexlink_python PRIVATE
+  FLEXLINK_PYTHON_BUILD_TYPE="$<IF:$<CONFIG:>,none,$<CONFIG>>"
+  FLEXLINK_PYTHON_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
 
 file(GLOB FLEXLINK_PYTHON_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/python/flexlink/*.py ${PROJECT_SOURCE_DIR}/python/flexlink/*.pyi

@@ -245,6 +245,20 @@ PYBIND11_MODULE(_flexlink, m) {
   });
 
   m.attr("__version__") = kVersion;
+  // How this extension was compiled (flexlink.build_info()): a debug or test build is many
+  // times slower than the Release build the docs measure, and the package says so on import.
+  m.attr("_build_type") = FLEXLINK_PYTHON_BUILD_TYPE;
+#ifdef __OPTIMIZE__
+  m.attr("_optimized") = true;
+#else
+  m.attr("_optimized") = false;
+#endif
+#ifdef NDEBUG
+  m.attr("_assertions") = false;
+#else
+  m.attr("_assertions") = true;
+#endif
+  m.attr("_compiler") = FLEXLINK_PYTHON_COMPILER;
   // The NumPy major versions this build's pybind11 reads arrays of (NumPy 2 changed the array
   // descriptor's layout; pybind11 before 2.12 then reads garbage): the package checks it first.
   m.attr("_pybind11_version") = std::to_string(PYBIND11_VERSION_MAJOR) + "." +

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "nearest_name.hpp"
 #include "yaml_document.hpp"
 
 namespace flexlink::tools {
@@ -53,7 +54,8 @@ class Reader {
       if (!allowed.count(key)) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, join(path, key), "unknown key (expected one of: " + list + ")");
+        fail(kv.first, join(path, key),
+             "unknown key" + didYouMean(key, allowed) + " (expected one of: " + list + ")");
       }
     }
   }
@@ -140,7 +142,7 @@ class Reader {
     if (!options.count(v)) {
       std::string list;
       for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
-      fail(node, path, "expected one of " + list + ", got '" + v + "'");
+      fail(node, path, "expected one of " + list + ", got '" + v + "'" + didYouMean(v, options));
     }
     return v;
   }
@@ -554,8 +556,11 @@ void applyOverride(YAML::Node& root, const Override& o, const std::string& path,
            (index ? rest : "." + name + rest) + " (lists take [index], " + done + " has " +
            std::to_string(node.size()) + " entries)");
     }
-    if (!node.IsMap() && !(node.IsNull() && !steps.empty() && !steps.back().name.empty()))
-      fail((done.empty() ? "the file" : done) + " is not a mapping");
+    if (!node.IsMap() && !(node.IsNull() && !steps.empty() && !steps.back().name.empty())) {
+      if (done.empty()) fail("the file is not a mapping");
+      fail(done + " is a value, not a mapping: it has no key '" + name + "' (write " + done +
+           "=VALUE to change it)");
+    }
     done += (done.empty() ? "" : ".") + name;
     steps.push_back({name, 0});
     i = end;
@@ -690,9 +695,13 @@ const Scenario& ArmFile::scenario(const std::string& wanted) const {
     if (s.name == name) return s;
   }
   std::string list;
-  for (const auto& s : scenarios) list += (list.empty() ? "" : ", ") + s.name;
-  throw InputError(path + ": unknown scenario '" + name +
-                   "' (the file defines: " + (list.empty() ? "none" : list) + ")");
+  std::vector<std::string> names;
+  for (const auto& s : scenarios) {
+    list += (list.empty() ? "" : ", ") + s.name;
+    names.push_back(s.name);
+  }
+  throw InputError(path + ": unknown scenario '" + name + "'" + didYouMean(name, names) +
+                   " (the file defines: " + (list.empty() ? "none" : list) + ")");
 }
 
 std::string ArmFile::located(const std::string& message) const {

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "nearest_name.hpp"
 #include "output.hpp"
 #include "sweep.hpp"
 
@@ -113,7 +114,10 @@ Arguments parseArguments(int argc, char** argv) {
   a.command = argv[1];
   if (a.command == "--help" || a.command == "-h" || a.command == "--version") return a;
   if (!allowed.count(a.command))
-    throw InputError("unknown command '" + a.command + "'\n\n" + kUsage);
+    throw InputError(
+        "unknown command '" + a.command + "'" +
+        didYouMean(a.command, std::vector<std::string>{"modes", "simulate", "eval", "sweep"}) +
+        "\n\n" + kUsage);
   for (int i = 2; i < argc; ++i) {
     std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
@@ -128,7 +132,8 @@ Arguments parseArguments(int argc, char** argv) {
         arg = arg.substr(0, equals);
       }
       if (!allowed.at(a.command).count(arg))
-        throw InputError("flexlink " + a.command + ": unknown option " + arg);
+        throw InputError("flexlink " + a.command + ": unknown option " + arg +
+                         didYouMean(arg, allowed.at(a.command)));
       if (!value) {
         if (i + 1 >= argc)
           throw InputError("flexlink " + a.command + ": option " + arg + " needs a value");

@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "nearest_name.hpp"
 #include "sweep.hpp"
 #include "yaml_document.hpp"
 
@@ -135,7 +136,10 @@ SweepSpec readSweepText(const std::string& text, const std::string& path) {
   for (const auto& kv : root) {
     const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "";
     if (key != "scenario" && key != "grid" && key != "runs" && key != "outputs")
-      fail(path, kv.first, key, "unknown key (expected one of: grid, outputs, runs, scenario)");
+      fail(path, kv.first, key,
+           "unknown key" +
+               didYouMean(key, std::vector<std::string>{"grid", "outputs", "runs", "scenario"}) +
+               " (expected one of: grid, outputs, runs, scenario)");
     if (!seen.insert(key).second) fail(path, kv.first, key, "duplicate key");
   }
   if (const YAML::Node s = root["scenario"]) {
@@ -196,7 +200,9 @@ SweepSpec readSweepText(const std::string& text, const std::string& path) {
       std::string list;
       for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
       if (!o.IsScalar() || std::find(names.begin(), names.end(), o.Scalar()) == names.end())
-        fail(path, o, "outputs", "unknown output (expected one of: " + list + ")");
+        fail(path, o, "outputs",
+             "unknown output" + (o.IsScalar() ? didYouMean(o.Scalar(), names) : "") +
+                 " (expected one of: " + list + ")");
       if (!wanted.insert(o.Scalar()).second) fail(path, o, "outputs", "listed twice");
     }
     for (const auto& n : names)  // table order, whatever the file's order

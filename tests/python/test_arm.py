@@ -122,7 +122,7 @@ def test_overrides():
 @pytest.mark.parametrize("overrides, message", [
     ({"links[0].modes": 0.5}, "(override): links[0].modes: expected a whole number"),
     ({"links[7].modes": 1}, "override links[7].modes: links has 2 entries, no [7]"),
-    ({"name.first": 1}, "override name.first: name is not a mapping"),
+    ({"name.first": 1}, "override name.first: name is a value, not a mapping"),
     ({"links.0.modes": 4}, "override links.0.modes: links is a list: write links[0].modes "
                            "(lists take [index], links has 2 entries)"),
     ({"links.modes": 4}, "links is a list: write links[i].modes (lists take [index]"),

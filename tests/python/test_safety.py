@@ -209,3 +209,21 @@ def test_bad_shards_are_value_errors_that_state_the_rule(shard):
     spec = {"grid": {"payload.mass": [0.0]}, "outputs": ["link_frequencies"]}
     with pytest.raises(ValueError, match=r"shard: expected \(i, n\), whole numbers"):
         flexlink.sweep(PAPER, spec, scheduler="serial", shard=shard)
+
+
+def test_build_info_says_the_build_type_and_a_slow_build_warns_once_at_import():
+    info = flexlink.build_info()
+    assert info["version"] == flexlink.__version__
+    expected = os.environ.get("FLEXLINK_EXPECTED_BUILD_TYPE")
+    if expected is not None:  # (set by ctest: the test build's CMAKE_BUILD_TYPE)
+        assert info["build_type"] == expected
+    assert isinstance(info["optimized"], bool) and info["numpy_major"] in (1, 2)
+    child = _python("import warnings; warnings.simplefilter('always'); "
+                    "import flexlink; import importlib; import flexlink")
+    _, err = child.communicate(timeout=60)
+    assert child.returncode == 0, err
+    if info["build_type"] == "Release":
+        assert "SlowBuildWarning" not in err
+    else:
+        assert err.count("SlowBuildWarning") == 1
+        assert f"is a {info['build_type']} build" in err

@@ -103,7 +103,7 @@ def test_cli_gives_the_same_table(serial, tmp_path):
         pieces.append(shard.read_text())
     assert "".join(pieces) == serial.csv
     code, _, err = run_cli("sweep", PAPER, spec, "--shard", "3/3", check=False)
-    assert code == 2 and "--shard: expected I/N with 0 <= I < N, got '3/3'" in err
+    assert code == 2 and "--shard: expected I/N, whole numbers of at most 6 digits with 0 <= I < N, got '3/3'" in err
 
 
 def test_invalid_cases_and_bad_sweep_files(tmp_path):
