@@ -171,6 +171,16 @@ if(TARGET flexlink_generate_kernels)
            COMMAND bash -c "'$<TARGET_FILE:flexlink_generate_kernels>' '${CMAKE_CURRENT_BINARY_DIR}/kernels.hpp' && cmp '${CMAKE_CURRENT_BINARY_DIR}/kernels.hpp' '${PROJECT_SOURCE_DIR}/include/flexlink/arm/generated/kernels.hpp'")
 endif()
 
+# flexlink animate in a real browser (Debian's chromium, headless; scripts/test installs it).
+if(FLEXLINK_BUILD_TOOLS AND FLEXLINK_HAVE_PYTHON)
+  add_test(NAME animation_in_browser
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${PROJECT_SOURCE_DIR}/tests/browser)
+  set_tests_properties(animation_in_browser PROPERTIES ENVIRONMENT
+    "PYTHONDONTWRITEBYTECODE=1;FLEXLINK_CLI=$<TARGET_FILE:flexlink_cli>;FLEXLINK_EXAMPLES=${PROJECT_SOURCE_DIR}/examples"
+    TIMEOUT 600)
+endif()
+
 # The Python package's pytest suite, against the built package and the CLI.
 if(FLEXLINK_HAVE_PYTHON)
   add_test(NAME python

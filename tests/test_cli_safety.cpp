@@ -846,3 +846,89 @@ TEST_CASE("an override path through a value says what the path should look like"
                  "payload.mass is a value, not a mapping: it has no key 'value' "
                  "(write payload.mass=VALUE to change it)"));
 }
+
+TEST_CASE("animate: a page from recorded runs, hostile CSVs and names refused or escaped",
+          "[cli][animate]") {
+  const fs::path csv = scratch() / "fig9.csv";
+  REQUIRE(run({"simulate", kPaper, "--scenario", "fig9", "--duration", "0.5", "-o", csv.string()})
+              .status == 0);
+  const fs::path page = scratch() / "view.html";
+  const Run made = run({"animate", kPaper, csv.string(), "-o", page.string()});
+  INFO(made.err);
+  REQUIRE(made.status == 0);
+  const std::string text = slurp(page);
+  CHECK(contains(text, "\"label\":\"fig9.csv\",\"model\":\"first_order\",\"links\":2"));
+  CHECK(contains(made.err, "1 run (501 frames) animated to"));
+  // a title that tries to end the script element, and a file name with markup, are escaped
+  const fs::path hostile = scratch() / "<b>&\"'.csv";
+  fs::copy_file(csv, hostile, fs::copy_options::overwrite_existing);
+  REQUIRE(run({"animate", kPaper, hostile.string(), "--title", "</script><script>alert(1)</script>",
+               "-o", page.string()})
+              .status == 0);
+  const std::string escaped = slurp(page);
+  CHECK_FALSE(contains(escaped, "<script>alert"));
+  CHECK_FALSE(contains(escaped, "<b>"));
+  CHECK(contains(escaped, "\\u003c/script\\u003e\\u003cscript\\u003ealert(1)"));
+  CHECK(contains(escaped, "\\u003cb\\u003e\\u0026\\\"'.csv"));
+  // bad CSVs: located, exit 2, the page untouched
+  const std::string before = slurp(page);
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"t,theta1,theta2\n0,0,0\n", ":1:1: no column delta1_1"},
+      {"t,theta1,theta2,delta1_1,delta1_2,delta2_1,delta2_2\n0,0,0,0,0,0,0\n0.1,0,nan,0,0,0,0\n",
+       ":3:7: expected a finite number, got 'nan'"},
+      {"t,theta1,theta2,delta1_1,delta1_2,delta2_1,delta2_2\n0.1,0,0,0,0,0,0\n0.1,0,0,0,0,0,0\n",
+       ":3:1: the times must increase"},
+      {"t,theta1,theta2,delta1_1,delta1_2,delta2_1,delta2_2\n0,0,0\n", ":2:1: expected 7 cells"},
+      {"x,y\n", ":1:1: expected the header of a run"},
+      {"", ":1:1: empty file"}};
+  for (const auto& [content, message] : bad) {
+    const Run r =
+        run({"animate", kPaper, write("bad-run.csv", content).string(), "-o", page.string()});
+    INFO(r.err);
+    CHECK(r.status == 2);
+    CHECK(contains(r.err, "bad-run.csv" + message));
+  }
+  CHECK(slurp(page) == before);
+  // -o never an input; usage errors
+  const fs::path named = scratch() / "run.html";  // (a CSV may have any name)
+  fs::copy_file(csv, named, fs::copy_options::overwrite_existing);
+  CHECK(contains(run({"animate", kPaper, named.string(), "-o", named.string()}).err,
+                 "is the input file"));
+  CHECK(slurp(named) == slurp(csv));
+  CHECK(run({"animate", kPaper, csv.string(), "-o", (scratch() / "v.csv").string()}).status == 2);
+  CHECK(contains(run({"animate", kPaper, "-o", page.string()}).err, "missing RUN.csv"));
+  CHECK(contains(run({"animate", kPaper, csv.string(), kPaper, "-o", page.string()}).err,
+                 "no RUN.csv after it"));
+  CHECK(contains(run({"animate", kPaper, csv.string(), "--points", "1", "-o", page.string()}).err,
+                 "expected a whole number in 2..100"));
+  CHECK(contains(run({"animate", kPaper, csv.string(), "--frames", "0.1,x", "-o",
+                      (scratch() / "s.svg").string()})
+                     .err,
+                 "'x' is not a finite number"));
+  // a run of another arm: the coordinates do not match
+  const fs::path one = write("one.yaml", kOneLinkArm);
+  CHECK(contains(run({"animate", one.string(), csv.string(), "-o", page.string()}).err,
+                 "was the run made with this arm file?"));
+}
+
+TEST_CASE("animate --frames draws a still; simulate --animate writes the page of its run",
+          "[cli][animate]") {
+  const fs::path csv = scratch() / "still.csv";
+  REQUIRE(run({"simulate", kPaper, "--scenario", "fig9", "--duration", "1", "-o", csv.string()})
+              .status == 0);
+  const fs::path strip = scratch() / "strip.svg";
+  const Run drawn =
+      run({"animate", kPaper, csv.string(), "--frames", "0,0.5,1", "-o", strip.string()});
+  INFO(drawn.err);
+  REQUIRE(drawn.status == 0);
+  const std::string svg = slurp(strip);
+  CHECK(contains(svg, "<svg"));
+  CHECK(contains(svg, "t = 0.5 s"));
+  const fs::path page = scratch() / "simulated.html";
+  const Run simulated = run({"simulate", kPaper, "--scenario", "fig9", "--duration", "0.2",
+                             "--animate", page.string(), "-o", "/dev/null"});
+  INFO(simulated.err);
+  REQUIRE(simulated.status == 0);
+  CHECK(contains(slurp(page), "\"label\":\"scenario fig9\""));
+  CHECK(run({"simulate", kPaper, "--animate", (scratch() / "x.png").string()}).status == 2);
+}

@@ -89,7 +89,7 @@ __all__ = [
     "holding_equilibrium", "static_equilibrium", "linearize", "arm_modes", "model_validity",
     "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "rk4_linearization",
     "regressor", "regressor_parameters", "regressor_names",
-    "simulate", "sweep", "SweepTable",
+    "simulate", "sweep", "SweepTable", "animate",
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -487,6 +487,64 @@ def simulate(arm: Arm, scenario: str = "", *, integrator: Optional[str] = None,
         raise IntegrationError(failure, run)
     return run
 
+
+# ----------------------------------------------------------------------------------- views
+
+def animate(path: PathLike, *runs, title: Optional[str] = None, points: int = 24) -> str:
+    """Writes the deformed arm of runs, overlaid, as one self-contained HTML page (no network):
+    links drawn from the mode shapes and the recorded coordinates, hubs and payload marked, a
+    time slider, play / pause and speed, a legend, the time and the tip deflections (as
+    `flexlink animate`, docs/cli.md "Animations"). PATH#t=0.5 opens the page at t = 0.5 s.
+
+    runs:   each (arm, trajectory), (arm, "run.csv") (a `flexlink simulate` CSV), or either with
+            a label as third item; 1 to 8 runs, each shown at up to 2000 evenly spaced samples.
+    points: points drawn per link (2..100).
+    Returns the path written (replaced atomically if it exists; never one of the runs' CSVs).
+    """
+    path = os.fspath(path)
+    if not path.endswith((".html", ".htm")):
+        raise ValueError(f"path: {path!r}: the page must end in .html")
+    if isinstance(points, bool) or not isinstance(points, (int, np.integer)) \
+            or not 2 <= points <= 100:
+        raise ValueError(f"points: expected a whole number in 2..100, got {points!r}")
+    items = []
+    for k, run in enumerate(runs):
+        if not isinstance(run, (tuple, list)) or len(run) not in (2, 3) \
+                or not isinstance(run[0], Arm):
+            raise TypeError(f"runs[{k}]: expected (arm, trajectory or CSV path[, label])")
+        arm, data = run[0], run[1]
+        if isinstance(data, Trajectory):
+            label = run[2] if len(run) == 3 else (data.scenario or f"run {k + 1}")
+            items.append((arm, str(label), np.asarray(data.t, float), np.asarray(data.q, float)))
+        elif isinstance(data, (str, os.PathLike)):
+            csv = os.fspath(data)
+            if os.path.exists(path) and os.path.samefile(csv, path):
+                raise ValueError(f"path: {path!r} is the input {csv!r}; refusing to overwrite it")
+            label = run[2] if len(run) == 3 else os.path.basename(csv)
+            items.append((arm, str(label), csv))
+        else:
+            raise TypeError(f"runs[{k}]: expected a Trajectory or a CSV path, got "
+                            f"{type(data).__name__}")
+    page = _core.animation_page(items, title if title is not None else "flexlink", int(points))
+    directory = os.path.dirname(os.path.abspath(path))
+    import tempfile
+    handle, temporary = tempfile.mkstemp(prefix=".flexlink-", suffix=".html", dir=directory)
+    try:
+        with os.fdopen(handle, "w", encoding="utf-8") as out:
+            out.write(page)
+        if os.path.exists(path):  # (the mode of the file replaced, else the umask's)
+            mode = os.stat(path).st_mode & 0o777
+        else:
+            mask = os.umask(0o022)
+            os.umask(mask)
+            mode = 0o666 & ~mask
+        os.chmod(temporary, mode)
+        os.replace(temporary, path)
+    except BaseException:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+        raise
+    return path
 
 
 from .sweep import SweepTable, sweep  # noqa: E402  (after simulate: it runs cases in C++)

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "animation.hpp"
 #include "flexlink/arm/derivatives.hpp"
 #include "flexlink/simulate/paper_runs.hpp"
 #include "flexlink/simulate/rk4_linearization.hpp"
@@ -576,6 +577,32 @@ PYBIND11_MODULE(_flexlink, m) {
         return d;
       },
       py::arg("arm"), py::arg("request"), py::arg("controller") = py::none());
+
+  // Animation (animation.hpp): runs as (arm, label, t, q) or (arm, label, CSV path).
+  m.def(
+      "animation_page",
+      [](const py::list& runs, const std::string& title, int points) {
+        if (runs.size() == 0 || runs.size() > static_cast<std::size_t>(AnimationLimits::maxRuns))
+          throw InvalidParameter("runs: expected 1.." + std::to_string(AnimationLimits::maxRuns) +
+                                 " runs, got " + std::to_string(runs.size()));
+        std::vector<ArmFrames> frames;
+        for (const py::handle item : runs) {
+          const auto run = item.cast<py::tuple>();
+          const auto& a = run[0].cast<const LoadedArm&>();
+          const auto label = run[1].cast<std::string>();
+          RecordedRun recorded;
+          if (run.size() == 3) {
+            recorded = readRecordedRun(run[2].cast<std::string>(), a.coordinateNames());
+          } else {
+            const Rows q = asRows(run[3], a.coordinates(), "q");
+            const Eigen::VectorXd t = asRows(run[2], q.data.rows(), "t").data.row(0).transpose();
+            recorded = recordedRun(label, t, Eigen::MatrixXd(q.data));
+          }
+          frames.push_back(armFrames(a.dynamic(), recorded, label, points));
+        }
+        return animationPage(frames, title);
+      },
+      py::arg("runs"), py::arg("title"), py::arg("points"));
 
   // Sweeps (sweep.hpp): the spec, and one case at a time (a worker's unit of work).
   py::class_<SweepSpec>(m, "SweepSpec")

@@ -46,7 +46,7 @@ target_include_directories(flexlink_sweep_file PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(flexlink_sweep_file PUBLIC flexlink_arm_file)
 target_compile_options(flexlink_sweep_file PRIVATE ${FLEXLINK_WARNING_FLAGS})
 set_target_properties(flexlink_sweep_file PROPERTIES POSITION_INDEPENDENT_CODE ON)
-add_library(flexlink_runner STATIC sweep.cpp loaded_arm.cpp ${fixed_arm_sources})
+add_library(flexlink_runner STATIC sweep.cpp loaded_arm.cpp animation.cpp ${fixed_arm_sources})
 target_include_directories(flexlink_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flexlink_runner PUBLIC flexlink_sweep_file flexlink::setup)
 target_compile_options(flexlink_runner PRIVATE ${FLEXLINK_WARNING_FLAGS})
@@ -54,7 +54,8 @@ set_target_properties(flexlink_runner PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 find_package(Threads REQUIRED)
 add_executable(flexlink_cli main.cpp command_line.cpp formatting.cpp modes_command.cpp
-                            simulate_command.cpp eval_command.cpp sweep_command.cpp output.cpp)
+                            simulate_command.cpp eval_command.cpp sweep_command.cpp
+                            animate_command.cpp output.cpp)
 set_target_properties(flexlink_cli PROPERTIES OUTPUT_NAME flexlink)
 target_link_libraries(flexlink_cli PRIVATE flexlink_runner nlohmann_json::nlohmann_json
                                            Threads::Threads)

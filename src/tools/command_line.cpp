@@ -23,7 +23,9 @@ Usage:
                  [--arm-at RAD,.. | --arm-sweep J:FROM:TO:COUNT]
   flexlink simulate ARM.yaml [--scenario NAME] [-o OUT.csv] [--plot FILE]
                     [--integrator rk4|cvode] [--dt S] [--duration S] [--output-step S]
-                    [--rtol R --atol A]
+                    [--rtol R --atol A] [--animate VIEW.html]
+  flexlink animate ARM.yaml RUN.csv [[ARM2.yaml] RUN2.csv ...] -o VIEW.html
+                   [--frames T1,T2,.. -o STRIP.png|svg] [--points K] [--title TEXT]
   flexlink eval ARM.yaml --q V --qd V [--format json|table] [--scenario NAME]
   flexlink sweep ARM.yaml SWEEP.yaml [-o RESULTS.csv] [--jobs K] [--shard I/N]
   flexlink --help | --version | COMMAND --help
@@ -59,6 +61,8 @@ Runs a scenario of the arm file and writes the CSV
                          atomically keeping its mode, a FIFO or device written in place,
                          the input file refused
   --plot FILE            draw deflections, joint angles and tip path (.png or .svg)
+  --animate FILE         the deformed arm over time as a self-contained HTML page
+                         (as flexlink animate)
   --integrator rk4|cvode override the scenario's integrator
   --dt S                 RK4 step [s]
   --duration S           simulated time [s]
@@ -90,6 +94,23 @@ invalid (the case's arm or scenario was refused, the reason in message).
 SIGINT / SIGTERM stop the sweep: the rows finished in order are written, exit 130 / 143.
 )";
 
+constexpr const char* kAnimateHelp =
+    R"(flexlink animate ARM.yaml RUN.csv [[ARM2.yaml] RUN2.csv ...] -o VIEW.html [options]
+
+Plays the deformed arm of recorded runs (flexlink simulate's CSVs) in one self-contained HTML
+page: the links drawn from the mode shapes and the recorded coordinates, hubs as rings, the
+payload as a disc, the runs overlaid in colours with a legend, a time slider, play / pause and
+speed, the time and the tip deflections. Each RUN.csv is drawn with the arm file before it
+(e.g. the same arm under two models: ARM.yaml A.csv NONLINEAR.yaml B.csv). VIEW.html#t=0.5
+opens at t = 0.5 s.
+  -o, --output FILE  the page (.html), or with --frames the still (.png or .svg)
+  --frames T1,T2,..  instead of the page, a strip of the arm at these times [s]
+  --points K         points drawn per link (default 24, 2..100)
+  --title TEXT       the page's title (default: the first arm's name)
+  --set KEY=VALUE    applied to every arm file
+Runs longer than 2000 samples are shown at 2000 evenly spaced ones; at most 8 runs.
+)";
+
 }  // namespace
 
 const char* usageText() { return kUsage; }
@@ -98,6 +119,7 @@ const char* helpText(const std::string& command) {
   return command == "modes"      ? kModesHelp
          : command == "simulate" ? kSimulateHelp
          : command == "sweep"    ? kSweepHelp
+         : command == "animate"  ? kAnimateHelp
                                  : kEvalHelp;
 }
 
@@ -107,17 +129,18 @@ Arguments parseArguments(int argc, char** argv) {
       {"modes", {"--format", "--plot", "--samples", "--arm-at", "--arm-sweep", "--set"}},
       {"simulate",
        {"--scenario", "--output", "--plot", "--integrator", "--dt", "--duration", "--output-step",
-        "--rtol", "--atol", "--q0", "--qd0", "--format", "--set"}},
+        "--rtol", "--atol", "--q0", "--qd0", "--format", "--set", "--animate"}},
+      {"animate", {"--output", "--frames", "--points", "--title", "--set"}},
       {"eval", {"--q", "--qd", "--format", "--scenario", "--set"}},
       {"sweep", {"--output", "--jobs", "--shard", "--set"}}};
   if (argc < 2) throw InputError(std::string("missing command\n\n") + kUsage);
   a.command = argv[1];
   if (a.command == "--help" || a.command == "-h" || a.command == "--version") return a;
   if (!allowed.count(a.command))
-    throw InputError(
-        "unknown command '" + a.command + "'" +
-        didYouMean(a.command, std::vector<std::string>{"modes", "simulate", "eval", "sweep"}) +
-        "\n\n" + kUsage);
+    throw InputError("unknown command '" + a.command + "'" +
+                     didYouMean(a.command, std::vector<std::string>{"modes", "simulate", "eval",
+                                                                    "sweep", "animate"}) +
+                     "\n\n" + kUsage);
   for (int i = 2; i < argc; ++i) {
     std::string arg = argv[i];
     if (arg == "--help" || arg == "-h") {
@@ -150,6 +173,8 @@ Arguments parseArguments(int argc, char** argv) {
       a.file = arg;
     } else if (a.command == "sweep" && a.second.empty()) {
       a.second = arg;
+    } else if (a.command == "animate") {
+      a.more.push_back(arg);
     } else {
       throw InputError("flexlink " + a.command + ": unexpected argument '" + arg + "'");
     }
@@ -157,6 +182,8 @@ Arguments parseArguments(int argc, char** argv) {
   if (!a.help && a.file.empty()) throw InputError("flexlink " + a.command + ": missing ARM.yaml");
   if (!a.help && a.command == "sweep" && a.second.empty())
     throw InputError("flexlink sweep: missing SWEEP.yaml");
+  if (!a.help && a.command == "animate" && a.more.empty())
+    throw InputError("flexlink animate: missing RUN.csv");
   return a;
 }
 

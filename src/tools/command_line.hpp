@@ -12,6 +12,7 @@ namespace flexlink::tools {
 
 struct Arguments {
   std::string command, file, second;
+  std::vector<std::string> more;    // animate: the runs (and arm files) after ARM.yaml
   std::vector<Override> overrides;  // --set KEY=VALUE, in order
   std::map<std::string, std::string> options;
   bool help = false;

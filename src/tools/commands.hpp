@@ -14,5 +14,7 @@ int simulateCommand(const Arguments& a);
 int evalCommand(const Arguments& a);
 /// flexlink sweep: every case of a sweep file, one CSV row each (sweep_command.cpp).
 int sweepCommand(const Arguments& a);
+/// flexlink animate: recorded runs as an HTML page or a still strip (animate_command.cpp).
+int animateCommand(const Arguments& a);
 
 }  // namespace flexlink::tools

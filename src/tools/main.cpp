@@ -39,6 +39,7 @@ int main(int argc, char** argv) {
     if (a.command == "modes") return modesCommand(a);
     if (a.command == "simulate") return simulateCommand(a);
     if (a.command == "sweep") return sweepCommand(a);
+    if (a.command == "animate") return animateCommand(a);
     return evalCommand(a);
   } catch (const InputError& e) {
     std::cerr << "flexlink: error: " << e.what() << "\n";

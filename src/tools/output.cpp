@@ -268,10 +268,19 @@ void plotPanels(const std::string& csv, const std::vector<Panel>& panels, const 
       gp << "set title " << gnuplotString(p.title) << "\nset xlabel " << gnuplotString(p.xlabel)
          << "\nset ylabel " << gnuplotString(p.ylabel) << "\n";
       gp << (p.equalAxes ? "set size ratio -1\n" : "set size noratio\n");
+      if (p.range.size() == 4) {
+        gp.precision(17);
+        gp << "set xrange [" << p.range[0] << ":" << p.range[1] << "]\nset yrange [" << p.range[2]
+           << ":" << p.range[3] << "]\n";
+      } else {
+        gp << "set autoscale xy\n";
+      }
       gp << "plot ";
       for (std::size_t k = 0; k < p.yColumns.size(); ++k) {
-        gp << (k ? ", " : "") << gnuplotString(csv) << " every ::1 using " << p.xColumn << ":"
-           << p.yColumns[k] << " with lines lw 1.5 title " << gnuplotString(p.labels[k]);
+        gp << (k ? ", " : "") << gnuplotString(csv) << " every ::1 using "
+           << (p.xColumns.empty() ? p.xColumn : p.xColumns[k]) << ":" << p.yColumns[k] << " with "
+           << (p.styles.empty() ? std::string("lines lw 1.5") : p.styles[k]) << " title "
+           << gnuplotString(p.labels[k]);
       }
       gp << "\n";
     }

@@ -106,6 +106,9 @@ struct Panel {
   std::vector<int> yColumns;  // 1-based CSV columns
   std::vector<std::string> labels;
   bool equalAxes = false;
+  std::vector<int> xColumns{};        ///< one per curve (empty: xColumn for every curve)
+  std::vector<std::string> styles{};  ///< per curve, gnuplot's `with` (empty: lines lw 1.5)
+  std::vector<double> range{};        ///< xmin, xmax, ymin, ymax (empty: gnuplot's choice)
 };
 
 /// Renders panels of `csv` (with a header row) with gnuplot (run directly, no shell; script,

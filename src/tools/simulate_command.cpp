@@ -8,6 +8,7 @@
 #include <fstream>
 #include <memory>
 
+#include "animation.hpp"
 #include "commands.hpp"
 #include "flexlink/flexlink.hpp"
 #include "formatting.hpp"
@@ -68,7 +69,19 @@ int simulateCommand(const Arguments& a) {
   } catch (const InvalidParameter& e) {
     throw InputError(std::string("flexlink simulate: ") + e.what());
   }
-  const std::string output = option(a, "--output"), plotPath = option(a, "--plot");
+  const std::string output = option(a, "--output"), plotPath = option(a, "--plot"),
+                    animatePath = option(a, "--animate");
+  if (!animatePath.empty()) {
+    const std::string ext = std::filesystem::path(animatePath).extension().string();
+    if (ext != ".html" && ext != ".htm")
+      throw InputError("--animate " + animatePath + ": the page must end in .html");
+    std::error_code e1, e2, e3;
+    const auto page = std::filesystem::weakly_canonical(animatePath, e1);
+    if ((!output.empty() && output != "-" &&
+         page == std::filesystem::weakly_canonical(output, e2)) ||
+        (!plotPath.empty() && page == std::filesystem::weakly_canonical(plotPath, e3)))
+      throw InputError("--animate names the same file as -o or --plot: " + animatePath);
+  }
   if (!plotPath.empty()) {
     requirePlotExtension(plotPath);
     std::error_code e1, e2;
@@ -87,10 +100,15 @@ int simulateCommand(const Arguments& a) {
   std::unique_ptr<PrivateDirectory> plotDirectory;
   std::unique_ptr<TemporaryPath> plotData;
   std::ofstream plotStream;
+  std::unique_ptr<OutputFile> animateFile;
+  if (!animatePath.empty())
+    animateFile = std::make_unique<OutputFile>(animatePath, file.inputs, "--animate");
   if (!plotPath.empty()) {
     std::vector<std::string> inputs = file.inputs;
     if (!output.empty() && output != "-") inputs.push_back(output);
     plotFile = std::make_unique<OutputFile>(plotPath, inputs, "--plot");
+  }
+  if (plotFile || animateFile) {  // (the samples decimated to at most kPlotRows, for both)
     plotDirectory = std::make_unique<PrivateDirectory>();
     plotData = std::make_unique<TemporaryPath>(plotDirectory->file("data.csv"));
     plotStream.open(plotData->path());
@@ -112,9 +130,9 @@ int simulateCommand(const Arguments& a) {
   } else {
     csv.stream() << header;
   }
-  if (plotFile) plotStream << header;
+  if (plotData) plotStream << header;
   constexpr double kPlotRows = 10000;  // gnuplot needs no more to draw a run
-  SampleWriter recorder(csv.stream(), format == "json", plotFile ? &plotStream : nullptr,
+  SampleWriter recorder(csv.stream(), format == "json", plotData ? &plotStream : nullptr,
                         static_cast<long>(std::ceil(rows / kPlotRows)),
                         s.cvode.startTime + s.duration);
   int status = 0;
@@ -166,8 +184,16 @@ int simulateCommand(const Arguments& a) {
                  recorder.size());
     return status;
   }
+  if (plotData) plotStream.close();
+  if (animateFile && recorder.size() > 1) {
+    const RecordedRun recorded = readRecordedRun(plotData->path(), loaded.coordinateNames());
+    animateFile->stream() << animationPage(
+        {armFrames(arm, recorded, "scenario " + s.name)},
+        (file.name.empty() ? std::string("flexlink") : file.name) + ": scenario " + s.name);
+    animateFile->commit();
+    std::fprintf(stderr, "flexlink: animation written to %s\n", animatePath.c_str());
+  }
   if (plotFile && recorder.size() > 1) {
-    plotStream.close();
     std::vector<Panel> panels;
     for (int i = 0; i < n; ++i) {
       if (arm.modes(i) == 0) continue;

@@ -3,11 +3,13 @@ function (against single calls), the CLI's limits and messages, sweeps that keep
 overrides, runs that say when they leave their model, interrupts between samples far apart,
 and a NumPy ABI mismatch refused at import."""
 import itertools
+import json
 import os
 import pathlib
 import signal
 import subprocess
 import sys
+import re
 import textwrap
 import time
 
@@ -15,7 +17,7 @@ import numpy as np
 import pytest
 
 import flexlink
-from conftest import PAPER, random_states
+from conftest import PAPER, random_states, run_cli
 
 # name -> (arguments' widths as "N" or "n", result per row: "N", "n", "2" or "scalar")
 ROW_WISE = {
@@ -227,3 +229,47 @@ def test_build_info_says_the_build_type_and_a_slow_build_warns_once_at_import():
     else:
         assert err.count("SlowBuildWarning") == 1
         assert f"is a {info['build_type']} build" in err
+
+
+def test_animate_writes_a_page_of_trajectories_and_csvs(tmp_path):
+    arm = flexlink.load_arm(PAPER)
+    run = flexlink.simulate(arm, "fig9", duration=0.5)
+    code, _, _ = run_cli("simulate", PAPER, "--scenario", "fig9", "--duration", "0.5",
+                         "-o", tmp_path / "fig9.csv")
+    page = tmp_path / "view.html"
+    assert flexlink.animate(page, (arm, run), (arm, tmp_path / "fig9.csv", "</script>"),
+                            title="two runs") == str(page)
+    text = page.read_text()
+    assert '"label":"fig9"' in text and '"title":"two runs"' in text
+    assert "</script>\"" not in text and "\\u003c/script\\u003e" in text
+    data = json.loads(re.search(r'id="flexlink-data">(.*?)</script>', text, re.S).group(1))
+    a, b = data["runs"]
+    # the same run twice (in memory and through the CLI's CSV): the same shapes
+    assert len(a["t"]) == len(b["t"]) == len(run.t)
+    np.testing.assert_allclose(np.array(a["xy"]), np.array(b["xy"]), atol=2e-6)
+    # the last point of every frame is the run's tip (its own kinematics)
+    np.testing.assert_allclose(np.array(a["xy"])[:, -2:], run.tip, atol=2e-6)
+
+
+@pytest.mark.parametrize("make, error, message", [
+    (lambda arm: (), flexlink.InvalidParameter, "expected 1..8 runs"),
+    (lambda arm: ("x",), TypeError, r"runs\[0\]: expected \(arm, trajectory or CSV path"),
+    (lambda arm: ((arm, 3),), TypeError, r"runs\[0\]: expected a Trajectory or a CSV path, got int"),
+    (lambda arm: ((arm, "missing.csv"),), flexlink.InputError, "cannot open the run's CSV"),
+])
+def test_animate_refuses_bad_runs(tmp_path, make, error, message):
+    with pytest.raises(error, match=message):
+        flexlink.animate(tmp_path / "v.html", *make(flexlink.load_arm(PAPER)))
+
+
+def test_animate_refuses_bad_paths_points_and_nan(tmp_path):
+    arm = flexlink.load_arm(PAPER)
+    run = flexlink.simulate(arm, "fig9", duration=0.1)
+    with pytest.raises(ValueError, match="must end in .html"):
+        flexlink.animate(tmp_path / "v.csv", (arm, run))
+    with pytest.raises(ValueError, match="points: expected a whole number in 2..100"):
+        flexlink.animate(tmp_path / "v.html", (arm, run), points=1)
+    run.q[3, 2] = np.nan
+    with pytest.raises(flexlink.InvalidParameter, match=r"q\[3\] is not finite"):
+        flexlink.animate(tmp_path / "v.html", (arm, run))
+    assert not (tmp_path / "v.html").exists()
