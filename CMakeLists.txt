@@ -130,10 +130,20 @@ if(FLEXLINK_BUILD_TESTS)
 endif()
 
 find_package(Doxygen QUIET)
-if(DOXYGEN_FOUND AND FLEXLINK_TOP_LEVEL)  # the API reference from the /// comments
+if(DOXYGEN_FOUND AND FLEXLINK_TOP_LEVEL)  # the guides and the API reference as one site
   configure_file(docs/Doxyfile.in ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile @ONLY)
-  add_custom_target(doc COMMAND Doxygen::doxygen ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
-                    COMMENT "Doxygen: API reference in ${CMAKE_CURRENT_BINARY_DIR}/doc/html")
+  add_custom_target(doc COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/doc
+                    COMMAND Doxygen::doxygen ${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
+                    COMMENT "Doxygen: the site in ${CMAKE_CURRENT_BINARY_DIR}/doc/html")
+  if(FLEXLINK_BUILD_TESTS)
+    add_test(NAME docs_site
+             COMMAND ${CMAKE_COMMAND} -DDOXYGEN=$<TARGET_FILE:Doxygen::doxygen>
+                     -DDOXYFILE=${CMAKE_CURRENT_BINARY_DIR}/Doxyfile
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/doc
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/docs_site_test.cmake)
+  endif()
+elseif(FLEXLINK_TOP_LEVEL AND FLEXLINK_BUILD_TESTS)
+  message(WARNING "doxygen not found: no docs_site test (Debian: apt-get install doxygen)")
 endif()
 
 if(FLEXLINK_BUILD_BENCHMARKS)

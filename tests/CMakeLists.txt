@@ -160,7 +160,7 @@ if(FLEXLINK_BUILD_TOOLS)
   # The README's first command on the suite's own CLI (the demo's Release build of the same
   # target is skipped: it would rebuild the fixed-size runner, minutes on two cores).
   add_test(NAME scripts_demo
-           COMMAND bash -c "FLEXLINK_DEMO_CLI='$<TARGET_FILE:flexlink_cli>' FLEXLINK_DEMO_OUT='${CMAKE_CURRENT_BINARY_DIR}/demo-output' '${PROJECT_SOURCE_DIR}/scripts/demo' > '${CMAKE_CURRENT_BINARY_DIR}/demo.log' 2>&1 && grep -q 'Outputs are in ${CMAKE_CURRENT_BINARY_DIR}/demo-output' '${CMAKE_CURRENT_BINARY_DIR}/demo.log' && for f in fig5 fig6 fig7 fig8 fig9 fig10; do test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/'$f.csv && test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/'$f.png || exit 1; done && test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/modes.png'")
+           COMMAND bash -c "FLEXLINK_DEMO_CLI='$<TARGET_FILE:flexlink_cli>' FLEXLINK_DEMO_OUT='${CMAKE_CURRENT_BINARY_DIR}/demo-output' '${PROJECT_SOURCE_DIR}/scripts/demo' > '${CMAKE_CURRENT_BINARY_DIR}/demo.log' 2>&1 && grep -q 'Outputs are in ${CMAKE_CURRENT_BINARY_DIR}/demo-output' '${CMAKE_CURRENT_BINARY_DIR}/demo.log' && for f in fig5 fig6 fig7 fig8 fig9 fig10; do test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/'$f.csv && test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/'$f.png || exit 1; done && test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/modes.png' && test -s '${CMAKE_CURRENT_BINARY_DIR}/demo-output/fig9.html'")
   set_tests_properties(scripts_demo PROPERTIES TIMEOUT 1200 LABELS demo)
 endif()
 flexlink_add_test(test_linearization)
@@ -169,6 +169,16 @@ if(TARGET flexlink_generate_kernels)
   # The committed kernels are what the generator writes from the current expansion.
   add_test(NAME generated_kernels_up_to_date
            COMMAND bash -c "'$<TARGET_FILE:flexlink_generate_kernels>' '${CMAKE_CURRENT_BINARY_DIR}/kernels.hpp' && cmp '${CMAKE_CURRENT_BINARY_DIR}/kernels.hpp' '${PROJECT_SOURCE_DIR}/include/flexlink/arm/generated/kernels.hpp'")
+endif()
+
+# Every example of the README and docs/, compiled or run as its marker says (tests/docs).
+if(FLEXLINK_BUILD_TOOLS AND FLEXLINK_HAVE_PYTHON)
+  add_test(NAME doc_examples
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${PROJECT_SOURCE_DIR}/tests/docs)
+  set_tests_properties(doc_examples PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${FLEXLINK_PYTHON_BUILD_DIR};PYTHONDONTWRITEBYTECODE=1;FLEXLINK_CLI=$<TARGET_FILE:flexlink_cli>;FLEXLINK_SOURCE=${PROJECT_SOURCE_DIR};FLEXLINK_CXX=${CMAKE_CXX_COMPILER};FLEXLINK_EIGEN=${EIGEN3_INCLUDE_DIR}"
+    TIMEOUT 1200)
 endif()
 
 # flexlink animate in a real browser (Debian's chromium, headless; scripts/test installs it).

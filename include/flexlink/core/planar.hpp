@@ -11,8 +11,8 @@
 namespace flexlink {
 
 /// Default construction leaves x and y as S's default construction does (uninitialised for
-/// double, like a double), so that arrays of scratch cost nothing to create; write
-/// Planar<S>(S(0), S(0)) or Planar<S>{} for zero.
+/// double, like a double), so arrays of scratch cost nothing to create; write
+/// `Planar<S>(S(0), S(0))` or `Planar<S>{}` for zeros.
 template <class S>
 struct Planar {
   S x, y;

@@ -1,0 +1,21 @@
+# The documentation site (docs/Doxyfile.in): the README, docs/ and CONTRIBUTING as pages and the
+# API reference, built by Doxygen with every warning an error; then its main pages exist.
+file(REMOVE_RECURSE "${OUT}")
+file(MAKE_DIRECTORY "${OUT}")
+execute_process(COMMAND "${DOXYGEN}" "${DOXYFILE}" RESULT_VARIABLE rc OUTPUT_QUIET)
+if(EXISTS "${OUT}/warnings.log")
+  file(READ "${OUT}/warnings.log" warnings)
+endif()
+if(rc OR NOT "${warnings}" STREQUAL "")
+  message(FATAL_ERROR "doxygen failed (${rc}):\n${warnings}")
+endif()
+foreach(page index md_docs_cli md_docs_cpp md_docs_python md_docs_models md_docs_performance
+             md_docs_architecture md_CONTRIBUTING classflexlink_1_1Arm)
+  if(NOT EXISTS "${OUT}/html/${page}.html")
+    message(FATAL_ERROR "the site has no ${page}.html")
+  endif()
+endforeach()
+file(READ "${OUT}/html/index.html" index)
+if(NOT index MATCHES "md_docs_cli.html")
+  message(FATAL_ERROR "the main page does not link the CLI guide")
+endif()
