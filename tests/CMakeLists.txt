@@ -181,6 +181,14 @@ if(FLEXLINK_BUILD_TOOLS AND FLEXLINK_HAVE_PYTHON)
     TIMEOUT 1200)
 endif()
 
+# The FMUs of flexlink fmu under FMPy (PyPI, in a virtual environment of the build: tests/fmu).
+if(TARGET flexlink_fmu)
+  add_test(NAME fmu COMMAND ${PROJECT_SOURCE_DIR}/tests/fmu/run ${CMAKE_CURRENT_BINARY_DIR}/fmpy-venv)
+  set_tests_properties(fmu PROPERTIES ENVIRONMENT
+    "FLEXLINK_CLI=$<TARGET_FILE:flexlink_cli>;FLEXLINK_EXAMPLES=${PROJECT_SOURCE_DIR}/examples"
+    TIMEOUT 900)
+endif()
+
 # flexlink animate in a real browser (Debian's chromium, headless; scripts/test installs it).
 if(FLEXLINK_BUILD_TOOLS AND FLEXLINK_HAVE_PYTHON)
   add_test(NAME animation_in_browser

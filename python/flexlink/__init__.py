@@ -89,7 +89,7 @@ __all__ = [
     "holding_equilibrium", "static_equilibrium", "linearize", "arm_modes", "model_validity",
     "inverse_dynamics_derivatives", "forward_dynamics_derivatives", "rk4_linearization",
     "regressor", "regressor_parameters", "regressor_names",
-    "simulate", "sweep", "SweepTable", "animate",
+    "simulate", "sweep", "SweepTable", "animate", "export_fmu",
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
@@ -539,6 +539,28 @@ def animate(path: PathLike, *runs, title: Optional[str] = None, points: int = 24
             os.umask(mask)
             mode = 0o666 & ~mask
         os.chmod(temporary, mode)
+        os.replace(temporary, path)
+    except BaseException:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+        raise
+    return path
+
+
+def export_fmu(arm: Arm, path: PathLike) -> str:
+    """Writes `arm` (with the overrides it was loaded with) as an FMI 2.0 FMU for Model Exchange
+    and Co-Simulation, as `flexlink fmu` (docs/fmu.md); the file's stem is the model identifier.
+    Returns the path (replaced atomically if it exists)."""
+    path = os.fspath(path)
+    if not path.endswith(".fmu"):
+        raise ValueError(f"path: {path!r}: an FMU's file ends in .fmu")
+    import tempfile
+    directory = os.path.dirname(os.path.abspath(path))
+    handle, temporary = tempfile.mkstemp(prefix=".flexlink-", suffix=".fmu", dir=directory)
+    os.close(handle)
+    try:
+        _core.export_fmu(arm, path, temporary)
+        os.chmod(temporary, 0o644)
         os.replace(temporary, path)
     except BaseException:
         if os.path.exists(temporary):

@@ -14,6 +14,9 @@
 #include <vector>
 
 #include "animation.hpp"
+#if FLEXLINK_WITH_FMU
+#include "fmu_writer.hpp"
+#endif
 #include "flexlink/arm/derivatives.hpp"
 #include "flexlink/simulate/paper_runs.hpp"
 #include "flexlink/simulate/rk4_linearization.hpp"
@@ -603,6 +606,19 @@ PYBIND11_MODULE(_flexlink, m) {
         return animationPage(frames, title);
       },
       py::arg("runs"), py::arg("title"), py::arg("points"));
+
+  // FMUs (fmu_writer.hpp): the arm with its overrides, to a zip the caller moves into place.
+  m.def("export_fmu", [](const LoadedArm& a, const std::string& path, const std::string& zip) {
+#if FLEXLINK_WITH_FMU
+    const fmu::Written w =
+        fmu::writeFmu(a.file(), a.file().overrides, fmu::identifierOf(path), fmu::fmuBinary(), zip);
+    return py::make_tuple(w.modelIdentifier, w.guid);
+#else
+    (void)a, (void)path, (void)zip;
+    throw Error("this flexlink was built without FMU support (libzip and a static yaml-cpp)");
+    return py::make_tuple();
+#endif
+  });
 
   // Sweeps (sweep.hpp): the spec, and one case at a time (a worker's unit of work).
   py::class_<SweepSpec>(m, "SweepSpec")

@@ -27,6 +27,7 @@ Usage:
   flexlink animate ARM.yaml RUN.csv [[ARM2.yaml] RUN2.csv ...] -o VIEW.html
                    [--frames T1,T2,.. -o STRIP.png|svg] [--points K] [--title TEXT]
   flexlink eval ARM.yaml --q V --qd V [--format json|table] [--scenario NAME]
+  flexlink fmu ARM.yaml -o ARM.fmu [--model first_order|nonlinear|geometrically_exact]
   flexlink sweep ARM.yaml SWEEP.yaml [-o RESULTS.csv] [--jobs K] [--shard I/N]
   flexlink --help | --version | COMMAND --help
 
@@ -111,6 +112,18 @@ opens at t = 0.5 s.
 Runs longer than 2000 samples are shown at 2000 evenly spaced ones; at most 8 runs.
 )";
 
+constexpr const char* kFmuHelp =
+    R"(flexlink fmu ARM.yaml -o ARM.fmu [--model M] [--set KEY=VALUE ...]
+
+Writes the arm as an FMI 2.0 FMU for Model Exchange and Co-Simulation (Simulink, OpenModelica,
+Dymola, FMPy; docs/fmu.md): states theta, delta and their rates, inputs u1..un (joint torques,
+N m), outputs tip_x, tip_y, tip_deflection1..n and energy, directional derivatives from the
+analytic ones; Co-Simulation steps by RK4 at the parameter rk4_step (default 1 ms). The damping
+is the default scenario's. The FMU carries its binary (linux64) and the arm file.
+  -o, --output FILE  the FMU (.fmu); its stem is the model identifier
+  --model M          the model (as --set model=M)
+)";
+
 }  // namespace
 
 const char* usageText() { return kUsage; }
@@ -120,6 +133,7 @@ const char* helpText(const std::string& command) {
          : command == "simulate" ? kSimulateHelp
          : command == "sweep"    ? kSweepHelp
          : command == "animate"  ? kAnimateHelp
+         : command == "fmu"      ? kFmuHelp
                                  : kEvalHelp;
 }
 
@@ -131,6 +145,7 @@ Arguments parseArguments(int argc, char** argv) {
        {"--scenario", "--output", "--plot", "--integrator", "--dt", "--duration", "--output-step",
         "--rtol", "--atol", "--q0", "--qd0", "--format", "--set", "--animate"}},
       {"animate", {"--output", "--frames", "--points", "--title", "--set"}},
+      {"fmu", {"--output", "--model", "--set"}},
       {"eval", {"--q", "--qd", "--format", "--scenario", "--set"}},
       {"sweep", {"--output", "--jobs", "--shard", "--set"}}};
   if (argc < 2) throw InputError(std::string("missing command\n\n") + kUsage);
@@ -139,7 +154,7 @@ Arguments parseArguments(int argc, char** argv) {
   if (!allowed.count(a.command))
     throw InputError("unknown command '" + a.command + "'" +
                      didYouMean(a.command, std::vector<std::string>{"modes", "simulate", "eval",
-                                                                    "sweep", "animate"}) +
+                                                                    "sweep", "animate", "fmu"}) +
                      "\n\n" + kUsage);
   for (int i = 2; i < argc; ++i) {
     std::string arg = argv[i];

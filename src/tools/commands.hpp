@@ -16,5 +16,7 @@ int evalCommand(const Arguments& a);
 int sweepCommand(const Arguments& a);
 /// flexlink animate: recorded runs as an HTML page or a still strip (animate_command.cpp).
 int animateCommand(const Arguments& a);
+/// flexlink fmu: the arm as an FMI 2.0 FMU (fmu_command.cpp).
+int fmuCommand(const Arguments& a);
 
 }  // namespace flexlink::tools

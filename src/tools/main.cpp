@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
     if (a.command == "simulate") return simulateCommand(a);
     if (a.command == "sweep") return sweepCommand(a);
     if (a.command == "animate") return animateCommand(a);
+    if (a.command == "fmu") return fmuCommand(a);
     return evalCommand(a);
   } catch (const InputError& e) {
     std::cerr << "flexlink: error: " << e.what() << "\n";

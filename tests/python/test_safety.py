@@ -273,3 +273,19 @@ def test_animate_refuses_bad_paths_points_and_nan(tmp_path):
     with pytest.raises(flexlink.InvalidParameter, match=r"q\[3\] is not finite"):
         flexlink.animate(tmp_path / "v.html", (arm, run))
     assert not (tmp_path / "v.html").exists()
+
+
+def test_export_fmu_writes_what_the_cli_writes(tmp_path):
+    import zipfile
+    arm = flexlink.load_arm(PAPER, overrides={"payload.mass": 0.2})
+    path = flexlink.export_fmu(arm, tmp_path / "paper.fmu")
+    (tmp_path / "cli").mkdir()
+    run_cli("fmu", PAPER, "--set", "payload.mass=0.2", "-o", tmp_path / "cli" / "paper.fmu")
+    with zipfile.ZipFile(path) as ours, zipfile.ZipFile(tmp_path / "cli" / "paper.fmu") as cli:
+        assert sorted(ours.namelist()) == sorted(cli.namelist())
+        for name in ("modelDescription.xml", "resources/arm.yaml", "resources/overrides.txt"):
+            assert ours.read(name) == cli.read(name), name
+        assert b"payload.mass=0.2" in ours.read("resources/overrides.txt")
+        assert b'modelIdentifier="paper"' in ours.read("modelDescription.xml")
+    with pytest.raises(ValueError, match="ends in .fmu"):
+        flexlink.export_fmu(arm, tmp_path / "paper.zip")

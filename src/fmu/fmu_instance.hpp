@@ -1,0 +1,81 @@
+// One instance of a flexlink FMU (FMI 2.0, Model Exchange and Co-Simulation): the arm of the
+// FMU's resources/arm.yaml, its state x = (q, qd), inputs u and time, and FMI's state machine.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "flexlink/arm/derivatives.hpp"
+#include "flexlink/flexlink.hpp"
+#include "flexlink/simulate/rk4.hpp"
+#include "fmi2.hpp"
+#include "fmu_layout.hpp"
+
+namespace flexlink::fmu {
+
+/// FMI 2.0's states of an instance (section 4.2.4 and 3.2.3), and which calls each allows.
+enum class Phase {
+  Instantiated,
+  Initialization,
+  Event,
+  Continuous,
+  StepComplete,
+  Terminated,
+  Error
+};
+
+class Instance {
+ public:
+  /// Reads `resources`/arm.yaml (with the overrides of resources/overrides.txt) and checks the
+  /// GUID against resources/guid.txt; throws flexlink::Error with the arm file's message.
+  Instance(std::string name, fmi2Type type, const std::string& guid, const std::string& resources,
+           const fmi2CallbackFunctions* callbacks, bool logging);
+
+  fmi2Type type() const noexcept { return type_; }
+  const std::string& name() const noexcept { return name_; }
+  Phase phase = Phase::Instantiated;
+  bool logging = false;
+
+  /// Logs through the importer's logger (category "logError" for errors, "logAll" else).
+  void log(fmi2Status status, const std::string& message) const noexcept;
+  /// fmi2Error after logging `message`; the instance then refuses everything but free / reset
+  /// when `fatal`.
+  fmi2Status fail(const std::string& message) noexcept;
+  /// Checks that `call` is allowed in the current phase, else logs and returns false.
+  bool allowed(const char* call, std::initializer_list<Phase> phases) noexcept;
+
+  fmi2Status getReal(const fmi2ValueReference vr[], std::size_t n, fmi2Real value[]) noexcept;
+  fmi2Status setReal(const fmi2ValueReference vr[], std::size_t n, const fmi2Real value[]) noexcept;
+  fmi2Status setTime(double t) noexcept;
+  fmi2Status setStates(const fmi2Real x[], std::size_t n) noexcept;
+  fmi2Status getStates(fmi2Real x[], std::size_t n) noexcept;
+  fmi2Status getDerivatives(fmi2Real dx[], std::size_t n) noexcept;
+  fmi2Status directionalDerivative(const fmi2ValueReference unknown[], std::size_t nu,
+                                   const fmi2ValueReference known[], std::size_t nk,
+                                   const fmi2Real dKnown[], fmi2Real dUnknown[]) noexcept;
+  fmi2Status doStep(double t, double h) noexcept;
+  /// Back to the state after instantiation (start values, time 0).
+  void reset() noexcept;
+  double time() const noexcept { return t_; }
+  std::size_t states() const noexcept { return 2 * static_cast<std::size_t>(arm_.coordinates()); }
+
+ private:
+  bool evaluate() noexcept;  ///< qdd at (q, qd, u), once per change
+  bool outputs(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& y) const;
+  bool derivatives() noexcept;  ///< the Jacobians at (q, qd, u), once per change
+
+  std::string name_;
+  fmi2Type type_;
+  const fmi2CallbackFunctions* callbacks_;
+  DynamicArm arm_;
+  Layout layout_;
+  ArmData<DynamicArm> data_;
+  DerivativesData<DynamicArm> jacobians_;
+  Rk4Data<DynamicArm> rk4_;
+  Eigen::VectorXd q_, qd_, u_, qdd_, y_;
+  double t_ = 0.0, rk4Step_ = 1e-3;
+  bool evaluated_ = false, differentiated_ = false;
+};
+
+}  // namespace flexlink::fmu
