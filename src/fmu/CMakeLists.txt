@@ -7,7 +7,7 @@ set_target_properties(flexlink_fmu PROPERTIES PREFIX "" OUTPUT_NAME flexlink_fmu
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
                       BUILD_RPATH "$ORIGIN" INSTALL_RPATH "$ORIGIN")
 target_link_libraries(flexlink_fmu PRIVATE flexlink_arm_file)
-target_link_options(flexlink_fmu PRIVATE -Wl,--as-needed -Wl,--no-undefined
+target_link_options(flexlink_fmu PRIVATE -Wl,--as-needed
                     -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
 set_target_properties(flexlink_fmu PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
 target_compile_options(flexlink_fmu PRIVATE ${FLEXLINK_WARNING_FLAGS})
