@@ -183,6 +183,15 @@ endif()
 
 # The FMUs of flexlink fmu under FMPy (PyPI, in a virtual environment of the build: tests/fmu).
 if(TARGET flexlink_fmu)
+  # the binary through its C interface (dlopen), also under scripts/sanitize's ASan and LSan
+  add_executable(fmu_lifecycle fmu/fmu_lifecycle.cpp)
+  target_link_libraries(fmu_lifecycle PRIVATE ${CMAKE_DL_LIBS})
+  target_compile_features(fmu_lifecycle PRIVATE cxx_std_17)
+  target_compile_options(fmu_lifecycle PRIVATE ${FLEXLINK_WARNING_FLAGS})
+  add_dependencies(fmu_lifecycle flexlink_fmu)
+  add_test(NAME fmu_lifecycle COMMAND fmu_lifecycle $<TARGET_FILE:flexlink_fmu>
+                                      ${PROJECT_SOURCE_DIR}/examples
+                                      ${CMAKE_CURRENT_BINARY_DIR}/fmu_lifecycle_work)
   add_test(NAME fmu COMMAND ${PROJECT_SOURCE_DIR}/tests/fmu/run ${CMAKE_CURRENT_BINARY_DIR}/fmpy-venv)
   set_tests_properties(fmu PROPERTIES ENVIRONMENT
     "FLEXLINK_CLI=$<TARGET_FILE:flexlink_cli>;FLEXLINK_EXAMPLES=${PROJECT_SOURCE_DIR}/examples"

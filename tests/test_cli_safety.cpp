@@ -932,3 +932,23 @@ TEST_CASE("animate --frames draws a still; simulate --animate writes the page of
   CHECK(contains(slurp(page), "\"label\":\"scenario fig9\""));
   CHECK(run({"simulate", kPaper, "--animate", (scratch() / "x.png").string()}).status == 2);
 }
+
+TEST_CASE("an alias inside the node it names is refused, not followed forever",
+          "[cli][safety][aliases]") {
+  // found by the override fuzzer: `&e [*e]` is a node that contains itself
+  const Run value = run({"simulate", kPaper, "--set", "payload.extra={e: &e [1, *e]}"});
+  INFO(value.err);
+  CHECK(value.status == 2);
+  CHECK(contains(value.err, "(override payload.extra):1:12: an alias inside the node it names"));
+  const Run file = run({"modes", write("cycle.yaml",
+                                       "name: cycle\nlinks: &l [{length: 0.5, density: 0.2, "
+                                       "rigidity: 1.0, modes: 1, extra: *l}]\n")
+                                     .string()});
+  CHECK(file.status == 2);
+  CHECK(contains(file.err, "cycle.yaml:2:72: an alias inside the node it names"));
+  const Run sweep =
+      run({"sweep", kPaper,
+           write("cycle.sweep.yaml", "grid: &g\n  payload.mass: [0.1, *g]\n").string()});
+  CHECK(sweep.status == 2);
+  CHECK(contains(sweep.err, "an alias inside the node it names"));
+}

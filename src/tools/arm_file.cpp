@@ -604,6 +604,12 @@ class ExpansionCounter : public YAML::EventHandler {
   void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor); }
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
     ++aliases;
+    for (const auto& open : open_) {  // (`&a [*a]`: a node inside itself, an endless graph)
+      if (open.first == anchor && anchor != YAML::NullAnchor)
+        throw InputError(path_ + ":" + std::to_string(mark.line + 1) + ":" +
+                         std::to_string(mark.column + 1) +
+                         ": an alias inside the node it names (a cycle)");
+    }
     const auto named = sizes_.find(anchor);
     add(mark, named == sizes_.end() ? 1 : named->second);
   }
