@@ -28,7 +28,8 @@ CXX = os.environ.get("FLEXLINK_CXX", "c++")
 EIGEN = os.environ.get("FLEXLINK_EIGEN", "/usr/include/eigen3")
 FILES = ["README.md", "CONTRIBUTING.md"] + sorted(
     str(p.relative_to(ROOT)) for p in (ROOT / "docs").glob("*.md"))
-FENCE = re.compile(r"^```([a-z]*)\n(.*?)^```", re.S | re.M)  # (untagged: text, not an example)
+# (indented fences too, as in list items; untagged blocks are text, not examples)
+FENCE = re.compile(r"^( *)```([a-z]*)\n(.*?)^\1```", re.S | re.M)
 MARKER = re.compile(r"<!-- doctest: ([a-z-]+)\s*(.*?)\s*-->\s*$")
 
 STATE = """
@@ -47,9 +48,12 @@ def blocks():
             line = text.count("\n", 0, m.start()) + 1
             before = text[:m.start()].rstrip("\n").rsplit("\n", 1)[-1]
             marker = MARKER.search(before)
-            if not m.group(1):
+            if not m.group(2):
                 continue
-            found.append(pytest.param(m.group(1), m.group(2), marker, id=f"{name}:{line}"))
+            indent = len(m.group(1))
+            code = "".join(l[indent:] if l.startswith(m.group(1)) else l
+                           for l in m.group(3).splitlines(keepends=True))
+            found.append(pytest.param(m.group(2), code, marker, id=f"{name}:{line}"))
     return found
 
 
