@@ -28,3 +28,19 @@ if(pinocchio_FOUND)
 else()
   message(STATUS "flexlink benchmarks: Pinocchio not found, peer cases skipped")
 endif()
+
+# The FMU binary's derivative call through FMI against the library's forward dynamics
+# (bench_fmu.cpp), when the tools build the FMU binary.
+if(TARGET flexlink_fmu)
+  add_executable(flexlink_bench_fmu bench_fmu.cpp)
+  target_link_libraries(flexlink_bench_fmu PRIVATE flexlink::flexlink benchmark::benchmark
+                                                   ${CMAKE_DL_LIBS})
+  target_compile_options(flexlink_bench_fmu PRIVATE ${FLEXLINK_WARNING_FLAGS})
+  target_compile_definitions(flexlink_bench_fmu PRIVATE
+    FLEXLINK_FMU_BINARY="$<TARGET_FILE:flexlink_fmu>" FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(flexlink_bench_fmu flexlink_fmu)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(flexlink_bench_fmu PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized
+                                                      -Wno-stringop-overread -Wno-array-bounds)
+  endif()
+endif()
