@@ -11,8 +11,21 @@ target_link_options(flexlink_fmu PRIVATE -Wl,--as-needed
                     -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
 set_target_properties(flexlink_fmu PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
 target_compile_options(flexlink_fmu PRIVATE ${FLEXLINK_WARNING_FLAGS})
-set(FLEXLINK_FMU_BUILD_BINARY $<TARGET_FILE:flexlink_fmu> PARENT_SCOPE)
-set(FLEXLINK_HAVE_FMU ON PARENT_SCOPE)
+
+# The writer of FMUs (modelDescription.xml, the zip by libzip), for the CLI and the Python
+# module: where the binary is, and the yaml-cpp each FMU carries beside it.
+add_library(flexlink_fmu_writer STATIC model_description.cpp fmu_writer.cpp)
+target_include_directories(flexlink_fmu_writer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(flexlink_fmu_writer PUBLIC flexlink_arm_file
+                                          PRIVATE PkgConfig::FLEXLINK_LIBZIP)
+target_compile_definitions(flexlink_fmu_writer PUBLIC FLEXLINK_WITH_FMU=1 PRIVATE
+  FLEXLINK_FMU_BUILD_BINARY="$<TARGET_FILE:flexlink_fmu>"
+  FLEXLINK_FMU_INSTALLED_BINARY="${CMAKE_INSTALL_FULL_LIBDIR}/flexlink/flexlink_fmu.so"
+  FLEXLINK_FMU_CARRIED_FILE="$<TARGET_FILE:yaml-cpp>"
+  FLEXLINK_FMU_CARRIED_SONAME="$<TARGET_SONAME_FILE_NAME:yaml-cpp>")
+target_compile_options(flexlink_fmu_writer PRIVATE ${FLEXLINK_WARNING_FLAGS})
+set_target_properties(flexlink_fmu_writer PROPERTIES POSITION_INDEPENDENT_CODE ON)
+add_dependencies(flexlink_fmu_writer flexlink_fmu)
 if(FLEXLINK_INSTALL)
   install(TARGETS flexlink_fmu LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/flexlink OPTIONAL)
 endif()

@@ -7,17 +7,8 @@ set_target_properties(flexlink_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${FLEXLINK_PYTHON_BUILD_DIR}/flexlink)
 target_link_libraries(flexlink_python PRIVATE flexlink_runner)
 target_compile_options(flexlink_python PRIVATE ${FLEXLINK_WARNING_FLAGS})
-if(FLEXLINK_HAVE_FMU)  # flexlink.export_fmu (src/fmu/fmu_writer.hpp)
-  target_sources(flexlink_python PRIVATE ${PROJECT_SOURCE_DIR}/src/fmu/model_description.cpp
-                                         ${PROJECT_SOURCE_DIR}/src/fmu/fmu_writer.cpp)
-  target_include_directories(flexlink_python PRIVATE ${PROJECT_SOURCE_DIR}/src/fmu)
-  target_link_libraries(flexlink_python PRIVATE PkgConfig::FLEXLINK_LIBZIP)
-  target_compile_definitions(flexlink_python PRIVATE FLEXLINK_WITH_FMU=1
-    FLEXLINK_FMU_BUILD_BINARY="${FLEXLINK_FMU_BUILD_BINARY}"
-    FLEXLINK_FMU_INSTALLED_BINARY="${CMAKE_INSTALL_FULL_LIBDIR}/flexlink/flexlink_fmu.so"
-    FLEXLINK_FMU_CARRIED_FILE="$<TARGET_FILE:yaml-cpp>"
-    FLEXLINK_FMU_CARRIED_SONAME="$<TARGET_SONAME_FILE_NAME:yaml-cpp>")
-  add_dependencies(flexlink_python flexlink_fmu)
+if(TARGET flexlink_fmu_writer)  # flexlink.export_fmu (src/fmu/fmu_writer.hpp)
+  target_link_libraries(flexlink_python PRIVATE flexlink_fmu_writer)
 endif()
 target_compile_definitions(flexlink_python PRIVATE
   FLEXLINK_PYTHON_BUILD_TYPE="$<IF:$<CONFIG:>,none,$<CONFIG>>"

@@ -63,23 +63,12 @@ if(PkgConfig_FOUND)
 endif()
 if(FLEXLINK_LIBZIP_FOUND)
   add_subdirectory(${PROJECT_SOURCE_DIR}/src/fmu ${CMAKE_CURRENT_BINARY_DIR}/fmu)
-  set(FLEXLINK_HAVE_FMU ${FLEXLINK_HAVE_FMU} PARENT_SCOPE)  # (for the Python module)
-  set(FLEXLINK_FMU_BUILD_BINARY ${FLEXLINK_FMU_BUILD_BINARY} PARENT_SCOPE)
 endif()
 add_executable(flexlink_cli main.cpp command_line.cpp formatting.cpp modes_command.cpp
                             simulate_command.cpp eval_command.cpp sweep_command.cpp
                             animate_command.cpp fmu_command.cpp output.cpp)
-if(FLEXLINK_HAVE_FMU)
-  target_sources(flexlink_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/fmu/model_description.cpp
-                                      ${PROJECT_SOURCE_DIR}/src/fmu/fmu_writer.cpp)
-  target_include_directories(flexlink_cli PRIVATE ${PROJECT_SOURCE_DIR}/src/fmu)
-  target_link_libraries(flexlink_cli PRIVATE PkgConfig::FLEXLINK_LIBZIP)
-  target_compile_definitions(flexlink_cli PRIVATE FLEXLINK_WITH_FMU=1
-    FLEXLINK_FMU_BUILD_BINARY="${FLEXLINK_FMU_BUILD_BINARY}"
-    FLEXLINK_FMU_INSTALLED_BINARY="${CMAKE_INSTALL_FULL_LIBDIR}/flexlink/flexlink_fmu.so"
-    FLEXLINK_FMU_CARRIED_FILE="$<TARGET_FILE:yaml-cpp>"
-    FLEXLINK_FMU_CARRIED_SONAME="$<TARGET_SONAME_FILE_NAME:yaml-cpp>")
-  add_dependencies(flexlink_cli flexlink_fmu)
+if(TARGET flexlink_fmu_writer)
+  target_link_libraries(flexlink_cli PRIVATE flexlink_fmu_writer)
 endif()
 set_target_properties(flexlink_cli PROPERTIES OUTPUT_NAME flexlink)
 target_link_libraries(flexlink_cli PRIVATE flexlink_runner nlohmann_json::nlohmann_json
