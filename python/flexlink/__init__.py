@@ -526,13 +526,24 @@ def animate(path: PathLike, *runs, title: Optional[str] = None, points: int = 24
             raise TypeError(f"runs[{k}]: expected a Trajectory or a CSV path, got "
                             f"{type(data).__name__}")
     page = _core.animation_page(items, title if title is not None else "flexlink", int(points))
-    directory = os.path.dirname(os.path.abspath(path))
-    import tempfile
-    handle, temporary = tempfile.mkstemp(prefix=".flexlink-", suffix=".html", dir=directory)
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8") as out:
+
+    def write(temporary):
+        with open(temporary, "w", encoding="utf-8") as out:
             out.write(page)
-        if os.path.exists(path):  # (the mode of the file replaced, else the umask's)
+    return _replace_atomically(path, write)
+
+
+def _replace_atomically(path: str, write: Callable[[str], None]) -> str:
+    """Calls write(temporary) on a new file beside `path`, then renames it over `path` with the
+    mode of the file it replaces (else the umask's); the temporary is removed on any failure."""
+    import tempfile
+    directory = os.path.dirname(os.path.abspath(path))
+    handle, temporary = tempfile.mkstemp(prefix=".flexlink-", suffix=os.path.splitext(path)[1],
+                                         dir=directory)
+    os.close(handle)
+    try:
+        write(temporary)
+        if os.path.exists(path):
             mode = os.stat(path).st_mode & 0o777
         else:
             mask = os.umask(0o022)
@@ -554,19 +565,7 @@ def export_fmu(arm: Arm, path: PathLike) -> str:
     path = os.fspath(path)
     if not path.endswith(".fmu"):
         raise ValueError(f"path: {path!r}: an FMU's file ends in .fmu")
-    import tempfile
-    directory = os.path.dirname(os.path.abspath(path))
-    handle, temporary = tempfile.mkstemp(prefix=".flexlink-", suffix=".fmu", dir=directory)
-    os.close(handle)
-    try:
-        _core.export_fmu(arm, path, temporary)
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, path)
-    except BaseException:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
-        raise
-    return path
+    return _replace_atomically(path, lambda temporary: _core.export_fmu(arm, path, temporary))
 
 
 from .sweep import SweepTable, sweep  # noqa: E402  (after simulate: it runs cases in C++)
