@@ -83,6 +83,9 @@ void Instance::reset() noexcept {
   qdd_.setZero(N);
   u_.setZero(arm_.links());
   y_.setZero(layout_.outputs());
+  for (Eigen::VectorXd* v : {&dq_, &dqd_, &dqdd_, &qShifted_, &qdShifted_}) v->setZero(N);
+  du_.setZero(arm_.links());
+  for (Eigen::VectorXd* v : {&dy_, &plus_, &minus_}) v->setZero(layout_.outputs());
   t_ = 0.0;
   rk4Step_ = 1e-3;
   evaluated_ = differentiated_ = false;
@@ -270,19 +273,19 @@ fmi2Status Instance::directionalDerivative(const fmi2ValueReference unknown[], s
                                            const fmi2Real dKnown[], fmi2Real dUnknown[]) noexcept {
   if ((nu > 0 && (!unknown || !dUnknown)) || (nk > 0 && (!known || !dKnown)))
     return fail("fmi2GetDirectionalDerivative: null array");
-  const int N = arm_.coordinates(), n = arm_.links();
-  Eigen::VectorXd dq = Eigen::VectorXd::Zero(N), dqd = Eigen::VectorXd::Zero(N),
-                  du = Eigen::VectorXd::Zero(n);
+  dq_.setZero();
+  dqd_.setZero();
+  du_.setZero();
   for (std::size_t k = 0; k < nk; ++k) {
     if (known[k] >= layout_.size())
       return fail("fmi2GetDirectionalDerivative: no variable " + std::to_string(known[k]));
     const Variable& v = layout_.variables[known[k]];
     if (v.role == Role::Position) {
-      dq(v.index) += dKnown[k];
+      dq_(v.index) += dKnown[k];
     } else if (v.role == Role::Rate) {
-      dqd(v.index) += dKnown[k];
+      dqd_(v.index) += dKnown[k];
     } else if (v.role == Role::Input) {
-      du(v.index) += dKnown[k];
+      du_(v.index) += dKnown[k];
     } else {
       return fail("fmi2GetDirectionalDerivative: " + v.name +
                   " is not a known (a state or an input)");
@@ -299,25 +302,30 @@ fmi2Status Instance::directionalDerivative(const fmi2ValueReference unknown[], s
       return fail("fmi2GetDirectionalDerivative: " + layout_.variables[unknown[k]].name +
                   " is not an unknown (a derivative or an output)");
   }
-  Eigen::VectorXd dqdd, dy;
   if (needJacobians) {
     if (!derivatives()) return fmi2Error;
-    dqdd = jacobians_.dqddDq * dq + jacobians_.dqddDqd * dqd + jacobians_.dqddDu * du;
+    dqdd_.noalias() = jacobians_.dqddDq * dq_;
+    dqdd_.noalias() += jacobians_.dqddDqd * dqd_;
+    dqdd_.noalias() += jacobians_.dqddDu * du_;
   }
   if (needOutputs) {  // central differences of the outputs (smooth in q, qd; u does not enter)
     const double scale =
-        std::max({dq.lpNorm<Eigen::Infinity>(), dqd.lpNorm<Eigen::Infinity>(), 1e-300});
+        std::max({dq_.lpNorm<Eigen::Infinity>(), dqd_.lpNorm<Eigen::Infinity>(), 1e-300});
     const double h = 1e-6 / scale;
-    Eigen::VectorXd plus, minus;
-    if (!outputs(q_ + h * dq, qd_ + h * dqd, plus) || !outputs(q_ - h * dq, qd_ - h * dqd, minus))
+    qShifted_ = q_ + h * dq_;
+    qdShifted_ = qd_ + h * dqd_;
+    const bool finitePlus = outputs(qShifted_, qdShifted_, plus_);
+    qShifted_ = q_ - h * dq_;
+    qdShifted_ = qd_ - h * dqd_;
+    if (!finitePlus || !outputs(qShifted_, qdShifted_, minus_))
       return fail("fmi2GetDirectionalDerivative: the outputs are not finite near this state");
-    dy = (plus - minus) / (2.0 * h);
+    dy_ = (plus_ - minus_) / (2.0 * h);
   }
   for (std::size_t k = 0; k < nu; ++k) {
     const Variable& v = layout_.variables[unknown[k]];
-    dUnknown[k] = v.role == Role::DerPosition ? dqd(v.index)
-                  : v.role == Role::DerRate   ? dqdd(v.index)
-                                              : dy(v.index);
+    dUnknown[k] = v.role == Role::DerPosition ? dqd_(v.index)
+                  : v.role == Role::DerRate   ? dqdd_(v.index)
+                                              : dy_(v.index);
   }
   return fmi2OK;
 }

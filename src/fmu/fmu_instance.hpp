@@ -74,6 +74,9 @@ class Instance {
   DerivativesData<DynamicArm> jacobians_;
   Rk4Data<DynamicArm> rk4_;
   Eigen::VectorXd q_, qd_, u_, qdd_, y_;
+  /// directionalDerivative's scratch, sized at instantiation: the known directions, the
+  /// derivatives' and the outputs' answers, the states either side of the outputs' difference
+  Eigen::VectorXd dq_, dqd_, du_, dqdd_, dy_, plus_, minus_, qShifted_, qdShifted_;
   double t_ = 0.0, rk4Step_ = 1e-3;
   bool evaluated_ = false, differentiated_ = false;
 };
