@@ -114,6 +114,13 @@ def states_array(values):
     return (ctypes.c_double * len(values))(*values)
 
 
+def initialise(fmu):
+    """An instantiated FMU through initialization (start time 0)."""
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+
+
 def instantiate(path, kind, tmp, label):
     description = read_model_description(str(path))
     unzipped = extract(str(path), unzipdir=str(tmp / f"unzipped-{label}"))
@@ -129,9 +136,7 @@ def test_directional_derivatives_equal_central_differences(fmus):
     description, _, fmu = instantiate(made["paper"], "me", tmp, "jacobian")
     refs = {v.name: v.valueReference for v in description.modelVariables}
     fmu.instantiate()
-    fmu.setupExperiment(startTime=0.0)
-    fmu.enterInitializationMode()
-    fmu.exitInitializationMode()
+    initialise(fmu)
     fmu.enterContinuousTimeMode()
     n_states = 12
     rng = np.random.default_rng(7)
@@ -164,6 +169,21 @@ def test_directional_derivatives_equal_central_differences(fmus):
         central = (45 * (f[1] - f[-1]) - 9 * (f[2] - f[-2]) + (f[3] - f[-3])) / (60 * h)
         scale = max(1.0, np.abs(central).max())
         assert np.abs(analytic - central).max() < 1e-7 * scale, (k, analytic, central)
+    # the outputs' directions (the FMU differences them itself) against outputs read either side
+    outputs = [refs[name] for name in ("tip_x", "tip_y", "tip_deflection1", "energy")]
+
+    def outputs_at(xs):
+        fmu.setContinuousStates(states_array(xs), n_states)
+        return np.array(fmu.getReal(outputs))
+
+    for k in range(n_states):
+        dx = np.zeros(n_states)
+        dx[k] = 1e-3
+        fmu.setContinuousStates(states_array(x), n_states)
+        analytic = np.array(fmu.getDirectionalDerivative(outputs, [states[k]], [1.0]))
+        f = {j: outputs_at(x + j * dx) for j in (-3, -2, -1, 1, 2, 3)}
+        central = (45 * (f[1] - f[-1]) - 9 * (f[2] - f[-2]) + (f[3] - f[-3])) / (60 * 1e-3)
+        assert np.abs(analytic - central).max() < 1e-6 * max(1.0, np.abs(central).max()), k
     fmu.terminate()
     fmu.freeInstance()
 
@@ -179,9 +199,7 @@ def test_two_arms_in_one_process_and_a_thousand_lifecycles_without_growth(fmus):
 
     def cycle(fmu):
         fmu.instantiate()
-        fmu.setupExperiment(startTime=0.0)
-        fmu.enterInitializationMode()
-        fmu.exitInitializationMode()
+        initialise(fmu)
         fmu.doStep(0.0, 0.01)
         fmu.reset()
         fmu.fmi2FreeInstance(fmu.component)  # (FMPy's freeInstance also unloads the library)
@@ -196,9 +214,7 @@ def test_two_arms_in_one_process_and_a_thousand_lifecycles_without_growth(fmus):
     # both at once: the three-link arm has 3 inputs, the paper's 2
     paper.instantiate(), three.instantiate()
     for fmu in (paper, three):
-        fmu.setupExperiment(startTime=0.0)
-        fmu.enterInitializationMode()
-        fmu.exitInitializationMode()
+        initialise(fmu)
         fmu.doStep(0.0, 0.1)
     paper.freeInstance(), three.freeInstance()
 
@@ -210,9 +226,7 @@ def test_a_bad_call_sequence_returns_errors_and_logs_why(fmus):
     with pytest.raises(Exception, match="status 3"):
         fmu.doStep(0.0, 0.01)  # before initialization
     fmu.reset()
-    fmu.setupExperiment(startTime=0.0)
-    fmu.enterInitializationMode()
-    fmu.exitInitializationMode()
+    initialise(fmu)
     with pytest.raises(Exception):
         fmu.doStep(1.0, 0.01)  # not the FMU's time
     with pytest.raises(Exception):
