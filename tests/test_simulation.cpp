@@ -1,5 +1,6 @@
 // Simulation: RK4 and CVODE on the paper's Sec. VII runs (Figs. 5-10), energy, stiffness,
 // failures, and a controller in the loop.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <map>
 
@@ -334,6 +335,73 @@ TEST_CASE("RK4 converges to CVODE at fourth order on the paper's runs", "[simula
     CHECK(e4 < 1e-6);
     if (e2 > 1e-9) CHECK(e1 / e2 > 10.0);  // 2^4 = 16 for a fourth-order method
   }
+}
+
+TEST_CASE("CvodeStepper: co-simulation steps with held inputs reproduce the paper's runs",
+          "[simulation][cvode]") {
+  // Fig. 9's bang-bang torque changes at 0.5 s and 1 s, both communication points of a 10 ms
+  // step: holding the input over each step is then the same input, and the stepper must follow
+  // the tight Adams reference to its own tolerance.
+  const std::vector<PaperRun> runs = paperRuns();
+  for (const char* name : {"fig9", "fig10"}) {
+    const PaperRun& run =
+        *std::find_if(runs.begin(), runs.end(), [&](const PaperRun& r) { return r.name == name; });
+    const PaperArm arm = armFor(run);
+    const auto input = run.input();
+    const Trajectory<PaperArm>& reference = paperResults().at(name).cvode;
+    CvodeOptions c;
+    c.relativeTolerance = 1e-10;
+    c.absoluteTolerance = 1e-12;
+    CvodeStepper<PaperArm> stepper(arm, c, run.q0, V::Zero());
+    double worst = 0.0;
+    for (int k = 1; k <= 200; ++k) {
+      stepper.setInput(input(stepper.time(), stepper.q(), stepper.qd()));
+      stepper.step(0.01);
+      const std::size_t sample = static_cast<std::size_t>(10 * k);  // reference at 1 ms
+      REQUIRE(reference.time[sample] == Approx(stepper.time()).margin(1e-12));
+      worst = std::max(worst, (stepper.q() - reference.q[sample]).cwiseAbs().maxCoeff());
+    }
+    WARN(name << ": max |q_stepper - q_reference| over 200 steps of 10 ms: " << worst);
+    CHECK(worst < 1e-7);
+    CHECK(stepper.time() == Approx(2.0).margin(1e-12));
+  }
+  const PaperArm arm = armFor(paperRuns().front());
+  CvodeStepper<PaperArm> stepper(arm, CvodeOptions{}, V::Zero(), V::Zero());
+  CHECK_THROWS_AS(stepper.step(0.0), InvalidParameter);
+  CHECK_THROWS_AS(stepper.setInput(Eigen::VectorXd::Zero(3)), DimensionMismatch);
+  CvodeOptions bad;
+  bad.relativeTolerance = -1.0;
+  CHECK_THROWS_WITH(CvodeStepper<PaperArm>(arm, bad, V::Zero(), V::Zero()),
+                    Catch::Contains("cvode.rtol"));
+}
+
+TEST_CASE("CvodeStepper restarts CVODE only where the input changed", "[simulation][cvode]") {
+  // A free run stepped at 10 ms with the (unchanged) input set before every step against one
+  // 2 s step, and against a run whose input changes by 1e-12 N m at every point: a restart
+  // begins again at order 1 with a small step, so restarting at every point costs many steps.
+  const PaperArm arm = armFor(paperRuns().front());
+  const V q0 = paperRuns().front().q0;
+  CvodeOptions c;
+  c.relativeTolerance = 1e-8;
+  CvodeStepper<PaperArm> stepped(arm, c, q0, V::Zero()), once(arm, c, q0, V::Zero());
+  for (int k = 0; k < 200; ++k) {
+    stepped.setInput(Eigen::Vector2d::Zero());
+    stepped.step(0.01);
+  }
+  once.step(2.0);
+  CHECK((stepped.q() - once.q()).cwiseAbs().maxCoeff() < 1e-6);
+  CvodeStepper<PaperArm> restarted(arm, c, q0, V::Zero());
+  for (int k = 0; k < 200; ++k) {
+    restarted.setInput(Eigen::Vector2d::Constant(k % 2 ? 1e-12 : 0.0));
+    restarted.step(0.01);
+  }
+  const long once_ = once.stats().steps, stepped_ = stepped.stats().steps,
+             restarted_ = restarted.stats().steps;
+  WARN("CVODE steps: one step " << once_ << ", 200 steps " << stepped_ << ", 200 restarts "
+                                << restarted_);
+  // the stop times cut a step short at each point, but there is no restart's ramp
+  CHECK(stepped_ < 1.25 * once_);
+  CHECK(restarted_ > 1.5 * stepped_);
 }
 
 TEST_CASE("a stiff arm: CVODE BDF needs far fewer evaluations than RK4", "[simulation][stiff]") {

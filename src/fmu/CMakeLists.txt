@@ -1,12 +1,17 @@
 # The FMI 2.0 FMU binary that every FMU of `flexlink fmu` carries (binaries/linux64/ID.so): the
-# arm-file reader and the library's dynamics, exporting only the fmi2* functions. It needs the C
-# and C++ runtime and yaml-cpp, which the FMU carries beside it (Debian's libyaml-cpp.a is not
+# arm-file reader, the library's dynamics and CVODE, exporting only the fmi2* functions. It needs
+# the C and C++ runtime and yaml-cpp, which the FMU carries beside it (Debian's libyaml-cpp.a is not
 # position-independent, so it cannot be linked into a shared object): RUNPATH $ORIGIN.
-add_library(flexlink_fmu MODULE fmi2_functions.cpp fmu_instance.cpp)
+add_library(flexlink_fmu MODULE fmi2_functions.cpp fmu_instance.cpp fmu_engine.cpp)
 set_target_properties(flexlink_fmu PROPERTIES PREFIX "" OUTPUT_NAME flexlink_fmu
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
                       BUILD_RPATH "$ORIGIN" INSTALL_RPATH "$ORIGIN")
-target_link_libraries(flexlink_fmu PRIVATE flexlink_arm_file)
+# SUNDIALS (Co-Simulation by CVODE) linked statically, ahead of the shared libraries that
+# flexlink::cvode brings (then unused and dropped by --as-needed): Debian's archives are
+# position-independent.
+target_link_libraries(flexlink_fmu PRIVATE SUNDIALS::cvode_static SUNDIALS::nvecserial_static
+                      SUNDIALS::sunmatrixdense_static SUNDIALS::sunlinsoldense_static
+                      flexlink_arm_file)
 target_link_options(flexlink_fmu PRIVATE -Wl,--as-needed
                     -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
 set_target_properties(flexlink_fmu PROPERTIES LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/exports.map)

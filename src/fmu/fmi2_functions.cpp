@@ -122,12 +122,19 @@ FLEXLINK_FMI_EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean 
   });
 }
 
-FLEXLINK_FMI_EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean /*tolDefined*/,
-                                                   fmi2Real /*tolerance*/, fmi2Real startTime,
+FLEXLINK_FMI_EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined,
+                                                   fmi2Real tolerance, fmi2Real startTime,
                                                    fmi2Boolean /*stopTimeDefined*/,
                                                    fmi2Real /*stopTime*/) {
-  return guarded(c, "fmi2SetupExperiment", {Phase::Instantiated},
-                 [&](Instance& i) { return i.setTime(startTime); });
+  return guarded(c, "fmi2SetupExperiment", {Phase::Instantiated}, [&](Instance& i) {
+    // Co-Simulation: the tolerance is CVODE's relative tolerance (FMI 2.0, 4.2.1); Model
+    // Exchange integrates outside the FMU
+    if (toleranceDefined && i.type() == fmi2CoSimulation) {
+      const fmi2Status status = i.setTolerance(tolerance);
+      if (status != fmi2OK) return status;
+    }
+    return i.setTime(startTime);
+  });
 }
 
 FLEXLINK_FMI_EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
@@ -164,9 +171,10 @@ FLEXLINK_FMI_EXPORT fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueRefer
   return guarded(c, "fmi2GetReal", kAnyButError,
                  [&](Instance& i) { return i.getReal(vr, nvr, value); });
 }
-FLEXLINK_FMI_EXPORT fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference*,
-                                              size_t nvr, fmi2Integer*) {
-  return noVariables(c, "fmi2GetInteger", nvr);
+FLEXLINK_FMI_EXPORT fmi2Status fmi2GetInteger(fmi2Component c, const fmi2ValueReference vr[],
+                                              size_t nvr, fmi2Integer value[]) {
+  return guarded(c, "fmi2GetInteger", kAnyButError,
+                 [&](Instance& i) { return i.getInteger(vr, nvr, value); });
 }
 FLEXLINK_FMI_EXPORT fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference*,
                                               size_t nvr, fmi2Boolean*) {
@@ -184,9 +192,12 @@ FLEXLINK_FMI_EXPORT fmi2Status fmi2SetReal(fmi2Component c, const fmi2ValueRefer
     return i.setReal(vr, nvr, value);
   });
 }
-FLEXLINK_FMI_EXPORT fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference*,
-                                              size_t nvr, const fmi2Integer*) {
-  return noVariables(c, "fmi2SetInteger", nvr);
+FLEXLINK_FMI_EXPORT fmi2Status fmi2SetInteger(fmi2Component c, const fmi2ValueReference vr[],
+                                              size_t nvr, const fmi2Integer value[]) {
+  return guarded(c, "fmi2SetInteger", kAnyButError, [&](Instance& i) {
+    if (i.phase == Phase::Terminated) return i.fail("fmi2SetInteger: the instance is terminated");
+    return i.setInteger(vr, nvr, value);
+  });
 }
 FLEXLINK_FMI_EXPORT fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference*,
                                               size_t nvr, const fmi2Boolean*) {

@@ -59,6 +59,7 @@ Instance::Instance(std::string name, fmi2Type type, const std::string& guid,
       type_(type),
       callbacks_(callbacks),
       arm_(armOf(readResources(resources))),
+      engine_(makeEngine(arm_.parameters())),
       layout_(makeLayout(arm_.links(),
                          [&] {
                            std::vector<std::string> names;
@@ -66,9 +67,7 @@ Instance::Instance(std::string name, fmi2Type type, const std::string& guid,
                              names.push_back(coordinateName(arm_, k));
                            return names;
                          }())),
-      data_(arm_),
-      jacobians_(arm_),
-      rk4_(arm_) {
+      jacobians_(arm_) {
   const std::string expected = trimmed(readText(resources + "/guid.txt"));
   if (guid != expected)
     throw Error("fmuGUID " + guid + " is not this FMU's " + expected +
@@ -87,8 +86,12 @@ void Instance::reset() noexcept {
   du_.setZero(arm_.links());
   for (Eigen::VectorXd* v : {&dy_, &plus_, &minus_}) v->setZero(layout_.outputs());
   t_ = 0.0;
-  rk4Step_ = 1e-3;
-  evaluated_ = differentiated_ = false;
+  parameters_[Rk4Step] = 1e-3;
+  parameters_[CvodeRtol] = 1e-8;
+  parameters_[CvodeAtol] = 1e-10;
+  parameters_[CvodeMaxStep] = 0.0;
+  integrator_ = IntegratorKind::Rk4;
+  evaluated_ = differentiated_ = cvodeStarted_ = false;
   phase = Phase::Instantiated;
 }
 
@@ -118,13 +121,12 @@ bool Instance::allowed(const char* call, std::initializer_list<Phase> phases) no
 
 bool Instance::evaluate() noexcept {
   if (evaluated_) return true;
-  if (!forwardDynamics(arm_, data_, q_, qd_, u_)) {
+  if (!engine_->accelerations(q_.data(), qd_.data(), u_.data(), qdd_.data())) {
     log(fmi2Error, "B(q) is not positive definite at t = " + std::to_string(t_) + " s" +
                        flexlink::detail::indefiniteInertiaReason(arm_) +
                        " (the state is outside the arm's model)");
     return false;
   }
-  qdd_ = data_.qdd;
   evaluated_ = true;
   return true;
 }
@@ -183,11 +185,27 @@ fmi2Status Instance::getReal(const fmi2ValueReference vr[], std::size_t n,
         value[k] = y_(v.index);
         break;
       case Role::Parameter:
-        value[k] = rk4Step_;
+        value[k] = parameters_[v.index];
         break;
+      case Role::Integrator:
+        return fail("fmi2GetReal: " + v.name + " is an Enumeration (fmi2GetInteger)");
     }
   }
   return fmi2OK;
+}
+
+std::string Instance::refusal(const Variable& v, double value) {
+  const std::string is = v.name + " = " + std::to_string(value);
+  switch (v.index) {
+    case Rk4Step:
+      return value > 0.0 && value <= 1.0 ? "" : is + ": expected a step in (0, 1] s";
+    case CvodeRtol:
+      return value >= 1e-15 && value <= 0.1 ? "" : is + ": expected a tolerance in [1e-15, 0.1]";
+    case CvodeAtol:
+      return value > 0.0 && value <= 1.0 ? "" : is + ": expected a tolerance in (0, 1]";
+    default:
+      return value >= 0.0 && value <= 1.0 ? "" : is + ": expected a step in [0, 1] s (0: no limit)";
+  }
 }
 
 fmi2Status Instance::setReal(const fmi2ValueReference vr[], std::size_t n,
@@ -213,18 +231,55 @@ fmi2Status Instance::setReal(const fmi2ValueReference vr[], std::size_t n,
       case Role::Input:
         u_(v.index) = value[k];
         break;
-      case Role::Parameter:
-        if (!starting) return fail("fmi2SetReal: rk4_step is fixed after initialization");
-        if (!(value[k] > 0.0 && value[k] <= 1.0))
-          return fail("fmi2SetReal: rk4_step = " + std::to_string(value[k]) +
-                      ": expected a step in (0, 1] s");
-        rk4Step_ = value[k];
+      case Role::Parameter: {
+        if (!starting) return fail("fmi2SetReal: " + v.name + " is fixed after initialization");
+        const std::string why = refusal(v, value[k]);
+        if (!why.empty()) return fail("fmi2SetReal: " + why);
+        parameters_[v.index] = value[k];
         break;
+      }
       default:
         return fail("fmi2SetReal: " + v.name + " is computed, it cannot be set");
     }
   }
   evaluated_ = differentiated_ = false;
+  return fmi2OK;
+}
+
+fmi2Status Instance::getInteger(const fmi2ValueReference vr[], std::size_t n,
+                                fmi2Integer value[]) noexcept {
+  if (n > 0 && (!vr || !value)) return fail("fmi2GetInteger: null array");
+  for (std::size_t k = 0; k < n; ++k) {
+    if (vr[k] >= layout_.size() || layout_.variables[vr[k]].role != Role::Integrator)
+      return fail("fmi2GetInteger: no Integer or Enumeration variable with value reference " +
+                  std::to_string(vr[k]));
+    value[k] = static_cast<fmi2Integer>(integrator_);
+  }
+  return fmi2OK;
+}
+
+fmi2Status Instance::setInteger(const fmi2ValueReference vr[], std::size_t n,
+                                const fmi2Integer value[]) noexcept {
+  if (n > 0 && (!vr || !value)) return fail("fmi2SetInteger: null array");
+  const bool starting = phase == Phase::Instantiated || phase == Phase::Initialization;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (vr[k] >= layout_.size() || layout_.variables[vr[k]].role != Role::Integrator)
+      return fail("fmi2SetInteger: no Integer or Enumeration variable with value reference " +
+                  std::to_string(vr[k]));
+    if (!starting) return fail("fmi2SetInteger: integrator is fixed after initialization");
+    if (value[k] < 1 || value[k] > 3)
+      return fail("fmi2SetInteger: integrator = " + std::to_string(value[k]) +
+                  ": expected 1 (rk4), 2 (cvode_bdf) or 3 (cvode_adams)");
+    integrator_ = static_cast<IntegratorKind>(value[k]);
+  }
+  return fmi2OK;
+}
+
+fmi2Status Instance::setTolerance(double tolerance) noexcept {
+  const Variable& v = layout_.variables[layout_.parameter(CvodeRtol)];
+  const std::string why = refusal(v, tolerance);
+  if (!why.empty()) return fail("fmi2SetupExperiment: tolerance: " + why);
+  parameters_[CvodeRtol] = tolerance;
   return fmi2OK;
 }
 
@@ -238,11 +293,11 @@ fmi2Status Instance::setStates(const fmi2Real x[], std::size_t n) noexcept {
   if (n != states() || (n > 0 && !x))
     return fail("fmi2SetContinuousStates: expected " + std::to_string(states()) + " states, got " +
                 std::to_string(n));
+  const Eigen::Map<const Eigen::VectorXd> states(x, static_cast<Eigen::Index>(n));
+  if (!states.allFinite()) return fail("fmi2SetContinuousStates: a state is not finite");
   const int N = arm_.coordinates();
-  for (std::size_t k = 0; k < n; ++k)
-    if (!std::isfinite(x[k])) return fail("fmi2SetContinuousStates: a state is not finite");
-  q_ = Eigen::Map<const Eigen::VectorXd>(x, N);
-  qd_ = Eigen::Map<const Eigen::VectorXd>(x + N, N);
+  q_ = states.head(N);
+  qd_ = states.tail(N);
   evaluated_ = differentiated_ = false;
   return fmi2OK;
 }
@@ -336,28 +391,48 @@ fmi2Status Instance::doStep(double t, double h) noexcept {
                 " is not the FMU's time " + std::to_string(t_));
   if (!(h > 0.0) || !std::isfinite(h))
     return fail("fmi2DoStep: communicationStepSize " + std::to_string(h) + " must be positive");
+  const fmi2Status status = integrator_ == IntegratorKind::Rk4 ? rk4Step(h) : cvodeStep(h);
+  if (status != fmi2OK) return status;
+  t_ = t + h;
+  evaluated_ = differentiated_ = false;
+  return fmi2OK;
+}
+
+fmi2Status Instance::rk4Step(double h) noexcept {
   // RK4 at rk4_step when h is a whole number of them (as `flexlink simulate`), else at the
   // largest step below rk4_step that divides h; the inputs held over the step
-  const double ratio = h / rk4Step_;
+  const double step = parameters_[Rk4Step];
+  const double ratio = h / step;
   const double whole = std::round(ratio);
   const bool multiple = whole >= 1.0 && std::abs(ratio - whole) <= 1e-9 * whole;
   const double steps = multiple ? whole : std::ceil(ratio);
   if (steps > 1e8) return fail("fmi2DoStep: more than 1e8 RK4 steps in one communication step");
-  const double dt = multiple ? rk4Step_ : h / steps;
-  const auto input = [this](double, const Eigen::VectorXd&,
-                            const Eigen::VectorXd&) -> const Eigen::VectorXd& { return u_; };
-  double time = t_;
-  for (long k = 0; k < static_cast<long>(steps); ++k) {
-    if (!rk4Step(arm_, rk4_, input, time, dt, q_, qd_) || !q_.allFinite() || !qd_.allFinite()) {
-      phase = Phase::Error;
-      return fail("fmi2DoStep: B(q) is not positive definite in the step from t = " +
-                  std::to_string(time) + " s (the state left the arm's model)");
-    }
-    time += dt;
+  if (!engine_->rk4(t_, multiple ? step : h / steps, static_cast<long>(steps), u_, q_, qd_)) {
+    phase = Phase::Error;
+    return fail("fmi2DoStep: B(q) is not positive definite in the step from t = " +
+                std::to_string(t_) + " s (the state left the arm's model)");
   }
-  t_ = t + h;
-  evaluated_ = differentiated_ = false;
   return fmi2OK;
+}
+
+fmi2Status Instance::cvodeStep(double h) noexcept {
+  try {
+    if (!cvodeStarted_) {
+      CvodeOptions o;
+      o.method = integrator_ == IntegratorKind::CvodeAdams ? CvodeOptions::Method::Adams
+                                                           : CvodeOptions::Method::BDF;
+      o.relativeTolerance = parameters_[CvodeRtol];
+      o.absoluteTolerance = parameters_[CvodeAtol];
+      o.maxStep = parameters_[CvodeMaxStep];
+      engine_->startCvode(o, t_, q_, qd_);
+      cvodeStarted_ = true;
+    }
+    engine_->cvodeStep(u_, h, q_, qd_);
+    return fmi2OK;
+  } catch (const std::exception& e) {  // IntegrationError, bad_alloc
+    phase = Phase::Error;
+    return fail("fmi2DoStep: " + std::string(e.what()));
+  }
 }
 
 }  // namespace flexlink::fmu

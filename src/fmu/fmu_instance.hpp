@@ -10,6 +10,7 @@
 #include "flexlink/flexlink.hpp"
 #include "flexlink/simulate/rk4.hpp"
 #include "fmi2.hpp"
+#include "fmu_engine.hpp"
 #include "fmu_layout.hpp"
 
 namespace flexlink::fmu {
@@ -47,6 +48,11 @@ class Instance {
 
   fmi2Status getReal(const fmi2ValueReference vr[], std::size_t n, fmi2Real value[]) noexcept;
   fmi2Status setReal(const fmi2ValueReference vr[], std::size_t n, const fmi2Real value[]) noexcept;
+  fmi2Status getInteger(const fmi2ValueReference vr[], std::size_t n, fmi2Integer value[]) noexcept;
+  fmi2Status setInteger(const fmi2ValueReference vr[], std::size_t n,
+                        const fmi2Integer value[]) noexcept;
+  /// fmi2SetupExperiment's tolerance, when defined: CVODE's relative tolerance (Co-Simulation).
+  fmi2Status setTolerance(double tolerance) noexcept;
   fmi2Status setTime(double t) noexcept;
   fmi2Status setStates(const fmi2Real x[], std::size_t n) noexcept;
   fmi2Status getStates(fmi2Real x[], std::size_t n) noexcept;
@@ -59,26 +65,34 @@ class Instance {
   void reset() noexcept;
   double time() const noexcept { return t_; }
   std::size_t states() const noexcept { return 2 * static_cast<std::size_t>(arm_.coordinates()); }
+  /// The arm type the derivatives and steps run on (fmu_engine.hpp).
+  std::string engine() const { return engine_->name(); }
 
  private:
   bool evaluate() noexcept;  ///< qdd at (q, qd, u), once per change
   bool outputs(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, Eigen::VectorXd& y) const;
   bool derivatives() noexcept;  ///< the Jacobians at (q, qd, u), once per change
+  fmi2Status rk4Step(double h) noexcept;
+  fmi2Status cvodeStep(double h) noexcept;
+  /// Checks a Real parameter's value (fmi2SetReal); the message if it is refused.
+  static std::string refusal(const Variable& v, double value);
 
   std::string name_;
   fmi2Type type_;
   const fmi2CallbackFunctions* callbacks_;
-  DynamicArm arm_;
+  DynamicArm arm_;  ///< names, outputs and Jacobians; the engine evaluates and steps
+  std::unique_ptr<Engine> engine_;
   Layout layout_;
-  ArmData<DynamicArm> data_;
   DerivativesData<DynamicArm> jacobians_;
-  Rk4Data<DynamicArm> rk4_;
   Eigen::VectorXd q_, qd_, u_, qdd_, y_;
   /// directionalDerivative's scratch, sized at instantiation: the known directions, the
   /// derivatives' and the outputs' answers, the states either side of the outputs' difference
   Eigen::VectorXd dq_, dqd_, du_, dqdd_, dy_, plus_, minus_, qShifted_, qdShifted_;
-  double t_ = 0.0, rk4Step_ = 1e-3;
+  double t_ = 0.0;
+  double parameters_[RealParameters] = {};  ///< rk4_step, cvode_rtol, ... (RealParameter)
+  IntegratorKind integrator_ = IntegratorKind::Rk4;
   bool evaluated_ = false, differentiated_ = false;
+  bool cvodeStarted_ = false;  ///< CVODE runs from the first doStep (its start state)
 };
 
 }  // namespace flexlink::fmu

@@ -16,8 +16,15 @@ enum class Role {
   DerRate,      ///< der(qd_k) = qdd_k (forward dynamics)
   Input,        ///< u_i, the joint torque [N m]
   Output,       ///< tip_x, tip_y, tip_deflection_i, energy
-  Parameter     ///< rk4_step (Co-Simulation's inner step)
+  Parameter,    ///< Co-Simulation's integrator settings, Real: rk4_step, cvode_rtol, ...
+  Integrator    ///< Co-Simulation's integrator, an Enumeration (Integer calls)
 };
+
+/// The Real parameters, in the order of their value references (Parameter's index).
+enum RealParameter { Rk4Step, CvodeRtol, CvodeAtol, CvodeMaxStep, RealParameters };
+
+/// The values of the Enumeration flexlink.Integrator (the integrator parameter).
+enum class IntegratorKind { Rk4 = 1, CvodeBdf = 2, CvodeAdams = 3 };
 
 struct Variable {
   unsigned reference;
@@ -38,7 +45,9 @@ struct Layout {
   unsigned input(int i) const { return static_cast<unsigned>(4 * coordinates + i); }
   unsigned output(int o) const { return static_cast<unsigned>(4 * coordinates + links + o); }
   int outputs() const { return links + 3; }
-  unsigned rk4Step() const { return output(outputs()); }
+  unsigned parameter(int k) const { return output(outputs()) + static_cast<unsigned>(k); }
+  unsigned rk4Step() const { return parameter(Rk4Step); }
+  unsigned integrator() const { return parameter(RealParameters); }
   std::size_t size() const { return variables.size(); }
 };
 
@@ -73,8 +82,17 @@ inline Layout makeLayout(int links, const std::vector<std::string>& names) {
         "deflection y_" + std::to_string(i + 1) + "(l) at the tip of link " + std::to_string(i + 1),
         Role::Output, 2 + i);
   add("energy", "J", "kinetic + elastic + gravitational energy", Role::Output, 2 + links);
-  add("rk4_step", "s", "Co-Simulation: the fixed step of the RK4 integrator inside doStep",
-      Role::Parameter, 0);
+  add("rk4_step", "s", "Co-Simulation, rk4: the fixed step of RK4 inside doStep", Role::Parameter,
+      Rk4Step);
+  add("cvode_rtol", "",
+      "Co-Simulation, cvode_*: CVODE's relative tolerance (fmi2SetupExperiment's "
+      "tolerance if defined)",
+      Role::Parameter, CvodeRtol);
+  add("cvode_atol", "", "Co-Simulation, cvode_*: CVODE's absolute tolerance", Role::Parameter,
+      CvodeAtol);
+  add("cvode_max_step", "s", "Co-Simulation, cvode_*: CVODE's largest step (0: no limit)",
+      Role::Parameter, CvodeMaxStep);
+  add("integrator", "", "Co-Simulation: the integrator inside doStep", Role::Integrator, 0);
   return l;
 }
 

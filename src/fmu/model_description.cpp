@@ -56,6 +56,12 @@ std::string modelDescription(const Layout& l, const Description& d) {
        "    <Unit name=\"N.m\"><BaseUnit kg=\"1\" m=\"2\" s=\"-2\"/></Unit>\n"
        "    <Unit name=\"J\"><BaseUnit kg=\"1\" m=\"2\" s=\"-2\"/></Unit>\n"
        "  </UnitDefinitions>\n";
+  x << "  <TypeDefinitions>\n"
+       "    <SimpleType name=\"flexlink.Integrator\">\n      <Enumeration>\n"
+       "        <Item name=\"rk4\" value=\"1\" description=\"RK4 at rk4_step\"/>\n"
+       "        <Item name=\"cvode_bdf\" value=\"2\" description=\"CVODE, BDF\"/>\n"
+       "        <Item name=\"cvode_adams\" value=\"3\" description=\"CVODE, Adams\"/>\n"
+       "      </Enumeration>\n    </SimpleType>\n  </TypeDefinitions>\n";
   x << "  <DefaultExperiment startTime=\"0\" stopTime=\"" << d.stopTime
     << "\" tolerance=\"1e-08\" stepSize=\"" << d.stepSize << "\"/>\n";
   x << "  <ModelVariables>\n";
@@ -63,7 +69,7 @@ std::string modelDescription(const Layout& l, const Description& d) {
     x << "    <ScalarVariable name=\"" << xmlAttribute(v.name) << "\" valueReference=\""
       << v.reference << "\"";
     if (!v.description.empty()) x << " description=\"" << xmlAttribute(v.description) << "\"";
-    std::string real = "<Real unit=\"" + v.unit + "\"";
+    std::string real = v.unit.empty() ? "<Real" : "<Real unit=\"" + v.unit + "\"";
     switch (v.role) {
       case Role::Position:
       case Role::Rate:
@@ -85,9 +91,18 @@ std::string modelDescription(const Layout& l, const Description& d) {
       case Role::Output:
         x << " causality=\"output\" variability=\"continuous\" initial=\"calculated\">\n";
         break;
-      case Role::Parameter:
+      case Role::Parameter: {
         x << " causality=\"parameter\" variability=\"fixed\" initial=\"exact\">\n";
-        real += " start=\"0.001\" min=\"1e-09\" max=\"1\"";
+        static const char* const ranges[RealParameters] = {
+            " start=\"0.001\" min=\"1e-09\" max=\"1\"",
+            " start=\"1e-08\" min=\"1e-15\" max=\"0.1\"",
+            " start=\"1e-10\" min=\"1e-20\" max=\"1\"", " start=\"0\" min=\"0\" max=\"1\""};
+        real += ranges[v.index];
+        break;
+      }
+      case Role::Integrator:
+        x << " causality=\"parameter\" variability=\"fixed\" initial=\"exact\">\n";
+        real = "<Enumeration declaredType=\"flexlink.Integrator\" start=\"1\"";
         break;
     }
     x << "      " << real << "/>\n    </ScalarVariable>\n";

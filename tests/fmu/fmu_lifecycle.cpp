@@ -77,6 +77,8 @@ int main(int argc, char** argv) {
   using SetReal =
       fmi2Status (*)(fmi2Component, const fmi2ValueReference[], size_t, const fmi2Real[]);
   using GetReal = fmi2Status (*)(fmi2Component, const fmi2ValueReference[], size_t, fmi2Real[]);
+  using SetInteger =
+      fmi2Status (*)(fmi2Component, const fmi2ValueReference[], size_t, const fmi2Integer[]);
   using Free = void (*)(fmi2Component);
   const auto instantiate = symbol<Instantiate>(library, "fmi2Instantiate");
   const auto setup = symbol<Setup>(library, "fmi2SetupExperiment");
@@ -87,6 +89,7 @@ int main(int argc, char** argv) {
   const auto doStep = symbol<Step>(library, "fmi2DoStep");
   const auto setReal = symbol<SetReal>(library, "fmi2SetReal");
   const auto getReal = symbol<GetReal>(library, "fmi2GetReal");
+  const auto setInteger = symbol<SetInteger>(library, "fmi2SetInteger");
   const auto freeInstance = symbol<Free>(library, "fmi2FreeInstance");
 
   const fs::path examples = argv[2], work = argv[3];
@@ -113,6 +116,32 @@ int main(int argc, char** argv) {
   for (int k = 0; k < 1000; ++k) {
     cycle(paper, "{test-1}");
     cycle(three, "{test-2}");
+  }
+
+  // Co-Simulation by CVODE: the stepper made at the first step, kept across steps, dropped by
+  // reset and by free. The paper's arm: integrator is value reference 4 N + n + (n + 3) + 4 = 35
+  // (src/fmu/fmu_layout.hpp, N = 6 coordinates, n = 2 links).
+  const fmi2ValueReference integrator[] = {35};
+  const fmi2Integer bdf[] = {2};
+  for (int k = 0; k < 200; ++k) {
+    fmi2Component c =
+        instantiate("cvode", fmi2CoSimulation, "{test-1}", paper.c_str(), &callbacks, 0, 0);
+    if (!c) {
+      check(false, "instantiate");
+      break;
+    }
+    check(setInteger(c, integrator, 1, bdf) == fmi2OK, "integrator = cvode_bdf");
+    check(setup(c, 1, 1e-9, 0.0, 0, 0.0) == fmi2OK, "setup with a tolerance");
+    check(enter(c) == fmi2OK && leave(c) == fmi2OK, "initialise");
+    check(doStep(c, 0.0, 0.01, fmi2True) == fmi2OK && doStep(c, 0.01, 0.01, fmi2True) == fmi2OK,
+          "two CVODE steps");
+    check(reset(c) == fmi2OK, "reset");
+    if (k % 2) {  // after a reset: the start values again, CVODE made again at the first step
+      check(setInteger(c, integrator, 1, bdf) == fmi2OK, "integrator after reset");
+      check(enter(c) == fmi2OK && leave(c) == fmi2OK, "initialise after reset");
+      check(doStep(c, 0.0, 0.01, fmi2True) == fmi2OK, "a CVODE step after reset");
+    }
+    freeInstance(c);
   }
 
   // two arms at once, and calls out of sequence

@@ -96,6 +96,58 @@ def test_co_simulation_reproduces_flexlink_simulate_with_the_same_rk4_step(fmus)
                                    err_msg=name)
 
 
+@pytest.mark.parametrize("method", ["bdf", "adams"])
+def test_co_simulation_by_cvode_reproduces_flexlink_simulate_by_cvode(fmus, method):
+    # the torque changes at 0.5 s and 1 s, both communication points: the FMU's CVODE restarts
+    # there (and only there), as `flexlink simulate` does at the profile's discontinuities
+    tmp, made = fmus
+    cli("simulate", PAPER, "--scenario", "fig9", "--integrator", "cvode", "--rtol", "1e-11",
+        "--atol", "1e-13", "--output-step", "0.01", "-o", tmp / "cvode-cs.csv")
+    reference = csv(tmp / "cvode-cs.csv")
+    enumeration = {"bdf": 2, "adams": 3}[method]
+    result = simulate_fmu(str(made["paper"]), fmi_type="CoSimulation", stop_time=2.0,
+                          output_interval=0.01, input=FIG9, relative_tolerance=1e-10,
+                          start_values={"integrator": enumeration, "cvode_atol": 1e-12},
+                          output=["theta1", "theta2", "tip_x", "tip_y"])
+    rows = last_rows_at(result["time"], reference["t"])
+    for name in ("theta1", "theta2", "tip_x", "tip_y"):
+        np.testing.assert_allclose(result[name][rows], reference[name], rtol=0, atol=1e-7,
+                                   err_msg=name)
+
+
+def test_co_simulation_parameters_read_back_and_refuse_bad_values(fmus):
+    tmp, made = fmus
+    description, _, fmu = instantiate(made["paper"], "cs", tmp, "parameters")
+    refs = {v.name: v.valueReference for v in description.modelVariables}
+    kinds = {v.name: v.type for v in description.modelVariables}
+    assert kinds["integrator"] == "Enumeration"
+    fmu.instantiate()
+    assert fmu.getInteger([refs["integrator"]]) == [1]  # rk4 by default
+    assert fmu.getReal([refs["cvode_rtol"]]) == [1e-8]
+    fmu.setupExperiment(tolerance=1e-7, startTime=0.0)  # the importer's tolerance: CVODE's rtol
+    assert fmu.getReal([refs["cvode_rtol"]]) == [1e-7]
+    for bad in (0, 4, -1):
+        with pytest.raises(Exception):
+            fmu.setInteger([refs["integrator"]], [bad])
+    for name, bad in (("cvode_rtol", 0.0), ("cvode_atol", -1e-9), ("cvode_max_step", -1.0),
+                      ("rk4_step", 2.0)):
+        with pytest.raises(Exception):
+            fmu.setReal([refs[name]], [bad])
+    with pytest.raises(Exception):
+        fmu.getReal([refs["integrator"]])  # an Enumeration: Integer calls only
+    fmu.setInteger([refs["integrator"]], [2])
+    fmu.setReal([refs["cvode_max_step"]], [1e-3])
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    with pytest.raises(Exception):
+        fmu.setInteger([refs["integrator"]], [1])  # fixed after initialization
+    for k in range(10):
+        fmu.doStep(0.01 * k, 0.01)
+    assert fmu.getInteger([refs["integrator"]]) == [2]
+    fmu.terminate()
+    fmu.freeInstance()
+
+
 def test_model_exchange_under_fmpys_cvode_reproduces_flexlink_simulate(fmus):
     tmp, made = fmus
     cli("simulate", PAPER, "--scenario", "fig9", "--integrator", "cvode", "--rtol", "1e-11",

@@ -187,6 +187,97 @@ inline void checkSundials(int flag, const char* call) {
 }  // namespace detail
 
 namespace detail {
+/// CVODE's objects for one problem: the context, the state vector over `state`'s storage (no
+/// copies), the memory with `problem`'s callbacks, the tolerances and limits of `options`, and a
+/// dense linear solver (with the structured Jacobian if asked for).
+template <class Problem>
+struct CvodeSession {
+  SundialsContext context;
+  NVector y;
+  CvodeMemory memory;
+  DenseMatrix matrix;
+  LinearSolver solver;
+
+  CvodeSession(Problem& problem, const CvodeOptions& options, double t0, Eigen::VectorXd& state) {
+    detail::requirePositive("cvode.rtol", options.relativeTolerance);
+    detail::requirePositive("cvode.atol", options.absoluteTolerance);
+    detail::requireNonNegative("cvode.max_step", options.maxStep);
+    SUNContext rawContext = nullptr;
+    checkSundials(SUNContext_Create(nullptr, &rawContext), "SUNContext_Create");
+    context.reset(rawContext);
+    const auto size = static_cast<sunindextype>(state.size());
+    y.reset(N_VMake_Serial(size, state.data(), context.get()));
+    if (!y) throw NumericalFailure("SUNDIALS: N_VMake_Serial failed");
+    memory.reset(CVodeCreate(options.method == CvodeOptions::Method::BDF ? CV_BDF : CV_ADAMS,
+                             context.get()));
+    if (!memory) throw NumericalFailure("SUNDIALS: CVodeCreate failed");
+    void* mem = memory.get();
+    checkSundials(CVodeSetErrHandlerFn(mem, &Problem::errorCallback, &problem),
+                  "CVodeSetErrHandlerFn");
+    checkSundials(CVodeInit(mem, &Problem::rhsCallback, t0, y.get()), "CVodeInit");
+    checkSundials(CVodeSetUserData(mem, &problem), "CVodeSetUserData");
+    checkSundials(CVodeSStolerances(mem, options.relativeTolerance, options.absoluteTolerance),
+                  "CVodeSStolerances");
+    checkSundials(CVodeSetMaxNumSteps(mem, options.maxSteps), "CVodeSetMaxNumSteps");
+    if (options.maxStep > 0.0)
+      checkSundials(CVodeSetMaxStep(mem, options.maxStep), "CVodeSetMaxStep");
+    if (options.initialStep > 0.0)
+      checkSundials(CVodeSetInitStep(mem, options.initialStep), "CVodeSetInitStep");
+    matrix.reset(SUNDenseMatrix(size, size, context.get()));
+    if (matrix) solver.reset(SUNLinSol_Dense(y.get(), matrix.get(), context.get()));
+    if (!matrix || !solver)
+      throw NumericalFailure("SUNDIALS: dense matrix or linear solver creation failed");
+    checkSundials(CVodeSetLinearSolver(mem, solver.get(), matrix.get()), "CVodeSetLinearSolver");
+    if (options.jacobian == CvodeOptions::Jacobian::Structured)
+      checkSundials(CVodeSetJacFn(mem, &Problem::jacobianCallback), "CVodeSetJacFn");
+  }
+
+  /// Restarts at (t, the current state): past a discontinuity of the input.
+  void restart(double t) { checkSundials(CVodeReInit(memory.get(), t, y.get()), "CVodeReInit"); }
+
+  /// Adds CVODE's counters since the last (re)start to `stats` (CVodeReInit resets them).
+  void harvest(IntegratorStats& stats) const noexcept {
+    void* mem = memory.get();
+    using Counter = int (*)(void*, long*);
+    const std::pair<Counter, long*> counters[] = {
+        {CVodeGetNumSteps, &stats.steps},
+        {CVodeGetNumRhsEvals, &stats.rhsEvaluations},
+        {CVodeGetNumLinRhsEvals, &stats.rhsEvaluations},  // finite-difference Jacobians
+        {CVodeGetNumJacEvals, &stats.jacobianEvaluations},
+        {CVodeGetNumErrTestFails, &stats.errorTestFailures},
+        {CVodeGetNumNonlinSolvIters, &stats.nonlinearIterations}};
+    for (const auto& [get, total] : counters) {
+      long value = 0;
+      get(mem, &value);
+      *total += value;
+    }
+    realtype last = 0.0;
+    CVodeGetLastStep(mem, &last);
+    stats.lastStep = last;
+  }
+};
+
+/// The error of a failed CVode call: its flag, what the callbacks saw, and B(q)'s condition at
+/// the last accepted state if an evaluation met an indefinite B(q).
+template <class ArmT, class Problem>
+IntegrationError cvodeFailure(const ArmT& arm, const Problem& problem, int flag,
+                              const Eigen::VectorXd& state, double t) {
+  std::string what = "CVODE: " + detail::cvodeFlagName(flag);
+  if (problem.nonFinite) {
+    what += detail::allFinite(state)
+                ? " (CVODE tried a non-finite trial state although the last accepted state is "
+                  "finite: tolerances too tight or the problem too stiff)"
+                : " (the state became non-finite)";
+  }
+  if (!problem.lastError.empty()) what += " - " + problem.lastError;
+  if (problem.indefinite) {
+    return IntegrationError(
+        "CVODE: B(q) is not positive definite", problem.indefiniteTime,
+        detail::indefiniteInertiaReason(arm, state.head(arm.coordinates())) + " (" + what + ")");
+  }
+  return IntegrationError(what, problem.nonFinite ? problem.nonFiniteTime : t);
+}
+
 /// The CVODE driver over any Model with accelerations(t, q, qd, qdd) and record(out, t, q, qd)
 /// (see simulateCvode).
 template <class ArmT, class Model, class DerivedQ, class DerivedV, class Recorder>
@@ -195,46 +286,17 @@ void integrateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
                     const CvodeOptions& options, Recorder& out, std::vector<double> breaks) {
   arm.checkCoordinates(q0, "q0");
   arm.checkCoordinates(qd0, "qd0");
-  detail::requirePositive("cvode.rtol", options.relativeTolerance);
-  detail::requirePositive("cvode.atol", options.absoluteTolerance);
   detail::requirePositive("duration", options.duration);
   detail::requirePositive("output_step", options.outputStep);
-  detail::requireNonNegative("cvode.max_step", options.maxStep);
   const auto wallStart = std::chrono::steady_clock::now();
-  detail::CvodeProblem<ArmT, Model> problem{arm, model, {}, false, 0.0, 0};
+  using Problem = detail::CvodeProblem<ArmT, Model>;
+  Problem problem{arm, model, {}, false, 0.0, 0};
   const int N = arm.coordinates();
   const double t0 = options.startTime, t1 = options.startTime + options.duration;
-
-  SUNContext rawContext = nullptr;
-  checkSundials(SUNContext_Create(nullptr, &rawContext), "SUNContext_Create");
-  detail::SundialsContext context(rawContext);
   Eigen::VectorXd state(2 * N);  // the N_Vector wraps this storage: no copies
   state << q0, qd0;
-  detail::NVector y(N_VMake_Serial(2 * N, state.data(), context.get()));
-  if (!y) throw NumericalFailure("SUNDIALS: N_VMake_Serial failed");
-  detail::CvodeMemory memory(
-      CVodeCreate(options.method == CvodeOptions::Method::BDF ? CV_BDF : CV_ADAMS, context.get()));
-  if (!memory) throw NumericalFailure("SUNDIALS: CVodeCreate failed");
-  void* mem = memory.get();
-  checkSundials(CVodeSetErrHandlerFn(mem, &decltype(problem)::errorCallback, &problem),
-                "CVodeSetErrHandlerFn");
-  checkSundials(CVodeInit(mem, &decltype(problem)::rhsCallback, t0, y.get()), "CVodeInit");
-  checkSundials(CVodeSetUserData(mem, &problem), "CVodeSetUserData");
-  checkSundials(CVodeSStolerances(mem, options.relativeTolerance, options.absoluteTolerance),
-                "CVodeSStolerances");
-  checkSundials(CVodeSetMaxNumSteps(mem, options.maxSteps), "CVodeSetMaxNumSteps");
-  if (options.maxStep > 0.0)
-    checkSundials(CVodeSetMaxStep(mem, options.maxStep), "CVodeSetMaxStep");
-  if (options.initialStep > 0.0)
-    checkSundials(CVodeSetInitStep(mem, options.initialStep), "CVodeSetInitStep");
-  detail::DenseMatrix matrix(SUNDenseMatrix(2 * N, 2 * N, context.get()));
-  detail::LinearSolver solver(SUNLinSol_Dense(y.get(), matrix.get(), context.get()));
-  if (!matrix || !solver)
-    throw NumericalFailure("SUNDIALS: dense matrix or linear solver creation failed");
-  checkSundials(CVodeSetLinearSolver(mem, solver.get(), matrix.get()), "CVodeSetLinearSolver");
-  if (options.jacobian == CvodeOptions::Jacobian::Structured) {
-    checkSundials(CVodeSetJacFn(mem, &decltype(problem)::jacobianCallback), "CVodeSetJacFn");
-  }
+  detail::CvodeSession<Problem> session(problem, options, t0, state);
+  void* mem = session.memory.get();
 
   // Pieces end at input discontinuities inside (t0, t1).
   std::vector<double> pieceEnds;
@@ -252,57 +314,28 @@ void integrateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
   double t = t0;
   std::size_t piece = 0;
   checkSundials(CVodeSetStopTime(mem, pieceEnds[0]), "CVodeSetStopTime");
-  // CVodeReInit resets CVODE's counters: add them up piece by piece.
-  auto harvest = [&]() {
-    using Counter = int (*)(void*, long*);
-    const std::pair<Counter, long*> counters[] = {
-        {CVodeGetNumSteps, &out.stats.steps},
-        {CVodeGetNumRhsEvals, &out.stats.rhsEvaluations},
-        {CVodeGetNumLinRhsEvals, &out.stats.rhsEvaluations},  // finite-difference Jacobians
-        {CVodeGetNumJacEvals, &out.stats.jacobianEvaluations},
-        {CVodeGetNumErrTestFails, &out.stats.errorTestFailures},
-        {CVodeGetNumNonlinSolvIters, &out.stats.nonlinearIterations}};
-    for (const auto& [get, total] : counters) {
-      long value = 0;
-      get(mem, &value);
-      *total += value;
-    }
-    realtype last = 0.0;
-    CVodeGetLastStep(mem, &last);
-    out.stats.lastStep = last;
-  };
-  auto fail = [&](int flag) {
-    harvest();
+  const auto finish = [&]() {
+    session.harvest(out.stats);
     out.stats.rhsEvaluations += problem.jacobianRhs;
     out.wallSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
-    std::string what = "CVODE: " + detail::cvodeFlagName(flag);
-    if (problem.nonFinite) {
-      what += detail::allFinite(state)
-                  ? " (CVODE tried a non-finite trial state although the last accepted state is "
-                    "finite: tolerances too tight or the problem too stiff)"
-                  : " (the state became non-finite)";
-    }
-    if (!problem.lastError.empty()) what += " - " + problem.lastError;
-    if (problem.indefinite) {
-      throw IntegrationError(
-          "CVODE: B(q) is not positive definite", problem.indefiniteTime,
-          detail::indefiniteInertiaReason(arm, state.head(arm.coordinates())) + " (" + what + ")");
-    }
-    throw IntegrationError(what, problem.nonFinite ? problem.nonFiniteTime : t);
+  };
+  const auto fail = [&](int flag) {
+    finish();
+    throw cvodeFailure(arm, problem, flag, state, t);
   };
   for (long k = 1; k <= samples; ++k) {
     const double tout = (k == samples) ? t1 : t0 + k * options.outputStep;
     while (t < tout - 1e-14 * std::max(1.0, std::abs(tout))) {
       const double target = std::min(tout, pieceEnds[piece]);
-      const int flag = CVode(mem, target, y.get(), &t, CV_NORMAL);
+      const int flag = CVode(mem, target, session.y.get(), &t, CV_NORMAL);
       if (flag < 0) fail(flag);
       if (flag == CV_TSTOP_RETURN || t >= pieceEnds[piece] - 1e-14) {
         t = pieceEnds[piece];
         if (piece + 1 < pieceEnds.size()) {  // restart past the discontinuity
           ++piece;
-          harvest();
-          checkSundials(CVodeReInit(mem, t, y.get()), "CVodeReInit");
+          session.harvest(out.stats);
+          session.restart(t);
           checkSundials(CVodeSetStopTime(mem, pieceEnds[piece]), "CVodeSetStopTime");
         }
       }
@@ -310,10 +343,7 @@ void integrateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
     if (!detail::allFinite(state)) fail(CV_RHSFUNC_FAIL);
     model.record(out, tout, q, qd);
   }
-  harvest();
-  out.stats.rhsEvaluations += problem.jacobianRhs;
-  out.wallSeconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wallStart).count();
+  finish();
 }
 }  // namespace detail
 
@@ -332,5 +362,106 @@ void simulateCvode(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
   detail::DrivenArm<ArmT, std::remove_reference_t<Input>, Plan> model{arm, input};
   detail::integrateCvode(arm, q0, qd0, model, options, out, std::move(breaks));
 }
+
+/// Co-simulation by CVODE: advances the arm from communication point to communication point
+/// with the input held over each step (FMI's Co-Simulation, a controller's sample period).
+/// CVODE keeps its order and step size across steps and restarts only where the input changed,
+/// so a run whose input changes at the points is the run of simulateCvode with those breaks.
+/// Setup path: the constructor allocates; step() throws IntegrationError as simulateCvode does
+/// (the state is then the last accepted one). Not copyable (CVODE holds its address).
+template <class ArmT, class Plan = plan::Automatic>
+class CvodeStepper {
+ public:
+  using Vector = typename ArmT::Vector;
+  using JointVector = typename ArmT::JointVector;
+
+  template <class DerivedQ, class DerivedV>
+  CvodeStepper(const ArmT& arm, const CvodeOptions& options, const Eigen::MatrixBase<DerivedQ>& q0,
+               const Eigen::MatrixBase<DerivedV>& qd0, double t0 = 0.0)
+      : arm_(arm),
+        input_{JointVector::Zero(arm.links())},
+        model_(arm, input_),
+        problem_{arm, model_, {}, false, 0.0, 0},
+        state_(initialState(arm, q0, qd0)),
+        session_(problem_, options, t0, state_),
+        t_(t0) {}
+  CvodeStepper(const CvodeStepper&) = delete;
+  CvodeStepper& operator=(const CvodeStepper&) = delete;
+
+  /// The input from now on (joint torques [N m]); a change restarts CVODE at the next step.
+  template <class DerivedU>
+  void setInput(const Eigen::MatrixBase<DerivedU>& u) {
+    detail::requireSize("u", static_cast<long>(u.size()), arm_.links());
+    if (input_.u == u) return;
+    input_.u = u;
+    restart_ = true;
+  }
+
+  /// Advances to time() + h [s].
+  void step(double h) {
+    detail::requirePositive("step", h);
+    void* mem = session_.memory.get();
+    if (restart_) {
+      session_.harvest(stats_);
+      session_.restart(t_);
+      restart_ = false;
+    }
+    const double target = t_ + h;
+    detail::checkSundials(CVodeSetStopTime(mem, target), "CVodeSetStopTime");
+    double t = t_;
+    while (t < target - 1e-14 * std::max(1.0, std::abs(target))) {
+      const int flag = CVode(mem, target, session_.y.get(), &t, CV_NORMAL);
+      if (flag < 0) throw detail::cvodeFailure(arm_, problem_, flag, state_, t);
+      if (flag == CV_TSTOP_RETURN) break;
+    }
+    if (!detail::allFinite(state_))
+      throw detail::cvodeFailure(arm_, problem_, CV_RHSFUNC_FAIL, state_, t);
+    t_ = target;
+  }
+
+  double time() const noexcept { return t_; }
+  Eigen::Map<const Vector> q() const noexcept { return {state_.data(), arm_.coordinates()}; }
+  Eigen::Map<const Vector> qd() const noexcept {
+    return {state_.data() + arm_.coordinates(), arm_.coordinates()};
+  }
+  /// CVODE's counters so far (steps, right-hand sides, Jacobians, ...).
+  IntegratorStats stats() const noexcept {
+    IntegratorStats s = stats_;
+    session_.harvest(s);
+    s.rhsEvaluations += problem_.jacobianRhs;
+    return s;
+  }
+
+ private:
+  struct HeldInput {
+    JointVector u;
+    template <class Q, class V>
+    const JointVector& operator()(double, const Q&, const V&) const noexcept {
+      return u;
+    }
+  };
+  using Model = detail::DrivenArm<ArmT, HeldInput, Plan>;
+  using Problem = detail::CvodeProblem<ArmT, Model>;
+
+  template <class DerivedQ, class DerivedV>
+  static Eigen::VectorXd initialState(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0,
+                                      const Eigen::MatrixBase<DerivedV>& qd0) {
+    arm.checkCoordinates(q0, "q0");
+    arm.checkCoordinates(qd0, "qd0");
+    Eigen::VectorXd x(2 * arm.coordinates());
+    x << q0, qd0;
+    return x;
+  }
+
+  const ArmT& arm_;
+  HeldInput input_;
+  Model model_;
+  Problem problem_;
+  Eigen::VectorXd state_;  // CVODE's N_Vector wraps this storage
+  detail::CvodeSession<Problem> session_;
+  double t_;
+  bool restart_ = false;
+  IntegratorStats stats_;
+};
 
 }  // namespace flexlink
