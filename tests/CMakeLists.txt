@@ -198,6 +198,15 @@ if(TARGET flexlink_fmu)
     TIMEOUT 900)
 endif()
 
+# The README's Python route, `pip install .`, from a clean clone into a new virtual environment
+# (tests/pip/run): a Release build of the module, about 8 minutes on 2 cores, so it has the label
+# pip and ./scripts/test runs it with CI=true or FLEXLINK_PIP_TEST=1 (ctest -L pip).
+if(EXISTS /usr/bin/python3)
+  add_test(NAME pip_install COMMAND ${PROJECT_SOURCE_DIR}/tests/pip/run ${PROJECT_SOURCE_DIR}
+                                    ${CMAKE_CURRENT_BINARY_DIR}/pip-install)
+  set_tests_properties(pip_install PROPERTIES LABELS pip SKIP_RETURN_CODE 77 TIMEOUT 2400)
+endif()
+
 # flexlink animate in a real browser (Debian's chromium, headless; scripts/test installs it).
 if(FLEXLINK_BUILD_TOOLS AND FLEXLINK_HAVE_PYTHON)
   add_test(NAME animation_in_browser
