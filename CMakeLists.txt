@@ -77,6 +77,37 @@ if(FLEXLINK_TOP_LEVEL)
   endif()
 endif()
 
+# The binaries that run where they were built (the CLI, its runner, the Python module) are
+# compiled for the building processor, as the benchmarks are: FLEXLINK_NATIVE_FLAGS. The headers,
+# the arm-file component and the FMU binary (it travels with its FMU) stay portable.
+option(FLEXLINK_NATIVE
+       "Compile the CLI, its runner and the Python module with -march=native (OFF: portable binaries, e.g. packages or wheels for other machines)"
+       ON)
+set(FLEXLINK_NATIVE_FLAGS "")
+set(FLEXLINK_NATIVE_ARCH "")  # the processor flag alone, as build_info() reports it
+if(FLEXLINK_NATIVE)
+  include(CheckCXXCompilerFlag)
+  include(CheckCXXSourceCompiles)
+  check_cxx_compiler_flag(-march=native FLEXLINK_COMPILER_HAS_MARCH_NATIVE)
+  if(FLEXLINK_COMPILER_HAS_MARCH_NATIVE)
+    set(FLEXLINK_NATIVE_FLAGS -march=native)
+    set(FLEXLINK_NATIVE_ARCH -march=native)
+    # GCC 12 warns inside its own AVX-512 intrinsics (GCC bug 105593, fixed in 13), reached from
+    # Eigen's packet code, on processors with AVX-512 only
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      set(CMAKE_REQUIRED_FLAGS -march=native)
+      check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() {}"
+                                FLEXLINK_NATIVE_HAS_AVX512)
+      unset(CMAKE_REQUIRED_FLAGS)
+      if(FLEXLINK_NATIVE_HAS_AVX512)
+        list(APPEND FLEXLINK_NATIVE_FLAGS -Wno-maybe-uninitialized -Wno-uninitialized
+                                          -Wno-stringop-overread -Wno-array-bounds)
+      endif()
+    endif()
+  endif()
+  message(STATUS "flexlink: the CLI and the Python module for this processor: ${FLEXLINK_NATIVE_FLAGS}")
+endif()
+
 # The separately compiled setup (flexlink/arm/arm_setup.hpp): a static library with the
 # size-independent part of Arm's constructor (mode sets, quadrature, the expansion of B).
 # Linking flexlink::setup defines FLEXLINK_SEPARATE_SETUP for the user, whose translation

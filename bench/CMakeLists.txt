@@ -1,5 +1,9 @@
 find_package(benchmark REQUIRED)
+# The scaling cases in one unit per link count (bench_scaling_<n>.cpp): they are most of the
+# bench's compile time, and so build in parallel (CONTRIBUTING.md "Benchmarks").
 add_executable(flexlink_bench bench_flexlink.cpp bench_derivatives.cpp bench_setup.cpp
+                              bench_scaling_1.cpp bench_scaling_2.cpp bench_scaling_3.cpp
+                              bench_scaling_4.cpp bench_scaling_5.cpp bench_scaling_6.cpp
                               ${PROJECT_SOURCE_DIR}/tests/counting_allocator.cpp)
 target_link_libraries(flexlink_bench PRIVATE flexlink::flexlink flexlink::cvode benchmark::benchmark_main)
 target_compile_options(flexlink_bench PRIVATE ${FLEXLINK_WARNING_FLAGS})
@@ -12,11 +16,13 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
                                                 -Wno-stringop-overread -Wno-array-bounds)
 endif()
 
-# The CLI's runner (src/tools), when the tools are built: BM_CLI_Fig9.
+# The CLI's runner (src/tools), when the tools are built: BM_CLI_Fig9, and the CLI as a process.
 if(TARGET flexlink_runner)
   target_sources(flexlink_bench PRIVATE bench_runner.cpp)
   target_link_libraries(flexlink_bench PRIVATE flexlink_runner)
-  target_compile_definitions(flexlink_bench PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(flexlink_bench PRIVATE FLEXLINK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             FLEXLINK_CLI_BINARY="$<TARGET_FILE:flexlink_cli>")
+  add_dependencies(flexlink_bench flexlink_cli)  # BM_CLI_Process_Fig9_20s runs it
 endif()
 
 # Optional peer, never a dependency: Pinocchio (e.g. from the PyPI package `pin`).

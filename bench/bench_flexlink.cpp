@@ -3,25 +3,21 @@
 #include <benchmark/benchmark.h>
 
 #include "bench_common.hpp"
+#include "bench_scaling.hpp"
 #include "flexlink/flexlink.hpp"
 #include "flexlink/simulate/cvode.hpp"
 #include "flexlink/simulate/paper_runs.hpp"
 #include "flexlink/simulate/rk4.hpp"
 
 using namespace flexlink;
+using flexlink::bench::definiteStates;
 using flexlink::bench::randomStates;
+using flexlink::bench::scalingArm;
 using flexlink::bench::timeLoop;
 
 namespace {
 
 using PaperArm = Arm<2, 2>;
-
-// The paper's link, hub and payload, repeated on `links` links with `modes` modes each.
-ArmParameters scalingArm(int links, int modes) {
-  ArmParameters p = deLucaSiciliano1991Arm(modes);
-  p.links.resize(static_cast<std::size_t>(links), p.links.front());
-  return p;
-}
 
 using V6 = PaperArm::Vector;
 
@@ -245,51 +241,6 @@ void BM_TipJacobian_2x2(benchmark::State& s) {
            [&](std::size_t i) { benchmark::DoNotOptimize(tipJacobian(paperArm(), qPool()[i])); });
 }
 
-// Positions for the scaling cases: drawn as randomStates draws them, keeping only those where
-// B(q) is positive definite (deflections of 0.02 in every mode make it indefinite at some
-// states of the longer arms, 51 of 256 at 3x5 and 187 at 6x5, where forward dynamics returns
-// NaN early).
-template <class Vector, class ArmT>
-std::vector<Vector> definiteStates(const ArmT& arm, unsigned seed) {
-  const int L = arm.links(), N = arm.coordinates();
-  std::vector<Vector> kept;
-  for (unsigned draw = seed; kept.size() < 256; draw += 1000) {
-    for (const Vector& q : randomStates<Vector>(L, N, 0.02, 1.0, draw)) {
-      if (kept.size() < 256 && inertiaPositiveDefinite(arm, q)) kept.push_back(q);
-    }
-  }
-  return kept;
-}
-
-// Scaling of forward dynamics with N = n (1 + m), fixed sizes and Eigen::Dynamic.
-template <int L, int M>
-void BM_ForwardDynamicsFixed(benchmark::State& s) {
-  using A = Arm<L, M>;
-  static const A arm(scalingArm(L, M));
-  const auto q = definiteStates<typename A::Vector>(arm, 3);
-  const auto qd = randomStates<typename A::Vector>(L, A::Traits::coordinates, 0.2, 1.0, 4);
-  const typename A::JointVector u = A::JointVector::Constant(0.05);
-  s.counters["N"] = A::Traits::coordinates;
-  timeLoop(s, q.size(),
-           [&](std::size_t i) { benchmark::DoNotOptimize(forwardDynamics(arm, q[i], qd[i], u)); });
-}
-
-// The same arm evaluated by one plan (plan::Composite or plan::Table), through its workspace.
-template <int L, int M, class Plan>
-void BM_ForwardDynamicsPlan(benchmark::State& s) {
-  using A = Arm<L, M>;
-  static const A arm(scalingArm(L, M));
-  ArmData<A, Plan> data = createData<Plan>(arm);
-  const auto q = definiteStates<typename A::Vector>(arm, 3);
-  const auto qd = randomStates<typename A::Vector>(L, A::Traits::coordinates, 0.2, 1.0, 4);
-  const typename A::JointVector u = A::JointVector::Constant(0.05);
-  s.counters["N"] = A::Traits::coordinates;
-  timeLoop(s, q.size(), [&](std::size_t i) {
-    benchmark::DoNotOptimize(forwardDynamics(arm, data, q[i], qd[i], u));
-    benchmark::DoNotOptimize(data.qdd.data());
-  });
-}
-
 void BM_ForwardDynamicsDynamic(benchmark::State& s) {
   const int L = static_cast<int>(s.range(0)), M = static_cast<int>(s.range(1));
   const DynamicArm arm(scalingArm(L, M));
@@ -458,36 +409,6 @@ BENCHMARK(BM_ForwardDynamics_2x2_Explicit);
 BENCHMARK(BM_InverseDynamics_2x2);
 BENCHMARK(BM_TipJacobian_2x2);
 
-// Macro invocations without semicolons: kept out of clang-format, which cannot lay them out.
-// clang-format off
-#define FLEXLINK_SCALING(L, M) \
-  BENCHMARK_TEMPLATE(BM_ForwardDynamicsFixed, L, M)->Name("BM_ForwardDynamics_" #L "x" #M);
-#define FLEXLINK_SCALING_ROW(L) \
-  FLEXLINK_SCALING(L, 1) FLEXLINK_SCALING(L, 2) FLEXLINK_SCALING(L, 3) \
-  FLEXLINK_SCALING(L, 4) FLEXLINK_SCALING(L, 5)
-FLEXLINK_SCALING_ROW(1)
-FLEXLINK_SCALING(2, 1)
-FLEXLINK_SCALING(2, 3)
-FLEXLINK_SCALING(2, 4)
-FLEXLINK_SCALING(2, 5)  // 2x2: above
-FLEXLINK_SCALING_ROW(3)
-FLEXLINK_SCALING_ROW(4)
-FLEXLINK_SCALING_ROW(5)
-FLEXLINK_SCALING_ROW(6)
-#define FLEXLINK_PLAN(L, M) \
-  BENCHMARK_TEMPLATE(BM_ForwardDynamicsPlan, L, M, plan::Composite)->Name("BM_ForwardDynamics_" #L "x" #M "_Structured");
-#define FLEXLINK_TABLE(L, M) \
-  BENCHMARK_TEMPLATE(BM_ForwardDynamicsPlan, L, M, plan::Table)->Name("BM_ForwardDynamics_" #L "x" #M "_TableOnly");
-#define FLEXLINK_PLAN_ROW(L) \
-  FLEXLINK_PLAN(L, 1) FLEXLINK_PLAN(L, 2) FLEXLINK_PLAN(L, 3) FLEXLINK_PLAN(L, 4) FLEXLINK_PLAN(L, 5) \
-  FLEXLINK_TABLE(L, 1) FLEXLINK_TABLE(L, 2) FLEXLINK_TABLE(L, 3) FLEXLINK_TABLE(L, 4) FLEXLINK_TABLE(L, 5)
-FLEXLINK_PLAN_ROW(1)
-FLEXLINK_PLAN_ROW(2)
-FLEXLINK_PLAN_ROW(3)
-FLEXLINK_PLAN_ROW(4)
-FLEXLINK_PLAN_ROW(5)
-FLEXLINK_PLAN_ROW(6)
-// clang-format on
 BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_2x2_Dynamic")->Args({2, 2});
 BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_4x3_Dynamic")->Args({4, 3});
 BENCHMARK(BM_ForwardDynamicsDynamic)->Name("BM_ForwardDynamics_6x5_Dynamic")->Args({6, 5});

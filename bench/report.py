@@ -83,6 +83,11 @@ def main():
         print(f"| paper run (2 s, RK4 1 ms): faster than real time | {2e9 / rk:.0f}x ({rk / 1e6:.3f} ms) | >= 2000x (< 1 ms) |")
     if "BM_CLI_Fig9" in rows:
         print(f"| Fig. 9 through the CLI's runner (BM_CLI_Fig9) / library (BM_RK4_PaperRun) | {ratio('BM_CLI_Fig9', 'BM_RK4_PaperRun'):.2f} | <= 1.3 |")
+    if "BM_CLI_Process_Fig9_20s" in rows and "BM_RK4_PaperRun" in rows:
+        ten = 10 * rows["BM_RK4_PaperRun"]["ns"] / 1e6
+        cli = rows["BM_CLI_Process_Fig9_20s"]
+        print(f"| the CLI as a process, 20 s of Fig. 9: best integration wall time / 10 x BM_RK4_PaperRun | {cli['best_integration_ms'] / ten:.2f} ({cli['best_integration_ms']:.2f} ms) | <= 1.3 |")
+        print(f"| the same, the whole process (start, arm file, setup, run, exit) / 10 x BM_RK4_PaperRun | {cli['ns'] / 1e6 / ten:.2f} ({cli['ns'] / 1e6:.2f} ms) | |")
     print(f"| coriolisMatrix (workspace) / bias, 2x2 | {ratio('BM_Coriolis_2x2_Workspace', 'BM_Bias_2x2'):.2f} | <= 2 |")
     print(f"| coriolisMatrix 2x2: table blocks / generated kernel | {ratio('BM_Coriolis_2x2_Workspace_Table', 'BM_Coriolis_2x2_Workspace'):.2f} | |")
     if "BM_TipJacobian_2x2" in rows:

@@ -61,11 +61,13 @@ class SlowBuildWarning(RuntimeWarning):
 
 def build_info() -> dict:
     """How the extension was built: version, build_type (CMake's: "Release" for `pip install .`
-    and the README's CMake install), optimized (-O1 or more), assertions, compiler, pybind11,
-    numpy_major (the NumPy major version its arrays are read for)."""
+    and the README's CMake install), optimized (-O1 or more), assertions, compiler, flags (the
+    processor flags of FLEXLINK_NATIVE, "-march=native" by default, "" for a portable build),
+    pybind11, numpy_major (the NumPy major version its arrays are read for)."""
     return {"version": _core.__version__, "build_type": _core._build_type,
             "optimized": bool(_core._optimized), "assertions": bool(_core._assertions),
-            "compiler": _core._compiler, "pybind11": _core._pybind11_version,
+            "compiler": _core._compiler, "flags": _core._compile_flags,
+            "pybind11": _core._pybind11_version,
             "numpy_major": int(_core._numpy_major_supported)}
 
 

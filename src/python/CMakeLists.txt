@@ -6,13 +6,14 @@ set_target_properties(flexlink_python PROPERTIES
   OUTPUT_NAME _flexlink
   LIBRARY_OUTPUT_DIRECTORY ${FLEXLINK_PYTHON_BUILD_DIR}/flexlink)
 target_link_libraries(flexlink_python PRIVATE flexlink_runner)
-target_compile_options(flexlink_python PRIVATE ${FLEXLINK_WARNING_FLAGS})
+target_compile_options(flexlink_python PRIVATE ${FLEXLINK_WARNING_FLAGS} ${FLEXLINK_NATIVE_FLAGS})
 if(TARGET flexlink_fmu_writer)  # flexlink.export_fmu (src/fmu/fmu_writer.hpp)
   target_link_libraries(flexlink_python PRIVATE flexlink_fmu_writer)
 endif()
 target_compile_definitions(flexlink_python PRIVATE
   FLEXLINK_PYTHON_BUILD_TYPE="$<IF:$<CONFIG:>,none,$<CONFIG>>"
-  FLEXLINK_PYTHON_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+  FLEXLINK_PYTHON_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+  FLEXLINK_PYTHON_FLAGS="${FLEXLINK_NATIVE_ARCH}")
 
 file(GLOB FLEXLINK_PYTHON_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/python/flexlink/*.py ${PROJECT_SOURCE_DIR}/python/flexlink/*.pyi

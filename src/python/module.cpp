@@ -263,6 +263,7 @@ PYBIND11_MODULE(_flexlink, m) {
   m.attr("_assertions") = true;
 #endif
   m.attr("_compiler") = FLEXLINK_PYTHON_COMPILER;
+  m.attr("_compile_flags") = FLEXLINK_PYTHON_FLAGS;  // FLEXLINK_NATIVE's, e.g. -march=native
   // The NumPy major versions this build's pybind11 reads arrays of (NumPy 2 changed the array
   // descriptor's layout; pybind11 before 2.12 then reads garbage): the package checks it first.
   m.attr("_pybind11_version") = std::to_string(PYBIND11_VERSION_MAJOR) + "." +

@@ -50,7 +50,7 @@ set_target_properties(flexlink_sweep_file PROPERTIES POSITION_INDEPENDENT_CODE O
 add_library(flexlink_runner STATIC sweep.cpp loaded_arm.cpp animation.cpp ${fixed_arm_sources})
 target_include_directories(flexlink_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(flexlink_runner PUBLIC flexlink_sweep_file flexlink::setup)
-target_compile_options(flexlink_runner PRIVATE ${FLEXLINK_WARNING_FLAGS})
+target_compile_options(flexlink_runner PRIVATE ${FLEXLINK_WARNING_FLAGS} ${FLEXLINK_NATIVE_FLAGS})
 set_target_properties(flexlink_runner PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 find_package(Threads REQUIRED)
@@ -73,7 +73,7 @@ endif()
 set_target_properties(flexlink_cli PROPERTIES OUTPUT_NAME flexlink)
 target_link_libraries(flexlink_cli PRIVATE flexlink_runner nlohmann_json::nlohmann_json
                                            Threads::Threads)
-target_compile_options(flexlink_cli PRIVATE ${FLEXLINK_WARNING_FLAGS})
+target_compile_options(flexlink_cli PRIVATE ${FLEXLINK_WARNING_FLAGS} ${FLEXLINK_NATIVE_FLAGS})
 if(FLEXLINK_INSTALL)
   # OPTIONAL: an install after building only some targets (e.g. the reader) skips the CLI.
   install(TARGETS flexlink_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} OPTIONAL)

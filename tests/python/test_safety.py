@@ -219,6 +219,9 @@ def test_build_info_says_the_build_type_and_a_slow_build_warns_once_at_import():
     expected = os.environ.get("FLEXLINK_EXPECTED_BUILD_TYPE")
     if expected is not None:  # (set by ctest: the test build's CMAKE_BUILD_TYPE)
         assert info["build_type"] == expected
+    flags = os.environ.get("FLEXLINK_EXPECTED_FLAGS")
+    if flags is not None:  # (set by ctest: FLEXLINK_NATIVE's flags)
+        assert info["flags"] == flags
     assert isinstance(info["optimized"], bool) and info["numpy_major"] in (1, 2)
     child = _python("import warnings; warnings.simplefilter('always'); "
                     "import flexlink; import importlib; import flexlink")
