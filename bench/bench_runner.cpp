@@ -83,9 +83,17 @@ std::string runProcess(const std::vector<std::string>& args) {
 // integration wall time the CLI reports (mean; best_integration_ms the best launch).
 void BM_CLI_Process_Fig9_20s(benchmark::State& s) {
   const std::vector<std::string> args = {
-      FLEXLINK_CLI_BINARY, "simulate",
-      std::string(FLEXLINK_SOURCE_DIR) + "/examples/de_luca_siciliano_1991.yaml", "--scenario",
-      "fig9", "--duration", "20", "--output-step", "0.01", "-o", "/dev/null"};
+      FLEXLINK_CLI_BINARY,
+      "simulate",
+      std::string(FLEXLINK_SOURCE_DIR) + "/examples/de_luca_siciliano_1991.yaml",
+      "--scenario",
+      "fig9",
+      "--duration",
+      "20",
+      "--output-step",
+      "0.01",
+      "-o",
+      "/dev/null"};
   double total = 0.0, best = std::numeric_limits<double>::infinity();
   for (auto _ : s) {
     const std::string err = runProcess(args);

@@ -358,6 +358,21 @@ TEST_CASE("a long run streams its samples: memory does not grow with the duratio
 #endif
 }
 
+TEST_CASE("a write error (a full disk) ends the run with exit 1 and the reason", "[cli][safety]") {
+  // the rows are written on a second thread: its error must reach the exit status, in CSV and
+  // in JSON, however long the run
+  for (const char* format : {"csv", "json"}) {
+    for (const char* duration : {"0.05", "20"}) {
+      const Run r = run({"simulate", kPaper, "--scenario", "fig9", "--duration", duration,
+                         "--format", format, "-o", "/dev/full"});
+      INFO(format << ", " << duration << " s: " << r.err);
+      CHECK(r.status == 1);  // (the error shows in a row's write or, for a short run, at close)
+      CHECK((contains(r.err, "writing the output failed") ||
+             contains(r.err, "writing /dev/full failed")));
+    }
+  }
+}
+
 TEST_CASE("an arm that validates but is numerically singular is refused with the reason",
           "[cli][safety]") {
   // B(0) is indefinite in double precision: payload inertia 1e12 times rho l^3 of the links.

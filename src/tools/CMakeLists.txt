@@ -47,9 +47,27 @@ target_include_directories(flexlink_sweep_file PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(flexlink_sweep_file PUBLIC flexlink_arm_file)
 target_compile_options(flexlink_sweep_file PRIVATE ${FLEXLINK_WARNING_FLAGS})
 set_target_properties(flexlink_sweep_file PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# What the CLI and the Python module link besides the runner: the arm-file and sweep-file readers
+# and the setup. With FLEXLINK_NATIVE (the default) their own copies compiled for this processor,
+# like the runner: Eigen's fixed-size types are laid out by the instruction set (their alignment),
+# so code compiled with and without -march=native must not share them. The installed components,
+# the tests and the FMU binary keep the portable flexlink_arm_file and flexlink::setup.
+if(FLEXLINK_NATIVE_FLAGS)
+  add_library(flexlink_app_base STATIC arm_file.cpp sweep_file.cpp
+                                       ${PROJECT_SOURCE_DIR}/src/setup/arm_setup.cpp)
+  target_include_directories(flexlink_app_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(flexlink_app_base PUBLIC flexlink::flexlink flexlink::cvode yaml-cpp)
+  target_compile_definitions(flexlink_app_base INTERFACE FLEXLINK_SEPARATE_SETUP)
+  target_compile_options(flexlink_app_base PRIVATE ${FLEXLINK_WARNING_FLAGS}
+                                                   ${FLEXLINK_NATIVE_FLAGS})
+  set_target_properties(flexlink_app_base PROPERTIES POSITION_INDEPENDENT_CODE ON)
+else()
+  add_library(flexlink_app_base INTERFACE)
+  target_link_libraries(flexlink_app_base INTERFACE flexlink_sweep_file flexlink::setup)
+endif()
 add_library(flexlink_runner STATIC sweep.cpp loaded_arm.cpp animation.cpp ${fixed_arm_sources})
 target_include_directories(flexlink_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(flexlink_runner PUBLIC flexlink_sweep_file flexlink::setup)
+target_link_libraries(flexlink_runner PUBLIC flexlink_app_base)
 target_compile_options(flexlink_runner PRIVATE ${FLEXLINK_WARNING_FLAGS} ${FLEXLINK_NATIVE_FLAGS})
 set_target_properties(flexlink_runner PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

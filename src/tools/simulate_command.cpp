@@ -154,7 +154,11 @@ int simulateCommand(const Arguments& a) {
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  recorder.finish();
+  const std::string writeError = recorder.finish();
+  if (!writeError.empty() && failure.empty()) {
+    failure = writeError;
+    status = 1;
+  }
   if (format == "json") csv.stream() << "\n]}\n";
   csv.commit();  // also after a failure or an interrupt: the samples so far
   const bool conservative =
