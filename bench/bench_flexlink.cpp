@@ -5,6 +5,7 @@
 #include "bench_common.hpp"
 #include "bench_scaling.hpp"
 #include "flexlink/flexlink.hpp"
+#include "flexlink/joints/elastic_joint_dynamics.hpp"
 #include "flexlink/simulate/cvode.hpp"
 #include "flexlink/simulate/paper_runs.hpp"
 #include "flexlink/simulate/rk4.hpp"
@@ -193,6 +194,29 @@ void BM_ForwardDynamics_2x2_Nonlinear(benchmark::State& s) {
   const Eigen::Vector2d u(0.1, -0.05);
   timeLoop(s, 256, [&](std::size_t i) {
     benchmark::DoNotOptimize(forwardDynamics(paperArmNonlinear(), qPool()[i], qdPool()[i], u));
+  });
+}
+// The paper's arm with elastic joints (ElasticJointArm<Arm<2, 2>>, 8 coordinates) through its
+// workspace: target <= 1.5x BM_ForwardDynamics_2x2 (the rigid-joint arm by value).
+void BM_ForwardDynamics_2x2_ElasticJoints(benchmark::State& s) {
+  ArmParameters p = deLucaSiciliano1991Arm();
+  JointParameters j;
+  j.stiffness = 50.0;
+  j.motorInertia = 2e-5;
+  j.gearRatio = 50.0;
+  for (auto& link : p.links) link.joint = j;
+  using Elastic = ElasticJointArm<PaperArm>;
+  static const Elastic arm(p);
+  ArmData<Elastic> data(arm);
+  std::vector<Elastic::Vector> x(256), xd(256);
+  for (std::size_t i = 0; i < 256; ++i) {
+    x[i] << qPool()[i], 50.0 * qPool()[i].head<2>();
+    xd[i] << qdPool()[i], 50.0 * qdPool()[i].head<2>();
+  }
+  const Eigen::Vector2d u(0.002, -0.001);
+  timeLoop(s, 256, [&](std::size_t i) {
+    benchmark::DoNotOptimize(forwardDynamics(arm, data, x[i], xd[i], u));
+    benchmark::DoNotOptimize(data.qdd.data());
   });
 }
 void BM_ForwardDynamics_2x2_GeometricallyExact(benchmark::State& s) {
@@ -403,6 +427,7 @@ BENCHMARK(BM_Coriolis_2x2_Workspace_Table);
 BENCHMARK(BM_ForwardDynamics_2x2);
 BENCHMARK(BM_ForwardDynamics_2x2_Nonlinear);
 BENCHMARK(BM_ForwardDynamics_2x2_GeometricallyExact);
+BENCHMARK(BM_ForwardDynamics_2x2_ElasticJoints);
 BENCHMARK(BM_ExactLinkSums_2x2);
 BENCHMARK(BM_ForwardDynamics_2x2_Table);
 BENCHMARK(BM_ForwardDynamics_2x2_Explicit);

@@ -88,6 +88,8 @@ def main():
         cli = rows["BM_CLI_Process_Fig9_20s"]
         print(f"| the CLI as a process, 20 s of Fig. 9: best integration wall time / 10 x BM_RK4_PaperRun | {cli['best_integration_ms'] / ten:.2f} ({cli['best_integration_ms']:.2f} ms) | <= 1.3 |")
         print(f"| the same, the whole process (start, arm file, setup, run, exit) / 10 x BM_RK4_PaperRun | {cli['ns'] / 1e6 / ten:.2f} ({cli['ns'] / 1e6:.2f} ms) | |")
+    if "BM_ForwardDynamics_2x2_ElasticJoints" in rows:
+        print(f"| forward dynamics 2x2 with elastic joints / rigid joints | {ratio('BM_ForwardDynamics_2x2_ElasticJoints', 'BM_ForwardDynamics_2x2'):.2f} | <= 1.5 |")
     print(f"| coriolisMatrix (workspace) / bias, 2x2 | {ratio('BM_Coriolis_2x2_Workspace', 'BM_Bias_2x2'):.2f} | <= 2 |")
     print(f"| coriolisMatrix 2x2: table blocks / generated kernel | {ratio('BM_Coriolis_2x2_Workspace_Table', 'BM_Coriolis_2x2_Workspace'):.2f} | |")
     if "BM_TipJacobian_2x2" in rows:

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "flexlink/flexlink.hpp"
+#include "flexlink/joints/elastic_joint_dynamics.hpp"
 #include "flexlink/simulate/inputs.hpp"
 #include "flexlink/simulate/paper_runs.hpp"
 #include "flexlink/simulate/rk4.hpp"
@@ -33,6 +34,16 @@ template struct ArmData<DynamicArm>;
 template struct DerivativesData<Arm<2, 2>>;
 template struct DerivativesData<DynamicArm>;
 template struct Rk4Data<Arm<2, 2>>;
+template class ElasticJointArm<Arm<2, 2>>;
+template class ElasticJointArm<DynamicArm>;
+template struct ArmData<ElasticJointArm<Arm<2, 2>>>;
+template struct Trajectory<ElasticJointArm<Arm<2, 2>>>;
+using E22 = ElasticJointArm<Arm<2, 2>>;
+template bool forwardDynamics(const E22&, ArmData<E22>&, const Eigen::MatrixBase<E22::Vector>&,
+                              const Eigen::MatrixBase<E22::Vector>&,
+                              const Eigen::MatrixBase<Eigen::Vector2d>&) noexcept;
+template double totalEnergy(const E22&, const Eigen::MatrixBase<E22::Vector>&,
+                            const Eigen::MatrixBase<E22::Vector>&) noexcept;
 
 using A22 = Arm<2, 2>;
 template A22::Matrix inertia(const A22&, const Eigen::MatrixBase<A22::Vector>&) noexcept;

@@ -8,6 +8,7 @@
 #include "counting_allocator.hpp"
 #include "flexlink/arm/joint_space_dynamics.hpp"
 #include "flexlink/arm/validity.hpp"
+#include "flexlink/joints/elastic_joint_dynamics.hpp"
 #include "flexlink/simulate/inputs.hpp"
 #include "flexlink/simulate/rk4.hpp"
 #include "flexlink/simulate/rk4_linearization.hpp"
@@ -324,4 +325,36 @@ TEST_CASE("forward dynamics and RK4 through workspaces allocate nothing, also fo
   checkWorkspace(DynamicArm(mixed));
   checkWorkspace(Arm<3, 3, 0, 1>(mixed));
   checkWorkspace(DynamicArm(larger));
+}
+
+TEST_CASE("elastic-joint forward dynamics allocates nothing, fixed sizes and DynamicArm",
+          "[realtime][joints]") {
+  for (const RotorCoupling coupling : {RotorCoupling::Complete, RotorCoupling::Reduced}) {
+    ArmParameters p = deLucaSiciliano1991Arm();
+    p.rotorCoupling = coupling;
+    JointParameters j;
+    j.stiffness = 50.0;
+    j.motorInertia = 2e-5;
+    j.gearRatio = 50.0;
+    j.friction = {1e-5, 1e-3, 0.1};
+    for (auto& link : p.links) link.joint = j;
+    const ElasticJointArm<Arm<2, 2>> fixed(p);
+    ArmData<ElasticJointArm<Arm<2, 2>>> fixedData(fixed);
+    const ElasticJointArm<DynamicArm> dynamic(p);
+    ArmData<ElasticJointArm<DynamicArm>> dynamicData(dynamic);
+    const Eigen::Matrix<double, 8, 1> x = Eigen::Matrix<double, 8, 1>::Constant(0.01);
+    const Eigen::VectorXd xDynamic = x;
+    const Eigen::Vector2d u(0.001, 0.002);
+    const Eigen::VectorXd uDynamic = u;
+    double sink = 0.0;
+    CHECK(allocationsDuring([&] {
+            sink += forwardDynamics(fixed, fixedData, x, x, u) ? fixedData.qdd.sum() : 0.0;
+          }) == 0);
+    CHECK(allocationsDuring([&] {
+            sink += forwardDynamics(dynamic, dynamicData, xDynamic, xDynamic, uDynamic)
+                        ? dynamicData.qdd.sum()
+                        : 0.0;
+          }) == 0);
+    CHECK(std::isfinite(sink));
+  }
 }

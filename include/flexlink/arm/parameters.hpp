@@ -4,12 +4,47 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "flexlink/core/exception.hpp"
 
 namespace flexlink {
+
+/// Friction inside an elastic joint's motor and gear, on the motor's rate w relative to its
+/// stator (link i-1): viscous w + coulomb tanh(w / smoothing), Coulomb friction regularised so
+/// that the right-hand side stays smooth (tanh reaches 0.76 coulomb at w = smoothing).
+struct JointFriction {
+  double viscous = 0.0;     ///< [N m s/rad]
+  double coulomb = 0.0;     ///< [N m]
+  double smoothing = 0.01;  ///< [rad/s]
+
+  void validate(const std::string& prefix) const {
+    detail::requireNonNegative(prefix + ".viscous", viscous);
+    detail::requireNonNegative(prefix + ".coulomb", coulomb);
+    detail::requirePositive(prefix + ".smoothing", smoothing);
+  }
+};
+
+/// An elastic joint (a harmonic drive, say): the motor on link i-1 turns theta_m; the gear's
+/// output theta_m / r drives link i through a torsional spring and damper,
+/// tau = k (theta_m / r - theta) + d (theta_m' / r - theta') (ElasticJointArm).
+struct JointParameters {
+  double stiffness = 0.0;     ///< k_i [N m/rad]
+  double damping = 0.0;       ///< d_i [N m s/rad]
+  double motorInertia = 0.0;  ///< J_m,i [kg m^2], the rotor (and the gear's input) about its axis
+  double gearRatio = 1.0;     ///< r_i: motor turns per turn of the gear's output
+  JointFriction friction;
+
+  void validate(const std::string& prefix) const {
+    detail::requirePositive(prefix + ".stiffness", stiffness);
+    detail::requireNonNegative(prefix + ".damping", damping);
+    detail::requirePositive(prefix + ".motor_inertia", motorInertia);
+    detail::requirePositive(prefix + ".gear_ratio", gearRatio);
+    friction.validate(prefix + ".friction");
+  }
+};
 
 /// One link as a uniform Euler-Bernoulli beam, with the hub (actuator) at its base joint.
 struct LinkParameters {
@@ -19,6 +54,9 @@ struct LinkParameters {
   double hubMass = 0.0;     ///< m_hi [kg], at joint i
   double hubInertia = 0.0;  ///< J_hi [kg m^2], rotates with the frame of link i (eq. 9)
   int modes = 0;            ///< m_i, assumed modes of this link (0: rigid link)
+  /// The joint at the link's base, if elastic (ElasticJointArm); Arm has rigid joints and
+  /// ignores it.
+  std::optional<JointParameters> joint;
 
   double mass() const noexcept { return density * length; }
 
@@ -31,6 +69,7 @@ struct LinkParameters {
     if (modes < 0) {
       throw InvalidParameter(prefix + ".modes must be non-negative, got " + std::to_string(modes));
     }
+    if (joint) joint->validate(prefix + ".joint");
   }
 };
 
@@ -89,6 +128,14 @@ inline const char* modelName(ArmModel model) noexcept {
   return "first_order";
 }
 
+/// How an elastic joint's rotor enters the kinetic energy (docs/models.md, "Elastic joints").
+enum class RotorCoupling {
+  /// the rotor's angular velocity is its carrier's (link i-1's tip frame) plus its own spin
+  Complete,
+  /// the cross term of the two is neglected (Spong's assumption; De Luca's reduced model)
+  Reduced,
+};
+
 /// Everything needed to build an arm model.
 struct ArmParameters {
   std::vector<LinkParameters> links;
@@ -102,6 +149,8 @@ struct ArmParameters {
   /// Geometrically exact model: each link's panel count, as setup chooses it, is multiplied by
   /// this (1..64; 1: as chosen, whose doubling changes B and h by less than 1e-10 relative).
   int quadratureRefinement = 1;
+  /// Elastic joints (links[i].joint): the rotors' kinetic energy.
+  RotorCoupling rotorCoupling = RotorCoupling::Complete;
 
   bool hasGravity() const noexcept { return gravity[0] != 0.0 || gravity[1] != 0.0; }
 
