@@ -93,7 +93,7 @@ TEST_CASE("conditioning: well-posed arms pass, numerically singular ones are nam
   CHECK_THROWS_WITH(requireWellConditioned(bad), Catch::Contains("numerically singular"));
 
   ArmParameters skewed;
-  skewed.links = {LinkParameters{0.001, 0.001, 1.0, 0.0, 0.0, 20}};
+  skewed.links = {LinkParameters{0.001, 0.001, 1.0, 0.0, 0.0, 20, {}}};
   skewed.payload = {0.0, 1000.0};
   const ConditioningReport shapes = conditioning(DynamicArm(skewed));
   CHECK(shapes.worstLink == 0);
