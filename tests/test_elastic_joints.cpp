@@ -4,6 +4,7 @@
 // error falling like 1/k, energy conservation and the power balance under CVODE, for the three
 // link models and both rotor couplings.
 #include <Eigen/Eigenvalues>
+#include <boost/math/tools/roots.hpp>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <random>
@@ -315,4 +316,187 @@ TEST_CASE("elastic joints on a fixed-size arm: noexcept, and the same as on run-
   REQUIRE(forwardDynamics(fixed, data, xf, xdf, u));
   const Eigen::VectorXd expected = forwardDynamics(dynamic, x, xd, Eigen::VectorXd(u));
   CHECK((data.qdd - expected).norm() <= 1e-12 * expected.norm());
+}
+
+namespace {
+
+/// The exact frequency equation of one flexible link on an elastic joint, about theta = 0 in
+/// the horizontal plane. With v(x, t) = x theta + w the absolute transverse displacement
+/// (v(0) = 0, v'(0) = theta), EI v'''' + rho v'' = 0, and at the tip the payload:
+/// EI v'''(l) + w^2 M_p v(l) = 0, EI v''(l) - w^2 J_p v'(l) = 0. The hub: EI v''(0) = Z theta,
+/// Z = k - w^2 J_h with the motor clamped; with it free (J_r = r^2 J_m, the gear output
+/// phi = k theta / (k - w^2 J_r)) Z = -w^2 (J_h + J_r k / (k - w^2 J_r)), whose pole the
+/// factor (k - w^2 J_r) on that row removes. v = a (cos bx - cosh bx) + b sin bx + c sinh bx,
+/// w^2 = EI b^4 / rho: the determinant of the three conditions on (a, b, c).
+double jointBeamDeterminant(double omega, const LinkParameters& link, const Payload& payload,
+                            bool motorClamped) {
+  const JointParameters& j = *link.joint;
+  const double EI = link.rigidity, l = link.length, w2 = omega * omega;
+  const double beta = std::pow(w2 * link.density / EI, 0.25), bl = beta * l;
+  const double s = std::sin(bl), c = std::cos(bl), sh = std::sinh(bl), ch = std::cosh(bl);
+  const double Jr = j.gearRatio * j.gearRatio * j.motorInertia, k = j.stiffness;
+  Eigen::Matrix3d D;
+  if (motorClamped) {  // -2 EI b^2 a - Z b (b + c) = 0
+    const double Z = k - w2 * link.hubInertia;
+    D.row(0) << -2.0 * EI * beta * beta, -Z * beta, -Z * beta;
+  } else {  // (times k - w^2 J_r)
+    const double Zp = -w2 * (link.hubInertia * (k - w2 * Jr) + Jr * k);
+    D.row(0) << -2.0 * EI * beta * beta * (k - w2 * Jr), -Zp * beta, -Zp * beta;
+  }
+  const double b2 = beta * beta, b3 = b2 * beta;
+  D.row(1) << EI * b3 * (s - sh) + w2 * payload.mass * (c - ch),
+      -EI * b3 * c + w2 * payload.mass * s, EI * b3 * ch + w2 * payload.mass * sh;
+  D.row(2) << EI * b2 * (-c - ch) - w2 * payload.inertia * beta * (-s - sh),
+      -EI * b2 * s - w2 * payload.inertia * beta * c,
+      EI * b2 * sh - w2 * payload.inertia * beta * ch;
+  return D.determinant();
+}
+
+}  // namespace
+
+TEST_CASE("a flexible link on an elastic joint: the exact frequency equation", "[joints][modes]") {
+  // the paper's link 1 with its payload, on a harmonic-drive-like joint (the gear's resonance
+  // near the link's first mode): armModes with the motor free and clamped, against the roots of
+  // the determinant above, for the three link models (linearised about the straight arm they
+  // agree) and more modes
+  ArmParameters p = deLucaSiciliano1991Arm();
+  p.links.resize(1);
+  JointParameters j;
+  j.stiffness = 50.0;
+  j.motorInertia = 2e-5;
+  j.gearRatio = 50.0;
+  p.links[0].joint = j;
+  for (const bool clamped : {false, true}) {
+    for (const ArmModel model : kModels) {
+      double previousError = 1.0;
+      for (const int modes : {4, 8, 12}) {
+        p.model = model;
+        p.links[0].modes = modes;
+        const ElasticArm arm(p);
+        const ArmModes m = armModes(arm, Eigen::VectorXd::Zero(arm.coordinates()), clamped);
+        const int first = clamped ? 0 : 1;  // (free: the rigid-body mode at 0)
+        if (!clamped) CHECK(m.frequencyHz(0) == 0.0);
+        double worst = 0.0;
+        for (int k = first; k < first + 3; ++k) {
+          const double omega = 2.0 * M_PI * m.frequencyHz(k);
+          const auto f = [&](double w) {
+            return jointBeamDeterminant(w, p.links[0], p.payload, clamped);
+          };
+          // the root next to the assembled frequency (which lies above it: Rayleigh-Ritz)
+          double low = omega * (1.0 - 1e-3), high = omega * (1.0 + 1e-6);
+          REQUIRE(f(low) * f(high) < 0.0);
+          boost::uintmax_t iterations = 200;
+          const auto root = boost::math::tools::toms748_solve(
+              f, low, high, boost::math::tools::eps_tolerance<double>(52), iterations);
+          const double exact = 0.5 * (root.first + root.second);
+          worst = std::max(worst, (omega - exact) / exact);
+          CHECK(omega >= exact * (1.0 - 1e-10));  // (to the roots' precision)
+        }
+        WARN(modelName(model) << (clamped ? ", motor clamped" : ", motor free") << ", " << modes
+                              << " modes: worst relative error of the first three " << worst);
+        CHECK(worst < previousError);
+        previousError = worst;
+        if (modes == 12) CHECK(worst <= 1e-8);
+      }
+    }
+  }
+}
+
+TEST_CASE("elastic-joint linearisation equals finite differences at a held posture under gravity",
+          "[joints][linearization]") {
+  for (const ArmModel model : kModels) {
+    ArmParameters p = elasticPaperArm(model);
+    p.gravity = {0.0, -9.81};
+    for (auto& link : p.links) link.rigidity = 100.0;  // (EI = 1 would fold under gravity)
+    p.damping.structural = Damping::Structural::SqrtStiffness;
+    for (auto& link : p.links) {
+      link.joint->damping = 0.05;
+      link.joint->friction = {2e-5, 1e-3, 0.5};
+    }
+    const ElasticArm arm(p);
+    const auto eq = holdingEquilibrium(arm, Eigen::Vector2d(0.4, -0.7));
+    const int size = arm.coordinates();
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(size);
+    // held: at rest under u, x'' = 0
+    CHECK(forwardDynamics(arm, eq.q, zero, eq.u).cwiseAbs().maxCoeff() <= 1e-7);
+    const auto lin = linearize(arm, eq.q, eq.u);
+    Eigen::MatrixXd A(2 * size, 2 * size), Bu(2 * size, 2);
+    A.setZero();
+    A.topRightCorner(size, size).setIdentity();
+    Bu.setZero();
+    const double h = 1e-6;
+    for (int k = 0; k < size; ++k) {
+      const Eigen::VectorXd e = h * Eigen::VectorXd::Unit(size, k);
+      A.block(size, k, size, 1) = (forwardDynamics(arm, eq.q + e, zero, eq.u) -
+                                   forwardDynamics(arm, eq.q - e, zero, eq.u)) /
+                                  (2 * h);
+      A.block(size, size + k, size, 1) =
+          (forwardDynamics(arm, eq.q, e, eq.u) - forwardDynamics(arm, eq.q, -e, eq.u)) / (2 * h);
+    }
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::VectorXd e = h * Eigen::VectorXd::Unit(2, i);
+      Bu.block(size, i, size, 1) = (forwardDynamics(arm, eq.q, zero, eq.u + e) -
+                                    forwardDynamics(arm, eq.q, zero, eq.u - e)) /
+                                   (2 * h);
+    }
+    INFO(modelName(model));
+    CHECK((lin.A - A).cwiseAbs().maxCoeff() <= 1e-6 * A.cwiseAbs().maxCoeff());
+    CHECK((lin.Bu - Bu).cwiseAbs().maxCoeff() <= 1e-6 * Bu.cwiseAbs().maxCoeff());
+    // not an equilibrium: named
+    Eigen::VectorXd off = eq.q;
+    off(arm.linkCoordinates()) += 0.1;
+    CHECK_THROWS_WITH(linearize(arm, off, eq.u), Catch::Contains("not an equilibrium"));
+  }
+}
+
+TEST_CASE("motor-side PD on elastic joints: regulation, and gravity compensation at the motors",
+          "[joints][control][cvode]") {
+  // The usual practice (Tomei 1991; De Luca, Siciliano and Zollo 2005 for flexible links): PD
+  // on the motor angles, u = (kp (theta_d - theta_m / r) - kd theta_m' / r) / r, plus in a
+  // vertical plane the constant motor torques u_g and angles theta_m,d of the posture held at
+  // theta_d (holdingEquilibrium), which makes that posture the closed loop's equilibrium.
+  const Eigen::Vector2d target(0.6, -0.4);
+  const Eigen::Vector2d kp(60.0, 20.0), kd(6.0, 2.0);  // [N m/rad], [N m s/rad] at the joints
+  CvodeOptions c;
+  c.relativeTolerance = 1e-9;
+  c.absoluteTolerance = 1e-11;
+  c.duration = 20.0;
+  c.outputStep = 0.01;
+  for (const bool vertical : {false, true}) {
+    ArmParameters p = elasticPaperArm();
+    // stiffer links than the paper's (EI = 1 N m^2 folds under gravity and under these gains)
+    for (auto& link : p.links) link.rigidity = 100.0;
+    if (vertical) p.gravity = {0.0, -9.81};
+    p.damping.structural = Damping::Structural::SqrtStiffness;
+    const ElasticArm arm(p);
+    const auto held = holdingEquilibrium(arm, target);
+    const Eigen::Vector2d r = arm.gearRatio();
+    for (const bool compensate : {false, true}) {
+      const Eigen::Vector2d ug = compensate ? Eigen::Vector2d(held.u) : Eigen::Vector2d::Zero();
+      const Eigen::Vector2d goal =  // the gear outputs' targets theta_m,d / r
+          compensate ? Eigen::Vector2d(held.q.tail(2).cwiseQuotient(r)) : target;
+      Eigen::VectorXd u(2);
+      const auto pd = [&](double, const auto& x, const auto& xd) -> const Eigen::VectorXd& {
+        const Eigen::Vector2d output = x.tail(2).cwiseQuotient(r),
+                              rate = xd.tail(2).cwiseQuotient(r);
+        u = ug + (kp.cwiseProduct(goal - output) - kd.cwiseProduct(rate)).cwiseQuotient(r);
+        return u;
+      };
+      Trajectory<ElasticArm> run;
+      simulateCvode(arm, Eigen::VectorXd::Zero(8), Eigen::VectorXd::Zero(8), pd, c, run);
+      const double error = (run.q.back().head(2) - target).cwiseAbs().maxCoeff();
+      const double rates = run.qd.back().head(2).cwiseAbs().maxCoeff();  // theta'
+      WARN((vertical ? "vertical" : "horizontal")
+           << (compensate ? ", PD + gravity" : ", PD") << ": |theta(20) - theta_d| = " << error
+           << " rad, |theta'(20)| = " << rates);
+      CHECK(rates <= 1e-2);  // (a lightly damped link mode near 200 rad/s rings on)
+      if (!vertical || compensate) {
+        CHECK(error <= 1e-4);  // the posture reached
+        CHECK((run.q.back() - held.q).cwiseAbs().maxCoeff() <=
+              1e-3 * held.q.cwiseAbs().maxCoeff() + 1e-4);
+      } else {
+        CHECK(error >= 0.05);  // gravity pulls a plain PD off the target
+      }
+    }
+  }
 }

@@ -26,4 +26,8 @@
 #include "flexlink/beam/mode_shape.hpp"
 #include "flexlink/core/cholesky.hpp"
 #include "flexlink/core/exception.hpp"
+#include "flexlink/joints/elastic_joint_arm.hpp"
+#include "flexlink/joints/elastic_joint_dynamics.hpp"
+#include "flexlink/joints/elastic_joint_linearization.hpp"
+#include "flexlink/joints/elastic_joint_statics.hpp"
 #include "flexlink/version.hpp"

@@ -95,6 +95,10 @@ std::string identifierOf(const std::string& fmuPath) {
 Written writeFmu(const tools::ArmFile& file, const std::vector<tools::Override>& overrides,
                  const std::string& modelIdentifier, const std::string& binary,
                  const std::string& zipPath) {
+  if (file.elasticJoints())
+    throw tools::InputError(file.located(
+        "links[0].joint: the FMU has the states (q, qd) of rigid joints; an arm with elastic "
+        "joints is not exported yet (docs/fmu.md)"));
   // the tables the arm file reads travel with it, below resources/
   const fs::path armDirectory = fs::absolute(file.path).parent_path();
   std::vector<std::pair<std::string, std::string>> tables;  // (name in resources/, path)

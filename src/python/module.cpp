@@ -188,6 +188,24 @@ std::vector<tools::Override> asOverrides(
   return out;
 }
 
+/// The link model of an arm with rigid joints; `what` (a function's name) is refused for an arm
+/// with elastic joints, which the functions of onArm serve.
+const DynamicArm& rigid(const LoadedArm& a, const char* what) {
+  if (a.elastic())
+    throw InvalidParameter(std::string(what) +
+                           ": a function of the rigid-joint model; this arm has elastic joints "
+                           "(links[i].joint), for which flexlink has forward_dynamics, inertia, "
+                           "tip_position, tip_deflections, the energies, holding_equilibrium, "
+                           "linearize, arm_modes and simulate");
+  return a.dynamic();
+}
+
+/// f(arm) on the arm with elastic joints if it has them, else on its link model.
+template <class F>
+auto onArm(const LoadedArm& a, F&& f) {
+  return a.elastic() ? f(*a.elastic()) : f(a.dynamic());
+}
+
 /// The clamped-mass modes of every link, as `flexlink modes --format json` prints them.
 py::list modalTable(const LoadedArm& a) {
   py::list links;
@@ -331,60 +349,69 @@ PYBIND11_MODULE(_flexlink, m) {
 
   // Model matrices at one state.
   m.def("inertia", [](const LoadedArm& a, const py::handle& q) {
-    return Eigen::MatrixXd(inertia(a.dynamic(), asVector(q, a.coordinates(), "q")));
+    const Eigen::VectorXd qv = asVector(q, a.coordinates(), "q");
+    return onArm(a, [&](const auto& arm) { return Eigen::MatrixXd(inertia(arm, qv)); });
   });
   m.def("coriolis_matrix", [](const LoadedArm& a, const py::handle& q, const py::handle& qd) {
-    return Eigen::MatrixXd(coriolisMatrix(a.dynamic(), asVector(q, a.coordinates(), "q"),
+    return Eigen::MatrixXd(coriolisMatrix(rigid(a, "coriolis_matrix"),
+                                          asVector(q, a.coordinates(), "q"),
                                           asVector(qd, a.coordinates(), "qd")));
   });
   m.def("inertia_rate", [](const LoadedArm& a, const py::handle& q, const py::handle& qd) {
-    return Eigen::MatrixXd(inertiaRate(a.dynamic(), asVector(q, a.coordinates(), "q"),
+    return Eigen::MatrixXd(inertiaRate(rigid(a, "inertia_rate"), asVector(q, a.coordinates(), "q"),
                                        asVector(qd, a.coordinates(), "qd")));
   });
-  m.def("stiffness",
-        [](const LoadedArm& a) { return Eigen::MatrixXd(a.dynamic().stiffness().asDiagonal()); });
-  m.def("damping", [](const LoadedArm& a) { return Eigen::MatrixXd(a.dynamic().damping()); });
+  m.def("stiffness", [](const LoadedArm& a) {
+    return Eigen::MatrixXd(rigid(a, "stiffness").stiffness().asDiagonal());
+  });
+  m.def("damping",
+        [](const LoadedArm& a) { return Eigen::MatrixXd(rigid(a, "damping").damping()); });
   m.def("input_matrix",
-        [](const LoadedArm& a) { return Eigen::MatrixXd(a.dynamic().inputMatrix()); });
+        [](const LoadedArm& a) { return Eigen::MatrixXd(rigid(a, "input_matrix").inputMatrix()); });
   m.def("gravity_stiffness", [](const LoadedArm& a, const py::handle& q) {
-    return Eigen::MatrixXd(gravityStiffness(a.dynamic(), asVector(q, a.coordinates(), "q")));
+    return Eigen::MatrixXd(
+        gravityStiffness(rigid(a, "gravity_stiffness"), asVector(q, a.coordinates(), "q")));
   });
   m.def("tip_jacobian", [](const LoadedArm& a, const py::handle& q) {
-    return Eigen::MatrixXd(tipJacobian(a.dynamic(), asVector(q, a.coordinates(), "q")));
+    return Eigen::MatrixXd(
+        tipJacobian(rigid(a, "tip_jacobian"), asVector(q, a.coordinates(), "q")));
   });
   m.def("point_position", [](const LoadedArm& a, int link, double x, const py::handle& q) {
     a.checkPoint(link, x);
-    return Eigen::Vector2d(pointPosition(a.dynamic(), link, x, asVector(q, a.coordinates(), "q")));
+    return Eigen::Vector2d(
+        pointPosition(rigid(a, "point_position"), link, x, asVector(q, a.coordinates(), "q")));
   });
   m.def("point_jacobian", [](const LoadedArm& a, int link, double x, const py::handle& q) {
     a.checkPoint(link, x);
     Eigen::MatrixXd J(2, a.coordinates());
-    pointJacobian(a.dynamic(), link, x, asVector(q, a.coordinates(), "q"), J);
+    pointJacobian(rigid(a, "point_jacobian"), link, x, asVector(q, a.coordinates(), "q"), J);
     return J;
   });
-  m.def("link_deflection",
-        [](const LoadedArm& a, int link, const py::handle& x, const py::handle& q) {
-          const Eigen::VectorXd qv = asVector(q, a.coordinates(), "q");
-          const py::array_t<double, py::array::c_style | py::array::forcecast> xs =
-              py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(x);
-          if (!xs) throw DimensionMismatch("x: expected a number or an array of numbers");
-          py::array_t<double> out(std::vector<py::ssize_t>(xs.shape(), xs.shape() + xs.ndim()));
-          for (py::ssize_t k = 0; k < xs.size(); ++k) {
-            a.checkPoint(link, xs.data()[k]);
-            out.mutable_data()[k] = linkDeflection(a.dynamic(), link, xs.data()[k], qv);
-          }
-          return out;
-        });
+  m.def("link_deflection", [](const LoadedArm& a, int link, const py::handle& x,
+                              const py::handle& q) {
+    const Eigen::VectorXd qv = asVector(q, a.coordinates(), "q");
+    const py::array_t<double, py::array::c_style | py::array::forcecast> xs =
+        py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(x);
+    if (!xs) throw DimensionMismatch("x: expected a number or an array of numbers");
+    py::array_t<double> out(std::vector<py::ssize_t>(xs.shape(), xs.shape() + xs.ndim()));
+    for (py::ssize_t k = 0; k < xs.size(); ++k) {
+      a.checkPoint(link, xs.data()[k]);
+      out.mutable_data()[k] = linkDeflection(rigid(a, "link_deflection"), link, xs.data()[k], qv);
+    }
+    return out;
+  });
   m.def("joint_positions", [](const LoadedArm& a, const py::handle& q) {
-    return Eigen::MatrixXd(jointPositions(a.dynamic(), asVector(q, a.coordinates(), "q")));
+    return Eigen::MatrixXd(
+        jointPositions(rigid(a, "joint_positions"), asVector(q, a.coordinates(), "q")));
   });
   m.def("tip_velocity", [](const LoadedArm& a, const py::handle& q, const py::handle& qd) {
-    return Eigen::Vector2d(tipVelocity(a.dynamic(), asVector(q, a.coordinates(), "q"),
+    return Eigen::Vector2d(tipVelocity(rigid(a, "tip_velocity"), asVector(q, a.coordinates(), "q"),
                                        asVector(qd, a.coordinates(), "qd")));
   });
 
   // Row-wise functions of states: 1-D in, 1-D out; 2-D (rows of states) in, 2-D out.
   m.def("bias", [](const LoadedArm& a, const py::handle& q, const py::handle& qd) {
+    rigid(a, "bias");
     const long N = a.coordinates();
     const Rows Q = asRows(q, N, "q"), V = asRows(qd, N, "qd");
     RowMatrix out(batchRows({&Q, &V}), N);
@@ -406,8 +433,9 @@ PYBIND11_MODULE(_flexlink, m) {
     return rowwise(a, q, qd, qdd, a.coordinates(), "qdd", a.coordinates(),
                    [&](const Rows& Q, const Rows& V, const Rows& A, long rows, RowMatrix& out) {
                      for (long r = 0; r < rows; ++r)
-                       out.row(r) =
-                           inverseDynamics(a.dynamic(), Q.row(r), V.row(r), A.row(r)).transpose();
+                       out.row(r) = inverseDynamics(rigid(a, "inverse_dynamics"), Q.row(r),
+                                                    V.row(r), A.row(r))
+                                        .transpose();
                    });
   });
   m.def("joint_space_inverse_dynamics", [](const LoadedArm& a, const py::handle& q,
@@ -415,11 +443,12 @@ PYBIND11_MODULE(_flexlink, m) {
     const Eigen::VectorXd qv = asVector(q, a.coordinates(), "q"),
                           v = asVector(qd, a.coordinates(), "qd"),
                           t = asVector(thetaDDot, a.links(), "theta_ddot");
-    const auto r = jointSpaceInverseDynamics(a.dynamic(), qv, v, t);
+    const auto r = jointSpaceInverseDynamics(rigid(a, "joint_space_inverse_dynamics"), qv, v, t);
     if (!r.positiveDefinite) {
-      throw NumericalFailure(std::string("joint_space_inverse_dynamics: the deflection block of "
-                                         "B(q) is not positive definite: ") +
-                             flexlink::detail::indefiniteInertiaReason(a.dynamic()));
+      throw NumericalFailure(
+          std::string("joint_space_inverse_dynamics: the deflection block of "
+                      "B(q) is not positive definite: ") +
+          flexlink::detail::indefiniteInertiaReason(rigid(a, "joint_space_inverse_dynamics")));
     }
     return py::make_tuple(Eigen::VectorXd(r.torque), Eigen::VectorXd(r.acceleration));
   });
@@ -428,21 +457,24 @@ PYBIND11_MODULE(_flexlink, m) {
     const Rows Q = asRows(q, N, "q");
     RowMatrix out(Q.data.rows(), N);
     for (long r = 0; r < Q.data.rows(); ++r)
-      out.row(r) = generalizedGravity(a.dynamic(), Q.data.row(r).transpose()).transpose();
+      out.row(r) = generalizedGravity(rigid(a, "generalized_gravity"), Q.data.row(r).transpose())
+                       .transpose();
     return rowsResult(std::move(out), Q.batch);
   });
   m.def("tip_position", [](const LoadedArm& a, const py::handle& q) {
     const Rows Q = asRows(q, a.coordinates(), "q");
     RowMatrix out(Q.data.rows(), 2);
     for (long r = 0; r < Q.data.rows(); ++r)
-      out.row(r) = tipPosition(a.dynamic(), Q.data.row(r).transpose()).transpose();
+      out.row(r) =
+          tipPosition(a.dynamic(), Q.data.row(r).head(a.linkCoordinates()).transpose()).transpose();
     return rowsResult(std::move(out), Q.batch);
   });
   m.def("tip_deflections", [](const LoadedArm& a, const py::handle& q) {
     const Rows Q = asRows(q, a.coordinates(), "q");
     RowMatrix out(Q.data.rows(), a.links());
     for (long r = 0; r < Q.data.rows(); ++r)
-      out.row(r) = tipDeflections(a.dynamic(), Q.data.row(r).transpose()).transpose();
+      out.row(r) = tipDeflections(a.dynamic(), Q.data.row(r).head(a.linkCoordinates()).transpose())
+                       .transpose();
     return rowsResult(std::move(out), Q.batch);
   });
   auto energy = [&m](const char* name, auto f) {
@@ -451,36 +483,46 @@ PYBIND11_MODULE(_flexlink, m) {
       const Rows Q = asRows(q, N, "q"), V = asRows(qd, N, "qd");
       const long rows = batchRows({&Q, &V});
       Eigen::VectorXd out(rows);
-      for (long r = 0; r < rows; ++r) out(r) = f(a.dynamic(), Q.row(r), V.row(r));
+      for (long r = 0; r < rows; ++r)
+        out(r) = onArm(a, [&](const auto& arm) { return f(arm, Q.row(r), V.row(r)); });
       if (anyBatch({&Q, &V})) return py::cast(out);
       return py::float_(out(0));
     });
   };
-  energy("kinetic_energy", [](const DynamicArm& arm, const Eigen::VectorXd& q,
+  energy("kinetic_energy", [](const auto& arm, const Eigen::VectorXd& q,
                               const Eigen::VectorXd& qd) { return kineticEnergy(arm, q, qd); });
-  energy("total_energy", [](const DynamicArm& arm, const Eigen::VectorXd& q,
-                            const Eigen::VectorXd& qd) { return totalEnergy(arm, q, qd); });
+  energy("total_energy", [](const auto& arm, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+    return totalEnergy(arm, q, qd);
+  });
   m.def("elastic_energy", [](const LoadedArm& a, const py::handle& q) {
-    return elasticEnergy(a.dynamic(), asVector(q, a.coordinates(), "q"));
+    const Eigen::VectorXd qv = asVector(q, a.coordinates(), "q");
+    return onArm(a, [&](const auto& arm) { return elasticEnergy(arm, qv); });
   });
   m.def("gravitational_energy", [](const LoadedArm& a, const py::handle& q) {
-    return gravitationalEnergy(a.dynamic(), asVector(q, a.coordinates(), "q"));
+    const Eigen::VectorXd qv = asVector(q, a.coordinates(), "q");
+    return gravitationalEnergy(a.dynamic(), qv.head(a.linkCoordinates()));
   });
 
   // Equilibria, linearisation, arm-level modes, validity.
   m.def("holding_equilibrium", [](const LoadedArm& a, const py::handle& theta) {
-    const auto eq = holdingEquilibrium(a.dynamic(), asVector(theta, a.links(), "theta"));
-    return py::make_tuple(Eigen::VectorXd(eq.q), Eigen::VectorXd(eq.u));
+    const Eigen::VectorXd t = asVector(theta, a.links(), "theta");
+    return onArm(a, [&](const auto& arm) {
+      const auto eq = holdingEquilibrium(arm, t);
+      return py::make_tuple(Eigen::VectorXd(eq.q), Eigen::VectorXd(eq.u));
+    });
   });
   m.def("static_equilibrium", [](const LoadedArm& a, const py::handle& u, const py::handle& start) {
-    const auto eq = staticEquilibrium(a.dynamic(), asVector(u, a.links(), "u"),
+    const auto eq = staticEquilibrium(rigid(a, "static_equilibrium"), asVector(u, a.links(), "u"),
                                       asVector(start, a.coordinates(), "start"));
     return py::make_tuple(Eigen::VectorXd(eq.q), Eigen::VectorXd(eq.u));
   });
   m.def("linearize", [](const LoadedArm& a, const py::handle& q0, const py::handle& u0) {
-    const auto lin =
-        linearize(a.dynamic(), asVector(q0, a.coordinates(), "q0"), asVector(u0, a.links(), "u0"));
-    return py::make_tuple(Eigen::MatrixXd(lin.A), Eigen::MatrixXd(lin.Bu));
+    const Eigen::VectorXd x = asVector(q0, a.coordinates(), "q0"),
+                          u = asVector(u0, a.links(), "u0");
+    return onArm(a, [&](const auto& arm) {
+      const auto lin = linearize(arm, x, u);
+      return py::make_tuple(Eigen::MatrixXd(lin.A), Eigen::MatrixXd(lin.Bu));
+    });
   });
   m.def("inverse_dynamics_derivatives",
         [](const LoadedArm& a, const py::handle& q, const py::handle& qd, const py::handle& qdd) {
@@ -488,18 +530,20 @@ PYBIND11_MODULE(_flexlink, m) {
                                 v = asVector(qd, a.coordinates(), "qd"),
                                 acc = asVector(qdd, a.coordinates(), "qdd");
           Eigen::MatrixXd dq, dqd;
-          inverseDynamicsDerivatives(a.dynamic(), qv, v, acc, dq, dqd);
-          return py::make_tuple(dq, dqd, Eigen::MatrixXd(inertia(a.dynamic(), qv)));
+          inverseDynamicsDerivatives(rigid(a, "inverse_dynamics_derivatives"), qv, v, acc, dq, dqd);
+          return py::make_tuple(
+              dq, dqd, Eigen::MatrixXd(inertia(rigid(a, "inverse_dynamics_derivatives"), qv)));
         });
   m.def("forward_dynamics_derivatives",
         [](const LoadedArm& a, const py::handle& q, const py::handle& qd, const py::handle& u) {
           ForwardDynamicsDerivatives<DynamicArm> d;
-          if (!forwardDynamicsDerivatives(a.dynamic(), asVector(q, a.coordinates(), "q"),
-                                          asVector(qd, a.coordinates(), "qd"),
-                                          asVector(u, a.links(), "u"), d)) {
+          if (!forwardDynamicsDerivatives(
+                  rigid(a, "forward_dynamics_derivatives"), asVector(q, a.coordinates(), "q"),
+                  asVector(qd, a.coordinates(), "qd"), asVector(u, a.links(), "u"), d)) {
             throw NumericalFailure(std::string("forward_dynamics_derivatives: B(q) is not positive "
                                                "definite") +
-                                   flexlink::detail::indefiniteInertiaReason(a.dynamic()));
+                                   flexlink::detail::indefiniteInertiaReason(
+                                       rigid(a, "forward_dynamics_derivatives")));
           }
           return py::make_tuple(Eigen::VectorXd(d.qdd), Eigen::MatrixXd(d.dqddDq),
                                 Eigen::MatrixXd(d.dqddDqd), Eigen::MatrixXd(d.dqddDu));
@@ -510,22 +554,25 @@ PYBIND11_MODULE(_flexlink, m) {
       throw InvalidParameter("dt = " + flexlink::detail::formatValue(dt) + " must be positive");
     }
     Rk4Linearization<DynamicArm> lin;
-    if (!rk4Linearization(a.dynamic(), dt, asVector(q, a.coordinates(), "q"),
+    if (!rk4Linearization(rigid(a, "rk4_linearization"), dt, asVector(q, a.coordinates(), "q"),
                           asVector(qd, a.coordinates(), "qd"), asVector(u, a.links(), "u"), lin)) {
-      throw NumericalFailure(std::string("rk4_linearization: B(q) is not positive definite at a "
-                                         "stage of the step") +
-                             flexlink::detail::indefiniteInertiaReason(a.dynamic()));
+      throw NumericalFailure(
+          std::string("rk4_linearization: B(q) is not positive definite at a "
+                      "stage of the step") +
+          flexlink::detail::indefiniteInertiaReason(rigid(a, "rk4_linearization")));
     }
     return py::make_tuple(Eigen::VectorXd(lin.q), Eigen::VectorXd(lin.qd), Eigen::MatrixXd(lin.A),
                           Eigen::MatrixXd(lin.Bu));
   });
   m.def("arm_modes", [](const LoadedArm& a, const py::handle& q0, bool jointsClamped) {
+    const Eigen::VectorXd x = asVector(q0, a.coordinates(), "q0");
     const ArmModes modes =
-        armModes(a.dynamic(), asVector(q0, a.coordinates(), "q0"), jointsClamped);
+        onArm(a, [&](const auto& arm) { return armModes(arm, x, jointsClamped); });
     return py::make_tuple(modes.frequencyHz, modes.shapes);
   });
   m.def("model_validity", [](const LoadedArm& a, const py::handle& q) {
-    const ModelValidity v = modelValidity(a.dynamic(), asVector(q, a.coordinates(), "q"));
+    const ModelValidity v =
+        modelValidity(rigid(a, "model_validity"), asVector(q, a.coordinates(), "q"));
     py::dict d;
     d["positive_definite"] = v.positiveDefinite();
     d["min_eigenvalue"] = v.minEigenvalue;
@@ -537,19 +584,22 @@ PYBIND11_MODULE(_flexlink, m) {
   });
 
   // The regressor Y(q, qd, qdd) pi = B qdd + h + K q + D qd (first-order model).
-  m.def("regressor", [](const LoadedArm& a, const py::handle& q, const py::handle& qd,
-                        const py::handle& qdd) {
-    const long N = a.coordinates();
-    const auto layout = regressorLayout(a.dynamic());
-    Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(N, static_cast<long>(layout.size()));
-    regressor(a.dynamic(), asVector(q, N, "q"), asVector(qd, N, "qd"), asVector(qdd, N, "qdd"), Y);
-    return Y;
+  m.def("regressor",
+        [](const LoadedArm& a, const py::handle& q, const py::handle& qd, const py::handle& qdd) {
+          const long N = a.coordinates();
+          const auto layout = regressorLayout(rigid(a, "regressor"));
+          Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(N, static_cast<long>(layout.size()));
+          regressor(rigid(a, "regressor"), asVector(q, N, "q"), asVector(qd, N, "qd"),
+                    asVector(qdd, N, "qdd"), Y);
+          return Y;
+        });
+  m.def("regressor_parameters", [](const LoadedArm& a) {
+    return Eigen::VectorXd(regressorParameters(rigid(a, "regressor_parameters")));
   });
-  m.def("regressor_parameters",
-        [](const LoadedArm& a) { return Eigen::VectorXd(regressorParameters(a.dynamic())); });
   m.def("regressor_names", [](const LoadedArm& a) {
     std::vector<std::string> names;
-    for (const auto& p : regressorLayout(a.dynamic())) names.push_back(p.description);
+    for (const auto& p : regressorLayout(rigid(a, "regressor_names")))
+      names.push_back(p.description);
     return names;
   });
 
@@ -602,6 +652,7 @@ PYBIND11_MODULE(_flexlink, m) {
             const Eigen::VectorXd t = asRows(run[2], q.data.rows(), "t").data.row(0).transpose();
             recorded = recordedRun(label, t, Eigen::MatrixXd(q.data));
           }
+          recorded.q = a.linkColumns(recorded.q);
           frames.push_back(armFrames(a.dynamic(), recorded, label, points));
         }
         return animationPage(frames, title);

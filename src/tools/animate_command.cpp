@@ -180,7 +180,8 @@ int animateCommand(const Arguments& a) {
   std::map<std::string, int> seen;
   for (const auto& [armPath, csv] : runs) {
     const LoadedArm& loaded = *arms.at(armPath);
-    const RecordedRun run = readRecordedRun(csv, loaded.coordinateNames());
+    RecordedRun run = readRecordedRun(csv, loaded.coordinateNames());
+    run.q = loaded.linkColumns(run.q);
     std::string label = std::filesystem::path(csv).filename().string();
     if (++seen[label] > 1) label += " (" + std::to_string(seen[label]) + ")";
     frames.push_back(armFrames(loaded.dynamic(), run, label, points));

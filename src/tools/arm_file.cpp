@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -165,6 +166,31 @@ class Reader {
  private:
   std::string file_;
 };
+
+/// links[i].joint: {stiffness, damping, motor_inertia, gear_ratio, friction: {viscous, coulomb,
+/// smoothing}}; stiffness and motor_inertia required.
+JointParameters readJoint(const Reader& r, const YAML::Node& node, const std::string& path) {
+  using L = FileLimits;
+  r.requireMap(node, path);
+  r.checkKeys(node, path, {"stiffness", "damping", "motor_inertia", "gear_ratio", "friction"});
+  JointParameters j;
+  j.stiffness = r.ranged(r.require(node, path, "stiffness"), path + ".stiffness",
+                         std::numeric_limits<double>::min(), L::maxJointStiffness);
+  j.damping = r.optionalRanged(node, path, "damping", 0.0, 0.0, L::maxJointDamping);
+  j.motorInertia = r.ranged(r.require(node, path, "motor_inertia"), path + ".motor_inertia",
+                            std::numeric_limits<double>::min(), L::maxInertia);
+  j.gearRatio = r.optionalRanged(node, path, "gear_ratio", 1.0, L::minGearRatio, L::maxGearRatio);
+  if (const YAML::Node f = node["friction"]) {
+    const std::string fp = path + ".friction";
+    r.requireMap(f, fp);
+    r.checkKeys(f, fp, {"viscous", "coulomb", "smoothing"});
+    j.friction.viscous = r.optionalRanged(f, fp, "viscous", 0.0, 0.0, L::maxJointDamping);
+    j.friction.coulomb = r.optionalRanged(f, fp, "coulomb", 0.0, 0.0, L::maxFrictionTorque);
+    j.friction.smoothing = r.optionalRanged(f, fp, "smoothing", j.friction.smoothing,
+                                            L::minSmoothing, L::maxSmoothing);
+  }
+  return j;
+}
 
 Damping readDamping(const Reader& r, const YAML::Node& node, const std::string& path, int links) {
   r.checkKeys(node, path, {"joint", "structural", "value"});
@@ -844,7 +870,7 @@ ArmFile readArmText(const std::string& text, const std::string& path,
   file.rootLocation = {root.Mark().line + 1, root.Mark().column + 1};
   r.checkKeys(root, "",
               {"name", "description", "model", "links", "payload", "boundary_conditions", "gravity",
-               "scenarios", "default_scenario"});
+               "rotor_coupling", "scenarios", "default_scenario"});
   if (root["name"]) file.name = r.text(root["name"], "name");
   if (root["model"]) {
     const std::string model =
@@ -868,7 +894,8 @@ ArmFile readArmText(const std::string& text, const std::string& path,
   for (std::size_t i = 0; i < links.size(); ++i) {
     const std::string p = "links[" + std::to_string(i) + "]";
     const YAML::Node l = links[i];
-    r.checkKeys(l, p, {"length", "density", "rigidity", "modes", "hub_mass", "hub_inertia"});
+    r.checkKeys(l, p,
+                {"length", "density", "rigidity", "modes", "hub_mass", "hub_inertia", "joint"});
     file.linkLocations.push_back({l.Mark().line + 1, l.Mark().column + 1});
     LinkParameters link;
     link.length = r.ranged(r.require(l, p, "length"), p + ".length", L::minLength, L::maxLength);
@@ -880,11 +907,20 @@ ArmFile readArmText(const std::string& text, const std::string& path,
         r.whole(r.require(l, p, "modes"), p + ".modes", 0, L::maxModesPerLink, "modes per link"));
     link.hubMass = r.optionalRanged(l, p, "hub_mass", 0.0, 0.0, L::maxMass);
     link.hubInertia = r.optionalRanged(l, p, "hub_inertia", 0.0, 0.0, L::maxInertia);
-    coordinates += 1 + link.modes;
+    if (const YAML::Node j = l["joint"]) link.joint = readJoint(r, j, p + ".joint");
+    if (i > 0 && link.joint.has_value() != file.arm.links.front().joint.has_value()) {
+      r.fail(link.joint ? l["joint"] : l, p + (link.joint ? ".joint" : ""),
+             std::string(link.joint ? "links[0] has a rigid joint and this one an elastic one"
+                                    : "links[0].joint makes the joints elastic and this link "
+                                      "has none") +
+                 ": the joints are all rigid or all elastic (docs/cli.md: elastic joints)");
+    }
+    coordinates += 1 + link.modes + (link.joint ? 1 : 0);
     if (coordinates > L::maxCoordinates) {
       r.fail(l["modes"], p + ".modes",
              "the arm has more than " + std::to_string(L::maxCoordinates) +
-                 " coordinates n + sum m_i (docs/cli.md: limits of arm files)");
+                 " coordinates n + sum m_i (+ n motor angles with elastic joints; docs/cli.md: "
+                 "limits of arm files)");
     }
     file.arm.links.push_back(link);
   }
@@ -909,6 +945,15 @@ ArmFile readArmText(const std::string& text, const std::string& path,
           r.vector(bc["reference_angles"], "boundary_conditions.reference_angles", n);
       file.arm.boundary.referenceAngles.assign(ref.data(), ref.data() + n);
     }
+  }
+  if (root["rotor_coupling"]) {
+    if (!file.elasticJoints())
+      r.fail(root["rotor_coupling"], "rotor_coupling",
+             "the rotors' coupling applies to elastic joints (links[i].joint); this arm has none");
+    file.arm.rotorCoupling =
+        r.choice(root["rotor_coupling"], "rotor_coupling", {"complete", "reduced"}) == "reduced"
+            ? RotorCoupling::Reduced
+            : RotorCoupling::Complete;
   }
   if (root["gravity"]) {
     const Eigen::VectorXd g = r.vector(root["gravity"], "gravity", 2);
@@ -955,6 +1000,10 @@ ArmFile readArmText(const std::string& text, const std::string& path,
         if (node["torque"])
           r.fail(motion, p + ".joint_motion",
                  "a scenario has a torque or a joint_motion, not both");
+        if (file.elasticJoints())
+          r.fail(motion, p + ".joint_motion",
+                 "prescribed joint motion needs rigid joints; with elastic joints (links[i].joint) "
+                 "give motor torques or a pd controller");
         s.motion = readJointMotion(r, motion, p + ".joint_motion", n, tables);
         const auto start = (*s.motion)(0.0);
         const YAML::Node init = node["initial"];
@@ -983,6 +1032,10 @@ ArmFile readArmText(const std::string& text, const std::string& path,
             r.choice(r.require(c, cp, "type"), cp + ".type", {"pd", "computed_torque"}) == "pd"
                 ? ControllerBlock::Kind::Pd
                 : ControllerBlock::Kind::ComputedTorque;
+        if (block.kind == ControllerBlock::Kind::ComputedTorque && file.elasticJoints())
+          r.fail(c["type"], cp + ".type",
+                 "computed_torque needs rigid joints; with elastic joints (links[i].joint) use pd, "
+                 "which acts on the motors (docs/cli.md: elastic joints)");
         block.target = r.vector(r.require(c, cp, "target"), cp + ".target", n);
         block.kp = r.vector(r.require(c, cp, "kp"), cp + ".kp", n);
         block.kd = r.vector(r.require(c, cp, "kd"), cp + ".kd", n);

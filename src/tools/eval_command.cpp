@@ -12,6 +12,11 @@ namespace flexlink::tools {
 
 int evalCommand(const Arguments& a) {
   const ArmFile file = readArmFile(a.file, a.overrides);
+  if (file.elasticJoints())
+    throw InputError(
+        file.located("links[0].joint: flexlink eval prints B(q) and h of rigid "
+                     "joints; an arm with elastic joints is evaluated in C++ or "
+                     "Python (docs/models.md: elastic joints)"));
   Damping damping;
   if (!file.scenarios.empty()) damping = file.scenario(option(a, "--scenario")).damping;
   const DynamicArm arm = LoadedArm::build(file, damping);

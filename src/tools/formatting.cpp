@@ -17,10 +17,6 @@ void appendNumber(std::string& out, double value) {
 
 const char* modelName(const DynamicArm& arm) { return flexlink::modelName(arm.model()); }
 
-std::string columnName(const DynamicArm& arm, int k, bool rate) {
-  return (rate ? "d" : "") + coordinateName(arm, k);
-}
-
 Json matrixJson(const Eigen::MatrixXd& m) {
   Json rows = Json::array();
   for (int r = 0; r < m.rows(); ++r) {

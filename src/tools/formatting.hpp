@@ -26,8 +26,6 @@ using Json = nlohmann::ordered_json;
 void appendNumber(std::string& out, double value);
 /// "first_order", "nonlinear" or "geometrically_exact" (the YAML key's values).
 const char* modelName(const DynamicArm& arm);
-/// The CSV column of coordinate k or of its rate ("theta1", "ddelta1_2").
-std::string columnName(const DynamicArm& arm, int k, bool rate);
 Json matrixJson(const Eigen::MatrixXd& m);
 Json vectorJson(const Eigen::VectorXd& v);
 

@@ -41,7 +41,15 @@ LoadedArm::LoadedArm(ArmFile file, bool fixedSize, const std::string& scenario)
                                                            : file_.scenario(scenario).damping),
       fixedSizeAllowed_(fixedSize),
       dynamic_(build(file_, damping_)) {
-  if (fixedSize) {
+  if (file_.elasticJoints()) {  // (run on run-time sizes: no fixed-size path)
+    ArmParameters p = file_.arm;
+    p.damping = damping_;
+    try {
+      elastic_.emplace(p);
+    } catch (const Error& e) {
+      throw InputError(file_.located(e.what()));
+    }
+  } else if (fixedSize) {
     ArmParameters p = file_.arm;
     p.damping = damping_;
     fixed_ = runner::makeFixedPath(p);
@@ -50,7 +58,9 @@ LoadedArm::LoadedArm(ArmFile file, bool fixedSize, const std::string& scenario)
 
 void LoadedArm::forwardDynamicsRows(const RowsIn& Q, const RowsIn& V, const RowsIn& U,
                                     RowsOut out) const noexcept {
-  if (fixed_)
+  if (elastic_)
+    runner::forwardDynamicsRows(*elastic_, Q, V, U, out);
+  else if (fixed_)
     fixed_->forwardDynamicsRows(Q, V, U, out);
   else
     runner::forwardDynamicsRows(dynamic_, Q, V, U, out);
@@ -70,7 +80,9 @@ void LoadedArm::run(const RunRequest& r, SampleSink& sink) const {
     return;
   }
   // joint_motion runs on the dynamic arm (JointMotion has run-time sizes).
-  if (fixed_ && r.fixedSize && !s.motion) {
+  if (elastic_) {
+    runner::runScenario(*elastic_, s, r, sink);
+  } else if (fixed_ && r.fixedSize && !s.motion) {
     sink.fixedSize = fixed_->name();
     fixed_->run(s, r, sink);
   } else {

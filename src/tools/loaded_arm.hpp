@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include "flexlink/flexlink.hpp"
@@ -159,6 +160,12 @@ class RunSummary : public SampleSink {
 
 namespace runner {
 
+/// True for an arm with elastic joints (ElasticJointArm).
+template <class ArmT>
+struct IsElasticJointArm : std::false_type {};
+template <class LinkArm>
+struct IsElasticJointArm<ElasticJointArm<LinkArm>> : std::true_type {};
+
 /// A scenario after the request's overrides, checked like the CLI's.
 inline Scenario resolveScenario(const ArmFile& file, int links, int coordinates,
                                 const RunRequest& r) {
@@ -301,7 +308,7 @@ void runScenario(const ArmT& arm, const Scenario& s, const RunRequest& r, Sample
   try {
     if (s.motion) {
       // JointMotion has run-time sizes: prescribed joint motion runs on DynamicArm only
-      if constexpr (ArmT::Traits::links == Eigen::Dynamic) {
+      if constexpr (ArmT::Traits::links == Eigen::Dynamic && !IsElasticJointArm<ArmT>::value) {
         const PolledMotion<decltype(running)> motion{*s.motion, running};
         if (rk4) {
           simulateJointMotion(arm, motion, s.q0.tail(N - n), s.qd0.tail(N - n), rk4Options, out);
@@ -310,7 +317,7 @@ void runScenario(const ArmT& arm, const Scenario& s, const RunRequest& r, Sample
                                    s.cvodeOptions(), out);
         }
       } else
-        throw InvalidParameter("joint_motion runs on run-time sizes");
+        throw InvalidParameter("joint_motion runs on run-time sizes and rigid joints");
     } else {
       // One input type for every kind (each integrator is instantiated once per arm type): a
       // Python controller, the scenario's controller block, or its torque profile.
@@ -322,8 +329,17 @@ void runScenario(const ArmT& arm, const Scenario& s, const RunRequest& r, Sample
         if (!running(t)) return JointVector::Constant(n, std::numeric_limits<double>::quiet_NaN());
         if (r.controller) return r.controller(t, q, qd);
         if (!block) return torque(t);
-        const JointVector law = kp.cwiseProduct(target - q.head(n)) - kd.cwiseProduct(qd.head(n));
-        return pd ? law : JointVector(jointSpaceInverseDynamics(arm, q, qd, law).torque);
+        if constexpr (IsElasticJointArm<ArmT>::value) {
+          // on the motors, in link-side units: the gear output theta_m / r to the target, the
+          // joint-side torque divided by r (ControllerBlock)
+          const auto& ratio = arm.gearRatio();
+          const JointVector output = q.tail(n).cwiseQuotient(ratio);
+          const JointVector rate = qd.tail(n).cwiseQuotient(ratio);
+          return (kp.cwiseProduct(target - output) - kd.cwiseProduct(rate)).cwiseQuotient(ratio);
+        } else {
+          const JointVector law = kp.cwiseProduct(target - q.head(n)) - kd.cwiseProduct(qd.head(n));
+          return pd ? law : JointVector(jointSpaceInverseDynamics(arm, q, qd, law).torque);
+        }
       };
       // a controller block is a continuous-time law: every RK4 stage, unless asked otherwise
       if (block && !r.controller) rk4Options.holdInput = r.holdInput.value_or(false);
@@ -404,6 +420,24 @@ void biasRows(const ArmT& arm, const RowsIn& Q, const RowsIn& V, RowsOut out) no
   }
 }
 
+/// Forward dynamics of an arm with elastic joints row by row (NaN rows where B(q) is not
+/// positive definite).
+template <class LinkArm>
+void forwardDynamicsRows(const ElasticJointArm<LinkArm>& arm, const RowsIn& Q, const RowsIn& V,
+                         const RowsIn& U, RowsOut out) noexcept {
+  using ArmT = ElasticJointArm<LinkArm>;
+  ArmData<ArmT, plan::Automatic> data(arm);
+  typename ArmT::Vector q(arm.coordinates()), qd(arm.coordinates());
+  typename ArmT::JointVector u(arm.links());
+  for (Eigen::Index r = 0; r < out.rows(); ++r) {
+    q = row(Q, r);
+    qd = row(V, r);
+    u = row(U, r);
+    forwardDynamics(arm, data, q, qd, u);
+    out.row(r) = data.qdd.transpose();
+  }
+}
+
 /// The hot paths on one fixed-size arm type.
 class FixedPath {
  public:
@@ -462,9 +496,22 @@ class LoadedArm {
   LoadedArm(ArmFile file, bool fixedSize, const std::string& scenario);
 
   const ArmFile& file() const noexcept { return file_; }
+  /// The link model (with rigid joints); for an arm with elastic joints, elastic() has them.
   const DynamicArm& dynamic() const noexcept { return dynamic_; }
+  /// The arm with its elastic joints and motors, or null if its joints are rigid.
+  const ElasticJointArm<DynamicArm>* elastic() const noexcept {
+    return elastic_ ? &*elastic_ : nullptr;
+  }
   int links() const noexcept { return dynamic_.links(); }
-  int coordinates() const noexcept { return dynamic_.coordinates(); }
+  /// The state's coordinates: the link model's N, and the n motor angles with elastic joints.
+  int coordinates() const noexcept {
+    return elastic_ ? elastic_->coordinates() : dynamic_.coordinates();
+  }
+  int linkCoordinates() const noexcept { return dynamic_.coordinates(); }
+  /// The link model's columns of rows of states (the drawing of a run: no motor angles).
+  Eigen::MatrixXd linkColumns(const Eigen::MatrixXd& states) const {
+    return states.leftCols(linkCoordinates());
+  }
   std::vector<int> modes() const {
     std::vector<int> m;
     for (int i = 0; i < links(); ++i) m.push_back(dynamic_.modes(i));
@@ -473,7 +520,8 @@ class LoadedArm {
   std::string modelName() const { return flexlink::modelName(dynamic_.model()); }
   std::vector<std::string> coordinateNames() const {
     std::vector<std::string> names;
-    for (int k = 0; k < coordinates(); ++k) names.push_back(coordinateName(dynamic_, k));
+    for (int k = 0; k < coordinates(); ++k)
+      names.push_back(elastic_ ? coordinateName(*elastic_, k) : coordinateName(dynamic_, k));
     return names;
   }
   /// The fixed-size type the hot paths use ("" if none).
@@ -529,6 +577,7 @@ class LoadedArm {
   Damping damping_;
   bool fixedSizeAllowed_;
   DynamicArm dynamic_;
+  std::optional<ElasticJointArm<DynamicArm>> elastic_;
   std::unique_ptr<runner::FixedPath> fixed_;
 };
 

@@ -111,6 +111,10 @@ int modesCommand(const Arguments& a) {
     plotFile = std::make_unique<OutputFile>(a.options.at("--plot"), std::vector{a.file}, "--plot");
   }
   if (a.options.count("--arm-at") || a.options.count("--arm-sweep")) {
+    if (file.elasticJoints())
+      throw InputError(file.located(
+          "links[0].joint: --arm-at and --arm-sweep clamp rigid joints; the modes of an arm "
+          "with elastic joints come from armModes in C++ or flexlink.arm_modes in Python"));
     if (a.options.count("--plot"))
       throw InputError("flexlink modes: --plot draws link mode shapes, not arm-level modes");
     return armModesReport(a, file, arm, format);

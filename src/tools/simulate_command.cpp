@@ -114,8 +114,9 @@ int simulateCommand(const Arguments& a) {
     plotStream.open(plotData->path());
   }
   std::vector<std::string> columns = {"t"};
-  for (int k = 0; k < N; ++k) columns.push_back(columnName(arm, k, false));
-  for (int k = 0; k < N; ++k) columns.push_back(columnName(arm, k, true));
+  const std::vector<std::string> names = loaded.coordinateNames();
+  for (int k = 0; k < N; ++k) columns.push_back(names[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < N; ++k) columns.push_back("d" + names[static_cast<std::size_t>(k)]);
   columns.insert(columns.end(), {"tip_x", "tip_y", "energy"});
   for (int i = 0; i < n; ++i) columns.push_back("u" + std::to_string(i + 1));
   for (int i = 0; i < n; ++i) columns.push_back("tip_deflection" + std::to_string(i + 1));
@@ -163,6 +164,9 @@ int simulateCommand(const Arguments& a) {
   csv.commit();  // also after a failure or an interrupt: the samples so far
   const bool conservative =
       arm.damping().cwiseAbs().maxCoeff() == 0.0 && !s.motion && !s.controller &&
+      (!loaded.elastic() || (loaded.elastic()->jointDamping().cwiseAbs().maxCoeff() == 0.0 &&
+                             loaded.elastic()->frictionViscous().cwiseAbs().maxCoeff() == 0.0 &&
+                             loaded.elastic()->frictionCoulomb().cwiseAbs().maxCoeff() == 0.0)) &&
       (!s.torque || (s.torque->kind() == TorqueProfile<Eigen::Dynamic>::Kind::Constant &&
                      (*s.torque)(0.0).cwiseAbs().maxCoeff() == 0.0));
   std::fprintf(
@@ -190,7 +194,8 @@ int simulateCommand(const Arguments& a) {
   }
   if (plotData) plotStream.close();
   if (animateFile && recorder.size() > 1) {
-    const RecordedRun recorded = readRecordedRun(plotData->path(), loaded.coordinateNames());
+    RecordedRun recorded = readRecordedRun(plotData->path(), loaded.coordinateNames());
+    recorded.q = loaded.linkColumns(recorded.q);
     animateFile->stream() << animationPage(
         {armFrames(arm, recorded, "scenario " + s.name)},
         (file.name.empty() ? std::string("flexlink") : file.name) + ": scenario " + s.name);

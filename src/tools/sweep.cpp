@@ -65,7 +65,12 @@ SweepRow runSweepCase(const std::string& armText, const std::string& armPath, co
       } else if (o == "frequencies") {
         // arm-level modes with the joints clamped where the scenario starts (Sec. VI)
         try {
-          const ArmModes modes = runner::heldModes(model, scenario.q0.head(links), false).clamped;
+          // (elastic joints: the motors clamped at the held posture)
+          const ArmModes modes =
+              arm.elastic()
+                  ? armModes(*arm.elastic(),
+                             holdingEquilibrium(*arm.elastic(), scenario.q0.head(links)).q, true)
+                  : runner::heldModes(model, scenario.q0.head(links), false).clamped;
           for (int k = 0; k < 3; ++k)
             row.results[c + k] = k < modes.frequencyHz.size() ? modes.frequencyHz(k) : kNaN;
         } catch (const Error& e) {

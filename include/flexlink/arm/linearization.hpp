@@ -83,6 +83,25 @@ struct ArmModes {
   Eigen::MatrixXd shapes;       ///< columns: B-normalised mode vectors
 };
 
+namespace detail {
+/// The modes of K v = w^2 B v (B positive definite), as ArmModes.
+inline ArmModes generalizedModes(const Eigen::MatrixXd& K, const Eigen::MatrixXd& B) {
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(K, B);
+  if (solver.info() != Eigen::Success)
+    throw NumericalFailure("armModes: the generalised eigenproblem failed");
+  ArmModes modes;
+  const Eigen::VectorXd lambda = solver.eigenvalues();
+  const double noise = 1e-10 * std::max(1e-300, lambda.cwiseAbs().maxCoeff());
+  modes.frequencyHz.resize(lambda.size());
+  for (Eigen::Index k = 0; k < lambda.size(); ++k) {
+    const double l = std::abs(lambda(k)) <= noise ? 0.0 : lambda(k);
+    modes.frequencyHz(k) = std::copysign(std::sqrt(std::abs(l)), l) / (2.0 * M_PI);
+  }
+  modes.shapes = solver.eigenvectors();
+  return modes;
+}
+}  // namespace detail
+
 template <class ArmT, class DerivedQ>
 ArmModes armModes(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0, bool jointsClamped) {
   arm.checkCoordinates(q0, "q0");
@@ -90,20 +109,8 @@ ArmModes armModes(const ArmT& arm, const Eigen::MatrixBase<DerivedQ>& q0, bool j
   const Eigen::MatrixXd B = inertia(arm, q0);
   const Eigen::MatrixXd K = staticStiffness(arm, q0);
   const int first = jointsClamped ? n : 0, size = jointsClamped ? N - n : N;
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(
-      K.block(first, first, size, size), B.block(first, first, size, size));
-  if (solver.info() != Eigen::Success)
-    throw NumericalFailure("armModes: the generalised eigenproblem failed");
-  ArmModes modes;
-  const Eigen::VectorXd lambda = solver.eigenvalues();
-  const double noise = 1e-10 * std::max(1e-300, lambda.cwiseAbs().maxCoeff());
-  modes.frequencyHz.resize(size);
-  for (int k = 0; k < size; ++k) {
-    const double l = std::abs(lambda(k)) <= noise ? 0.0 : lambda(k);
-    modes.frequencyHz(k) = std::copysign(std::sqrt(std::abs(l)), l) / (2.0 * M_PI);
-  }
-  modes.shapes = solver.eigenvectors();
-  return modes;
+  return detail::generalizedModes(K.block(first, first, size, size),
+                                  B.block(first, first, size, size));
 }
 
 }  // namespace flexlink

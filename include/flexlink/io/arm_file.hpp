@@ -50,6 +50,11 @@ struct FileLimits {
   static constexpr double maxMass = 1e6;                           ///< [kg], hubs and payload
   static constexpr double maxInertia = 1e6;                        ///< [kg m^2]
   static constexpr double maxGravity = 1e3;                        ///< [m/s^2]
+  /// Elastic joints: stiffness [N m/rad], damping [N m s/rad] and friction torques [N m], gear
+  /// ratios, and the Coulomb smoothing rate [rad/s].
+  static constexpr double maxJointStiffness = 1e9, maxJointDamping = 1e9, maxFrictionTorque = 1e6;
+  static constexpr double minGearRatio = 1e-3, maxGearRatio = 1e4;
+  static constexpr double minSmoothing = 1e-9, maxSmoothing = 1e6;
   static constexpr double minRelativeTolerance = 1e-15, maxRelativeTolerance = 1.0;
   /// Below 1e-30 CVODE's weighted norms overflow.
   static constexpr double minAbsoluteTolerance = 1e-30, maxAbsoluteTolerance = 1e6;
@@ -128,10 +133,18 @@ struct ArmFile {
   std::vector<Scenario> scenarios;
   std::string defaultScenario;
 
-  int coordinates() const {
+  /// The link model's coordinates N = n + sum m_i (theta, delta).
+  int linkCoordinates() const {
     int n = static_cast<int>(arm.links.size());
     for (const auto& l : arm.links) n += l.modes;
     return n;
+  }
+  /// True if the joints are elastic (every links[i].joint given): the state is then
+  /// x = (theta, delta, theta_m), an ElasticJointArm's.
+  bool elasticJoints() const { return !arm.links.empty() && arm.links.front().joint.has_value(); }
+  /// The coordinates of a run's state: N, and n more (theta_m) with elastic joints.
+  int coordinates() const {
+    return linkCoordinates() + (elasticJoints() ? static_cast<int>(arm.links.size()) : 0);
   }
   /// The named scenario, or the default one for an empty name; throws InputError.
   const Scenario& scenario(const std::string& name) const;

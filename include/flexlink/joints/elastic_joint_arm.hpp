@@ -85,6 +85,10 @@ class ElasticJointArm {
   int coordinates() const noexcept { return links_.coordinates() + links_.links(); }
   ArmModel model() const noexcept { return links_.model(); }
   bool usesRecursion() const noexcept { return links_.usesRecursion(); }
+  int modes(int link) const noexcept { return links_.modes(link); }
+  int offset(int link) const noexcept { return links_.offset(link); }
+  int linkOfCoordinate(int k) const noexcept { return links_.linkOfCoordinate(k); }
+  const LinkParameters& link(int i) const noexcept { return links_.link(i); }
   RotorCoupling coupling() const noexcept { return coupling_; }
   /// 1 for the complete model, 0 for the reduced one (the rotor cross term's factor c).
   double couplingFactor() const noexcept { return coupling_ == RotorCoupling::Complete; }
@@ -111,5 +115,12 @@ class ElasticJointArm {
   JointVector stiffness_, damping_, motorInertia_, gearRatio_, viscous_, coulomb_, smoothing_;
   CarrierMatrix carrier_;
 };
+
+/// Name of coordinate k of x: the link model's names, then "theta_m1".."theta_mn".
+template <class LinkArm>
+std::string coordinateName(const ElasticJointArm<LinkArm>& arm, int k) {
+  if (k >= arm.linkCoordinates()) return "theta_m" + std::to_string(k - arm.linkCoordinates() + 1);
+  return coordinateName(arm.linkArm(), k);
+}
 
 }  // namespace flexlink
