@@ -115,7 +115,7 @@ if(FLEXLINK_INSTALL AND FLEXLINK_WITH_CVODE)
 endif()
 if(FLEXLINK_BUILD_TOOLS)
   find_package(nlohmann_json 3.10 REQUIRED)
-  flexlink_add_test(test_cli LIBS nlohmann_json::nlohmann_json)
+  flexlink_add_test(test_cli LIBS nlohmann_json::nlohmann_json flexlink_arm_file)
   target_compile_definitions(test_cli PRIVATE FLEXLINK_CLI="$<TARGET_FILE:flexlink_cli>"
                                               FLEXLINK_EXAMPLES="${PROJECT_SOURCE_DIR}/examples")
   add_dependencies(test_cli flexlink_cli)

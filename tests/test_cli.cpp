@@ -8,6 +8,9 @@
 #include <sstream>
 
 #include "cli_support.hpp"
+#include "flexlink/flexlink.hpp"
+#include "flexlink/io/arm_file.hpp"
+#include "flexlink/simulate/cvode.hpp"
 #include "support.hpp"
 
 namespace fs = std::filesystem;
@@ -518,4 +521,70 @@ TEST_CASE("flexlink sweep writes one row per case; shards concatenate to the tab
     CHECK(e.status == 2);
   }
   CHECK(run("sweep '" + kPaper + "'").status == 2);  // no sweep file
+}
+
+TEST_CASE("elastic joints from the arm file: motor columns, motor torques, refusals by key",
+          "[cli][joints]") {
+  const std::string file = std::string(FLEXLINK_EXAMPLES) + "/elastic_joints.yaml";
+  const fs::path csv = scratch() / "elastic_fig9.csv";
+  const Run r = run("simulate '" + file + "' -o '" + csv.string() + "'");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  std::string header;
+  const auto rows = readCsv(csv, header);
+  REQUIRE(rows.size() == 2001);
+  const int N = 8;  // theta1, theta2, four deflections, theta_m1, theta_m2
+  CHECK(header.rfind("t,theta1,theta2,delta1_1,delta1_2,delta2_1,delta2_2,theta_m1,theta_m2,"
+                     "dtheta1,",
+                     0) == 0);
+  CHECK(header.find(",dtheta_m2,tip_x,tip_y,energy,u1,u2,tip_deflection1,tip_deflection2") !=
+        std::string::npos);
+  CHECK(rows[100][4 + 2 * N] == 0.004);   // u1 at 0.1 s: the motor torque of the file
+  CHECK(rows[700][5 + 2 * N] == -0.004);  // u2 at 0.7 s
+  // the run equals the library's on the same parameters (the CLI's plumbing: columns, inputs)
+  // to the tolerances (the CLI is built for this processor, FLEXLINK_NATIVE: other roundings
+  // that CVODE's step control amplifies, 1e-8 relative here)
+  const flexlink::tools::ArmFile arm = flexlink::tools::readArmFile(file);
+  const flexlink::tools::Scenario& s = arm.scenario("fig9");
+  flexlink::ArmParameters p = arm.arm;
+  p.damping = s.damping;
+  const flexlink::ElasticJointArm<flexlink::DynamicArm> library(p);
+  flexlink::Trajectory<flexlink::ElasticJointArm<flexlink::DynamicArm>> expected;
+  flexlink::simulateCvode(library, s.q0, s.qd0, *s.torque, s.cvodeOptions(), expected,
+                          s.torque->discontinuities());
+  REQUIRE(expected.size() == rows.size());
+  for (const std::size_t k : {std::size_t{500}, std::size_t{2000}}) {
+    for (int c = 0; c < N; ++c) {
+      INFO("row " << k << ", column " << c + 1);
+      CHECK(rows[k][1 + c] == Approx(expected.q[k](c)).epsilon(1e-6).margin(1e-9));
+      CHECK(rows[k][1 + N + c] == Approx(expected.qd[k](c)).epsilon(1e-6).margin(1e-7));
+    }
+  }
+  // the gear's output follows the link within the twist tau / k: a few mrad here
+  double twist = 0.0;
+  for (const auto& row : rows) twist = std::max(twist, std::abs(row[7] / 50.0 - row[1]));
+  CHECK(twist > 1e-3);
+  CHECK(twist < 2e-2);
+
+  const std::string text = slurp(file);
+  const auto without = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const auto at = t.find(from);
+    REQUIRE(at != std::string::npos);
+    return t.replace(at, from.size(), to);
+  };
+  expectBadInput("mixed_joints", without(",\n     joint: *gear}", "}"), "simulate",
+                 {"mixed_joints.yaml:", "links[1]", "all rigid or all elastic"});
+  expectBadInput("joint_stiffness", without("stiffness: 50.0", "stiffness: -5"), "simulate",
+                 {"joint_stiffness.yaml:", "links[0].joint.stiffness", "-5"});
+  expectBadInput("joint_key", without("gear_ratio: 50", "gear_raito: 50"), "simulate",
+                 {"joint_key.yaml:", "links[0].joint.gear_raito", "gear_ratio"});
+  expectBadInput("joint_coupling", without("rotor_coupling: complete", "rotor_coupling: full"),
+                 "simulate", {"joint_coupling.yaml:", "rotor_coupling", "reduced"});
+  expectBadInput("joint_computed",
+                 without("controller: {type: pd,", "controller: {type: computed_torque,"),
+                 "simulate", {"joint_computed.yaml:", "controller.type", "rigid joints"});
+  expectBadInput("joint_eval", text, "eval", {"joint_eval.yaml:", "links[0].joint"});
+  expectBadInput("rigid_coupling", slurp(kPaper) + "rotor_coupling: reduced\n", "simulate",
+                 {"rigid_coupling.yaml:", "rotor_coupling", "has none"});
 }

@@ -311,7 +311,9 @@ def joint_positions(arm: Arm, q) -> np.ndarray:
 
 def holding_equilibrium(arm: Arm, theta):
     """(q, u): the deflections at rest with the joints held at theta under gravity
-    (K delta + g_delta = 0, Newton) and the holding torques u = g_theta."""
+    (K delta + g_delta = 0, Newton) and the holding torques u = g_theta. With elastic joints
+    q also holds the motor angles theta_m = r (theta + tau / k) and u the motor torques
+    tau / r."""
     return _core.holding_equilibrium(arm, theta)
 
 
@@ -354,7 +356,8 @@ def rk4_linearization(arm: Arm, dt: float, q, qd, u):
 
 def arm_modes(arm: Arm, q0, joints_clamped: bool = True):
     """(frequencies [Hz], mode vectors as columns) of the arm linearised at the equilibrium q0
-    (the paper's Sec. VI): joints clamped (deflections only) or free."""
+    (the paper's Sec. VI): joints clamped (deflections only) or free. With elastic joints
+    `joints_clamped` clamps the motors (theta_m held, the links swing on the joint springs)."""
     return _core.arm_modes(arm, q0, joints_clamped)
 
 
@@ -418,7 +421,16 @@ class Trajectory:
     @property
     def delta(self) -> np.ndarray:
         """Deflection coordinates (S, N - n)."""
-        return self.q[:, self.u.shape[1]:]
+        n = self.u.shape[1]
+        return self.q[:, n:self.q.shape[1] - self._motors()]
+
+    @property
+    def theta_m(self) -> np.ndarray:
+        """Motor angles (S, n) [rad] of an arm with elastic joints; (S, 0) with rigid joints."""
+        return self.q[:, self.q.shape[1] - self._motors():]
+
+    def _motors(self) -> int:
+        return sum(1 for name in self.coordinate_names if name.startswith("theta_m"))
 
     def relative_energy_drift(self) -> float:
         """max |E(t) - E(0)| / |E(0)| (|E - E0| if E0 = 0)."""
