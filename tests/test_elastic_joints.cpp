@@ -500,3 +500,57 @@ TEST_CASE("motor-side PD on elastic joints: regulation, and gravity compensation
     }
   }
 }
+
+TEST_CASE("elastic-joint inverse dynamics and forward-dynamics derivatives",
+          "[joints][derivatives]") {
+  // inverse dynamics at forward dynamics' x'' gives (0, u); the derivatives equal central
+  // differences of forward dynamics, for the three models and both couplings, with joint
+  // damping, friction and gravity
+  std::mt19937 rng(11);
+  for (const ArmModel model : kModels) {
+    for (const RotorCoupling coupling : kCouplings) {
+      INFO(modelName(model) << (coupling == RotorCoupling::Complete ? ", complete" : ", reduced"));
+      ArmParameters p = elasticPaperArm(model, coupling);
+      p.gravity = {0.0, -9.81};
+      p.damping.structural = Damping::Structural::SqrtStiffness;
+      for (auto& link : p.links) {
+        link.rigidity = 100.0;
+        link.joint->damping = 0.05;
+        link.joint->friction = {2e-5, 1e-3, 0.5};
+      }
+      const ElasticArm arm(p);
+      Eigen::VectorXd x, xd;
+      randomState(rng, arm, x, xd);
+      const Eigen::VectorXd u = randomVector(rng, 2, 0.01);
+      const Eigen::VectorXd xdd = forwardDynamics(arm, x, xd, u);
+      const Eigen::VectorXd F = inverseDynamics(arm, x, xd, xdd);
+      Eigen::VectorXd expected = Eigen::VectorXd::Zero(8);
+      expected.tail(2) = u;
+      CHECK((F - expected).cwiseAbs().maxCoeff() <= 1e-10 * (1.0 + xdd.cwiseAbs().maxCoeff()));
+
+      ForwardDynamicsDerivatives<ElasticArm> d;
+      REQUIRE(forwardDynamicsDerivatives(arm, x, xd, u, d));
+      CHECK((d.qdd - xdd).cwiseAbs().maxCoeff() <= 1e-12 * xdd.cwiseAbs().maxCoeff());
+      const double h = 1e-6;
+      for (int k = 0; k < 8; ++k) {
+        const Eigen::VectorXd e = h * Eigen::VectorXd::Unit(8, k);
+        const Eigen::VectorXd dx =
+            (forwardDynamics(arm, x + e, xd, u) - forwardDynamics(arm, x - e, xd, u)) / (2 * h);
+        const Eigen::VectorXd dv =
+            (forwardDynamics(arm, x, xd + e, u) - forwardDynamics(arm, x, xd - e, u)) / (2 * h);
+        INFO("coordinate " << k);
+        CHECK((d.dqddDq.col(k) - dx).cwiseAbs().maxCoeff() <=
+              1e-6 * (1.0 + d.dqddDq.cwiseAbs().maxCoeff()));
+        CHECK((d.dqddDqd.col(k) - dv).cwiseAbs().maxCoeff() <=
+              1e-6 * (1.0 + d.dqddDqd.cwiseAbs().maxCoeff()));
+      }
+      for (int i = 0; i < 2; ++i) {
+        const Eigen::VectorXd e = 1e-4 * Eigen::VectorXd::Unit(2, i);  // (x'' is linear in u)
+        const Eigen::VectorXd du =
+            (forwardDynamics(arm, x, xd, u + e) - forwardDynamics(arm, x, xd, u - e)) / 2e-4;
+        CHECK((d.dqddDu.col(i) - du).cwiseAbs().maxCoeff() <=
+              1e-8 * d.dqddDu.cwiseAbs().maxCoeff());
+      }
+    }
+  }
+}

@@ -27,6 +27,7 @@
 #include "flexlink/core/cholesky.hpp"
 #include "flexlink/core/exception.hpp"
 #include "flexlink/joints/elastic_joint_arm.hpp"
+#include "flexlink/joints/elastic_joint_derivatives.hpp"
 #include "flexlink/joints/elastic_joint_dynamics.hpp"
 #include "flexlink/joints/elastic_joint_linearization.hpp"
 #include "flexlink/joints/elastic_joint_statics.hpp"

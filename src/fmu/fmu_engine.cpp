@@ -96,6 +96,9 @@ std::unique_ptr<Engine> fixed(const ArmParameters& p) {
 }  // namespace
 
 std::unique_ptr<Engine> makeEngine(const ArmParameters& p) {
+  if (!p.links.empty() && p.links.front().joint)
+    return std::make_unique<ArmEngine<ElasticJointArm<DynamicArm>>>(p,
+                                                                    "ElasticJointArm<DynamicArm>");
   if (auto e = fixed<2, 2>(p)) return e;
   if (auto e = fixed<1, 3>(p)) return e;
   return std::make_unique<ArmEngine<DynamicArm>>(p, "DynamicArm");

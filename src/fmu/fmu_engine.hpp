@@ -33,7 +33,7 @@ class Engine {
 };
 
 /// The engine of `parameters`' arm: a fixed-size type for the paper's arm size (2 links x 2
-/// modes) and 1 x 3, DynamicArm for the others.
+/// modes) and 1 x 3, DynamicArm for the others, ElasticJointArm<DynamicArm> with elastic joints.
 std::unique_ptr<Engine> makeEngine(const ArmParameters& parameters);
 
 }  // namespace flexlink::fmu

@@ -59,12 +59,16 @@ Instance::Instance(std::string name, fmi2Type type, const std::string& guid,
       type_(type),
       callbacks_(callbacks),
       arm_(armOf(readResources(resources))),
+      elastic_(arm_.parameters().links.front().joint
+                   ? std::optional<ElasticJointArm<DynamicArm>>(arm_.parameters())
+                   : std::nullopt),
       engine_(makeEngine(arm_.parameters())),
       layout_(makeLayout(arm_.links(),
                          [&] {
                            std::vector<std::string> names;
-                           for (int k = 0; k < arm_.coordinates(); ++k)
-                             names.push_back(coordinateName(arm_, k));
+                           for (int k = 0; k < coordinates(); ++k)
+                             names.push_back(elastic_ ? coordinateName(*elastic_, k)
+                                                      : coordinateName(arm_, k));
                            return names;
                          }())),
       jacobians_(arm_) {
@@ -76,7 +80,7 @@ Instance::Instance(std::string name, fmi2Type type, const std::string& guid,
 }
 
 void Instance::reset() noexcept {
-  const int N = arm_.coordinates();
+  const int N = coordinates();
   q_.setZero(N);
   qd_.setZero(N);
   qdd_.setZero(N);
@@ -133,7 +137,18 @@ bool Instance::evaluate() noexcept {
 
 bool Instance::derivatives() noexcept {
   if (differentiated_) return true;
-  if (!forwardDynamicsDerivatives(arm_, jacobians_, q_, qd_, u_)) {
+  bool ok = false;
+  if (elastic_) {
+    try {  // (run-time sizes: the elastic arm's derivatives allocate)
+      ok = forwardDynamicsDerivatives(*elastic_, q_, qd_, u_, elasticJacobians_);
+    } catch (const std::exception& e) {
+      log(fmi2Error, std::string("directional derivative: ") + e.what());
+      return false;
+    }
+  } else {
+    ok = forwardDynamicsDerivatives(arm_, jacobians_, q_, qd_, u_);
+  }
+  if (!ok) {
     log(fmi2Error, "directional derivative: B(q) is not positive definite at t = " +
                        std::to_string(t_) + " s");
     return false;
@@ -146,9 +161,10 @@ bool Instance::outputs(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                        Eigen::VectorXd& y) const {
   const int n = arm_.links();
   y.resize(layout_.outputs());
-  y.head<2>() = tipPosition(arm_, q);
-  y.segment(2, n) = tipDeflections(arm_, q);
-  y(2 + n) = totalEnergy(arm_, q, qd);
+  const int N = arm_.coordinates();
+  y.head<2>() = tipPosition(arm_, q.head(N));
+  y.segment(2, n) = tipDeflections(arm_, q.head(N));
+  y(2 + n) = elastic_ ? totalEnergy(*elastic_, q, qd) : totalEnergy(arm_, q, qd);
   return y.allFinite();
 }
 
@@ -295,7 +311,7 @@ fmi2Status Instance::setStates(const fmi2Real x[], std::size_t n) noexcept {
                 std::to_string(n));
   const Eigen::Map<const Eigen::VectorXd> states(x, static_cast<Eigen::Index>(n));
   if (!states.allFinite()) return fail("fmi2SetContinuousStates: a state is not finite");
-  const int N = arm_.coordinates();
+  const int N = coordinates();
   q_ = states.head(N);
   qd_ = states.tail(N);
   evaluated_ = differentiated_ = false;
@@ -306,7 +322,7 @@ fmi2Status Instance::getStates(fmi2Real x[], std::size_t n) noexcept {
   if (n != states() || (n > 0 && !x))
     return fail("fmi2GetContinuousStates: expected " + std::to_string(states()) + " states, got " +
                 std::to_string(n));
-  const int N = arm_.coordinates();
+  const int N = coordinates();
   Eigen::Map<Eigen::VectorXd>(x, N) = q_;
   Eigen::Map<Eigen::VectorXd>(x + N, N) = qd_;
   return fmi2OK;
@@ -317,7 +333,7 @@ fmi2Status Instance::getDerivatives(fmi2Real dx[], std::size_t n) noexcept {
     return fail("fmi2GetDerivatives: expected " + std::to_string(states()) + " derivatives, got " +
                 std::to_string(n));
   if (!evaluate()) return fmi2Error;
-  const int N = arm_.coordinates();
+  const int N = coordinates();
   Eigen::Map<Eigen::VectorXd>(dx, N) = qd_;
   Eigen::Map<Eigen::VectorXd>(dx + N, N) = qdd_;
   return fmi2OK;
@@ -359,9 +375,12 @@ fmi2Status Instance::directionalDerivative(const fmi2ValueReference unknown[], s
   }
   if (needJacobians) {
     if (!derivatives()) return fmi2Error;
-    dqdd_.noalias() = jacobians_.dqddDq * dq_;
-    dqdd_.noalias() += jacobians_.dqddDqd * dqd_;
-    dqdd_.noalias() += jacobians_.dqddDu * du_;
+    const auto& J = elastic_ ? elasticJacobians_.dqddDq : jacobians_.dqddDq;
+    const auto& Jd = elastic_ ? elasticJacobians_.dqddDqd : jacobians_.dqddDqd;
+    const auto& Ju = elastic_ ? elasticJacobians_.dqddDu : jacobians_.dqddDu;
+    dqdd_.noalias() = J * dq_;
+    dqdd_.noalias() += Jd * dqd_;
+    dqdd_.noalias() += Ju * du_;
   }
   if (needOutputs) {  // central differences of the outputs (smooth in q, qd; u does not enter)
     const double scale =

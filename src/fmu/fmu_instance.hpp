@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -64,7 +65,11 @@ class Instance {
   /// Back to the state after instantiation (start values, time 0).
   void reset() noexcept;
   double time() const noexcept { return t_; }
-  std::size_t states() const noexcept { return 2 * static_cast<std::size_t>(arm_.coordinates()); }
+  std::size_t states() const noexcept { return 2 * static_cast<std::size_t>(coordinates()); }
+  /// The state's coordinates: the link model's, and the motor angles with elastic joints.
+  int coordinates() const noexcept {
+    return elastic_ ? elastic_->coordinates() : arm_.coordinates();
+  }
   /// The arm type the derivatives and steps run on (fmu_engine.hpp).
   std::string engine() const { return engine_->name(); }
 
@@ -81,9 +86,12 @@ class Instance {
   fmi2Type type_;
   const fmi2CallbackFunctions* callbacks_;
   DynamicArm arm_;  ///< names, outputs and Jacobians; the engine evaluates and steps
+  /// with elastic joints (links[i].joint): the arm with them (names, outputs, Jacobians)
+  std::optional<ElasticJointArm<DynamicArm>> elastic_;
   std::unique_ptr<Engine> engine_;
   Layout layout_;
   DerivativesData<DynamicArm> jacobians_;
+  ForwardDynamicsDerivatives<ElasticJointArm<DynamicArm>> elasticJacobians_;
   Eigen::VectorXd q_, qd_, u_, qdd_, y_;
   /// directionalDerivative's scratch, sized at instantiation: the known directions, the
   /// derivatives' and the outputs' answers, the states either side of the outputs' difference

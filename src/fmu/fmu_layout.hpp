@@ -52,19 +52,24 @@ struct Layout {
 };
 
 /// The layout of an arm with `links` joints whose coordinates are named `names`
-/// (theta1..thetan, delta1_1.., as coordinateName).
+/// (theta1..thetan, delta1_1.., and theta_m1..theta_mn with elastic joints, as coordinateName).
 inline Layout makeLayout(int links, const std::vector<std::string>& names) {
   Layout l;
   l.links = links;
   l.coordinates = static_cast<int>(names.size());
-  const auto isJoint = [&](int k) { return k < links; };
+  const auto isMotor = [&](int k) { return names[k].rfind("theta_m", 0) == 0; };
+  const bool motors = l.coordinates > 0 && isMotor(l.coordinates - 1);
+  const auto isJoint = [&](int k) { return k < links || isMotor(k); };
   const auto add = [&](std::string name, std::string unit, std::string description, Role role,
                        int index) {
     l.variables.push_back({static_cast<unsigned>(l.variables.size()), std::move(name),
                            std::move(unit), std::move(description), role, index});
   };
   for (int k = 0; k < l.coordinates; ++k)
-    add(names[k], isJoint(k) ? "rad" : "m", isJoint(k) ? "joint angle" : "deflection coordinate",
+    add(names[k], isJoint(k) ? "rad" : "m",
+        isMotor(k)   ? "motor angle"
+        : isJoint(k) ? "joint angle"
+                     : "deflection coordinate",
         Role::Position, k);
   for (int k = 0; k < l.coordinates; ++k)
     add("d" + names[k], isJoint(k) ? "rad/s" : "m/s", "rate of " + names[k], Role::Rate, k);
@@ -73,8 +78,8 @@ inline Layout makeLayout(int links, const std::vector<std::string>& names) {
   for (int k = 0; k < l.coordinates; ++k)
     add("der(d" + names[k] + ")", isJoint(k) ? "rad/s2" : "m/s2", "", Role::DerRate, k);
   for (int i = 0; i < links; ++i)
-    add("u" + std::to_string(i + 1), "N.m", "torque at joint " + std::to_string(i + 1), Role::Input,
-        i);
+    add("u" + std::to_string(i + 1), "N.m",
+        (motors ? "torque of motor " : "torque at joint ") + std::to_string(i + 1), Role::Input, i);
   add("tip_x", "m", "tip position", Role::Output, 0);
   add("tip_y", "m", "tip position", Role::Output, 1);
   for (int i = 0; i < links; ++i)

@@ -95,10 +95,6 @@ std::string identifierOf(const std::string& fmuPath) {
 Written writeFmu(const tools::ArmFile& file, const std::vector<tools::Override>& overrides,
                  const std::string& modelIdentifier, const std::string& binary,
                  const std::string& zipPath) {
-  if (file.elasticJoints())
-    throw tools::InputError(file.located(
-        "links[0].joint: the FMU has the states (q, qd) of rigid joints; an arm with elastic "
-        "joints is not exported yet (docs/fmu.md)"));
   // the tables the arm file reads travel with it, below resources/
   const fs::path armDirectory = fs::absolute(file.path).parent_path();
   std::vector<std::pair<std::string, std::string>> tables;  // (name in resources/, path)
@@ -116,7 +112,12 @@ Written writeFmu(const tools::ArmFile& file, const std::vector<tools::Override>&
   const DynamicArm arm(p);
   requireWellConditioned(arm);
   std::vector<std::string> names;
-  for (int k = 0; k < arm.coordinates(); ++k) names.push_back(coordinateName(arm, k));
+  if (file.elasticJoints()) {
+    const ElasticJointArm<DynamicArm> elastic(p);
+    for (int k = 0; k < elastic.coordinates(); ++k) names.push_back(coordinateName(elastic, k));
+  } else {
+    for (int k = 0; k < arm.coordinates(); ++k) names.push_back(coordinateName(arm, k));
+  }
   const Layout layout = makeLayout(arm.links(), names);
   std::string overridesText;  // (one per line: resources/overrides.txt)
   for (const tools::Override& o : overrides) {

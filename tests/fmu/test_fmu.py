@@ -18,6 +18,7 @@ from fmpy.validation import validate_fmu
 CLI = os.environ["FLEXLINK_CLI"]
 EXAMPLES = pathlib.Path(os.environ["FLEXLINK_EXAMPLES"])
 PAPER = EXAMPLES / "de_luca_siciliano_1991.yaml"
+ELASTIC = EXAMPLES / "elastic_joints.yaml"
 
 # Fig. 9: 0.2 N m at both joints, -0.2 N m from 0.5 s, 0 from 1 s (times repeated at the steps)
 FIG9 = np.array([(0.0, 0.2, 0.2), (0.5, 0.2, 0.2), (0.5, -0.2, -0.2), (1.0, -0.2, -0.2),
@@ -54,14 +55,15 @@ def fmus(tmp_path_factory):
     made = {}
     for name, arm, extra in [("paper", PAPER, []),
                              ("three_link", EXAMPLES / "three_link.yaml", []),
-                             ("nonlinear", EXAMPLES / "nonlinear_two_link.yaml", [])]:
+                             ("nonlinear", EXAMPLES / "nonlinear_two_link.yaml", []),
+                             ("elastic", ELASTIC, [])]:
         path = tmp / f"{name}.fmu"
         cli("fmu", arm, "-o", path, *extra)
         made[name] = path
     return tmp, made
 
 
-@pytest.mark.parametrize("name", ["paper", "three_link", "nonlinear"])
+@pytest.mark.parametrize("name", ["paper", "three_link", "nonlinear", "elastic"])
 def test_validate_fmu_finds_no_problem(fmus, name):
     _, made = fmus
     problems = validate_fmu(str(made[name]))
@@ -162,6 +164,37 @@ def test_model_exchange_under_fmpys_cvode_reproduces_flexlink_simulate(fmus):
         np.testing.assert_allclose(at, reference[name], rtol=0, atol=1e-6, err_msg=name)
 
 
+def test_elastic_joints_under_both_interfaces_reproduce_flexlink_simulate(fmus):
+    # the arm with elastic joints: its motor angles are states, its inputs the motor torques
+    tmp, made = fmus
+    description = read_model_description(str(made["elastic"]))
+    names = [v.name for v in description.modelVariables]
+    assert "theta_m1" in names and "dtheta_m2" in names and len(description.derivatives) == 16
+    cli("simulate", ELASTIC, "--scenario", "fig9", "--rtol", "1e-11", "--atol", "1e-13",
+        "--output-step", "0.01", "-o", tmp / "elastic.csv")
+    reference = csv(tmp / "elastic.csv")
+    motors = FIG9.copy()
+    motors["u1"] /= 50.0  # the file's 0.004 N m at the motors
+    motors["u2"] /= 50.0
+    wanted = ["theta1", "theta2", "theta_m1", "tip_x", "tip_y"]
+    cs = simulate_fmu(str(made["elastic"]), fmi_type="CoSimulation", stop_time=2.0,
+                      output_interval=0.01, input=motors, relative_tolerance=1e-10,
+                      start_values={"integrator": 2, "cvode_atol": 1e-12}, output=wanted)
+    rows = last_rows_at(cs["time"], reference["t"])
+    for name in wanted:
+        scale = 50.0 if name == "theta_m1" else 1.0
+        np.testing.assert_allclose(cs[name][rows], reference[name], rtol=0, atol=1e-7 * scale,
+                                   err_msg=name)
+    me = simulate_fmu(str(made["elastic"]), fmi_type="ModelExchange", solver="CVode",
+                      relative_tolerance=1e-11, stop_time=2.0, output_interval=0.01,
+                      input=motors, output=wanted)
+    times = np.asarray(me["time"])
+    for name in wanted:
+        scale = 50.0 if name == "theta_m1" else 1.0
+        at = np.interp(reference["t"], times, me[name])
+        np.testing.assert_allclose(at, reference[name], rtol=0, atol=1e-6 * scale, err_msg=name)
+
+
 def states_array(values):
     return (ctypes.c_double * len(values))(*values)
 
@@ -183,17 +216,22 @@ def instantiate(path, kind, tmp, label):
     return description, unzipped, fmu
 
 
-def test_directional_derivatives_equal_central_differences(fmus):
+@pytest.mark.parametrize("name", ["paper", "elastic"])
+def test_directional_derivatives_equal_central_differences(fmus, name):
     tmp, made = fmus
-    description, _, fmu = instantiate(made["paper"], "me", tmp, "jacobian")
+    description, _, fmu = instantiate(made[name], "me", tmp, "jacobian-" + name)
     refs = {v.name: v.valueReference for v in description.modelVariables}
     fmu.instantiate()
     initialise(fmu)
     fmu.enterContinuousTimeMode()
-    n_states = 12
+    n_states = len(description.derivatives)
     rng = np.random.default_rng(7)
     x = np.concatenate([rng.uniform(-0.5, 0.5, 2), rng.uniform(-0.01, 0.01, 4),
                         rng.uniform(-1, 1, 6)])
+    if name == "elastic":  # the motors near r theta (the springs twisted a little), their rates
+        x = np.concatenate([x[:6], 50 * x[:2] + rng.uniform(-0.2, 0.2, 2), x[6:12],
+                            50 * x[6:8] + rng.uniform(-5, 5, 2)])
+    assert len(x) == n_states
     fmu.setReal([refs["u1"], refs["u2"]], [0.13, -0.07])
     fmu.setContinuousStates(states_array(x), n_states)
     ders = [d.variable.valueReference for d in description.derivatives]

@@ -44,6 +44,7 @@ class ElasticJointArm {
   using JointVector = typename LinkArm::JointVector;  ///< motor torques, joint quantities
   using LinkVector = typename LinkArm::Vector;
   using CarrierMatrix = Eigen::Matrix<double, n, linkSize>;  ///< A: rows a_i^T
+  using InputMatrix = Eigen::Matrix<double, size, n>;        ///< x'' per motor torque
 
   /// The link model of `p` with the elastic joint of every links[i].joint; throws
   /// InvalidParameter naming a link without one (every joint elastic, or use Arm).
