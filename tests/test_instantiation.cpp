@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include "flexlink/flexlink.hpp"
+#include "flexlink/joints/elastic_joint_derivatives.hpp"
 #include "flexlink/joints/elastic_joint_dynamics.hpp"
+#include "flexlink/joints/elastic_joint_linearization.hpp"
 #include "flexlink/simulate/inputs.hpp"
 #include "flexlink/simulate/paper_runs.hpp"
 #include "flexlink/simulate/rk4.hpp"
@@ -44,6 +46,19 @@ template bool forwardDynamics(const E22&, ArmData<E22>&, const Eigen::MatrixBase
                               const Eigen::MatrixBase<Eigen::Vector2d>&) noexcept;
 template double totalEnergy(const E22&, const Eigen::MatrixBase<E22::Vector>&,
                             const Eigen::MatrixBase<E22::Vector>&) noexcept;
+template StaticEquilibrium<E22> holdingEquilibrium(const E22&,
+                                                   const Eigen::MatrixBase<Eigen::Vector2d>&,
+                                                   const NewtonOptions&);
+template Linearization<E22> linearize(const E22&, const Eigen::MatrixBase<E22::Vector>&,
+                                      const Eigen::MatrixBase<Eigen::Vector2d>&);
+template ArmModes armModes(const E22&, const Eigen::MatrixBase<E22::Vector>&, bool);
+template E22::Vector inverseDynamics(const E22&, const Eigen::MatrixBase<E22::Vector>&,
+                                     const Eigen::MatrixBase<E22::Vector>&,
+                                     const Eigen::MatrixBase<E22::Vector>&);
+template bool forwardDynamicsDerivatives(const E22&, const Eigen::MatrixBase<E22::Vector>&,
+                                         const Eigen::MatrixBase<E22::Vector>&,
+                                         const Eigen::MatrixBase<Eigen::Vector2d>&,
+                                         ForwardDynamicsDerivatives<E22>&);
 
 using A22 = Arm<2, 2>;
 template A22::Matrix inertia(const A22&, const Eigen::MatrixBase<A22::Vector>&) noexcept;
