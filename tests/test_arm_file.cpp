@@ -101,3 +101,39 @@ TEST_CASE("conditioning: well-posed arms pass, numerically singular ones are nam
   CHECK_THROWS_WITH(requireWellConditioned(DynamicArm(skewed)),
                     Catch::Contains("links[0]") && Catch::Contains("not orthogonal"));
 }
+
+TEST_CASE("links[i].joint reads every value, with the defaults of JointParameters",
+          "[arm_file][joints]") {
+  const tools::ArmFile file = tools::readArmText(
+      "links:\n"
+      "  - {length: 0.5, density: 0.2, rigidity: 1, modes: 1,\n"
+      "     joint: {stiffness: 80, damping: 0.1, motor_inertia: 3.0e-5, gear_ratio: 100,\n"
+      "             friction: {viscous: 1.0e-4, coulomb: 0.002, smoothing: 0.2}}}\n"
+      "  - {length: 0.4, density: 0.2, rigidity: 1, modes: 0,\n"
+      "     joint: {stiffness: 20, motor_inertia: 1.0e-5}}\n"
+      "rotor_coupling: reduced\n",
+      "joints.yaml");
+  REQUIRE(file.elasticJoints());
+  CHECK(file.linkCoordinates() == 3);
+  CHECK(file.coordinates() == 5);
+  CHECK(file.arm.rotorCoupling == RotorCoupling::Reduced);
+  const JointParameters& a = *file.arm.links[0].joint;
+  CHECK(a.stiffness == 80.0);
+  CHECK(a.damping == 0.1);
+  CHECK(a.motorInertia == 3.0e-5);
+  CHECK(a.gearRatio == 100.0);
+  CHECK(a.friction.viscous == 1.0e-4);
+  CHECK(a.friction.coulomb == 0.002);
+  CHECK(a.friction.smoothing == 0.2);
+  const JointParameters& b = *file.arm.links[1].joint;
+  const JointParameters defaults;
+  CHECK(b.damping == defaults.damping);
+  CHECK(b.gearRatio == defaults.gearRatio);
+  CHECK(b.friction.smoothing == defaults.friction.smoothing);
+  // a scenario's state has the motor angles: N + n entries
+  CHECK_THROWS_WITH(tools::readArmText("links:\n  - {length: 0.5, density: 0.2, rigidity: 1, "
+                                       "modes: 1, joint: {stiffness: 80, motor_inertia: 1.0e-5}}\n"
+                                       "scenarios:\n  s: {initial: {q: [0, 0]}}\n",
+                                       "short.yaml"),
+                    Catch::Contains("short.yaml:4:") && Catch::Contains("expected 3 numbers"));
+}
