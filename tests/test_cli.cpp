@@ -566,6 +566,26 @@ TEST_CASE("elastic joints from the arm file: motor columns, motor torques, refus
   CHECK(twist > 1e-3);
   CHECK(twist < 2e-2);
 
+  // arm-level modes at a held posture, motors clamped and free: the library's
+  const Run modes = run("modes '" + file + "' --arm-at 0.5,-0.3 --format json");
+  INFO(modes.err);
+  REQUIRE(modes.status == 0);
+  const auto json = nlohmann::json::parse(modes.out);
+  CHECK(json["clamped"] == "motors");
+  const auto& row = json["configurations"][0];
+  const auto held = flexlink::holdingEquilibrium(library, Eigen::Vector2d(0.5, -0.3));
+  const auto clamped = flexlink::armModes(library, held.q, true);
+  const auto unclamped = flexlink::armModes(library, held.q, false);
+  REQUIRE(row["clamped_hz"].size() == 6);
+  REQUIRE(row["free_hz"].size() == 8);
+  for (int k = 0; k < 6; ++k)
+    CHECK(row["clamped_hz"][k].get<double>() ==
+          Approx(clamped.frequencyHz(k)).epsilon(1e-9).margin(1e-12));
+  for (int k = 0; k < 8; ++k)
+    CHECK(row["free_hz"][k].get<double>() ==
+          Approx(unclamped.frequencyHz(k)).epsilon(1e-9).margin(1e-9));
+  CHECK(row["holding_torque"][0].get<double>() == Approx(held.u(0)).margin(1e-15));
+
   const std::string text = slurp(file);
   const auto without = [&](const std::string& from, const std::string& to) {
     std::string t = text;

@@ -36,6 +36,19 @@ ArmParameters elasticPaperArm(ArmModel model = ArmModel::FirstOrder,
   return p;
 }
 
+/// elasticPaperArm with lossy joints (d = 0.05 N m s/rad, viscous and Coulomb motor friction)
+/// and structural damping D = structural sqrt(K).
+ArmParameters lossyElasticArm(ArmModel model, RotorCoupling coupling, double structural) {
+  ArmParameters p = elasticPaperArm(model, coupling);
+  p.damping.structural = Damping::Structural::SqrtStiffness;
+  p.damping.value = structural;
+  for (auto& link : p.links) {
+    link.joint->damping = 0.05;
+    link.joint->friction = {2e-5, 1e-3, 0.5};
+  }
+  return p;
+}
+
 const ArmModel kModels[] = {ArmModel::FirstOrder, ArmModel::Nonlinear,
                             ArmModel::GeometricallyExact};
 const RotorCoupling kCouplings[] = {RotorCoupling::Complete, RotorCoupling::Reduced};
@@ -241,14 +254,7 @@ TEST_CASE(
       CHECK(free.relativeEnergyDrift() < 1e-8);
 
       // damped joints and links, friction, a motor torque: E(t) - E(0) = int (u . w - P) dt
-      ArmParameters p = elasticPaperArm(model, coupling);
-      p.damping.structural = Damping::Structural::SqrtStiffness;
-      p.damping.value = 0.01;
-      for (auto& link : p.links) {
-        link.joint->damping = 0.05;
-        link.joint->friction = {2e-5, 1e-3, 0.5};
-      }
-      const ElasticArm lossy(p);
+      const ElasticArm lossy(lossyElasticArm(model, coupling, 0.01));
       Eigen::VectorXd u(2);
       const auto input = [&](double t, const auto&, const auto&) -> const Eigen::VectorXd& {
         u << 0.004 * std::sin(5.0 * t), -0.003 * std::cos(3.0 * t);
@@ -405,14 +411,9 @@ TEST_CASE("a flexible link on an elastic joint: the exact frequency equation", "
 TEST_CASE("elastic-joint linearisation equals finite differences at a held posture under gravity",
           "[joints][linearization]") {
   for (const ArmModel model : kModels) {
-    ArmParameters p = elasticPaperArm(model);
+    ArmParameters p = lossyElasticArm(model, RotorCoupling::Complete, 0.0);
     p.gravity = {0.0, -9.81};
     for (auto& link : p.links) link.rigidity = 100.0;  // (EI = 1 would fold under gravity)
-    p.damping.structural = Damping::Structural::SqrtStiffness;
-    for (auto& link : p.links) {
-      link.joint->damping = 0.05;
-      link.joint->friction = {2e-5, 1e-3, 0.5};
-    }
     const ElasticArm arm(p);
     const auto eq = holdingEquilibrium(arm, Eigen::Vector2d(0.4, -0.7));
     const int size = arm.coordinates();
@@ -510,14 +511,9 @@ TEST_CASE("elastic-joint inverse dynamics and forward-dynamics derivatives",
   for (const ArmModel model : kModels) {
     for (const RotorCoupling coupling : kCouplings) {
       INFO(modelName(model) << (coupling == RotorCoupling::Complete ? ", complete" : ", reduced"));
-      ArmParameters p = elasticPaperArm(model, coupling);
+      ArmParameters p = lossyElasticArm(model, coupling, 0.0);
       p.gravity = {0.0, -9.81};
-      p.damping.structural = Damping::Structural::SqrtStiffness;
-      for (auto& link : p.links) {
-        link.rigidity = 100.0;
-        link.joint->damping = 0.05;
-        link.joint->friction = {2e-5, 1e-3, 0.5};
-      }
+      for (auto& link : p.links) link.rigidity = 100.0;
       const ElasticArm arm(p);
       Eigen::VectorXd x, xd;
       randomState(rng, arm, x, xd);
@@ -551,6 +547,31 @@ TEST_CASE("elastic-joint inverse dynamics and forward-dynamics derivatives",
         CHECK((d.dqddDu.col(i) - du).cwiseAbs().maxCoeff() <=
               1e-8 * d.dqddDu.cwiseAbs().maxCoeff());
       }
+    }
+  }
+}
+
+TEST_CASE("elastic-joint regressor: Y pi equals the inverse dynamics", "[joints][regressor]") {
+  // first-order links (the link regressor's model) with gravity, link and joint damping and
+  // friction, both couplings, random states and accelerations
+  std::mt19937 rng(13);
+  for (const RotorCoupling coupling : kCouplings) {
+    ArmParameters p = lossyElasticArm(ArmModel::FirstOrder, coupling, 0.1);
+    p.gravity = {0.0, -9.81};
+    const ElasticArm arm(p);
+    const auto layout = regressorLayout(arm);
+    const Eigen::VectorXd pi = regressorParameters(arm);
+    REQUIRE(static_cast<Eigen::Index>(layout.size()) == pi.size());
+    CHECK(layout.back().description == "friction coulomb of joint 2");
+    Eigen::MatrixXd Y(8, pi.size());
+    for (int trial = 0; trial < 5; ++trial) {
+      Eigen::VectorXd x, xd;
+      randomState(rng, arm, x, xd);
+      const Eigen::VectorXd xdd = randomVector(rng, 8, 2.0);
+      regressor(arm, x, xd, xdd, Y);
+      const Eigen::VectorXd F = inverseDynamics(arm, x, xd, xdd);
+      INFO("trial " << trial);
+      CHECK((Y * pi - F).cwiseAbs().maxCoeff() <= 1e-11 * (1.0 + F.cwiseAbs().maxCoeff()));
     }
   }
 }

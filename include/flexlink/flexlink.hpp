@@ -30,5 +30,6 @@
 #include "flexlink/joints/elastic_joint_derivatives.hpp"
 #include "flexlink/joints/elastic_joint_dynamics.hpp"
 #include "flexlink/joints/elastic_joint_linearization.hpp"
+#include "flexlink/joints/elastic_joint_regressor.hpp"
 #include "flexlink/joints/elastic_joint_statics.hpp"
 #include "flexlink/version.hpp"

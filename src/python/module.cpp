@@ -194,9 +194,10 @@ const DynamicArm& rigid(const LoadedArm& a, const char* what) {
   if (a.elastic())
     throw InvalidParameter(std::string(what) +
                            ": a function of the rigid-joint model; this arm has elastic joints "
-                           "(links[i].joint), for which flexlink has forward_dynamics, inertia, "
-                           "tip_position, tip_deflections, the energies, holding_equilibrium, "
-                           "linearize, arm_modes and simulate");
+                           "(links[i].joint), for which flexlink has forward_dynamics, "
+                           "inverse_dynamics, inertia, tip_position, tip_deflections, the "
+                           "energies, holding_equilibrium, linearize, arm_modes, the regressor "
+                           "and simulate");
   return a.dynamic();
 }
 
@@ -428,16 +429,18 @@ PYBIND11_MODULE(_flexlink, m) {
                            a.forwardDynamicsRows(Q.data, V.data, U.data, out);
                          });
         });
-  m.def("inverse_dynamics", [](const LoadedArm& a, const py::handle& q, const py::handle& qd,
-                               const py::handle& qdd) {
-    return rowwise(a, q, qd, qdd, a.coordinates(), "qdd", a.coordinates(),
-                   [&](const Rows& Q, const Rows& V, const Rows& A, long rows, RowMatrix& out) {
-                     for (long r = 0; r < rows; ++r)
-                       out.row(r) = inverseDynamics(rigid(a, "inverse_dynamics"), Q.row(r),
-                                                    V.row(r), A.row(r))
-                                        .transpose();
-                   });
-  });
+  m.def("inverse_dynamics",
+        [](const LoadedArm& a, const py::handle& q, const py::handle& qd, const py::handle& qdd) {
+          return rowwise(
+              a, q, qd, qdd, a.coordinates(), "qdd", a.coordinates(),
+              [&](const Rows& Q, const Rows& V, const Rows& A, long rows, RowMatrix& out) {
+                for (long r = 0; r < rows; ++r)
+                  out.row(r) =
+                      onArm(a, [&](const auto& arm) {
+                        return Eigen::VectorXd(inverseDynamics(arm, Q.row(r), V.row(r), A.row(r)));
+                      }).transpose();
+              });
+        });
   m.def("joint_space_inverse_dynamics", [](const LoadedArm& a, const py::handle& q,
                                            const py::handle& qd, const py::handle& thetaDDot) {
     const Eigen::VectorXd qv = asVector(q, a.coordinates(), "q"),
@@ -583,24 +586,29 @@ PYBIND11_MODULE(_flexlink, m) {
     return d;
   });
 
-  // The regressor Y(q, qd, qdd) pi = B qdd + h + K q + D qd (first-order model).
+  // The regressor Y(q, qd, qdd) pi = B qdd + h + K q + D qd (first-order model; with elastic
+  // joints also the joints' parameters).
   m.def("regressor",
         [](const LoadedArm& a, const py::handle& q, const py::handle& qd, const py::handle& qdd) {
           const long N = a.coordinates();
-          const auto layout = regressorLayout(rigid(a, "regressor"));
-          Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(N, static_cast<long>(layout.size()));
-          regressor(rigid(a, "regressor"), asVector(q, N, "q"), asVector(qd, N, "qd"),
-                    asVector(qdd, N, "qdd"), Y);
-          return Y;
+          return onArm(a, [&](const auto& arm) {
+            const auto layout = regressorLayout(arm);  // (first: it names a model without one)
+            const Eigen::VectorXd qv = asVector(q, N, "q"), v = asVector(qd, N, "qd"),
+                                  acc = asVector(qdd, N, "qdd");
+            Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(N, static_cast<long>(layout.size()));
+            regressor(arm, qv, v, acc, Y);
+            return Y;
+          });
         });
   m.def("regressor_parameters", [](const LoadedArm& a) {
-    return Eigen::VectorXd(regressorParameters(rigid(a, "regressor_parameters")));
+    return onArm(a, [](const auto& arm) { return Eigen::VectorXd(regressorParameters(arm)); });
   });
   m.def("regressor_names", [](const LoadedArm& a) {
-    std::vector<std::string> names;
-    for (const auto& p : regressorLayout(rigid(a, "regressor_names")))
-      names.push_back(p.description);
-    return names;
+    return onArm(a, [](const auto& arm) {
+      std::vector<std::string> names;
+      for (const auto& p : regressorLayout(arm)) names.push_back(p.description);
+      return names;
+    });
   });
 
   // Simulation.

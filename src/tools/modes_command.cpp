@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -17,10 +18,18 @@ namespace flexlink::tools {
 
 namespace {
 
-/// Arm-level modes at the configurations of --arm-at or --arm-sweep (radians, or "deg").
-int armModesReport(const Arguments& a, const ArmFile& file, const DynamicArm& arm,
+/// The held posture's torques and the arm-level modes there, held (joints or motors clamped)
+/// and free.
+struct ModesAt {
+  Eigen::VectorXd torque, clampedHz, freeHz;
+};
+
+/// Arm-level modes at the configurations of --arm-at or --arm-sweep (radians, or "deg"): of the
+/// rigid-joint arm with its joints clamped and free, or with elastic joints (`elastic`) with
+/// its motors clamped and free.
+int armModesReport(const Arguments& a, const ArmFile& file, int n, bool gravity, bool elastic,
+                   const std::function<ModesAt(const Eigen::VectorXd&)>& modesAt,
                    const std::string& format) {
-  const int n = arm.links();
   std::vector<Eigen::VectorXd> configurations;
   if (a.options.count("--arm-at") && a.options.count("--arm-sweep"))
     throw InputError("flexlink modes: give --arm-at or --arm-sweep, not both");
@@ -41,26 +50,30 @@ int armModesReport(const Arguments& a, const ArmFile& file, const DynamicArm& ar
   }
   Json rows = Json::array();
   std::vector<std::string> lines;
+  std::size_t clampedCount = 0, freeCount = 0;
   for (const Eigen::VectorXd& theta : configurations) {
-    const runner::HeldModes held = runner::heldModes(arm, theta, true);
+    const ModesAt held = modesAt(theta);
+    clampedCount = static_cast<std::size_t>(held.clampedHz.size());
+    freeCount = static_cast<std::size_t>(held.freeHz.size());
     rows.push_back({{"theta", vectorJson(theta)},
                     {"theta_deg", vectorJson(theta * (180.0 / M_PI))},
-                    {"holding_torque", vectorJson(held.equilibrium.u)},
-                    {"clamped_hz", vectorJson(held.clamped.frequencyHz)},
-                    {"free_hz", vectorJson(held.free.frequencyHz)}});
+                    {"holding_torque", vectorJson(held.torque)},
+                    {"clamped_hz", vectorJson(held.clampedHz)},
+                    {"free_hz", vectorJson(held.freeHz)}});
   }
   if (format == "json") {
-    std::cout << Json{{"arm", file.name}, {"configurations", rows}}.dump(
-                     2, ' ', false, Json::error_handler_t::replace)
+    std::cout << Json{{"arm", file.name},
+                      {"clamped", elastic ? "motors" : "joints"},
+                      {"configurations", rows}}
+                     .dump(2, ' ', false, Json::error_handler_t::replace)
               << "\n";
     return 0;
   }
-  const int clampedCount = arm.coordinates() - n, freeCount = arm.coordinates();
   if (format == "csv") {
     std::cout << std::setprecision(12);
     for (int i = 0; i < n; ++i) std::cout << (i ? "," : "") << "theta" << i + 1;
-    for (int k = 0; k < clampedCount; ++k) std::cout << ",clamped" << k + 1 << "_hz";
-    for (int k = 0; k < freeCount; ++k) std::cout << ",free" << k + 1 << "_hz";
+    for (std::size_t k = 0; k < clampedCount; ++k) std::cout << ",clamped" << k + 1 << "_hz";
+    for (std::size_t k = 0; k < freeCount; ++k) std::cout << ",free" << k + 1 << "_hz";
     std::cout << "\n";
     for (const Json& row : rows) {
       bool first = true;
@@ -76,12 +89,13 @@ int armModesReport(const Arguments& a, const ArmFile& file, const DynamicArm& ar
   }
   std::printf("%s: arm-level natural frequencies [Hz]%s\n",
               file.name.empty() ? file.path.c_str() : file.name.c_str(),
-              arm.hasGravity() ? " at the gravity-loaded equilibrium" : "");
-  std::printf("  (negative: unstable, -sqrt(-w^2)/2pi; joints free: torques held)\n\n");
+              gravity ? " at the gravity-loaded equilibrium" : "");
+  const char* held = elastic ? "motors" : "joints";
+  std::printf("  (negative: unstable, -sqrt(-w^2)/2pi; %s free: torques held)\n\n", held);
   std::string header;
   for (int i = 0; i < n; ++i) header += "  theta" + std::to_string(i + 1) + "[rad]";
-  std::printf("%s  | joints clamped%*s| joints free\n", header.c_str(),
-              std::max(0, 10 * clampedCount - 14), "");
+  std::printf("%s  | %s clamped%*s| %s free\n", header.c_str(), held,
+              std::max(0, 10 * static_cast<int>(clampedCount) - 14), "", held);
   for (const Json& row : rows) {
     for (double v : row["theta"]) std::printf("  %11.4f", v);
     std::printf("  |");
@@ -111,13 +125,32 @@ int modesCommand(const Arguments& a) {
     plotFile = std::make_unique<OutputFile>(a.options.at("--plot"), std::vector{a.file}, "--plot");
   }
   if (a.options.count("--arm-at") || a.options.count("--arm-sweep")) {
-    if (file.elasticJoints())
-      throw InputError(file.located(
-          "links[0].joint: --arm-at and --arm-sweep clamp rigid joints; the modes of an arm "
-          "with elastic joints come from armModes in C++ or flexlink.arm_modes in Python"));
     if (a.options.count("--plot"))
       throw InputError("flexlink modes: --plot draws link mode shapes, not arm-level modes");
-    return armModesReport(a, file, arm, format);
+    if (file.elasticJoints()) {  // the motors held at the posture's angles, or free
+      const ElasticJointArm<DynamicArm> elastic = [&] {
+        try {
+          return ElasticJointArm<DynamicArm>(file.arm);
+        } catch (const Error& e) {
+          throw InputError(file.located(e.what()));
+        }
+      }();
+      return armModesReport(
+          a, file, arm.links(), arm.hasGravity(), true,
+          [&](const Eigen::VectorXd& theta) {
+            const auto eq = holdingEquilibrium(elastic, theta);
+            return ModesAt{eq.u, armModes(elastic, eq.q, true).frequencyHz,
+                           armModes(elastic, eq.q, false).frequencyHz};
+          },
+          format);
+    }
+    return armModesReport(
+        a, file, arm.links(), arm.hasGravity(), false,
+        [&](const Eigen::VectorXd& theta) {
+          const runner::HeldModes held = runner::heldModes(arm, theta, true);
+          return ModesAt{held.equilibrium.u, held.clamped.frequencyHz, held.free.frequencyHz};
+        },
+        format);
   }
   if (format == "json") {
     Json links = Json::array();

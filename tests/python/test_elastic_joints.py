@@ -62,7 +62,18 @@ def test_functions_on_elastic_joints(elastic_arm):
     close(M @ acc, [0, 0, 0, 0, 0, 0, 0.004, 0], 1e-12)
     freqs, _ = flexlink.arm_modes(elastic_arm, x, joints_clamped=False)
     assert np.all(freqs[:2] == 0.0) and freqs[2] > 0.0  # the two rigid-body modes
-    with pytest.raises(flexlink.InvalidParameter, match="regressor: .*elastic joints"):
-        flexlink.regressor(elastic_arm, x, x, x)
+    # inverse dynamics at forward dynamics' x'': zero on the links, the motor torques
+    close(flexlink.inverse_dynamics(elastic_arm, x, np.zeros(8), acc),
+          [0, 0, 0, 0, 0, 0, 0.004, 0], 1e-12)
+    # the regressor, with the joints' five parameters each
+    rng = np.random.default_rng(3)
+    xs, vs, accs = rng.uniform(-0.1, 0.1, 8), rng.uniform(-1, 1, 8), rng.uniform(-2, 2, 8)
+    Y, pi = flexlink.regressor(elastic_arm, xs, vs, accs), flexlink.regressor_parameters(elastic_arm)
+    names = flexlink.regressor_names(elastic_arm)
+    assert names[-5:] == [f"{p} of joint 2" for p in
+                          ("J_m", "k", "d", "friction viscous", "friction coulomb")]
+    close(Y @ pi, flexlink.inverse_dynamics(elastic_arm, xs, vs, accs), 1e-11)
+    with pytest.raises(flexlink.InvalidParameter, match="coriolis_matrix: .*elastic joints"):
+        flexlink.coriolis_matrix(elastic_arm, x, x)
     with pytest.raises(flexlink.InvalidParameter, match="bias: .*elastic joints"):
         flexlink.bias(elastic_arm, x, x)

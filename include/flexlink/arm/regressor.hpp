@@ -29,7 +29,9 @@ namespace flexlink {
 
 /// What one entry of pi is.
 struct RegressorParameter {
-  enum class Kind { Inertia, Stiffness, Damping, FirstMoment };
+  /// Joint: an elastic joint's parameter (elastic_joint_regressor.hpp), `row` the joint,
+  /// `basis` which one (JointParameter)
+  enum class Kind { Inertia, Stiffness, Damping, FirstMoment, Joint };
   Kind kind = Kind::Inertia;
   int row = 0;             ///< inertia: B entry (row <= col); stiffness/damping: coordinate
   int col = 0;             ///< inertia: B entry column; first moment: frame Theta_{row+1}
@@ -153,6 +155,8 @@ Eigen::VectorXd regressorParameters(const ArmT& arm) {
         pi(static_cast<Eigen::Index>(p)) = par.imaginary ? c.imag() : c.real();
         break;
       }
+      case RegressorParameter::Kind::Joint:  // (not in a link model's layout)
+        break;
     }
   }
   return pi;
