@@ -637,7 +637,7 @@ TEST_CASE("every failure of a sweep case is a row, out of memory included",
   CHECK(noTemporaries(scratch()));
 }
 
-TEST_CASE("-o never replaces an input of the run: torque CSVs and sweep files",
+TEST_CASE("an output (-o) never replaces an input of the run: torque CSVs and sweep files",
           "[cli][safety][outputs]") {
   const fs::path csv = write("inputs-torque.csv", "t,u1\n0,0.1\n");
   const fs::path arm =

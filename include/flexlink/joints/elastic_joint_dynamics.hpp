@@ -55,9 +55,10 @@ struct ArmData<ElasticJointArm<LinkArm>, Plan> {
 };
 
 namespace detail {
-/// The link model's part q of x, and the motors' theta_m (fixed-size blocks for fixed sizes).
-template <class LinkArm, class Derived>
-auto linkPart(const ElasticJointArm<LinkArm>& arm, const Eigen::MatrixBase<Derived>& x) noexcept {
+/// The link model's part q of x, and the motors' theta_m (fixed-size blocks for fixed sizes);
+/// writable where x is.
+template <class LinkArm, class X>
+auto linkPart(const ElasticJointArm<LinkArm>& arm, X&& x) noexcept {
   constexpr int N = ElasticJointArm<LinkArm>::linkSize;
   if constexpr (N != Eigen::Dynamic) {
     (void)arm;
@@ -66,29 +67,8 @@ auto linkPart(const ElasticJointArm<LinkArm>& arm, const Eigen::MatrixBase<Deriv
     return x.head(arm.linkCoordinates());
   }
 }
-template <class LinkArm, class Derived>
-auto motorPart(const ElasticJointArm<LinkArm>& arm, const Eigen::MatrixBase<Derived>& x) noexcept {
-  constexpr int N = ElasticJointArm<LinkArm>::linkSize, n = ElasticJointArm<LinkArm>::n;
-  if constexpr (N != Eigen::Dynamic && n != Eigen::Dynamic) {
-    (void)arm;
-    return x.template segment<n>(N);
-  } else {
-    return x.segment(arm.linkCoordinates(), arm.links());
-  }
-}
-/// (the same, writable)
-template <class LinkArm, class Derived>
-auto linkPart(const ElasticJointArm<LinkArm>& arm, Eigen::MatrixBase<Derived>& x) noexcept {
-  constexpr int N = ElasticJointArm<LinkArm>::linkSize;
-  if constexpr (N != Eigen::Dynamic) {
-    (void)arm;
-    return x.template head<N>();
-  } else {
-    return x.head(arm.linkCoordinates());
-  }
-}
-template <class LinkArm, class Derived>
-auto motorPart(const ElasticJointArm<LinkArm>& arm, Eigen::MatrixBase<Derived>& x) noexcept {
+template <class LinkArm, class X>
+auto motorPart(const ElasticJointArm<LinkArm>& arm, X&& x) noexcept {
   constexpr int N = ElasticJointArm<LinkArm>::linkSize, n = ElasticJointArm<LinkArm>::n;
   if constexpr (N != Eigen::Dynamic && n != Eigen::Dynamic) {
     (void)arm;
