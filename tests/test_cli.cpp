@@ -586,6 +586,54 @@ TEST_CASE("elastic joints from the arm file: motor columns, motor torques, refus
           Approx(unclamped.frequencyHz(k)).epsilon(1e-9).margin(1e-9));
   CHECK(row["holding_torque"][0].get<double>() == Approx(held.u(0)).margin(1e-15));
 
+  // eval at a state x = (q, theta_m) of the damped scenario: the mass matrix, and terms that
+  // rebuild the library's forward dynamics through M x'' = (Q tau - h - K q - D q', -tau/r - f)
+  {
+    const Run e = run("eval '" + file + "' --scenario motor_pd --q 0.3,-0.2,2e-3,-1e-3,1e-3,5e-4," +
+                      "15.5,-9.8 --qd 0.5,-0.4,0.01,0.02,-0.03,0.01,24,-21");
+    INFO(e.err);
+    REQUIRE(e.status == 0);
+    const auto j = nlohmann::json::parse(e.out);
+    const auto vector = [](const nlohmann::json& v) {
+      Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
+      for (std::size_t i = 0; i < v.size(); ++i)
+        out(static_cast<Eigen::Index>(i)) = v[i].get<double>();
+      return out;
+    };
+    const auto matrix = [&](const nlohmann::json& m) {
+      Eigen::MatrixXd out(static_cast<Eigen::Index>(m.size()), static_cast<Eigen::Index>(m.size()));
+      for (std::size_t r = 0; r < m.size(); ++r)
+        out.row(static_cast<Eigen::Index>(r)) = vector(m[r]).transpose();
+      return out;
+    };
+    flexlink::ArmParameters pd = arm.arm;
+    pd.damping = arm.scenario("motor_pd").damping;
+    const flexlink::ElasticJointArm<flexlink::DynamicArm> damped(pd);
+    const Eigen::VectorXd x = vector(j["q"]), xd = vector(j["qd"]);
+    REQUIRE(x.size() == N);
+    const Eigen::MatrixXd M = matrix(j["B"]), D = matrix(j["D"]);
+    CHECK((M - flexlink::inertia(damped, x)).norm() <= 1e-12 * M.norm());
+    const Eigen::VectorXd h = vector(j["h"]), K = vector(j["K"]);
+    const Eigen::VectorXd tau = vector(j["joint_torque"]), f = vector(j["motor_friction"]);
+    REQUIRE(D.rows() == 6);
+    CHECK(D.norm() > 0.0);
+    CHECK(h.tail(2).isZero(0.0));  // the rotors add no velocity terms
+    Eigen::VectorXd rhs(N);
+    rhs.head(6) = -h.head(6) - K.cwiseProduct(x.head(6)) - D * xd.head(6);
+    rhs.head(2) += tau;
+    rhs.tail(2) = -tau / 50.0 - f;
+    const Eigen::VectorXd xdd = M.ldlt().solve(rhs);
+    const Eigen::VectorXd expected =
+        flexlink::forwardDynamics(damped, x, xd, Eigen::Vector2d::Zero());
+    CHECK((xdd - expected).norm() <= 1e-9 * expected.norm());
+    CHECK(tau(0) == Approx(50.0 * (15.5 / 50.0 - 0.3) + 0.05 * (24.0 / 50.0 - 0.5)));
+    CHECK(j["energy"].get<double>() == Approx(flexlink::totalEnergy(damped, x, xd)).epsilon(1e-12));
+    const Run table =
+        run("eval '" + file + "' --format table --q 0,0,0,0,0,0,0,0 --qd " + "0,0,0,0,0,0,0,0");
+    CHECK(table.status == 0);
+    CHECK(table.out.find("joint torque =") != std::string::npos);
+  }
+
   const std::string text = slurp(file);
   const auto without = [&](const std::string& from, const std::string& to) {
     std::string t = text;
@@ -604,7 +652,6 @@ TEST_CASE("elastic joints from the arm file: motor columns, motor torques, refus
   expectBadInput("joint_computed",
                  without("controller: {type: pd,", "controller: {type: computed_torque,"),
                  "simulate", {"joint_computed.yaml:", "controller.type", "rigid joints"});
-  expectBadInput("joint_eval", text, "eval", {"joint_eval.yaml:", "links[0].joint"});
   expectBadInput("rigid_coupling", slurp(kPaper) + "rotor_coupling: reduced\n", "simulate",
                  {"rigid_coupling.yaml:", "rotor_coupling", "has none"});
 }
